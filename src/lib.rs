@@ -27,6 +27,7 @@ pub mod scene;
 pub mod shading;
 pub mod sky;
 pub mod swapchain;
+pub mod targets;
 pub mod tessellate;
 pub mod texture;
 pub mod transform;

@@ -5,12 +5,12 @@ use anyhow::Result;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::depth::depth_image;
 use crate::error::UserError;
 use crate::raster::{Output, RasterOptions};
 use crate::tessellate::ViewBound;
 use crate::renderer::Renderer;
 use crate::scene::Scene;
+use crate::targets::Targets;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::{FrameTiming, PassTime};
 use crate::vk::buffer::host_read_barrier;
@@ -82,91 +82,58 @@ fn render_with(
     extent: vk::Extent2D,
     frames: u32,
 ) -> Result<(Rendered, Vec<FrameTiming>)> {
-    let color = Image::new(
-        device,
-        &ImageDesc::new(
-            "offscreen colour",
-            OFFSCREEN_FORMAT,
-            extent,
-            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-        ),
-    )?;
-    // The scene pass's own target when the post chain reads it (the HDR image).
-    let hdr = match &renderer.post {
-        Some(post) => {
-            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
-            let image = Image::new(device, &ImageDesc::new("HDR colour", crate::hdr::HDR_FORMAT, extent, usage))?;
-            post.bind_input(device, image.view);
-            Some(image)
-        }
-        None => None,
-    };
-    let depth = depth_image(device, "offscreen depth", extent, renderer.raster.depth, renderer.raster.samples)?;
-    let msaa = renderer.raster.msaa_color_image(device, extent)?;
-    let size = extent.width as u64 * extent.height as u64 * 4;
-    let readback = Buffer::new(device, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?;
-    let scene_target = hdr.as_ref().map_or(color.view, |h| h.view);
-    let framebuffer = renderer.raster.framebuffer(device, scene_target, depth.view, msaa.as_ref().map(|m| m.view), extent);
-    let post_framebuffer = renderer.post.as_ref().map(|p| p.framebuffer(device, color.view, extent)).transpose();
-
-    let result = framebuffer.and_then(|fb| post_framebuffer.map(|pfb| (fb, pfb))).and_then(|(fb, pfb)| {
-        device.name(fb, "offscreen framebuffer");
-        let r = (|| {
-            let mut all = Vec::new();
-            let mut frame = || -> Result<Rendered> {
-                let start = std::time::Instant::now();
-                let r = draw_and_read(device, renderer, scene, extent, fb, pfb, &color, &readback)?;
-                all.push(FrameTiming { passes: r.timings.clone(), wall_ms: start.elapsed().as_secs_f64() * 1e3 });
-                Ok(r)
-            };
-            let mut last = frame()?;
-            for _ in 1..frames {
-                last = frame()?;
-            }
-            Ok((last, all))
-        })();
-        unsafe {
-            device.raw.destroy_framebuffer(fb, None);
-            if let Some(pfb) = pfb {
-                device.raw.destroy_framebuffer(pfb, None);
-            }
-        }
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
+    let color = Image::new(device, &ImageDesc::new("offscreen colour", OFFSCREEN_FORMAT, extent, usage))?;
+    let targets = Targets::new(device, "offscreen", &renderer.raster, renderer.post.as_ref(), extent);
+    let result = targets.and_then(|targets| {
+        let size = extent.width as u64 * extent.height as u64 * 4;
+        let r = Buffer::new(device, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).and_then(|readback| {
+            let r = targets.output_framebuffer(device, &renderer.raster, renderer.post.as_ref(), color.view, extent).and_then(|fb| {
+                device.name(fb, "offscreen framebuffer");
+                let mut all = Vec::new();
+                let r = (|| {
+                    let mut last = None;
+                    for _ in 0..frames {
+                        let start = std::time::Instant::now();
+                        let r = draw_and_read(device, renderer, scene, extent, &targets, fb, &color, &readback)?;
+                        all.push(FrameTiming { passes: r.timings.clone(), wall_ms: start.elapsed().as_secs_f64() * 1e3 });
+                        last = Some(r);
+                    }
+                    Ok((last.expect("at least one frame"), std::mem::take(&mut all)))
+                })();
+                unsafe { device.raw.destroy_framebuffer(fb, None) };
+                r
+            });
+            readback.destroy(device);
+            r
+        });
+        targets.destroy(device);
         r
     });
-    if let Some(h) = hdr {
-        h.destroy(device);
-    }
-    readback.destroy(device);
-    if let Some(m) = msaa {
-        m.destroy(device);
-    }
-    depth.destroy(device);
     color.destroy(device);
     result
 }
 
+#[allow(clippy::too_many_arguments)]
 fn draw_and_read(
     device: &Device,
     renderer: &mut Renderer,
     scene: &Scene,
     extent: vk::Extent2D,
+    targets: &Targets,
     framebuffer: vk::Framebuffer,
-    post_framebuffer: Option<vk::Framebuffer>,
     color: &Image,
     readback: &Buffer,
 ) -> Result<Rendered> {
     let slot = renderer.frames.begin(device)?;
     let cmd = renderer.frames.begin_commands(device)?;
-    renderer.record_scene(device, cmd, framebuffer, extent, scene, &scene.camera);
-    if let Some(pfb) = post_framebuffer {
-        renderer.record_post(device, cmd, pfb, extent);
-    }
+    renderer.record_frame(device, cmd, targets, framebuffer, extent, scene, &scene.camera);
 
     let frame = &mut renderer.frames.frames[slot];
     if let Some(t) = &mut frame.timer {
         t.begin(device, cmd, "readback");
     }
-    // The render pass left the image in TRANSFER_SRC_OPTIMAL, after a dependency that orders
+    // The last pass left the image in TRANSFER_SRC_OPTIMAL, after a dependency that orders
     // its colour writes before this transfer.
     record_readback(device, cmd, color.raw, extent, readback);
     if let Some(t) = &mut frame.timer {

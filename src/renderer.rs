@@ -12,6 +12,7 @@ use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::sky::{self, Environment, Sky};
 use crate::raster::{Output, PipelineKey, Raster, RasterOptions};
 use crate::scene::Scene;
+use crate::targets::Targets;
 use crate::tessellate::ViewBound;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::Device;
@@ -139,9 +140,27 @@ impl Renderer {
         })
     }
 
+    /// Records one whole raster frame into `output` (an output framebuffer of `targets`): the
+    /// scene pass, into the HDR image when there is a post chain, then the post chain. The
+    /// frame slot must have been claimed with `frames.begin`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record_frame(
+        &mut self,
+        device: &Device,
+        cmd: vk::CommandBuffer,
+        targets: &Targets,
+        output: vk::Framebuffer,
+        extent: vk::Extent2D,
+        scene: &Scene,
+        camera: &Camera,
+    ) {
+        self.record_scene(device, cmd, targets.scene_framebuffer(output), extent, scene, camera);
+        self.record_post(device, cmd, output, extent);
+    }
+
     /// Writes this frame's camera and lights, and records the scene pass (timed when timings
-    /// are on). The frame slot must have been claimed with `frames.begin`.
-    pub fn record_scene(
+    /// are on).
+    fn record_scene(
         &mut self,
         device: &Device,
         cmd: vk::CommandBuffer,
@@ -167,9 +186,9 @@ impl Renderer {
         }
     }
 
-    /// Records the post chain into `framebuffer` (made by `post.framebuffer`), after
-    /// [`Renderer::record_scene`] in the same command buffer. Does nothing without a post chain.
-    pub fn record_post(&mut self, device: &Device, cmd: vk::CommandBuffer, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
+    /// Records the post chain into `framebuffer` (the output framebuffer), after the scene pass
+    /// in the same command buffer. Does nothing without a post chain.
+    fn record_post(&mut self, device: &Device, cmd: vk::CommandBuffer, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
         let Some(post) = &self.post else { return };
         let slot = self.frames.current_index();
         let frame = &mut self.frames.frames[slot];

@@ -1,24 +1,25 @@
 //! The window's swapchain: present modes (FIFO = v-sync, MAILBOX = triple buffering,
-//! IMMEDIATE = no v-sync), its images, their framebuffers over one shared depth buffer, and a
+//! IMMEDIATE = no v-sync), its images, their output framebuffers over one shared set of
+//! attachments ([`Targets`]: depth, MSAA, the HDR image of the post chain), and a
 //! render-finished semaphore per image (a semaphore per frame in flight could be reused while
 //! the presentation engine still holds it).
 
 use anyhow::{bail, Result};
 use ash::vk;
 
-use crate::depth::depth_image;
-use crate::raster::Raster;
+use crate::renderer::Renderer;
+use crate::targets::Targets;
 use crate::vk::convert::{present_mode_name, PresentMode};
-use crate::vk::{image::create_view, Check, Device, Image};
+use crate::vk::{image::create_view, Check, Device};
 
 pub struct Swapchain {
     pub raw: vk::SwapchainKHR,
     pub images: Vec<vk::Image>,
     views: Vec<vk::ImageView>,
+    /// Per image, its output framebuffer (the post pass's with the post chain, else the scene
+    /// pass's).
     pub framebuffers: Vec<vk::Framebuffer>,
-    depth: Image,
-    /// The multisampled colour target the pass resolves into each image, with MSAA.
-    msaa: Option<Image>,
+    pub targets: Targets,
     /// Signalled by the frame's submission, waited on by the present of that image.
     pub render_finished: Vec<vk::Semaphore>,
     pub format: vk::Format,
@@ -73,7 +74,7 @@ impl Swapchain {
         format: vk::SurfaceFormatKHR,
         present_mode: vk::PresentModeKHR,
         window_size: vk::Extent2D,
-        raster: &Raster,
+        renderer: &Renderer,
         old: Option<Swapchain>,
     ) -> Result<Option<Self>> {
         let surface_loader = device.instance.surface.as_ref().expect("instance made for a window");
@@ -144,8 +145,8 @@ impl Swapchain {
         if images.is_empty() {
             bail!("the swapchain has no images");
         }
-        let depth = depth_image(device, "swapchain depth", extent, raster.depth, raster.samples)?;
-        let msaa = raster.msaa_color_image(device, extent)?;
+        let (raster, post) = (&renderer.raster, renderer.post.as_ref());
+        let targets = Targets::new(device, "swapchain", raster, post, extent)?;
         let mut views = Vec::new();
         let mut framebuffers = Vec::new();
         let mut render_finished = Vec::new();
@@ -153,7 +154,7 @@ impl Swapchain {
             device.name(image, &format!("swapchain image {i}"));
             let view = create_view(device, image, format.format, vk::ImageAspectFlags::COLOR, 1)?;
             views.push(view);
-            let fb = raster.framebuffer(device, view, depth.view, msaa.as_ref().map(|m| m.view), extent)?;
+            let fb = targets.output_framebuffer(device, raster, post, view, extent)?;
             device.name(fb, &format!("swapchain framebuffer {i}"));
             framebuffers.push(fb);
             let sem = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
@@ -169,7 +170,7 @@ impl Swapchain {
             present_mode_name(present_mode),
             format.format
         );
-        Ok(Some(Self { raw, images, views, framebuffers, depth, msaa, render_finished, format: format.format, extent, present_mode, can_read_back, can_write }))
+        Ok(Some(Self { raw, images, views, framebuffers, targets, render_finished, format: format.format, extent, present_mode, can_read_back, can_write }))
     }
 
     /// The caller makes sure the GPU no longer uses any of it (device idle).
@@ -186,10 +187,7 @@ impl Swapchain {
                 device.raw.destroy_image_view(v, None);
             }
         }
-        if let Some(m) = self.msaa {
-            m.destroy(device);
-        }
-        self.depth.destroy(device);
+        self.targets.destroy(device);
         unsafe { loader.destroy_swapchain(self.raw, None) };
     }
 }

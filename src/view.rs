@@ -209,7 +209,7 @@ impl ViewState {
             self.format,
             self.present_mode,
             extent_of(self.window.inner_size()),
-            &self.renderer.raster,
+            &self.renderer,
             old,
         )?;
         if let (Some(sc), true) = (&self.swapchain, self.readbacks_wanted) {
@@ -341,7 +341,7 @@ impl ViewState {
                 vk::PipelineStageFlags::TRANSFER
             }
             _ => {
-                self.renderer.record_scene(d, cmd, sc.framebuffers[index as usize], extent, &self.scene, &self.camera);
+                self.renderer.record_frame(d, cmd, &sc.targets, sc.framebuffers[index as usize], extent, &self.scene, &self.camera);
                 vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
             }
         };

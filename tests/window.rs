@@ -165,3 +165,37 @@ fn progressive_ray_tracing_converges_and_keys_switch_methods() {
     }
     assert_not_blank(&shot);
 }
+
+/// The window runs the same frame as `render`: with the post chain (filmic tone mapping, bloom)
+/// and MSAA, its screenshot matches the headless image, and differs from the image without the
+/// post chain (so the tone-mapping and bloom passes did run in the window). Validation-clean.
+#[test]
+fn the_window_shows_what_render_writes_with_the_post_chain() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let x = Xvfb::start();
+    let scene = common::root().join("tests/data/small-default.toml").display().to_string();
+    let post = ["--tonemap", "filmic", "--bloom", "0.5", "--msaa", "4"];
+    let shot = shot_path("post-chain.png");
+    let mut args = vec![scene.as_str(), "--frames", "10", "--screenshot", &shot];
+    args.extend(post);
+    let o = view(&x.display, &args).output().unwrap();
+    assert!(o.status.success(), "status {:?}\n{}", o.status, common::stderr(&o));
+    let window = assert_not_blank(&shot);
+
+    let headless = |extra: &[&str], name: &str| {
+        let out = shot_path(name);
+        let mut args = vec!["render", scene.as_str(), "-o", &out];
+        args.extend(extra);
+        let r = common::ashlar(&args);
+        assert!(r.status.success(), "{}", common::stderr(&r));
+        image::open(&out).unwrap().to_rgba8()
+    };
+    let rendered = headless(&post, "post-chain-headless.png");
+    let plain = headless(&[], "post-chain-plain.png");
+    assert_eq!(window.dimensions(), rendered.dimensions());
+    let same = common::mean_flip(&rendered, &window, None);
+    let without = common::mean_flip(&plain, &window, None);
+    eprintln!("window vs render: mean FLIP {same:.5}; vs render without the post chain {without:.5}");
+    assert!(same < 1e-3, "the window's frame differs from render's: mean FLIP {same}");
+    assert!(without > 0.02, "the window's frame looks like no post chain ran: mean FLIP {without}");
+}

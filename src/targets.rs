@@ -1,0 +1,99 @@
+//! The attachments a raster frame draws into besides its final colour image, for one extent:
+//! the z-buffer, the MSAA colour target and, with the post chain, the HDR image that the scene
+//! pass writes and the post pass samples (the notes' frame buffer object). The headless path
+//! (`offscreen.rs`) makes one set for its one image; the swapchain makes one set shared by all
+//! of its images (the frames in flight are ordered by the passes' external dependencies).
+//!
+//! Per output image there is one *output framebuffer*: the post pass's over that image when the
+//! post chain is on (the scene pass then has its own framebuffer over the HDR image), else the
+//! scene pass's over that image.
+
+use anyhow::Result;
+use ash::vk;
+
+use crate::depth::depth_image;
+use crate::hdr::{PostPass, HDR_FORMAT};
+use crate::raster::Raster;
+use crate::vk::image::ImageDesc;
+use crate::vk::{Device, Image};
+
+pub struct Targets {
+    depth: Image,
+    msaa: Option<Image>,
+    /// The HDR image and the scene pass's framebuffer over it, with the post chain.
+    hdr: Option<(Image, vk::Framebuffer)>,
+}
+
+impl Targets {
+    /// Makes the attachments for `extent` and, with a post chain, points it at the HDR image
+    /// (so this is made at setup or resize, never per frame).
+    pub fn new(device: &Device, name: &str, raster: &Raster, post: Option<&PostPass>, extent: vk::Extent2D) -> Result<Self> {
+        let depth = depth_image(device, &format!("{name} depth"), extent, raster.depth, raster.samples)?;
+        let msaa = match raster.msaa_color_image(device, extent) {
+            Ok(m) => m,
+            Err(e) => {
+                depth.destroy(device);
+                return Err(e);
+            }
+        };
+        let mut targets = Self { depth, msaa, hdr: None };
+        if let Some(post) = post {
+            match targets.make_hdr(device, name, raster, post, extent) {
+                Ok(hdr) => targets.hdr = Some(hdr),
+                Err(e) => {
+                    targets.destroy(device);
+                    return Err(e);
+                }
+            }
+        }
+        Ok(targets)
+    }
+
+    fn make_hdr(&self, device: &Device, name: &str, raster: &Raster, post: &PostPass, extent: vk::Extent2D) -> Result<(Image, vk::Framebuffer)> {
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+        let image = Image::new(device, &ImageDesc::new(&format!("{name} HDR colour"), HDR_FORMAT, extent, usage))?;
+        match raster.framebuffer(device, image.view, self.depth.view, self.msaa.as_ref().map(|m| m.view), extent) {
+            Ok(fb) => {
+                device.name(fb, &format!("{name} HDR framebuffer"));
+                post.bind_input(device, image.view);
+                Ok((image, fb))
+            }
+            Err(e) => {
+                image.destroy(device);
+                Err(e)
+            }
+        }
+    }
+
+    /// The output framebuffer for the final colour image `view` (see the module's comment).
+    pub fn output_framebuffer(
+        &self,
+        device: &Device,
+        raster: &Raster,
+        post: Option<&PostPass>,
+        view: vk::ImageView,
+        extent: vk::Extent2D,
+    ) -> Result<vk::Framebuffer> {
+        match post {
+            Some(post) => post.framebuffer(device, view, extent),
+            None => raster.framebuffer(device, view, self.depth.view, self.msaa.as_ref().map(|m| m.view), extent),
+        }
+    }
+
+    /// The framebuffer the scene pass draws into, given the frame's output framebuffer.
+    pub fn scene_framebuffer(&self, output: vk::Framebuffer) -> vk::Framebuffer {
+        self.hdr.as_ref().map_or(output, |(_, fb)| *fb)
+    }
+
+    /// The caller makes sure the GPU no longer uses them.
+    pub fn destroy(self, device: &Device) {
+        if let Some((image, fb)) = self.hdr {
+            unsafe { device.raw.destroy_framebuffer(fb, None) };
+            image.destroy(device);
+        }
+        if let Some(m) = self.msaa {
+            m.destroy(device);
+        }
+        self.depth.destroy(device);
+    }
+}
