@@ -9,7 +9,7 @@ use ashlar::raster::RasterOptions;
 use ashlar::scene::Scene;
 use ashlar::shading::ShadingModel;
 use ashlar::tessellate::{sphere_segments, ViewBound};
-use common::{ashlar, assert_golden, mean_flip, scene, stderr, with_device};
+use common::{ashlar, assert_gap, assert_golden, mean_flip, scene, stderr, with_device};
 use glam::{Mat4, Vec3};
 
 fn render(s: &Scene, w: u32, h: u32, max_error_px: f32) -> image::RgbaImage {
@@ -24,9 +24,6 @@ fn render(s: &Scene, w: u32, h: u32, max_error_px: f32) -> image::RgbaImage {
     )
 }
 
-/// The mean-FLIP threshold of the goldens that must tell variants apart (lavapipe renders
-/// them bit for bit; the variants differ by at least twice this, checked where they are made).
-const GOLDEN_FLIP: f32 = 0.003;
 
 /// A validated headless render of `s` with `options`.
 fn render_with(s: &Scene, w: u32, h: u32, options: &RasterOptions) -> image::RgbaImage {
@@ -316,19 +313,15 @@ fn shading_model_goldens() {
     for model in ShadingModel::ALL {
         let s = with_shading(Scene::builtin(), model);
         let img = render(&s, 160, 120, 0.5);
-        assert_golden(&format!("shading-{}", model.name()), &img, GOLDEN_FLIP);
+        assert_golden(&format!("shading-{}", model.name()), &img);
         images.push(img);
     }
-    // The goldens' threshold must tell the models apart, or a wrong model would pass.
+    // The goldens' thresholds must tell the models apart, or a wrong model would pass.
     for i in 0..images.len() {
         for j in i + 1..images.len() {
-            let flip = mean_flip(&images[i], &images[j], None);
             let (a, b) = (ShadingModel::ALL[i].name(), ShadingModel::ALL[j].name());
-            eprintln!("{a} vs {b}: mean FLIP {flip:.4}");
-            assert!(
-                flip > 2.0 * GOLDEN_FLIP,
-                "{a} and {b} render alike ({flip})"
-            );
+            let goldens = [format!("shading-{a}"), format!("shading-{b}")];
+            assert_gap(&format!("{a} vs {b}"), &images[i], &images[j], &[&goldens[0], &goldens[1]]);
         }
     }
 }
@@ -433,17 +426,13 @@ fn filter_goldens() {
     let mut images = Vec::new();
     for (name, sampler) in FILTERS {
         let img = render(&horizon_scene(sampler), 128, 128, 0.5);
-        assert_golden(&format!("filter-{name}"), &img, GOLDEN_FLIP);
+        assert_golden(&format!("filter-{name}"), &img);
         images.push((name, img));
     }
     for (i, (a, x)) in images.iter().enumerate() {
         for (b, y) in &images[i + 1..] {
-            let flip = mean_flip(x, y, None);
-            eprintln!("{a} vs {b}: mean FLIP {flip:.4}");
-            assert!(
-                flip > 2.0 * GOLDEN_FLIP,
-                "{a} and {b} render alike ({flip})"
-            );
+            let goldens = [format!("filter-{a}"), format!("filter-{b}")];
+            assert_gap(&format!("{a} vs {b}"), x, y, &[&goldens[0], &goldens[1]]);
         }
     }
 }
@@ -565,13 +554,8 @@ fn msaa_4x_blends_edges_and_matches_its_golden() {
         "4× MSAA should give the silhouette partial-coverage pixels"
     );
     let img = render_msaa(&Scene::builtin(), 160, 120, 4);
-    assert_golden("msaa-4x", &img, GOLDEN_FLIP);
-    let flip = mean_flip(&img, &render_msaa(&Scene::builtin(), 160, 120, 1), None);
-    eprintln!("4× vs 1× MSAA: mean FLIP {flip:.4}");
-    assert!(
-        flip > 2.0 * GOLDEN_FLIP,
-        "the 4× golden should tell MSAA from none ({flip})"
-    );
+    assert_golden("msaa-4x", &img);
+    assert_gap("4× vs 1× MSAA", &img, &render_msaa(&Scene::builtin(), 160, 120, 1), &["msaa-4x"]);
 }
 
 #[test]
@@ -711,7 +695,10 @@ fn procedural_shapes_golden() {
         translate = [1.0, -2.5, 2.0]
         "#,
     );
-    assert_golden("procedural-shapes", &render(&s, 192, 128, 0.5), GOLDEN_FLIP);
+    let fine = render(&s, 192, 128, 0.5);
+    assert_golden("procedural-shapes", &fine);
+    // The golden must catch a tessellation that breaks the 0.5 px bound.
+    assert_gap("0.5 px vs 4 px tessellation", &fine, &render(&s, 192, 128, 4.0), &["procedural-shapes"]);
 }
 
 // ---- Inspection views ----
@@ -797,14 +784,15 @@ fn hdr_post_chain_tone_maps_and_blooms() {
         tonemap: Tonemap::Filmic,
         ..Default::default()
     }));
-    assert_golden("post-filmic", &filmic, GOLDEN_FLIP);
+    assert_golden("post-filmic", &filmic);
+    assert_gap("filmic vs Reinhard", &filmic, &reinhard, &["post-filmic"]);
     let bloom = render_post(Some(PostOptions {
         tonemap: Tonemap::Filmic,
         exposure: -1.0,
         bloom: 0.8,
         bloom_threshold: 1.0,
     }));
-    assert_golden("post-filmic-bloom", &bloom, GOLDEN_FLIP);
+    assert_golden("post-filmic-bloom", &bloom);
     // Above the sphere (dark background), bloom adds light that the unbloomed picture lacks.
     let dim = render_post(Some(PostOptions {
         tonemap: Tonemap::Filmic,
@@ -824,7 +812,7 @@ fn hdr_post_chain_tone_maps_and_blooms() {
     assert!(
         glow(&bloom) > glow(&dim) + 20,
         "bloom should spill light past the sphere's edge"
-    );
+    );    assert_gap("bloom vs none", &bloom, &dim, &["post-filmic-bloom"]);
 }
 
 #[test]
@@ -999,13 +987,9 @@ fn displacement_raises_the_surface_and_follows_the_edge_target() {
         "the bump should rise above the plane"
     );
     // Coarse tessellation samples the bump at few points: a visibly different silhouette.
-    let flip = mean_flip(&fine, &coarse, None);
-    eprintln!("FLIP fine vs coarse tessellation: {flip:.4}");
-    assert!(
-        flip > 0.005,
-        "the edge target should change the tessellation ({flip})"
-    );
-    assert_golden("displacement", &fine, GOLDEN_FLIP);
+    // Coarse tessellation is a visibly different silhouette, and the golden must tell it.
+    assert_golden("displacement", &fine);
+    assert_gap("4 px vs 64 px edges", &fine, &coarse, &["displacement"]);
 }
 
 // ---- Bump mapping ----
@@ -1068,7 +1052,9 @@ fn bump_mapping_shades_ripples_facing_the_light_brighter() {
         agree * 10 > counted * 9,
         "bumps should face the light where h falls: {agree} of {counted}"
     );
-    assert_golden("bump", &bumped_render(true), GOLDEN_FLIP);
+    let bumped = bumped_render(true);
+    assert_golden("bump", &bumped);
+    assert_gap("bumped vs flat", &bumped, &bumped_render(false), &["bump"]);
 }
 
 // ---- Environment: the procedural sky cube map ----
@@ -1102,11 +1088,8 @@ fn cube_map_faces_cover_every_direction_once() {
     }
 }
 
-#[test]
-fn skybox_shows_the_sky_behind_the_scene() {
-    // Looking towards the sun, a little above the horizon, with a sphere in front.
-    let s = scene(
-        r#"
+/// Looking towards the sun, a little above the horizon, with a sphere in front.
+const SKY_SCENE: &str = r#"
         [camera]
         eye = [0.0, 0.0, 0.0]
         look = [0.4, 0.3, -0.8]
@@ -1125,8 +1108,11 @@ fn skybox_shows_the_sky_behind_the_scene() {
         material = "m"
         translate = [0.8, 0.6, -1.6]
         scale = 0.3
-        "#,
-    );
+        "#;
+
+#[test]
+fn skybox_shows_the_sky_behind_the_scene() {
+    let s = scene(SKY_SCENE);
     for reverse_z in [true, false] {
         let options = RasterOptions {
             depth: DepthMode {
@@ -1156,7 +1142,10 @@ fn skybox_shows_the_sky_behind_the_scene() {
             "{rim:?} vs {away:?}"
         );
         if reverse_z {
-            assert_golden("sky", &img, GOLDEN_FLIP);
+            assert_golden("sky", &img);
+            // The golden resolves the sky's direction to a degree: the camera turned by 1.1°.
+            let turned = scene(&SKY_SCENE.replace("look = [0.4, 0.3, -0.8]", "look = [0.42, 0.3, -0.8]"));
+            assert_gap("sky vs camera turned 1.1°", &img, &render_with(&turned, 128, 96, &options), &["sky"]);
         }
     }
 }

@@ -10,11 +10,8 @@ use ashlar::renderer::Renderer;
 use ashlar::scene::Scene;
 use ashlar::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
 use ashlar::tessellate::ViewBound;
-use common::{assert_golden, mean_flip, render_default, scratch_dir, with_device};
+use common::{assert_gap, assert_golden, mean_flip, render_default, scratch_dir, with_device};
 use glam::Vec3;
-
-/// The goldens' mean-FLIP threshold (lavapipe renders them bit for bit).
-const GOLDEN_FLIP: f32 = 0.003;
 
 /// A scene from TOML whose relative paths resolve from `dir`.
 fn scene_in(dir: &std::path::Path, toml: &str) -> anyhow::Result<Scene> {
@@ -142,7 +139,10 @@ fn reflective_and_refractive_spheres_golden() {
     let (top, bottom) = (img.get_pixel(112, 30), img.get_pixel(112, 58));
     eprintln!("glass top {top:?} bottom {bottom:?}");
     assert!((bottom[2] as i32) > top[2] as i32 + 20, "refraction inverts: {top:?} above {bottom:?}");
-    assert_golden("environment-spheres", &img, GOLDEN_FLIP);
+    assert_golden("environment-spheres", &img);
+    // The golden tells glass (n = 1.5) from water (n = 1.33).
+    let water = render_default(&common::scene(&spheres_scene("").replace("ior = 1.5", "ior = 1.33")), 160, 96);
+    assert_gap("glass vs water", &img, &water, &["environment-spheres"]);
 }
 
 /// The procedural sky written as six face files and as an equirectangular image: the first must

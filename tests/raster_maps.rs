@@ -3,10 +3,8 @@
 mod common;
 
 use ashlar::scene::Scene;
-use common::{assert_golden, mean_flip, render_default, scratch_dir};
+use common::{assert_gap, assert_golden, mean_flip, render_default, scratch_dir};
 use glam::Vec3;
-
-const GOLDEN_FLIP: f32 = 0.003;
 
 /// A normal as an RGB8 texel of a tangent-space normal map.
 fn texel(n: Vec3) -> image::Rgba<u8> {
@@ -109,7 +107,9 @@ fn normal_map_golden() {
     let dir = scratch_dir("maps-golden");
     bumps_map(128).save(dir.join("bumps.png")).unwrap();
     let img = render_default(&maps_scene(&dir, "normal_map = \"bumps.png\"\nuv_scale = [2.0, 2.0]", LIGHT), 160, 120);
-    assert_golden("normal-map", &img, GOLDEN_FLIP);
+    assert_golden("normal-map", &img);
+    let flat = render_default(&maps_scene(&dir, "uv_scale = [2.0, 2.0]", LIGHT), 160, 120);
+    assert_gap("normal-mapped vs flat", &img, &flat, &["normal-map"]);
 }
 
 #[test]

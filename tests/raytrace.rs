@@ -493,7 +493,7 @@ fn whitted_scene_matches_golden() {
         };
         gpu::render(d, &s, 256, 192, &opts, false).unwrap().image
     });
-    assert_golden("rt-whitted", &img, 0.02);
+    assert_golden("rt-whitted", &img);
 }
 
 /// Edges everywhere: a fine checkerboard and a torus, for the sampling strategies.
@@ -561,7 +561,7 @@ fn each_sampling_strategy_matches_golden() {
             .collect()
     });
     for (aa, img) in STRATEGIES.iter().zip(&images) {
-        assert_golden(&format!("rt-aa-{aa}"), img, 0.02);
+        assert_golden(&format!("rt-aa-{aa}"), img);
     }
 }
 
@@ -752,8 +752,8 @@ fn depth_of_field_and_motion_blur_match_goldens() {
                 .image,
         )
     });
-    assert_golden("rt-dof", &a, 0.03);
-    assert_golden("rt-motion-blur", &b, 0.03);
+    assert_golden("rt-dof", &a);
+    assert_golden("rt-motion-blur", &b);
 }
 
 /// Aperture 0 is the pinhole camera: the same image as no lens keys at all.
@@ -790,7 +790,7 @@ fn area_lights_give_soft_shadows_matching_golden() {
         ..TraceOptions::default()
     };
     let img = with_device(|d| gpu::render(d, &s, 128, 96, &opts, false).unwrap().image);
-    assert_golden("rt-soft-shadows", &img, 0.03);
+    assert_golden("rt-soft-shadows", &img);
 }
 
 /// An area light shrunk to a point is the point light at its centre (hard shadows).

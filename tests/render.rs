@@ -4,7 +4,7 @@
 mod common;
 
 use ashlar::colour::srgb_encode;
-use common::{assert_golden, scene, with_device};
+use common::{assert_gap, assert_golden, scene, with_device};
 
 fn render(toml: &str, w: u32, h: u32) -> image::RgbaImage {
     let s = scene(toml);
@@ -57,7 +57,12 @@ const SUN_UP: &str = "[[light]]\nkind = \"directional\"\ndirection = [0.0, 1.0, 
 fn default_scene_matches_golden() {
     let s = ashlar::scene::Scene::builtin();
     let img = with_device(|d| ashlar::offscreen::render(d, &s, 256, 192, false).unwrap().image);
-    assert_golden("default", &img, 0.02);
+    assert_golden("default", &img);
+    // The golden tells the scene's per-fragment shading from per-vertex (Gouraud) shading.
+    let mut gouraud = s.clone();
+    gouraud.materials.iter_mut().for_each(|m| m.shading = ashlar::shading::ShadingModel::Gouraud);
+    let other = with_device(|d| ashlar::offscreen::render(d, &gouraud, 256, 192, false).unwrap().image);
+    assert_gap("Phong vs Gouraud", &img, &other, &["default"]);
 }
 
 #[test]

@@ -69,10 +69,37 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// Compares `actual` with `tests/golden/NAME.png` by mean FLIP (perceptual error in [0, 1]).
-/// A missing golden fails. On failure, the actual image and the FLIP error map are written to
-/// `target/golden-failures/NAME.{actual,flip}.png`.
-pub fn assert_golden(name: &str, actual: &image::RgbaImage, max_mean_flip: f32) {
+/// One golden's entry in `tests/golden/thresholds.toml`: the spread measured for it and the
+/// threshold its test allows (that file says how both were set).
+#[derive(serde::Deserialize)]
+pub struct GoldenLimit {
+    pub spread: f32,
+    pub threshold: f32,
+}
+
+/// Every golden's limits, from `tests/golden/thresholds.toml`.
+pub fn golden_limits() -> std::collections::BTreeMap<String, GoldenLimit> {
+    let path = root().join("tests/golden/thresholds.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The mean-FLIP threshold of golden `name`. A golden without an entry fails: every threshold
+/// comes from a measured spread.
+pub fn golden_threshold(name: &str) -> f32 {
+    golden_limits()
+        .get(name)
+        .unwrap_or_else(|| panic!("golden {name} has no entry in tests/golden/thresholds.toml (measure its spread with .ci/golden-spread)"))
+        .threshold
+}
+
+/// Compares `actual` with `tests/golden/NAME.png` by mean FLIP (perceptual error in [0, 1])
+/// against the golden's threshold in `tests/golden/thresholds.toml`. A missing golden fails. On
+/// failure, the actual image and the FLIP error map are written to
+/// `target/golden-failures/NAME.{actual,flip}.png`. `.ci/golden-spread` reads the line printed
+/// before the check.
+pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
+    let max_mean_flip = golden_threshold(name);
     let golden_path = root().join("tests/golden").join(format!("{name}.png"));
     let failures = root().join("target/golden-failures");
     let save_actual = || {
@@ -115,6 +142,16 @@ pub fn assert_golden(name: &str, actual: &image::RgbaImage, max_mean_flip: f32) 
             p.display()
         );
     }
+}
+
+/// The check that makes a golden worth having: `variant` (a render the golden must not accept:
+/// another model, filter, sample count) is further from `image` than twice the larger of the
+/// two goldens' thresholds, so half the gap still separates them.
+pub fn assert_gap(what: &str, image: &image::RgbaImage, variant: &image::RgbaImage, goldens: &[&str]) {
+    let flip = mean_flip(image, variant, None);
+    let threshold = goldens.iter().map(|g| golden_threshold(g)).fold(0.0, f32::max);
+    eprintln!("{what}: mean FLIP {flip:.4} (gap needed {:.4})", 2.0 * threshold);
+    assert!(flip > 2.0 * threshold, "{what}: the golden cannot tell them apart (mean FLIP {flip} ≤ 2 × {threshold})");
 }
 
 fn rgb8(img: &image::RgbaImage) -> nv_flip::FlipImageRgb8 {
