@@ -482,28 +482,26 @@ fn write_buffers(
     unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
 }
 
+/// Set 0's layout. Every scene's is defined the same, so a pipeline made with one takes the sets
+/// of any ([`crate::raytrace::tracer::Tracer`] keeps one pipeline across scenes).
+pub(super) fn scene_layout(device: &Device) -> Result<vk::DescriptorSetLayout> {
+    let bindings = [
+        descriptors::binding(0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
+        storage(1),
+        storage(2),
+        storage(3),
+        storage(4),
+        storage(5),
+        descriptors::binding(6, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::COMPUTE)
+            .descriptor_count(MAX_TEXTURES as u32),
+        storage(7),
+    ];
+    descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)
+}
+
 impl GpuTraceScene {
     fn new(device: &Device, scene: &Scene, data: &SceneData, aspect: f64) -> Result<Self> {
-        let bindings = [
-            descriptors::binding(
-                0,
-                vk::DescriptorType::UNIFORM_BUFFER,
-                vk::ShaderStageFlags::COMPUTE,
-            ),
-            storage(1),
-            storage(2),
-            storage(3),
-            storage(4),
-            storage(5),
-            descriptors::binding(
-                6,
-                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                vk::ShaderStageFlags::COMPUTE,
-            )
-            .descriptor_count(MAX_TEXTURES as u32),
-            storage(7),
-        ];
-        let layout = descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)?;
+        let layout = scene_layout(device)?;
         let mut me = Self {
             layout,
             pool: vk::DescriptorPool::null(),
@@ -668,7 +666,7 @@ impl Default for RtMaterial {
 }
 
 /// A compute pipeline over set 0 (the scene) and `set1`, with the 64-byte push constants.
-struct Compute {
+pub(super) struct Compute {
     set1_layout: vk::DescriptorSetLayout,
     layout: vk::PipelineLayout,
     pipeline: vk::Pipeline,
@@ -773,7 +771,7 @@ impl Compute {
         }
     }
 
-    fn destroy(self, device: &Device) {
+    pub(super) fn destroy(self, device: &Device) {
         unsafe {
             if self.pool != vk::DescriptorPool::null() {
                 device.raw.destroy_descriptor_pool(self.pool, None);
@@ -889,6 +887,14 @@ fn trace_with(
     timings: bool,
     frames: u32,
 ) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    let tracer = crate::raytrace::tracer::Tracer::new(device)?;
+    let result = tracer.trace(device, scene, width, height, opts, timings, frames);
+    tracer.destroy(device);
+    result
+}
+
+/// Whether the device can write the trace's storage image (checked before any pipeline).
+pub(super) fn check_trace_format(device: &Device) -> Result<()> {
     let props = unsafe {
         device
             .instance
@@ -905,6 +911,21 @@ fn trace_with(
         ))
         .into());
     }
+    Ok(())
+}
+
+/// Traces `scene` with `compute`, a trace pipeline made on a [`scene_layout`].
+#[allow(clippy::too_many_arguments)]
+pub(super) fn trace_scene(
+    device: &Device,
+    compute: &Compute,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    opts: &TraceOptions,
+    timings: bool,
+    frames: u32,
+) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let data = SceneData::new(scene)?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) {
@@ -914,21 +935,16 @@ fn trace_with(
     };
 
     let gpu_scene = GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?;
-    let result = (|| {
-        let compute = trace_compute(device, &gpu_scene)?;
-        let r = trace_image(
-            device,
-            &gpu_scene,
-            &compute,
-            &push,
-            &poisson,
-            vk::Extent2D { width, height },
-            timings,
-            frames,
-        );
-        compute.destroy(device);
-        r
-    })();
+    let result = trace_image(
+        device,
+        &gpu_scene,
+        compute,
+        &push,
+        &poisson,
+        vk::Extent2D { width, height },
+        timings,
+        frames,
+    );
     gpu_scene.destroy(device);
     result
 }
@@ -1097,13 +1113,13 @@ pub const ACCUM_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
 /// The trace pipeline: set 0 the scene, set 1 the output image (0), the Poisson table (1), the
 /// ray counters (2) and the accumulation image (3).
-fn trace_compute(device: &Device, scene: &GpuTraceScene) -> Result<Compute> {
+pub(super) fn trace_compute(device: &Device, scene_layout: vk::DescriptorSetLayout) -> Result<Compute> {
     let image = |i| descriptors::binding(i, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE);
     Compute::new(
         device,
         "raytrace/trace.comp",
         crate::shaders::RAYTRACE_TRACE_COMP,
-        scene.layout,
+        scene_layout,
         &[image(0), storage(1), storage(2), image(3)],
         &[
             vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 2 },
@@ -1260,7 +1276,7 @@ impl Progressive {
         let push = push_constants(scene, &data, opts, [1, 1])?;
         let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
         let gpu_scene = GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?;
-        let compute = match trace_compute(device, &gpu_scene) {
+        let compute = match trace_compute(device, gpu_scene.layout) {
             Ok(c) => c,
             Err(e) => {
                 gpu_scene.destroy(device);
