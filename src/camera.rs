@@ -141,6 +141,18 @@ impl Camera {
         }
     }
 
+    /// The ray tracer's camera ray through `pixel` (in pixels from the top left, of an image of
+    /// `size`): trace.comp's `camera_dir`, in f64, for tests that need to know what each pixel sees.
+    /// Its forward component is 1 (the image plane is at unit distance).
+    pub fn primary_dir(&self, pixel: glam::DVec2, size: glam::DVec2) -> DVec3 {
+        let forward = (self.look - self.eye).normalize();
+        let right = forward.cross(self.up).normalize();
+        let up = right.cross(forward);
+        let f = 1.0 / (self.fov_y.to_radians() * 0.5).tan();
+        let ndc = glam::DVec2::new(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
+        forward + ndc.x * (size.x / size.y) / f * right + ndc.y / f * up
+    }
+
     /// Turns the eye about the look point: `yaw` about the up vector, `pitch` about the
     /// screen-right axis, in radians. Pitch stops short of the poles, where up and the view
     /// direction would become parallel.

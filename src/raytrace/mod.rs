@@ -4,4 +4,5 @@
 
 pub mod cpu;
 pub mod gpu;
+pub mod stability;
 pub mod tracer;
