@@ -5,9 +5,13 @@
 mod common;
 
 use ashlar::assets::Source;
+use ashlar::raytrace::cpu::offset::{offset_by_error, offset_ray_origin, sphere_point_error};
+use ashlar::raytrace::cpu::sphere::roots_stable;
 use ashlar::raytrace::stability::{self, Layout, Placement, Receiver, RECEIVERS, SCALES};
 use ashlar::raytrace::tracer::Tracer;
+use ashlar::sampling::Rng;
 use common::with_device;
+use glam::{DVec3, Vec3};
 
 fn assets() -> Source {
     Source::Dir(common::root().join("assets/scenes"))
@@ -85,4 +89,55 @@ fn thin_geometry_casts_full_shadows_at_every_scale() {
     }
     let bad: Vec<_> = results.iter().filter(|x| x.2.leaked > 0 || x.2.darkened > 0 || x.2.shadowed < 500 || x.2.open < 500).collect();
     assert!(bad.is_empty(), "{bad:?}");
+}
+
+/// The CPU reference of the same failure, in f32: hit points c + R·d̂ of primary rays near the top
+/// of the sphere ground, shadow rays to lights 2° to 80° above the tangent plane. Wächter &
+/// Binder's offset (scaled to p's own small coordinates) leaves origins inside; the bounded one
+/// never does.
+#[test]
+fn error_bounded_offset_clears_the_sphere_ground_where_an_ulp_offset_does_not() {
+    let (c, r) = (Vec3::new(0.0, -1000.0, 0.0), 1000.0f32);
+    let eye = Vec3::new(0.0, 2.0, 6.0);
+    let mut rng = Rng::new(8, 2);
+    let (mut ulp, mut bounded, n) = (0, 0, 20_000);
+    for _ in 0..n {
+        let target = Vec3::new(rng.next_f32() * 16.0 - 8.0, 0.0, rng.next_f32() * 12.0 - 10.0);
+        let d = target - eye;
+        let (t, _) = roots_stable(eye.to_array(), d.to_array(), c.to_array(), r).expect("a ray at the ground hits it");
+        let normal = (eye + t * d - c).normalize();
+        let p = c + r * normal;
+        let elevation = (2.0 + 78.0 * rng.next_f64()).to_radians();
+        let azimuth = std::f64::consts::TAU * rng.next_f64();
+        let nd = normal.as_dvec3();
+        let tangent = nd.cross(DVec3::X).normalize();
+        let tangent = tangent * azimuth.cos() + nd.cross(tangent) * azimuth.sin();
+        let light = (tangent * elevation.cos() + nd * elevation.sin()).as_vec3();
+        let self_hit = |o: Vec3| roots_stable(o.to_array(), light.to_array(), c.to_array(), r).is_some_and(|(t0, t1)| t0 > 0.0 || t1 > 0.0);
+        ulp += self_hit(offset_ray_origin(p, normal)) as u32;
+        bounded += self_hit(offset_by_error(p, normal, sphere_point_error(c, r, p, normal))) as u32;
+    }
+    let (ulp, bounded) = (ulp as f64 / n as f64, bounded as f64 / n as f64);
+    eprintln!("sphere ground, f32 shadow rays that hit the sphere they leave: ulp offset {ulp:.4}, error-bounded {bounded:.4}");
+    assert!(ulp > 0.1, "the ulp offset was expected to fail here: {ulp}");
+    assert_eq!(bounded, 0.0);
+}
+
+/// The origin is at least `err` from p along n, in exact arithmetic, whatever the rounding of
+/// the sum (every coordinate is stepped one float further).
+#[test]
+fn error_bounded_offset_moves_at_least_the_bound() {
+    let mut rng = Rng::new(9, 3);
+    for _ in 0..100_000 {
+        let mut v = || rng.next_f32() * 2.0 - 1.0;
+        let p = Vec3::new(v(), v(), v()) * 10f32.powi((v() * 6.0) as i32);
+        let n = Vec3::new(v(), v(), v()).normalize();
+        let err = (v().abs() + 1e-3) * p.abs().max_element().max(1e-6) * 1e-5;
+        let o = offset_by_error(p, n, err);
+        let moved = (o.as_dvec3() - p.as_dvec3()).dot(n.as_dvec3());
+        assert!(moved >= err as f64 * (1.0 - 1e-6), "p {p}, n {n}, err {err}: moved {moved}");
+        for i in 0..3 {
+            assert!(n[i] == 0.0 || (o[i] - p[i]) * n[i] > 0.0, "coordinate {i} did not move along n");
+        }
+    }
 }

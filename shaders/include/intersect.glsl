@@ -450,22 +450,41 @@ vec3 triangle_hit(vec3 o, vec3 d, vec3 v0, vec3 v1, vec3 v2, float t_min, float 
 
 // ---- Robust secondary-ray origins (src/raytrace/cpu/offset.rs) ----
 
-// Wächter & Binder, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems
-// 2019, ch. 6, listing 6-1: move each coordinate by 256·n units in the last place (so the offset
-// follows the coordinate's own rounding error), near 0 by n/65536. n: unit geometric normal on
-// the side the new ray leaves from.
-vec3 offset_ray_origin(vec3 p, vec3 n) {
-    ivec3 of_i = ivec3(256.0 * n);
-    vec3 p_i = vec3(
-        intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -of_i.x : of_i.x)),
-        intBitsToFloat(floatBitsToInt(p.y) + (p.y < 0.0 ? -of_i.y : of_i.y)),
-        intBitsToFloat(floatBitsToInt(p.z) + (p.z < 0.0 ? -of_i.z : of_i.z)));
-    const float origin = 1.0 / 32.0;
-    const float float_scale = 1.0 / 65536.0;
-    return vec3(
-        abs(p.x) < origin ? p.x + float_scale * n.x : p_i.x,
-        abs(p.y) < origin ? p.y + float_scale * n.y : p_i.y,
-        abs(p.z) < origin ? p.z + float_scale * n.z : p_i.z);
+// γ_n = n·u / (1 − n·u), u = 2⁻²⁴ the unit roundoff: a bound on the relative error of n rounded
+// f32 operations (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., §3.1; PBRT
+// 3rd ed. §3.9.1).
+float gamma_n(float n) {
+    const float u = 5.9604645e-8;
+    return n * u / (1.0 - n * u);
+}
+
+// The next float above x (PBRT's NextFloatUp); 0 steps to the smallest normal float, which
+// lavapipe does not flush.
+float next_float_up(float x) {
+    if (x == 0.0) {
+        return 1.17549435e-38;
+    }
+    return intBitsToFloat(floatBitsToInt(x) + (x > 0.0 ? 1 : -1));
+}
+
+// A secondary-ray origin off p, a point whose distance from the surface (as the intersection
+// code sees it) is at most `err` along the unit geometric normal n (on the side the new ray
+// leaves from): p + err·n, then each coordinate one float further the same way, so that the
+// rounding of the sum cannot bring it back inside the bound (PBRT 3rd ed. §3.9.5,
+// OffsetRayOrigin). `err` comes from how p was computed (surface_at): an offset scaled to p's
+// own coordinates instead (Wächter & Binder, Ray Tracing Gems ch. 6) is too small where p is
+// near the origin but its object is large or far (a ground sphere of radius 1000: error ≈ 6e-5,
+// offset 1.5e-5), and too large in a small scene (a fixed 1/65536 near the origin).
+vec3 offset_by_error(vec3 p, vec3 n, float err) {
+    vec3 o = p + err * n;
+    for (int i = 0; i < 3; ++i) {
+        if (n[i] > 0.0) {
+            o[i] = next_float_up(o[i]);
+        } else if (n[i] < 0.0) {
+            o[i] = -next_float_up(-o[i]);
+        }
+    }
+    return o;
 }
 
 #endif

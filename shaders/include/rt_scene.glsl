@@ -31,7 +31,8 @@ struct RtObject {
     vec4 normal_cols[3]; // the normal matrix (inverse transpose of the model's 3×3), by columns
     uvec4 info;          // x: kind, y: material, z: first (polygon vertex / BVH node), w: count (polygon vertices) or first triangle
     vec4 params;         // per kind: sphere-world centre + radius; torus R, r; cylinder/cone x = caps; polygon object-space plane n, d
-    vec4 velocity;       // xyz: world units per unit of shutter time (motion blur)
+    vec4 velocity;       // xyz: world units per unit of shutter time (motion blur); w: the largest
+                         // |coordinate| of the object in object space (its size, for spawn errors)
 };
 
 struct RtMaterial {
@@ -299,29 +300,60 @@ struct Surface {
     vec3 ng;      // unit world geometric normal, outward
     vec2 uv;
     uint material;
+    float err;    // a bound on p's distance from the surface along ng, as object_hit sees it
 };
 
 #define TAU 6.28318530718
 #define PI 3.14159265359
 
+// Roundings of the shape's own arithmetic on a ray leaving its surface, in magnitudes up to the
+// object's size: the re-projection onto the surface, then object_hit's quadratic, slab test,
+// quartic (solved to 4 ulps, torus_hit) or watertight triangle test. The stability study
+// (src/raytrace/stability.rs) measures how much of it is margin.
+#define SHAPE_ROUNDINGS 16.0
+
+// |m|·v, the matrix's entries by absolute value.
+vec3 abs_times(mat3 m, vec3 v) {
+    return mat3(abs(m[0]), abs(m[1]), abs(m[2])) * v;
+}
+
+// A bound on the distance, along the world normal, between p_w = M·p + t (unshifted), computed
+// from the object-space surface point p with unit outward normal n, and the surface as
+// object_hit sees it from a ray that leaves p_w: the model transform's rounding,
+// γ₃(|M||p| + |t|) (PBRT 3rd ed. §3.9.4), the inverse transform's rounding of the new origin,
+// γ₃(|M⁻¹||p_w| + |M⁻¹t|), and the shape's own arithmetic, γ(|p| + its size); each widened by
+// one rounding for the stored matrices, and the motion shift's sum. An object-space distance
+// along n is the world distance times |M⁻ᵀn| (nm: the normal matrix).
+float object_point_error(RtObject ob, mat3 nm, vec3 p, vec3 n, vec3 p_w, vec3 shift) {
+    vec3 fwd = gamma_n(4.0) * (abs_times(mat3(ob.object_to_world), abs(p)) + abs(ob.object_to_world[3].xyz) + abs(p_w) + abs(shift));
+    vec3 back = gamma_n(4.0) * (abs_times(mat3(ob.world_to_object), abs(p_w)) + abs(ob.world_to_object[3].xyz))
+        + gamma_n(SHAPE_ROUNDINGS) * (abs(p) + ob.velocity.w);
+    vec3 nw = nm * n;
+    return (dot(abs(nw), fwd) + dot(abs(n), back)) / length(nw);
+}
+
 // The surface at hit h of ray o + t·d: object-space normal and texture coordinates per shape
 // (the coordinates match the rasterizer's tessellations in src/mesh.rs), then to world space with
 // the normal matrix. Every shape's point is re-projected onto its surface (or, for meshes, taken
-// from the barycentrics): offset_ray_origin assumes p is as accurate as its own magnitude allows
-// (Wächter & Binder §6.2.2), which o + t·d from a distant origin is not.
+// from the barycentrics), so that its error follows from the object's centre, size and transform
+// (s.err, for spawn_origin), not from the distance the ray travelled.
 Surface surface_at(Hit h, vec3 o, vec3 d) {
     RtObject ob = objects[h.object];
     vec3 shift = ob.velocity.xyz * g_time;
     o -= shift;
     Surface s;
+    s.err = 0.0;
     s.material = ob.info.y;
     uint kind = ob.info.x;
     mat3 nm = mat3(ob.normal_cols[0].xyz, ob.normal_cols[1].xyz, ob.normal_cols[2].xyz);
     if (kind == OBJ_SPHERE_WORLD) {
         vec3 c = ob.params.xyz;
         vec3 dir = normalize(o + h.t * d - c);
-        // Re-projected onto the sphere (Wächter & Binder §6.2.2 want p from the surface).
+        // Re-projected onto the sphere: p from the surface, not o + t·d (Wächter & Binder §6.2.2).
         s.p = (pc.mode.z & FLAG_NAIVE_OFFSET) != 0u ? o + h.t * d : c + ob.params.w * dir;
+        // c + R·d̂: the sum's rounding, γ(|c| + |p|), and radially a few roundings of R: d̂'s length,
+        // R·d̂, and object_hit's f = o − c and its compensated f·f − R².
+        s.err = dot(abs(dir), gamma_n(4.0) * (abs(c) + abs(s.p) + abs(shift))) + gamma_n(SHAPE_ROUNDINGS) * ob.params.w;
         s.n = dir;
         s.ng = dir;
         // Object-space direction: the model's 3×3 is s·R, so its transpose maps back up to s.
@@ -407,6 +439,7 @@ Surface surface_at(Hit h, vec3 o, vec3 d) {
         shading = n;
     }
     s.p = (ob.object_to_world * vec4(p, 1.0)).xyz;
+    s.err = object_point_error(ob, nm, p, n, s.p, shift);
     if ((pc.mode.z & FLAG_NAIVE_OFFSET) != 0u) {
         // The textbook pairing the ε-offset comparison stands for: p = o + t·d, not re-projected.
         s.p = o + h.t * d;
@@ -433,10 +466,10 @@ vec3 albedo(RtMaterial m, vec2 uv) {
     return vec3(1.0);
 }
 
-// The secondary-ray origin off a surface on the side of `n_side`: Wächter & Binder's integer
-// offset, or (FLAG_NAIVE_OFFSET, the comparison) p + ε·n with one world-space ε.
-vec3 spawn_origin(vec3 p, vec3 n_side) {
-    return (pc.mode.z & FLAG_NAIVE_OFFSET) != 0u ? p + pc.misc.x * n_side : offset_ray_origin(p, n_side);
+// The secondary-ray origin off surface s on the side of `n_side` (±s.ng): moved past the bound on
+// its point's error, or (FLAG_NAIVE_OFFSET, the comparison) p + ε·n with one world-space ε.
+vec3 spawn_origin(Surface s, vec3 n_side) {
+    return (pc.mode.z & FLAG_NAIVE_OFFSET) != 0u ? s.p + pc.misc.x * n_side : offset_by_error(s.p, n_side, s.err);
 }
 
 #endif

@@ -159,7 +159,7 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
         }
         // Leave from the side of the geometric surface the light is on.
         vec3 side = dot(Ng, L) >= 0.0 ? Ng : -Ng;
-        vec3 o = spawn_origin(s.p, side);
+        vec3 o = spawn_origin(s, side);
         bool point = light.position_or_direction.w == LIGHT_POINT;
         // A point light: the ray to it with t in (0, 1); a directional one: to infinity.
         vec3 d = point ? light.position_or_direction.xyz - o : L;
@@ -232,11 +232,11 @@ vec3 radiance(vec3 o, vec3 d) {
         // Mirror direction R = D − 2(D·N)N; Snell: T = ηD + (η cos θᵢ − cos θₜ)N.
         if (max(w_refract.r, max(w_refract.g, w_refract.b)) > 1.0 / 1024.0 && sp < STACK) {
             vec3 t = eta * dn + (eta * cos_i - cos_t) * n;
-            stack[sp++] = Pending(spawn_origin(s.p, -ng), t, w_refract, r.depth + 1u);
+            stack[sp++] = Pending(spawn_origin(s, -ng), t, w_refract, r.depth + 1u);
         }
         if (max(w_reflect.r, max(w_reflect.g, w_reflect.b)) > 1.0 / 1024.0 && sp < STACK) {
             vec3 refl = dn - 2.0 * dot(dn, n) * n;
-            stack[sp++] = Pending(spawn_origin(s.p, ng), refl, w_reflect, r.depth + 1u);
+            stack[sp++] = Pending(spawn_origin(s, ng), refl, w_reflect, r.depth + 1u);
         }
     }
     return color;

@@ -47,7 +47,8 @@ pub struct TraceFlags(pub u32);
 impl TraceFlags {
     /// The notes' textbook sphere quadratic instead of the stable one.
     pub const NAIVE_SPHERE: Self = Self(1);
-    /// `p + ε·n` with [`TraceOptions::naive_epsilon`] instead of Wächter & Binder's offset.
+    /// `p + ε·n` with [`TraceOptions::naive_epsilon`] instead of the offset past the hit point's
+    /// error bound.
     pub const NAIVE_OFFSET: Self = Self(2);
     /// Shadow rays ignore the object they leave (a reference without self-intersection, exact
     /// for convex objects; for the acne test only).
@@ -397,14 +398,27 @@ impl SceneData {
                 }
             };
             info[0] = kind as u32;
+            // The largest |coordinate| of the object in its own space: the shader's bound on a
+            // hit point's error grows with it (rt_scene.glsl, object_point_error).
+            let extent = match &o.shape {
+                Shape::Torus { major, minor } => major + minor,
+                Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),
+                Shape::Mesh { .. } => {
+                    let root = &nodes[info[2] as usize];
+                    Vec3::from(root.min).abs().max(Vec3::from(root.max).abs()).max_element()
+                }
+                _ => 1.0,
+            };
             let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
             objects.push(RtObject {
-                world_to_object: cols(model.inverse()),
+                // Inverted in f64 and rounded once, so that it undoes `model` to within an ulp
+                // per entry (glam's f32 inverse loses more, far from the origin).
+                world_to_object: cols(model.as_dmat4().inverse().as_mat4()),
                 object_to_world: cols(model),
                 normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
                 info,
                 params,
-                velocity: o.velocity.extend(0.0).into(),
+                velocity: o.velocity.extend(extent).into(),
             });
         }
         Ok(Self {
