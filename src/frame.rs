@@ -20,6 +20,8 @@ pub const FRAMES_IN_FLIGHT: usize = 2;
 pub struct LightUniform {
     pub position_or_direction: [f32; 4],
     pub radiance: [f32; 4],
+    /// An area light's stand-in lobe ([`crate::area_light::stand_in_lobe`]).
+    pub emitter: [f32; 4],
 }
 
 /// `Frame` in shaders/include/frame.glsl (std140).
@@ -41,10 +43,12 @@ impl FrameUniforms {
             u.position_or_direction = match l.ty {
                 LightType::Directional { direction } => direction.extend(0.0).into(),
                 LightType::Point { position } => position.extend(1.0).into(),
-                // The rasterizer has no soft shadows: an area light is a point light at its centre.
+                // The rasterizer has no soft shadows: an area light is a point light at its centre,
+                // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
                 LightType::Area { position, .. } => position.extend(1.0).into(),
             };
             u.radiance = l.radiance.extend(0.0).into();
+            u.emitter = crate::area_light::stand_in_lobe(l);
         }
         let eye = camera.eye.as_vec3();
         Self {

@@ -4,6 +4,7 @@
 //! `depth`, `raster`, `swapchain`, `colour`, `raytrace`, `sampling`, ...), over a thin Vulkan
 //! layer in [`vk`].
 
+pub mod area_light;
 pub mod assets;
 pub mod bench;
 pub mod camera;

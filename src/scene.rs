@@ -303,8 +303,9 @@ pub enum LightType {
     Directional { direction: Vec3 },
     /// Intensity falls off with the inverse square of the distance.
     Point { position: Vec3 },
-    /// An emitter of finite extent centred at `position`, sampled over its area by the ray
-    /// tracer (soft shadows); each sample acts as a point light of the whole radiance.
+    /// An emitter of finite extent centred at `position`: a Lambertian emitter of radiance
+    /// `radiance / area` ([`crate::area_light`]), sampled over its area by the ray tracer (soft
+    /// shadows).
     Area { position: Vec3, shape: AreaShape },
 }
 

@@ -793,16 +793,17 @@ fn area_lights_give_soft_shadows_matching_golden() {
     assert_golden("rt-soft-shadows", &img, 0.03);
 }
 
-/// An area light shrunk to a point is the point light at its centre (hard shadows).
+/// An area light shrunk to a point is the point light at its centre (hard shadows). For the
+/// sphere, an isotropic emitter, exactly; a one-sided emitter (the scene's rectangle) is the point
+/// light times its cosine lobe (tests/area_lights.rs), so it is left out here.
 #[test]
 fn tiny_area_light_is_a_point_light() {
-    let base = include_str!("scenes/soft.toml");
-    let area = base
-        .replace("size = [2.0, 1.0]", "size = [1e-5, 1e-5]")
-        .replace("radius = 0.4", "radius = 1e-5");
+    let full = include_str!("scenes/soft.toml");
+    let rect = full.find("[[light]]\nkind = \"area\"\nshape = \"rectangle\"").unwrap();
+    let next = rect + 1 + full[rect + 1..].find("[[light]]").unwrap();
+    let base = format!("{}{}", &full[..rect], &full[next..]);
+    let area = base.replace("radius = 0.4", "radius = 1e-5");
     let point = base
-        .replace("kind = \"area\"\nshape = \"rectangle\"", "kind = \"point\"")
-        .replace("size = [2.0, 1.0]\nnormal = [0.0, -1.0, 0.0]\n", "")
         .replace("kind = \"area\"\nshape = \"sphere\"", "kind = \"point\"")
         .replace("radius = 0.4\n", "");
     let (a, b) = with_device(|d| {

@@ -12,6 +12,9 @@ struct Light {
     vec4 position_or_direction;
     // rgb: colour × intensity (for a point light, the intensity at unit distance).
     vec4 radiance;
+    // xyz: the unit normal of a one-sided area emitter standing in as this point light; w: 1 for
+    // one (src/area_light.rs), else 0.
+    vec4 emitter;
 };
 
 layout(set = 0, binding = 0) uniform Frame {
@@ -25,13 +28,19 @@ layout(set = 0, binding = 0) uniform Frame {
 
 // The notes' L (unit vector from the surface point towards the light) and I_i (the light's
 // intensity arriving at the point): I_i = colour × intensity for a directional light,
-// colour × intensity / d² for a point light.
+// colour × intensity / d² for a point light, and for a point of a one-sided Lambertian emitter
+// (the rasterizer's stand-in for an area light, or one sample of it in the ray tracer) also
+// × max(0, cos θ) from the emitter's normal: radiance L over area A seen at θ has intensity
+// L·A·cos θ (Lambert's cosine law), and L·A = colour × intensity.
 void light_at(Light light, vec3 p, out vec3 L, out vec3 intensity) {
     if (light.position_or_direction.w == LIGHT_POINT) {
         vec3 to_light = light.position_or_direction.xyz - p;
         float d2 = max(dot(to_light, to_light), 1e-12);
         L = to_light * inversesqrt(d2);
         intensity = light.radiance.rgb / d2;
+        if (light.emitter.w > 0.5) {
+            intensity *= max(0.0, dot(light.emitter.xyz, -L));
+        }
     } else {
         L = -normalize(light.position_or_direction.xyz);
         intensity = light.radiance.rgb;

@@ -106,28 +106,59 @@ vec2 sample_position(uint i, uint n, uint pattern, uint poisson_pattern) {
     return vec2(0.5);
 }
 
-// A uniform point of an area light centred at c: a rectangle c + s·u + t·v (s, t in [−1, 1]),
-// a disc (radius R√a, angle 2πb), or a sphere (z = 1 − 2a, φ = 2πb: uniform on the surface,
-// Archimedes), mirrored to the half facing the shaded point p, the half that can light it.
-vec3 area_sample(AreaLight a, vec3 c, vec3 p) {
+// Two unit vectors completing unit n to an orthonormal basis (scene::basis: Duff et al.,
+// "Building an Orthonormal Basis, Revisited", JCGT 6(1), 2017).
+void basis(vec3 n, out vec3 b1, out vec3 b2) {
+    float sign = n.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (sign + n.z);
+    float b = n.x * n.y * a;
+    b1 = vec3(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x);
+    b2 = vec3(b, sign + n.y * n.y * a, -n.y);
+}
+
+// One sample of the Lambertian area light centred at c (src/area_light.rs: radiance
+// L = I / A, I its colour × intensity) for the shaded point p: xyz a point of the emitter, w the
+// factor on I that makes "a point light of w·I there" (light_at) an unbiased estimate of the
+// emitter's light at p.
+// - Rectangle c + s·u + t·v (s, t in [−1, 1]) and disc (radius R√a, angle 2πb): uniform over the
+//   area, pdf 1/A, so a sample is L·A·cos θ_e / r² = I cos θ_e / r², the area measure's
+//   L cos θ_s cos θ_e / r² × A: w = 1, and light_at applies the emitter's cos θ_e.
+// - Sphere of radius R: uniform over the cone of directions it fills seen from p (half-angle
+//   θ_max, sin θ_max = R/d; PBRT 3rd ed. §14.2.2), pdf 1/Ω with Ω = 2π(1 − cos θ_max), so a
+//   sample is L·Ω per unit of cos θ_s: a point light at distance r with w = Ω r² / (πR²). Unlike
+//   uniform points of the surface, a small or distant sphere gets the same value from every
+//   sample. p inside the sphere sees none of it (w = 0).
+vec4 area_sample(AreaLight a, vec3 c, vec3 p) {
     float s = rnd();
     float t = rnd();
     if (a.kind_radius.x == AREA_RECTANGLE) {
-        return c + (2.0 * s - 1.0) * a.u.xyz + (2.0 * t - 1.0) * a.v.xyz;
+        return vec4(c + (2.0 * s - 1.0) * a.u.xyz + (2.0 * t - 1.0) * a.v.xyz, 1.0);
     }
     if (a.kind_radius.x == AREA_DISC) {
         float r = sqrt(s);
         float phi = TAU * t;
-        return c + r * (cos(phi) * a.u.xyz + sin(phi) * a.v.xyz);
+        return vec4(c + r * (cos(phi) * a.u.xyz + sin(phi) * a.v.xyz), 1.0);
     }
-    float z = 1.0 - 2.0 * s;
-    float rr = sqrt(max(0.0, 1.0 - z * z));
+    float R = a.kind_radius.y;
+    vec3 to_c = c - p;
+    float d2 = dot(to_c, to_c);
+    if (d2 <= R * R) {
+        return vec4(c, 0.0);
+    }
+    vec3 w = to_c * inversesqrt(d2);
+    // 1 − cos θ as sin²θ / (1 + cos θ): for a small sphere cos θ_max rounds to 1.
+    float sin2_max = R * R / d2;
+    float one_minus_cos_max = sin2_max / (1.0 + sqrt(max(0.0, 1.0 - sin2_max)));
+    float one_minus_cos = s * one_minus_cos_max;
+    float cos_t = 1.0 - one_minus_cos;
+    float sin_t = sqrt(max(0.0, one_minus_cos * (2.0 - one_minus_cos)));
     float phi = TAU * t;
-    vec3 w = vec3(rr * cos(phi), rr * sin(phi), z);
-    if (dot(w, p - c) < 0.0) {
-        w = -w;
-    }
-    return c + a.kind_radius.y * w;
+    vec3 bu, bv;
+    basis(w, bu, bv);
+    vec3 dir = cos_t * w + sin_t * (cos(phi) * bu + sin(phi) * bv);
+    // The nearer of the line's two points on the sphere.
+    float r = sqrt(d2) * cos_t - sqrt(max(0.0, R * R - d2 * sin_t * sin_t));
+    return vec4(p + r * dir, TAU * one_minus_cos_max * r * r / (PI * R * R));
 }
 
 // Direct light at a surface: the notes' I_a k_a + Σ visible lights (diffuse + specular), from
@@ -149,12 +180,14 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
         Light light = frame.lights[i];
         if (area_lights[i].kind_radius.x != AREA_NONE) {
             // The notes' distributed ray tracing: each camera sample sends its shadow ray to
-            // one uniform point of the emitter, which then acts as a point light.
-            light.position_or_direction.xyz = area_sample(area_lights[i], light.position_or_direction.xyz, s.p);
+            // one point of the emitter, weighted as a point light there.
+            vec4 sample_point = area_sample(area_lights[i], light.position_or_direction.xyz, s.p);
+            light.position_or_direction.xyz = sample_point.xyz;
+            light.radiance.rgb *= sample_point.w;
         }
         vec3 L, intensity;
         light_at(light, s.p, L, intensity);
-        if (dot(N, L) <= 0.0) {
+        if (dot(N, L) <= 0.0 || max(intensity.r, max(intensity.g, intensity.b)) <= 0.0) {
             continue;
         }
         // Leave from the side of the geometric surface the light is on.

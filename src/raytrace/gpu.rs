@@ -272,31 +272,6 @@ fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<GpuNode>, Vec<RtTriangle>
     Ok((nodes, triangles))
 }
 
-/// The sampling record of one light: kind 0 (not an area light), 1 rectangle (u, v half-edges),
-/// 2 disc (u, v: an orthonormal basis of its plane times the radius), 3 sphere (radius).
-fn area_record(light: &crate::scene::Light) -> [[f32; 4]; 3] {
-    use crate::scene::{basis, AreaShape, LightType};
-    let v4 = |v: Vec3| v.extend(0.0).to_array();
-    match light.ty {
-        LightType::Area {
-            shape: AreaShape::Rectangle { u, v },
-            ..
-        } => [[1.0, 0.0, 0.0, 0.0], v4(u), v4(v)],
-        LightType::Area {
-            shape: AreaShape::Disc { normal, radius },
-            ..
-        } => {
-            let (u, v) = basis(normal);
-            [[2.0, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
-        }
-        LightType::Area {
-            shape: AreaShape::Sphere { radius },
-            ..
-        } => [[3.0, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]],
-        _ => [[0.0; 4]; 3],
-    }
-}
-
 impl SceneData {
     fn new(scene: &Scene) -> Result<Self, UserError> {
         let mut texture_paths: Vec<&str> = Vec::new();
@@ -422,7 +397,7 @@ impl SceneData {
             });
         }
         Ok(Self {
-            area_lights: scene.lights.iter().map(area_record).collect(),
+            area_lights: scene.lights.iter().map(crate::area_light::sampling_record).collect(),
             objects,
             materials,
             polygon_vertices,
