@@ -47,7 +47,8 @@ pub struct TraceFlags(pub u32);
 impl TraceFlags {
     /// The notes' textbook sphere quadratic instead of the stable one.
     pub const NAIVE_SPHERE: Self = Self(1);
-    /// `p + ε·n` with [`TraceOptions::naive_epsilon`] instead of Wächter & Binder's offset.
+    /// `p + ε·n` with [`TraceOptions::naive_epsilon`] instead of the offset past the hit point's
+    /// error bound.
     pub const NAIVE_OFFSET: Self = Self(2);
     /// Shadow rays ignore the object they leave (a reference without self-intersection, exact
     /// for convex objects; for the acne test only).
@@ -271,31 +272,6 @@ fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<GpuNode>, Vec<RtTriangle>
     Ok((nodes, triangles))
 }
 
-/// The sampling record of one light: kind 0 (not an area light), 1 rectangle (u, v half-edges),
-/// 2 disc (u, v: an orthonormal basis of its plane times the radius), 3 sphere (radius).
-fn area_record(light: &crate::scene::Light) -> [[f32; 4]; 3] {
-    use crate::scene::{basis, AreaShape, LightType};
-    let v4 = |v: Vec3| v.extend(0.0).to_array();
-    match light.ty {
-        LightType::Area {
-            shape: AreaShape::Rectangle { u, v },
-            ..
-        } => [[1.0, 0.0, 0.0, 0.0], v4(u), v4(v)],
-        LightType::Area {
-            shape: AreaShape::Disc { normal, radius },
-            ..
-        } => {
-            let (u, v) = basis(normal);
-            [[2.0, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
-        }
-        LightType::Area {
-            shape: AreaShape::Sphere { radius },
-            ..
-        } => [[3.0, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]],
-        _ => [[0.0; 4]; 3],
-    }
-}
-
 impl SceneData {
     fn new(scene: &Scene) -> Result<Self, UserError> {
         let mut texture_paths: Vec<&str> = Vec::new();
@@ -397,18 +373,31 @@ impl SceneData {
                 }
             };
             info[0] = kind as u32;
+            // The largest |coordinate| of the object in its own space: the shader's bound on a
+            // hit point's error grows with it (rt_scene.glsl, object_point_error).
+            let extent = match &o.shape {
+                Shape::Torus { major, minor } => major + minor,
+                Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),
+                Shape::Mesh { .. } => {
+                    let root = &nodes[info[2] as usize];
+                    Vec3::from(root.min).abs().max(Vec3::from(root.max).abs()).max_element()
+                }
+                _ => 1.0,
+            };
             let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
             objects.push(RtObject {
-                world_to_object: cols(model.inverse()),
+                // Inverted in f64 and rounded once, so that it undoes `model` to within an ulp
+                // per entry (glam's f32 inverse loses more, far from the origin).
+                world_to_object: cols(model.as_dmat4().inverse().as_mat4()),
                 object_to_world: cols(model),
                 normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
                 info,
                 params,
-                velocity: o.velocity.extend(0.0).into(),
+                velocity: o.velocity.extend(extent).into(),
             });
         }
         Ok(Self {
-            area_lights: scene.lights.iter().map(area_record).collect(),
+            area_lights: scene.lights.iter().map(crate::area_light::sampling_record).collect(),
             objects,
             materials,
             polygon_vertices,
@@ -482,28 +471,26 @@ fn write_buffers(
     unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
 }
 
+/// Set 0's layout. Every scene's is defined the same, so a pipeline made with one takes the sets
+/// of any ([`crate::raytrace::tracer::Tracer`] keeps one pipeline across scenes).
+pub(super) fn scene_layout(device: &Device) -> Result<vk::DescriptorSetLayout> {
+    let bindings = [
+        descriptors::binding(0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
+        storage(1),
+        storage(2),
+        storage(3),
+        storage(4),
+        storage(5),
+        descriptors::binding(6, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::COMPUTE)
+            .descriptor_count(MAX_TEXTURES as u32),
+        storage(7),
+    ];
+    descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)
+}
+
 impl GpuTraceScene {
     fn new(device: &Device, scene: &Scene, data: &SceneData, aspect: f64) -> Result<Self> {
-        let bindings = [
-            descriptors::binding(
-                0,
-                vk::DescriptorType::UNIFORM_BUFFER,
-                vk::ShaderStageFlags::COMPUTE,
-            ),
-            storage(1),
-            storage(2),
-            storage(3),
-            storage(4),
-            storage(5),
-            descriptors::binding(
-                6,
-                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                vk::ShaderStageFlags::COMPUTE,
-            )
-            .descriptor_count(MAX_TEXTURES as u32),
-            storage(7),
-        ];
-        let layout = descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)?;
+        let layout = scene_layout(device)?;
         let mut me = Self {
             layout,
             pool: vk::DescriptorPool::null(),
@@ -668,7 +655,7 @@ impl Default for RtMaterial {
 }
 
 /// A compute pipeline over set 0 (the scene) and `set1`, with the 64-byte push constants.
-struct Compute {
+pub(super) struct Compute {
     set1_layout: vk::DescriptorSetLayout,
     layout: vk::PipelineLayout,
     pipeline: vk::Pipeline,
@@ -773,7 +760,7 @@ impl Compute {
         }
     }
 
-    fn destroy(self, device: &Device) {
+    pub(super) fn destroy(self, device: &Device) {
         unsafe {
             if self.pool != vk::DescriptorPool::null() {
                 device.raw.destroy_descriptor_pool(self.pool, None);
@@ -889,6 +876,14 @@ fn trace_with(
     timings: bool,
     frames: u32,
 ) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    let tracer = crate::raytrace::tracer::Tracer::new(device)?;
+    let result = tracer.trace(device, scene, width, height, opts, timings, frames);
+    tracer.destroy(device);
+    result
+}
+
+/// Whether the device can write the trace's storage image (checked before any pipeline).
+pub(super) fn check_trace_format(device: &Device) -> Result<()> {
     let props = unsafe {
         device
             .instance
@@ -905,6 +900,21 @@ fn trace_with(
         ))
         .into());
     }
+    Ok(())
+}
+
+/// Traces `scene` with `compute`, a trace pipeline made on a [`scene_layout`].
+#[allow(clippy::too_many_arguments)]
+pub(super) fn trace_scene(
+    device: &Device,
+    compute: &Compute,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    opts: &TraceOptions,
+    timings: bool,
+    frames: u32,
+) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let data = SceneData::new(scene)?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) {
@@ -914,21 +924,16 @@ fn trace_with(
     };
 
     let gpu_scene = GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?;
-    let result = (|| {
-        let compute = trace_compute(device, &gpu_scene)?;
-        let r = trace_image(
-            device,
-            &gpu_scene,
-            &compute,
-            &push,
-            &poisson,
-            vk::Extent2D { width, height },
-            timings,
-            frames,
-        );
-        compute.destroy(device);
-        r
-    })();
+    let result = trace_image(
+        device,
+        &gpu_scene,
+        compute,
+        &push,
+        &poisson,
+        vk::Extent2D { width, height },
+        timings,
+        frames,
+    );
     gpu_scene.destroy(device);
     result
 }
@@ -1097,13 +1102,13 @@ pub const ACCUM_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
 /// The trace pipeline: set 0 the scene, set 1 the output image (0), the Poisson table (1), the
 /// ray counters (2) and the accumulation image (3).
-fn trace_compute(device: &Device, scene: &GpuTraceScene) -> Result<Compute> {
+pub(super) fn trace_compute(device: &Device, scene_layout: vk::DescriptorSetLayout) -> Result<Compute> {
     let image = |i| descriptors::binding(i, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE);
     Compute::new(
         device,
         "raytrace/trace.comp",
         crate::shaders::RAYTRACE_TRACE_COMP,
-        scene.layout,
+        scene_layout,
         &[image(0), storage(1), storage(2), image(3)],
         &[
             vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 2 },
@@ -1260,7 +1265,7 @@ impl Progressive {
         let push = push_constants(scene, &data, opts, [1, 1])?;
         let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
         let gpu_scene = GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?;
-        let compute = match trace_compute(device, &gpu_scene) {
+        let compute = match trace_compute(device, gpu_scene.layout) {
             Ok(c) => c,
             Err(e) => {
                 gpu_scene.destroy(device);
