@@ -16,7 +16,7 @@ use ashlar::raytrace::cpu::{Hit, Intersect, Ray};
 use ashlar::raytrace::gpu::{self, GpuHit, GpuRay, TraceFlags, TraceOptions};
 use ashlar::sampling::{AaMode, Pattern, Rng};
 use ashlar::scene::Scene;
-use common::{assert_golden, mean_flip, scene, with_device};
+use common::{assert_gap, assert_golden, mean_flip, scene, with_device};
 use glam::{DVec3, Vec3};
 
 const CAMERA: &str = "[camera]\neye = [0.0, 0.0, 5.0]\nlook = [0.0, 0.0, 0.0]\n";
@@ -494,6 +494,13 @@ fn whitted_scene_matches_golden() {
         gpu::render(d, &s, 256, 192, &opts, false).unwrap().image
     });
     assert_golden("rt-whitted", &img);
+    // The golden tells glass (n = 1.5) from water (n = 1.33) in the refracting sphere.
+    let water = scene(&include_str!("scenes/whitted.toml").replace("ior = 1.5", "ior = 1.33"));
+    let other = with_device(|d| {
+        let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 4, seed: 1, ..TraceOptions::default() };
+        gpu::render(d, &water, 256, 192, &opts, false).unwrap().image
+    });
+    assert_gap("glass vs water", &img, &other, &["rt-whitted"]);
 }
 
 /// Edges everywhere: a fine checkerboard and a torus, for the sampling strategies.
@@ -562,6 +569,13 @@ fn each_sampling_strategy_matches_golden() {
     });
     for (aa, img) in STRATEGIES.iter().zip(&images) {
         assert_golden(&format!("rt-aa-{aa}"), img);
+    }
+    // Each strategy's golden tells it from every other strategy at the same spp.
+    for i in 0..STRATEGIES.len() {
+        for j in i + 1..STRATEGIES.len() {
+            let (a, b) = (format!("rt-aa-{}", STRATEGIES[i]), format!("rt-aa-{}", STRATEGIES[j]));
+            assert_gap(&format!("{a} vs {b}"), &images[i], &images[j], &[&a, &b]);
+        }
     }
 }
 
@@ -754,6 +768,16 @@ fn depth_of_field_and_motion_blur_match_goldens() {
     });
     assert_golden("rt-dof", &a);
     assert_golden("rt-motion-blur", &b);
+    // Each golden tells its effect from the same scene without it: a pinhole, a still sphere.
+    let (pinhole, still) = (
+        scene(&include_str!("scenes/dof.toml").replace("aperture = 0.4", "aperture = 0.0")),
+        scene(&include_str!("scenes/motion.toml").replace("velocity = [1.2, 0.0, 0.0]", "velocity = [0.0, 0.0, 0.0]")),
+    );
+    let (c, e) = with_device(|d| {
+        (gpu::render(d, &pinhole, 128, 96, &opts, false).unwrap().image, gpu::render(d, &still, 128, 96, &opts, false).unwrap().image)
+    });
+    assert_gap("thin lens vs pinhole", &a, &c, &["rt-dof"]);
+    assert_gap("moving vs still", &b, &e, &["rt-motion-blur"]);
 }
 
 /// Aperture 0 is the pinhole camera: the same image as no lens keys at all.
@@ -791,6 +815,10 @@ fn area_lights_give_soft_shadows_matching_golden() {
     };
     let img = with_device(|d| gpu::render(d, &s, 128, 96, &opts, false).unwrap().image);
     assert_golden("rt-soft-shadows", &img);
+    // The golden tells the area lights from a tenth of their size (near-hard shadows).
+    let small = scene(&include_str!("scenes/soft.toml").replace("size = [2.0, 1.0]", "size = [0.2, 0.1]").replace("radius = 0.4", "radius = 0.04"));
+    let hard = with_device(|d| gpu::render(d, &small, 128, 96, &opts, false).unwrap().image);
+    assert_gap("area lights vs a tenth their size", &img, &hard, &["rt-soft-shadows"]);
 }
 
 /// An area light shrunk to a point is the point light at its centre (hard shadows). For the
