@@ -10,6 +10,7 @@ use gpu_allocator::MemoryLocation;
 use crate::camera::Camera;
 use crate::scene::{LightType, Scene, MAX_LIGHTS};
 use crate::vk::query::PassTimer;
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{descriptors, Buffer, Check, Device};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
@@ -89,22 +90,27 @@ impl Frames {
             )
         }
         .check("vkCreateCommandPool")?;
-        device.name(pool, "frame command pool");
-        let descriptor_pool = descriptors::pool(device, "frame descriptor pool", count as u32, &[vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::UNIFORM_BUFFER,
-            descriptor_count: count as u32,
-        }])?;
+        let pool = Guard::new(device, pool);
+        device.name(*pool, "frame command pool");
+        let descriptor_pool = Guard::new(
+            device,
+            descriptors::pool(device, "frame descriptor pool", count as u32, &[vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER,
+                descriptor_count: count as u32,
+            }])?,
+        );
+        // Command buffers and sets are freed with their pools.
         let cmds = unsafe {
             device.raw.allocate_command_buffers(
                 &vk::CommandBufferAllocateInfo::default()
-                    .command_pool(pool)
+                    .command_pool(*pool)
                     .level(vk::CommandBufferLevel::PRIMARY)
                     .command_buffer_count(count as u32),
             )
         }
         .check("vkAllocateCommandBuffers")?;
-        let sets = descriptors::allocate(device, descriptor_pool, &vec![frame_layout; count])?;
-        let mut frames = Vec::new();
+        let sets = descriptors::allocate(device, *descriptor_pool, &vec![frame_layout; count])?;
+        let mut frames = Guard::new(device, Vec::new());
         for (i, (&cmd, &set)) in cmds.iter().zip(&sets).enumerate() {
             device.name(cmd, &format!("frame {i} commands"));
             // Created signalled, so that the first wait on each frame returns at once.
@@ -112,14 +118,18 @@ impl Frames {
                 device.raw.create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None)
             }
             .check("vkCreateFence")?;
-            device.name(fence, &format!("frame {i} fence"));
-            let uniforms = Buffer::new(
+            let fence = Guard::new(device, fence);
+            device.name(*fence, &format!("frame {i} fence"));
+            let uniforms = Guard::new(
                 device,
-                &format!("frame {i} uniforms"),
-                std::mem::size_of::<FrameUniforms>() as u64,
-                vk::BufferUsageFlags::UNIFORM_BUFFER,
-                MemoryLocation::CpuToGpu,
-            )?;
+                Buffer::new(
+                    device,
+                    &format!("frame {i} uniforms"),
+                    std::mem::size_of::<FrameUniforms>() as u64,
+                    vk::BufferUsageFlags::UNIFORM_BUFFER,
+                    MemoryLocation::CpuToGpu,
+                )?,
+            );
             let info = [vk::DescriptorBufferInfo { buffer: uniforms.raw, offset: 0, range: vk::WHOLE_SIZE }];
             let write = vk::WriteDescriptorSet::default()
                 .dst_set(set)
@@ -127,10 +137,10 @@ impl Frames {
                 .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
                 .buffer_info(&info);
             unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
-            let timer = if timings { Some(PassTimer::new(device, &format!("frame {i} timestamps"), 4)?) } else { None };
-            frames.push(Frame { cmd, fence, uniforms, set, timer });
+            let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 4)).transpose()?;
+            frames.push(Frame { cmd, fence: fence.disarm(), uniforms: uniforms.disarm(), set, timer });
         }
-        Ok(Self { frames, pool, descriptor_pool, current: 0 })
+        Ok(Self { frames: frames.disarm(), pool: pool.disarm(), descriptor_pool: descriptor_pool.disarm(), current: 0 })
     }
 
     pub fn current_index(&self) -> usize {
@@ -187,16 +197,22 @@ impl Frames {
     }
 
     pub fn destroy(self, device: &Device) {
-        for f in self.frames.into_iter().rev() {
-            if let Some(t) = f.timer {
-                t.destroy(device);
-            }
-            f.uniforms.destroy(device);
-            unsafe { device.raw.destroy_fence(f.fence, None) };
-        }
+        // SAFETY: the caller waited for the device (see the Renderer's destroy).
+        unsafe { self.frames.destroy(device) };
         unsafe {
             device.raw.destroy_descriptor_pool(self.descriptor_pool, None);
             device.raw.destroy_command_pool(self.pool, None);
         }
+    }
+}
+
+impl Destroy for Frame {
+    unsafe fn destroy(self, device: &Device) {
+        if let Some(t) = self.timer {
+            t.destroy(device);
+        }
+        self.uniforms.destroy(device);
+        // SAFETY: the caller's contract (the frame's fence has signalled).
+        unsafe { device.raw.destroy_fence(self.fence, None) };
     }
 }

@@ -11,6 +11,7 @@ use crate::mesh::Vertex;
 use crate::shading::ShadingModel;
 use crate::error::UserError;
 use crate::vk::image::ImageDesc;
+use crate::vk::guard::Guard;
 use crate::vk::{descriptors, pipeline, Check, Device, Image};
 
 /// What happens to the colour attachment after the pass.
@@ -204,6 +205,170 @@ fn render_pass(
     Ok(pass)
 }
 
+/// The tessellation stages where the device has them (displacement mapping), else none.
+fn tessellation_stages(device: &Device) -> vk::ShaderStageFlags {
+    if device.features.tessellation_shader == vk::TRUE {
+        vk::ShaderStageFlags::TESSELLATION_CONTROL | vk::ShaderStageFlags::TESSELLATION_EVALUATION
+    } else {
+        vk::ShaderStageFlags::empty()
+    }
+}
+
+/// Set 0, per frame: the camera and lights.
+fn frame_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Result<vk::DescriptorSetLayout> {
+    descriptors::layout(device, "frame set layout (set 0)", &[descriptors::binding(
+        0,
+        vk::DescriptorType::UNIFORM_BUFFER,
+        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
+    )])
+}
+
+/// Set 1, per material: its constants, albedo texture and height map.
+fn material_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Result<vk::DescriptorSetLayout> {
+    descriptors::layout(device, "material set layout (set 1)", &[
+        // The vertex stage reads the material too: Gouraud shading lights there (or, when
+        // displaced, the evaluation stage).
+        descriptors::binding(
+            0,
+            vk::DescriptorType::UNIFORM_BUFFER,
+            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
+        ),
+        descriptors::binding(1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
+        // The height map: displaced in the evaluation stage, bumped in the fragment stage.
+        descriptors::binding(
+            2,
+            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            vk::ShaderStageFlags::FRAGMENT | (tess_stages & vk::ShaderStageFlags::TESSELLATION_EVALUATION),
+        ),
+    ])
+}
+
+/// What the mesh pipelines are made against.
+struct PipelineTarget {
+    cache: vk::PipelineCache,
+    render_pass: vk::RenderPass,
+    layout: vk::PipelineLayout,
+    samples: vk::SampleCountFlags,
+    depth: DepthMode,
+}
+
+/// One mesh pipeline per key: the variant's shading model, SHOW and tessellation settings as
+/// specialization constants, its fragment shader (with or without the environment), and the
+/// tessellation stages for displaced meshes. The shader modules are freed when it returns.
+fn mesh_pipelines(device: &Device, target: &PipelineTarget, keys: &[PipelineKey], options: &RasterOptions) -> Result<Vec<vk::Pipeline>> {
+    if keys.is_empty() {
+        return Ok(Vec::new());
+    }
+    let module = |name: &str, code: &[u8]| pipeline::shader_module(device, name, code).map(|m| Guard::new(device, m));
+    let vert = module("mesh.vert", crate::shaders::MESH_VERT)?;
+    let frag = module("mesh.frag", crate::shaders::MESH_FRAG)?;
+    let env_frag = keys.iter().any(|k| k.environment).then(|| module("mesh_env.frag", crate::shaders::MESH_ENV_FRAG)).transpose()?;
+    let displacing = keys.iter().any(|k| k.displaced);
+    let tesc = displacing.then(|| module("mesh.tesc", crate::shaders::MESH_TESC)).transpose()?;
+    let tese = displacing.then(|| module("mesh.tese", crate::shaders::MESH_TESE)).transpose()?;
+
+    let bindings = [vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: std::mem::size_of::<Vertex>() as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    }];
+    let attributes = [
+        vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 0 },
+        vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 12 },
+        vk::VertexInputAttributeDescription { location: 2, binding: 0, format: vk::Format::R32G32_SFLOAT, offset: 24 },
+        vk::VertexInputAttributeDescription { location: 3, binding: 0, format: vk::Format::R32G32B32A32_SFLOAT, offset: 32 },
+    ];
+    let vertex_input =
+        vk::PipelineVertexInputStateCreateInfo::default().vertex_binding_descriptions(&bindings).vertex_attribute_descriptions(&attributes);
+    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    // Displaced meshes go to the tessellator as triangle patches.
+    let patch_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::PATCH_LIST);
+    let patches = vk::PipelineTessellationStateCreateInfo::default().patch_control_points(3);
+    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+    // No culling: a one-sided surface seen from behind is drawn dark, as the notes define it,
+    // rather than disappearing. Front faces are counter-clockwise in world space.
+    let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+        .polygon_mode(vk::PolygonMode::FILL)
+        .cull_mode(vk::CullModeFlags::NONE)
+        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+        .line_width(1.0);
+    let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(target.samples);
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(true)
+        .depth_write_enable(true)
+        .depth_compare_op(target.depth.compare());
+    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    // `SHADING` (constant_id 0, one value per pipeline), `SHOW` (1) in mesh_interface.glsl;
+    // `TESS_EDGE_PX` (2) and `TESS_MAX_LEVEL` (3) in mesh.tesc.
+    let spec_entries: Vec<_> = (0..4).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
+    let max_level = device.properties.limits.max_tessellation_generation_level.max(1) as f32;
+    let spec_values: Vec<[u32; 4]> = keys
+        .iter()
+        .map(|k| [k.shading.spec_constant(), options.show as u32, options.tess_edge_px.to_bits(), max_level.to_bits()])
+        .collect();
+    let spec_infos: Vec<vk::SpecializationInfo> =
+        spec_values.iter().map(|v| vk::SpecializationInfo::default().map_entries(&spec_entries).data(bytemuck::cast_slice(v))).collect();
+    let stages: Vec<Vec<vk::PipelineShaderStageCreateInfo>> = keys
+        .iter()
+        .zip(&spec_infos)
+        .map(|(key, spec)| {
+            let fragment = match (&env_frag, key.environment) {
+                (Some(env), true) => **env,
+                _ => *frag,
+            };
+            let mut list = vec![(vk::ShaderStageFlags::VERTEX, *vert), (vk::ShaderStageFlags::FRAGMENT, fragment)];
+            if let (true, Some(tesc), Some(tese)) = (key.displaced, &tesc, &tese) {
+                list.push((vk::ShaderStageFlags::TESSELLATION_CONTROL, **tesc));
+                list.push((vk::ShaderStageFlags::TESSELLATION_EVALUATION, **tese));
+            }
+            list.into_iter()
+                .map(|(stage, module)| vk::PipelineShaderStageCreateInfo::default().stage(stage).module(module).name(c"main").specialization_info(spec))
+                .collect()
+        })
+        .collect();
+    let base = vk::GraphicsPipelineCreateInfo::default()
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&input_assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&rasterization)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(target.layout)
+        .render_pass(target.render_pass)
+        .subpass(0);
+    let infos: Vec<_> = keys
+        .iter()
+        .zip(&stages)
+        .map(|(key, st)| {
+            let info = base.stages(st);
+            if key.displaced {
+                info.input_assembly_state(&patch_assembly).tessellation_state(&patches)
+            } else {
+                info
+            }
+        })
+        .collect();
+    let created = unsafe { device.raw.create_graphics_pipelines(target.cache, &infos, None) };
+    let pipelines = created.map_err(|(made, r)| {
+        // Those that were made (the rest are null) go with the error.
+        for p in made.into_iter().filter(|p| *p != vk::Pipeline::null()) {
+            unsafe { device.raw.destroy_pipeline(p, None) };
+        }
+        crate::vk::VkError { call: "vkCreateGraphicsPipelines", result: r }
+    })?;
+    for (key, p) in keys.iter().zip(&pipelines) {
+        let displaced = if key.displaced { ", displaced" } else { "" };
+        let environment = if key.environment { ", environment" } else { "" };
+        device.name(*p, &format!("mesh pipeline ({}{displaced}{environment})", key.shading.name()));
+    }
+    Ok(pipelines)
+}
+
 impl Raster {
     /// `keys`: the pipeline variants the scene's draws use; a pipeline is made for each.
     /// `environment_layout`: the environment cube map's set layout (set 2), which must be given
@@ -221,186 +386,36 @@ impl Raster {
             environment_layout.is_some() || !keys.iter().any(|k| k.environment),
             "a pipeline that samples the environment needs its set layout"
         );
-        let tessellation = device.features.tessellation_shader == vk::TRUE;
-        if keys.iter().any(|k| k.displaced) && !tessellation {
+        let tess_stages = tessellation_stages(device);
+        if keys.iter().any(|k| k.displaced) && tess_stages.is_empty() {
             return Err(UserError::Message(format!(
                 "device {:?} lacks the tessellationShader feature that displacement mapping needs",
                 device.name_string()
             ))
             .into());
         }
-        let depth_mode = options.depth;
-        depth_mode.check(device)?;
+        let depth = options.depth;
+        depth.check(device)?;
         let samples = sample_count(device, options.msaa)?;
-        let render_pass = render_pass(device, color_format, depth_mode, samples, output)?;
-        // The tessellation stages only where the device has them (displacement mapping).
-        let tess_stages = if tessellation {
-            vk::ShaderStageFlags::TESSELLATION_CONTROL | vk::ShaderStageFlags::TESSELLATION_EVALUATION
-        } else {
-            vk::ShaderStageFlags::empty()
-        };
-        let frame_layout = descriptors::layout(device, "frame set layout (set 0)", &[descriptors::binding(
-            0,
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
-        )])?;
-        let material_layout = descriptors::layout(device, "material set layout (set 1)", &[
-            // The vertex stage reads the material too: Gouraud shading lights there (or, when
-            // displaced, the evaluation stage).
-            descriptors::binding(
-                0,
-                vk::DescriptorType::UNIFORM_BUFFER,
-                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
-            ),
-            descriptors::binding(1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
-            // The height map: displaced in the evaluation stage, bumped in the fragment stage.
-            descriptors::binding(
-                2,
-                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                vk::ShaderStageFlags::FRAGMENT | (tess_stages & vk::ShaderStageFlags::TESSELLATION_EVALUATION),
-            ),
-        ])?;
+        let render_pass = Guard::new(device, render_pass(device, color_format, depth, samples, output)?);
+        let frame_layout = Guard::new(device, frame_set_layout(device, tess_stages)?);
+        let material_layout = Guard::new(device, material_set_layout(device, tess_stages)?);
         let push_stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages;
-        let push = [vk::PushConstantRange {
-            stage_flags: push_stages,
-            offset: 0,
-            size: std::mem::size_of::<ObjectPush>() as u32,
-        }];
-        let mut set_layouts = vec![frame_layout, material_layout];
+        let push = [vk::PushConstantRange { stage_flags: push_stages, offset: 0, size: std::mem::size_of::<ObjectPush>() as u32 }];
+        let mut set_layouts = vec![*frame_layout, *material_layout];
         set_layouts.extend(environment_layout);
-        let pipeline_layout = pipeline::layout(device, "mesh pipeline layout", &set_layouts, &push)?;
-
-        let vert = pipeline::shader_module(device, "mesh.vert", crate::shaders::MESH_VERT)?;
-        let frag = pipeline::shader_module(device, "mesh.frag", crate::shaders::MESH_FRAG)?;
-        let reflecting = keys.iter().any(|k| k.environment);
-        let env_frag = if reflecting { pipeline::shader_module(device, "mesh_env.frag", crate::shaders::MESH_ENV_FRAG)? } else { vk::ShaderModule::null() };
-        let displacing = keys.iter().any(|k| k.displaced);
-        let tesc = if displacing { pipeline::shader_module(device, "mesh.tesc", crate::shaders::MESH_TESC)? } else { vk::ShaderModule::null() };
-        let tese = if displacing { pipeline::shader_module(device, "mesh.tese", crate::shaders::MESH_TESE)? } else { vk::ShaderModule::null() };
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: std::mem::size_of::<Vertex>() as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
-        let attributes = [
-            vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 0 },
-            vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 12 },
-            vk::VertexInputAttributeDescription { location: 2, binding: 0, format: vk::Format::R32G32_SFLOAT, offset: 24 },
-            vk::VertexInputAttributeDescription { location: 3, binding: 0, format: vk::Format::R32G32B32A32_SFLOAT, offset: 32 },
-        ];
-        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-            .vertex_binding_descriptions(&bindings)
-            .vertex_attribute_descriptions(&attributes);
-        let input_assembly =
-            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-        // Displaced meshes go to the tessellator as triangle patches.
-        let patch_assembly =
-            vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::PATCH_LIST);
-        let patches = vk::PipelineTessellationStateCreateInfo::default().patch_control_points(3);
-        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-        // No culling: a one-sided surface seen from behind is drawn dark, as the notes define it,
-        // rather than disappearing. Front faces are counter-clockwise in world space.
-        let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
-            .polygon_mode(vk::PolygonMode::FILL)
-            .cull_mode(vk::CullModeFlags::NONE)
-            .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
-            .line_width(1.0);
-        let multisample =
-            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(samples);
-        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-            .depth_test_enable(true)
-            .depth_write_enable(true)
-            .depth_compare_op(depth_mode.compare());
-        let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
-        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        // `SHADING` (constant_id 0, one value per pipeline), `SHOW` (1) in mesh_interface.glsl;
-        // `TESS_EDGE_PX` (2) and `TESS_MAX_LEVEL` (3) in mesh.tesc.
-        let spec_entries: Vec<_> =
-            (0..4).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
-        let max_level = device.properties.limits.max_tessellation_generation_level.max(1) as f32;
-        let spec_values: Vec<[u32; 4]> = keys
-            .iter()
-            .map(|k| [k.shading.spec_constant(), options.show as u32, options.tess_edge_px.to_bits(), max_level.to_bits()])
-            .collect();
-        let spec_infos: Vec<vk::SpecializationInfo> = spec_values
-            .iter()
-            .map(|v| vk::SpecializationInfo::default().map_entries(&spec_entries).data(bytemuck::cast_slice(v)))
-            .collect();
-        let stages: Vec<Vec<vk::PipelineShaderStageCreateInfo>> = keys
-            .iter()
-            .zip(&spec_infos)
-            .map(|(key, spec)| {
-                let fragment = if key.environment { env_frag } else { frag };
-                let mut list = vec![(vk::ShaderStageFlags::VERTEX, vert), (vk::ShaderStageFlags::FRAGMENT, fragment)];
-                if key.displaced {
-                    list.push((vk::ShaderStageFlags::TESSELLATION_CONTROL, tesc));
-                    list.push((vk::ShaderStageFlags::TESSELLATION_EVALUATION, tese));
-                }
-                list.into_iter()
-                    .map(|(stage, module)| {
-                        vk::PipelineShaderStageCreateInfo::default().stage(stage).module(module).name(c"main").specialization_info(spec)
-                    })
-                    .collect()
-            })
-            .collect();
-        let base = vk::GraphicsPipelineCreateInfo::default()
-            .vertex_input_state(&vertex_input)
-            .input_assembly_state(&input_assembly)
-            .viewport_state(&viewport)
-            .rasterization_state(&rasterization)
-            .multisample_state(&multisample)
-            .depth_stencil_state(&depth)
-            .color_blend_state(&blend)
-            .dynamic_state(&dynamic)
-            .layout(pipeline_layout)
-            .render_pass(render_pass)
-            .subpass(0);
-        let infos: Vec<_> = keys
-            .iter()
-            .zip(&stages)
-            .map(|(key, st)| {
-                let info = base.stages(st);
-                if key.displaced {
-                    info.input_assembly_state(&patch_assembly).tessellation_state(&patches)
-                } else {
-                    info
-                }
-            })
-            .collect();
-        let created = if infos.is_empty() {
-            Ok(Vec::new())
-        } else {
-            unsafe { device.raw.create_graphics_pipelines(cache, &infos, None) }
-        };
-        unsafe {
-            device.raw.destroy_shader_module(vert, None);
-            device.raw.destroy_shader_module(frag, None);
-            if reflecting {
-                device.raw.destroy_shader_module(env_frag, None);
-            }
-            if displacing {
-                device.raw.destroy_shader_module(tesc, None);
-                device.raw.destroy_shader_module(tese, None);
-            }
-        }
-        let created = created.map_err(|(_, r)| crate::vk::VkError { call: "vkCreateGraphicsPipelines", result: r })?;
-        let pipelines: Vec<_> = keys.iter().copied().zip(created).collect();
-        for (key, p) in &pipelines {
-            let displaced = if key.displaced { ", displaced" } else { "" };
-            let environment = if key.environment { ", environment" } else { "" };
-            device.name(*p, &format!("mesh pipeline ({}{displaced}{environment})", key.shading.name()));
-        }
+        let pipeline_layout = Guard::new(device, pipeline::layout(device, "mesh pipeline layout", &set_layouts, &push)?);
+        let target = PipelineTarget { cache, render_pass: *render_pass, layout: *pipeline_layout, samples, depth };
+        let pipelines = keys.iter().copied().zip(mesh_pipelines(device, &target, keys, options)?).collect();
         Ok(Self {
-            render_pass,
-            frame_layout,
-            material_layout,
-            pipeline_layout,
+            render_pass: render_pass.disarm(),
+            frame_layout: frame_layout.disarm(),
+            material_layout: material_layout.disarm(),
+            pipeline_layout: pipeline_layout.disarm(),
             push_stages,
             pipelines,
             color_format,
-            depth: depth_mode,
+            depth,
             samples,
         })
     }

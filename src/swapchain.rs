@@ -10,6 +10,7 @@ use ash::vk;
 use crate::renderer::Renderer;
 use crate::targets::Targets;
 use crate::vk::convert::{present_mode_name, PresentMode};
+use crate::vk::guard::Guard;
 use crate::vk::{image::create_view, Check, Device};
 
 pub struct Swapchain {
@@ -139,28 +140,26 @@ impl Swapchain {
         if let Some(old) = old {
             old.destroy(device);
         }
-        let raw = raw?;
-        device.name(raw, "swapchain");
-        let images = unsafe { loader.get_swapchain_images(raw) }.check("vkGetSwapchainImagesKHR")?;
+        let raw = Guard::new(device, raw?);
+        device.name(*raw, "swapchain");
+        let images = unsafe { loader.get_swapchain_images(*raw) }.check("vkGetSwapchainImagesKHR")?;
         if images.is_empty() {
             bail!("the swapchain has no images");
         }
         let (raster, post) = (&renderer.raster, renderer.post.as_ref());
-        let targets = Targets::new(device, "swapchain", raster, post, extent)?;
-        let mut views = Vec::new();
-        let mut framebuffers = Vec::new();
-        let mut render_finished = Vec::new();
+        let targets = Guard::new(device, Targets::new(device, "swapchain", raster, post, extent)?);
+        let mut views = Guard::new(device, Vec::new());
+        let mut framebuffers = Guard::new(device, Vec::new());
+        let mut render_finished = Guard::new(device, Vec::new());
         for (i, &image) in images.iter().enumerate() {
             device.name(image, &format!("swapchain image {i}"));
-            let view = create_view(device, image, format.format, vk::ImageAspectFlags::COLOR, 1)?;
-            views.push(view);
-            let fb = targets.output_framebuffer(device, raster, post, view, extent)?;
-            device.name(fb, &format!("swapchain framebuffer {i}"));
+            views.push(create_view(device, image, format.format, vk::ImageAspectFlags::COLOR, 1)?);
+            let fb = targets.output_framebuffer(device, raster, post, views[i], extent)?;
             framebuffers.push(fb);
-            let sem = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
-                .check("vkCreateSemaphore")?;
-            device.name(sem, &format!("render finished {i}"));
+            device.name(fb, &format!("swapchain framebuffer {i}"));
+            let sem = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.check("vkCreateSemaphore")?;
             render_finished.push(sem);
+            device.name(sem, &format!("render finished {i}"));
         }
         crate::verbose!(
             "swapchain: {}×{}, {} images, {}, {:?}",
@@ -170,7 +169,19 @@ impl Swapchain {
             present_mode_name(present_mode),
             format.format
         );
-        Ok(Some(Self { raw, images, views, framebuffers, targets, render_finished, format: format.format, extent, present_mode, can_read_back, can_write }))
+        Ok(Some(Self {
+            render_finished: render_finished.disarm(),
+            framebuffers: framebuffers.disarm(),
+            views: views.disarm(),
+            targets: targets.disarm(),
+            raw: raw.disarm(),
+            images,
+            format: format.format,
+            extent,
+            present_mode,
+            can_read_back,
+            can_write,
+        }))
     }
 
     /// The caller makes sure the GPU no longer uses any of it (device idle).

@@ -15,6 +15,7 @@ use crate::depth::depth_image;
 use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::raster::Raster;
 use crate::vk::image::ImageDesc;
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{Device, Image};
 
 pub struct Targets {
@@ -28,41 +29,20 @@ impl Targets {
     /// Makes the attachments for `extent` and, with a post chain, points it at the HDR image
     /// (so this is made at setup or resize, never per frame).
     pub fn new(device: &Device, name: &str, raster: &Raster, post: Option<&PostPass>, extent: vk::Extent2D) -> Result<Self> {
-        let depth = depth_image(device, &format!("{name} depth"), extent, raster.depth, raster.samples)?;
-        let msaa = match raster.msaa_color_image(device, extent) {
-            Ok(m) => m,
-            Err(e) => {
-                depth.destroy(device);
-                return Err(e);
-            }
-        };
-        let mut targets = Self { depth, msaa, hdr: None };
-        if let Some(post) = post {
-            match targets.make_hdr(device, name, raster, post, extent) {
-                Ok(hdr) => targets.hdr = Some(hdr),
-                Err(e) => {
-                    targets.destroy(device);
-                    return Err(e);
-                }
-            }
-        }
-        Ok(targets)
-    }
-
-    fn make_hdr(&self, device: &Device, name: &str, raster: &Raster, post: &PostPass, extent: vk::Extent2D) -> Result<(Image, vk::Framebuffer)> {
-        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
-        let image = Image::new(device, &ImageDesc::new(&format!("{name} HDR colour"), HDR_FORMAT, extent, usage))?;
-        match raster.framebuffer(device, image.view, self.depth.view, self.msaa.as_ref().map(|m| m.view), extent) {
-            Ok(fb) => {
+        let depth = Guard::new(device, depth_image(device, &format!("{name} depth"), extent, raster.depth, raster.samples)?);
+        let msaa = Guard::new(device, raster.msaa_color_image(device, extent)?);
+        let hdr = match post {
+            Some(post) => {
+                let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+                let image = Guard::new(device, Image::new(device, &ImageDesc::new(&format!("{name} HDR colour"), HDR_FORMAT, extent, usage))?);
+                let fb = raster.framebuffer(device, image.view, depth.view, msaa.as_ref().map(|m| m.view), extent)?;
                 device.name(fb, &format!("{name} HDR framebuffer"));
                 post.bind_input(device, image.view);
-                Ok((image, fb))
+                Some((image.disarm(), fb))
             }
-            Err(e) => {
-                image.destroy(device);
-                Err(e)
-            }
-        }
+            None => None,
+        };
+        Ok(Self { depth: depth.disarm(), msaa: msaa.disarm(), hdr })
     }
 
     /// The output framebuffer for the final colour image `view` (see the module's comment).
@@ -95,5 +75,11 @@ impl Targets {
             m.destroy(device);
         }
         self.depth.destroy(device);
+    }
+}
+
+impl Destroy for Targets {
+    unsafe fn destroy(self, device: &Device) {
+        Targets::destroy(self, device)
     }
 }

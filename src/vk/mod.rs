@@ -7,6 +7,7 @@ pub mod commands;
 pub mod convert;
 pub mod debug;
 pub mod descriptors;
+pub mod guard;
 pub mod device;
 pub mod image;
 pub mod instance;
