@@ -288,7 +288,11 @@ pub fn run(args: &Args, session: &mut Session) -> Result<()> {
         Command::Render(r) => render(r, session),
         Command::View(v) => crate::view::run(v, session),
         Command::Info(i) => crate::info::run(i, session),
-        Command::Color(c) => crate::colour::cli::run(c),
+        // Everything `color` refuses is its arguments' fault (it touches no device or file).
+        Command::Color(c) => crate::colour::cli::run(c).map_err(|e| {
+            let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            UserError::Message(chain.join(": ")).into()
+        }),
         Command::Bench(b) => crate::bench::run(b, session),
     }
 }

@@ -1,4 +1,4 @@
-//! Errors the user can act on (exit status 1), as opposed to internal failures.
+//! Errors the user can act on (exit status 1), as opposed to internal failures (2).
 
 use std::path::Path;
 
@@ -13,5 +13,21 @@ pub enum UserError {
 impl UserError {
     pub fn file(path: &Path, msg: impl std::fmt::Display) -> Self {
         UserError::Message(format!("{}: {msg}", path.display()))
+    }
+}
+
+/// Whether `error` is the user's to act on: some error in its chain (it may carry context on
+/// top) is a [`UserError`]. `ashlar` exits 1 for these and 2 for everything else (a Vulkan call
+/// that failed, a bug), so that a failure of ours is not reported as the user's fault.
+pub fn is_user_error(error: &anyhow::Error) -> bool {
+    error.chain().any(|cause| cause.downcast_ref::<UserError>().is_some())
+}
+
+/// The exit status for an error: 1 a user error, 2 an internal one.
+pub fn exit_status(error: &anyhow::Error) -> u8 {
+    if is_user_error(error) {
+        1
+    } else {
+        2
     }
 }

@@ -1,5 +1,6 @@
-//! The `ashlar` command. Exit status: 0 success; 1 a user error (bad input, no device) with a
-//! one-line message; 2 an internal failure; 3 when validation was on and reported an error.
+//! The `ashlar` command. Exit status: 0 success; 1 a user error (bad input, no device: a
+//! [`ashlar::error::UserError`] anywhere in the error's chain) with a one-line message; 2 an
+//! internal failure (a failed Vulkan call, a bug); 3 when validation was on and reported an error.
 
 use std::process::ExitCode;
 
@@ -24,8 +25,9 @@ fn main() -> ExitCode {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(e)) => {
             let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            eprintln!("ashlar: {}", chain.join(": "));
-            ExitCode::from(1)
+            let status = ashlar::error::exit_status(&e);
+            eprintln!("ashlar: {}{}", if status == 1 { "" } else { "internal error: " }, chain.join(": "));
+            ExitCode::from(status)
         }
         Err(_) => {
             eprintln!("ashlar: internal error (a bug): see the panic message above");

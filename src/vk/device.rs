@@ -8,12 +8,13 @@ use std::ffi::CStr;
 use std::mem::ManuallyDrop;
 use std::sync::Mutex;
 
-use anyhow::{anyhow, bail, Context as _, Result};
+use anyhow::{Context as _, Result};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
 use super::convert::device_type_name;
 use super::{Check, Instance};
+use crate::error::UserError;
 
 /// What the caller needs from a device.
 #[derive(Default, Clone)]
@@ -69,7 +70,7 @@ impl Device {
     pub fn new(instance: Instance, request: &DeviceRequest) -> Result<Self> {
         let candidates = enumerate(&instance)?;
         if candidates.is_empty() {
-            bail!("no Vulkan device found (install mesa-vulkan-drivers for lavapipe, or a GPU driver)");
+            return Err(UserError::Message("no Vulkan device found (install mesa-vulkan-drivers for lavapipe, or a GPU driver)".into()).into());
         }
 
         // Usable = a Vulkan 1.2 device with a graphics queue that can present to the surface.
@@ -103,11 +104,11 @@ impl Device {
                 let (pd, p) = found.ok_or_else(|| {
                     let names: Vec<String> =
                         candidates.iter().enumerate().map(|(i, (_, p))| format!("{i}: {}", device_name(p))).collect();
-                    anyhow!("--device {sel:?} matches no device; available: {}", names.join(", "))
+                    UserError::Message(format!("--device {sel:?} matches no device; available: {}", names.join(", ")))
                 })?;
                 if !usable(pd, &p) {
-                    bail!("device {:?} cannot be used: it needs Vulkan 1.2 and a graphics queue{}", device_name(&p),
-                        if request.surface.is_some() { " that presents to the window" } else { "" });
+                    return Err(UserError::Message(format!("device {:?} cannot be used: it needs Vulkan 1.2 and a graphics queue{}", device_name(&p),
+                        if request.surface.is_some() { " that presents to the window" } else { "" })).into());
                 }
                 (pd, p)
             }
@@ -116,7 +117,7 @@ impl Device {
                 .copied()
                 .filter(|(pd, p)| usable(*pd, p))
                 .max_by_key(|(_, p)| type_rank(p.device_type))
-                .ok_or_else(|| anyhow!("no Vulkan 1.2 device with a graphics queue was found"))?,
+                .ok_or_else(|| UserError::Message("no Vulkan 1.2 device with a graphics queue was found".into()))?,
         };
         crate::verbose!(
             "using device {:?} ({}, Vulkan {}.{}.{})",
@@ -164,7 +165,7 @@ impl Device {
                 .check("vkEnumerateDeviceExtensionProperties")?;
             let want: &CStr = ash::khr::swapchain::NAME;
             if !available.iter().any(|e| e.extension_name_as_c_str() == Ok(want)) {
-                bail!("device {:?} lacks VK_KHR_swapchain, needed for a window", device_name(&properties));
+                return Err(UserError::Message(format!("device {:?} lacks VK_KHR_swapchain, needed for a window", device_name(&properties))).into());
             }
             extensions.push(want.as_ptr());
         }

@@ -13,6 +13,7 @@ use ash::vk;
 use anyhow::{anyhow, Context as _, Result};
 
 use super::Check;
+use crate::error::UserError;
 
 pub const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
@@ -97,15 +98,16 @@ impl Instance {
     pub fn new(validation: bool, surface_extensions: &[*const i8]) -> Result<Self> {
         // SAFETY: loading the system loader library; failure is an ordinary error.
         let entry = unsafe { ash::Entry::load() }
-            .map_err(|e| anyhow!("no Vulkan loader (libvulkan.so.1): {e}; install libvulkan1 and a driver"))?;
+            .map_err(|e| UserError::Message(format!("no Vulkan loader (libvulkan.so.1): {e}; install libvulkan1 and a driver")))?;
 
         let layers = unsafe { entry.enumerate_instance_layer_properties() }.check("vkEnumerateInstanceLayerProperties")?;
         let has_layer = |name: &CStr| layers.iter().any(|l| l.layer_name_as_c_str() == Ok(name));
         if validation && !has_layer(VALIDATION_LAYER) {
-            return Err(anyhow!(
+            return Err(UserError::Message(format!(
                 "validation was asked for but {} is not installed (Debian: vulkan-validationlayers)",
                 VALIDATION_LAYER.to_string_lossy()
-            ));
+            ))
+            .into());
         }
         let exts = unsafe { entry.enumerate_instance_extension_properties(None) }
             .check("vkEnumerateInstanceExtensionProperties")?;
