@@ -203,8 +203,8 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
     drop(device);
     print_report(&report);
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&report)?)
-            .map_err(|e| UserError::file(path, format!("cannot write: {e}")))?;
+        let json = serde_json::to_string_pretty(&report)?;
+        crate::output::write_file(path, |w| std::io::Write::write_all(w, json.as_bytes()).map_err(|e| e.to_string()))?;
     }
     Ok(())
 }

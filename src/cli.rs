@@ -344,16 +344,24 @@ fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
 }
 
 
-/// Writes PNG or JPEG by the file's extension (no extension: PNG).
+/// Writes PNG or JPEG by the file's extension (no extension: PNG), all or nothing
+/// ([`crate::output::write_file`]).
 pub fn save_image(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), UserError> {
+    use image::buffer::ConvertBuffer;
     let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
-    let written = match ext.as_deref() {
-        None | Some("png") => image.save_with_format(path, image::ImageFormat::Png),
-        // JPEG has no alpha channel.
-        Some("jpg") | Some("jpeg") => image::DynamicImage::ImageRgba8(image.clone()).to_rgb8().save_with_format(path, image::ImageFormat::Jpeg),
-        Some(other) => return Err(UserError::file(path, format!("cannot write .{other} images: use .png or .jpg"))),
+    let encoded = |e: image::ImageError| match e {
+        image::ImageError::IoError(e) => e.to_string(),
+        e => format!("encoding the image failed: {e}"),
     };
-    written.map_err(|e| UserError::file(path, format!("cannot write the image: {e}")))
+    match ext.as_deref() {
+        None | Some("png") => crate::output::write_file(path, |w| image.write_to(w, image::ImageFormat::Png).map_err(encoded)),
+        // JPEG has no alpha channel.
+        Some("jpg") | Some("jpeg") => {
+            let rgb: image::RgbImage = image.convert();
+            crate::output::write_file(path, |w| rgb.write_to(w, image::ImageFormat::Jpeg).map_err(encoded))
+        }
+        Some(other) => Err(UserError::file(path, format!("cannot write .{other} images: use .png or .jpg"))),
+    }
 }
 
 pub fn print_timings(device: &str, timings: &[crate::vk::query::PassTime]) {

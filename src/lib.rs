@@ -17,6 +17,7 @@ pub mod hdr;
 pub mod info;
 pub mod mesh;
 pub mod offscreen;
+pub mod output;
 pub mod post;
 pub mod raster;
 pub mod raytrace;
