@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use crate::error::UserError;
+use crate::limits::FileKind;
 
 #[derive(Clone, Debug)]
 pub enum Source {
@@ -27,12 +28,10 @@ impl Source {
         }
     }
 
-    pub fn read(&self, rel: &str) -> Result<Vec<u8>, UserError> {
+    /// The file's bytes; from a directory, only a regular file within `kind`'s size limit.
+    pub fn read(&self, rel: &str, kind: FileKind) -> Result<Vec<u8>, UserError> {
         match self {
-            Source::Dir(d) => {
-                let path = d.join(rel);
-                std::fs::read(&path).map_err(|e| UserError::file(&path, e))
-            }
+            Source::Dir(d) => crate::limits::read_file(&d.join(rel), kind),
             Source::Embedded => EMBEDDED
                 .iter()
                 .find(|(name, _)| *name == rel)

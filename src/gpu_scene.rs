@@ -2,7 +2,7 @@
 //! pair per distinct mesh, one texture per distinct image file, one uniform slice and descriptor
 //! set per material, and a 1×1 white texture only if some material has none.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use anyhow::Result;
 use ash::vk;
@@ -10,6 +10,7 @@ use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
+use crate::limits::{Budget, FileKind, ImageUse};
 use crate::mesh::{self, MeshData};
 use crate::sampler::SamplerDesc;
 use crate::scene::{Material, Object, Scene, Shape};
@@ -103,6 +104,7 @@ fn object_meshes(
     object: &Object,
     model: &Mat4,
     view: &ViewBound,
+    objs: &HashMap<(&str, bool), mesh::ObjFile>,
     materials: &mut Vec<Material>,
     mtl_base: &mut HashMap<String, usize>,
 ) -> Result<Vec<(String, MeshData, usize)>, UserError> {
@@ -113,10 +115,10 @@ fn object_meshes(
         return Ok(vec![(label, data, object.material)]);
     };
     let name = scene.source.describe(path);
+    let file = &objs[&(path.as_str(), object.use_mtl)];
     if !object.use_mtl {
-        return Ok(vec![(name, mesh::load_obj(&scene.source, path)?, object.material)]);
+        return Ok(vec![(name, file.merged(), object.material)]);
     }
-    let file = mesh::load_obj_parts(&scene.source, path, true)?;
     let base = match mtl_base.get(path) {
         Some(&b) => b,
         None => {
@@ -130,10 +132,10 @@ fn object_meshes(
     };
     Ok(file
         .parts
-        .into_iter()
-        .map(|(id, data)| match id {
-            Some(i) => (format!("{name} [{}]", file.materials[i].name), data, base + i),
-            None => (name.clone(), data, object.material),
+        .iter()
+        .map(|(id, data)| match *id {
+            Some(i) => (format!("{name} [{}]", file.materials[i].name), data.clone(), base + i),
+            None => (name.clone(), data.clone(), object.material),
         })
         .collect())
 }
@@ -173,8 +175,30 @@ pub struct SceneData {
 }
 
 impl SceneData {
-    /// `view`: the camera and image the procedural shapes are tessellated for.
-    pub fn load(scene: &Scene, view: &ViewBound) -> Result<Self, UserError> {
+    /// `view`: the camera and image the procedural shapes are tessellated for, within
+    /// `budget.triangles` (a finer bound is coarsened to fit, with a warning); the textures are
+    /// charged to `budget.textures`.
+    pub fn load(scene: &Scene, view: &ViewBound, budget: &mut Budget) -> Result<Self, UserError> {
+        // Each OBJ file once (with or without its MTL materials), however many objects draw it.
+        let mut objs: HashMap<(&str, bool), mesh::ObjFile> = HashMap::new();
+        let mut mesh_triangles = 0u64;
+        let mut shapes = Vec::new();
+        for object in &scene.objects {
+            let model = model_matrix(object.translate, object.rotate, object.scale);
+            let Shape::Mesh { path } = &object.shape else {
+                shapes.push((&object.shape, model));
+                continue;
+            };
+            let key = (path.as_str(), object.use_mtl);
+            if !objs.contains_key(&key) {
+                objs.insert(key, mesh::load_obj_parts(&scene.source, path, object.use_mtl)?);
+            }
+            mesh_triangles += objs[&key].parts.iter().map(|(_, p)| p.triangle_count() as u64).sum::<u64>();
+        }
+        // The whole frame's triangles are counted before any shape is tessellated.
+        let view = &tessellate::fit_budget(&shapes, mesh_triangles, view, budget.triangles)
+            .map_err(|e| UserError::Message(format!("{}: {e}", scene.origin)))?;
+
         let mut mesh_index: HashMap<String, usize> = HashMap::new();
         let mut cpu_meshes: Vec<(String, MeshData)> = Vec::new();
         let mut draws = Vec::new();
@@ -182,7 +206,7 @@ impl SceneData {
         let mut mtl_base: HashMap<String, usize> = HashMap::new();
         for (index, object) in scene.objects.iter().enumerate() {
             let model = model_matrix(object.translate, object.rotate, object.scale);
-            for (label, data, material) in object_meshes(scene, index, object, &model, view, &mut materials, &mut mtl_base)? {
+            for (label, data, material) in object_meshes(scene, index, object, &model, view, &objs, &mut materials, &mut mtl_base)? {
                 let mesh = match mesh_index.get(&label) {
                     Some(&i) => i,
                     None => {
@@ -211,14 +235,16 @@ impl SceneData {
         }
         // One texture per (file, format): colour textures are sRGB, height maps data.
         let mut texture_keys: Vec<(String, vk::Format)> = Vec::new();
+        let mut loaded: HashSet<(&str, vk::Format)> = HashSet::new();
         let mut images = Vec::new();
         for m in &materials {
             let colour = m.texture.as_deref().map(|p| (p, texture::COLOR_TEXTURE_FORMAT));
             let height = m.height_map().map(|p| (p, texture::DATA_TEXTURE_FORMAT));
             for (path, format) in colour.into_iter().chain(height) {
-                if !texture_keys.iter().any(|(p, f)| p == path && *f == format) {
+                if loaded.insert((path, format)) {
                     let name = scene.source.describe(path);
-                    images.push(texture::decode(&scene.source.read(path)?, &name)?);
+                    let bytes = scene.source.read(path, FileKind::Image)?;
+                    images.push(texture::decode(&bytes, &name, &mut budget.textures, ImageUse::Texture)?);
                     texture_keys.push((path.to_string(), format));
                 }
             }
@@ -327,11 +353,11 @@ impl GpuScene {
         if !materials.is_empty() {
             self.material_sets = descriptors::allocate(device, self.pool, &vec![material_layout; materials.len()])?;
         }
+        let by_key: HashMap<(&str, vk::Format), usize> =
+            texture_keys.iter().enumerate().map(|(i, (p, f))| ((p.as_str(), *f), i)).collect();
         for (i, (m, &set)) in materials.iter().zip(&self.material_sets).enumerate() {
             // Every key was loaded above, and white exists when some material lacks one.
-            let index = |key: Option<(&str, vk::Format)>| {
-                key.map_or(white, |(p, f)| texture_keys.iter().position(|t| t.0 == p && t.1 == f)).expect("texture loaded")
-            };
+            let index = |key: Option<(&str, vk::Format)>| key.map_or(white, |k| by_key.get(&k).copied()).expect("texture loaded");
             let texture = index(m.texture.as_deref().map(|p| (p, texture::COLOR_TEXTURE_FORMAT)));
             let height = index(m.height_map().map(|p| (p, texture::DATA_TEXTURE_FORMAT)));
             let uniform = MaterialUniform {

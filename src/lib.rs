@@ -15,6 +15,7 @@ pub mod frame;
 pub mod gpu_scene;
 pub mod hdr;
 pub mod info;
+pub mod limits;
 pub mod mesh;
 pub mod offscreen;
 pub mod output;

@@ -4,6 +4,7 @@ use glam::{Vec2, Vec3};
 
 use crate::assets::Source;
 use crate::error::UserError;
+use crate::limits::FileKind;
 
 /// The vertex layout of every rasterized mesh (`shaders/mesh.vert` inputs 0..3).
 #[repr(C)]
@@ -92,14 +93,20 @@ pub struct ObjFile {
 /// Loads an OBJ (triangulating polygons) into one mesh. Out-of-range indices, non-finite numbers
 /// and empty files are errors naming the file.
 pub fn load_obj(source: &Source, rel: &str) -> Result<MeshData, UserError> {
-    let file = load_obj_parts(source, rel, false)?;
-    let mut mesh = MeshData::default();
-    for (_, part) in file.parts {
-        let base = mesh.vertices.len() as u32;
-        mesh.vertices.extend(part.vertices);
-        mesh.indices.extend(part.indices.iter().map(|i| i + base));
+    Ok(load_obj_parts(source, rel, false)?.merged())
+}
+
+impl ObjFile {
+    /// All parts as one mesh.
+    pub fn merged(&self) -> MeshData {
+        let mut mesh = MeshData::default();
+        for (_, part) in &self.parts {
+            let base = mesh.vertices.len() as u32;
+            mesh.vertices.extend_from_slice(&part.vertices);
+            mesh.indices.extend(part.indices.iter().map(|i| i + base));
+        }
+        mesh
     }
-    Ok(mesh)
 }
 
 /// `rel` resolved from the directory of the OBJ at `obj_rel` (MTL files and their textures are
@@ -113,7 +120,7 @@ fn beside(obj_rel: &str, rel: &str) -> String {
 /// malformed one is an error naming it); without, they are ignored.
 pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjFile, UserError> {
     let name = source.describe(rel);
-    let bytes = source.read(rel)?;
+    let bytes = source.read(rel, FileKind::Mesh)?;
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let mtl_error = std::cell::RefCell::new(None);
     let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &options, |p| {
@@ -121,7 +128,7 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
             return Err(tobj::LoadError::OpenFileFailed);
         }
         let mtl_rel = beside(rel, &p.to_string_lossy());
-        let read = source.read(&mtl_rel).map_err(|e| e.to_string()).and_then(|b| {
+        let read = source.read(&mtl_rel, FileKind::Material).map_err(|e| e.to_string()).and_then(|b| {
             tobj::load_mtl_buf(&mut std::io::Cursor::new(b))
                 .map_err(|e| format!("{}: invalid MTL: {e}", source.describe(&mtl_rel)))
         });

@@ -9,6 +9,7 @@ use crate::camera::Camera;
 use crate::frame::{FrameUniforms, Frames};
 use crate::gpu_scene::{GpuScene, SceneData};
 use crate::hdr::{PostPass, HDR_FORMAT};
+use crate::limits::Budget;
 use crate::sky::{self, Environment, Sky};
 use crate::raster::{Output, PipelineKey, Raster, RasterOptions};
 use crate::scene::Scene;
@@ -75,10 +76,12 @@ impl Renderer {
         options: &RasterOptions,
     ) -> Result<Self> {
         // The user's files first: an error there leaves no GPU object behind.
-        let data = SceneData::load(scene, view)?;
+        let mut budget = Budget::for_device(device);
+        let data = SceneData::load(scene, view, &mut budget)?;
         // The environment cube map only if the skybox or some material samples it.
         let reflecting = data.uses_environment();
-        let environment_faces = (scene.sky || reflecting).then(|| sky::environment_faces(scene)).transpose()?;
+        let environment_faces =
+            (scene.sky || reflecting).then(|| sky::environment_faces(scene, &mut budget.textures)).transpose()?;
         // Pipelines only for the variants the scene's objects use.
         let keys = data.pipeline_keys();
         // A part that fails (an unsupported option, a bad file) frees the parts made before it,

@@ -11,6 +11,7 @@ use toml::Spanned;
 use crate::assets::Source;
 use crate::camera::Camera;
 use crate::error::UserError;
+use crate::limits::FileKind;
 use crate::transform::Rotation;
 
 /// The most lights one frame carries (the size of the light array in `shaders/include/frame.glsl`).
@@ -500,8 +501,13 @@ impl Scene {
     /// Fails, naming the file, if any referenced file cannot be read: so that a scene is
     /// refused the same way whichever method renders it (each reads only what it uses).
     pub fn check_files(&self) -> Result<(), UserError> {
+        let meshes: std::collections::HashSet<&str> = self.objects.iter().filter_map(|o| match &o.shape {
+            Shape::Mesh { path } => Some(path.as_str()),
+            _ => None,
+        }).collect();
         for f in self.referenced_files() {
-            self.source.read(f)?;
+            let kind = if meshes.contains(f) { FileKind::Mesh } else { FileKind::Image };
+            self.source.read(f, kind)?;
         }
         Ok(())
     }
@@ -521,7 +527,8 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 impl Scene {
     pub fn load(path: &Path) -> Result<Self, UserError> {
-        let text = std::fs::read_to_string(path).map_err(|e| UserError::file(path, format!("cannot read scene: {e}")))?;
+        let bytes = crate::limits::read_file(path, FileKind::Scene)?;
+        let text = String::from_utf8(bytes).map_err(|e| UserError::file(path, format!("cannot read scene: not UTF-8 text ({e})")))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
         Self::parse(&text, &path.display().to_string(), Source::Dir(dir))
     }
@@ -761,6 +768,9 @@ impl Scene {
                 }
                 ShapeKind::Polygon | ShapeKind::Triangle => {
                     let v = def.vertices.clone().ok_or_else(|| at(start, "a polygon needs `vertices`".into()))?;
+                    if v.len() > crate::limits::MAX_POLYGON_VERTICES {
+                        return Err(at(start, format!("a polygon takes at most {} vertices, got {}", crate::limits::MAX_POLYGON_VERTICES, v.len())));
+                    }
                     let want_three = matches!(def.shape, ShapeKind::Triangle);
                     if (want_three && v.len() != 3) || v.len() < 3 {
                         return Err(at(start, format!("a {} needs {} vertices, got {}",

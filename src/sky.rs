@@ -10,6 +10,7 @@ use glam::Vec3;
 
 use crate::depth::DepthMode;
 use crate::error::UserError;
+use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::scene::{Environment as EnvironmentFiles, Scene};
 use crate::sampler::{Filter, SamplerDesc, Wrap};
 use crate::texture::Texture;
@@ -109,15 +110,15 @@ pub fn equirect_to_faces(img: &image::RgbaImage, size: u32) -> image::RgbaImage 
 /// The scene's environment as six stacked sRGB faces: its files if `[render] environment`
 /// names them, else the procedural sky. A missing or undecodable file, faces that are not
 /// square or not all one size, are errors naming the file.
-pub fn environment_faces(scene: &Scene) -> Result<image::RgbaImage, UserError> {
-    let load = |path: &str| {
+pub fn environment_faces(scene: &Scene, budget: &mut TextureBudget) -> Result<image::RgbaImage, UserError> {
+    let mut load = |path: &str, usage| {
         let name = scene.source.describe(path);
-        Ok::<_, UserError>((crate::texture::decode(&scene.source.read(path)?, &name)?, name))
+        Ok::<_, UserError>((crate::texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, usage)?, name))
     };
     match &scene.environment {
         None => Ok(sky_faces()),
         Some(EnvironmentFiles::Equirect(path)) => {
-            let (img, name) = load(path)?;
+            let (img, name) = load(path, ImageUse::Equirect)?;
             if img.width() < 4 || img.height() < 2 {
                 return Err(UserError::Message(format!("{name}: an equirectangular environment needs at least 4×2 pixels")));
             }
@@ -127,7 +128,7 @@ pub fn environment_faces(scene: &Scene) -> Result<image::RgbaImage, UserError> {
         Some(EnvironmentFiles::Faces(paths)) => {
             let mut faces = Vec::new();
             for path in paths {
-                let (img, name) = load(path)?;
+                let (img, name) = load(path, ImageUse::CubeFace)?;
                 if img.width() != img.height() {
                     return Err(UserError::Message(format!("{name}: a cube face must be square, not {}×{}", img.width(), img.height())));
                 }

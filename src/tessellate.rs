@@ -106,6 +106,113 @@ fn bounding_radius(shape: &Shape) -> f32 {
     }
 }
 
+/// How finely a procedural shape is cut: the chord counts its mesh is built with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Plan {
+    Sphere(u32),
+    Disc(u32),
+    Cylinder(u32),
+    Cone(u32),
+    Torus { around: u32, tube: u32 },
+    Fixed,
+}
+
+fn plan(shape: &Shape, model: &Mat4, view: &ViewBound) -> Plan {
+    let tol = view.object_tolerance(model, bounding_radius(shape));
+    match shape {
+        Shape::Sphere => Plan::Sphere(sphere_segments(1.0, tol)),
+        Shape::Disc => Plan::Disc(circle_segments(1.0, tol)),
+        Shape::Cylinder { .. } => Plan::Cylinder(circle_segments(1.0, tol)),
+        Shape::Cone { .. } => Plan::Cone(circle_segments(1.0, tol)),
+        // Half the budget to each circle: a quad's deviation is at most the sum of the two sagittas.
+        Shape::Torus { major, minor } => Plan::Torus {
+            around: circle_segments((major + minor) as f64, tol * 0.5),
+            tube: circle_segments(*minor as f64, tol * 0.5),
+        },
+        Shape::Mesh { .. } | Shape::Plane | Shape::Cube | Shape::Polygon { .. } => Plan::Fixed,
+    }
+}
+
+/// The triangles [`shape_mesh`] makes for this object, without making them (0 for an OBJ mesh).
+pub fn triangle_count(shape: &Shape, model: &Mat4, view: &ViewBound) -> u64 {
+    let n = |k: u32| k as u64;
+    match (plan(shape, model, view), shape) {
+        (Plan::Sphere(s), _) => 2 * n(s) * n(s.div_ceil(2)),
+        (Plan::Disc(s), _) => n(s),
+        (Plan::Cylinder(s), Shape::Cylinder { caps }) => 2 * n(s) + if *caps { 2 * n(s) } else { 0 },
+        (Plan::Cone(s), Shape::Cone { caps }) => n(s) + if *caps { n(s) } else { 0 },
+        (Plan::Torus { around, tube }, _) => 2 * n(around) * n(tube),
+        (_, Shape::Plane) => 2,
+        (_, Shape::Cube) => 12,
+        (_, Shape::Polygon { vertices }) => vertices.len().saturating_sub(2) as u64,
+        _ => 0,
+    }
+}
+
+/// The view to tessellate `shapes` (procedural shapes and their model matrices) for so that
+/// they and `fixed` other triangles (OBJ meshes) stay within `budget` triangles: `view`
+/// itself when it fits, else the same view with the smallest larger error bound that fits
+/// (found by bisection: the count never grows as the bound does). An error when even the
+/// coarsest tessellation, or the meshes alone, exceed the budget.
+pub fn fit_budget(shapes: &[(&Shape, Mat4)], fixed: u64, view: &ViewBound, budget: u64) -> Result<ViewBound, String> {
+    let count = |error: f64| {
+        let v = ViewBound { max_error_px: error as f32, ..*view };
+        shapes.iter().map(|(s, m)| triangle_count(s, m, &v)).sum::<u64>()
+    };
+    let wanted = count(view.max_error_px as f64);
+    if fixed + wanted <= budget {
+        return Ok(*view);
+    }
+    if fixed > budget {
+        return Err(format!("its meshes draw {fixed} triangles, more than the budget of {budget} triangles a frame"));
+    }
+    // Past f32::MAX pixels of error every shape is at its fewest chords.
+    let coarsest = count(f32::MAX as f64);
+    if fixed + coarsest > budget {
+        return Err(format!(
+            "it needs at least {} triangles however coarsely its {} shapes are cut, more than the budget of {budget} triangles a frame",
+            fixed + coarsest,
+            shapes.len()
+        ));
+    }
+    // Bisection in log space between a bound that does not fit and one that does.
+    let (mut lo, mut hi) = ((view.max_error_px as f64).ln(), (f32::MAX as f64).ln());
+    for _ in 0..64 {
+        let mid = 0.5 * (lo + hi);
+        if fixed + count(mid.exp()) <= budget {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    // Rounded up to three significant digits, so that the bound the message names is the one
+    // used (a larger bound never needs more triangles).
+    let digits = 10f64.powi(hi.exp().log10().floor() as i32 - 2);
+    let mut fitted = ViewBound { max_error_px: ((hi.exp() / digits).ceil() * digits) as f32, ..*view };
+    // The f32 nearest that may lie just below it.
+    while fixed + count(fitted.max_error_px as f64) > budget {
+        fitted.max_error_px *= 1.0 + f32::EPSILON;
+    }
+    let used = fixed + count(fitted.max_error_px as f64);
+    eprintln!(
+        "ashlar: warning: --max-error {} px would need {} triangles, more than the budget of {budget}; \
+         tessellating to an error bound of {} px instead ({used} triangles)",
+        number(view.max_error_px),
+        fixed + wanted,
+        number(fitted.max_error_px),
+    );
+    Ok(fitted)
+}
+
+/// A number as people write it: 0.5, 1e-9.
+fn number(x: f32) -> String {
+    if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// The mesh of an analytic shape for an object placed by `model`, tessellated for `view`;
 /// `None` for shapes that are not procedural (OBJ meshes). The label names the tessellation
 /// (objects with the same label share one mesh).
@@ -114,46 +221,24 @@ pub fn shape_mesh(
     model: &Mat4,
     view: &ViewBound,
 ) -> Result<Option<(String, MeshData)>, UserError> {
-    let tol = view.object_tolerance(model, bounding_radius(shape));
-    Ok(Some(match shape {
-        Shape::Mesh { .. } => return Ok(None),
-        Shape::Sphere => {
-            let n = sphere_segments(1.0, tol);
-            (
-                format!("sphere {n}×{}", n.div_ceil(2)),
-                crate::mesh::sphere(n, n.div_ceil(2)),
-            )
-        }
-        Shape::Plane => ("plane".into(), crate::mesh::plane()),
-        Shape::Cube => ("cube".into(), crate::mesh::cube()),
-        Shape::Disc => {
-            let n = circle_segments(1.0, tol);
+    Ok(Some(match (plan(shape, model, view), shape) {
+        (_, Shape::Mesh { .. }) => return Ok(None),
+        (Plan::Sphere(n), _) => (format!("sphere {n}×{}", n.div_ceil(2)), crate::mesh::sphere(n, n.div_ceil(2))),
+        (_, Shape::Plane) => ("plane".into(), crate::mesh::plane()),
+        (_, Shape::Cube) => ("cube".into(), crate::mesh::cube()),
+        (Plan::Disc(n), _) => {
             let mut m = MeshData::default();
             cap(&mut m, 0.0, Vec3::Y, n);
             (format!("disc {n}"), m)
         }
-        Shape::Cylinder { caps } => {
-            let n = circle_segments(1.0, tol);
-            (format!("cylinder {n} caps={caps}"), cylinder(n, *caps))
-        }
-        Shape::Cone { caps } => {
-            let n = circle_segments(1.0, tol);
-            (format!("cone {n} caps={caps}"), cone(n, *caps))
-        }
-        Shape::Torus { major, minor } => {
-            // Half the budget to each circle: a quad's deviation is at most the sum of the two sagittas.
-            let around = circle_segments((major + minor) as f64, tol * 0.5);
-            let tube = circle_segments(*minor as f64, tol * 0.5);
-            (
-                format!("torus R={major} r={minor} {around}×{tube}"),
-                torus(*major, *minor, around, tube),
-            )
+        (Plan::Cylinder(n), Shape::Cylinder { caps }) => (format!("cylinder {n} caps={caps}"), cylinder(n, *caps)),
+        (Plan::Cone(n), Shape::Cone { caps }) => (format!("cone {n} caps={caps}"), cone(n, *caps)),
+        (Plan::Torus { around, tube }, Shape::Torus { major, minor }) => {
+            (format!("torus R={major} r={minor} {around}×{tube}"), torus(*major, *minor, around, tube))
         }
         // The corners make the label unique, so that only equal polygons share a mesh.
-        Shape::Polygon { vertices } => (
-            format!("polygon of {} corners {vertices:?}", vertices.len()),
-            polygon(vertices)?,
-        ),
+        (_, Shape::Polygon { vertices }) => (format!("polygon of {} corners {vertices:?}", vertices.len()), polygon(vertices)?),
+        (plan, shape) => unreachable!("plan {plan:?} for {shape:?}"),
     }))
 }
 

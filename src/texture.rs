@@ -6,6 +6,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
+use crate::limits::{ImageUse, TextureBudget};
 use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::{commands, Buffer, Device, Image};
 
@@ -19,9 +20,26 @@ pub struct Texture {
     pub image: Image,
 }
 
-/// Decodes PNG / JPEG (or anything `image` reads) to RGBA8; `name` is for the message.
-pub fn decode(bytes: &[u8], name: &str) -> Result<image::RgbaImage, UserError> {
-    let img = image::load_from_memory(bytes).map_err(|e| UserError::Message(format!("{name}: cannot decode image: {e}")))?;
+/// Decodes PNG / JPEG (or anything `image` reads) to RGBA8; `name` is for the message. The size
+/// in the header is checked against the device's limit for `usage` and charged to `budget`
+/// before anything is decoded, and the decoder may allocate no more than that size implies.
+pub fn decode(bytes: &[u8], name: &str, budget: &mut TextureBudget, usage: ImageUse) -> Result<image::RgbaImage, UserError> {
+    // One line: some decoders' messages end in, or hold, newlines.
+    let cannot = |e: &dyn std::fmt::Display| {
+        let e = e.to_string();
+        UserError::Message(format!("{name}: cannot decode image: {}", e.trim().replace('\n', "; ")))
+    };
+    let reader = || image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format().map_err(|e| cannot(&e));
+    let (width, height) = reader()?.into_dimensions().map_err(|e| cannot(&e))?;
+    budget.charge(name, width, height, usage)?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(width);
+    limits.max_image_height = Some(height);
+    // The decoder's own buffer: at most 8 bytes a texel (16-bit RGBA), before conversion to RGBA8.
+    limits.max_alloc = Some((width as u64 * height as u64 * 8).max(1 << 20));
+    let mut reader = reader()?;
+    reader.limits(limits);
+    let img = reader.decode().map_err(|e| cannot(&e))?;
     Ok(img.to_rgba8())
 }
 

@@ -20,6 +20,7 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::frame::FrameUniforms;
+use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::offscreen::{read_pixels, record_readback, Rendered};
 use crate::raytrace::cpu::bvh::Bvh;
 use crate::raytrace::cpu::triangle::Triangle;
@@ -297,7 +298,7 @@ fn area_record(light: &crate::scene::Light) -> [[f32; 4]; 3] {
 }
 
 impl SceneData {
-    fn new(scene: &Scene) -> Result<Self, UserError> {
+    fn new(scene: &Scene, budget: &mut TextureBudget) -> Result<Self, UserError> {
         let mut texture_paths: Vec<&str> = Vec::new();
         let mut images = Vec::new();
         let mut materials = Vec::new();
@@ -315,7 +316,7 @@ impl SceneData {
                                 )));
                             }
                             let name = scene.source.describe(path);
-                            images.push(texture::decode(&scene.source.read(path)?, &name)?);
+                            images.push(texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, ImageUse::Texture)?);
                             texture_paths.push(path);
                             texture_paths.len() - 1
                         }
@@ -905,7 +906,7 @@ fn trace_with(
         ))
         .into());
     }
-    let data = SceneData::new(scene)?;
+    let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) {
         poisson_table(opts.spp.max(1), opts.seed)
@@ -1140,7 +1141,7 @@ pub fn trace_rays(
     rays: &[GpuRay],
     flags: TraceFlags,
 ) -> Result<Vec<GpuHit>> {
-    let data = SceneData::new(scene)?;
+    let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let opts = TraceOptions {
         flags,
         ..TraceOptions::default()
@@ -1256,7 +1257,7 @@ pub struct Progressive {
 
 impl Progressive {
     pub fn new(device: &Device, scene: &Scene, opts: &TraceOptions) -> Result<Self> {
-        let data = SceneData::new(scene)?;
+        let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
         let push = push_constants(scene, &data, opts, [1, 1])?;
         let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
         let gpu_scene = GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?;
