@@ -482,6 +482,7 @@ impl Scene {
     /// Every file the scene refers to (meshes, textures, height maps), each once.
     pub fn referenced_files(&self) -> Vec<&str> {
         let mut files: Vec<&str> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
         let meshes = self.objects.iter().filter_map(|o| match &o.shape {
             Shape::Mesh { path } => Some(path.as_str()),
             _ => None,
@@ -491,7 +492,7 @@ impl Scene {
         });
         let environment = self.environment.iter().flat_map(|e| e.files());
         for f in meshes.chain(maps.flatten()).chain(environment) {
-            if !files.contains(&f) {
+            if seen.insert(f) {
                 files.push(f);
             }
         }
@@ -676,9 +677,11 @@ impl Scene {
         }
 
         let mut materials: Vec<Material> = Vec::new();
+        // Names to indices: a linear search per material (and per object) made parsing quadratic.
+        let mut by_name: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         for m in &file.materials {
             let def = m.get_ref();
-            if materials.iter().any(|x| x.name == def.name) {
+            if by_name.insert(def.name.clone(), materials.len()).is_some() {
                 return Err(at(m.span().start, format!("material {:?} is defined twice", def.name)));
             }
             let constants = [def.ambient, def.diffuse, def.specular].concat();
@@ -799,15 +802,13 @@ impl Scene {
                 return Err(at(start, format!("`{k}` does not apply to this shape")));
             }
             let material = match &def.material {
-                Some(name) => materials
-                    .iter()
-                    .position(|m| &m.name == name)
-                    .ok_or_else(|| at(start, format!("unknown material {name:?}")))?,
+                Some(name) => *by_name.get(name).ok_or_else(|| at(start, format!("unknown material {name:?}")))?,
                 None => {
                     // An object without a material gets a plain grey one, made only if needed.
-                    if let Some(i) = materials.iter().position(|m| m.name == "(default)") {
+                    if let Some(&i) = by_name.get("(default)") {
                         i
                     } else {
+                        by_name.insert("(default)".into(), materials.len());
                         materials.push(Material {
                             name: "(default)".into(),
                             ka: default_ka().into(),
