@@ -80,7 +80,7 @@ pub struct RasterFlags {
     pub shading: Option<crate::shading::ShadingModel>,
     /// Tessellate procedural shapes so that no point is further than this from the true surface
     /// on screen, in pixels.
-    #[arg(long, default_value_t = crate::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true, value_parser = f32_arg)]
     pub max_error: f32,
     /// The z-buffer's format.
     #[arg(long, value_enum, default_value = "d32f")]
@@ -93,7 +93,7 @@ pub struct RasterFlags {
     #[arg(long, default_value_t = 1)]
     pub msaa: u32,
     /// Displacement mapping: the length, in pixels, that tessellated edges aim for.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = 8.0, value_parser = f32_arg)]
     pub tess_edge_px: f32,
     /// Inspect the z-buffer or the normals instead of the shaded picture.
     #[arg(long, value_enum, default_value = "shaded")]
@@ -103,13 +103,13 @@ pub struct RasterFlags {
     #[arg(long, value_enum)]
     pub tonemap: Option<crate::hdr::Tonemap>,
     /// Exposure in stops (the HDR image is scaled by 2^stops before the tone curve).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = f32_arg)]
     pub exposure: Option<f32>,
     /// Bloom strength (0 = off): light above --bloom-threshold glows.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = f32_arg)]
     pub bloom: Option<f32>,
     /// The luminance above which the bloom takes light.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = f32_arg)]
     pub bloom_threshold: f32,
 }
 
@@ -130,8 +130,23 @@ pub struct TraceArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u32,
     /// Ray tracing, adaptive: stop once the variance of a pixel's mean luminance is at most this.
-    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true, value_parser = f32_arg)]
     pub threshold: f32,
+}
+
+/// A 32-bit float option, read as written: a number that an f32 cannot hold is refused as
+/// such, where a plain f32 parse would turn 1e-300 into 0 and 1e39 into infinity, and the
+/// option's own check would then report those instead.
+pub fn f32_arg(text: &str) -> Result<f32, String> {
+    let x: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
+    let y = x as f32;
+    if x.is_finite() && y.is_infinite() {
+        return Err(format!("{text} is too large for a 32-bit float (at most {:e})", f32::MAX));
+    }
+    if x != 0.0 && y == 0.0 {
+        return Err(format!("{text} is too small for a 32-bit float: it would be 0 (the smallest positive one is {:e})", f32::from_bits(1)));
+    }
+    Ok(y)
 }
 
 /// `--method`.

@@ -14,6 +14,8 @@ use crate::error::UserError;
 use crate::limits::FileKind;
 use crate::transform::Rotation;
 
+mod range;
+
 /// The most lights one frame carries (the size of the light array in `shaders/include/frame.glsl`).
 pub const MAX_LIGHTS: usize = 8;
 /// The deepest ray tree the ray tracer walks (`MAX_DEPTH` in `shaders/raytrace/trace.comp`).
@@ -548,6 +550,12 @@ impl Scene {
             Some(span) => at(span.start, e.message().trim().replace('\n', "; ")),
             None => UserError::Message(format!("{origin}: {}", e.message())),
         })?;
+        if let Some(bad) = range::first_out_of_range(text) {
+            return Err(at(bad.span.start, format!(
+                "`{}` = {:e} is out of range: scene numbers are 32-bit floats, at most ±{:e}",
+                bad.key, bad.value, f32::MAX
+            )));
+        }
 
         let c = &file.camera;
         let camera = Camera {
@@ -573,6 +581,10 @@ impl Scene {
             return Err(cam_err("far must be finite and beyond near"));
         }
         let view_dir = camera.look - camera.eye;
+        // A zero `up` normalises to NaN, which no comparison catches.
+        if !(camera.up.length() > 1e-9) {
+            return Err(cam_err("up must not be zero"));
+        }
         if view_dir.length() < 1e-9 || view_dir.normalize().cross(camera.up.normalize()).length() < 1e-6 {
             return Err(cam_err("eye and look must differ, and up must not be parallel to look − eye"));
         }
@@ -673,7 +685,11 @@ impl Scene {
             if !area && (def.shape.is_some() || def.size.is_some() || def.radius.is_some() || def.normal.is_some()) {
                 return Err(at(start, "`shape`, `size`, `radius` and `normal` apply to area lights only".into()));
             }
-            lights.push(Light { ty, radiance: colour * def.intensity });
+            let radiance = colour * def.intensity;
+            if !radiance.is_finite() {
+                return Err(at(start, format!("color × intensity overflows 32-bit floats (intensity {:e})", def.intensity)));
+            }
+            lights.push(Light { ty, radiance });
         }
 
         let mut materials: Vec<Material> = Vec::new();
