@@ -66,6 +66,40 @@ impl MeshData {
         !self.indices.is_empty() && mikktspace::generate_tangents(&mut Faces(self))
     }
 
+    /// Gives every corner whose normal is zero or not finite (an OBJ's `vn 0 0 0`) its face's
+    /// normal, in a vertex of its own where the bad vertex is shared, so that the rasterizer and
+    /// the ray tracer, which both draw from this data, shade it alike. Returns the corners fixed.
+    pub fn repair_normals(&mut self) -> usize {
+        // `repaired[i]`: vertex i had a bad normal and now holds the face normal of the first
+        // triangle that uses it; later triangles that use it get a copy with their own.
+        let mut repaired = vec![false; self.vertices.len()];
+        let needs = |v: &Vertex, repaired: bool| repaired || Vec3::from(v.normal).try_normalize().is_none();
+        let mut fixed = 0;
+        for t in 0..self.indices.len() / 3 {
+            let corners = [self.indices[3 * t], self.indices[3 * t + 1], self.indices[3 * t + 2]].map(|i| i as usize);
+            if !corners.iter().any(|&i| needs(&self.vertices[i], repaired[i])) {
+                continue;
+            }
+            let p = |i: usize| Vec3::from(self.vertices[i].position);
+            let face = (p(corners[1]) - p(corners[0])).cross(p(corners[2]) - p(corners[0])).normalize_or_zero();
+            for (k, &i) in corners.iter().enumerate() {
+                if !needs(&self.vertices[i], repaired[i]) {
+                    continue;
+                }
+                let vertex = Vertex { normal: face.into(), ..self.vertices[i] };
+                if repaired[i] {
+                    self.vertices.push(vertex);
+                    self.indices[3 * t + k] = self.vertices.len() as u32 - 1;
+                } else {
+                    self.vertices[i] = vertex;
+                    repaired[i] = true;
+                }
+                fixed += 1;
+            }
+        }
+        fixed
+    }
+
     /// Area-weighted vertex normals: each face adds its unnormalised cross product (whose length
     /// is twice its area) to its three vertices.
     pub fn generate_normals(&mut self) {
@@ -81,6 +115,64 @@ impl MeshData {
             v.normal = n.normalize_or_zero().into();
         }
     }
+}
+
+/// Refuses, with its line, what tobj would take wrongly: a face (`f`) of fewer than three
+/// corners (tobj makes a triangle of it), and a face index of 0 or past the elements it names
+/// (tobj's arithmetic on a huge index overflows). Blanks out polylines (`l`), which tobj would
+/// triangulate too but are not surfaces.
+fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
+    let keyword = |line: &[u8]| {
+        let start = line.iter().position(|b| !b.is_ascii_whitespace())?;
+        let end = line[start..].iter().position(|b| b.is_ascii_whitespace()).map_or(line.len(), |e| start + e);
+        Some((start, end))
+    };
+    // v, vt, vn in the whole file (an index may name a later element) and so far (a negative
+    // index counts back from the elements before it).
+    let mut total = [0i64; 3];
+    for line in text.split(|&b| b == b'\n') {
+        if let Some((s, e)) = keyword(line) {
+            if let Some(k) = [&b"v"[..], b"vt", b"vn"].iter().position(|w| *w == &line[s..e]) {
+                total[k] += 1;
+            }
+        }
+    }
+    let mut so_far = [0i64; 3];
+    for (number, line) in text.split_mut(|&b| b == b'\n').enumerate() {
+        let Some((s, e)) = keyword(line) else { continue };
+        let at = |msg: String| UserError::Message(format!("{name}:{}: {msg}", number + 1));
+        match &line[s..e] {
+            b"v" => so_far[0] += 1,
+            b"vt" => so_far[1] += 1,
+            b"vn" => so_far[2] += 1,
+            b"l" => line[s] = b'#',
+            b"f" => {
+                let corners: Vec<&[u8]> = line[e..].split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty()).collect();
+                if corners.len() < 3 {
+                    return Err(at(format!("a face needs at least 3 corners, this one has {}", corners.len())));
+                }
+                for corner in corners {
+                    for (k, index) in corner.split(|&b| b == b'/').enumerate().take(3) {
+                        // What does not parse is left to tobj, which refuses it.
+                        let Some(i) = std::str::from_utf8(index).ok().and_then(|t| t.parse::<i64>().ok()) else { continue };
+                        let kind = ["vertex", "texture coordinate", "normal"][k];
+                        let plural = ["vertices", "texture coordinates", "normals"][k];
+                        if i == 0 {
+                            return Err(at(format!("face {kind} index 0 (OBJ indices start at 1)")));
+                        }
+                        if i > total[k] {
+                            return Err(at(format!("face {kind} index {i} is out of range: the file has {} {plural}", total[k])));
+                        }
+                        if -i > so_far[k] {
+                            return Err(at(format!("face {kind} index {i} is out of range: {} {plural} come before it", so_far[k])));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// An OBJ's faces grouped by their MTL material (`None`: faces without one), and the MTL
@@ -120,7 +212,8 @@ fn beside(obj_rel: &str, rel: &str) -> String {
 /// malformed one is an error naming it); without, they are ignored.
 pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjFile, UserError> {
     let name = source.describe(rel);
-    let bytes = source.read(rel, FileKind::Mesh)?;
+    let mut bytes = source.read(rel, FileKind::Mesh)?;
+    check_elements(&mut bytes, &name)?;
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let mtl_error = std::cell::RefCell::new(None);
     let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &options, |p| {
@@ -155,7 +248,8 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
             let p = &m.positions[3 * i..3 * i + 3];
             let n = m.normals.get(3 * i..3 * i + 3).unwrap_or(&[0.0; 3]);
             let uv = m.texcoords.get(2 * i..2 * i + 2).unwrap_or(&[0.0; 2]);
-            if p.iter().chain(n).chain(uv).any(|x| !x.is_finite()) {
+            // A non-finite normal is repaired below, like a zero one.
+            if p.iter().chain(uv).any(|x| !x.is_finite()) {
                 return Err(UserError::Message(format!("{name}: model {:?} has a non-finite coordinate", model.name)));
             }
             // OBJ's v runs up, Vulkan's image rows run down.
@@ -173,6 +267,11 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
         }
         if m.normals.is_empty() {
             part.generate_normals();
+        }
+        // Also where generated normals cancel out (two faces back to back).
+        let fixed = part.repair_normals();
+        if fixed > 0 {
+            crate::verbose!("{name}: model {:?}: {fixed} corners have a zero or non-finite normal; they use their face's normal", model.name);
         }
         let material = m.material_id.filter(|&id| id < materials.len());
         // Faces that share a material become one part (one draw).
