@@ -175,6 +175,22 @@ fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
     Ok(())
 }
 
+/// Refuses, with its line, a colour (`Ka`, `Kd`, `Ks`, `Ke`) of fewer than three numbers, on
+/// which tobj 4.0 panics.
+fn check_mtl(text: &[u8], name: &str) -> Result<(), String> {
+    for (number, line) in text.split(|&b| b == b'\n').enumerate() {
+        let line = String::from_utf8_lossy(line);
+        let mut words = line.split_whitespace();
+        if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
+            let n = words.count();
+            if n < 3 {
+                return Err(format!("{name}:{}: {key} needs three numbers (r g b), got {n}", number + 1));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// An OBJ's faces grouped by their MTL material (`None`: faces without one), and the MTL
 /// materials, with texture paths made relative to the scene like the OBJ's own.
 pub struct ObjFile {
@@ -222,6 +238,7 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
         }
         let mtl_rel = beside(rel, &p.to_string_lossy());
         let read = source.read(&mtl_rel, FileKind::Material).map_err(|e| e.to_string()).and_then(|b| {
+            check_mtl(&b, &source.describe(&mtl_rel))?;
             tobj::load_mtl_buf(&mut std::io::Cursor::new(b))
                 .map_err(|e| format!("{}: invalid MTL: {e}", source.describe(&mtl_rel)))
         });

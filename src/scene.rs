@@ -546,6 +546,8 @@ impl Scene {
             UserError::Message(format!("{origin}:{line}:{col}: {msg}"))
         };
         let file: File = toml::from_str(text).map_err(|e| match e.span() {
+            // toml leaves the message empty where a value is missing (`key =` at the end).
+            Some(span) if e.message().trim().is_empty() => at(span.start, "invalid TOML: a value is missing here".into()),
             // One line: toml's messages can span several.
             Some(span) => at(span.start, e.message().trim().replace('\n', "; ")),
             None => UserError::Message(format!("{origin}: {}", e.message())),
