@@ -5,6 +5,8 @@
 //! in exit 1 with one line naming the file, or succeed; none may hang or panic.
 
 mod common;
+#[path = "fuzz_support/mod.rs"]
+mod fuzz_support;
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -164,24 +166,13 @@ fn a_cube_face_larger_than_the_device_allows_is_refused_from_its_header() {
     let mut face = png(max + 1, 1);
     face[16..20].copy_from_slice(&(max + 1).to_be_bytes());
     face[20..24].copy_from_slice(&(max + 1).to_be_bytes());
-    let crc = crc32(&face[12..29]);
+    let crc = fuzz_support::crc32(&face[12..29]);
     face[29..33].copy_from_slice(&crc.to_be_bytes());
     write(&dir, "face.png", &face);
     let faces = ["\"face.png\""; 6].join(", ");
     let s = write(&dir, "env.toml", format!("{CAMERA}[render]\nsky = true\nenvironment = [{faces}]\n"));
     let side = format!("{0}×{0}", max + 1);
     assert_refused(&render(&s, &[], &dir.join("x.png")), &["face.png", &side, &format!("maxImageDimensionCube of {max}")]);
-}
-
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &b in bytes {
-        crc ^= b as u32;
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
-        }
-    }
-    !crc
 }
 
 #[test]
