@@ -196,7 +196,7 @@ fn main() {
     writeln!(out, "peak RSS (VmHWM) {} MiB", fuzz_support::peak_rss_kib() / 1024).unwrap();
     if args.reasons {
         let mut v: Vec<_> = reasons.into_iter().collect();
-        v.sort_by(|a, b| b.1.cmp(&a.1));
+        v.sort_by_key(|(_, n)| std::cmp::Reverse(*n));
         for (r, n) in v.iter().take(40) {
             writeln!(out, "{n:>8}  {r}").unwrap();
         }

@@ -97,7 +97,8 @@ pub struct GpuScene {
 /// The meshes an object draws, each with its label (objects with equal labels share the mesh)
 /// and its material: a procedural shape tessellated for `view` (src/tessellate.rs), an OBJ, or,
 /// for a mesh object without `material`, one part per MTL material of its OBJ (the MTL
-/// materials are appended to `materials`, once per file).
+/// materials are appended to `materials`, once per file). `objs`: the scene's OBJ files, loaded.
+#[allow(clippy::too_many_arguments)]
 fn object_meshes(
     scene: &Scene,
     index: usize,
@@ -189,11 +190,11 @@ impl SceneData {
                 shapes.push((&object.shape, model));
                 continue;
             };
-            let key = (path.as_str(), object.use_mtl);
-            if !objs.contains_key(&key) {
-                objs.insert(key, mesh::load_obj_parts(&scene.source, path, object.use_mtl)?);
-            }
-            mesh_triangles += objs[&key].parts.iter().map(|(_, p)| p.triangle_count() as u64).sum::<u64>();
+            let file = match objs.entry((path.as_str(), object.use_mtl)) {
+                std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+                std::collections::hash_map::Entry::Vacant(e) => e.insert(mesh::load_obj_parts(&scene.source, path, object.use_mtl)?),
+            };
+            mesh_triangles += file.parts.iter().map(|(_, p)| p.triangle_count() as u64).sum::<u64>();
         }
         // The whole frame's triangles are counted before any shape is tessellated.
         let view = &tessellate::fit_budget(&shapes, mesh_triangles, view, budget.triangles)

@@ -91,9 +91,11 @@ pub fn read_file(path: &Path, kind: FileKind) -> Result<Vec<u8>, UserError> {
     if !meta.is_file() {
         return Err(UserError::file(path, format!("cannot read {}: {}, not a regular file", kind.noun(), file_type_name(meta.file_type()))));
     }
-    let too_big = |size: String| UserError::file(path, format!("the {} file is {size}, more than the limit of {}", kind.noun(), bytes(limit)));
+    let too_big = |size: String| {
+        UserError::file(path, format!("the {} file is {size}, more than the limit of {} ({limit} bytes)", kind.noun(), bytes(limit)))
+    };
     if meta.len() > limit {
-        return Err(too_big(bytes(meta.len())));
+        return Err(too_big(format!("{} ({} bytes)", bytes(meta.len()), meta.len())));
     }
     let file = std::fs::File::open(path).map_err(|e| UserError::file(path, format!("cannot read {}: {e}", kind.noun())))?;
     let mut data = Vec::with_capacity(meta.len() as usize);
@@ -101,7 +103,7 @@ pub fn read_file(path: &Path, kind: FileKind) -> Result<Vec<u8>, UserError> {
         .read_to_end(&mut data)
         .map_err(|e| UserError::file(path, format!("cannot read {}: {e}", kind.noun())))?;
     if data.len() as u64 > limit {
-        return Err(too_big("larger than it said".into()));
+        return Err(too_big(format!("over {limit} bytes when read (it grew, or its size was not known)")));
     }
     Ok(data)
 }

@@ -188,7 +188,7 @@ pub fn fit_budget(shapes: &[(&Shape, Mat4)], fixed: u64, view: &ViewBound, budge
     // Rounded up to three significant digits, so that the bound the message names is the one
     // used (a larger bound never needs more triangles).
     let digits = 10f64.powi(hi.exp().log10().floor() as i32 - 2);
-    let mut fitted = ViewBound { max_error_px: ((hi.exp() / digits).ceil() * digits) as f32, ..*view };
+    let mut fitted = ViewBound { max_error_px: ((hi.exp() / digits).ceil() * digits).min(f32::MAX as f64) as f32, ..*view };
     // The f32 nearest that may lie just below it.
     while fixed + count(fitted.max_error_px as f64) > budget {
         fitted.max_error_px *= 1.0 + f32::EPSILON;

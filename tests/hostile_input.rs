@@ -132,10 +132,10 @@ fn a_file_over_its_limit_is_refused_naming_the_limit() {
     let scene = dir.join("huge.toml");
     // Sparse: one byte past the limit costs no disk.
     std::fs::File::create(&scene).unwrap().set_len(ashlar::limits::MAX_SCENE_BYTES + 1).unwrap();
-    assert_refused(&render(&scene.display().to_string(), &[], &dir.join("x.png")), &["huge.toml", "more than the limit of 16.0 MiB"]);
+    assert_refused(&render(&scene.display().to_string(), &[], &dir.join("x.png")), &["huge.toml", "(16777217 bytes), more than the limit of 16.0 MiB (16777216 bytes)"]);
     std::fs::File::create(dir.join("huge.obj")).unwrap().set_len(ashlar::limits::MAX_MESH_BYTES + 1).unwrap();
     let s = write(&dir, "mesh.toml", format!("{CAMERA}[[object]]\nshape = \"mesh\"\npath = \"huge.obj\"\n"));
-    assert_refused(&render(&s, &[], &dir.join("x.png")), &["huge.obj", "the mesh file is 256.0 MiB, more than the limit of 256.0 MiB"]);
+    assert_refused(&render(&s, &[], &dir.join("x.png")), &["huge.obj", "the mesh file is 256.0 MiB (268435457 bytes), more than the limit of 256.0 MiB (268435456 bytes)"]);
 }
 
 /// A PNG of `w`×`h` grey texels (RGB, 8 bits), zlib-compressed by the `image` encoder.

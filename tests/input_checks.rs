@@ -91,7 +91,7 @@ fn what_is_not_a_regular_file_or_is_too_big_is_refused_before_it_is_read() {
     let f = std::fs::File::create(&big).unwrap();
     f.set_len(MAX_SCENE_BYTES + 1).unwrap(); // sparse: nothing is written
     let e = read_file(&big, FileKind::Scene).unwrap_err().to_string();
-    assert!(e.contains("big.toml") && e.contains("16.0 MiB, more than the limit of 16.0 MiB"), "{e}");
+    assert!(e.ends_with("big.toml: the scene file is 16.0 MiB (16777217 bytes), more than the limit of 16.0 MiB (16777216 bytes)"), "{e}");
     f.set_len(MAX_SCENE_BYTES).unwrap();
     assert_eq!(read_file(&big, FileKind::Scene).unwrap().len() as u64, MAX_SCENE_BYTES);
 }

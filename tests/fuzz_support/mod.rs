@@ -731,7 +731,7 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
 /// positions, and unit-length-able normals (a zero one was replaced by the face normal) except
 /// on triangles of no area.
 fn check_mesh(mesh: &ashlar::mesh::MeshData) -> Result<(), String> {
-    if mesh.indices.len() % 3 != 0 {
+    if !mesh.indices.len().is_multiple_of(3) {
         return Err(format!("{} indices is not whole triangles", mesh.indices.len()));
     }
     if let Some(i) = mesh.indices.iter().find(|&&i| i as usize >= mesh.vertices.len()) {
