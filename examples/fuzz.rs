@@ -1,6 +1,7 @@
 //! The long fuzzing run, on demand (the suite's tests/fuzz.rs runs a short one):
 //!
 //!     nice cargo run --release --example fuzz -- --cases 1000000 [--target all|scene|obj|image] [--seed N] [--reasons]
+//!     cargo run --example fuzz -- --replay target/fuzz-failures/scene-170574
 //!
 //! Generates cases with the strategies of tests/fuzz_support, runs each in-process, and reports
 //! cases run, accepted and refused, panics, rule breaks (a refusal that is not a one-line message
@@ -93,7 +94,32 @@ fn save(case: &Case, target: &str, index: u64, why: &str) {
     eprintln!("saved to {}", dir.display());
 }
 
+/// `--replay DIR`: runs a case saved under target/fuzz-failures/ again and prints what it did.
+fn replay(dir: &std::path::Path) -> ! {
+    let read = |f: &str| std::fs::read(dir.join(f)).unwrap_or_default();
+    let case = if dir.join("scene.toml").exists() {
+        let max_error = String::from_utf8(read("max_error.txt")).unwrap().trim().parse().unwrap();
+        Case::Scene { toml: String::from_utf8(read("scene.toml")).unwrap(), obj: read("m.obj"), mtl: read("m.mtl"), png: read("t.png"), max_error }
+    } else if dir.join("m.obj").exists() {
+        Case::Obj { obj: read("m.obj"), mtl: read("m.mtl") }
+    } else {
+        let usage = match String::from_utf8(read("usage.txt")).unwrap().trim() {
+            "CubeFace" => ashlar::limits::ImageUse::CubeFace,
+            "Equirect" => ashlar::limits::ImageUse::Equirect,
+            _ => ashlar::limits::ImageUse::Texture,
+        };
+        Case::Image { bytes: read("image.bin"), usage }
+    };
+    let scratch = fuzz_support::scratch("replay");
+    let result = std::panic::catch_unwind(|| run_case(&case, &scratch));
+    println!("{result:?}");
+    std::process::exit(if matches!(result, Ok(Ok(_))) { 0 } else { 1 });
+}
+
 fn main() {
+    if let Some(dir) = std::env::args().skip_while(|a| a != "--replay").nth(1) {
+        replay(std::path::Path::new(&dir));
+    }
     let args = args();
     let dir = fuzz_support::scratch("long");
     let dir_name = dir.display().to_string();

@@ -228,7 +228,7 @@ impl SceneData {
                 let (label, mesh) = &mut cpu_meshes[d.mesh];
                 if mesh.vertices.iter().all(|v| v.tangent == [0.0; 4]) && !mesh.generate_tangents() {
                     return Err(UserError::Message(format!(
-                        "{label}: cannot generate tangents for material {:?}'s normal map (no faces or no texture coordinates)",
+                        "{label}: cannot generate tangents for material {:?}'s normal map (no faces of three distinct corners, or no texture coordinates)",
                         materials[d.material].name
                     )));
                 }

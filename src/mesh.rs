@@ -39,7 +39,7 @@ impl MeshData {
     /// (along increasing v) relative to N × T. The algorithm works per face corner; a vertex
     /// shared by several faces takes the last corner's tangent, which MikkTSpace makes equal for
     /// corners that share position, normal and UV (vertices on UV seams are already split).
-    /// False if the mesh has no faces or no usable UVs.
+    /// False if the mesh has no faces of three distinct corners, or no usable UVs.
     pub fn generate_tangents(&mut self) -> bool {
         struct Faces<'a>(&'a mut MeshData);
         impl mikktspace::Geometry for Faces<'_> {
@@ -63,7 +63,11 @@ impl MeshData {
                 self.0.vertices[i].tangent = tangent;
             }
         }
-        !self.indices.is_empty() && mikktspace::generate_tangents(&mut Faces(self))
+        // mikktspace 0.3 drops triangles with two equal corners and then underflows (a panic,
+        // or indices far out of range in release builds) when none is left.
+        let p = |i: u32| self.vertices[i as usize].position;
+        let has_area = |t: &[u32]| p(t[0]) != p(t[1]) && p(t[0]) != p(t[2]) && p(t[1]) != p(t[2]);
+        self.indices.chunks_exact(3).any(has_area) && mikktspace::generate_tangents(&mut Faces(self))
     }
 
     /// Gives every corner whose normal is zero or not finite (an OBJ's `vn 0 0 0`) its face's

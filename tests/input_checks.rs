@@ -327,3 +327,14 @@ fn a_zero_or_non_finite_normal_becomes_the_face_normal() {
     // Given normals stay as given.
     assert_eq!(Vec3::from(mesh.vertices[mesh.indices[1] as usize].normal), Vec3::Z);
 }
+
+#[test]
+fn tangents_of_a_mesh_whose_faces_all_repeat_a_corner_are_refused_not_a_crash() {
+    // Found by the fuzzer: mikktspace 0.3 underflows when every triangle is degenerate.
+    let mesh = load_obj("degenerate", &[("m.obj", &format!("{QUAD}vt 0 0\nvt 1 1\nf 1/1 1/1 2/2\nf 3/2 4/1 3/2\n"))]).unwrap();
+    let mut mesh = mesh.merged();
+    assert!(!mesh.generate_tangents());
+    // One triangle with three distinct corners is enough.
+    let mut mesh = load_obj("one-good", &[("m.obj", &format!("{QUAD}vt 0 0\nvt 1 0\nvt 1 1\nf 1/1 1/1 2/2\nf 1/1 2/2 3/3\n"))]).unwrap().merged();
+    assert!(mesh.generate_tangents());
+}
