@@ -126,39 +126,36 @@ impl MeshData {
 /// (tobj's arithmetic on a huge index overflows). Blanks out polylines (`l`), which tobj would
 /// triangulate too but are not surfaces.
 fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
-    let keyword = |line: &[u8]| {
-        let start = line.iter().position(|b| !b.is_ascii_whitespace())?;
-        let end = line[start..].iter().position(|b| b.is_ascii_whitespace()).map_or(line.len(), |e| start + e);
-        Some((start, end))
-    };
+    // Lines and words as tobj splits them (a line that is not UTF-8 makes tobj refuse the file).
+    let first_word = |line: &[u8]| std::str::from_utf8(line).ok().and_then(|l| l.split_whitespace().next().map(str::to_owned));
     // v, vt, vn in the whole file (an index may name a later element) and so far (a negative
     // index counts back from the elements before it).
     let mut total = [0i64; 3];
     for line in text.split(|&b| b == b'\n') {
-        if let Some((s, e)) = keyword(line) {
-            if let Some(k) = [&b"v"[..], b"vt", b"vn"].iter().position(|w| *w == &line[s..e]) {
-                total[k] += 1;
-            }
+        if let Some(k) = first_word(line).and_then(|w| ["v", "vt", "vn"].iter().position(|e| *e == w)) {
+            total[k] += 1;
         }
     }
     let mut so_far = [0i64; 3];
     for (number, line) in text.split_mut(|&b| b == b'\n').enumerate() {
-        let Some((s, e)) = keyword(line) else { continue };
         let at = |msg: String| UserError::Message(format!("{name}:{}: {msg}", number + 1));
-        match &line[s..e] {
-            b"v" => so_far[0] += 1,
-            b"vt" => so_far[1] += 1,
-            b"vn" => so_far[2] += 1,
-            b"l" => line[s] = b'#',
-            b"f" => {
-                let corners: Vec<&[u8]> = line[e..].split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty()).collect();
+        match first_word(line).as_deref() {
+            Some("v") => so_far[0] += 1,
+            Some("vt") => so_far[1] += 1,
+            Some("vn") => so_far[2] += 1,
+            Some("l") => {
+                let start = line.iter().position(|&b| b == b'l').expect("the keyword");
+                line[start] = b'#';
+            }
+            Some("f") => {
+                let corners: Vec<&str> = std::str::from_utf8(line).expect("checked above").split_whitespace().skip(1).collect();
                 if corners.len() < 3 {
                     return Err(at(format!("a face needs at least 3 corners, this one has {}", corners.len())));
                 }
                 for corner in corners {
-                    for (k, index) in corner.split(|&b| b == b'/').enumerate().take(3) {
+                    for (k, index) in corner.split('/').enumerate().take(3) {
                         // What does not parse is left to tobj, which refuses it.
-                        let Some(i) = std::str::from_utf8(index).ok().and_then(|t| t.parse::<i64>().ok()) else { continue };
+                        let Ok(i) = index.parse::<i64>() else { continue };
                         let kind = ["vertex", "texture coordinate", "normal"][k];
                         let plural = ["vertices", "texture coordinates", "normals"][k];
                         if i == 0 {
@@ -167,7 +164,7 @@ fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
                         if i > total[k] {
                             return Err(at(format!("face {kind} index {i} is out of range: the file has {} {plural}", total[k])));
                         }
-                        if -i > so_far[k] {
+                        if i < 0 && i.unsigned_abs() > so_far[k] as u64 {
                             return Err(at(format!("face {kind} index {i} is out of range: {} {plural} come before it", so_far[k])));
                         }
                     }

@@ -294,6 +294,7 @@ fn face_indices_out_of_range_are_refused_with_their_line() {
         ("f 1 2 0", "face vertex index 0 (OBJ indices start at 1)"),
         ("f 1 2 5", "face vertex index 5 is out of range: the file has 4 vertices"),
         ("f 1 2 -5", "face vertex index -5 is out of range: 4 vertices come before it"),
+        ("f 1 2 -9223372036854775808", "face vertex index -9223372036854775808 is out of range: 4 vertices come before it"),
         ("f 1/1 2/1 3/9223372036854775807", "face texture coordinate index 9223372036854775807 is out of range: the file has 1 texture coordinates"),
         ("f 1//1 2//1 3//4611686018427387904", "face normal index 4611686018427387904 is out of range: the file has 1 normals"),
     ] {

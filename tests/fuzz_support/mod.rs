@@ -424,7 +424,7 @@ fn obj_number() -> BoxedStrategy<String> {
 }
 
 fn obj_index() -> BoxedStrategy<String> {
-    let i = prop_oneof![300 => 1..5i64, 8 => -3..0i64, 3 => 5..12i64, 1 => Just(0i64), 1 => Just(i64::MAX), 1 => Just(1 << 32)];
+    let i = prop_oneof![300 => 1..5i64, 8 => -3..0i64, 3 => 5..12i64, 1 => Just(0i64), 1 => Just(i64::MAX), 1 => Just(i64::MIN), 1 => Just(1 << 32)];
     let small = prop_oneof![300 => 1..3i64, 1 => Just(0i64), 1 => 3..6i64, 1 => Just(i64::MAX)];
     let slot = prop_oneof![2 => Just(None), 3 => small.prop_map(Some)];
     (i, slot.clone(), slot)
@@ -448,7 +448,8 @@ fn obj_line() -> BoxedStrategy<String> {
         1 => prop::collection::vec(obj_index(), 0..8).prop_map(|c| format!("f {}", c.join(" "))),
         1 => prop::collection::vec(obj_index(), 0..5).prop_map(|c| format!("l {}", c.join(" "))),
         1 => prop::sample::select(vec!["o a", "g b", "s 1", "s off", "usemtl a", "usemtl b", "usemtl zz", "mtllib m.mtl",
-            "mtllib missing.mtl", "mtllib /dev/zero", "# comment", "", "   ", "vp 0.5", "p 1", "\u{feff}v 0 0 0", "f\t1\t2\t3", "f 1 2 3 \\"])
+            "mtllib missing.mtl", "mtllib /dev/zero", "# comment", "", "   ", "vp 0.5", "p 1", "\u{feff}v 0 0 0", "f\t1\t2\t3", "f 1 2 3 \\",
+            "f\u{3000}1 2", "l\u{3000}1 2 3", "f 1 2 3\r", " \u{a0}f 1 2"])
             .prop_map(str::to_string),
         1 => ".{0,20}",
     ]
