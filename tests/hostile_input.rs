@@ -106,6 +106,17 @@ fn user_errors_outside_scenes_still_exit_1() {
     assert_refused(&ashlar_within(&["--device", "no-such-gpu", "render", "-o", &out], MINUTE), &["--device \"no-such-gpu\" matches no device"]);
 }
 
+#[test]
+fn no_vulkan_driver_is_the_systems_to_fix_exit_1() {
+    common::quiet_loader();
+    let o = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(["render", "-o", &scratch_dir("no-driver").join("x.png").display().to_string()])
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    assert_refused(&o, &["no Vulkan driver found", "ERROR_INCOMPATIBLE_DRIVER"]);
+}
+
 // ---- 6. Unbounded input ----
 
 #[test]

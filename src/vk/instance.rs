@@ -142,7 +142,19 @@ impl Instance {
                 info = info.push_next(&mut chained_messenger);
             }
         }
-        let raw = unsafe { entry.create_instance(&info, None) }.check("vkCreateInstance")?;
+        // No driver, or none with the window system's extensions, is the system's to fix (exit 1).
+        let raw = match unsafe { entry.create_instance(&info, None) } {
+            Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => {
+                return Err(UserError::Message(
+                    "no Vulkan driver found (vkCreateInstance: ERROR_INCOMPATIBLE_DRIVER); install mesa-vulkan-drivers for lavapipe, or a GPU driver".into(),
+                )
+                .into())
+            }
+            Err(vk::Result::ERROR_EXTENSION_NOT_PRESENT) if !surface_extensions.is_empty() => {
+                return Err(UserError::Message("the Vulkan driver lacks the window system's surface extensions: `ashlar render` needs none".into()).into())
+            }
+            r => r.check("vkCreateInstance")?,
+        };
 
         let debug_utils = has_debug_utils.then(|| ash::ext::debug_utils::Instance::new(&entry, &raw));
         let messenger = match (&debug_utils, validation) {
