@@ -80,7 +80,7 @@ pub struct RasterFlags {
     pub shading: Option<crate::shading::ShadingModel>,
     /// Tessellate procedural shapes so that no point is further than this from the true surface
     /// on screen, in pixels.
-    #[arg(long, default_value_t = crate::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true, value_parser = f32_arg)]
     pub max_error: f32,
     /// The z-buffer's format.
     #[arg(long, value_enum, default_value = "d32f")]
@@ -93,7 +93,7 @@ pub struct RasterFlags {
     #[arg(long, default_value_t = 1)]
     pub msaa: u32,
     /// Displacement mapping: the length, in pixels, that tessellated edges aim for.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = 8.0, value_parser = f32_arg)]
     pub tess_edge_px: f32,
     /// Inspect the z-buffer or the normals instead of the shaded picture.
     #[arg(long, value_enum, default_value = "shaded")]
@@ -103,13 +103,13 @@ pub struct RasterFlags {
     #[arg(long, value_enum)]
     pub tonemap: Option<crate::hdr::Tonemap>,
     /// Exposure in stops (the HDR image is scaled by 2^stops before the tone curve).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = f32_arg)]
     pub exposure: Option<f32>,
     /// Bloom strength (0 = off): light above --bloom-threshold glows.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_negative_numbers = true, value_parser = f32_arg)]
     pub bloom: Option<f32>,
     /// The luminance above which the bloom takes light.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = f32_arg)]
     pub bloom_threshold: f32,
 }
 
@@ -130,8 +130,23 @@ pub struct TraceArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u32,
     /// Ray tracing, adaptive: stop once the variance of a pixel's mean luminance is at most this.
-    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true, value_parser = f32_arg)]
     pub threshold: f32,
+}
+
+/// A 32-bit float option, read as written: a number that an f32 cannot hold is refused as
+/// such, where a plain f32 parse would turn 1e-300 into 0 and 1e39 into infinity, and the
+/// option's own check would then report those instead.
+pub fn f32_arg(text: &str) -> Result<f32, String> {
+    let x: f64 = text.trim().parse().map_err(|_| format!("{text:?} is not a number"))?;
+    let y = x as f32;
+    if x.is_finite() && y.is_infinite() {
+        return Err(format!("{text} is too large for a 32-bit float (at most {:e})", f32::MAX));
+    }
+    if x != 0.0 && y == 0.0 {
+        return Err(format!("{text} is too small for a 32-bit float: it would be 0 (the smallest positive one is {:e})", f32::from_bits(1)));
+    }
+    Ok(y)
 }
 
 /// `--method`.
@@ -288,7 +303,11 @@ pub fn run(args: &Args, session: &mut Session) -> Result<()> {
         Command::Render(r) => render(r, session),
         Command::View(v) => crate::view::run(v, session),
         Command::Info(i) => crate::info::run(i, session),
-        Command::Color(c) => crate::colour::cli::run(c),
+        // Everything `color` refuses is its arguments' fault (it touches no device or file).
+        Command::Color(c) => crate::colour::cli::run(c).map_err(|e| {
+            let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            UserError::Message(chain.join(": ")).into()
+        }),
         Command::Bench(b) => crate::bench::run(b, session),
     }
 }
@@ -340,16 +359,24 @@ fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
 }
 
 
-/// Writes PNG or JPEG by the file's extension (no extension: PNG).
+/// Writes PNG or JPEG by the file's extension (no extension: PNG), all or nothing
+/// ([`crate::output::write_file`]).
 pub fn save_image(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), UserError> {
+    use image::buffer::ConvertBuffer;
     let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
-    let written = match ext.as_deref() {
-        None | Some("png") => image.save_with_format(path, image::ImageFormat::Png),
-        // JPEG has no alpha channel.
-        Some("jpg") | Some("jpeg") => image::DynamicImage::ImageRgba8(image.clone()).to_rgb8().save_with_format(path, image::ImageFormat::Jpeg),
-        Some(other) => return Err(UserError::file(path, format!("cannot write .{other} images: use .png or .jpg"))),
+    let encoded = |e: image::ImageError| match e {
+        image::ImageError::IoError(e) => e.to_string(),
+        e => format!("encoding the image failed: {e}"),
     };
-    written.map_err(|e| UserError::file(path, format!("cannot write the image: {e}")))
+    match ext.as_deref() {
+        None | Some("png") => crate::output::write_file(path, |w| image.write_to(w, image::ImageFormat::Png).map_err(encoded)),
+        // JPEG has no alpha channel.
+        Some("jpg") | Some("jpeg") => {
+            let rgb: image::RgbImage = image.convert();
+            crate::output::write_file(path, |w| rgb.write_to(w, image::ImageFormat::Jpeg).map_err(encoded))
+        }
+        Some(other) => Err(UserError::file(path, format!("cannot write .{other} images: use .png or .jpg"))),
+    }
 }
 
 pub fn print_timings(device: &str, timings: &[crate::vk::query::PassTime]) {

@@ -4,6 +4,7 @@ use glam::{Vec2, Vec3};
 
 use crate::assets::Source;
 use crate::error::UserError;
+use crate::limits::FileKind;
 
 /// The vertex layout of every rasterized mesh (`shaders/mesh.vert` inputs 0..3).
 #[repr(C)]
@@ -38,7 +39,7 @@ impl MeshData {
     /// (along increasing v) relative to N × T. The algorithm works per face corner; a vertex
     /// shared by several faces takes the last corner's tangent, which MikkTSpace makes equal for
     /// corners that share position, normal and UV (vertices on UV seams are already split).
-    /// False if the mesh has no faces or no usable UVs.
+    /// False if the mesh has no faces of three distinct corners, or no usable UVs.
     pub fn generate_tangents(&mut self) -> bool {
         struct Faces<'a>(&'a mut MeshData);
         impl mikktspace::Geometry for Faces<'_> {
@@ -62,7 +63,45 @@ impl MeshData {
                 self.0.vertices[i].tangent = tangent;
             }
         }
-        !self.indices.is_empty() && mikktspace::generate_tangents(&mut Faces(self))
+        // mikktspace 0.3 drops triangles with two equal corners and then underflows (a panic,
+        // or indices far out of range in release builds) when none is left.
+        let p = |i: u32| self.vertices[i as usize].position;
+        let has_area = |t: &[u32]| p(t[0]) != p(t[1]) && p(t[0]) != p(t[2]) && p(t[1]) != p(t[2]);
+        self.indices.chunks_exact(3).any(has_area) && mikktspace::generate_tangents(&mut Faces(self))
+    }
+
+    /// Gives every corner whose normal is zero or not finite (an OBJ's `vn 0 0 0`) its face's
+    /// normal, in a vertex of its own where the bad vertex is shared, so that the rasterizer and
+    /// the ray tracer, which both draw from this data, shade it alike. Returns the corners fixed.
+    pub fn repair_normals(&mut self) -> usize {
+        // `repaired[i]`: vertex i had a bad normal and now holds the face normal of the first
+        // triangle that uses it; later triangles that use it get a copy with their own.
+        let mut repaired = vec![false; self.vertices.len()];
+        let needs = |v: &Vertex, repaired: bool| repaired || Vec3::from(v.normal).try_normalize().is_none();
+        let mut fixed = 0;
+        for t in 0..self.indices.len() / 3 {
+            let corners = [self.indices[3 * t], self.indices[3 * t + 1], self.indices[3 * t + 2]].map(|i| i as usize);
+            if !corners.iter().any(|&i| needs(&self.vertices[i], repaired[i])) {
+                continue;
+            }
+            let p = |i: usize| Vec3::from(self.vertices[i].position);
+            let face = (p(corners[1]) - p(corners[0])).cross(p(corners[2]) - p(corners[0])).normalize_or_zero();
+            for (k, &i) in corners.iter().enumerate() {
+                if !needs(&self.vertices[i], repaired[i]) {
+                    continue;
+                }
+                let vertex = Vertex { normal: face.into(), ..self.vertices[i] };
+                if repaired[i] {
+                    self.vertices.push(vertex);
+                    self.indices[3 * t + k] = self.vertices.len() as u32 - 1;
+                } else {
+                    self.vertices[i] = vertex;
+                    repaired[i] = true;
+                }
+                fixed += 1;
+            }
+        }
+        fixed
     }
 
     /// Area-weighted vertex normals: each face adds its unnormalised cross product (whose length
@@ -82,6 +121,77 @@ impl MeshData {
     }
 }
 
+/// Refuses, with its line, what tobj would take wrongly: a face (`f`) of fewer than three
+/// corners (tobj makes a triangle of it), and a face index of 0 or past the elements it names
+/// (tobj's arithmetic on a huge index overflows). Blanks out polylines (`l`), which tobj would
+/// triangulate too but are not surfaces.
+fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
+    // Lines and words as tobj splits them (a line that is not UTF-8 makes tobj refuse the file).
+    let first_word = |line: &[u8]| std::str::from_utf8(line).ok().and_then(|l| l.split_whitespace().next().map(str::to_owned));
+    // v, vt, vn in the whole file (an index may name a later element) and so far (a negative
+    // index counts back from the elements before it).
+    let mut total = [0i64; 3];
+    for line in text.split(|&b| b == b'\n') {
+        if let Some(k) = first_word(line).and_then(|w| ["v", "vt", "vn"].iter().position(|e| *e == w)) {
+            total[k] += 1;
+        }
+    }
+    let mut so_far = [0i64; 3];
+    for (number, line) in text.split_mut(|&b| b == b'\n').enumerate() {
+        let at = |msg: String| UserError::Message(format!("{name}:{}: {msg}", number + 1));
+        match first_word(line).as_deref() {
+            Some("v") => so_far[0] += 1,
+            Some("vt") => so_far[1] += 1,
+            Some("vn") => so_far[2] += 1,
+            Some("l") => {
+                let start = line.iter().position(|&b| b == b'l').expect("the keyword");
+                line[start] = b'#';
+            }
+            Some("f") => {
+                let corners: Vec<&str> = std::str::from_utf8(line).expect("checked above").split_whitespace().skip(1).collect();
+                if corners.len() < 3 {
+                    return Err(at(format!("a face needs at least 3 corners, this one has {}", corners.len())));
+                }
+                for corner in corners {
+                    for (k, index) in corner.split('/').enumerate().take(3) {
+                        // What does not parse is left to tobj, which refuses it.
+                        let Ok(i) = index.parse::<i64>() else { continue };
+                        let kind = ["vertex", "texture coordinate", "normal"][k];
+                        let plural = ["vertices", "texture coordinates", "normals"][k];
+                        if i == 0 {
+                            return Err(at(format!("face {kind} index 0 (OBJ indices start at 1)")));
+                        }
+                        if i > total[k] {
+                            return Err(at(format!("face {kind} index {i} is out of range: the file has {} {plural}", total[k])));
+                        }
+                        if i < 0 && i.unsigned_abs() > so_far[k] as u64 {
+                            return Err(at(format!("face {kind} index {i} is out of range: {} {plural} come before it", so_far[k])));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Refuses, with its line, a colour (`Ka`, `Kd`, `Ks`, `Ke`) of fewer than three numbers, on
+/// which tobj 4.0 panics.
+fn check_mtl(text: &[u8], name: &str) -> Result<(), String> {
+    for (number, line) in text.split(|&b| b == b'\n').enumerate() {
+        let line = String::from_utf8_lossy(line);
+        let mut words = line.split_whitespace();
+        if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
+            let n = words.count();
+            if n < 3 {
+                return Err(format!("{name}:{}: {key} needs three numbers (r g b), got {n}", number + 1));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// An OBJ's faces grouped by their MTL material (`None`: faces without one), and the MTL
 /// materials, with texture paths made relative to the scene like the OBJ's own.
 pub struct ObjFile {
@@ -92,14 +202,20 @@ pub struct ObjFile {
 /// Loads an OBJ (triangulating polygons) into one mesh. Out-of-range indices, non-finite numbers
 /// and empty files are errors naming the file.
 pub fn load_obj(source: &Source, rel: &str) -> Result<MeshData, UserError> {
-    let file = load_obj_parts(source, rel, false)?;
-    let mut mesh = MeshData::default();
-    for (_, part) in file.parts {
-        let base = mesh.vertices.len() as u32;
-        mesh.vertices.extend(part.vertices);
-        mesh.indices.extend(part.indices.iter().map(|i| i + base));
+    Ok(load_obj_parts(source, rel, false)?.merged())
+}
+
+impl ObjFile {
+    /// All parts as one mesh.
+    pub fn merged(&self) -> MeshData {
+        let mut mesh = MeshData::default();
+        for (_, part) in &self.parts {
+            let base = mesh.vertices.len() as u32;
+            mesh.vertices.extend_from_slice(&part.vertices);
+            mesh.indices.extend(part.indices.iter().map(|i| i + base));
+        }
+        mesh
     }
-    Ok(mesh)
 }
 
 /// `rel` resolved from the directory of the OBJ at `obj_rel` (MTL files and their textures are
@@ -113,7 +229,8 @@ fn beside(obj_rel: &str, rel: &str) -> String {
 /// malformed one is an error naming it); without, they are ignored.
 pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjFile, UserError> {
     let name = source.describe(rel);
-    let bytes = source.read(rel)?;
+    let mut bytes = source.read(rel, FileKind::Mesh)?;
+    check_elements(&mut bytes, &name)?;
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let mtl_error = std::cell::RefCell::new(None);
     let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &options, |p| {
@@ -121,7 +238,8 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
             return Err(tobj::LoadError::OpenFileFailed);
         }
         let mtl_rel = beside(rel, &p.to_string_lossy());
-        let read = source.read(&mtl_rel).map_err(|e| e.to_string()).and_then(|b| {
+        let read = source.read(&mtl_rel, FileKind::Material).map_err(|e| e.to_string()).and_then(|b| {
+            check_mtl(&b, &source.describe(&mtl_rel))?;
             tobj::load_mtl_buf(&mut std::io::Cursor::new(b))
                 .map_err(|e| format!("{}: invalid MTL: {e}", source.describe(&mtl_rel)))
         });
@@ -148,7 +266,8 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
             let p = &m.positions[3 * i..3 * i + 3];
             let n = m.normals.get(3 * i..3 * i + 3).unwrap_or(&[0.0; 3]);
             let uv = m.texcoords.get(2 * i..2 * i + 2).unwrap_or(&[0.0; 2]);
-            if p.iter().chain(n).chain(uv).any(|x| !x.is_finite()) {
+            // A non-finite normal is repaired below, like a zero one.
+            if p.iter().chain(uv).any(|x| !x.is_finite()) {
                 return Err(UserError::Message(format!("{name}: model {:?} has a non-finite coordinate", model.name)));
             }
             // OBJ's v runs up, Vulkan's image rows run down.
@@ -166,6 +285,11 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
         }
         if m.normals.is_empty() {
             part.generate_normals();
+        }
+        // Also where generated normals cancel out (two faces back to back).
+        let fixed = part.repair_normals();
+        if fixed > 0 {
+            crate::verbose!("{name}: model {:?}: {fixed} corners have a zero or non-finite normal; they use their face's normal", model.name);
         }
         let material = m.material_id.filter(|&id| id < materials.len());
         // Faces that share a material become one part (one draw).

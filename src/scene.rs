@@ -11,7 +11,10 @@ use toml::Spanned;
 use crate::assets::Source;
 use crate::camera::Camera;
 use crate::error::UserError;
+use crate::limits::FileKind;
 use crate::transform::Rotation;
+
+mod range;
 
 /// The most lights one frame carries (the size of the light array in `shaders/include/frame.glsl`).
 pub const MAX_LIGHTS: usize = 8;
@@ -482,6 +485,7 @@ impl Scene {
     /// Every file the scene refers to (meshes, textures, height maps), each once.
     pub fn referenced_files(&self) -> Vec<&str> {
         let mut files: Vec<&str> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
         let meshes = self.objects.iter().filter_map(|o| match &o.shape {
             Shape::Mesh { path } => Some(path.as_str()),
             _ => None,
@@ -491,7 +495,7 @@ impl Scene {
         });
         let environment = self.environment.iter().flat_map(|e| e.files());
         for f in meshes.chain(maps.flatten()).chain(environment) {
-            if !files.contains(&f) {
+            if seen.insert(f) {
                 files.push(f);
             }
         }
@@ -501,8 +505,13 @@ impl Scene {
     /// Fails, naming the file, if any referenced file cannot be read: so that a scene is
     /// refused the same way whichever method renders it (each reads only what it uses).
     pub fn check_files(&self) -> Result<(), UserError> {
+        let meshes: std::collections::HashSet<&str> = self.objects.iter().filter_map(|o| match &o.shape {
+            Shape::Mesh { path } => Some(path.as_str()),
+            _ => None,
+        }).collect();
         for f in self.referenced_files() {
-            self.source.read(f)?;
+            let kind = if meshes.contains(f) { FileKind::Mesh } else { FileKind::Image };
+            self.source.read(f, kind)?;
         }
         Ok(())
     }
@@ -522,7 +531,8 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 impl Scene {
     pub fn load(path: &Path) -> Result<Self, UserError> {
-        let text = std::fs::read_to_string(path).map_err(|e| UserError::file(path, format!("cannot read scene: {e}")))?;
+        let bytes = crate::limits::read_file(path, FileKind::Scene)?;
+        let text = String::from_utf8(bytes).map_err(|e| UserError::file(path, format!("cannot read scene: not UTF-8 text ({e})")))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
         Self::parse(&text, &path.display().to_string(), Source::Dir(dir))
     }
@@ -537,10 +547,18 @@ impl Scene {
             UserError::Message(format!("{origin}:{line}:{col}: {msg}"))
         };
         let file: File = toml::from_str(text).map_err(|e| match e.span() {
+            // toml leaves the message empty where a value is missing (`key =` at the end).
+            Some(span) if e.message().trim().is_empty() => at(span.start, "invalid TOML: a value is missing here".into()),
             // One line: toml's messages can span several.
             Some(span) => at(span.start, e.message().trim().replace('\n', "; ")),
             None => UserError::Message(format!("{origin}: {}", e.message())),
         })?;
+        if let Some(bad) = range::first_out_of_range(text) {
+            return Err(at(bad.span.start, format!(
+                "`{}` = {:e} is out of range: scene numbers are 32-bit floats, at most ±{:e}",
+                bad.key, bad.value, f32::MAX
+            )));
+        }
 
         let c = &file.camera;
         let camera = Camera {
@@ -566,6 +584,10 @@ impl Scene {
             return Err(cam_err("far must be finite and beyond near"));
         }
         let view_dir = camera.look - camera.eye;
+        // A zero `up` normalises to NaN, which no comparison catches.
+        if !(camera.up.length() > 1e-9) {
+            return Err(cam_err("up must not be zero"));
+        }
         if view_dir.length() < 1e-9 || view_dir.normalize().cross(camera.up.normalize()).length() < 1e-6 {
             return Err(cam_err("eye and look must differ, and up must not be parallel to look − eye"));
         }
@@ -666,13 +688,19 @@ impl Scene {
             if !area && (def.shape.is_some() || def.size.is_some() || def.radius.is_some() || def.normal.is_some()) {
                 return Err(at(start, "`shape`, `size`, `radius` and `normal` apply to area lights only".into()));
             }
-            lights.push(Light { ty, radiance: colour * def.intensity });
+            let radiance = colour * def.intensity;
+            if !radiance.is_finite() {
+                return Err(at(start, format!("color × intensity overflows 32-bit floats (intensity {:e})", def.intensity)));
+            }
+            lights.push(Light { ty, radiance });
         }
 
         let mut materials: Vec<Material> = Vec::new();
+        // Names to indices: a linear search per material (and per object) made parsing quadratic.
+        let mut by_name: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
         for m in &file.materials {
             let def = m.get_ref();
-            if materials.iter().any(|x| x.name == def.name) {
+            if by_name.insert(def.name.clone(), materials.len()).is_some() {
                 return Err(at(m.span().start, format!("material {:?} is defined twice", def.name)));
             }
             let constants = [def.ambient, def.diffuse, def.specular].concat();
@@ -762,6 +790,9 @@ impl Scene {
                 }
                 ShapeKind::Polygon | ShapeKind::Triangle => {
                     let v = def.vertices.clone().ok_or_else(|| at(start, "a polygon needs `vertices`".into()))?;
+                    if v.len() > crate::limits::MAX_POLYGON_VERTICES {
+                        return Err(at(start, format!("a polygon takes at most {} vertices, got {}", crate::limits::MAX_POLYGON_VERTICES, v.len())));
+                    }
                     let want_three = matches!(def.shape, ShapeKind::Triangle);
                     if (want_three && v.len() != 3) || v.len() < 3 {
                         return Err(at(start, format!("a {} needs {} vertices, got {}",
@@ -790,15 +821,13 @@ impl Scene {
                 return Err(at(start, format!("`{k}` does not apply to this shape")));
             }
             let material = match &def.material {
-                Some(name) => materials
-                    .iter()
-                    .position(|m| &m.name == name)
-                    .ok_or_else(|| at(start, format!("unknown material {name:?}")))?,
+                Some(name) => *by_name.get(name).ok_or_else(|| at(start, format!("unknown material {name:?}")))?,
                 None => {
                     // An object without a material gets a plain grey one, made only if needed.
-                    if let Some(i) = materials.iter().position(|m| m.name == "(default)") {
+                    if let Some(&i) = by_name.get("(default)") {
                         i
                     } else {
+                        by_name.insert("(default)".into(), materials.len());
                         materials.push(Material {
                             name: "(default)".into(),
                             ka: default_ka().into(),
