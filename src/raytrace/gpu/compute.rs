@@ -1,0 +1,171 @@
+//! The compute pipelines over set 0 (the scene) and a per-use set 1, with the 64-byte push
+//! constants; the trace kernel's set 1 (output and accumulation images).
+
+use anyhow::Result;
+use ash::vk;
+
+use crate::vk::{descriptors, Device, pipeline};
+
+use super::abi::Push;
+use super::scene::storage;
+
+/// A compute pipeline over set 0 (the scene) and `set1`, with the 64-byte push constants.
+pub(in crate::raytrace) struct Compute {
+    pub(in crate::raytrace) set1_layout: vk::DescriptorSetLayout,
+    pub(in crate::raytrace) layout: vk::PipelineLayout,
+    pub(in crate::raytrace) pipeline: vk::Pipeline,
+    pub(in crate::raytrace) pool: vk::DescriptorPool,
+    pub(in crate::raytrace) set1: vk::DescriptorSet,
+}
+
+impl Compute {
+    pub(in crate::raytrace) fn new(
+        device: &Device,
+        name: &str,
+        spirv: &[u8],
+        scene_layout: vk::DescriptorSetLayout,
+        set1: &[vk::DescriptorSetLayoutBinding],
+        pool_sizes: &[vk::DescriptorPoolSize],
+    ) -> Result<Self> {
+        let set1_layout = descriptors::layout(device, &format!("{name} set layout (set 1)"), set1)?;
+        let push = [vk::PushConstantRange {
+            stage_flags: vk::ShaderStageFlags::COMPUTE,
+            offset: 0,
+            size: std::mem::size_of::<Push>() as u32,
+        }];
+        let layout = match pipeline::layout(
+            device,
+            &format!("{name} pipeline layout"),
+            &[scene_layout, set1_layout],
+            &push,
+        ) {
+            Ok(l) => l,
+            Err(e) => {
+                unsafe { device.raw.destroy_descriptor_set_layout(set1_layout, None) };
+                return Err(e);
+            }
+        };
+        let mut me = Self {
+            set1_layout,
+            layout,
+            pipeline: vk::Pipeline::null(),
+            pool: vk::DescriptorPool::null(),
+            set1: vk::DescriptorSet::null(),
+        };
+        let made = (|| -> Result<()> {
+            let module = pipeline::shader_module(device, name, spirv)?;
+            let stage = vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::COMPUTE)
+                .module(module)
+                .name(c"main");
+            let info = vk::ComputePipelineCreateInfo::default()
+                .stage(stage)
+                .layout(me.layout);
+            let created = unsafe {
+                device
+                    .raw
+                    .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
+            };
+            unsafe { device.raw.destroy_shader_module(module, None) };
+            me.pipeline = created.map_err(|(_, r)| crate::vk::VkError {
+                call: "vkCreateComputePipelines",
+                result: r,
+            })?[0];
+            device.name(me.pipeline, name);
+            me.pool = descriptors::pool(device, &format!("{name} descriptor pool"), 1, pool_sizes)?;
+            me.set1 = descriptors::allocate(device, me.pool, &[me.set1_layout])?[0];
+            Ok(())
+        })();
+        if let Err(e) = made {
+            me.destroy(device);
+            return Err(e);
+        }
+        Ok(me)
+    }
+
+    /// Binds the pipeline, both sets and the push constants, and dispatches `groups`.
+    pub(in crate::raytrace) fn record(
+        &self,
+        device: &Device,
+        cmd: vk::CommandBuffer,
+        scene_set: vk::DescriptorSet,
+        push: &Push,
+        groups: [u32; 2],
+    ) {
+        unsafe {
+            device
+                .raw
+                .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
+            device.raw.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout,
+                0,
+                &[scene_set, self.set1],
+                &[],
+            );
+            device.raw.cmd_push_constants(
+                cmd,
+                self.layout,
+                vk::ShaderStageFlags::COMPUTE,
+                0,
+                bytemuck::bytes_of(push),
+            );
+            device.raw.cmd_dispatch(cmd, groups[0], groups[1], 1);
+        }
+    }
+
+    pub(in crate::raytrace) fn destroy(self, device: &Device) {
+        unsafe {
+            if self.pool != vk::DescriptorPool::null() {
+                device.raw.destroy_descriptor_pool(self.pool, None);
+            }
+            if self.pipeline != vk::Pipeline::null() {
+                device.raw.destroy_pipeline(self.pipeline, None);
+            }
+            device.raw.destroy_pipeline_layout(self.layout, None);
+            device
+                .raw
+                .destroy_descriptor_set_layout(self.set1_layout, None);
+        }
+    }
+}
+
+/// The running sums of progressive accumulation: rgb the sum of the samples, a their count.
+pub const ACCUM_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+
+/// The trace pipeline: set 0 the scene, set 1 the output image (0), the Poisson table (1), the
+/// ray counters (2) and the accumulation image (3).
+pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::DescriptorSetLayout) -> Result<Compute> {
+    let image = |i| descriptors::binding(i, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE);
+    Compute::new(
+        device,
+        "raytrace/trace.comp",
+        crate::shaders::RAYTRACE_TRACE_COMP,
+        scene_layout,
+        &[image(0), storage(1), storage(2), image(3)],
+        &[
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 2 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 },
+        ],
+    )
+}
+
+/// Points set 1's two storage images (both in GENERAL) at `output` and `accum`.
+pub(in crate::raytrace) fn bind_images(device: &Device, set1: vk::DescriptorSet, output: vk::ImageView, accum: vk::ImageView) {
+    let info = |view| [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: view, image_layout: vk::ImageLayout::GENERAL }];
+    let (out_info, accum_info) = (info(output), info(accum));
+    let writes = [
+        vk::WriteDescriptorSet::default()
+            .dst_set(set1)
+            .dst_binding(0)
+            .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+            .image_info(&out_info),
+        vk::WriteDescriptorSet::default()
+            .dst_set(set1)
+            .dst_binding(3)
+            .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+            .image_info(&accum_info),
+    ];
+    unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
+}

@@ -1,0 +1,167 @@
+//! The Vulkan compute ray tracer: the scene in storage buffers, one dispatch of
+//! `shaders/raytrace/trace.comp` (8×8 workgroups, one invocation per pixel) into an
+//! `R8G8B8A8_UNORM` storage image that the shader sRGB-encodes itself, read back like the
+//! rasterizer's headless path ([`crate::offscreen::record_readback`]).
+//!
+//! Analytic shapes stay analytic: each object carries its inverse model matrix, and the shader
+//! intersects the ray in object space (a sphere under a similarity transform is intersected in
+//! world space instead, which keeps the stable formula's accuracy: see [`ObjectKind`]). Meshes are
+//! triangles with a CPU-built SAH BVH ([`crate::raytrace::cpu::bvh`]) traversed on the GPU.
+//!
+//! [`trace_rays`] runs `shaders/raytrace/rays.comp` on a batch of given rays against the same
+//! scene buffers, for the intersection tests.
+
+mod abi;
+mod compute;
+mod headless;
+mod pack;
+mod progressive;
+mod rays;
+mod scene;
+
+pub use abi::{GpuHit, GpuRay, ObjectKind};
+pub use compute::ACCUM_FORMAT;
+pub use headless::{render, render_with_stats, trace_frames};
+pub use progressive::Progressive;
+pub use rays::trace_rays;
+pub(in crate::raytrace) use compute::{trace_compute, Compute};
+pub(in crate::raytrace) use headless::{check_trace_format, trace_scene};
+pub(in crate::raytrace) use scene::scene_layout;
+
+use anyhow::Result;
+use ash::vk;
+
+use crate::error::UserError;
+use crate::sampling::{AaMode, Pattern, poisson_disc, Rng};
+use crate::scene::Scene;
+
+use self::abi::Push;
+use self::pack::SceneData;
+
+/// The storage image format: lavapipe offers no sRGB storage images, so the shader encodes.
+pub const TRACE_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+/// Distinct albedo textures one scene may use (`MAX_TEXTURES` in rt_scene.glsl).
+pub const MAX_TEXTURES: usize = 4;
+/// Poisson-disc patterns uploaded per render; each pixel picks one by a hash (trace.comp).
+pub const POISSON_PATTERNS: usize = 64;
+/// The BVH traversal stack in rt_scene.glsl (`BVH_STACK`).
+const BVH_STACK: usize = 32;
+
+/// Variants for the tests: the comparison methods the stability tests show failing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TraceFlags(pub u32);
+
+impl TraceFlags {
+    /// The notes' textbook sphere quadratic instead of the stable one.
+    pub const NAIVE_SPHERE: Self = Self(1);
+    /// `p + ε·n` with [`TraceOptions::naive_epsilon`] instead of the offset past the hit point's
+    /// error bound.
+    pub const NAIVE_OFFSET: Self = Self(2);
+    /// Shadow rays ignore the object they leave (a reference without self-intersection, exact
+    /// for convex objects; for the acne test only).
+    pub const SHADOW_SKIP_SELF: Self = Self(4);
+
+    pub fn contains(self, other: Self) -> bool {
+        self.0 & other.0 == other.0
+    }
+}
+
+impl std::ops::BitOr for TraceFlags {
+    type Output = Self;
+    fn bitor(self, rhs: Self) -> Self {
+        Self(self.0 | rhs.0)
+    }
+}
+
+/// How to sample and trace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceOptions {
+    pub aa: AaMode,
+    /// Samples per pixel (adaptive: the most it may use).
+    pub spp: u32,
+    pub seed: u32,
+    /// Adaptive: stop once the variance of the pixel's mean luminance is at most this.
+    pub threshold: f32,
+    /// `None`: the scene's `max_depth`.
+    pub max_depth: Option<u32>,
+    pub flags: TraceFlags,
+    /// The ε of [`TraceFlags::NAIVE_OFFSET`], in world units.
+    pub naive_epsilon: f32,
+}
+
+impl Default for TraceOptions {
+    fn default() -> Self {
+        Self {
+            aa: AaMode::Fixed(Pattern::Centre),
+            spp: 1,
+            seed: 0,
+            threshold: 1e-4,
+            max_depth: None,
+            flags: TraceFlags::default(),
+            naive_epsilon: 1e-4,
+        }
+    }
+}
+
+/// Counters the shader keeps.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TraceStats {
+    /// Camera rays shot (adaptive: what it chose to use).
+    pub camera_rays: u64,
+    /// Every ray traced: camera, shadow, reflected and refracted.
+    pub all_rays: u64,
+}
+
+/// The `AA_*` code of trace.comp.
+fn aa_code(aa: AaMode) -> u32 {
+    match aa {
+        AaMode::Fixed(Pattern::Centre) => 0,
+        AaMode::Fixed(Pattern::Grid) => 1,
+        AaMode::Fixed(Pattern::Random) => 2,
+        AaMode::Fixed(Pattern::Poisson) => 3,
+        AaMode::Fixed(Pattern::Jittered) => 4,
+        AaMode::Adaptive => 5,
+    }
+}
+
+fn push_constants(
+    scene: &Scene,
+    data: &SceneData,
+    opts: &TraceOptions,
+    size: [u32; 2],
+) -> Result<Push, UserError> {
+    let depth = opts.max_depth.unwrap_or(scene.max_depth);
+    if depth == 0 || depth > crate::scene::MAX_TRACE_DEPTH {
+        return Err(UserError::Message(format!(
+            "max depth must be 1..={}",
+            crate::scene::MAX_TRACE_DEPTH
+        )));
+    }
+    Ok(Push {
+        size_spp_seed: [size[0], size[1], opts.spp.max(1), opts.seed],
+        mode: [
+            aa_code(opts.aa),
+            depth,
+            opts.flags.0,
+            data.objects.len() as u32,
+        ],
+        background_threshold: scene.background.extend(opts.threshold).into(),
+        misc: [opts.naive_epsilon, 0.0, 0.0, 0.0],
+        lens: [
+            0.5 * scene.lens.aperture,
+            scene.lens.focus_distance,
+            scene.lens.shutter[0],
+            scene.lens.shutter[1],
+        ],
+    })
+}
+
+/// The Poisson-disc table: [`POISSON_PATTERNS`] patterns of `spp` points by
+/// [`crate::sampling::poisson_disc`] (dart throwing, exactly `spp` points, the minimum distance
+/// relaxed from 0.8/√spp only when darts run out), seeded from `seed`.
+fn poisson_table(spp: u32, seed: u32) -> Vec<[f32; 2]> {
+    let mut rng = Rng::new(seed as u64, 0x9015_5011);
+    (0..POISSON_PATTERNS)
+        .flat_map(|_| poisson_disc(spp, &mut rng).points)
+        .collect()
+}

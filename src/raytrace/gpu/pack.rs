@@ -1,0 +1,229 @@
+//! The scene packed for the GPU on the CPU (objects, materials, textures, BVHs), checked before any
+//! GPU object exists.
+
+use std::collections::HashMap;
+
+use anyhow::Result;
+use glam::{DVec3, Mat4, Vec3};
+
+use crate::texture;
+use crate::error::UserError;
+use crate::limits::{FileKind, ImageUse, TextureBudget};
+use crate::raytrace::cpu::bvh::Bvh;
+use crate::raytrace::cpu::triangle::Triangle;
+use crate::scene::{polygon_normal, Scene, Shape};
+use crate::transform::{model_matrix, normal_matrix};
+
+use super::{BVH_STACK, MAX_TEXTURES};
+use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
+
+
+pub(in crate::raytrace) struct SceneData {
+    /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*` in rt_scene.glsl).
+    pub(in crate::raytrace) area_lights: Vec<[[f32; 4]; 3]>,
+    pub(in crate::raytrace) objects: Vec<RtObject>,
+    pub(in crate::raytrace) materials: Vec<RtMaterial>,
+    pub(in crate::raytrace) polygon_vertices: Vec<[f32; 4]>,
+    pub(in crate::raytrace) nodes: Vec<GpuNode>,
+    pub(in crate::raytrace) triangles: Vec<RtTriangle>,
+    pub(in crate::raytrace) images: Vec<image::RgbaImage>,
+}
+
+pub(in crate::raytrace) fn cols(m: Mat4) -> [[f32; 4]; 4] {
+    m.to_cols_array_2d()
+}
+
+/// Depth of the tree below `node` (a leaf is 1).
+pub(in crate::raytrace) fn bvh_depth(bvh: &Bvh, node: usize) -> usize {
+    let n = &bvh.nodes[node];
+    if n.count > 0 {
+        return 1;
+    }
+    let l = n.left_or_first as usize;
+    1 + bvh_depth(bvh, l).max(bvh_depth(bvh, l + 1))
+}
+
+/// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes.
+pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<GpuNode>, Vec<RtTriangle>), UserError> {
+    let mesh = crate::mesh::load_obj(&scene.source, path)?;
+    let v = |i: u32| mesh.vertices[i as usize];
+    let tris: Vec<Triangle> = mesh
+        .indices
+        .chunks_exact(3)
+        .enumerate()
+        .map(|(k, t)| {
+            let p = |i: u32| DVec3::from(Vec3::from(v(i).position));
+            Triangle::new(p(t[0]), p(t[1]), p(t[2]), k as u32)
+        })
+        .collect();
+    let bvh = Bvh::build(&tris);
+    // A depth-first walk that pushes both children holds at most depth + 1 entries.
+    let depth = bvh_depth(&bvh, 0);
+    if depth + 1 > BVH_STACK {
+        return Err(UserError::Message(format!(
+            "{}: its BVH is {depth} levels deep, more than the GPU traversal's stack of {BVH_STACK}",
+            scene.source.describe(path)
+        )));
+    }
+    let nodes = bvh
+        .nodes
+        .iter()
+        .map(|n| GpuNode {
+            min: n.min,
+            left_or_first: n.left_or_first,
+            max: n.max,
+            count: n.count,
+        })
+        .collect();
+    let triangles = bvh
+        .indices
+        .iter()
+        .map(|&k| {
+            let t = &mesh.indices[3 * k as usize..3 * k as usize + 3];
+            let (a, b, c) = (v(t[0]), v(t[1]), v(t[2]));
+            let p = |x: crate::mesh::Vertex| [x.position[0], x.position[1], x.position[2], x.uv[0]];
+            let n = |x: crate::mesh::Vertex| [x.normal[0], x.normal[1], x.normal[2], x.uv[1]];
+            RtTriangle {
+                p: [p(a), p(b), p(c)],
+                n: [n(a), n(b), n(c)],
+            }
+        })
+        .collect();
+    Ok((nodes, triangles))
+}
+
+impl SceneData {
+    pub(in crate::raytrace) fn new(scene: &Scene, budget: &mut TextureBudget) -> Result<Self, UserError> {
+        let mut texture_paths: Vec<&str> = Vec::new();
+        let mut images = Vec::new();
+        let mut materials = Vec::new();
+        for m in &scene.materials {
+            let texture = match &m.texture {
+                None => -1.0,
+                Some(path) => {
+                    let index = match texture_paths.iter().position(|p| p == path) {
+                        Some(i) => i,
+                        None => {
+                            if texture_paths.len() == MAX_TEXTURES {
+                                return Err(UserError::Message(format!(
+                                    "{}: the ray tracer takes at most {MAX_TEXTURES} distinct textures (material {:?})",
+                                    scene.origin, m.name
+                                )));
+                            }
+                            let name = scene.source.describe(path);
+                            images.push(texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, ImageUse::Texture)?);
+                            texture_paths.push(path);
+                            texture_paths.len() - 1
+                        }
+                    };
+                    index as f32
+                }
+            };
+            materials.push(RtMaterial {
+                ka: m.ka.extend(0.0).into(),
+                kd: m.kd.extend(0.0).into(),
+                ks_n: m.ks.extend(m.shininess).into(),
+                rti: [m.reflectivity, m.transparency, m.ior, texture],
+                uv_scale_flags: [m.uv_scale[0], m.uv_scale[1], m.two_sided as u32 as f32, 0.0],
+                uv_rect: m.uv_rect,
+            });
+        }
+
+        let mut objects = Vec::new();
+        let mut polygon_vertices = Vec::new();
+        let mut nodes = Vec::new();
+        let mut triangles = Vec::new();
+        // Meshes by path: each file is loaded and its BVH built once, however many objects use it.
+        let mut meshes: HashMap<&str, (u32, u32)> = HashMap::new();
+        for o in &scene.objects {
+            let model = model_matrix(o.translate, o.rotate, o.scale);
+            let n = normal_matrix(&model);
+            let mut info = [0u32, o.material as u32, 0, 0];
+            let mut params = [0.0f32; 4];
+            let uniform = (o.scale.abs() - Vec3::splat(o.scale.x.abs()))
+                .abs()
+                .max_element()
+                <= 1e-6 * o.scale.x.abs();
+            let kind = match &o.shape {
+                Shape::Sphere if uniform => {
+                    params = [o.translate.x, o.translate.y, o.translate.z, o.scale.x.abs()];
+                    ObjectKind::SphereWorld
+                }
+                Shape::Sphere => ObjectKind::Sphere,
+                Shape::Plane => ObjectKind::Plane,
+                Shape::Cube => ObjectKind::Cube,
+                Shape::Disc => ObjectKind::Disc,
+                Shape::Cylinder { caps } => {
+                    params[0] = *caps as u32 as f32;
+                    ObjectKind::Cylinder
+                }
+                Shape::Cone { caps } => {
+                    params[0] = *caps as u32 as f32;
+                    ObjectKind::Cone
+                }
+                Shape::Torus { major, minor } => {
+                    params = [*major, *minor, 0.0, 0.0];
+                    ObjectKind::Torus
+                }
+                Shape::Polygon { vertices } => {
+                    // The notes' plane N·P + d = 0 through the centroid, N by Newell's method.
+                    let normal = polygon_normal(vertices).normalize();
+                    let centroid = vertices.iter().copied().sum::<Vec3>() / vertices.len() as f32;
+                    params = [normal.x, normal.y, normal.z, -normal.dot(centroid)];
+                    info[2] = polygon_vertices.len() as u32;
+                    info[3] = vertices.len() as u32;
+                    polygon_vertices.extend(vertices.iter().map(|v| v.extend(0.0).to_array()));
+                    ObjectKind::Polygon
+                }
+                Shape::Mesh { path } => {
+                    let (node_base, tri_base) = match meshes.get(path.as_str()) {
+                        Some(&bases) => bases,
+                        None => {
+                            let (n, t) = mesh_data(scene, path)?;
+                            let bases = (nodes.len() as u32, triangles.len() as u32);
+                            nodes.extend(n);
+                            triangles.extend(t);
+                            meshes.insert(path, bases);
+                            bases
+                        }
+                    };
+                    info[2] = node_base;
+                    info[3] = tri_base;
+                    ObjectKind::Mesh
+                }
+            };
+            info[0] = kind as u32;
+            // The largest |coordinate| of the object in its own space: the shader's bound on a
+            // hit point's error grows with it (rt_scene.glsl, object_point_error).
+            let extent = match &o.shape {
+                Shape::Torus { major, minor } => major + minor,
+                Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),
+                Shape::Mesh { .. } => {
+                    let root = &nodes[info[2] as usize];
+                    Vec3::from(root.min).abs().max(Vec3::from(root.max).abs()).max_element()
+                }
+                _ => 1.0,
+            };
+            let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
+            objects.push(RtObject {
+                // Inverted in f64 and rounded once, so that it undoes `model` to within an ulp
+                // per entry (glam's f32 inverse loses more, far from the origin).
+                world_to_object: cols(model.as_dmat4().inverse().as_mat4()),
+                object_to_world: cols(model),
+                normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
+                info,
+                params,
+                velocity: o.velocity.extend(extent).into(),
+            });
+        }
+        Ok(Self {
+            area_lights: scene.lights.iter().map(crate::area_light::sampling_record).collect(),
+            objects,
+            materials,
+            polygon_vertices,
+            nodes,
+            triangles,
+            images,
+        })
+    }
+}

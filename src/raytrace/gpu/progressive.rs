@@ -1,0 +1,229 @@
+//! The progressive ray tracer of the window: samples accumulate while the camera is still.
+
+use anyhow::Result;
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+
+use crate::frame::FrameUniforms;
+use crate::limits::TextureBudget;
+use crate::sampling::{AaMode, Pattern};
+use crate::scene::Scene;
+use crate::vk::{Buffer, commands, Device, Image};
+use crate::vk::image::{ImageDesc, Transition, transition};
+use crate::vk::query::PassTimer;
+
+use super::{poisson_table, push_constants, TRACE_FORMAT, TraceOptions};
+use super::abi::Push;
+use super::compute::{ACCUM_FORMAT, bind_images, Compute, trace_compute};
+use super::pack::SceneData;
+use super::scene::{GpuTraceScene, storage_buffer, write_buffers};
+
+/// The ray tracer kept alive for the window: its scene and pipeline stay, and each frame traces
+/// `spp` more samples per pixel, adds them to an accumulation image, and writes the running mean
+/// into the frame's swapchain image. Nothing is allocated per frame: the images are made when the
+/// size changes, and the camera is written in command order with vkCmdUpdateBuffer, so frames in
+/// flight never race on it.
+pub struct Progressive {
+    scene: GpuTraceScene,
+    compute: Compute,
+    buffers: Vec<Buffer>,
+    /// (output, accumulation), for the current size.
+    images: Option<(Image, Image)>,
+    extent: vk::Extent2D,
+    push: Push,
+    base_seed: u32,
+    /// Frames accumulated since the last reset.
+    pub frames: u32,
+    /// The camera the accumulated frames were traced with.
+    camera: Option<crate::camera::Camera>,
+}
+
+impl Progressive {
+    pub fn new(device: &Device, scene: &Scene, opts: &TraceOptions) -> Result<Self> {
+        let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
+        let push = push_constants(scene, &data, opts, [1, 1])?;
+        let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
+        let gpu_scene = GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?;
+        let compute = match trace_compute(device, gpu_scene.layout) {
+            Ok(c) => c,
+            Err(e) => {
+                gpu_scene.destroy(device);
+                return Err(e);
+            }
+        };
+        let mut me = Self {
+            scene: gpu_scene,
+            compute,
+            buffers: Vec::new(),
+            images: None,
+            extent: vk::Extent2D::default(),
+            push,
+            base_seed: opts.seed,
+            frames: 0,
+            camera: None,
+        };
+        let made = (|| -> Result<()> {
+            me.buffers.push(storage_buffer(device, "progressive poisson patterns", &poisson)?);
+            let stats = Buffer::new(device, "progressive ray counters", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?;
+            me.buffers.push(stats);
+            write_buffers(device, me.compute.set1, 1, vk::DescriptorType::STORAGE_BUFFER, &[&me.buffers[0], &me.buffers[1]]);
+            Ok(())
+        })();
+        if let Err(e) = made {
+            me.destroy(device);
+            return Err(e);
+        }
+        Ok(me)
+    }
+
+    /// Makes the images for `extent` (the device must be idle: the old ones may be in use).
+    pub fn resize(&mut self, device: &Device, extent: vk::Extent2D) -> Result<()> {
+        if let Some((o, a)) = self.images.take() {
+            o.destroy(device);
+            a.destroy(device);
+        }
+        let storage = vk::ImageUsageFlags::STORAGE;
+        let output = Image::new(device, &ImageDesc::new("progressive output", TRACE_FORMAT, extent, storage | vk::ImageUsageFlags::TRANSFER_SRC))?;
+        let accum = match Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage)) {
+            Ok(a) => a,
+            Err(e) => {
+                output.destroy(device);
+                return Err(e);
+            }
+        };
+        let layouts = commands::one_shot(device, |cmd| {
+            for image in [&output, &accum] {
+                transition(device, cmd, image.raw, image.full_range(), Transition {
+                    old: vk::ImageLayout::UNDEFINED,
+                    new: vk::ImageLayout::GENERAL,
+                    src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
+                    src_access: vk::AccessFlags::empty(),
+                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                    dst_access: vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+                });
+            }
+        });
+        bind_images(device, self.compute.set1, output.view, accum.view);
+        self.images = Some((output, accum));
+        self.extent = extent;
+        self.push.size_spp_seed[0] = extent.width;
+        self.push.size_spp_seed[1] = extent.height;
+        self.frames = 0;
+        layouts
+    }
+
+    /// Records one frame: the camera (restarting the accumulation when it moved), the trace,
+    /// and the copy of the mean into `target` (a swapchain image just acquired, left in
+    /// PRESENT_SRC_KHR). The submission must wait for the acquisition at TRANSFER or earlier.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &mut self,
+        device: &Device,
+        cmd: vk::CommandBuffer,
+        scene: &Scene,
+        camera: &crate::camera::Camera,
+        target: vk::Image,
+        target_is_bgra: bool,
+        timer: Option<&mut PassTimer>,
+    ) {
+        let Some((output, _)) = &self.images else { return };
+        let d = &device.raw;
+        if self.camera.as_ref() != Some(camera) {
+            self.frames = 0;
+            self.camera = Some(camera.clone());
+        }
+        let aspect = self.extent.width as f64 / self.extent.height.max(1) as f64;
+        let uniforms = FrameUniforms::new(scene, camera, aspect, true);
+        let memory = |src_stage, src_access, dst_stage, dst_access| unsafe {
+            let barrier = vk::MemoryBarrier::default().src_access_mask(src_access).dst_access_mask(dst_access);
+            d.cmd_pipeline_barrier(cmd, src_stage, dst_stage, vk::DependencyFlags::empty(), &[barrier], &[], &[]);
+        };
+        // The previous frame's trace read the uniforms and wrote the images, and its copy read
+        // the output: all of it before this frame writes them again.
+        memory(
+            vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
+            vk::AccessFlags::SHADER_WRITE,
+            vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::TRANSFER_WRITE | vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+        );
+        unsafe { d.cmd_update_buffer(cmd, self.scene.buffers[0].raw, 0, bytemuck::bytes_of(&uniforms)) };
+        memory(
+            vk::PipelineStageFlags::TRANSFER,
+            vk::AccessFlags::TRANSFER_WRITE,
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::UNIFORM_READ,
+        );
+
+        let mut push = self.push;
+        push.size_spp_seed[3] = self.base_seed.wrapping_add(self.frames.wrapping_mul(0x9E37_79B9));
+        push.misc[1] = self.frames as f32;
+        push.misc[2] = if target_is_bgra { 1.0 } else { 0.0 };
+        push.misc[3] = 1.0;
+        let groups = [self.extent.width.div_ceil(8), self.extent.height.div_ceil(8)];
+        let mut timer = timer;
+        if let Some(t) = timer.as_deref_mut() {
+            t.begin(device, cmd, "trace");
+        }
+        self.compute.record(device, cmd, self.scene.set, &push, groups);
+        if let Some(t) = timer.as_deref_mut() {
+            t.end(device, cmd);
+        }
+        let range = crate::vk::image::COLOR_RANGE;
+        // The trace's writes before the copy reads them, in the layout copies want.
+        transition(device, cmd, output.raw, range, Transition {
+            old: vk::ImageLayout::GENERAL,
+            new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+            src_access: vk::AccessFlags::SHADER_WRITE,
+            dst_stage: vk::PipelineStageFlags::TRANSFER,
+            dst_access: vk::AccessFlags::TRANSFER_READ,
+        });
+        transition(device, cmd, target, range, Transition {
+            old: vk::ImageLayout::UNDEFINED,
+            new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            src_stage: vk::PipelineStageFlags::TRANSFER,
+            src_access: vk::AccessFlags::empty(),
+            dst_stage: vk::PipelineStageFlags::TRANSFER,
+            dst_access: vk::AccessFlags::TRANSFER_WRITE,
+        });
+        let layers = crate::vk::image::color_layers(0);
+        let copy = vk::ImageCopy::default()
+            .src_subresource(layers)
+            .dst_subresource(layers)
+            .extent(vk::Extent3D { width: self.extent.width, height: self.extent.height, depth: 1 });
+        // A bit-for-bit copy: the shader already encoded sRGB and ordered the channels.
+        unsafe {
+            d.cmd_copy_image(cmd, output.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, target, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[copy])
+        };
+        // Back to GENERAL for the next frame's trace (its first barrier orders the copy first).
+        transition(device, cmd, output.raw, range, Transition {
+            old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            new: vk::ImageLayout::GENERAL,
+            src_stage: vk::PipelineStageFlags::TRANSFER,
+            src_access: vk::AccessFlags::empty(),
+            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+            dst_access: vk::AccessFlags::SHADER_WRITE,
+        });
+        transition(device, cmd, target, range, Transition {
+            old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            new: vk::ImageLayout::PRESENT_SRC_KHR,
+            src_stage: vk::PipelineStageFlags::TRANSFER,
+            src_access: vk::AccessFlags::TRANSFER_WRITE,
+            dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+            dst_access: vk::AccessFlags::empty(),
+        });
+        self.frames += 1;
+    }
+
+    pub fn destroy(self, device: &Device) {
+        if let Some((o, a)) = self.images {
+            o.destroy(device);
+            a.destroy(device);
+        }
+        for b in self.buffers.into_iter().rev() {
+            b.destroy(device);
+        }
+        self.compute.destroy(device);
+        self.scene.destroy(device);
+    }
+}
