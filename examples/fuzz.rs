@@ -112,6 +112,7 @@ fn replay(dir: &std::path::Path) -> ! {
     };
     let scratch = fuzz_support::scratch("replay");
     let result = std::panic::catch_unwind(|| run_case(&case, &scratch));
+    let _ = std::fs::remove_dir_all(&scratch);
     println!("{result:?}");
     std::process::exit(if matches!(result, Ok(Ok(_))) { 0 } else { 1 });
 }
