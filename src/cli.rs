@@ -353,31 +353,11 @@ fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
     if let Some(cvd) = &args.cvd {
         crate::post::apply_cvd(&mut rendered.image, cvd);
     }
-    save_image(&rendered.image, &args.output)?;
+    crate::output::save_image(&rendered.image, &args.output)?;
     crate::verbose!("wrote {} ({width}×{height})", args.output.display());
     Ok(())
 }
 
-
-/// Writes PNG or JPEG by the file's extension (no extension: PNG), all or nothing
-/// ([`crate::output::write_file`]).
-pub fn save_image(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), UserError> {
-    use image::buffer::ConvertBuffer;
-    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
-    let encoded = |e: image::ImageError| match e {
-        image::ImageError::IoError(e) => e.to_string(),
-        e => format!("encoding the image failed: {e}"),
-    };
-    match ext.as_deref() {
-        None | Some("png") => crate::output::write_file(path, |w| image.write_to(w, image::ImageFormat::Png).map_err(encoded)),
-        // JPEG has no alpha channel.
-        Some("jpg") | Some("jpeg") => {
-            let rgb: image::RgbImage = image.convert();
-            crate::output::write_file(path, |w| rgb.write_to(w, image::ImageFormat::Jpeg).map_err(encoded))
-        }
-        Some(other) => Err(UserError::file(path, format!("cannot write .{other} images: use .png or .jpg"))),
-    }
-}
 
 pub fn print_timings(device: &str, timings: &[crate::vk::query::PassTime]) {
     println!("device: {device}");

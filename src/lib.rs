@@ -4,6 +4,10 @@
 //! `depth`, `raster`, `swapchain`, `colour`, `raytrace`, `sampling`, ...), over a thin Vulkan
 //! layer in [`vk`].
 
+// Range checks are written `!(x > 0.0)` on purpose: the negation refuses NaN as well, which
+// `x <= 0.0` would let through.
+#![allow(clippy::neg_cmp_op_on_partial_ord, clippy::nonminimal_bool)]
+
 pub mod area_light;
 pub mod assets;
 pub mod bench;

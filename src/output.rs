@@ -85,3 +85,23 @@ where
     }
     Ok(())
 }
+
+/// Writes PNG or JPEG by the file's extension (no extension: PNG), all or nothing
+/// ([`write_file`]).
+pub fn save_image(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), UserError> {
+    use image::buffer::ConvertBuffer;
+    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
+    let encoded = |e: image::ImageError| match e {
+        image::ImageError::IoError(e) => e.to_string(),
+        e => format!("encoding the image failed: {e}"),
+    };
+    match ext.as_deref() {
+        None | Some("png") => write_file(path, |w| image.write_to(w, image::ImageFormat::Png).map_err(encoded)),
+        // JPEG has no alpha channel.
+        Some("jpg") | Some("jpeg") => {
+            let rgb: image::RgbImage = image.convert();
+            write_file(path, |w| rgb.write_to(w, image::ImageFormat::Jpeg).map_err(encoded))
+        }
+        Some(other) => Err(UserError::file(path, format!("cannot write .{other} images: use .png or .jpg"))),
+    }
+}

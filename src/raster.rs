@@ -426,6 +426,7 @@ impl Raster {
     }
 
     /// Records the scene pass into `framebuffer`: clear, then every object's draw.
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         device: &Device,

@@ -66,6 +66,7 @@ impl Parts {
 }
 
 impl Renderer {
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         device: &Device,
         scene: &Scene,

@@ -7,6 +7,7 @@
 use anyhow::{bail, Result};
 use ash::vk;
 
+use crate::error::UserError;
 use crate::renderer::Renderer;
 use crate::targets::Targets;
 use crate::vk::convert::{present_mode_name, PresentMode};
@@ -43,7 +44,7 @@ pub fn choose_format(device: &Device, surface: vk::SurfaceKHR) -> Result<vk::Sur
         .find_map(|&f| {
             formats.iter().copied().find(|s| s.format == f && s.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR)
         })
-        .ok_or_else(|| anyhow::anyhow!("the window surface offers no 8-bit sRGB format (offered: {formats:?})"))
+        .ok_or_else(|| UserError::Message(format!("the window surface offers no 8-bit sRGB format (offered: {formats:?})")).into())
 }
 
 /// The present mode to use for `wanted`: itself if the surface offers it, else FIFO (which

@@ -214,7 +214,7 @@ impl ViewState {
         )?;
         if let (Some(sc), true) = (&self.swapchain, self.readbacks_wanted) {
             if !sc.can_read_back {
-                anyhow::bail!("this surface's images cannot be copied (no TRANSFER_SRC usage), so --screenshot cannot work");
+                return Err(UserError::Message("this surface's images cannot be copied (no TRANSFER_SRC usage), so --screenshot cannot work".into()).into());
             }
             let size = sc.extent.width as u64 * sc.extent.height as u64 * 4;
             for i in 0..FRAMES_IN_FLIGHT {
@@ -245,7 +245,7 @@ impl ViewState {
         }
         if let (Method::Raytrace, Some(sc)) = (method, &self.swapchain) {
             if !sc.can_write {
-                anyhow::bail!("this surface's images cannot be copied into (no TRANSFER_DST usage), so the window cannot show the ray tracer");
+                return Err(UserError::Message("this surface's images cannot be copied into (no TRANSFER_DST usage), so the window cannot show the ray tracer".into()).into());
             }
         }
         self.method = method;
@@ -448,7 +448,7 @@ fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent:
     });
 }
 
-fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &PathBuf) -> Result<()> {
+fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &std::path::Path) -> Result<()> {
     let n = (sc.extent.width * sc.extent.height * 4) as usize;
     let mut pixels = buffer.mapped_ref()[..n].to_vec();
     if is_bgra(sc.format) {
@@ -460,7 +460,7 @@ fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &PathBuf) -> Result<()
         p[3] = 255;
     }
     let img = image::RgbaImage::from_raw(sc.extent.width, sc.extent.height, pixels).expect("size matches");
-    img.save_with_format(path, image::ImageFormat::Png).map_err(|e| UserError::file(path, format!("cannot write PNG: {e}")))?;
+    crate::output::save_image(&img, path)?;
     Ok(())
 }
 
@@ -485,10 +485,9 @@ impl ApplicationHandler for App<'_> {
                 WindowEvent::CloseRequested => event_loop.exit(),
                 WindowEvent::Resized(_) => state.needs_recreate = true,
                 WindowEvent::RedrawRequested => {
-                    if state.draw()? {
-                        if self.max_frames.is_some_and(|n| state.presented >= n) {
-                            event_loop.exit();
-                        }
+                    let presented = state.draw()?;
+                    if presented && self.max_frames.is_some_and(|n| state.presented >= n) {
+                        event_loop.exit();
                     }
                 }
                 WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed && !event.repeat => {

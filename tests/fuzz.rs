@@ -9,14 +9,18 @@ use std::time::{Duration, Instant};
 
 use fuzz_support::{run_case, scratch, Case};
 use proptest::strategy::Strategy;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 
 /// The slowest a single case may be (a hang, or work that grows with hostile input, is a bug).
 const MAX_CASE: Duration = Duration::from_secs(10);
 
 fn fuzz(name: &str, cases: u32, strategy: impl Strategy<Value = Case>) {
     let dir = scratch(name);
-    let mut runner = TestRunner::new(Config { cases, failure_persistence: None, ..Config::default() });
+    // A fixed seed in the suite, so that every CI run tries the same cases (PROPTEST_RNG_SEED
+    // picks others); the long run (examples/fuzz.rs) draws fresh ones.
+    let defaults = Config::default();
+    let rng_seed = if std::env::var_os("PROPTEST_RNG_SEED").is_some() { defaults.rng_seed } else { RngSeed::Fixed(0x0a5b_1a7e) };
+    let mut runner = TestRunner::new(Config { cases, failure_persistence: None, rng_seed, ..defaults });
     // `run` takes a `Fn`: the figures are kept in cells.
     let slowest = std::cell::Cell::new(Duration::ZERO);
     let refused = std::cell::Cell::new(0u32);

@@ -901,7 +901,7 @@ fn obj_mtl_materials_map_to_phong_parameters_and_textures() {
         let near = |p: &image::Rgba<u8>| {
             c.iter()
                 .zip(p.0)
-                .all(|(a, b)| (*a as i32 - b as i32).abs() <= 12)
+                .all(|(a, b)| (*a - b as i32).abs() <= 12)
         };
         let n = (0..96)
             .flat_map(|y| (70..110).map(move |x| (x, y)))

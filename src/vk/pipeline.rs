@@ -45,6 +45,7 @@ pub fn set_full_viewport(device: &Device, cmd: vk::CommandBuffer, extent: vk::Ex
 /// A pipeline that draws one full-screen triangle from `gl_VertexIndex` (no vertex input, no
 /// culling, no blending, dynamic viewport): the post pass and the skybox. `depth`: the depth
 /// test, where the pass has a depth attachment.
+#[allow(clippy::too_many_arguments)]
 pub fn fullscreen(
     device: &Device,
     cache: vk::PipelineCache,

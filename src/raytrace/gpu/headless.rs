@@ -127,6 +127,7 @@ pub(in crate::raytrace) fn trace_scene(
     result
 }
 
+#[allow(clippy::too_many_arguments)]
 pub(in crate::raytrace) fn trace_image(
     device: &Device,
     scene: &GpuTraceScene,
@@ -246,7 +247,7 @@ pub(in crate::raytrace) fn trace_image(
                 (Ok(()), Some(t)) => t.read(device),
                 _ => Ok(Vec::new()),
             };
-            match recorded.and_then(|()| times) {
+            match recorded.and(times) {
                 Ok(passes) => all_times.push(crate::vk::query::FrameTiming {
                     passes,
                     wall_ms: start.elapsed().as_secs_f64() * 1e3,

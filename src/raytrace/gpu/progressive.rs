@@ -165,7 +165,7 @@ impl Progressive {
             t.begin(device, cmd, "trace");
         }
         self.compute.record(device, cmd, self.scene.set, &push, groups);
-        if let Some(t) = timer.as_deref_mut() {
+        if let Some(t) = timer {
             t.end(device, cmd);
         }
         let range = crate::vk::image::COLOR_RANGE;

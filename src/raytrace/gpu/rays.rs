@@ -116,5 +116,5 @@ pub(in crate::raytrace) fn trace_batch(
     });
     output.destroy(device);
     input.destroy(device);
-    Ok(hits?)
+    hits
 }
