@@ -83,10 +83,7 @@ fn main() {
         options.set_include_callback(move |name, _ty, _from, _depth| {
             let p = inc.join(name);
             std::fs::read_to_string(&p)
-                .map(|content| shaderc::ResolvedInclude {
-                    resolved_name: p.display().to_string(),
-                    content,
-                })
+                .map(|content| shaderc::ResolvedInclude { resolved_name: p.display().to_string(), content })
                 .map_err(|e| format!("{}: {e}", p.display()))
         });
 

@@ -49,7 +49,9 @@ fn args() -> Args {
                 }
             }
             "--reasons" => a.reasons = true,
-            f => panic!("unknown option {f} (--cases N, --target all|scene|obj|image, --seed N, --hang-secs N, --reasons)"),
+            f => panic!(
+                "unknown option {f} (--cases N, --target all|scene|obj|image, --seed N, --hang-secs N, --reasons)"
+            ),
         }
     }
     a
@@ -71,7 +73,8 @@ fn reason(message: &str, dir: &str) -> String {
 }
 
 fn save(case: &Case, target: &str, index: u64, why: &str) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-failures").join(format!("{target}-{index}"));
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/fuzz-failures").join(format!("{target}-{index}"));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("why.txt"), why).unwrap();
     match case {
@@ -99,7 +102,13 @@ fn replay(dir: &std::path::Path) -> ! {
     let read = |f: &str| std::fs::read(dir.join(f)).unwrap_or_default();
     let case = if dir.join("scene.toml").exists() {
         let max_error = String::from_utf8(read("max_error.txt")).unwrap().trim().parse().unwrap();
-        Case::Scene { toml: String::from_utf8(read("scene.toml")).unwrap(), obj: read("m.obj"), mtl: read("m.mtl"), png: read("t.png"), max_error }
+        Case::Scene {
+            toml: String::from_utf8(read("scene.toml")).unwrap(),
+            obj: read("m.obj"),
+            mtl: read("m.mtl"),
+            png: read("t.png"),
+            max_error,
+        }
     } else if dir.join("m.obj").exists() {
         Case::Obj { obj: read("m.obj"), mtl: read("m.mtl") }
     } else {
@@ -196,7 +205,12 @@ fn main() {
         }
         if last_report.elapsed() > Duration::from_secs(60) {
             last_report = Instant::now();
-            eprintln!("… {} cases in {:.0} s, peak RSS {} MiB", i + 1, started.elapsed().as_secs_f64(), fuzz_support::peak_rss_kib() / 1024);
+            eprintln!(
+                "… {} cases in {:.0} s, peak RSS {} MiB",
+                i + 1,
+                started.elapsed().as_secs_f64(),
+                fuzz_support::peak_rss_kib() / 1024
+            );
         }
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -24,9 +24,7 @@ impl AreaShape {
     pub fn area(&self) -> f32 {
         match *self {
             AreaShape::Rectangle { u, v } => 4.0 * u.cross(v).length(),
-            AreaShape::Disc { radius, .. } | AreaShape::Sphere { radius } => {
-                std::f32::consts::PI * radius * radius
-            }
+            AreaShape::Disc { radius, .. } | AreaShape::Sphere { radius } => std::f32::consts::PI * radius * radius,
         }
     }
 
@@ -53,9 +51,7 @@ pub fn radiance(light: &Light) -> Option<Vec3> {
 /// one-sided emitter, w 1 when `light_at` is to weigh the light by `max(0, cos θ)` from it.
 pub fn stand_in_lobe(light: &Light) -> [f32; 4] {
     match light.ty {
-        LightType::Area { shape, .. } => shape
-            .facing()
-            .map_or([0.0; 4], |n| n.extend(1.0).to_array()),
+        LightType::Area { shape, .. } => shape.facing().map_or([0.0; 4], |n| n.extend(1.0).to_array()),
         _ => [0.0; 4],
     }
 }
@@ -66,21 +62,12 @@ pub fn stand_in_lobe(light: &Light) -> [f32; 4] {
 pub fn sampling_record(light: &Light) -> [[f32; 4]; 3] {
     let v4 = |v: Vec3| v.extend(0.0).to_array();
     match light.ty {
-        LightType::Area {
-            shape: AreaShape::Rectangle { u, v },
-            ..
-        } => [[1.0, 0.0, 0.0, 0.0], v4(u), v4(v)],
-        LightType::Area {
-            shape: AreaShape::Disc { normal, radius },
-            ..
-        } => {
+        LightType::Area { shape: AreaShape::Rectangle { u, v }, .. } => [[1.0, 0.0, 0.0, 0.0], v4(u), v4(v)],
+        LightType::Area { shape: AreaShape::Disc { normal, radius }, .. } => {
             let (u, v) = basis(normal);
             [[2.0, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
         }
-        LightType::Area {
-            shape: AreaShape::Sphere { radius },
-            ..
-        } => [[3.0, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+        LightType::Area { shape: AreaShape::Sphere { radius }, .. } => [[3.0, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]],
         _ => [[0.0; 4]; 3],
     }
 }

@@ -211,7 +211,10 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
 
 fn print_report(r: &Report) {
     println!("device: {}", r.device);
-    println!("{:<24} {:<9} {:>9} {:>5} {:<10} {:>10} {:>10} {:>10} {:>10}", "scene", "method", "size", "spp", "pass", "median ms", "min ms", "p90 ms", "Mrays/s");
+    println!(
+        "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10} {:>10} {:>10} {:>10}",
+        "scene", "method", "size", "spp", "pass", "median ms", "min ms", "p90 ms", "Mrays/s"
+    );
     for c in &r.cases {
         let size = format!("{}x{}", c.width, c.height);
         let spp = c.spp.map_or("-".to_string(), |s| s.to_string());
@@ -222,11 +225,35 @@ fn print_report(r: &Report) {
             };
             println!(
                 "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3} {:>10.3} {:>10.3} {:>10}",
-                truncate(&c.scene, 24), c.method, size, spp, p.pass, p.median_ms, p.min_ms, p.p90_ms, rays
+                truncate(&c.scene, 24),
+                c.method,
+                size,
+                spp,
+                p.pass,
+                p.median_ms,
+                p.min_ms,
+                p.p90_ms,
+                rays
             );
         }
-        println!("{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}", truncate(&c.scene, 24), c.method, size, spp, "total", c.total_median_ms);
-        println!("{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}", truncate(&c.scene, 24), c.method, size, spp, "wall", c.wall_median_ms);
+        println!(
+            "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}",
+            truncate(&c.scene, 24),
+            c.method,
+            size,
+            spp,
+            "total",
+            c.total_median_ms
+        );
+        println!(
+            "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}",
+            truncate(&c.scene, 24),
+            c.method,
+            size,
+            spp,
+            "wall",
+            c.wall_median_ms
+        );
         if !c.timestamps_trusted() {
             println!("  warning: the GPU timestamps ({:.3} ms) cover less than a quarter of the wall time ({:.3} ms); trust the wall time for this case", c.total_median_ms, c.wall_median_ms);
         }

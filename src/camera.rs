@@ -60,23 +60,13 @@ pub fn notes_viewing_transform(eye: DVec3, look: DVec3, up: DVec3, d: f64) -> DM
     // R2 about x: zero the y of l'''.
     let phi = l3.y.atan2(l3.z);
     let (sp, cp) = phi.sin_cos();
-    let r2 = DMat4::from_cols(
-        DVec4::X,
-        DVec4::new(0.0, cp, sp, 0.0),
-        DVec4::new(0.0, -sp, cp, 0.0),
-        DVec4::W,
-    );
+    let r2 = DMat4::from_cols(DVec4::X, DVec4::new(0.0, cp, sp, 0.0), DVec4::new(0.0, -sp, cp, 0.0), DVec4::W);
 
     // R3 about z: bring the up vector into the positive-y half of the yz-plane.
     let u4 = (r2 * r1).transform_vector3(up);
     let psi = u4.x.atan2(u4.y);
     let (ss, cs) = psi.sin_cos();
-    let r3 = DMat4::from_cols(
-        DVec4::new(cs, ss, 0.0, 0.0),
-        DVec4::new(-ss, cs, 0.0, 0.0),
-        DVec4::Z,
-        DVec4::W,
-    );
+    let r3 = DMat4::from_cols(DVec4::new(cs, ss, 0.0, 0.0), DVec4::new(-ss, cs, 0.0, 0.0), DVec4::Z, DVec4::W);
     HANDEDNESS_FLIP * r3 * r2 * r1 * s * t
 }
 

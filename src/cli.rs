@@ -144,7 +144,10 @@ pub fn f32_arg(text: &str) -> Result<f32, String> {
         return Err(format!("{text} is too large for a 32-bit float (at most {:e})", f32::MAX));
     }
     if x != 0.0 && y == 0.0 {
-        return Err(format!("{text} is too small for a 32-bit float: it would be 0 (the smallest positive one is {:e})", f32::from_bits(1)));
+        return Err(format!(
+            "{text} is too small for a 32-bit float: it would be 0 (the smallest positive one is {:e})",
+            f32::from_bits(1)
+        ));
     }
     Ok(y)
 }
@@ -203,7 +206,9 @@ impl RasterFlags {
             ("--show", self.show != crate::shading::Show::default()),
         ];
         match given.iter().find(|(_, on)| *on) {
-            Some((flag, _)) => Err(UserError::Message(format!("{flag} applies to --method raster, not to the ray tracer"))),
+            Some((flag, _)) => {
+                Err(UserError::Message(format!("{flag} applies to --method raster, not to the ray tracer")))
+            }
             None => Ok(()),
         }
     }
@@ -211,10 +216,16 @@ impl RasterFlags {
     /// The checked options; `ssaa` is the headless supersampling factor (1 in the window).
     pub fn options(&self, ssaa: u32) -> Result<crate::raster::RasterOptions, UserError> {
         if !(self.max_error > 0.0 && self.max_error.is_finite()) {
-            return Err(UserError::Message(format!("--max-error must be a positive number of pixels (got {})", self.max_error)));
+            return Err(UserError::Message(format!(
+                "--max-error must be a positive number of pixels (got {})",
+                self.max_error
+            )));
         }
         if !(self.tess_edge_px >= 1.0 && self.tess_edge_px.is_finite()) {
-            return Err(UserError::Message(format!("--tess-edge-px must be at least 1 pixel (got {})", self.tess_edge_px)));
+            return Err(UserError::Message(format!(
+                "--tess-edge-px must be at least 1 pixel (got {})",
+                self.tess_edge_px
+            )));
         }
         Ok(crate::raster::RasterOptions {
             max_error_px: self.max_error,
@@ -238,8 +249,13 @@ impl RasterFlags {
             bloom: self.bloom.unwrap_or(0.0),
             bloom_threshold: self.bloom_threshold,
         };
-        if !post.exposure.is_finite() || !(post.bloom >= 0.0 && post.bloom.is_finite()) || !(post.bloom_threshold >= 0.0) {
-            return Err(UserError::Message("--exposure must be finite, --bloom and --bloom-threshold not negative".into()));
+        if !post.exposure.is_finite()
+            || !(post.bloom >= 0.0 && post.bloom.is_finite())
+            || !(post.bloom_threshold >= 0.0)
+        {
+            return Err(UserError::Message(
+                "--exposure must be finite, --bloom and --bloom-threshold not negative".into(),
+            ));
         }
         Ok(Some(post))
     }
@@ -248,7 +264,10 @@ impl RasterFlags {
 impl TraceArgs {
     pub fn options(&self) -> Result<crate::raytrace::gpu::TraceOptions, UserError> {
         if !(self.threshold >= 0.0 && self.threshold.is_finite()) {
-            return Err(UserError::Message(format!("--threshold must be a finite number, not negative (got {})", self.threshold)));
+            return Err(UserError::Message(format!(
+                "--threshold must be a finite number, not negative (got {})",
+                self.threshold
+            )));
         }
         Ok(crate::raytrace::gpu::TraceOptions {
             aa: self.aa,
@@ -324,12 +343,17 @@ fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
     let options = args.raster.options(args.ssaa)?;
     let device = session.headless_device()?;
     let mut rendered = match args.trace.method {
-        Method::Raster => crate::offscreen::render_with_options(&device, &scene, width, height, args.timings, &options)?,
+        Method::Raster => {
+            crate::offscreen::render_with_options(&device, &scene, width, height, args.timings, &options)?
+        }
         Method::Raytrace => {
             scene.check_files()?;
             args.raster.reject_for_raytrace()?;
             if args.ssaa > 1 {
-                return Err(UserError::Message("--ssaa applies to --method raster (the ray tracer samples with --aa and --spp)".into()).into());
+                return Err(UserError::Message(
+                    "--ssaa applies to --method raster (the ray tracer samples with --aa and --spp)".into(),
+                )
+                .into());
             }
             let opts = args.trace.options()?;
             let (rendered, stats) =
@@ -357,7 +381,6 @@ fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
     crate::verbose!("wrote {} ({width}×{height})", args.output.display());
     Ok(())
 }
-
 
 pub fn print_timings(device: &str, timings: &[crate::vk::query::PassTime]) {
     println!("device: {device}");

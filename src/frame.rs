@@ -9,8 +9,8 @@ use gpu_allocator::MemoryLocation;
 
 use crate::camera::Camera;
 use crate::scene::{LightType, Scene, MAX_LIGHTS};
-use crate::vk::query::PassTimer;
 use crate::vk::guard::{Destroy, Guard};
+use crate::vk::query::PassTimer;
 use crate::vk::{descriptors, Buffer, Check, Device};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
@@ -94,10 +94,12 @@ impl Frames {
         device.name(*pool, "frame command pool");
         let descriptor_pool = Guard::new(
             device,
-            descriptors::pool(device, "frame descriptor pool", count as u32, &[vk::DescriptorPoolSize {
-                ty: vk::DescriptorType::UNIFORM_BUFFER,
-                descriptor_count: count as u32,
-            }])?,
+            descriptors::pool(
+                device,
+                "frame descriptor pool",
+                count as u32,
+                &[vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 }],
+            )?,
         );
         // Command buffers and sets are freed with their pools.
         let cmds = unsafe {
@@ -160,10 +162,16 @@ impl Frames {
     pub fn begin_commands(&mut self, device: &Device) -> Result<vk::CommandBuffer> {
         let frame = &mut self.frames[self.current];
         unsafe {
-            device.raw.reset_command_buffer(frame.cmd, vk::CommandBufferResetFlags::empty()).check("vkResetCommandBuffer")?;
             device
                 .raw
-                .begin_command_buffer(frame.cmd, &vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT))
+                .reset_command_buffer(frame.cmd, vk::CommandBufferResetFlags::empty())
+                .check("vkResetCommandBuffer")?;
+            device
+                .raw
+                .begin_command_buffer(
+                    frame.cmd,
+                    &vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+                )
                 .check("vkBeginCommandBuffer")?;
         }
         if let Some(t) = &mut frame.timer {

@@ -192,7 +192,9 @@ impl SceneData {
             };
             let file = match objs.entry((path.as_str(), object.use_mtl)) {
                 std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-                std::collections::hash_map::Entry::Vacant(e) => e.insert(mesh::load_obj_parts(&scene.source, path, object.use_mtl)?),
+                std::collections::hash_map::Entry::Vacant(e) => {
+                    e.insert(mesh::load_obj_parts(&scene.source, path, object.use_mtl)?)
+                }
             };
             mesh_triangles += file.parts.iter().map(|(_, p)| p.triangle_count() as u64).sum::<u64>();
         }
@@ -207,7 +209,9 @@ impl SceneData {
         let mut mtl_base: HashMap<String, usize> = HashMap::new();
         for (index, object) in scene.objects.iter().enumerate() {
             let model = model_matrix(object.translate, object.rotate, object.scale);
-            for (label, data, material) in object_meshes(scene, index, object, &model, view, &objs, &mut materials, &mut mtl_base)? {
+            for (label, data, material) in
+                object_meshes(scene, index, object, &model, view, &objs, &mut materials, &mut mtl_base)?
+            {
                 let mesh = match mesh_index.get(&label) {
                     Some(&i) => i,
                     None => {
@@ -216,7 +220,12 @@ impl SceneData {
                         cpu_meshes.len() - 1
                     }
                 };
-                crate::verbose!("object {}: {}: {} triangles", index + 1, cpu_meshes[mesh].0, cpu_meshes[mesh].1.triangle_count());
+                crate::verbose!(
+                    "object {}: {}: {} triangles",
+                    index + 1,
+                    cpu_meshes[mesh].0,
+                    cpu_meshes[mesh].1.triangle_count()
+                );
                 let m = &materials[material];
                 let (shading, displaced, environment) = (m.shading, m.displacement.is_some(), m.uses_environment());
                 draws.push(Draw { mesh, material, shading, displaced, environment, push: ObjectPush::new(model) });
@@ -270,7 +279,12 @@ impl SceneData {
 
 impl GpuScene {
     /// Uploads `data`. On failure, whatever was created is freed before the error returns.
-    pub fn new(device: &Device, scene: &Scene, data: SceneData, material_layout: vk::DescriptorSetLayout) -> Result<Self> {
+    pub fn new(
+        device: &Device,
+        scene: &Scene,
+        data: SceneData,
+        material_layout: vk::DescriptorSetLayout,
+    ) -> Result<Self> {
         let mut gpu = Self {
             meshes: Vec::new(),
             draws: Vec::new(),
@@ -290,7 +304,13 @@ impl GpuScene {
         }
     }
 
-    fn upload(&mut self, device: &Device, scene: &Scene, data: SceneData, material_layout: vk::DescriptorSetLayout) -> Result<()> {
+    fn upload(
+        &mut self,
+        device: &Device,
+        scene: &Scene,
+        data: SceneData,
+        material_layout: vk::DescriptorSetLayout,
+    ) -> Result<()> {
         let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white } = data;
         self.draws = draws;
         if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::sampler::Filter::Anisotropic) {
@@ -306,8 +326,18 @@ impl GpuScene {
         }
 
         for (label, data) in &cpu_meshes {
-            let vertices = Buffer::device_local_with(device, &format!("{label} vertices"), vk::BufferUsageFlags::VERTEX_BUFFER, &data.vertices)?;
-            let indices = Buffer::device_local_with(device, &format!("{label} indices"), vk::BufferUsageFlags::INDEX_BUFFER, &data.indices);
+            let vertices = Buffer::device_local_with(
+                device,
+                &format!("{label} vertices"),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+                &data.vertices,
+            )?;
+            let indices = Buffer::device_local_with(
+                device,
+                &format!("{label} indices"),
+                vk::BufferUsageFlags::INDEX_BUFFER,
+                &data.indices,
+            );
             let indices = match indices {
                 Ok(i) => i,
                 Err(e) => {
@@ -315,13 +345,22 @@ impl GpuScene {
                     return Err(e);
                 }
             };
-            self.meshes.push(GpuMesh { vertices, indices, index_count: data.indices.len() as u32, label: label.clone() });
+            self.meshes.push(GpuMesh {
+                vertices,
+                indices,
+                index_count: data.indices.len() as u32,
+                label: label.clone(),
+            });
         }
         for ((path, format), img) in texture_keys.iter().zip(&images) {
             self.textures.push(Texture::from_rgba_as(device, path, img, *format)?);
         }
         let white = if needs_white {
-            self.textures.push(Texture::from_rgba(device, "white 1x1", &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])))?);
+            self.textures.push(Texture::from_rgba(
+                device,
+                "white 1x1",
+                &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
+            )?);
             Some(self.textures.len() - 1)
         } else {
             None
@@ -346,10 +385,18 @@ impl GpuScene {
             vk::BufferUsageFlags::UNIFORM_BUFFER,
             MemoryLocation::CpuToGpu,
         )?);
-        self.pool = descriptors::pool(device, "material descriptor pool", count as u32, &[
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 2 * count as u32 },
-        ])?;
+        self.pool = descriptors::pool(
+            device,
+            "material descriptor pool",
+            count as u32,
+            &[
+                vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
+                vk::DescriptorPoolSize {
+                    ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                    descriptor_count: 2 * count as u32,
+                },
+            ],
+        )?;
         // An empty scene has no materials, and zero sets may not be allocated.
         if !materials.is_empty() {
             self.material_sets = descriptors::allocate(device, self.pool, &vec![material_layout; materials.len()])?;
@@ -358,14 +405,21 @@ impl GpuScene {
             texture_keys.iter().enumerate().map(|(i, (p, f))| ((p.as_str(), *f), i)).collect();
         for (i, (m, &set)) in materials.iter().zip(&self.material_sets).enumerate() {
             // Every key was loaded above, and white exists when some material lacks one.
-            let index = |key: Option<(&str, vk::Format)>| key.map_or(white, |k| by_key.get(&k).copied()).expect("texture loaded");
+            let index = |key: Option<(&str, vk::Format)>| {
+                key.map_or(white, |k| by_key.get(&k).copied()).expect("texture loaded")
+            };
             let texture = index(m.texture.as_deref().map(|p| (p, texture::COLOR_TEXTURE_FORMAT)));
             let height = index(m.height_map().map(|p| (p, texture::DATA_TEXTURE_FORMAT)));
             let uniform = MaterialUniform {
                 ka: m.ka.extend(0.0).into(),
                 kd: m.kd.extend(0.0).into(),
                 ks_shininess: m.ks.extend(m.shininess).into(),
-                uv_scale_flags: [m.uv_scale[0], m.uv_scale[1], m.two_sided as u32 as f32, m.texture.is_some() as u32 as f32],
+                uv_scale_flags: [
+                    m.uv_scale[0],
+                    m.uv_scale[1],
+                    m.two_sided as u32 as f32,
+                    m.texture.is_some() as u32 as f32,
+                ],
                 displacement: [
                     m.displacement.as_ref().map_or(0.0, |d| d.1),
                     m.bump.as_ref().map_or(0.0, |b| b.1),

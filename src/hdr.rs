@@ -35,12 +35,7 @@ pub struct PostOptions {
 
 impl Default for PostOptions {
     fn default() -> Self {
-        Self {
-            tonemap: Tonemap::None,
-            exposure: 0.0,
-            bloom: 0.0,
-            bloom_threshold: 1.0,
-        }
+        Self { tonemap: Tonemap::None, exposure: 0.0, bloom: 0.0, bloom_threshold: 1.0 }
     }
 }
 
@@ -81,10 +76,7 @@ impl PostPass {
             .store_op(vk::AttachmentStoreOp::STORE)
             .initial_layout(vk::ImageLayout::UNDEFINED)
             .final_layout(output.final_layout())];
-        let color_ref = [vk::AttachmentReference {
-            attachment: 0,
-            layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-        }];
+        let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
         let subpass = [vk::SubpassDescription::default()
             .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
             .color_attachments(&color_ref)];
@@ -104,44 +96,27 @@ impl PostPass {
             .attachments(&attachment)
             .subpasses(&subpass)
             .dependencies(&dependencies);
-        let render_pass =
-            unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
+        let render_pass = unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
         device.name(render_pass, "post render pass");
 
-        let (set_layout, pool, set) =
-            descriptors::single_image_set(device, "post", vk::ShaderStageFlags::FRAGMENT)?;
+        let (set_layout, pool, set) = descriptors::single_image_set(device, "post", vk::ShaderStageFlags::FRAGMENT)?;
         let push = [vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::FRAGMENT,
             offset: 0,
             size: std::mem::size_of::<PostPush>() as u32,
         }];
-        let pipeline_layout =
-            pipeline::layout(device, "post pipeline layout", &[set_layout], &push)?;
+        let pipeline_layout = pipeline::layout(device, "post pipeline layout", &[set_layout], &push)?;
         let pipeline = fullscreen_pipeline(device, cache, render_pass, pipeline_layout)?;
         // Clamped so that the bloom's taps past the border repeat the edge, not the far side.
-        let sampler = SamplerDesc {
-            filter: Filter::Bilinear,
-            mipmaps: false,
-            wrap: Wrap::Clamp,
-            ..Default::default()
-        }
-        .create(device)?;
+        let sampler = SamplerDesc { filter: Filter::Bilinear, mipmaps: false, wrap: Wrap::Clamp, ..Default::default() }
+            .create(device)?;
         let push = PostPush {
             exposure: options.exposure.exp2(),
             tonemap: options.tonemap as u32,
             bloom: options.bloom,
             threshold: options.bloom_threshold,
         };
-        Ok(Self {
-            render_pass,
-            set_layout,
-            pipeline_layout,
-            pipeline,
-            pool,
-            set,
-            sampler,
-            push,
-        })
+        Ok(Self { render_pass, set_layout, pipeline_layout, pipeline, pool, set, sampler, push })
     }
 
     /// Points the pass at the HDR image it reads (at setup or resize, never per frame).
@@ -149,43 +124,20 @@ impl PostPass {
         descriptors::write_image(device, self.set, 0, self.sampler, hdr_view);
     }
 
-    pub fn framebuffer(
-        &self,
-        device: &Device,
-        view: vk::ImageView,
-        extent: vk::Extent2D,
-    ) -> Result<vk::Framebuffer> {
+    pub fn framebuffer(&self, device: &Device, view: vk::ImageView, extent: vk::Extent2D) -> Result<vk::Framebuffer> {
         pipeline::framebuffer(device, self.render_pass, &[view], extent)
     }
 
-    pub fn record(
-        &self,
-        device: &Device,
-        cmd: vk::CommandBuffer,
-        framebuffer: vk::Framebuffer,
-        extent: vk::Extent2D,
-    ) {
+    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
         let d = &device.raw;
-        let area = vk::Rect2D {
-            offset: vk::Offset2D::default(),
-            extent,
-        };
-        let begin = vk::RenderPassBeginInfo::default()
-            .render_pass(self.render_pass)
-            .framebuffer(framebuffer)
-            .render_area(area);
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let begin =
+            vk::RenderPassBeginInfo::default().render_pass(self.render_pass).framebuffer(framebuffer).render_area(area);
         unsafe {
             d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
             pipeline::set_full_viewport(device, cmd, extent);
-            d.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.pipeline_layout,
-                0,
-                &[self.set],
-                &[],
-            );
+            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline_layout, 0, &[self.set], &[]);
             d.cmd_push_constants(
                 cmd,
                 self.pipeline_layout,
@@ -203,12 +155,8 @@ impl PostPass {
             device.raw.destroy_sampler(self.sampler, None);
             device.raw.destroy_descriptor_pool(self.pool, None);
             device.raw.destroy_pipeline(self.pipeline, None);
-            device
-                .raw
-                .destroy_pipeline_layout(self.pipeline_layout, None);
-            device
-                .raw
-                .destroy_descriptor_set_layout(self.set_layout, None);
+            device.raw.destroy_pipeline_layout(self.pipeline_layout, None);
+            device.raw.destroy_descriptor_set_layout(self.set_layout, None);
             device.raw.destroy_render_pass(self.render_pass, None);
         }
     }
@@ -221,25 +169,11 @@ fn fullscreen_pipeline(
     render_pass: vk::RenderPass,
     layout: vk::PipelineLayout,
 ) -> Result<vk::Pipeline> {
-    let vert = pipeline::shader_module(
-        device,
-        "post/fullscreen.vert",
-        crate::shaders::POST_FULLSCREEN_VERT,
-    )?;
-    let frag = pipeline::shader_module(
-        device,
-        "post/tonemap.frag",
-        crate::shaders::POST_TONEMAP_FRAG,
-    )?;
+    let vert = pipeline::shader_module(device, "post/fullscreen.vert", crate::shaders::POST_FULLSCREEN_VERT)?;
+    let frag = pipeline::shader_module(device, "post/tonemap.frag", crate::shaders::POST_TONEMAP_FRAG)?;
     let stages = [
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vert)
-            .name(c"main"),
-        vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(frag)
-            .name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vert).name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(frag).name(c"main"),
     ];
     let pipeline = pipeline::fullscreen(
         device,

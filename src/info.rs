@@ -72,7 +72,13 @@ const DEPTH_CANDIDATES: [vk::Format; 5] = [
     vk::Format::D32_SFLOAT_S8_UINT,
 ];
 
-fn describe(instance: &Instance, index: usize, pd: vk::PhysicalDevice, p: &vk::PhysicalDeviceProperties, surface: Option<vk::SurfaceKHR>) -> DeviceInfo {
+fn describe(
+    instance: &Instance,
+    index: usize,
+    pd: vk::PhysicalDevice,
+    p: &vk::PhysicalDeviceProperties,
+    surface: Option<vk::SurfaceKHR>,
+) -> DeviceInfo {
     let raw = &instance.raw;
     let f = unsafe { raw.get_physical_device_features(pd) };
     let l = &p.limits;
@@ -166,7 +172,8 @@ fn infos_with_surface(session: &mut Session) -> Result<Vec<DeviceInfo>> {
             .context("creating a probe window")?;
         let display = window.display_handle().context("display handle")?.as_raw();
         let handle = window.window_handle().context("window handle")?.as_raw();
-        let mut instance = session.instance(ash_window::enumerate_required_extensions(display).check("surface extensions")?)?;
+        let mut instance =
+            session.instance(ash_window::enumerate_required_extensions(display).check("surface extensions")?)?;
         let surface = instance.create_window_surface(display, handle)?;
         let infos = enumerate(&instance).map(|list| {
             list.iter().enumerate().map(|(i, (pd, p))| describe(&instance, i, *pd, p, Some(surface))).collect()
@@ -206,7 +213,10 @@ pub fn run(args: &InfoArgs, session: &mut Session) -> Result<()> {
     }
     println!("Vulkan loader {instance_version}");
     for d in &infos {
-        println!("[{}] {} ({}, Vulkan {}, vendor {:04x}, device {:04x})", d.index, d.name, d.kind, d.api_version, d.vendor_id, d.device_id);
+        println!(
+            "[{}] {} ({}, Vulkan {}, vendor {:04x}, device {:04x})",
+            d.index, d.name, d.kind, d.api_version, d.vendor_id, d.device_id
+        );
         println!("    depth formats: {}", d.depth_formats.join(", "));
         println!("    sample counts: colour {:?}, depth {:?}", d.color_sample_counts, d.depth_sample_counts);
         let l = &d.limits;
@@ -223,7 +233,12 @@ pub fn run(args: &InfoArgs, session: &mut Session) -> Result<()> {
         let f = &d.features;
         println!(
             "    features: anisotropy {}, tessellation {}, geometry {}, wireframe {}, sample shading {}, float64 {}",
-            f.sampler_anisotropy, f.tessellation_shader, f.geometry_shader, f.fill_mode_non_solid, f.sample_rate_shading, f.shader_float64
+            f.sampler_anisotropy,
+            f.tessellation_shader,
+            f.geometry_shader,
+            f.fill_mode_non_solid,
+            f.sample_rate_shading,
+            f.shader_float64
         );
         match &d.surface {
             Some(s) => {

@@ -87,17 +87,25 @@ fn file_type_name(t: std::fs::FileType) -> &'static str {
 /// system does not report (/proc) or that grow while read.
 pub fn read_file(path: &Path, kind: FileKind) -> Result<Vec<u8>, UserError> {
     let limit = kind.max_bytes();
-    let meta = std::fs::metadata(path).map_err(|e| UserError::file(path, format!("cannot read {}: {e}", kind.noun())))?;
+    let meta =
+        std::fs::metadata(path).map_err(|e| UserError::file(path, format!("cannot read {}: {e}", kind.noun())))?;
     if !meta.is_file() {
-        return Err(UserError::file(path, format!("cannot read {}: {}, not a regular file", kind.noun(), file_type_name(meta.file_type()))));
+        return Err(UserError::file(
+            path,
+            format!("cannot read {}: {}, not a regular file", kind.noun(), file_type_name(meta.file_type())),
+        ));
     }
     let too_big = |size: String| {
-        UserError::file(path, format!("the {} file is {size}, more than the limit of {} ({limit} bytes)", kind.noun(), bytes(limit)))
+        UserError::file(
+            path,
+            format!("the {} file is {size}, more than the limit of {} ({limit} bytes)", kind.noun(), bytes(limit)),
+        )
     };
     if meta.len() > limit {
         return Err(too_big(format!("{} ({} bytes)", bytes(meta.len()), meta.len())));
     }
-    let file = std::fs::File::open(path).map_err(|e| UserError::file(path, format!("cannot read {}: {e}", kind.noun())))?;
+    let file =
+        std::fs::File::open(path).map_err(|e| UserError::file(path, format!("cannot read {}: {e}", kind.noun())))?;
     let mut data = Vec::with_capacity(meta.len() as usize);
     file.take(limit + 1)
         .read_to_end(&mut data)
@@ -139,7 +147,9 @@ impl TextureBudget {
     /// or half the largest device-local heap if that is less.
     pub fn for_device(device: &crate::vk::Device) -> Self {
         let memory = unsafe { device.instance.raw.get_physical_device_memory_properties(device.physical) };
-        let heap = memory.memory_heaps_as_slice().iter()
+        let heap = memory
+            .memory_heaps_as_slice()
+            .iter()
             .filter(|h| h.flags.contains(ash::vk::MemoryHeapFlags::DEVICE_LOCAL))
             .map(|h| h.size)
             .max()

@@ -127,7 +127,8 @@ impl MeshData {
 /// triangulate too but are not surfaces.
 fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
     // Lines and words as tobj splits them (a line that is not UTF-8 makes tobj refuse the file).
-    let first_word = |line: &[u8]| std::str::from_utf8(line).ok().and_then(|l| l.split_whitespace().next().map(str::to_owned));
+    let first_word =
+        |line: &[u8]| std::str::from_utf8(line).ok().and_then(|l| l.split_whitespace().next().map(str::to_owned));
     // v, vt, vn in the whole file (an index may name a later element) and so far (a negative
     // index counts back from the elements before it).
     let mut total = [0i64; 3];
@@ -148,7 +149,8 @@ fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
                 line[start] = b'#';
             }
             Some("f") => {
-                let corners: Vec<&str> = std::str::from_utf8(line).expect("checked above").split_whitespace().skip(1).collect();
+                let corners: Vec<&str> =
+                    std::str::from_utf8(line).expect("checked above").split_whitespace().skip(1).collect();
                 if corners.len() < 3 {
                     return Err(at(format!("a face needs at least 3 corners, this one has {}", corners.len())));
                 }
@@ -162,10 +164,16 @@ fn check_elements(text: &mut [u8], name: &str) -> Result<(), UserError> {
                             return Err(at(format!("face {kind} index 0 (OBJ indices start at 1)")));
                         }
                         if i > total[k] {
-                            return Err(at(format!("face {kind} index {i} is out of range: the file has {} {plural}", total[k])));
+                            return Err(at(format!(
+                                "face {kind} index {i} is out of range: the file has {} {plural}",
+                                total[k]
+                            )));
                         }
                         if i < 0 && i.unsigned_abs() > so_far[k] as u64 {
-                            return Err(at(format!("face {kind} index {i} is out of range: {} {plural} come before it", so_far[k])));
+                            return Err(at(format!(
+                                "face {kind} index {i} is out of range: {} {plural} come before it",
+                                so_far[k]
+                            )));
                         }
                     }
                 }
@@ -271,7 +279,12 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
                 return Err(UserError::Message(format!("{name}: model {:?} has a non-finite coordinate", model.name)));
             }
             // OBJ's v runs up, Vulkan's image rows run down.
-            part.vertices.push(Vertex { position: [p[0], p[1], p[2]], normal: [n[0], n[1], n[2]], uv: [uv[0], 1.0 - uv[1]], tangent: [0.0; 4] });
+            part.vertices.push(Vertex {
+                position: [p[0], p[1], p[2]],
+                normal: [n[0], n[1], n[2]],
+                uv: [uv[0], 1.0 - uv[1]],
+                tangent: [0.0; 4],
+            });
         }
         for &i in &m.indices {
             if i as usize >= count {
@@ -289,7 +302,10 @@ pub fn load_obj_parts(source: &Source, rel: &str, with_mtl: bool) -> Result<ObjF
         // Also where generated normals cancel out (two faces back to back).
         let fixed = part.repair_normals();
         if fixed > 0 {
-            crate::verbose!("{name}: model {:?}: {fixed} corners have a zero or non-finite normal; they use their face's normal", model.name);
+            crate::verbose!(
+                "{name}: model {:?}: {fixed} corners have a zero or non-finite normal; they use their face's normal",
+                model.name
+            );
         }
         let material = m.material_id.filter(|&id| id < materials.len());
         // Faces that share a material become one part (one draw).

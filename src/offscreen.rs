@@ -7,13 +7,13 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::raster::{Output, RasterOptions};
-use crate::tessellate::ViewBound;
 use crate::renderer::Renderer;
 use crate::scene::Scene;
 use crate::targets::Targets;
+use crate::tessellate::ViewBound;
+use crate::vk::buffer::host_read_barrier;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::{FrameTiming, PassTime};
-use crate::vk::buffer::host_read_barrier;
 use crate::vk::{Buffer, Check, Device, Image};
 
 /// The headless colour target: 8-bit sRGB, so lighting stays linear and the hardware encodes.
@@ -87,26 +87,33 @@ fn render_with(
     let targets = Targets::new(device, "offscreen", &renderer.raster, renderer.post.as_ref(), extent);
     let result = targets.and_then(|targets| {
         let size = extent.width as u64 * extent.height as u64 * 4;
-        let r = Buffer::new(device, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu).and_then(|readback| {
-            let r = targets.output_framebuffer(device, &renderer.raster, renderer.post.as_ref(), color.view, extent).and_then(|fb| {
-                device.name(fb, "offscreen framebuffer");
-                let mut all = Vec::new();
-                let r = (|| {
-                    let mut last = None;
-                    for _ in 0..frames {
-                        let start = std::time::Instant::now();
-                        let r = draw_and_read(device, renderer, scene, extent, &targets, fb, &color, &readback)?;
-                        all.push(FrameTiming { passes: r.timings.clone(), wall_ms: start.elapsed().as_secs_f64() * 1e3 });
-                        last = Some(r);
-                    }
-                    Ok((last.expect("at least one frame"), std::mem::take(&mut all)))
-                })();
-                unsafe { device.raw.destroy_framebuffer(fb, None) };
+        let r = Buffer::new(device, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)
+            .and_then(|readback| {
+                let r = targets
+                    .output_framebuffer(device, &renderer.raster, renderer.post.as_ref(), color.view, extent)
+                    .and_then(|fb| {
+                        device.name(fb, "offscreen framebuffer");
+                        let mut all = Vec::new();
+                        let r = (|| {
+                            let mut last = None;
+                            for _ in 0..frames {
+                                let start = std::time::Instant::now();
+                                let r =
+                                    draw_and_read(device, renderer, scene, extent, &targets, fb, &color, &readback)?;
+                                all.push(FrameTiming {
+                                    passes: r.timings.clone(),
+                                    wall_ms: start.elapsed().as_secs_f64() * 1e3,
+                                });
+                                last = Some(r);
+                            }
+                            Ok((last.expect("at least one frame"), std::mem::take(&mut all)))
+                        })();
+                        unsafe { device.raw.destroy_framebuffer(fb, None) };
+                        r
+                    });
+                readback.destroy(device);
                 r
             });
-            readback.destroy(device);
-            r
-        });
         targets.destroy(device);
         r
     });
@@ -156,11 +163,19 @@ fn draw_and_read(
 /// already ordered before TRANSFER) into a host-visible buffer, and the barrier that makes the
 /// copy visible to the host read after the fence. Shared by the rasterizer's and the ray
 /// tracer's headless paths.
-pub fn record_readback(device: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent: vk::Extent2D, readback: &Buffer) {
+pub fn record_readback(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    extent: vk::Extent2D,
+    readback: &Buffer,
+) {
     let copy = vk::BufferImageCopy::default()
         .image_subresource(crate::vk::image::color_layers(0))
         .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
-    unsafe { device.raw.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[copy]) };
+    unsafe {
+        device.raw.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[copy])
+    };
     host_read_barrier(device, cmd, readback, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE);
 }
 

@@ -57,7 +57,11 @@ where
         return finish(file, write).map_err(|e| fail("write", &e));
     }
     // Through a symbolic link, replace the file it points to, not the link.
-    let target_file = if existing.is_some() { std::fs::canonicalize(target).unwrap_or_else(|_| target.to_path_buf()) } else { target.to_path_buf() };
+    let target_file = if existing.is_some() {
+        std::fs::canonicalize(target).unwrap_or_else(|_| target.to_path_buf())
+    } else {
+        target.to_path_buf()
+    };
     let (file, path) = temporary_beside(&target_file).map_err(|e| fail("create a temporary file beside it", &e))?;
     let mut temporary = Temporary(Some(path.clone()));
     if let Some(m) = &existing {

@@ -34,13 +34,7 @@ pub fn box_downsample(image: &image::RgbaImage, k: u32) -> image::RgbaImage {
                 sum[3] += p[3] as f64;
             }
         }
-        let encode =
-            |s: f64| (crate::colour::srgb_encode((s / n).clamp(0.0, 1.0)) * 255.0).round() as u8;
-        image::Rgba([
-            encode(sum[0]),
-            encode(sum[1]),
-            encode(sum[2]),
-            (sum[3] / n).round() as u8,
-        ])
+        let encode = |s: f64| (crate::colour::srgb_encode((s / n).clamp(0.0, 1.0)) * 255.0).round() as u8;
+        image::Rgba([encode(sum[0]), encode(sum[1]), encode(sum[2]), (sum[3] / n).round() as u8])
     })
 }

@@ -6,12 +6,12 @@ use anyhow::Result;
 use ash::vk;
 
 use crate::depth::DepthMode;
+use crate::error::UserError;
 use crate::gpu_scene::{GpuScene, ObjectPush};
 use crate::mesh::Vertex;
 use crate::shading::ShadingModel;
-use crate::error::UserError;
-use crate::vk::image::ImageDesc;
 use crate::vk::guard::Guard;
+use crate::vk::image::ImageDesc;
 use crate::vk::{descriptors, pipeline, Check, Device, Image};
 
 /// What happens to the colour attachment after the pass.
@@ -83,7 +83,15 @@ pub struct RasterOptions {
 
 impl Default for RasterOptions {
     fn default() -> Self {
-        Self { max_error_px: crate::tessellate::DEFAULT_MAX_ERROR_PX, depth: DepthMode::default(), tess_edge_px: 8.0, msaa: 1, ssaa: 1, show: Default::default(), post: None }
+        Self {
+            max_error_px: crate::tessellate::DEFAULT_MAX_ERROR_PX,
+            depth: DepthMode::default(),
+            tess_edge_px: 8.0,
+            msaa: 1,
+            ssaa: 1,
+            show: Default::default(),
+            post: None,
+        }
     }
 }
 
@@ -167,7 +175,8 @@ fn render_pass(
     }
     let resolve_ref = [vk::AttachmentReference { attachment: 2, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
     let color_ref = [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
-    let depth_ref = vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
+    let depth_ref =
+        vk::AttachmentReference { attachment: 1, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
     let mut subpass = vk::SubpassDescription::default()
         .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
         .color_attachments(&color_ref)
@@ -196,10 +205,8 @@ fn render_pass(
         // the post chain's reads.
         output.dependency_out(),
     ];
-    let info = vk::RenderPassCreateInfo::default()
-        .attachments(&attachments)
-        .subpasses(&subpass)
-        .dependencies(&dependencies);
+    let info =
+        vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpass).dependencies(&dependencies);
     let pass = unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
     device.name(pass, "raster render pass");
     Ok(pass)
@@ -216,31 +223,39 @@ fn tessellation_stages(device: &Device) -> vk::ShaderStageFlags {
 
 /// Set 0, per frame: the camera and lights.
 fn frame_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Result<vk::DescriptorSetLayout> {
-    descriptors::layout(device, "frame set layout (set 0)", &[descriptors::binding(
-        0,
-        vk::DescriptorType::UNIFORM_BUFFER,
-        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
-    )])
+    descriptors::layout(
+        device,
+        "frame set layout (set 0)",
+        &[descriptors::binding(
+            0,
+            vk::DescriptorType::UNIFORM_BUFFER,
+            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
+        )],
+    )
 }
 
 /// Set 1, per material: its constants, albedo texture and height map.
 fn material_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Result<vk::DescriptorSetLayout> {
-    descriptors::layout(device, "material set layout (set 1)", &[
-        // The vertex stage reads the material too: Gouraud shading lights there (or, when
-        // displaced, the evaluation stage).
-        descriptors::binding(
-            0,
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
-        ),
-        descriptors::binding(1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
-        // The height map: displaced in the evaluation stage, bumped in the fragment stage.
-        descriptors::binding(
-            2,
-            vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            vk::ShaderStageFlags::FRAGMENT | (tess_stages & vk::ShaderStageFlags::TESSELLATION_EVALUATION),
-        ),
-    ])
+    descriptors::layout(
+        device,
+        "material set layout (set 1)",
+        &[
+            // The vertex stage reads the material too: Gouraud shading lights there (or, when
+            // displaced, the evaluation stage).
+            descriptors::binding(
+                0,
+                vk::DescriptorType::UNIFORM_BUFFER,
+                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
+            ),
+            descriptors::binding(1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT),
+            // The height map: displaced in the evaluation stage, bumped in the fragment stage.
+            descriptors::binding(
+                2,
+                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                vk::ShaderStageFlags::FRAGMENT | (tess_stages & vk::ShaderStageFlags::TESSELLATION_EVALUATION),
+            ),
+        ],
+    )
 }
 
 /// What the mesh pipelines are made against.
@@ -255,14 +270,23 @@ struct PipelineTarget {
 /// One mesh pipeline per key: the variant's shading model, SHOW and tessellation settings as
 /// specialization constants, its fragment shader (with or without the environment), and the
 /// tessellation stages for displaced meshes. The shader modules are freed when it returns.
-fn mesh_pipelines(device: &Device, target: &PipelineTarget, keys: &[PipelineKey], options: &RasterOptions) -> Result<Vec<vk::Pipeline>> {
+fn mesh_pipelines(
+    device: &Device,
+    target: &PipelineTarget,
+    keys: &[PipelineKey],
+    options: &RasterOptions,
+) -> Result<Vec<vk::Pipeline>> {
     if keys.is_empty() {
         return Ok(Vec::new());
     }
     let module = |name: &str, code: &[u8]| pipeline::shader_module(device, name, code).map(|m| Guard::new(device, m));
     let vert = module("mesh.vert", crate::shaders::MESH_VERT)?;
     let frag = module("mesh.frag", crate::shaders::MESH_FRAG)?;
-    let env_frag = keys.iter().any(|k| k.environment).then(|| module("mesh_env.frag", crate::shaders::MESH_ENV_FRAG)).transpose()?;
+    let env_frag = keys
+        .iter()
+        .any(|k| k.environment)
+        .then(|| module("mesh_env.frag", crate::shaders::MESH_ENV_FRAG))
+        .transpose()?;
     let displacing = keys.iter().any(|k| k.displaced);
     let tesc = displacing.then(|| module("mesh.tesc", crate::shaders::MESH_TESC)).transpose()?;
     let tese = displacing.then(|| module("mesh.tese", crate::shaders::MESH_TESE)).transpose()?;
@@ -273,16 +297,34 @@ fn mesh_pipelines(device: &Device, target: &PipelineTarget, keys: &[PipelineKey]
         input_rate: vk::VertexInputRate::VERTEX,
     }];
     let attributes = [
-        vk::VertexInputAttributeDescription { location: 0, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 0 },
-        vk::VertexInputAttributeDescription { location: 1, binding: 0, format: vk::Format::R32G32B32_SFLOAT, offset: 12 },
+        vk::VertexInputAttributeDescription {
+            location: 0,
+            binding: 0,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: 0,
+        },
+        vk::VertexInputAttributeDescription {
+            location: 1,
+            binding: 0,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: 12,
+        },
         vk::VertexInputAttributeDescription { location: 2, binding: 0, format: vk::Format::R32G32_SFLOAT, offset: 24 },
-        vk::VertexInputAttributeDescription { location: 3, binding: 0, format: vk::Format::R32G32B32A32_SFLOAT, offset: 32 },
+        vk::VertexInputAttributeDescription {
+            location: 3,
+            binding: 0,
+            format: vk::Format::R32G32B32A32_SFLOAT,
+            offset: 32,
+        },
     ];
-    let vertex_input =
-        vk::PipelineVertexInputStateCreateInfo::default().vertex_binding_descriptions(&bindings).vertex_attribute_descriptions(&attributes);
-    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+        .vertex_binding_descriptions(&bindings)
+        .vertex_attribute_descriptions(&attributes);
+    let input_assembly =
+        vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
     // Displaced meshes go to the tessellator as triangle patches.
-    let patch_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::PATCH_LIST);
+    let patch_assembly =
+        vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::PATCH_LIST);
     let patches = vk::PipelineTessellationStateCreateInfo::default().patch_control_points(3);
     let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
     // No culling: a one-sided surface seen from behind is drawn dark, as the notes define it,
@@ -297,20 +339,24 @@ fn mesh_pipelines(device: &Device, target: &PipelineTarget, keys: &[PipelineKey]
         .depth_test_enable(true)
         .depth_write_enable(true)
         .depth_compare_op(target.depth.compare());
-    let blend_attachments = [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
+    let blend_attachments =
+        [vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
     // `SHADING` (constant_id 0, one value per pipeline), `SHOW` (1) in mesh_interface.glsl;
     // `TESS_EDGE_PX` (2) and `TESS_MAX_LEVEL` (3) in mesh.tesc.
-    let spec_entries: Vec<_> = (0..4).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
+    let spec_entries: Vec<_> =
+        (0..4).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
     let max_level = device.properties.limits.max_tessellation_generation_level.max(1) as f32;
     let spec_values: Vec<[u32; 4]> = keys
         .iter()
         .map(|k| [k.shading.spec_constant(), options.show as u32, options.tess_edge_px.to_bits(), max_level.to_bits()])
         .collect();
-    let spec_infos: Vec<vk::SpecializationInfo> =
-        spec_values.iter().map(|v| vk::SpecializationInfo::default().map_entries(&spec_entries).data(bytemuck::cast_slice(v))).collect();
+    let spec_infos: Vec<vk::SpecializationInfo> = spec_values
+        .iter()
+        .map(|v| vk::SpecializationInfo::default().map_entries(&spec_entries).data(bytemuck::cast_slice(v)))
+        .collect();
     let stages: Vec<Vec<vk::PipelineShaderStageCreateInfo>> = keys
         .iter()
         .zip(&spec_infos)
@@ -325,7 +371,13 @@ fn mesh_pipelines(device: &Device, target: &PipelineTarget, keys: &[PipelineKey]
                 list.push((vk::ShaderStageFlags::TESSELLATION_EVALUATION, **tese));
             }
             list.into_iter()
-                .map(|(stage, module)| vk::PipelineShaderStageCreateInfo::default().stage(stage).module(module).name(c"main").specialization_info(spec))
+                .map(|(stage, module)| {
+                    vk::PipelineShaderStageCreateInfo::default()
+                        .stage(stage)
+                        .module(module)
+                        .name(c"main")
+                        .specialization_info(spec)
+                })
                 .collect()
         })
         .collect();
@@ -401,10 +453,15 @@ impl Raster {
         let frame_layout = Guard::new(device, frame_set_layout(device, tess_stages)?);
         let material_layout = Guard::new(device, material_set_layout(device, tess_stages)?);
         let push_stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages;
-        let push = [vk::PushConstantRange { stage_flags: push_stages, offset: 0, size: std::mem::size_of::<ObjectPush>() as u32 }];
+        let push = [vk::PushConstantRange {
+            stage_flags: push_stages,
+            offset: 0,
+            size: std::mem::size_of::<ObjectPush>() as u32,
+        }];
         let mut set_layouts = vec![*frame_layout, *material_layout];
         set_layouts.extend(environment_layout);
-        let pipeline_layout = Guard::new(device, pipeline::layout(device, "mesh pipeline layout", &set_layouts, &push)?);
+        let pipeline_layout =
+            Guard::new(device, pipeline::layout(device, "mesh pipeline layout", &set_layouts, &push)?);
         let target = PipelineTarget { cache, render_pass: *render_pass, layout: *pipeline_layout, samples, depth };
         let pipelines = keys.iter().copied().zip(mesh_pipelines(device, &target, keys, options)?).collect();
         Ok(Self {
@@ -455,11 +512,25 @@ impl Raster {
         unsafe {
             d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
             pipeline::set_full_viewport(device, cmd, extent);
-            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline_layout, 0, &[frame_set], &[]);
+            d.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.pipeline_layout,
+                0,
+                &[frame_set],
+                &[],
+            );
             // The environment (set 2) once, when some draw reflects it; binding set 1 per draw
             // leaves it bound (the sets' layouts are the pipeline layout's).
             if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.environment)) {
-                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline_layout, 2, &[env.set], &[]);
+                d.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.pipeline_layout,
+                    2,
+                    &[env.set],
+                    &[],
+                );
             }
             let mut bound = None;
             for draw in &scene.draws {
@@ -481,13 +552,7 @@ impl Raster {
                     &[scene.material_sets[draw.material]],
                     &[],
                 );
-                d.cmd_push_constants(
-                    cmd,
-                    self.pipeline_layout,
-                    self.push_stages,
-                    0,
-                    bytemuck::bytes_of(&push),
-                );
+                d.cmd_push_constants(cmd, self.pipeline_layout, self.push_stages, 0, bytemuck::bytes_of(&push));
                 d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                 d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
                 d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
@@ -524,7 +589,8 @@ impl Raster {
             return Ok(None);
         }
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
-        let desc = ImageDesc { samples: self.samples, ..ImageDesc::new("MSAA colour", self.color_format, extent, usage) };
+        let desc =
+            ImageDesc { samples: self.samples, ..ImageDesc::new("MSAA colour", self.color_format, extent, usage) };
         Ok(Some(Image::new(device, &desc)?))
     }
 

@@ -10,9 +10,9 @@ use crate::frame::{FrameUniforms, Frames};
 use crate::gpu_scene::{GpuScene, SceneData};
 use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::limits::Budget;
-use crate::sky::{self, Environment, Sky};
 use crate::raster::{Output, PipelineKey, Raster, RasterOptions};
 use crate::scene::Scene;
+use crate::sky::{self, Environment, Sky};
 use crate::targets::Targets;
 use crate::tessellate::ViewBound;
 use crate::vk::pipeline_cache::PipelineCache;
@@ -89,7 +89,20 @@ impl Renderer {
         // A part that fails (an unsupported option, a bad file) frees the parts made before it,
         // so that a user error leaves no Vulkan object behind.
         let mut parts = Parts::default();
-        match Self::build(device, scene, data, environment_faces, reflecting, &keys, color_format, output, frames_in_flight, timings, options, &mut parts) {
+        match Self::build(
+            device,
+            scene,
+            data,
+            environment_faces,
+            reflecting,
+            &keys,
+            color_format,
+            output,
+            frames_in_flight,
+            timings,
+            options,
+            &mut parts,
+        ) {
             Ok(r) => Ok(r),
             Err(e) => {
                 parts.destroy(device);
@@ -125,10 +138,26 @@ impl Renderer {
             None => (color_format, output),
         };
         let env_layout = environment.filter(|_| reflecting).map(|e| e.set_layout);
-        let raster = &*parts.raster.insert(Raster::new(device, cache.raw, scene_format, scene_output, keys, options, env_layout)?);
+        let raster = &*parts.raster.insert(Raster::new(
+            device,
+            cache.raw,
+            scene_format,
+            scene_output,
+            keys,
+            options,
+            env_layout,
+        )?);
         parts.gpu_scene = Some(GpuScene::new(device, scene, data, raster.material_layout)?);
         if let (true, Some(env)) = (scene.sky, environment) {
-            parts.sky = Some(Sky::new(device, cache.raw, raster.render_pass, raster.frame_layout, env, raster.samples, raster.depth)?);
+            parts.sky = Some(Sky::new(
+                device,
+                cache.raw,
+                raster.render_pass,
+                raster.frame_layout,
+                env,
+                raster.samples,
+                raster.depth,
+            )?);
         }
         parts.post = options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?;
         let frames = Frames::new(device, raster.frame_layout, frames_in_flight, timings)?;
@@ -182,7 +211,16 @@ impl Renderer {
         } else {
             device.begin_label(cmd, "raster");
         }
-        self.raster.record(device, cmd, framebuffer, extent, frame.set, &self.gpu_scene, self.environment.as_ref(), self.sky.as_ref());
+        self.raster.record(
+            device,
+            cmd,
+            framebuffer,
+            extent,
+            frame.set,
+            &self.gpu_scene,
+            self.environment.as_ref(),
+            self.sky.as_ref(),
+        );
         if let Some(t) = &mut frame.timer {
             t.end(device, cmd);
         } else {
@@ -192,7 +230,13 @@ impl Renderer {
 
     /// Records the post chain into `framebuffer` (the output framebuffer), after the scene pass
     /// in the same command buffer. Does nothing without a post chain.
-    fn record_post(&mut self, device: &Device, cmd: vk::CommandBuffer, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
+    fn record_post(
+        &mut self,
+        device: &Device,
+        cmd: vk::CommandBuffer,
+        framebuffer: vk::Framebuffer,
+        extent: vk::Extent2D,
+    ) {
         let Some(post) = &self.post else { return };
         let slot = self.frames.current_index();
         let frame = &mut self.frames.frames[slot];

@@ -50,30 +50,20 @@ pub const DEFAULT_ANISOTROPY: f32 = 16.0;
 
 impl Default for SamplerDesc {
     fn default() -> Self {
-        Self {
-            filter: Filter::default(),
-            anisotropy: DEFAULT_ANISOTROPY,
-            mipmaps: true,
-            wrap: Wrap::default(),
-        }
+        Self { filter: Filter::default(), anisotropy: DEFAULT_ANISOTROPY, mipmaps: true, wrap: Wrap::default() }
     }
 }
 
 impl SamplerDesc {
     pub fn label(&self) -> String {
-        format!(
-            "{:?} {:?} mipmaps={} aniso={}",
-            self.filter, self.wrap, self.mipmaps, self.anisotropy
-        )
+        format!("{:?} {:?} mipmaps={} aniso={}", self.filter, self.wrap, self.mipmaps, self.anisotropy)
     }
 
     pub fn create(&self, device: &Device) -> Result<vk::Sampler> {
         let (texel, mip) = match self.filter {
             Filter::Nearest => (vk::Filter::NEAREST, vk::SamplerMipmapMode::NEAREST),
             Filter::Bilinear => (vk::Filter::LINEAR, vk::SamplerMipmapMode::NEAREST),
-            Filter::Trilinear | Filter::Anisotropic => {
-                (vk::Filter::LINEAR, vk::SamplerMipmapMode::LINEAR)
-            }
+            Filter::Trilinear | Filter::Anisotropic => (vk::Filter::LINEAR, vk::SamplerMipmapMode::LINEAR),
         };
         let address = match self.wrap {
             Wrap::Repeat => vk::SamplerAddressMode::REPEAT,
@@ -88,16 +78,10 @@ impl SamplerDesc {
             ))
             .into());
         }
-        let max_anisotropy = self
-            .anisotropy
-            .clamp(1.0, device.properties.limits.max_sampler_anisotropy);
+        let max_anisotropy = self.anisotropy.clamp(1.0, device.properties.limits.max_sampler_anisotropy);
         // max_lod = 0 keeps sampling in level 0: the texture still has its mip chain, but the
         // sampler ignores it, which is what "no mipmaps" means for the picture.
-        let max_lod = if self.mipmaps {
-            vk::LOD_CLAMP_NONE
-        } else {
-            0.0
-        };
+        let max_lod = if self.mipmaps { vk::LOD_CLAMP_NONE } else { 0.0 };
         let info = vk::SamplerCreateInfo::default()
             .mag_filter(texel)
             .min_filter(texel)

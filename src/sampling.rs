@@ -21,10 +21,7 @@ impl Rng {
     /// The generator for `seed` on stream `stream` (`pcg32_srandom_r`); different streams are
     /// independent sequences, e.g. one per pixel.
     pub fn new(seed: u64, stream: u64) -> Self {
-        let mut rng = Self {
-            state: 0,
-            inc: (stream << 1) | 1,
-        };
+        let mut rng = Self { state: 0, inc: (stream << 1) | 1 };
         rng.next_u32();
         rng.state = rng.state.wrapping_add(seed);
         rng.next_u32();
@@ -83,24 +80,15 @@ pub struct ParsePatternError {
 
 impl fmt::Display for ParsePatternError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "unknown anti-aliasing pattern '{}': expected one of {}",
-            self.name, self.expected
-        )
+        write!(f, "unknown anti-aliasing pattern '{}': expected one of {}", self.name, self.expected)
     }
 }
 
 impl std::error::Error for ParsePatternError {}
 
 impl Pattern {
-    pub const ALL: [Pattern; 5] = [
-        Pattern::Centre,
-        Pattern::Grid,
-        Pattern::Random,
-        Pattern::Poisson,
-        Pattern::Jittered,
-    ];
+    pub const ALL: [Pattern; 5] =
+        [Pattern::Centre, Pattern::Grid, Pattern::Random, Pattern::Poisson, Pattern::Jittered];
 
     /// The `--aa` name.
     pub fn name(self) -> &'static str {
@@ -116,18 +104,11 @@ impl Pattern {
     /// Parse an `--aa` name (case-insensitive; `center` is accepted for `centre`).
     pub fn parse(s: &str) -> Result<Self, ParsePatternError> {
         let lower = s.trim().to_ascii_lowercase();
-        let lower = if lower == "center" {
-            "centre".to_string()
-        } else {
-            lower
-        };
-        Self::ALL
-            .into_iter()
-            .find(|p| p.name() == lower)
-            .ok_or_else(|| ParsePatternError {
-                name: s.to_string(),
-                expected: "centre, grid, random, poisson, jittered",
-            })
+        let lower = if lower == "center" { "centre".to_string() } else { lower };
+        Self::ALL.into_iter().find(|p| p.name() == lower).ok_or_else(|| ParsePatternError {
+            name: s.to_string(),
+            expected: "centre, grid, random, poisson, jittered",
+        })
     }
 
     /// How many points [`samples`] returns for a request of `n` (0 is treated as 1).
@@ -160,10 +141,7 @@ impl FromStr for AaMode {
         }
         Pattern::parse(s)
             .map(AaMode::Fixed)
-            .map_err(|e| ParsePatternError {
-                expected: "centre, grid, random, poisson, jittered, adaptive",
-                ..e
-            })
+            .map_err(|e| ParsePatternError { expected: "centre, grid, random, poisson, jittered, adaptive", ..e })
     }
 }
 
@@ -201,10 +179,7 @@ impl Cell {
     /// A uniform point of the cell, kept below the upper edges against rounding.
     fn jitter(&self, rng: &mut Rng) -> [f32; 2] {
         let lerp = |a: f32, b: f32, u: f32| (a + u * (b - a)).min(b.next_down()).max(a);
-        [
-            lerp(self.x0, self.x1, rng.next_f32()),
-            lerp(self.y0, self.y1, rng.next_f32()),
-        ]
+        [lerp(self.x0, self.x1, rng.next_f32()), lerp(self.y0, self.y1, rng.next_f32())]
     }
 }
 
@@ -224,12 +199,7 @@ pub fn strata(n: u32) -> Vec<Cell> {
         let (y0, y1) = (done as f32 / n as f32, (done + cols) as f32 / n as f32);
         done += cols;
         for col in 0..cols {
-            cells.push(Cell {
-                x0: col as f32 / cols as f32,
-                x1: (col + 1) as f32 / cols as f32,
-                y0,
-                y1,
-            });
+            cells.push(Cell { x0: col as f32 / cols as f32, x1: (col + 1) as f32 / cols as f32, y0, y1 });
         }
     }
     cells
@@ -306,11 +276,7 @@ pub fn poisson_disc(n: u32, rng: &mut Rng) -> PoissonDisc {
             d *= POISSON_RELAX;
         }
     }
-    PoissonDisc {
-        points,
-        min_distance: d,
-        initial_distance: initial,
-    }
+    PoissonDisc { points, min_distance: d, initial_distance: initial }
 }
 
 /// The unbiased sample variance (`n - 1` denominator); 0 for fewer than two samples.

@@ -11,8 +11,8 @@ use glam::Vec3;
 use crate::depth::DepthMode;
 use crate::error::UserError;
 use crate::limits::{FileKind, ImageUse, TextureBudget};
-use crate::scene::{Environment as EnvironmentFiles, Scene};
 use crate::sampler::{Filter, SamplerDesc, Wrap};
+use crate::scene::{Environment as EnvironmentFiles, Scene};
 use crate::texture::Texture;
 use crate::vk::{descriptors, pipeline, Device};
 
@@ -44,11 +44,7 @@ pub fn sky_radiance(d: Vec3) -> Vec3 {
         Vec3::new(0.35, 0.32, 0.3).lerp(Vec3::new(0.1, 0.09, 0.08), (-d.y).sqrt())
     };
     let c = d.dot(sun).max(0.0);
-    let disc = if c > 0.9995 {
-        Vec3::splat(1.0)
-    } else {
-        Vec3::ZERO
-    };
+    let disc = if c > 0.9995 { Vec3::splat(1.0) } else { Vec3::ZERO };
     base + Vec3::new(1.0, 0.9, 0.7) * c.powf(300.0) * 0.6 + disc
 }
 
@@ -56,13 +52,8 @@ pub fn sky_radiance(d: Vec3) -> Vec3 {
 pub fn sky_faces() -> image::RgbaImage {
     let at = |i: u32| (i as f32 + 0.5) / FACE_SIZE as f32;
     image::RgbaImage::from_fn(FACE_SIZE, 6 * FACE_SIZE, |x, y| {
-        let c = sky_radiance(face_direction(
-            (y / FACE_SIZE) as usize,
-            at(x),
-            at(y % FACE_SIZE),
-        ));
-        let e =
-            |v: f32| (crate::colour::srgb_encode(v.clamp(0.0, 1.0) as f64) * 255.0).round() as u8;
+        let c = sky_radiance(face_direction((y / FACE_SIZE) as usize, at(x), at(y % FACE_SIZE)));
+        let e = |v: f32| (crate::colour::srgb_encode(v.clamp(0.0, 1.0) as f64) * 255.0).round() as u8;
         image::Rgba([e(c.x), e(c.y), e(c.z), 255])
     })
 }
@@ -89,7 +80,9 @@ pub fn equirect_uv(d: Vec3) -> (f32, f32) {
 pub fn equirect_to_faces(img: &image::RgbaImage, size: u32) -> image::RgbaImage {
     let (w, h) = (img.width() as i64, img.height() as i64);
     let lin = |p: &image::Rgba<u8>| {
-        Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32).to_array().map(|c| crate::colour::srgb_decode(c as f64 / 255.0) as f32)
+        Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)
+            .to_array()
+            .map(|c| crate::colour::srgb_decode(c as f64 / 255.0) as f32)
     };
     let linear: Vec<Vec3> = img.pixels().map(|p| Vec3::from(lin(p))).collect();
     let at = |x: i64, y: i64| linear[(y.clamp(0, h - 1) * w + x.rem_euclid(w)) as usize];
@@ -113,14 +106,19 @@ pub fn equirect_to_faces(img: &image::RgbaImage, size: u32) -> image::RgbaImage 
 pub fn environment_faces(scene: &Scene, budget: &mut TextureBudget) -> Result<image::RgbaImage, UserError> {
     let mut load = |path: &str, usage| {
         let name = scene.source.describe(path);
-        Ok::<_, UserError>((crate::texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, usage)?, name))
+        Ok::<_, UserError>((
+            crate::texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, usage)?,
+            name,
+        ))
     };
     match &scene.environment {
         None => Ok(sky_faces()),
         Some(EnvironmentFiles::Equirect(path)) => {
             let (img, name) = load(path, ImageUse::Equirect)?;
             if img.width() < 4 || img.height() < 2 {
-                return Err(UserError::Message(format!("{name}: an equirectangular environment needs at least 4×2 pixels")));
+                return Err(UserError::Message(format!(
+                    "{name}: an equirectangular environment needs at least 4×2 pixels"
+                )));
             }
             // A face spans a quarter of the longitudes: as many texels as a quarter of the width.
             Ok(equirect_to_faces(&img, (img.width() / 4).clamp(1, 1024)))
@@ -130,9 +128,15 @@ pub fn environment_faces(scene: &Scene, budget: &mut TextureBudget) -> Result<im
             for path in paths {
                 let (img, name) = load(path, ImageUse::CubeFace)?;
                 if img.width() != img.height() {
-                    return Err(UserError::Message(format!("{name}: a cube face must be square, not {}×{}", img.width(), img.height())));
+                    return Err(UserError::Message(format!(
+                        "{name}: a cube face must be square, not {}×{}",
+                        img.width(),
+                        img.height()
+                    )));
                 }
-                if let Some((first, first_name)) = faces.first().map(|(i, n): &(image::RgbaImage, String)| (i.width(), n.clone())) {
+                if let Some((first, first_name)) =
+                    faces.first().map(|(i, n): &(image::RgbaImage, String)| (i.width(), n.clone()))
+                {
                     if img.width() != first {
                         return Err(UserError::Message(format!(
                             "{name}: cube faces must be one size: {0}×{0}, but {first_name} is {first}×{first}",
@@ -174,14 +178,15 @@ impl Environment {
                 return Err(e);
             }
         };
-        let (set_layout, pool, set) = match descriptors::single_image_set(device, "environment", vk::ShaderStageFlags::FRAGMENT) {
-            Ok(x) => x,
-            Err(e) => {
-                unsafe { device.raw.destroy_sampler(sampler, None) };
-                cube.destroy(device);
-                return Err(e);
-            }
-        };
+        let (set_layout, pool, set) =
+            match descriptors::single_image_set(device, "environment", vk::ShaderStageFlags::FRAGMENT) {
+                Ok(x) => x,
+                Err(e) => {
+                    unsafe { device.raw.destroy_sampler(sampler, None) };
+                    cube.destroy(device);
+                    return Err(e);
+                }
+            };
         descriptors::write_image(device, set, 0, sampler, cube.image.view);
         Ok(Self { cube, sampler, set_layout, pool, set })
     }
@@ -226,11 +231,15 @@ impl Sky {
     }
 
     /// Inside the scene pass, after the objects (the depth test keeps it behind them).
-    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, frame_set: vk::DescriptorSet, environment: &Environment) {
+    pub fn record(
+        &self,
+        device: &Device,
+        cmd: vk::CommandBuffer,
+        frame_set: vk::DescriptorSet,
+        environment: &Environment,
+    ) {
         unsafe {
-            device
-                .raw
-                .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+            device.raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
             device.raw.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
@@ -262,14 +271,8 @@ fn sky_pipeline(
     let vert = pipeline::shader_module(device, "sky.vert", crate::shaders::SKY_VERT)?;
     let frag = pipeline::shader_module(device, "sky.frag", crate::shaders::SKY_FRAG)?;
     let far = [if depth.reverse_z { 0.0f32 } else { 1.0 }];
-    let entries = [vk::SpecializationMapEntry {
-        constant_id: 0,
-        offset: 0,
-        size: 4,
-    }];
-    let spec = vk::SpecializationInfo::default()
-        .map_entries(&entries)
-        .data(bytemuck::cast_slice(&far));
+    let entries = [vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 }];
+    let spec = vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(&far));
     let stages = [
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::VERTEX)
@@ -283,25 +286,13 @@ fn sky_pipeline(
             .specialization_info(&spec),
     ];
     // Drawn where the depth buffer still holds the cleared far value, and leaves it so.
-    let compare = if depth.reverse_z {
-        vk::CompareOp::GREATER_OR_EQUAL
-    } else {
-        vk::CompareOp::LESS_OR_EQUAL
-    };
+    let compare = if depth.reverse_z { vk::CompareOp::GREATER_OR_EQUAL } else { vk::CompareOp::LESS_OR_EQUAL };
     let depth_state = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(true)
         .depth_write_enable(false)
         .depth_compare_op(compare);
-    let pipeline = pipeline::fullscreen(
-        device,
-        cache,
-        render_pass,
-        layout,
-        &stages,
-        samples,
-        Some(&depth_state),
-        "sky pipeline",
-    );
+    let pipeline =
+        pipeline::fullscreen(device, cache, render_pass, layout, &stages, samples, Some(&depth_state), "sky pipeline");
     unsafe {
         device.raw.destroy_shader_module(vert, None);
         device.raw.destroy_shader_module(frag, None);

@@ -44,12 +44,18 @@ pub fn choose_format(device: &Device, surface: vk::SurfaceKHR) -> Result<vk::Sur
         .find_map(|&f| {
             formats.iter().copied().find(|s| s.format == f && s.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR)
         })
-        .ok_or_else(|| UserError::Message(format!("the window surface offers no 8-bit sRGB format (offered: {formats:?})")).into())
+        .ok_or_else(|| {
+            UserError::Message(format!("the window surface offers no 8-bit sRGB format (offered: {formats:?})")).into()
+        })
 }
 
 /// The present mode to use for `wanted`: itself if the surface offers it, else FIFO (which
 /// every surface must offer), with a message saying so.
-pub fn choose_present_mode(device: &Device, surface: vk::SurfaceKHR, wanted: PresentMode) -> Result<vk::PresentModeKHR> {
+pub fn choose_present_mode(
+    device: &Device,
+    surface: vk::SurfaceKHR,
+    wanted: PresentMode,
+) -> Result<vk::PresentModeKHR> {
     let loader = device.instance.surface.as_ref().expect("instance made for a window");
     let modes = unsafe { loader.get_physical_device_surface_present_modes(device.physical, surface) }
         .check("vkGetPhysicalDeviceSurfacePresentModesKHR")?;
@@ -158,7 +164,8 @@ impl Swapchain {
             let fb = targets.output_framebuffer(device, raster, post, views[i], extent)?;
             framebuffers.push(fb);
             device.name(fb, &format!("swapchain framebuffer {i}"));
-            let sem = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.check("vkCreateSemaphore")?;
+            let sem = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
+                .check("vkCreateSemaphore")?;
             render_finished.push(sem);
             device.name(sem, &format!("render finished {i}"));
         }

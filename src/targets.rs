@@ -14,8 +14,8 @@ use ash::vk;
 use crate::depth::depth_image;
 use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::raster::Raster;
-use crate::vk::image::ImageDesc;
 use crate::vk::guard::{Destroy, Guard};
+use crate::vk::image::ImageDesc;
 use crate::vk::{Device, Image};
 
 pub struct Targets {
@@ -28,13 +28,23 @@ pub struct Targets {
 impl Targets {
     /// Makes the attachments for `extent` and, with a post chain, points it at the HDR image
     /// (so this is made at setup or resize, never per frame).
-    pub fn new(device: &Device, name: &str, raster: &Raster, post: Option<&PostPass>, extent: vk::Extent2D) -> Result<Self> {
-        let depth = Guard::new(device, depth_image(device, &format!("{name} depth"), extent, raster.depth, raster.samples)?);
+    pub fn new(
+        device: &Device,
+        name: &str,
+        raster: &Raster,
+        post: Option<&PostPass>,
+        extent: vk::Extent2D,
+    ) -> Result<Self> {
+        let depth =
+            Guard::new(device, depth_image(device, &format!("{name} depth"), extent, raster.depth, raster.samples)?);
         let msaa = Guard::new(device, raster.msaa_color_image(device, extent)?);
         let hdr = match post {
             Some(post) => {
                 let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
-                let image = Guard::new(device, Image::new(device, &ImageDesc::new(&format!("{name} HDR colour"), HDR_FORMAT, extent, usage))?);
+                let image = Guard::new(
+                    device,
+                    Image::new(device, &ImageDesc::new(&format!("{name} HDR colour"), HDR_FORMAT, extent, usage))?,
+                );
                 let fb = raster.framebuffer(device, image.view, depth.view, msaa.as_ref().map(|m| m.view), extent)?;
                 device.name(fb, &format!("{name} HDR framebuffer"));
                 post.bind_input(device, image.view);

@@ -34,19 +34,12 @@ pub struct ViewBound {
 
 impl ViewBound {
     pub fn new(camera: &Camera, image_height: u32, max_error_px: f32) -> Self {
-        Self {
-            eye: camera.eye.as_vec3(),
-            fov_y_degrees: camera.fov_y,
-            near: camera.near,
-            image_height,
-            max_error_px,
-        }
+        Self { eye: camera.eye.as_vec3(), fov_y_degrees: camera.fov_y, near: camera.near, image_height, max_error_px }
     }
 
     /// Pixels per world unit at distance `d` along the view (the perspective scale H / (2 d tan(fov/2))).
     pub fn pixels_per_unit(&self, d: f64) -> f64 {
-        self.image_height as f64
-            / (2.0 * d.max(self.near) * (self.fov_y_degrees.to_radians() * 0.5).tan())
+        self.image_height as f64 / (2.0 * d.max(self.near) * (self.fov_y_degrees.to_radians() * 0.5).tan())
     }
 
     /// The largest object-space deviation allowed for an object placed by `model` whose
@@ -62,10 +55,7 @@ impl ViewBound {
 /// The longest a unit vector can become under the model's 3×3 (bounded by its largest column).
 pub fn max_scale(model: &Mat4) -> f32 {
     let m = glam::Mat3::from_mat4(*model);
-    m.x_axis
-        .length()
-        .max(m.y_axis.length())
-        .max(m.z_axis.length())
+    m.x_axis.length().max(m.y_axis.length()).max(m.z_axis.length())
 }
 
 /// The sagitta of one of N equal chords of a circle of radius r: r(1 − cos(π/N)).
@@ -188,7 +178,8 @@ pub fn fit_budget(shapes: &[(&Shape, Mat4)], fixed: u64, view: &ViewBound, budge
     // Rounded up to three significant digits, so that the bound the message names is the one
     // used (a larger bound never needs more triangles).
     let digits = 10f64.powi(hi.exp().log10().floor() as i32 - 2);
-    let mut fitted = ViewBound { max_error_px: ((hi.exp() / digits).ceil() * digits).min(f32::MAX as f64) as f32, ..*view };
+    let mut fitted =
+        ViewBound { max_error_px: ((hi.exp() / digits).ceil() * digits).min(f32::MAX as f64) as f32, ..*view };
     // The f32 nearest that may lie just below it.
     while fixed + count(fitted.max_error_px as f64) > budget {
         fitted.max_error_px *= 1.0 + f32::EPSILON;
@@ -216,11 +207,7 @@ fn number(x: f32) -> String {
 /// The mesh of an analytic shape for an object placed by `model`, tessellated for `view`;
 /// `None` for shapes that are not procedural (OBJ meshes). The label names the tessellation
 /// (objects with the same label share one mesh).
-pub fn shape_mesh(
-    shape: &Shape,
-    model: &Mat4,
-    view: &ViewBound,
-) -> Result<Option<(String, MeshData)>, UserError> {
+pub fn shape_mesh(shape: &Shape, model: &Mat4, view: &ViewBound) -> Result<Option<(String, MeshData)>, UserError> {
     Ok(Some(match (plan(shape, model, view), shape) {
         (_, Shape::Mesh { .. }) => return Ok(None),
         (Plan::Sphere(n), _) => (format!("sphere {n}×{}", n.div_ceil(2)), crate::mesh::sphere(n, n.div_ceil(2))),
@@ -237,7 +224,9 @@ pub fn shape_mesh(
             (format!("torus R={major} r={minor} {around}×{tube}"), torus(*major, *minor, around, tube))
         }
         // The corners make the label unique, so that only equal polygons share a mesh.
-        (_, Shape::Polygon { vertices }) => (format!("polygon of {} corners {vertices:?}", vertices.len()), polygon(vertices)?),
+        (_, Shape::Polygon { vertices }) => {
+            (format!("polygon of {} corners {vertices:?}", vertices.len()), polygon(vertices)?)
+        }
         (plan, shape) => unreachable!("plan {plan:?} for {shape:?}"),
     }))
 }
@@ -274,21 +263,13 @@ fn cap(m: &mut MeshData, y: f32, normal: Vec3, n: u32) {
     let ring: Vec<u32> = (0..=n)
         .map(|i| {
             let p = around(i as f32 / n as f32 * std::f32::consts::TAU);
-            m.push(
-                p + Vec3::Y * y,
-                normal,
-                Vec2::new(0.5 + 0.5 * p.x, 0.5 - 0.5 * p.z),
-            )
+            m.push(p + Vec3::Y * y, normal, Vec2::new(0.5 + 0.5 * p.x, 0.5 - 0.5 * p.z))
         })
         .collect();
     // The ring runs counter-clockwise seen from +y, so a −y cap takes its triangles reversed.
     let up = normal.y > 0.0;
     for w in ring.windows(2) {
-        m.indices.extend_from_slice(&if up {
-            [centre, w[0], w[1]]
-        } else {
-            [centre, w[1], w[0]]
-        });
+        m.indices.extend_from_slice(&if up { [centre, w[0], w[1]] } else { [centre, w[1], w[0]] });
     }
 }
 
@@ -313,11 +294,7 @@ fn cone(n: u32, caps: bool) -> MeshData {
     for i in 0..n {
         let (u0, u1) = (i as f32 / n as f32, (i + 1) as f32 / n as f32);
         let (p0, p1) = (u0 * std::f32::consts::TAU, u1 * std::f32::consts::TAU);
-        let apex = m.push(
-            Vec3::Y,
-            normal(0.5 * (p0 + p1)),
-            Vec2::new(0.5 * (u0 + u1), 0.0),
-        );
+        let apex = m.push(Vec3::Y, normal(0.5 * (p0 + p1)), Vec2::new(0.5 * (u0 + u1), 0.0));
         let a = m.push(around(p0) - Vec3::Y, normal(p0), Vec2::new(u0, 1.0));
         let b = m.push(around(p1) - Vec3::Y, normal(p1), Vec2::new(u1, 1.0));
         m.indices.extend_from_slice(&[apex, a, b]);
@@ -347,27 +324,17 @@ pub fn polygon(vertices: &[Vec3]) -> Result<MeshData, UserError> {
     let n = polygon_normal(vertices).normalize();
     let u_axis = (vertices[1] - vertices[0]).normalize();
     let v_axis = n.cross(u_axis);
-    let flat: Vec<Vec2> = vertices
-        .iter()
-        .map(|p| {
-            Vec2::new(
-                (*p - vertices[0]).dot(u_axis),
-                (*p - vertices[0]).dot(v_axis),
-            )
-        })
-        .collect();
-    let (lo, hi) = flat.iter().fold((Vec2::MAX, Vec2::MIN), |(lo, hi), p| {
-        (lo.min(*p), hi.max(*p))
-    });
+    let flat: Vec<Vec2> =
+        vertices.iter().map(|p| Vec2::new((*p - vertices[0]).dot(u_axis), (*p - vertices[0]).dot(v_axis))).collect();
+    let (lo, hi) = flat.iter().fold((Vec2::MAX, Vec2::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let size = (hi - lo).max(Vec2::splat(1e-12));
     let mut m = MeshData::default();
     for (p, q) in vertices.iter().zip(&flat) {
         let uv = (*q - lo) / size;
         m.push(*p, n, Vec2::new(uv.x, 1.0 - uv.y));
     }
-    m.indices = ear_clip(&flat).ok_or_else(|| {
-        UserError::Message("the polygon cannot be triangulated (its edges cross or overlap)".into())
-    })?;
+    m.indices = ear_clip(&flat)
+        .ok_or_else(|| UserError::Message("the polygon cannot be triangulated (its edges cross or overlap)".into()))?;
     Ok(m)
 }
 

@@ -23,7 +23,12 @@ pub struct Texture {
 /// Decodes PNG / JPEG (or anything `image` reads) to RGBA8; `name` is for the message. The size
 /// in the header is checked against the device's limit for `usage` and charged to `budget`
 /// before anything is decoded, and the decoder may allocate no more than that size implies.
-pub fn decode(bytes: &[u8], name: &str, budget: &mut TextureBudget, usage: ImageUse) -> Result<image::RgbaImage, UserError> {
+pub fn decode(
+    bytes: &[u8],
+    name: &str,
+    budget: &mut TextureBudget,
+    usage: ImageUse,
+) -> Result<image::RgbaImage, UserError> {
     // One line: some decoders' messages end in, or hold, newlines.
     let cannot = |e: &dyn std::fmt::Display| {
         let e = e.to_string();
@@ -120,7 +125,9 @@ impl Texture {
                     name,
                     format,
                     extent,
-                    vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC | vk::ImageUsageFlags::TRANSFER_DST,
+                    vk::ImageUsageFlags::SAMPLED
+                        | vk::ImageUsageFlags::TRANSFER_SRC
+                        | vk::ImageUsageFlags::TRANSFER_DST,
                 )
             },
         )?;
@@ -142,14 +149,20 @@ impl Texture {
                 base_array_layer: 0,
                 layer_count: layers,
             };
-            transition(device, cmd, image.raw, level(0, levels), Transition {
-                old: vk::ImageLayout::UNDEFINED,
-                new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_WRITE,
-            });
+            transition(
+                device,
+                cmd,
+                image.raw,
+                level(0, levels),
+                Transition {
+                    old: vk::ImageLayout::UNDEFINED,
+                    new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
+                    src_access: vk::AccessFlags::empty(),
+                    dst_stage: vk::PipelineStageFlags::TRANSFER,
+                    dst_access: vk::AccessFlags::TRANSFER_WRITE,
+                },
+            );
             let copy = vk::BufferImageCopy::default()
                 .image_subresource(vk::ImageSubresourceLayers {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -159,20 +172,32 @@ impl Texture {
                 })
                 .image_extent(vk::Extent3D { width, height, depth: 1 });
             unsafe {
-                device.raw.cmd_copy_buffer_to_image(cmd, staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[copy])
+                device.raw.cmd_copy_buffer_to_image(
+                    cmd,
+                    staging.raw,
+                    image.raw,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[copy],
+                )
             };
 
             // Each level is a linear-filtered blit of the one above, which is then read-only.
             let (mut w, mut h) = (width as i32, height as i32);
             for i in 1..levels {
-                transition(device, cmd, image.raw, level(i - 1, 1), Transition {
-                    old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::TRANSFER,
-                    src_access: vk::AccessFlags::TRANSFER_WRITE,
-                    dst_stage: vk::PipelineStageFlags::TRANSFER,
-                    dst_access: vk::AccessFlags::TRANSFER_READ,
-                });
+                transition(
+                    device,
+                    cmd,
+                    image.raw,
+                    level(i - 1, 1),
+                    Transition {
+                        old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                        new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                        src_stage: vk::PipelineStageFlags::TRANSFER,
+                        src_access: vk::AccessFlags::TRANSFER_WRITE,
+                        dst_stage: vk::PipelineStageFlags::TRANSFER,
+                        dst_access: vk::AccessFlags::TRANSFER_READ,
+                    },
+                );
                 let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
                 let layers = |mip_level| vk::ImageSubresourceLayers {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -196,24 +221,36 @@ impl Texture {
                         vk::Filter::LINEAR,
                     )
                 };
-                transition(device, cmd, image.raw, level(i - 1, 1), Transition {
-                    old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    new: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::TRANSFER,
-                    src_access: vk::AccessFlags::TRANSFER_READ,
-                    dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                    dst_access: vk::AccessFlags::SHADER_READ,
-                });
+                transition(
+                    device,
+                    cmd,
+                    image.raw,
+                    level(i - 1, 1),
+                    Transition {
+                        old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                        new: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                        src_stage: vk::PipelineStageFlags::TRANSFER,
+                        src_access: vk::AccessFlags::TRANSFER_READ,
+                        dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
+                        dst_access: vk::AccessFlags::SHADER_READ,
+                    },
+                );
                 (w, h) = (nw, nh);
             }
-            transition(device, cmd, image.raw, level(levels - 1, 1), Transition {
-                old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                new: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::TRANSFER_WRITE,
-                dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                dst_access: vk::AccessFlags::SHADER_READ,
-            });
+            transition(
+                device,
+                cmd,
+                image.raw,
+                level(levels - 1, 1),
+                Transition {
+                    old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    new: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                    src_stage: vk::PipelineStageFlags::TRANSFER,
+                    src_access: vk::AccessFlags::TRANSFER_WRITE,
+                    dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
+                    dst_access: vk::AccessFlags::SHADER_READ,
+                },
+            );
         });
         staging.destroy(device);
         if let Err(e) = result {

@@ -22,15 +22,15 @@ use winit::window::{Window, WindowId};
 
 use crate::camera::Camera;
 use crate::cli::{load_scene, Method, Session, ViewArgs};
-use crate::raytrace::gpu::{Progressive, TraceOptions};
-use crate::shading::ShadingModel;
 use crate::error::UserError;
 use crate::frame::FRAMES_IN_FLIGHT;
 use crate::raster::{Output, RasterOptions};
-use crate::tessellate::ViewBound;
+use crate::raytrace::gpu::{Progressive, TraceOptions};
 use crate::renderer::Renderer;
 use crate::scene::Scene;
+use crate::shading::ShadingModel;
 use crate::swapchain::{choose_format, choose_present_mode, Swapchain};
+use crate::tessellate::ViewBound;
 use crate::vk::convert::{is_bgra, present_mode_name, PresentMode};
 use crate::vk::{Buffer, Check, Device, DeviceRequest};
 
@@ -135,17 +135,27 @@ impl ViewState {
         let mut instance = app.session.instance(extensions)?;
         // The instance owns the surface; the window outlives both (it is dropped last).
         let surface = instance.create_window_surface(display, handle)?;
-        let device = Device::new(instance, &DeviceRequest { selector: app.session.device.as_deref(), surface: Some(surface) })?;
+        let device =
+            Device::new(instance, &DeviceRequest { selector: app.session.device.as_deref(), surface: Some(surface) })?;
         let format = choose_format(&device, surface)?;
         let present_mode = choose_present_mode(&device, surface, app.wanted_mode)?;
         // Procedural shapes are tessellated once, for the scene's camera and the window's initial
         // height: re-tessellating as the camera moves would allocate GPU buffers in the frame loop.
         let view = ViewBound::new(&app.scene.camera, app.scene.height, app.options.max_error_px);
-        let renderer =
-            Renderer::new(&device, &app.scene, format.format, Output::Present, FRAMES_IN_FLIGHT, true, &view, &app.options)?;
+        let renderer = Renderer::new(
+            &device,
+            &app.scene,
+            format.format,
+            Output::Present,
+            FRAMES_IN_FLIGHT,
+            true,
+            &view,
+            &app.options,
+        )?;
         let mut image_available = Vec::new();
         for i in 0..FRAMES_IN_FLIGHT {
-            let s = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.check("vkCreateSemaphore")?;
+            let s = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
+                .check("vkCreateSemaphore")?;
             device.name(s, &format!("image available {i}"));
             image_available.push(s);
         }
@@ -214,7 +224,11 @@ impl ViewState {
         )?;
         if let (Some(sc), true) = (&self.swapchain, self.readbacks_wanted) {
             if !sc.can_read_back {
-                return Err(UserError::Message("this surface's images cannot be copied (no TRANSFER_SRC usage), so --screenshot cannot work".into()).into());
+                return Err(UserError::Message(
+                    "this surface's images cannot be copied (no TRANSFER_SRC usage), so --screenshot cannot work"
+                        .into(),
+                )
+                .into());
             }
             let size = sc.extent.width as u64 * sc.extent.height as u64 * 4;
             for i in 0..FRAMES_IN_FLIGHT {
@@ -258,13 +272,25 @@ impl ViewState {
     fn cycle_shading(&mut self) -> Result<()> {
         let next = match self.shading {
             None => ShadingModel::ALL[0],
-            Some(m) => ShadingModel::ALL[(ShadingModel::ALL.iter().position(|&x| x == m).unwrap() + 1) % ShadingModel::ALL.len()],
+            Some(m) => {
+                ShadingModel::ALL
+                    [(ShadingModel::ALL.iter().position(|&x| x == m).unwrap() + 1) % ShadingModel::ALL.len()]
+            }
         };
         self.device.wait_idle()?;
         let mut scene = self.scene.clone();
         scene.materials.iter_mut().for_each(|m| m.shading = next);
         let view = ViewBound::new(&scene.camera, scene.height, self.options.max_error_px);
-        let renderer = Renderer::new(&self.device, &scene, self.format.format, Output::Present, FRAMES_IN_FLIGHT, true, &view, &self.options)?;
+        let renderer = Renderer::new(
+            &self.device,
+            &scene,
+            self.format.format,
+            Output::Present,
+            FRAMES_IN_FLIGHT,
+            true,
+            &view,
+            &self.options,
+        )?;
         std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
         self.shading = Some(next);
         // The framebuffers belong to the old render pass.
@@ -316,7 +342,9 @@ impl ViewState {
                 }
             }
         }
-        let acquired = unsafe { loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null()) };
+        let acquired = unsafe {
+            loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null())
+        };
         let index = match acquired {
             Ok((index, suboptimal)) => {
                 // Draw this one (its semaphore is signalled), re-create before the next.
@@ -341,7 +369,15 @@ impl ViewState {
                 vk::PipelineStageFlags::TRANSFER
             }
             _ => {
-                self.renderer.record_frame(d, cmd, &sc.targets, sc.framebuffers[index as usize], extent, &self.scene, &self.camera);
+                self.renderer.record_frame(
+                    d,
+                    cmd,
+                    &sc.targets,
+                    sc.framebuffers[index as usize],
+                    extent,
+                    &self.scene,
+                    &self.camera,
+                );
                 vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
             }
         };
@@ -349,16 +385,13 @@ impl ViewState {
             record_copy_out(d, cmd, sc.images[index as usize], extent, buffer);
         }
         let render_finished = sc.render_finished[index as usize];
-        self.renderer.frames.submit(
-            d,
-            &[(self.image_available[slot], first_use)],
-            &[render_finished],
-        )?;
+        self.renderer.frames.submit(d, &[(self.image_available[slot], first_use)], &[render_finished])?;
 
         let waits = [render_finished];
         let swapchains = [raw_swapchain];
         let indices = [index];
-        let present = vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
+        let present =
+            vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
         match unsafe { loader.queue_present(d.graphics_queue, &present) } {
             Ok(suboptimal) => self.needs_recreate |= suboptimal,
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.needs_recreate = true,
@@ -398,7 +431,9 @@ impl ViewState {
         }
         let saved = match (screenshot, self.last_slot, &self.swapchain) {
             (Some(path), Some(slot), Some(sc)) if idle.is_ok() => save_screenshot(&self.readbacks[slot], sc, path),
-            (Some(path), _, _) => Err(UserError::file(path, "no frame was presented, so there is no screenshot").into()),
+            (Some(path), _, _) => {
+                Err(UserError::file(path, "no frame was presented, so there is no screenshot").into())
+            }
             _ => Ok(()),
         };
         let d = &self.device;
@@ -429,23 +464,35 @@ fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent:
     use crate::vk::image::{transition, Transition};
     let range = crate::vk::image::COLOR_RANGE;
     // ALL_COMMANDS as the first scope chains with the render pass's final layout transition.
-    transition(d, cmd, image, range, Transition {
-        old: vk::ImageLayout::PRESENT_SRC_KHR,
-        new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-        src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-        src_access: vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
-        dst_stage: vk::PipelineStageFlags::TRANSFER,
-        dst_access: vk::AccessFlags::TRANSFER_READ,
-    });
+    transition(
+        d,
+        cmd,
+        image,
+        range,
+        Transition {
+            old: vk::ImageLayout::PRESENT_SRC_KHR,
+            new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
+            src_access: vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
+            dst_stage: vk::PipelineStageFlags::TRANSFER,
+            dst_access: vk::AccessFlags::TRANSFER_READ,
+        },
+    );
     crate::offscreen::record_readback(d, cmd, image, extent, buffer);
-    transition(d, cmd, image, range, Transition {
-        old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-        new: vk::ImageLayout::PRESENT_SRC_KHR,
-        src_stage: vk::PipelineStageFlags::TRANSFER,
-        src_access: vk::AccessFlags::empty(),
-        dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-        dst_access: vk::AccessFlags::empty(),
-    });
+    transition(
+        d,
+        cmd,
+        image,
+        range,
+        Transition {
+            old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            new: vk::ImageLayout::PRESENT_SRC_KHR,
+            src_stage: vk::PipelineStageFlags::TRANSFER,
+            src_access: vk::AccessFlags::empty(),
+            dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+            dst_access: vk::AccessFlags::empty(),
+        },
+    );
 }
 
 fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &std::path::Path) -> Result<()> {

@@ -62,33 +62,15 @@ fn contour_integral_matches_the_classic_form_factors() {
     let par = polygon_form_factor(
         DVec3::ZERO,
         DVec3::Z,
-        &[
-            DVec3::new(0.0, 0.0, c),
-            DVec3::new(a, 0.0, c),
-            DVec3::new(a, b, c),
-            DVec3::new(0.0, b, c),
-        ],
+        &[DVec3::new(0.0, 0.0, c), DVec3::new(a, 0.0, c), DVec3::new(a, b, c), DVec3::new(0.0, b, c)],
     );
     let perp = polygon_form_factor(
         DVec3::ZERO,
         DVec3::Z,
-        &[
-            DVec3::new(c, 0.0, 0.0),
-            DVec3::new(c, b, 0.0),
-            DVec3::new(c, b, a),
-            DVec3::new(c, 0.0, a),
-        ],
+        &[DVec3::new(c, 0.0, 0.0), DVec3::new(c, b, 0.0), DVec3::new(c, b, a), DVec3::new(c, 0.0, a)],
     );
-    assert!(
-        (par - parallel_corner(a, b, c)).abs() < 1e-12,
-        "{par} {}",
-        parallel_corner(a, b, c)
-    );
-    assert!(
-        (perp - perpendicular_corner(a, b, c)).abs() < 1e-12,
-        "{perp} {}",
-        perpendicular_corner(a, b, c)
-    );
+    assert!((par - parallel_corner(a, b, c)).abs() < 1e-12, "{par} {}", parallel_corner(a, b, c));
+    assert!((perp - perpendicular_corner(a, b, c)).abs() < 1e-12, "{perp} {}", perpendicular_corner(a, b, c));
     // A disc as a 4096-gon, on its axis: sin²θ.
     let (r, h) = (0.5, 1.0);
     let disc: Vec<DVec3> = (0..4096)
@@ -118,10 +100,7 @@ fn ground_scene(light: &str, eye: DVec3, up: [f64; 3], fov: f64) -> Scene {
 /// The ground point each pixel centre sees (the camera's own rays, `Camera::primary_dir`).
 fn ground_point(s: &Scene, x: u32, y: u32, size: (u32, u32)) -> DVec3 {
     let c = &s.camera;
-    let d = c.primary_dir(
-        DVec2::new(x as f64 + 0.5, y as f64 + 0.5),
-        DVec2::new(size.0 as f64, size.1 as f64),
-    );
+    let d = c.primary_dir(DVec2::new(x as f64 + 0.5, y as f64 + 0.5), DVec2::new(size.0 as f64, size.1 as f64));
     c.eye + (-c.eye.y / d.y) * d
 }
 
@@ -131,10 +110,8 @@ fn footprint_mean(s: &Scene, x: u32, y: u32, size: (u32, u32), f: &impl Fn(DVec3
     let c = &s.camera;
     let mut sum = 0.0;
     for i in 0..64 {
-        let sub = DVec2::new(
-            x as f64 + (i % 8) as f64 / 8.0 + 1.0 / 16.0,
-            y as f64 + (i / 8) as f64 / 8.0 + 1.0 / 16.0,
-        );
+        let sub =
+            DVec2::new(x as f64 + (i % 8) as f64 / 8.0 + 1.0 / 16.0, y as f64 + (i / 8) as f64 / 8.0 + 1.0 / 16.0);
         let d = c.primary_dir(sub, DVec2::new(size.0 as f64, size.1 as f64));
         sum += f(c.eye + (-c.eye.y / d.y) * d);
     }
@@ -171,27 +148,14 @@ fn errors(s: &Scene, img: &image::RgbaImage, irradiance: impl Fn(DVec3) -> f64) 
             dark_max = dark_max.max((got - truth).abs());
         }
     }
-    Errors {
-        mean: sum / n.max(1) as f64,
-        rms: (sq / n.max(1) as f64).sqrt(),
-        dark_max,
-        pixels: n,
-    }
+    Errors { mean: sum / n.max(1) as f64, rms: (sq / n.max(1) as f64).sqrt(), dark_max, pixels: n }
 }
 
 fn render_all(scenes: &[&Scene], spp: u32) -> Vec<image::RgbaImage> {
-    let opts = TraceOptions {
-        aa: AaMode::Fixed(Pattern::Jittered),
-        spp,
-        seed: 11,
-        ..TraceOptions::default()
-    };
+    let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp, seed: 11, ..TraceOptions::default() };
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
-        let out = scenes
-            .iter()
-            .map(|s| tracer.render(d, s, SIZE, SIZE, &opts).unwrap().0.image)
-            .collect();
+        let out = scenes.iter().map(|s| tracer.render(d, s, SIZE, SIZE, &opts).unwrap().0.image).collect();
         tracer.destroy(d);
         out
     })
@@ -223,10 +187,7 @@ fn assert_close(name: &str, e: &Errors) {
     assert!(e.pixels > 300, "{name}: too few lit pixels");
     // The bias (what the old point-light samples got wrong by 13–14%) within 1%, the noise of
     // 256 one-sample estimates within 6%, and darkness dark.
-    assert!(
-        e.mean.abs() < 0.01 && e.rms < 0.06 && e.dark_max < 0.01,
-        "{name}: {e:?}"
-    );
+    assert!(e.mean.abs() < 0.01 && e.rms < 0.06 && e.dark_max < 0.01, "{name}: {e:?}");
 }
 
 /// A disc light of radius 0.5 facing down from height 1: on its axis E = πL sin²θ, sin²θ = R²/(R² + h²).
@@ -264,10 +225,7 @@ fn disc_light_matches_its_closed_form_irradiance() {
             DVec3::new(r * t.cos(), h, r * t.sin())
         })
         .collect();
-    assert_close(
-        "disc light",
-        &errors(&s, img, |p| emitter_irradiance(l, &disc, -DVec3::Y, p)),
-    );
+    assert_close("disc light", &errors(&s, img, |p| emitter_irradiance(l, &disc, -DVec3::Y, p)));
 }
 
 /// Rectangles: 1 × 0.6 facing down from height 0.8 (parallel to the ground), and 1 × 0.8 on edge
@@ -289,44 +247,25 @@ fn rectangle_lights_match_the_point_to_rectangle_form_factor() {
     let imgs = render_all(&[&parallel, &perpendicular], SPP);
     // The corners from the scene's own half-edges (their orientation is the scene's business).
     let corners = |s: &Scene| match s.lights[0].ty {
-        ashlar::scene::LightType::Area {
-            position,
-            shape: ashlar::scene::AreaShape::Rectangle { u, v },
-        } => {
+        ashlar::scene::LightType::Area { position, shape: ashlar::scene::AreaShape::Rectangle { u, v } } => {
             let (c, u, v) = (position.as_dvec3(), u.as_dvec3(), v.as_dvec3());
-            (
-                vec![c - u - v, c + u - v, c + u + v, c - u + v],
-                u.cross(v).normalize(),
-            )
+            (vec![c - u - v, c + u - v, c + u + v, c - u + v], u.cross(v).normalize())
         }
         _ => unreachable!(),
     };
-    for (name, s, img) in [
-        ("parallel rectangle", &parallel, &imgs[0]),
-        ("perpendicular rectangle", &perpendicular, &imgs[1]),
-    ] {
+    for (name, s, img) in
+        [("parallel rectangle", &parallel, &imgs[0]), ("perpendicular rectangle", &perpendicular, &imgs[1])]
+    {
         let (verts, front) = corners(s);
         let l = radiance(s);
-        assert!(
-            (l - 1.0 / (verts[1].distance(verts[0]) * verts[2].distance(verts[1]))).abs() < 1e-5,
-            "L = I / (w·h)"
-        );
-        assert_close(
-            name,
-            &errors(s, img, |p| emitter_irradiance(l, &verts, front, p)),
-        );
+        assert!((l - 1.0 / (verts[1].distance(verts[0]) * verts[2].distance(verts[1]))).abs() < 1e-5, "L = I / (w·h)");
+        assert_close(name, &errors(s, img, |p| emitter_irradiance(l, &verts, front, p)));
     }
     // The perpendicular one lights only its front: the left of the picture (x < 0) is black.
-    let behind = imgs[1]
-        .enumerate_pixels()
-        .filter(|(x, y, _)| ground_point(&perpendicular, *x, *y, (SIZE, SIZE)).x < -0.02);
-    let (n, lit) = behind.fold((0, 0), |(n, lit), (_, _, p)| {
-        (n + 1, lit + (p[1] > 0) as usize)
-    });
-    assert!(
-        n > 50 && lit == 0,
-        "{lit} of {n} pixels behind the emitter are lit"
-    );
+    let behind =
+        imgs[1].enumerate_pixels().filter(|(x, y, _)| ground_point(&perpendicular, *x, *y, (SIZE, SIZE)).x < -0.02);
+    let (n, lit) = behind.fold((0, 0), |(n, lit), (_, _, p)| (n + 1, lit + (p[1] > 0) as usize));
+    assert!(n > 50 && lit == 0, "{lit} of {n} pixels behind the emitter are lit");
 }
 
 /// A sphere light wholly above the receiver's horizon lights it exactly as a point light of the
@@ -357,25 +296,16 @@ fn sphere_light_matches_its_closed_form_irradiance() {
 /// surface point the pixel sees (the GPU's own hit of the pixel's centre ray).
 #[test]
 fn tiny_one_sided_lights_are_point_lights_with_the_emitters_cosine() {
-    let base = include_str!("scenes/soft.toml")
-        .replace("ambient = [0.08, 0.08, 0.08]", "ambient = [0.0, 0.0, 0.0]");
-    let sphere_light = base
-        .find("[[light]]\nkind = \"area\"\nshape = \"sphere\"")
-        .unwrap();
+    let base = include_str!("scenes/soft.toml").replace("ambient = [0.08, 0.08, 0.08]", "ambient = [0.0, 0.0, 0.0]");
+    let sphere_light = base.find("[[light]]\nkind = \"area\"\nshape = \"sphere\"").unwrap();
     let end = base[sphere_light..].find("[[material]]").unwrap() + sphere_light;
     let base = format!("{}{}", &base[..sphere_light], &base[end..]);
     let normal = Vec3::new(0.5, -1.0, 0.3).normalize();
     let n = format!("normal = [{}, {}, {}]\n", normal.x, normal.y, normal.z);
-    let rect = base.replace(
-        "size = [2.0, 1.0]\nnormal = [0.0, -1.0, 0.0]\n",
-        &format!("size = [1e-5, 1e-5]\n{n}"),
-    );
+    let rect = base.replace("size = [2.0, 1.0]\nnormal = [0.0, -1.0, 0.0]\n", &format!("size = [1e-5, 1e-5]\n{n}"));
     let disc = base
         .replace("shape = \"rectangle\"", "shape = \"disc\"")
-        .replace(
-            "size = [2.0, 1.0]\nnormal = [0.0, -1.0, 0.0]\n",
-            &format!("radius = 1e-5\n{n}"),
-        );
+        .replace("size = [2.0, 1.0]\nnormal = [0.0, -1.0, 0.0]\n", &format!("radius = 1e-5\n{n}"));
     let point = base
         .replace("kind = \"area\"\nshape = \"rectangle\"", "kind = \"point\"")
         .replace("size = [2.0, 1.0]\nnormal = [0.0, -1.0, 0.0]\n", "");
@@ -383,19 +313,14 @@ fn tiny_one_sided_lights_are_point_lights_with_the_emitters_cosine() {
     let point_scene = scene(&point);
     let (imgs, hits) = with_device(|d| {
         let o = TraceOptions::default();
-        let imgs: Vec<_> = [&rect, &disc, &point]
-            .iter()
-            .map(|t| gpu::render(d, &scene(t), w, h, &o, false).unwrap().image)
-            .collect();
+        let imgs: Vec<_> =
+            [&rect, &disc, &point].iter().map(|t| gpu::render(d, &scene(t), w, h, &o, false).unwrap().image).collect();
         let c = &point_scene.camera;
         let rays: Vec<GpuRay> = (0..w * h)
             .map(|i| GpuRay {
                 origin: c.eye.as_vec3(),
                 dir: c
-                    .primary_dir(
-                        DVec2::new((i % w) as f64 + 0.5, (i / w) as f64 + 0.5),
-                        DVec2::new(w as f64, h as f64),
-                    )
+                    .primary_dir(DVec2::new((i % w) as f64 + 0.5, (i / w) as f64 + 0.5), DVec2::new(w as f64, h as f64))
                     .as_vec3(),
                 t_min: 0.0,
                 t_max: 1e30,
@@ -415,9 +340,7 @@ fn tiny_one_sided_lights_are_point_lights_with_the_emitters_cosine() {
             }
             let at = ray.origin + hit.t * ray.dir;
             let cos = normal.dot((at - light).normalize()).max(0.0) as f64;
-            let want: Vec<f64> = (0..3)
-                .map(|c| 255.0 * srgb_encode(cos * linear(p[c])))
-                .collect();
+            let want: Vec<f64> = (0..3).map(|c| 255.0 * srgb_encode(cos * linear(p[c]))).collect();
             let got = img.get_pixel(x, y);
             compared += 1;
             off += (0..3).any(|c| (got[c] as f64 - want[c]).abs() > 2.5) as usize;
@@ -446,18 +369,9 @@ fn rasterizer_stand_in_carries_the_emitters_cosine_lobe() {
         up,
         60.0,
     );
-    let disc = ground_scene(
-        &format!("kind = \"area\"\nshape = \"disc\"\nradius = 0.3\n{n}\n{light_at}"),
-        eye,
-        up,
-        60.0,
-    );
-    let sphere = ground_scene(
-        &format!("kind = \"area\"\nshape = \"sphere\"\nradius = 0.3\n{light_at}"),
-        eye,
-        up,
-        60.0,
-    );
+    let disc =
+        ground_scene(&format!("kind = \"area\"\nshape = \"disc\"\nradius = 0.3\n{n}\n{light_at}"), eye, up, 60.0);
+    let sphere = ground_scene(&format!("kind = \"area\"\nshape = \"sphere\"\nradius = 0.3\n{light_at}"), eye, up, 60.0);
     let (w, h) = (64u32, 64u32);
     let [p, r, d, s] = [&point, &rect, &disc, &sphere].map(|sc| common::render_default(sc, w, h));
     assert!(s == p, "a sphere's stand-in is the plain point light");
@@ -465,15 +379,14 @@ fn rasterizer_stand_in_carries_the_emitters_cosine_lobe() {
         let mut off = 0;
         for (x, y, got) in img.enumerate_pixels() {
             let at = ground_point(&point, x, y, (w, h));
-            let cos = normal
-                .dot((at - DVec3::new(0.2, 1.0, -0.1)).normalize())
-                .max(0.0);
+            let cos = normal.dot((at - DVec3::new(0.2, 1.0, -0.1)).normalize()).max(0.0);
             let want = 255.0 * srgb_encode(cos * linear(p.get_pixel(x, y)[1]));
-            off +=
-                (((got[1] as f64) - want).abs() > 2.5 && y > 0 && x > 0 && x < w - 1 && y < h - 1)
-                    as usize;
+            off += (((got[1] as f64) - want).abs() > 2.5 && y > 0 && x > 0 && x < w - 1 && y < h - 1) as usize;
         }
-        eprintln!("raster {name} stand-in vs point light × cos θ_e: {off} of {} pixels off by more than 2 levels", w * h);
+        eprintln!(
+            "raster {name} stand-in vs point light × cos θ_e: {off} of {} pixels off by more than 2 levels",
+            w * h
+        );
         assert_eq!(off, 0, "{name}");
     }
 }

@@ -49,7 +49,8 @@ fn the_scene_file_renders_the_same_as_the_built_in_scene() {
 
 #[test]
 fn every_command_has_help() {
-    for cmd in [&["--help"][..], &["render", "--help"], &["view", "--help"], &["info", "--help"], &["color", "--help"]] {
+    for cmd in [&["--help"][..], &["render", "--help"], &["view", "--help"], &["info", "--help"], &["color", "--help"]]
+    {
         let o = ashlar(cmd);
         assert!(o.status.success(), "{cmd:?}");
         assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"), "{cmd:?}");

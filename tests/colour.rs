@@ -11,13 +11,9 @@ use ashlar::colour::cli::{evaluate, parse_numbers, parse_white, ColorArgs, Repor
 use ashlar::colour::cmf::{cie1931_2deg, cmf_at};
 use ashlar::colour::cvd::{Cvd, CvdKind};
 use ashlar::colour::delta_e::{ciede2000, delta_e_76};
-use ashlar::colour::gamut::{
-    clip_to_srgb, is_in_srgb_gamut, linear_rgb_in_gamut, map_to_srgb_gamut,
-};
+use ashlar::colour::gamut::{clip_to_srgb, is_in_srgb_gamut, linear_rgb_in_gamut, map_to_srgb_gamut};
 use ashlar::colour::hsv::{hls_to_rgb, hsv_to_rgb, rgb_to_hls, rgb_to_hsv};
-use ashlar::colour::illuminant::{
-    d65_spectrum, d65_white_xyz, illuminant_a_spectrum, A_XY, D65_XY, D65_XY_CIE,
-};
+use ashlar::colour::illuminant::{d65_spectrum, d65_white_xyz, illuminant_a_spectrum, A_XY, D65_XY, D65_XY_CIE};
 use ashlar::colour::lab::xyz_to_lab;
 use ashlar::colour::lch::to_lch;
 use ashlar::colour::luma::{luma, relative_luminance};
@@ -31,10 +27,7 @@ use clap::Parser;
 use proptest::prelude::*;
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
 }
 
 fn xy_of(xyz: [f64; 3]) -> [f64; 2] {
@@ -92,26 +85,14 @@ fn ciede2000_matches_sharma_wu_dalal_34_pairs() {
         let (lab1, lab2) = ([p[0], p[1], p[2]], [p[3], p[4], p[5]]);
         let de = ciede2000(lab1, lab2);
         let err = (de - p[6]).abs();
-        assert!(
-            err <= 1e-4,
-            "pair {}: got {de:.6}, published {}",
-            i + 1,
-            p[6]
-        );
+        assert!(err <= 1e-4, "pair {}: got {de:.6}, published {}", i + 1, p[6]);
         // The formula is symmetric in its two colours.
-        assert!(
-            (ciede2000(lab2, lab1) - de).abs() < 1e-12,
-            "pair {} asymmetric",
-            i + 1
-        );
+        assert!((ciede2000(lab2, lab1) - de).abs() < 1e-12, "pair {} asymmetric", i + 1);
         if err > worst.0 {
             worst = (err, i + 1);
         }
     }
-    eprintln!(
-        "CIEDE2000: max deviation from Sharma et al. over 34 pairs = {:.2e} (pair {})",
-        worst.0, worst.1
-    );
+    eprintln!("CIEDE2000: max deviation from Sharma et al. over 34 pairs = {:.2e} (pair {})", worst.0, worst.1);
 }
 
 #[test]
@@ -124,11 +105,7 @@ fn delta_e_76_is_euclidean() {
 
 #[test]
 fn srgb_encode_of_18_percent_grey() {
-    assert!(
-        (srgb_encode(0.18) - 0.461_356_1).abs() < 1e-7,
-        "{}",
-        srgb_encode(0.18)
-    );
+    assert!((srgb_encode(0.18) - 0.461_356_1).abs() < 1e-7, "{}", srgb_encode(0.18));
     assert!((srgb_decode(0.461_356_1) - 0.18).abs() < 1e-7);
     // The two segments and their ends.
     assert_eq!(srgb_encode(0.0), 0.0);
@@ -142,22 +119,13 @@ fn srgb_encode_of_18_percent_grey() {
 fn srgb_transfer_round_trips_across_the_knee() {
     for i in 0..=20_000 {
         let e = -0.5 + 2.0 * i as f64 / 20_000.0;
-        assert!(
-            (srgb_encode(srgb_decode(e)) - e).abs() < 1e-12,
-            "encoded {e}"
-        );
-        assert!(
-            (srgb_decode(srgb_encode(e)) - e).abs() < 1e-12,
-            "linear {e}"
-        );
+        assert!((srgb_encode(srgb_decode(e)) - e).abs() < 1e-12, "encoded {e}");
+        assert!((srgb_decode(srgb_encode(e)) - e).abs() < 1e-12, "linear {e}");
     }
     // Densely around the knee, where the standard's constants meet only to 3e-8.
     for i in 0..=2000 {
         let e = 0.0404 + 1e-7 * i as f64;
-        assert!(
-            (srgb_encode(srgb_decode(e)) - e).abs() < 1e-12,
-            "encoded {e}"
-        );
+        assert!((srgb_encode(srgb_decode(e)) - e).abs() < 1e-12, "encoded {e}");
     }
 }
 
@@ -198,19 +166,10 @@ fn cmf_table_shape_and_published_check_values() {
     // CIE 015:2004 Table T.4 (1 nm CIE 1931 2°): 555 nm and 600 nm.
     let at555 = cmf_at(555.0);
     let at600 = cmf_at(600.0);
-    assert!(
-        max_abs_diff(&at555, &[0.512_050_1, 1.0, 0.005_749_999]) < 1e-12,
-        "{at555:?}"
-    );
-    assert!(
-        max_abs_diff(&at600, &[1.0622, 0.631, 0.0008]) < 1e-12,
-        "{at600:?}"
-    );
+    assert!(max_abs_diff(&at555, &[0.512_050_1, 1.0, 0.005_749_999]) < 1e-12, "{at555:?}");
+    assert!(max_abs_diff(&at600, &[1.0622, 0.631, 0.0008]) < 1e-12, "{at600:?}");
     // ȳ peaks at 555 nm with value 1 (it is V(λ)).
-    let peak = t
-        .iter()
-        .max_by(|a, b| a.xyz[1].total_cmp(&b.xyz[1]))
-        .unwrap();
+    let peak = t.iter().max_by(|a, b| a.xyz[1].total_cmp(&b.xyz[1])).unwrap();
     assert_eq!(peak.wavelength_nm, 555.0);
     // Interpolation between rows and zero outside the table.
     let mid = cmf_at(555.5);
@@ -245,10 +204,7 @@ fn d65_spectrum_gives_published_white_and_the_notes_xn_zn() {
     assert!(max_abs_diff(&xy, &D65_XY_CIE) < 5e-5, "{xy:?}");
     // The notes' Xn = 95.047, Zn = 108.883 for Yn = 100 (ASTM E308).
     let (xn, zn) = (100.0 * xyz[0] / xyz[1], 100.0 * xyz[2] / xyz[1]);
-    assert!(
-        (xn - 95.047).abs() < 0.01 && (zn - 108.883).abs() < 0.01,
-        "{xn} {zn}"
-    );
+    assert!((xn - 95.047).abs() < 0.01 && (zn - 108.883).abs() < 0.01, "{xn} {zn}");
     // Its CCT: D65 is nominally 6504 K. This xy, from the 5 nm table interpolated to 1 nm,
     // is 1.6e-5 off the CIE's in x, which moves the CCT by about 1 K (6502.6 K here).
     let t = cct(xy).unwrap().kelvin;
@@ -274,11 +230,7 @@ fn illuminant_a_is_planckian_at_2856_k() {
     // A is Planck's law with c2 = 1.435e-2 at 2848 K: with CODATA c2 that is this:
     let expected = 2848.0 * C2 / 1.435e-2;
     let c = cct(xy).unwrap();
-    assert!(
-        (c.kelvin - expected).abs() < 0.1,
-        "{} vs {expected}",
-        c.kelvin
-    );
+    assert!((c.kelvin - expected).abs() < 0.1, "{} vs {expected}", c.kelvin);
     assert!(c.duv.abs() < 1e-6);
 }
 
@@ -302,45 +254,30 @@ fn planck_peak_agrees_with_wien_and_total_with_stefan_boltzmann() {
         })
         .sum();
     let sigma_t4 = 5.670_374_419e-8 * t.powi(4);
-    assert!(
-        (total / sigma_t4 - 1.0).abs() < 1e-6,
-        "{}",
-        total / sigma_t4
-    );
+    assert!((total / sigma_t4 - 1.0).abs() < 1e-6, "{}", total / sigma_t4);
 }
 
 #[test]
 fn planckian_locus_matches_published_chromaticities() {
     // Planckian locus, CIE 1931 2° (Wyszecki & Stiles, Color Science, 2nd ed., Table 1(3.3.4)),
     // to the 4 digits printed.
-    for (t, x, y) in [
-        (2000.0, 0.5267, 0.4133),
-        (3000.0, 0.4369, 0.4041),
-        (5000.0, 0.3451, 0.3516),
-        (6500.0, 0.3135, 0.3236),
-    ] {
+    for (t, x, y) in
+        [(2000.0, 0.5267, 0.4133), (3000.0, 0.4369, 0.4041), (5000.0, 0.3451, 0.3516), (6500.0, 0.3135, 0.3236)]
+    {
         let xy = blackbody_xy(t).unwrap();
         assert!(max_abs_diff(&xy, &[x, y]) < 1e-4, "{t} K: {xy:?}");
     }
-    assert!(matches!(
-        blackbody_xy(999.0),
-        Err(ColourError::TemperatureOutOfRange(_))
-    ));
+    assert!(matches!(blackbody_xy(999.0), Err(ColourError::TemperatureOutOfRange(_))));
     assert!(blackbody_xy(100_000.0).is_ok());
     assert!(blackbody_xy(f64::NAN).is_err());
 }
 
 #[test]
 fn light_rgb_from_temperature_has_unit_luminance() {
-    for t in [
-        1000.0, 1500.0, 2700.0, 4000.0, 6500.0, 10000.0, 40000.0, 100000.0,
-    ] {
+    for t in [1000.0, 1500.0, 2700.0, 4000.0, 6500.0, 10000.0, 40000.0, 100000.0] {
         let rgb = light_rgb_from_temperature(t).unwrap();
         assert!(rgb.iter().all(|c| *c >= 0.0), "{t}: {rgb:?}");
-        assert!(
-            (relative_luminance(rgb) - 1.0).abs() < 1e-12,
-            "{t}: {rgb:?}"
-        );
+        assert!((relative_luminance(rgb) - 1.0).abs() < 1e-12, "{t}: {rgb:?}");
     }
     // In gamut above ~1900 K: no clipping, so the chromaticity is the black body's.
     let rgb = light_rgb_from_temperature(2700.0).unwrap();
@@ -351,10 +288,7 @@ fn light_rgb_from_temperature_has_unit_luminance() {
     // 6500 K is within 5% of white; warmer is redder.
     let w = light_rgb_from_temperature(6500.0).unwrap();
     assert!(w.iter().all(|c| (c - 1.0).abs() < 0.05), "{w:?}");
-    let (a, b) = (
-        light_rgb_from_temperature(2700.0).unwrap(),
-        light_rgb_from_temperature(5000.0).unwrap(),
-    );
+    let (a, b) = (light_rgb_from_temperature(2700.0).unwrap(), light_rgb_from_temperature(5000.0).unwrap());
     assert!(a[0] / a[2] > b[0] / b[2]);
     assert!(light_rgb_from_temperature(500.0).is_err());
 }
@@ -392,20 +326,11 @@ fn cct_recovers_planckian_temperatures_and_measures_mccamy() {
         }
         t += 10.0;
     }
-    eprintln!(
-        "CCT search: max |error| over 2000–20000 K (10 K steps) = {:.2e} K at {} K",
-        worst.0, worst.1
-    );
-    eprintln!(
-        "McCamy cubic: max |error| over 2000–20000 K = {:.1} K at {} K",
-        worst_mccamy.0, worst_mccamy.1
-    );
+    eprintln!("CCT search: max |error| over 2000–20000 K (10 K steps) = {:.2e} K at {} K", worst.0, worst.1);
+    eprintln!("McCamy cubic: max |error| over 2000–20000 K = {:.1} K at {} K", worst_mccamy.0, worst_mccamy.1);
     // McCamy fails badly at high temperature: measured 2883 K at 20000 K (see
     // docs/colour.md). Bound it from both sides so a changed formula shows.
-    assert!(
-        worst_mccamy.0 > 2800.0 && worst_mccamy.0 < 3000.0,
-        "{worst_mccamy:?}"
-    );
+    assert!(worst_mccamy.0 > 2800.0 && worst_mccamy.0 < 3000.0, "{worst_mccamy:?}");
 }
 
 #[test]
@@ -441,19 +366,11 @@ fn cct_finds_temperature_and_duv_off_the_locus() {
 #[test]
 fn derived_srgb_matrix_against_the_notes() {
     // The notes' (and IEC 61966-2-1's) XYZ → sRGB matrix, printed to 4 decimals.
-    let notes: Mat3 = [
-        [3.2406, -1.5372, -0.4986],
-        [-0.9689, 1.8758, 0.0415],
-        [0.0557, -0.2040, 1.0570],
-    ];
+    let notes: Mat3 = [[3.2406, -1.5372, -0.4986], [-0.9689, 1.8758, 0.0415], [0.0557, -0.2040, 1.0570]];
     let round4 = |m: &Mat3| m.map(|r| r.map(|v| (v * 1e4).round() / 1e4));
     // The standard obtained its matrix by inverting the RGB → XYZ matrix rounded to 4
     // digits. Our derived forward matrix rounds to that one exactly ...
-    let forward_4: Mat3 = [
-        [0.4124, 0.3576, 0.1805],
-        [0.2126, 0.7152, 0.0722],
-        [0.0193, 0.1192, 0.9505],
-    ];
+    let forward_4: Mat3 = [[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722], [0.0193, 0.1192, 0.9505]];
     assert_eq!(round4(srgb_to_xyz_matrix()), forward_4);
     // ... and inverting that rounded matrix gives the notes' matrix to every printed digit.
     assert_eq!(round4(&inverse(&forward_4).unwrap()), notes);
@@ -481,16 +398,8 @@ fn u_prime_v_prime_of_d65() {
 
 // ---------------------------------------------------------------- round trips
 
-const SPACES_BEYOND_GAMUT: [Space; 8] = [
-    Space::Srgb,
-    Space::LinearSrgb,
-    Space::Xyz,
-    Space::Xyy,
-    Space::Lab,
-    Space::Luv,
-    Space::LchAb,
-    Space::LchUv,
-];
+const SPACES_BEYOND_GAMUT: [Space; 8] =
+    [Space::Srgb, Space::LinearSrgb, Space::Xyz, Space::Xyy, Space::Lab, Space::Luv, Space::LchAb, Space::LchUv];
 
 fn round_trip_error(space: Space, xyz: [f64; 3], white: [f64; 2]) -> f64 {
     let v = space.from_xyz(xyz, white).unwrap();
@@ -600,10 +509,7 @@ fn lab_and_lch_known_values() {
     assert!(max_abs_diff(&lab, &[100.0, 0.0, 0.0]) < 1e-12);
     // sRGB red in CIELAB (D65 = 0.3127, 0.3290): L* 53.24, a* 80.09, b* 67.20.
     let red = xyz_to_lab(linear_srgb_to_xyz([1.0, 0.0, 0.0]), white);
-    assert!(
-        max_abs_diff(&red, &[53.2371, 80.0901, 67.2033]) < 1e-3,
-        "{red:?}"
-    );
+    assert!(max_abs_diff(&red, &[53.2371, 80.0901, 67.2033]) < 1e-3, "{red:?}");
     // Hue uses atan2, so the quadrant is kept (the notes' arctan(b/a) would not).
     assert!((to_lch([50.0, -10.0, -10.0])[2] - 225.0).abs() < 1e-12);
     assert!((to_lch([50.0, 10.0, -10.0])[2] - 315.0).abs() < 1e-12);
@@ -619,33 +525,16 @@ fn xyy_of_black_is_the_white() {
 
 // ---------------------------------------------------------------- CVD
 
-const ANOMALIES: [CvdKind; 3] = [
-    CvdKind::Protanomaly,
-    CvdKind::Deuteranomaly,
-    CvdKind::Tritanomaly,
-];
-const DICHROMACIES: [CvdKind; 3] = [
-    CvdKind::Protanopia,
-    CvdKind::Deuteranopia,
-    CvdKind::Tritanopia,
-];
+const ANOMALIES: [CvdKind; 3] = [CvdKind::Protanomaly, CvdKind::Deuteranomaly, CvdKind::Tritanomaly];
+const DICHROMACIES: [CvdKind; 3] = [CvdKind::Protanopia, CvdKind::Deuteranopia, CvdKind::Tritanopia];
 
 #[test]
 fn cvd_severity_zero_is_identity_and_one_is_the_dichromat() {
     let colours = [[0.2, 0.5, 0.7], [1.0, 0.0, 0.0], [0.0, 0.3, 0.1]];
     for (anomaly, dichromat) in ANOMALIES.into_iter().zip(DICHROMACIES) {
-        let zero = Cvd {
-            kind: anomaly,
-            severity: 0.0,
-        };
-        let full = Cvd {
-            kind: anomaly,
-            severity: 1.0,
-        };
-        let di = Cvd {
-            kind: dichromat,
-            severity: 1.0,
-        };
+        let zero = Cvd { kind: anomaly, severity: 0.0 };
+        let full = Cvd { kind: anomaly, severity: 1.0 };
+        let di = Cvd { kind: dichromat, severity: 1.0 };
         for c in colours {
             assert!(max_abs_diff(&zero.simulate_linear(c), &c) < 1e-12);
             assert_eq!(full.simulate_linear(c), di.simulate_linear(c));
@@ -661,10 +550,7 @@ fn cvd_keeps_white_and_greys() {
             for g in [1.0, 0.5, 0.18] {
                 let out = cvd.simulate_linear([g; 3]);
                 // The published matrices are rounded to 6 decimals: rows sum to 1 ± 2e-6.
-                assert!(
-                    max_abs_diff(&out, &[g; 3]) < 5e-6,
-                    "{kind:?} {severity}: {out:?}"
-                );
+                assert!(max_abs_diff(&out, &[g; 3]) < 5e-6, "{kind:?} {severity}: {out:?}");
             }
         }
     }
@@ -673,42 +559,19 @@ fn cvd_keeps_white_and_greys() {
 #[test]
 fn cvd_matches_published_matrix_and_interpolates() {
     // Machado et al. 2009, protanopia (severity 1.0), first row.
-    let m = Cvd {
-        kind: CvdKind::Protanopia,
-        severity: 1.0,
-    }
-    .matrix();
+    let m = Cvd { kind: CvdKind::Protanopia, severity: 1.0 }.matrix();
     assert_eq!(m[0], [0.152286, 1.052583, -0.204868]);
     // Deuteranomaly 0.6, first row, from the published table.
-    let m = Cvd {
-        kind: CvdKind::Deuteranomaly,
-        severity: 0.6,
-    }
-    .matrix();
-    assert!(
-        max_abs_diff(&m[0], &[0.498864, 0.674741, -0.173604]) < 1e-12,
-        "{m:?}"
-    );
+    let m = Cvd { kind: CvdKind::Deuteranomaly, severity: 0.6 }.matrix();
+    assert!(max_abs_diff(&m[0], &[0.498864, 0.674741, -0.173604]) < 1e-12, "{m:?}");
     // Between tabulated severities: the average of the neighbours.
     let c = [0.3, 0.6, 0.1];
-    let at = |s: f64| {
-        Cvd {
-            kind: CvdKind::Tritanomaly,
-            severity: s,
-        }
-        .simulate_linear(c)
-    };
+    let at = |s: f64| Cvd { kind: CvdKind::Tritanomaly, severity: s }.simulate_linear(c);
     let (a, b, mid) = (at(0.5), at(0.6), at(0.55));
     assert!(max_abs_diff(&mid, &[0, 1, 2].map(|k| (a[k] + b[k]) / 2.0)) < 1e-12);
     // Red and green become hard to tell apart for a deuteranope: their difference shrinks.
-    let d = Cvd {
-        kind: CvdKind::Deuteranopia,
-        severity: 1.0,
-    };
-    let (r, g) = (
-        d.simulate_linear([0.8, 0.2, 0.1]),
-        d.simulate_linear([0.2, 0.5, 0.1]),
-    );
+    let d = Cvd { kind: CvdKind::Deuteranopia, severity: 1.0 };
+    let (r, g) = (d.simulate_linear([0.8, 0.2, 0.1]), d.simulate_linear([0.2, 0.5, 0.1]));
     let before = ciede2000(lab_of([0.8, 0.2, 0.1]), lab_of([0.2, 0.5, 0.1]));
     let after = ciede2000(lab_of(r), lab_of(g));
     assert!(after < 0.5 * before, "{before} -> {after}");
@@ -721,37 +584,17 @@ fn lab_of(linear: [f64; 3]) -> [f64; 3] {
 #[test]
 fn cvd_parsing() {
     let p = |s: &str| s.parse::<Cvd>();
-    assert_eq!(
-        p("deuteranopia").unwrap(),
-        Cvd {
-            kind: CvdKind::Deuteranopia,
-            severity: 1.0
-        }
-    );
-    assert_eq!(
-        p("protanomaly:0.6").unwrap(),
-        Cvd {
-            kind: CvdKind::Protanomaly,
-            severity: 0.6
-        }
-    );
+    assert_eq!(p("deuteranopia").unwrap(), Cvd { kind: CvdKind::Deuteranopia, severity: 1.0 });
+    assert_eq!(p("protanomaly:0.6").unwrap(), Cvd { kind: CvdKind::Protanomaly, severity: 0.6 });
     assert_eq!(p("Tritanomaly").unwrap().severity, 1.0);
-    for bad in [
-        "protanomaly:1.5",
-        "protanomaly:-0.1",
-        "protanomaly:x",
-        "protanomaly:nan",
-    ] {
+    for bad in ["protanomaly:1.5", "protanomaly:-0.1", "protanomaly:x", "protanomaly:nan"] {
         let e = p(bad).unwrap_err();
         assert!(matches!(e, ColourError::InvalidSeverity(_)), "{bad}: {e}");
     }
     let e = p("deuteranopia:0.5").unwrap_err().to_string();
     assert!(e.contains("deuteranomaly:S"), "{e}");
     let e = p("greenblind").unwrap_err().to_string();
-    assert!(
-        e.contains("unknown colour-vision deficiency 'greenblind'"),
-        "{e}"
-    );
+    assert!(e.contains("unknown colour-vision deficiency 'greenblind'"), "{e}");
 }
 
 // ---------------------------------------------------------------- CLI
@@ -775,21 +618,16 @@ fn one_line_error(argv: &[&str]) -> String {
 
 #[test]
 fn cli_convert() {
-    let Report::Convert(r) =
-        cli(&["convert", "--from", "srgb", "--to", "lab", "1", "1", "1"]).unwrap()
-    else {
+    let Report::Convert(r) = cli(&["convert", "--from", "srgb", "--to", "lab", "1", "1", "1"]).unwrap() else {
         panic!("wrong report")
     };
     assert!(max_abs_diff(&r.output, &[100.0, 0.0, 0.0]) < 1e-9);
     // Negative values and the global --json flag after them.
-    let parsed = TestCli::try_parse_from([
-        "color", "convert", "--from", "lab", "--to", "srgb", "50", "-20", "-30", "--json",
-    ])
-    .unwrap();
+    let parsed =
+        TestCli::try_parse_from(["color", "convert", "--from", "lab", "--to", "srgb", "50", "-20", "-30", "--json"])
+            .unwrap();
     assert!(parsed.args.json);
-    let Report::Convert(r) = evaluate(&parsed.args.command).unwrap() else {
-        panic!("wrong report")
-    };
+    let Report::Convert(r) = evaluate(&parsed.args.command).unwrap() else { panic!("wrong report") };
     assert!(!r.in_srgb_gamut);
     let json = serde_json::to_value(Report::Convert(r)).unwrap();
     assert_eq!(json["to"], "srgb");
@@ -804,10 +642,7 @@ fn cli_convert() {
             } else {
                 true
             };
-            assert!(
-                close && max_abs_diff(&out[1..], &expected[1..]) < 1e-6,
-                "{to_name}"
-            );
+            assert!(close && max_abs_diff(&out[1..], &expected[1..]) < 1e-6, "{to_name}");
         }
     }
     // The white option.
@@ -816,84 +651,43 @@ fn cli_convert() {
 }
 
 fn to_space(space: Space, srgb: [f64; 3]) -> [f64; 3] {
-    space
-        .from_xyz(Space::Srgb.to_xyz(srgb, D65_XY).unwrap(), D65_XY)
-        .unwrap()
+    space.from_xyz(Space::Srgb.to_xyz(srgb, D65_XY).unwrap(), D65_XY).unwrap()
 }
 
 #[test]
 fn cli_other_commands() {
-    let Report::Blackbody(r) = cli(&["blackbody", "6500"]).unwrap() else {
-        panic!()
-    };
+    let Report::Blackbody(r) = cli(&["blackbody", "6500"]).unwrap() else { panic!() };
     assert!(r.in_srgb_gamut && max_abs_diff(&r.xy, &[0.3135, 0.3236]) < 1e-4);
-    let Report::Cct(r) = cli(&["cct", "0.31271", "0.32902"]).unwrap() else {
-        panic!()
-    };
+    let Report::Cct(r) = cli(&["cct", "0.31271", "0.32902"]).unwrap() else { panic!() };
     assert!((r.accurate.kelvin - 6504.0).abs() < 1.0 && r.meaningful);
     assert!((r.difference_kelvin - (r.mccamy_kelvin - r.accurate.kelvin)).abs() < 1e-12);
-    let Report::DeltaE(r) =
-        cli(&["delta-e", "50", "2.6772", "-79.7751", "50", "0", "-82.7485"]).unwrap()
-    else {
+    let Report::DeltaE(r) = cli(&["delta-e", "50", "2.6772", "-79.7751", "50", "0", "-82.7485"]).unwrap() else {
         panic!()
     };
     assert!((r.delta_e - 2.0425).abs() < 1e-4);
-    let Report::DeltaE(r) =
-        cli(&["delta-e", "50", "0", "0", "50", "3", "4", "--formula", "76"]).unwrap()
-    else {
+    let Report::DeltaE(r) = cli(&["delta-e", "50", "0", "0", "50", "3", "4", "--formula", "76"]).unwrap() else {
         panic!()
     };
     assert_eq!(r.delta_e, 5.0);
-    let Report::Cvd(r) = cli(&["cvd", "protanomaly:0.6", "1", "1", "1"]).unwrap() else {
-        panic!()
-    };
+    let Report::Cvd(r) = cli(&["cvd", "protanomaly:0.6", "1", "1", "1"]).unwrap() else { panic!() };
     assert!(max_abs_diff(&r.output_srgb, &[1.0; 3]) < 1e-5);
 }
 
 #[test]
 fn cli_errors_are_one_line() {
     let cases: [(&[&str], &str); 12] = [
-        (
-            &["convert", "--from", "rgb", "--to", "lab", "1", "1", "1"],
-            "unknown colour space 'rgb'",
-        ),
-        (
-            &["convert", "--from", "srgb", "--to", "lab", "1", "1"],
-            "expected 3 values",
-        ),
-        (
-            &["convert", "--from", "srgb", "--to", "lab", "1", "1", "1.5"],
-            "outside 0..1",
-        ),
-        (
-            &["convert", "--from", "srgb", "--to", "lab", "1", "x", "1"],
-            "'x' is not a finite number",
-        ),
-        (
-            &["convert", "--from", "xyz", "--to", "lab", "1", "-1", "1"],
-            "negative",
-        ),
-        (
-            &["convert", "--from", "xyy", "--to", "lab", "0.8", "0.5", "1"],
-            "x + y <= 1",
-        ),
-        (
-            &[
-                "convert", "--from", "lab", "--to", "srgb", "--white", "0.3,x", "50", "0", "0",
-            ],
-            "--white",
-        ),
+        (&["convert", "--from", "rgb", "--to", "lab", "1", "1", "1"], "unknown colour space 'rgb'"),
+        (&["convert", "--from", "srgb", "--to", "lab", "1", "1"], "expected 3 values"),
+        (&["convert", "--from", "srgb", "--to", "lab", "1", "1", "1.5"], "outside 0..1"),
+        (&["convert", "--from", "srgb", "--to", "lab", "1", "x", "1"], "'x' is not a finite number"),
+        (&["convert", "--from", "xyz", "--to", "lab", "1", "-1", "1"], "negative"),
+        (&["convert", "--from", "xyy", "--to", "lab", "0.8", "0.5", "1"], "x + y <= 1"),
+        (&["convert", "--from", "lab", "--to", "srgb", "--white", "0.3,x", "50", "0", "0"], "--white"),
         (&["blackbody", "500"], "outside the supported range"),
         (&["blackbody", "inf"], "not a finite number"),
         (&["cct", "0.9", "0.05"], "chromaticity"),
-        (
-            &["delta-e", "50", "0", "0", "50", "0", "0", "--formula", "94"],
-            "expected 76 or 2000",
-        ),
-        (
-            &["cvd", "redblind", "1", "1", "1"],
-            "unknown colour-vision deficiency",
-        ),
+        (&["delta-e", "50", "0", "0", "50", "0", "0", "--formula", "94"], "expected 76 or 2000"),
+        (&["cvd", "redblind", "1", "1", "1"], "unknown colour-vision deficiency"),
     ];
     for (argv, needle) in cases {
         let e = one_line_error(argv);

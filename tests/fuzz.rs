@@ -19,7 +19,8 @@ fn fuzz(name: &str, cases: u32, strategy: impl Strategy<Value = Case>) {
     // A fixed seed in the suite, so that every CI run tries the same cases (PROPTEST_RNG_SEED
     // picks others); the long run (examples/fuzz.rs) draws fresh ones.
     let defaults = Config::default();
-    let rng_seed = if std::env::var_os("PROPTEST_RNG_SEED").is_some() { defaults.rng_seed } else { RngSeed::Fixed(0x0a5b_1a7e) };
+    let rng_seed =
+        if std::env::var_os("PROPTEST_RNG_SEED").is_some() { defaults.rng_seed } else { RngSeed::Fixed(0x0a5b_1a7e) };
     let mut runner = TestRunner::new(Config { cases, failure_persistence: None, rng_seed, ..defaults });
     // `run` takes a `Fn`: the figures are kept in cells.
     let slowest = std::cell::Cell::new(Duration::ZERO);
@@ -37,7 +38,10 @@ fn fuzz(name: &str, cases: u32, strategy: impl Strategy<Value = Case>) {
     });
     let _ = std::fs::remove_dir_all(&dir);
     let (slowest, refused) = (slowest.get(), refused.get());
-    eprintln!("{name}: {cases} cases, {refused} refused, slowest {slowest:?}, peak RSS {} MiB", fuzz_support::peak_rss_kib() / 1024);
+    eprintln!(
+        "{name}: {cases} cases, {refused} refused, slowest {slowest:?}, peak RSS {} MiB",
+        fuzz_support::peak_rss_kib() / 1024
+    );
     if let Err(e) = result {
         panic!("{name}: {e}");
     }

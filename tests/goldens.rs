@@ -18,6 +18,11 @@ fn every_golden_has_a_threshold_above_its_measured_spread() {
     let named: Vec<String> = limits.keys().cloned().collect();
     assert_eq!(pngs, named, "tests/golden/*.png and the entries of thresholds.toml must match");
     for (name, l) in &limits {
-        assert!(l.spread >= 0.0 && l.threshold > l.spread, "{name}: threshold {} must exceed the spread {}", l.threshold, l.spread);
+        assert!(
+            l.spread >= 0.0 && l.threshold > l.spread,
+            "{name}: threshold {} must exceed the spread {}",
+            l.threshold,
+            l.spread
+        );
     }
 }

@@ -42,7 +42,11 @@ fn assert_refused(o: &Output, needles: &[&str]) -> String {
     let err = stderr(o);
     assert_eq!(o.status.code(), Some(1), "status {:?}\n{err}", o.status);
     assert!(!err.contains("panicked"), "{err}");
-    let line = err.lines().find(|l| l.starts_with("ashlar: ") || l.starts_with("error: ")).unwrap_or_else(|| panic!("no message:\n{err}")).to_string();
+    let line = err
+        .lines()
+        .find(|l| l.starts_with("ashlar: ") || l.starts_with("error: "))
+        .unwrap_or_else(|| panic!("no message:\n{err}"))
+        .to_string();
     for n in needles {
         assert!(line.contains(n), "{line:?} does not say {n:?}");
     }
@@ -75,7 +79,12 @@ const SUN: &str = "[[light]]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.
 fn writing_to_dev_full_fails_with_exit_1_and_leaves_no_temporary_file() {
     let o = ashlar_within(&["render", "-o", "/dev/full", "--width", "64", "--height", "48"], MINUTE);
     assert_refused(&o, &["/dev/full", "No space left on device"]);
-    let stray: Vec<_> = std::fs::read_dir("/dev").unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).filter(|n| n.to_string_lossy().contains("ashlar-")).collect();
+    let stray: Vec<_> = std::fs::read_dir("/dev")
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name())
+        .filter(|n| n.to_string_lossy().contains("ashlar-"))
+        .collect();
     assert!(stray.is_empty(), "left behind in /dev: {stray:?}");
     use std::os::unix::fs::FileTypeExt;
     assert!(std::fs::metadata("/dev/full").unwrap().file_type().is_char_device(), "/dev/full is still the device");
@@ -93,7 +102,8 @@ fn a_written_image_replaces_the_old_file_with_nothing_left_beside_it() {
         assert!(o.status.success(), "{}", stderr(&o));
         assert_eq!(image::open(&out).unwrap().width(), 64);
     }
-    let mut names: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let mut names: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     names.sort();
     assert_eq!(names, ["out.jpg", "out.png"]);
 }
@@ -103,7 +113,10 @@ fn user_errors_outside_scenes_still_exit_1() {
     // A colour command's bad argument, and a device that is not there.
     assert_refused(&ashlar_within(&["color", "blackbody", "warm"], MINUTE), &["'warm' is not a finite number"]);
     let out = scratch_dir("no-device").join("x.png").display().to_string();
-    assert_refused(&ashlar_within(&["--device", "no-such-gpu", "render", "-o", &out], MINUTE), &["--device \"no-such-gpu\" matches no device"]);
+    assert_refused(
+        &ashlar_within(&["--device", "no-such-gpu", "render", "-o", &out], MINUTE),
+        &["--device \"no-such-gpu\" matches no device"],
+    );
 }
 
 #[test]
@@ -143,10 +156,19 @@ fn a_file_over_its_limit_is_refused_naming_the_limit() {
     let scene = dir.join("huge.toml");
     // Sparse: one byte past the limit costs no disk.
     std::fs::File::create(&scene).unwrap().set_len(ashlar::limits::MAX_SCENE_BYTES + 1).unwrap();
-    assert_refused(&render(&scene.display().to_string(), &[], &dir.join("x.png")), &["huge.toml", "(16777217 bytes), more than the limit of 16.0 MiB (16777216 bytes)"]);
+    assert_refused(
+        &render(&scene.display().to_string(), &[], &dir.join("x.png")),
+        &["huge.toml", "(16777217 bytes), more than the limit of 16.0 MiB (16777216 bytes)"],
+    );
     std::fs::File::create(dir.join("huge.obj")).unwrap().set_len(ashlar::limits::MAX_MESH_BYTES + 1).unwrap();
     let s = write(&dir, "mesh.toml", format!("{CAMERA}[[object]]\nshape = \"mesh\"\npath = \"huge.obj\"\n"));
-    assert_refused(&render(&s, &[], &dir.join("x.png")), &["huge.obj", "the mesh file is 256.0 MiB (268435457 bytes), more than the limit of 256.0 MiB (268435456 bytes)"]);
+    assert_refused(
+        &render(&s, &[], &dir.join("x.png")),
+        &[
+            "huge.obj",
+            "the mesh file is 256.0 MiB (268435457 bytes), more than the limit of 256.0 MiB (268435456 bytes)",
+        ],
+    );
 }
 
 /// A PNG of `w`×`h` grey texels (RGB, 8 bits), zlib-compressed by the `image` encoder.
@@ -183,7 +205,10 @@ fn a_cube_face_larger_than_the_device_allows_is_refused_from_its_header() {
     let faces = ["\"face.png\""; 6].join(", ");
     let s = write(&dir, "env.toml", format!("{CAMERA}[render]\nsky = true\nenvironment = [{faces}]\n"));
     let side = format!("{0}×{0}", max + 1);
-    assert_refused(&render(&s, &[], &dir.join("x.png")), &["face.png", &side, &format!("maxImageDimensionCube of {max}")]);
+    assert_refused(
+        &render(&s, &[], &dir.join("x.png")),
+        &["face.png", &side, &format!("maxImageDimensionCube of {max}")],
+    );
 }
 
 #[test]
@@ -191,7 +216,11 @@ fn an_error_bound_that_asks_for_too_many_triangles_is_coarsened_with_a_warning()
     let dir = scratch_dir("many-spheres");
     let mut toml = format!("[camera]\neye = [0.0, 0.0, 60.0]\nlook = [0.0, 0.0, 0.0]\n{SUN}");
     for i in 0..2000 {
-        toml += &format!("[[object]]\nshape = \"sphere\"\ntranslate = [{}.0, {}.0, 0.0]\nscale = 0.4\n", i % 50 - 25, i / 50 - 20);
+        toml += &format!(
+            "[[object]]\nshape = \"sphere\"\ntranslate = [{}.0, {}.0, 0.0]\nscale = 0.4\n",
+            i % 50 - 25,
+            i / 50 - 20
+        );
     }
     let s = write(&dir, "spheres.toml", toml);
     // Before: 2000 × 262144 triangles, minutes of work without a word.
@@ -200,10 +229,18 @@ fn an_error_bound_that_asks_for_too_many_triangles_is_coarsened_with_a_warning()
     eprintln!("2000 spheres at --max-error 1e-9: {:?}", start.elapsed());
     assert!(o.status.success(), "{}", stderr(&o));
     let warning = stderr(&o).lines().find(|l| l.contains("warning")).map(str::to_string).expect("a warning");
-    assert!(warning.contains("--max-error 1e-9 px would need 524288000 triangles, more than the budget of 10000000"), "{warning}");
+    assert!(
+        warning.contains("--max-error 1e-9 px would need 524288000 triangles, more than the budget of 10000000"),
+        "{warning}"
+    );
     let used: u64 = warning.rsplit('(').next().unwrap().split(' ').next().unwrap().parse().unwrap();
     assert!(used <= ashlar::limits::MAX_SCENE_TRIANGLES, "{warning}");
-    let bound: f32 = warning.split("error bound of ").nth(1).and_then(|r| r.split(' ').next()).and_then(|b| b.parse().ok()).expect(&warning);
+    let bound: f32 = warning
+        .split("error bound of ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|b| b.parse().ok())
+        .expect(&warning);
     assert!(bound > 1e-9 && bound < 0.5, "{warning}");
 }
 
@@ -214,7 +251,10 @@ fn a_zero_up_is_refused_by_both_methods() {
     let dir = scratch_dir("zero-up");
     let s = write(&dir, "up.toml", format!("{CAMERA}up = [0.0, 0.0, 0.0]\n{SUN}[[object]]\nshape = \"sphere\"\n"));
     for method in ["raster", "raytrace"] {
-        assert_refused(&render(&s, &["--method", method], &dir.join("x.png")), &["up.toml", "[camera] up must not be zero"]);
+        assert_refused(
+            &render(&s, &["--method", method], &dir.join("x.png")),
+            &["up.toml", "[camera] up must not be zero"],
+        );
     }
 }
 
@@ -224,7 +264,10 @@ fn a_face_of_two_corners_is_refused_with_file_and_line() {
     write(&dir, "m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2\n");
     let s = write(&dir, "m.toml", format!("{CAMERA}{SUN}[[object]]\nshape = \"mesh\"\npath = \"m.obj\"\n"));
     for method in ["raster", "raytrace"] {
-        assert_refused(&render(&s, &["--method", method], &dir.join("x.png")), &["m.obj:5: a face needs at least 3 corners, this one has 2"]);
+        assert_refused(
+            &render(&s, &["--method", method], &dir.join("x.png")),
+            &["m.obj:5: a face needs at least 3 corners, this one has 2"],
+        );
     }
 }
 
@@ -241,10 +284,21 @@ fn a_short_mtl_colour_is_refused_not_a_crash() {
 #[test]
 fn numbers_that_overflow_say_so() {
     let dir = scratch_dir("overflow");
-    let translate = write(&dir, "t.toml", format!("{CAMERA}{SUN}[[object]]\nshape = \"cube\"\ntranslate = [1e308, 0.0, 0.0]\n"));
-    assert_refused(&render(&translate, &[], &dir.join("x.png")), &["t.toml:9:14:", "`translate` = 1e308 is out of range", "32-bit"]);
-    let intensity = write(&dir, "i.toml", format!("{CAMERA}[[light]]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.0]\nintensity = 1e308\n"));
-    assert_refused(&render(&intensity, &[], &dir.join("x.png")), &["i.toml:7:13:", "`intensity` = 1e308 is out of range"]);
+    let translate =
+        write(&dir, "t.toml", format!("{CAMERA}{SUN}[[object]]\nshape = \"cube\"\ntranslate = [1e308, 0.0, 0.0]\n"));
+    assert_refused(
+        &render(&translate, &[], &dir.join("x.png")),
+        &["t.toml:9:14:", "`translate` = 1e308 is out of range", "32-bit"],
+    );
+    let intensity = write(
+        &dir,
+        "i.toml",
+        format!("{CAMERA}[[light]]\nkind = \"directional\"\ndirection = [0.0, 0.0, -1.0]\nintensity = 1e308\n"),
+    );
+    assert_refused(
+        &render(&intensity, &[], &dir.join("x.png")),
+        &["i.toml:7:13:", "`intensity` = 1e308 is out of range"],
+    );
     let o = ashlar_within(&["render", "--max-error", "1e-300", "-o", &dir.join("x.png").display().to_string()], MINUTE);
     let line = assert_refused(&o, &["--max-error", "1e-300 is too small for a 32-bit float"]);
     assert!(!line.contains("got 0"), "{line}");
@@ -264,8 +318,14 @@ fn a_zero_obj_normal_is_shaded_with_the_face_normal_by_both_methods() {
     );
     let scene = ashlar::scene::Scene::parse(&toml, "(zero normals)", ashlar::assets::Source::Dir(dir.clone())).unwrap();
     let (raster, traced) = common::with_device(|d| {
-        let r = ashlar::offscreen::render_with_options(d, &scene, 32, 32, false, &ashlar::raster::RasterOptions::default()).unwrap().image;
-        let t = ashlar::raytrace::gpu::render(d, &scene, 32, 32, &ashlar::raytrace::gpu::TraceOptions::default(), false).unwrap().image;
+        let r =
+            ashlar::offscreen::render_with_options(d, &scene, 32, 32, false, &ashlar::raster::RasterOptions::default())
+                .unwrap()
+                .image;
+        let t =
+            ashlar::raytrace::gpu::render(d, &scene, 32, 32, &ashlar::raytrace::gpu::TraceOptions::default(), false)
+                .unwrap()
+                .image;
         (r, t)
     });
     // N = +z (the face normal), L·N = 1: I = k_d I_i = 0.5, stored sRGB-encoded (188).

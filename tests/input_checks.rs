@@ -15,7 +15,8 @@ use glam::{Mat4, Vec3};
 use proptest::prelude::*;
 
 fn parse(toml: &str) -> Result<Scene, String> {
-    Scene::parse(toml, "(test scene)", ashlar::assets::Source::Dir(common::root().join("assets/scenes"))).map_err(|e| e.to_string())
+    Scene::parse(toml, "(test scene)", ashlar::assets::Source::Dir(common::root().join("assets/scenes")))
+        .map_err(|e| e.to_string())
 }
 
 // ---- Exit status ----
@@ -25,7 +26,8 @@ fn a_user_error_anywhere_in_the_chain_exits_1_and_anything_else_2() {
     let user: anyhow::Error = UserError::Message("scene.toml:3: bad".into()).into();
     assert_eq!(exit_status(&user), 1);
     assert_eq!(exit_status(&user.context("rendering")), 1, "context on top of a user error");
-    let vk: anyhow::Error = ashlar::vk::VkError { call: "vkCreateImage", result: ash::vk::Result::ERROR_OUT_OF_DEVICE_MEMORY }.into();
+    let vk: anyhow::Error =
+        ashlar::vk::VkError { call: "vkCreateImage", result: ash::vk::Result::ERROR_OUT_OF_DEVICE_MEMORY }.into();
     assert_eq!(exit_status(&vk), 2);
     assert_eq!(exit_status(&vk.context("uploading textures")), 2);
     assert_eq!(exit_status(&anyhow::anyhow!("a bug")), 2);
@@ -34,7 +36,11 @@ fn a_user_error_anywhere_in_the_chain_exits_1_and_anything_else_2() {
 // ---- Output files ----
 
 fn leftovers(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.contains("ashlar-")).collect()
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("ashlar-"))
+        .collect()
 }
 
 #[test]
@@ -68,9 +74,11 @@ fn a_write_that_fails_midway_leaves_the_old_file_and_no_temporary() {
 
 #[test]
 fn dev_full_is_written_in_place_and_its_error_reported() {
-    let e = ashlar::output::write_file(std::path::Path::new("/dev/full"), |w| std::io::Write::write_all(w, &[0u8; 65536]).map_err(|e| e.to_string()))
-        .unwrap_err()
-        .to_string();
+    let e = ashlar::output::write_file(std::path::Path::new("/dev/full"), |w| {
+        std::io::Write::write_all(w, &[0u8; 65536]).map_err(|e| e.to_string())
+    })
+    .unwrap_err()
+    .to_string();
     assert!(e.starts_with("/dev/full: cannot write") && e.contains("No space left"), "{e}");
     use std::os::unix::fs::FileTypeExt;
     assert!(std::fs::metadata("/dev/full").unwrap().file_type().is_char_device(), "/dev/full was replaced");
@@ -91,7 +99,12 @@ fn what_is_not_a_regular_file_or_is_too_big_is_refused_before_it_is_read() {
     let f = std::fs::File::create(&big).unwrap();
     f.set_len(MAX_SCENE_BYTES + 1).unwrap(); // sparse: nothing is written
     let e = read_file(&big, FileKind::Scene).unwrap_err().to_string();
-    assert!(e.ends_with("big.toml: the scene file is 16.0 MiB (16777217 bytes), more than the limit of 16.0 MiB (16777216 bytes)"), "{e}");
+    assert!(
+        e.ends_with(
+            "big.toml: the scene file is 16.0 MiB (16777217 bytes), more than the limit of 16.0 MiB (16777216 bytes)"
+        ),
+        "{e}"
+    );
     f.set_len(MAX_SCENE_BYTES).unwrap();
     assert_eq!(read_file(&big, FileKind::Scene).unwrap().len() as u64, MAX_SCENE_BYTES);
 }
@@ -134,12 +147,27 @@ fn a_texture_budget_follows_the_device() {
 // ---- The triangle budget ----
 
 fn spheres(n: usize) -> Vec<(Shape, Mat4)> {
-    (0..n).map(|i| (Shape::Sphere, Mat4::from_translation(Vec3::new((i % 50) as f32 - 25.0, (i / 50) as f32 - 20.0, 0.0)) * Mat4::from_scale(Vec3::splat(0.4)))).collect()
+    (0..n)
+        .map(|i| {
+            (
+                Shape::Sphere,
+                Mat4::from_translation(Vec3::new((i % 50) as f32 - 25.0, (i / 50) as f32 - 20.0, 0.0))
+                    * Mat4::from_scale(Vec3::splat(0.4)),
+            )
+        })
+        .collect()
 }
 
 #[test]
 fn a_too_fine_error_bound_is_coarsened_to_the_triangle_budget_at_once() {
-    let camera = ashlar::camera::Camera { eye: glam::DVec3::new(0.0, 0.0, 60.0), look: glam::DVec3::ZERO, up: glam::DVec3::Y, fov_y: 45.0, near: 0.1, far: 1000.0 };
+    let camera = ashlar::camera::Camera {
+        eye: glam::DVec3::new(0.0, 0.0, 60.0),
+        look: glam::DVec3::ZERO,
+        up: glam::DVec3::Y,
+        fov_y: 45.0,
+        near: 0.1,
+        far: 1000.0,
+    };
     let view = ViewBound::new(&camera, 480, 1e-9);
     let owned = spheres(2000);
     let shapes: Vec<(&Shape, Mat4)> = owned.iter().map(|(s, m)| (s, *m)).collect();
@@ -173,10 +201,12 @@ fn any_shape() -> impl Strategy<Value = Shape> {
         any::<bool>().prop_map(|caps| Shape::Cone { caps }),
         (0.2..3.0f32, 0.01..0.5f32).prop_map(|(major, minor)| Shape::Torus { major, minor }),
         (3..9usize).prop_map(|n| Shape::Polygon {
-            vertices: (0..n).map(|i| {
-                let a = i as f32 / n as f32 * std::f32::consts::TAU;
-                Vec3::new(a.cos(), 0.0, -a.sin())
-            }).collect()
+            vertices: (0..n)
+                .map(|i| {
+                    let a = i as f32 / n as f32 * std::f32::consts::TAU;
+                    Vec3::new(a.cos(), 0.0, -a.sin())
+                })
+                .collect()
         }),
     ]
 }
@@ -204,16 +234,22 @@ fn many_materials_parse_in_linear_time() {
         }
         // Objects name materials, and some take the default one.
         for i in 0..n {
-            s += &format!("[[object]]\nshape = \"cube\"\n{}", if i % 2 == 0 { format!("material = \"m{i}\"\n") } else { String::new() });
+            s += &format!(
+                "[[object]]\nshape = \"cube\"\n{}",
+                if i % 2 == 0 { format!("material = \"m{i}\"\n") } else { String::new() }
+            );
         }
         s
     };
     let time = |text: &str| {
-        (0..3).map(|_| {
-            let start = Instant::now();
-            parse(text).unwrap();
-            start.elapsed()
-        }).min().unwrap()
+        (0..3)
+            .map(|_| {
+                let start = Instant::now();
+                parse(text).unwrap();
+                start.elapsed()
+            })
+            .min()
+            .unwrap()
     };
     let (small, large) = (scene(15_000), scene(60_000));
     let (t_small, t_large) = (time(&small), time(&large));
@@ -237,10 +273,14 @@ fn a_zero_up_is_refused() {
 fn numbers_beyond_32_bit_floats_are_called_out_of_range_with_their_line() {
     let e = parse(&format!("{CAMERA}[[object]]\nshape = \"cube\"\ntranslate = [1e308, 0.0, 0.0]\n")).unwrap_err();
     assert_eq!(e, "(test scene):6:14: `translate` = 1e308 is out of range: scene numbers are 32-bit floats, at most ±3.4028235e38");
-    let e = parse(&format!("{CAMERA}[[light]]\nkind = \"point\"\nposition = [0.0, 1.0, 0.0]\nintensity = -1e300\n")).unwrap_err();
+    let e = parse(&format!("{CAMERA}[[light]]\nkind = \"point\"\nposition = [0.0, 1.0, 0.0]\nintensity = -1e300\n"))
+        .unwrap_err();
     assert!(e.starts_with("(test scene):7:13: `intensity` = -1e300 is out of range"), "{e}");
     // Within range but overflowing once multiplied: said as such.
-    let e = parse(&format!("{CAMERA}[[light]]\nkind = \"point\"\nposition = [0.0, 1.0, 0.0]\ncolor = [4.0, 1.0, 1.0]\nintensity = 3e38\n")).unwrap_err();
+    let e = parse(&format!(
+        "{CAMERA}[[light]]\nkind = \"point\"\nposition = [0.0, 1.0, 0.0]\ncolor = [4.0, 1.0, 1.0]\nintensity = 3e38\n"
+    ))
+    .unwrap_err();
     assert!(e.contains("color × intensity overflows 32-bit floats"), "{e}");
     // Real infinities are still "not finite".
     let e = parse(&format!("{CAMERA}[[object]]\nshape = \"cube\"\ntranslate = [inf, 0.0, 0.0]\n")).unwrap_err();
@@ -250,11 +290,14 @@ fn numbers_beyond_32_bit_floats_are_called_out_of_range_with_their_line() {
 #[test]
 fn a_polygon_of_too_many_corners_is_refused() {
     let n = ashlar::limits::MAX_POLYGON_VERTICES + 1;
-    let corners: Vec<String> = (0..n).map(|i| {
-        let a = i as f64 / n as f64 * std::f64::consts::TAU;
-        format!("[{}, 0.0, {}]", a.cos(), -a.sin())
-    }).collect();
-    let e = parse(&format!("{CAMERA}[[object]]\nshape = \"polygon\"\nvertices = [{}]\n", corners.join(", "))).unwrap_err();
+    let corners: Vec<String> = (0..n)
+        .map(|i| {
+            let a = i as f64 / n as f64 * std::f64::consts::TAU;
+            format!("[{}, 0.0, {}]", a.cos(), -a.sin())
+        })
+        .collect();
+    let e =
+        parse(&format!("{CAMERA}[[object]]\nshape = \"polygon\"\nvertices = [{}]\n", corners.join(", "))).unwrap_err();
     assert!(e.ends_with(&format!("a polygon takes at most {} vertices, got {n}", n - 1)), "{e}");
 }
 
@@ -294,9 +337,18 @@ fn face_indices_out_of_range_are_refused_with_their_line() {
         ("f 1 2 0", "face vertex index 0 (OBJ indices start at 1)"),
         ("f 1 2 5", "face vertex index 5 is out of range: the file has 4 vertices"),
         ("f 1 2 -5", "face vertex index -5 is out of range: 4 vertices come before it"),
-        ("f 1 2 -9223372036854775808", "face vertex index -9223372036854775808 is out of range: 4 vertices come before it"),
-        ("f 1/1 2/1 3/9223372036854775807", "face texture coordinate index 9223372036854775807 is out of range: the file has 1 texture coordinates"),
-        ("f 1//1 2//1 3//4611686018427387904", "face normal index 4611686018427387904 is out of range: the file has 1 normals"),
+        (
+            "f 1 2 -9223372036854775808",
+            "face vertex index -9223372036854775808 is out of range: 4 vertices come before it",
+        ),
+        (
+            "f 1/1 2/1 3/9223372036854775807",
+            "face texture coordinate index 9223372036854775807 is out of range: the file has 1 texture coordinates",
+        ),
+        (
+            "f 1//1 2//1 3//4611686018427387904",
+            "face normal index 4611686018427387904 is out of range: the file has 1 normals",
+        ),
     ] {
         let e = load_obj("bad-index", &[("m.obj", &format!("{QUAD}vt 0 0\nvn 0 0 1\n{face}\n"))]).err().unwrap();
         assert!(e.ends_with(&format!("m.obj:7: {says}")), "{face}: {e}");
@@ -332,10 +384,14 @@ fn a_zero_or_non_finite_normal_becomes_the_face_normal() {
 #[test]
 fn tangents_of_a_mesh_whose_faces_all_repeat_a_corner_are_refused_not_a_crash() {
     // Found by the fuzzer: mikktspace 0.3 underflows when every triangle is degenerate.
-    let mesh = load_obj("degenerate", &[("m.obj", &format!("{QUAD}vt 0 0\nvt 1 1\nf 1/1 1/1 2/2\nf 3/2 4/1 3/2\n"))]).unwrap();
+    let mesh =
+        load_obj("degenerate", &[("m.obj", &format!("{QUAD}vt 0 0\nvt 1 1\nf 1/1 1/1 2/2\nf 3/2 4/1 3/2\n"))]).unwrap();
     let mut mesh = mesh.merged();
     assert!(!mesh.generate_tangents());
     // One triangle with three distinct corners is enough.
-    let mut mesh = load_obj("one-good", &[("m.obj", &format!("{QUAD}vt 0 0\nvt 1 0\nvt 1 1\nf 1/1 1/1 2/2\nf 1/1 2/2 3/3\n"))]).unwrap().merged();
+    let mut mesh =
+        load_obj("one-good", &[("m.obj", &format!("{QUAD}vt 0 0\nvt 1 0\nvt 1 1\nf 1/1 1/1 2/2\nf 1/1 2/2 3/3\n"))])
+            .unwrap()
+            .merged();
     assert!(mesh.generate_tangents());
 }

@@ -43,25 +43,10 @@ fn plane_uses_the_notes_formula() {
     let ray = Ray::new(dv(1.0, 5.0, 1.0), dv(0.0, -2.0, 0.0));
     // s = -(d + N·O) / (N·D) = -(-2 + 5) / -2 = 1.5
     let hit = p.intersect(&ray, 0.0, f64::INFINITY).unwrap();
-    assert_eq!(
-        hit,
-        Hit {
-            t: 1.5,
-            normal: DVec3::Y,
-            shape_id: 7
-        }
-    );
+    assert_eq!(hit, Hit { t: 1.5, normal: DVec3::Y, shape_id: 7 });
     assert_eq!(p.intersect(&ray, 0.0, 1.5), None, "t_max is exclusive");
-    assert_eq!(
-        p.intersect(&Ray::new(ray.origin, DVec3::X), 0.0, 1e9),
-        None,
-        "parallel"
-    );
-    assert_eq!(
-        p.intersect(&Ray::new(ray.origin, DVec3::Y), 0.0, 1e9),
-        None,
-        "behind"
-    );
+    assert_eq!(p.intersect(&Ray::new(ray.origin, DVec3::X), 0.0, 1e9), None, "parallel");
+    assert_eq!(p.intersect(&Ray::new(ray.origin, DVec3::Y), 0.0, 1e9), None, "behind");
     // From below: the normal stays outward (+y).
     let below = Ray::new(dv(0.0, -1.0, 0.0), DVec3::Y);
     assert_eq!(p.intersect(&below, 0.0, 9.0).unwrap().normal, DVec3::Y);
@@ -92,10 +77,7 @@ fn disc_hits_inside_its_radius_only() {
     let disc = Disc::new(dv(1.0, 1.0, 1.0), dv(0.0, 0.0, 2.0), 0.5, 3);
     let down = dv(0.0, 0.0, -1.0);
     let at = |x: f64| disc.intersect(&Ray::new(dv(1.0 + x, 1.0, 5.0), down), 0.0, 1e9);
-    assert_eq!(
-        at(0.49).map(|h| (h.t, h.normal, h.shape_id)),
-        Some((4.0, DVec3::Z, 3))
-    );
+    assert_eq!(at(0.49).map(|h| (h.t, h.normal, h.shape_id)), Some((4.0, DVec3::Z, 3)));
     assert!(at(0.51).is_none());
     assert!(at(-0.49).is_some());
 }
@@ -135,10 +117,7 @@ fn polygon_tests_inside_for_convex_and_concave_shapes() {
     let tri = Triangle::new(v[0], v[1], v[2], 1);
     for _ in 0..2000 {
         let ray = Ray::new(unit(&mut rng) * 3.0, unit(&mut rng));
-        let (a, b) = (
-            poly.intersect(&ray, 0.0, 1e9),
-            tri.intersect(&ray, 0.0, 1e9),
-        );
+        let (a, b) = (poly.intersect(&ray, 0.0, 1e9), tri.intersect(&ray, 0.0, 1e9));
         assert_eq!(a.is_some(), b.is_some());
         if let (Some(a), Some(b)) = (a, b) {
             assert!(close(a.t, b.t, 1e-12) && a.normal.dot(b.normal) > 1.0 - 1e-12);
@@ -156,10 +135,7 @@ fn sphere_variants_agree_in_f64_on_ordinary_rays() {
     for _ in 0..10_000 {
         let origin = s.center + unit(&mut rng) * (0.5 + 5.0 * rng.next_f64());
         let ray = Ray::new(origin, unit(&mut rng) * (0.1 + rng.next_f64()));
-        let (a, b) = (
-            s.intersect_naive(&ray, 0.0, 1e9),
-            s.intersect_stable(&ray, 0.0, 1e9),
-        );
+        let (a, b) = (s.intersect_naive(&ray, 0.0, 1e9), s.intersect_stable(&ray, 0.0, 1e9));
         assert_eq!(a.is_some(), b.is_some());
         if let (Some(a), Some(b)) = (a, b) {
             hits += 1;
@@ -171,9 +147,7 @@ fn sphere_variants_agree_in_f64_on_ordinary_rays() {
     assert!(hits > 2000, "{hits}");
     assert!(worst < 1e-9, "{worst}");
     // From inside, the hit is the far root, normal outward.
-    let h = s
-        .intersect(&Ray::new(s.center, DVec3::X), 0.0, 9.0)
-        .unwrap();
+    let h = s.intersect(&Ray::new(s.center, DVec3::X), 0.0, 9.0).unwrap();
     assert!(close(h.t, 1.5, 1e-15) && h.normal == DVec3::X);
 }
 
@@ -182,18 +156,11 @@ type Roots32 = fn([f32; 3], [f32; 3], [f32; 3], f32) -> Option<(f32, f32)>;
 
 /// Largest relative error of the f32 near root against the f64 truth on the same (f32) inputs,
 /// and how many rays the f32 variant missed or got with a wrong sign.
-fn sphere_f32_errors(
-    roots: Roots32,
-    rays: &[([f32; 3], [f32; 3])],
-    center: [f32; 3],
-    radius: f32,
-) -> (f64, usize) {
+fn sphere_f32_errors(roots: Roots32, rays: &[([f32; 3], [f32; 3])], center: [f32; 3], radius: f32) -> (f64, usize) {
     let (mut worst, mut lost) = (0.0f64, 0);
     for &(o, d) in rays {
         let w = |v: [f32; 3]| v.map(f64::from);
-        let truth = roots_stable(w(o), w(d), w(center), radius as f64)
-            .expect("truth hits")
-            .0;
+        let truth = roots_stable(w(o), w(d), w(center), radius as f64).expect("truth hits").0;
         match roots(o, d, center, radius) {
             Some((t, _)) if t > 0.0 => worst = worst.max((t as f64 - truth).abs() / truth),
             _ => lost += 1,
@@ -202,12 +169,7 @@ fn sphere_f32_errors(
     (worst, lost)
 }
 
-fn report_sphere(
-    name: &str,
-    rays: &[([f32; 3], [f32; 3])],
-    center: [f32; 3],
-    radius: f32,
-) -> [(f64, usize); 2] {
+fn report_sphere(name: &str, rays: &[([f32; 3], [f32; 3])], center: [f32; 3], radius: f32) -> [(f64, usize); 2] {
     let naive = sphere_f32_errors(roots_naive::<f32>, rays, center, radius);
     let stable = sphere_f32_errors(roots_stable::<f32>, rays, center, radius);
     println!(
@@ -237,10 +199,7 @@ fn unit_sphere_from_ten_thousand_radii() {
         rays.push((origin.to_array(), dir.to_array()));
     }
     let [naive, stable] = report_sphere("r=1 at 1e4", &rays, center, 1.0);
-    assert!(
-        naive.0 > 1e-3 || naive.1 > 100,
-        "naive unexpectedly accurate: {naive:?}"
-    );
+    assert!(naive.0 > 1e-3 || naive.1 > 100, "naive unexpectedly accurate: {naive:?}");
     assert_eq!(stable.1, 0);
     assert!(stable.0 < 1e-4, "{stable:?}");
 }
@@ -270,10 +229,7 @@ fn large_sphere_from_its_surface() {
         assert_eq!(stable.1, 0);
         assert!(stable.0 < 1e-4, "{stable:?}");
     }
-    assert!(
-        naive_worst > 1e-2,
-        "naive unexpectedly accurate: {naive_worst}"
-    );
+    assert!(naive_worst > 1e-2, "naive unexpectedly accurate: {naive_worst}");
 }
 
 // ---------------------------------------------------------------- cylinder
@@ -357,10 +313,7 @@ fn torus_hits_are_exact_on_axis_aligned_rays() {
     let t = Torus::new(dv(0.5, -1.0, 2.0), R, TUBE, 6);
     // Along x through the centre: x = -1.25, -0.75, 0.75, 1.25 relative to the centre.
     let ray = Ray::new(t.center + dv(-10.0, 0.0, 0.0), DVec3::X);
-    for (roots, name) in [
-        (t.roots_robust(&ray), "robust"),
-        (t.roots_ferrari(&ray), "ferrari"),
-    ] {
+    for (roots, name) in [(t.roots_robust(&ray), "robust"), (t.roots_ferrari(&ray), "ferrari")] {
         assert_eq!(roots.1, 4, "{name}");
         for (got, want) in roots.0.iter().zip([8.75, 9.25, 10.75, 11.25]) {
             assert!(close(*got, want, 1e-12), "{name}: {got} vs {want}");
@@ -372,16 +325,8 @@ fn torus_hits_are_exact_on_axis_aligned_rays() {
     let ray = Ray::new(t.center + dv(0.0, 5.0, -R), -DVec3::Y * 2.0);
     let (roots, n) = t.roots_robust(&ray);
     assert_eq!(n, 2);
-    assert!(
-        close(roots[0], (5.0 - TUBE) / 2.0, 1e-12) && close(roots[1], (5.0 + TUBE) / 2.0, 1e-12)
-    );
-    assert!(
-        t.intersect(&ray, 0.0, 1e9)
-            .unwrap()
-            .normal
-            .distance(DVec3::Y)
-            < 1e-12
-    );
+    assert!(close(roots[0], (5.0 - TUBE) / 2.0, 1e-12) && close(roots[1], (5.0 + TUBE) / 2.0, 1e-12));
+    assert!(t.intersect(&ray, 0.0, 1e9).unwrap().normal.distance(DVec3::Y) < 1e-12);
 }
 
 #[test]
@@ -435,16 +380,10 @@ fn torus_silhouettes_are_sharp() {
             ]
         };
         for ray in rays(1.0 - margin) {
-            assert!(
-                t.intersect_robust(&ray, 0.0, 1e9).is_some(),
-                "inside silhouette at {distance}: {ray:?}"
-            );
+            assert!(t.intersect_robust(&ray, 0.0, 1e9).is_some(), "inside silhouette at {distance}: {ray:?}");
         }
         for ray in rays(1.0 + margin) {
-            assert!(
-                t.intersect_robust(&ray, 0.0, 1e9).is_none(),
-                "outside silhouette at {distance}: {ray:?}"
-            );
+            assert!(t.intersect_robust(&ray, 0.0, 1e9).is_none(), "outside silhouette at {distance}: {ray:?}");
         }
     }
 }
@@ -477,22 +416,15 @@ fn rays_through_the_hole_give_no_false_hits() {
         for distance in [1e1, 1e2, 1e3, 1e4, 1e5] {
             let t = Torus::new(dv(0.5, 0.25, -0.5), R, minor, 3);
             let rays = axis_rays(&mut rng, t.center, minor, distance, 2000);
-            let count =
-                |f: &dyn Fn(&Ray) -> Option<Hit>| rays.iter().filter(|r| f(r).is_some()).count();
+            let count = |f: &dyn Fn(&Ray) -> Option<Hit>| rays.iter().filter(|r| f(r).is_some()).count();
             let robust = count(&|r| t.intersect_robust(r, 0.0, f64::INFINITY));
             let ferrari = count(&|r| t.intersect_ferrari(r, 0.0, f64::INFINITY));
-            println!(
-                "torus hole: {minor} {distance:.0e} {} {robust} {ferrari}",
-                rays.len()
-            );
+            println!("torus hole: {minor} {distance:.0e} {} {robust} {ferrari}", rays.len());
             assert_eq!(robust, 0, "minor {minor} distance {distance}");
             ferrari_total += ferrari;
         }
     }
-    assert!(
-        ferrari_total > 0,
-        "the closed form was expected to fail from far away"
-    );
+    assert!(ferrari_total > 0, "the closed form was expected to fail from far away");
 }
 
 // ---------------------------------------------------------------- triangles
@@ -505,10 +437,7 @@ fn watertight_and_moller_trumbore_agree_off_edges() {
         let tri = Triangle::new(unit(&mut rng), unit(&mut rng), unit(&mut rng), 0);
         let origin = unit(&mut rng) * 3.0;
         let ray = Ray::new(origin, unit(&mut rng) * 0.5 - origin);
-        let (a, b) = (
-            tri.intersect_watertight(&ray, 0.0, 1e9),
-            tri.intersect_moller_trumbore(&ray, 0.0, 1e9),
-        );
+        let (a, b) = (tri.intersect_watertight(&ray, 0.0, 1e9), tri.intersect_moller_trumbore(&ray, 0.0, 1e9));
         match (a, b) {
             (Some(a), Some(b)) => {
                 hits += 1;
@@ -558,11 +487,7 @@ fn rays_through_shared_edges_and_vertices_never_slip_through() {
     for i in 1..16 {
         for j in 1..16 {
             targets.push(v[i][j]);
-            for (a, b) in [
-                (v[i][j], v[i][j + 1]),
-                (v[i][j], v[i + 1][j]),
-                (v[i][j], v[i + 1][j + 1]),
-            ] {
+            for (a, b) in [(v[i][j], v[i][j + 1]), (v[i][j], v[i + 1][j]), (v[i][j], v[i + 1][j + 1])] {
                 for _ in 0..40 {
                     let s = rng.next_f64();
                     targets.push(a + s * (b - a));
@@ -572,21 +497,10 @@ fn rays_through_shared_edges_and_vertices_never_slip_through() {
     }
     let mut counts = [[0usize; 4]; 2]; // [test][0, 1, 2, 3+ hits]
     for &target in &targets {
-        let origin = target
-            + dv(
-                rng.next_f64() - 0.5,
-                2.0 + rng.next_f64(),
-                rng.next_f64() - 0.5,
-            );
+        let origin = target + dv(rng.next_f64() - 0.5, 2.0 + rng.next_f64(), rng.next_f64() - 0.5);
         let ray = Ray::new(origin, target - origin);
-        let w = tris
-            .iter()
-            .filter(|t| t.intersect_watertight(&ray, 0.0, 2.0).is_some())
-            .count();
-        let m = tris
-            .iter()
-            .filter(|t| t.intersect_moller_trumbore(&ray, 0.0, 2.0).is_some())
-            .count();
+        let w = tris.iter().filter(|t| t.intersect_watertight(&ray, 0.0, 2.0).is_some()).count();
+        let m = tris.iter().filter(|t| t.intersect_moller_trumbore(&ray, 0.0, 2.0).is_some()).count();
         counts[0][w.min(3)] += 1;
         counts[1][m.min(3)] += 1;
     }
@@ -606,12 +520,7 @@ fn soup(rng: &mut Rng, n: usize) -> Vec<Triangle> {
         .map(|i| {
             let c = dv(rng.next_f64(), rng.next_f64(), rng.next_f64()) * 20.0 - 10.0;
             let size = 0.05 + 0.5 * rng.next_f64();
-            Triangle::new(
-                c + unit(rng) * size,
-                c + unit(rng) * size,
-                c + unit(rng) * size,
-                i as u32,
-            )
+            Triangle::new(c + unit(rng) * size, c + unit(rng) * size, c + unit(rng) * size, i as u32)
         })
         .collect()
 }
@@ -661,10 +570,8 @@ fn bvh_traversal_equals_brute_force() {
     for _ in 0..3000 {
         let origin = unit(&mut rng) * 15.0;
         let ray = Ray::new(origin, unit(&mut rng) * 8.0 - origin);
-        let brute = tris
-            .iter()
-            .filter_map(|t| t.intersect_watertight(&ray, 0.0, 100.0))
-            .min_by(|a, b| a.t.total_cmp(&b.t));
+        let brute =
+            tris.iter().filter_map(|t| t.intersect_watertight(&ray, 0.0, 100.0)).min_by(|a, b| a.t.total_cmp(&b.t));
         let fast = bvh.intersect(&tris, &ray, 0.0, 100.0);
         assert_eq!(fast, brute, "{ray:?}");
         hits += fast.is_some() as usize;
@@ -673,10 +580,8 @@ fn bvh_traversal_equals_brute_force() {
     for _ in 0..500 {
         let o = dv(rng.next_f64(), rng.next_f64(), rng.next_f64()) * 20.0 - 10.0;
         let ray = Ray::new(o - dv(0.0, 0.0, 12.0), DVec3::Z);
-        let brute = tris
-            .iter()
-            .filter_map(|t| t.intersect_watertight(&ray, 0.0, 100.0))
-            .min_by(|a, b| a.t.total_cmp(&b.t));
+        let brute =
+            tris.iter().filter_map(|t| t.intersect_watertight(&ray, 0.0, 100.0)).min_by(|a, b| a.t.total_cmp(&b.t));
         assert_eq!(bvh.intersect(&tris, &ray, 0.0, 100.0), brute);
     }
     assert!(hits > 400, "{hits}");
@@ -753,8 +658,7 @@ fn robust_offset_removes_shadow_acne() {
         }
     };
     let sphere_hit = |o: Vec3, d: Vec3| {
-        roots_stable(o.to_array(), d.to_array(), c.to_array(), r)
-            .is_some_and(|(t0, t1)| t0 > 0.0 || t1 > 0.0)
+        roots_stable(o.to_array(), d.to_array(), c.to_array(), r).is_some_and(|(t0, t1)| t0 > 0.0 || t1 > 0.0)
     };
     let n = Vec3::new(1.0, 3.0, 2.0).normalize();
     let d = -n.dot(Vec3::new(500.0, -200.0, 800.0));
@@ -766,9 +670,7 @@ fn robust_offset_removes_shadow_acne() {
         let p = camera + t * dir;
         (p - (n.dot(p) + d) * n, n)
     };
-    let plane_hit = |o: Vec3, l: Vec3| {
-        plane_t(n.to_array(), d, o.to_array(), l.to_array()).is_some_and(|t| t > 0.0)
-    };
+    let plane_hit = |o: Vec3, l: Vec3| plane_t(n.to_array(), d, o.to_array(), l.to_array()).is_some_and(|t| t > 0.0);
     println!("acne: surface, eps, naive fraction, robust fraction (1° light)");
     let angle = 1f64.to_radians();
     for eps in [1e-7f32, 1e-4] {
@@ -778,10 +680,7 @@ fn robust_offset_removes_shadow_acne() {
         println!("acne: plane  {eps:e} {:.4} {:.4}", p.0, p.1);
         assert_eq!((s.1, p.1), (0.0, 0.0), "robust offset self-shadowed");
         if eps == 1e-7 {
-            assert!(
-                s.0 > 0.1 && p.0 > 0.1,
-                "tiny epsilon did not speckle: {s:?} {p:?}"
-            );
+            assert!(s.0 > 0.1 && p.0 > 0.1, "tiny epsilon did not speckle: {s:?} {p:?}");
         }
     }
 }
@@ -806,32 +705,17 @@ fn scene_closest_hit_is_the_minimum_over_shapes() {
     let shapes = vec![
         Shape::Plane(Plane::from_point_normal(dv(0.0, -2.0, 0.0), DVec3::Y, 0)),
         Shape::Disc(Disc::new(dv(2.0, 0.0, 0.0), dv(1.0, 1.0, 0.0), 0.7, 1)),
-        Shape::Polygon(Polygon::new(
-            vec![
-                dv(-2.0, 0.0, -1.0),
-                dv(-1.0, 0.0, -1.0),
-                dv(-1.5, 1.0, -1.0),
-            ],
-            2,
-        )),
+        Shape::Polygon(Polygon::new(vec![dv(-2.0, 0.0, -1.0), dv(-1.0, 0.0, -1.0), dv(-1.5, 1.0, -1.0)], 2)),
         Shape::Sphere(Sphere::new(dv(0.0, 0.0, 0.0), 0.8, 3)),
         Shape::Cylinder(Cylinder::new(dv(0.0, -1.0, 2.0), dv(0.0, 1.0, 2.0), 0.4, 4)),
         Shape::Torus(Torus::new(dv(0.0, 1.5, 0.0), 1.5, 0.3, 5)),
-        Shape::Triangle(Triangle::new(
-            dv(1.0, 1.0, 1.0),
-            dv(2.0, 1.0, 1.0),
-            dv(1.0, 2.0, 1.0),
-            6,
-        )),
+        Shape::Triangle(Triangle::new(dv(1.0, 1.0, 1.0), dv(2.0, 1.0, 1.0), dv(1.0, 2.0, 1.0), 6)),
     ];
     let mut seen = [0usize; 7];
     for _ in 0..20_000 {
         let ray = Ray::new(unit(&mut rng) * 5.0, unit(&mut rng) - unit(&mut rng) * 0.5);
         let hit = closest_hit(&shapes, &ray, 1e-9, 1e9);
-        let each: Vec<Hit> = shapes
-            .iter()
-            .filter_map(|s| s.intersect(&ray, 1e-9, 1e9))
-            .collect();
+        let each: Vec<Hit> = shapes.iter().filter_map(|s| s.intersect(&ray, 1e-9, 1e9)).collect();
         let min = each.iter().map(|h| h.t).fold(f64::INFINITY, f64::min);
         assert_eq!(hit.map(|h| h.t), (min.is_finite()).then_some(min));
         assert_eq!(any_hit(&shapes, &ray, 1e-9, 1e9), hit.is_some());

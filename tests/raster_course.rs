@@ -13,25 +13,12 @@ use common::{ashlar, assert_gap, assert_golden, mean_flip, scene, stderr, with_d
 use glam::{Mat4, Vec3};
 
 fn render(s: &Scene, w: u32, h: u32, max_error_px: f32) -> image::RgbaImage {
-    render_with(
-        s,
-        w,
-        h,
-        &RasterOptions {
-            max_error_px,
-            ..Default::default()
-        },
-    )
+    render_with(s, w, h, &RasterOptions { max_error_px, ..Default::default() })
 }
-
 
 /// A validated headless render of `s` with `options`.
 fn render_with(s: &Scene, w: u32, h: u32, options: &RasterOptions) -> image::RgbaImage {
-    with_device(|d| {
-        render_with_options(d, s, w, h, false, options)
-            .unwrap()
-            .image
-    })
+    with_device(|d| render_with_options(d, s, w, h, false, options).unwrap().image)
 }
 
 fn with_shading(mut s: Scene, model: ShadingModel) -> Scene {
@@ -42,9 +29,7 @@ fn with_shading(mut s: Scene, model: ShadingModel) -> Scene {
 /// A material lit by the ambient term alone (k_a = `rgb`, k_d = 0), so the picture shows its colour
 /// or texture unshaded; `extra` adds keys.
 fn unlit(name: &str, rgb: &str, extra: &str) -> String {
-    format!(
-        "[[material]]\nname = \"{name}\"\nambient = [{rgb}]\ndiffuse = [0.0, 0.0, 0.0]\n{extra}\n"
-    )
+    format!("[[material]]\nname = \"{name}\"\nambient = [{rgb}]\ndiffuse = [0.0, 0.0, 0.0]\n{extra}\n")
 }
 
 // ---- Tessellation ----
@@ -64,16 +49,11 @@ fn sphere_mesh_error(m: &ashlar::mesh::MeshData) -> f64 {
         }
         let n = n.normalize();
         let foot = n * n.dot(a);
-        let inside = [(a, b), (b, c), (c, a)]
-            .iter()
-            .all(|(u, v)| (*v - *u).cross(foot - *u).dot(n) >= -1e-12);
+        let inside = [(a, b), (b, c), (c, a)].iter().all(|(u, v)| (*v - *u).cross(foot - *u).dot(n) >= -1e-12);
         let nearest = if inside {
             foot.length()
         } else {
-            [(a, b), (b, c), (c, a)]
-                .iter()
-                .map(|(u, v)| ((*u + *v) * 0.5).length())
-                .fold(f64::MAX, f64::min)
+            [(a, b), (b, c), (c, a)].iter().map(|(u, v)| ((*u + *v) * 0.5).length()).fold(f64::MAX, f64::min)
         };
         worst = worst.max(1.0 - nearest);
     }
@@ -81,51 +61,26 @@ fn sphere_mesh_error(m: &ashlar::mesh::MeshData) -> f64 {
 }
 
 fn view_from(distance: f32, height: u32, max_error_px: f32) -> ViewBound {
-    ViewBound {
-        eye: Vec3::new(0.0, 0.0, distance),
-        fov_y_degrees: 40.0,
-        near: 0.1,
-        image_height: height,
-        max_error_px,
-    }
+    ViewBound { eye: Vec3::new(0.0, 0.0, distance), fov_y_degrees: 40.0, near: 0.1, image_height: height, max_error_px }
 }
 
 #[test]
 fn far_sphere_gets_few_triangles_and_near_one_many() {
     let tol = |d: f32| view_from(d, 480, 0.5).object_tolerance(&Mat4::IDENTITY, 1.0);
-    let (near, far) = (
-        sphere_segments(1.0, tol(3.0)),
-        sphere_segments(1.0, tol(60.0)),
-    );
+    let (near, far) = (sphere_segments(1.0, tol(3.0)), sphere_segments(1.0, tol(60.0)));
     let tris = |n: u32| ashlar::mesh::sphere(n, n.div_ceil(2)).triangle_count();
     eprintln!(
         "near (d = 3): {near} segments, {} triangles; far (d = 60): {far} segments, {} triangles",
         tris(near),
         tris(far)
     );
-    assert!(
-        tris(far) <= 300,
-        "a far sphere should be coarse: {} triangles",
-        tris(far)
-    );
-    assert!(
-        tris(near) >= 10 * tris(far),
-        "a near sphere should be much finer: {} vs {}",
-        tris(near),
-        tris(far)
-    );
+    assert!(tris(far) <= 300, "a far sphere should be coarse: {} triangles", tris(far));
+    assert!(tris(near) >= 10 * tris(far), "a near sphere should be much finer: {} vs {}", tris(near), tris(far));
 }
 
 #[test]
 fn sphere_tessellation_meets_the_bound_within_twice_the_minimum() {
-    for (d, e) in [
-        (2.5f32, 0.5f32),
-        (4.0, 0.5),
-        (10.0, 0.5),
-        (30.0, 0.25),
-        (6.0, 2.0),
-        (100.0, 0.5),
-    ] {
+    for (d, e) in [(2.5f32, 0.5f32), (4.0, 0.5), (10.0, 0.5), (30.0, 0.25), (6.0, 2.0), (100.0, 0.5)] {
         let view = view_from(d, 480, e);
         let tol = view.object_tolerance(&Mat4::IDENTITY, 1.0);
         let chosen = sphere_segments(1.0, tol);
@@ -138,14 +93,8 @@ fn sphere_tessellation_meets_the_bound_within_twice_the_minimum() {
             error(chosen) * ppu
         );
         let minimum = (4..=chosen).find(|&n| error(n) * ppu <= e as f64).unwrap();
-        eprintln!(
-            "d {d}, e {e}: chosen {chosen}, minimum {minimum}, error {:.3} px",
-            error(chosen) * ppu
-        );
-        assert!(
-            chosen <= 2 * minimum,
-            "d {d}: {chosen} segments, but {minimum} meet the bound"
-        );
+        eprintln!("d {d}, e {e}: chosen {chosen}, minimum {minimum}, error {:.3} px", error(chosen) * ppu);
+        assert!(chosen <= 2 * minimum, "d {d}: {chosen} segments, but {minimum} meet the bound");
     }
 }
 
@@ -195,37 +144,20 @@ fn tessellated_sphere_silhouette_matches_the_analytic_disc_within_max_error() {
         let img = render(&silhouette_scene(d), 128, 128, 0.5);
         let (gap, outside) = silhouette_deviation(&img, d);
         eprintln!("d {d}: silhouette inside by up to {gap:.3} px, {outside} pixels outside");
-        assert!(
-            gap <= 0.5 + 1e-3,
-            "d {d}: the silhouette falls {gap:.3} px inside the true one"
-        );
-        assert_eq!(
-            outside, 0,
-            "an inscribed mesh never covers pixels outside the true silhouette"
-        );
+        assert!(gap <= 0.5 + 1e-3, "d {d}: the silhouette falls {gap:.3} px inside the true one");
+        assert_eq!(outside, 0, "an inscribed mesh never covers pixels outside the true silhouette");
     }
     // And the measure can fail: a coarse bound shows a coarse silhouette.
     let img = render(&silhouette_scene(2.5), 128, 128, 6.0);
     let (gap, _) = silhouette_deviation(&img, 2.5);
-    assert!(
-        gap > 1.0,
-        "with --max-error 6 the silhouette should be visibly polygonal (gap {gap:.3})"
-    );
+    assert!(gap > 1.0, "with --max-error 6 the silhouette should be visibly polygonal (gap {gap:.3})");
 }
 
 /// `ashlar GLOBAL.. render --width 64 --height 48 -o (temp) ARGS..` on the built-in scene.
 fn small_render(global: &[&str], args: &[&str]) -> std::process::Output {
     let out = std::env::temp_dir().join(format!("ashlar-raster-course-{}.png", std::process::id()));
     let mut all: Vec<&str> = global.to_vec();
-    all.extend_from_slice(&[
-        "render",
-        "--width",
-        "64",
-        "--height",
-        "48",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    all.extend_from_slice(&["render", "--width", "64", "--height", "48", "-o", out.to_str().unwrap()]);
     all.extend_from_slice(args);
     ashlar(&all)
 }
@@ -235,11 +167,7 @@ fn render_verbose_reports_triangle_counts_per_object() {
     let o = small_render(&["-v"], &["--shading", "gouraud"]);
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
-    assert!(
-        err.lines()
-            .any(|l| l.contains("object 3: sphere") && l.contains("triangles")),
-        "{err}"
-    );
+    assert!(err.lines().any(|l| l.contains("object 3: sphere") && l.contains("triangles")), "{err}");
 }
 
 // ---- Shading models ----
@@ -257,32 +185,14 @@ fn phong_shows_a_highlight_between_vertices_that_gouraud_loses() {
     // The sphere faces the camera at φ = 3π/2, θ = π/2: between vertices when N ≡ 2 (mod 4).
     let tol = ViewBound::new(&s.camera, 128, max_error).object_tolerance(&Mat4::IDENTITY, 1.0);
     let n = sphere_segments(1.0, tol);
-    assert_eq!(
-        n % 4,
-        2,
-        "{n} segments put a vertex at the highlight; the test needs N ≡ 2 mod 4"
-    );
-    let phong = render(
-        &with_shading(s.clone(), ShadingModel::Phong),
-        128,
-        128,
-        max_error,
-    );
+    assert_eq!(n % 4, 2, "{n} segments put a vertex at the highlight; the test needs N ≡ 2 mod 4");
+    let phong = render(&with_shading(s.clone(), ShadingModel::Phong), 128, 128, max_error);
     let gouraud = render(&with_shading(s, ShadingModel::Gouraud), 128, 128, max_error);
     let (p, g) = (phong.get_pixel(64, 64), gouraud.get_pixel(64, 64));
     eprintln!("{n} segments; centre pixel: Phong {p:?}, Gouraud {g:?}");
-    assert!(
-        p[1] > 200,
-        "Phong should show the white highlight at the centre: {p:?}"
-    );
-    assert!(
-        g[1] < 40,
-        "Gouraud should miss it (no vertex is near it): {g:?}"
-    );
-    assert!(
-        g[0] > 60,
-        "Gouraud still shows the diffuse red there: {g:?}"
-    );
+    assert!(p[1] > 200, "Phong should show the white highlight at the centre: {p:?}");
+    assert!(g[1] < 40, "Gouraud should miss it (no vertex is near it): {g:?}");
+    assert!(g[0] > 60, "Gouraud still shows the diffuse red there: {g:?}");
 }
 
 #[test]
@@ -293,16 +203,8 @@ fn flat_shading_gives_one_colour_per_face() {
     // under a directional light and ambient 0 only the view vector differs, which moves the
     // diffuse term not at all.
     let (a, b) = (img.get_pixel(62, 63), img.get_pixel(66, 65));
-    assert_eq!(
-        a[0], b[0],
-        "flat shading: one diffuse colour per face ({a:?} vs {b:?})"
-    );
-    let smooth = render(
-        &with_shading(highlight_scene(), ShadingModel::Phong),
-        128,
-        128,
-        3.0,
-    );
+    assert_eq!(a[0], b[0], "flat shading: one diffuse colour per face ({a:?} vs {b:?})");
+    let smooth = render(&with_shading(highlight_scene(), ShadingModel::Phong), 128, 128, 3.0);
     let (c, e) = (smooth.get_pixel(50, 64), smooth.get_pixel(58, 64));
     assert_ne!(c[0], e[0], "Phong shading varies within a face");
 }
@@ -331,13 +233,12 @@ fn a_bad_shading_name_is_an_error_with_its_line() {
     let dir = std::env::temp_dir().join("ashlar-raster-course-bad");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.toml");
-    std::fs::write(&path, "[camera]\neye = [0, 0, 5]\nlook = [0, 0, 0]\n[[material]]\nname = \"m\"\nshading = \"toon\"\n").unwrap();
-    let o = ashlar(&[
-        "render",
-        path.to_str().unwrap(),
-        "-o",
-        dir.join("x.png").to_str().unwrap(),
-    ]);
+    std::fs::write(
+        &path,
+        "[camera]\neye = [0, 0, 5]\nlook = [0, 0, 0]\n[[material]]\nname = \"m\"\nshading = \"toon\"\n",
+    )
+    .unwrap();
+    let o = ashlar(&["render", path.to_str().unwrap(), "-o", dir.join("x.png").to_str().unwrap()]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("bad.toml:6") && err.contains("toon"), "{err}");
@@ -371,26 +272,15 @@ fn horizon_scene(sampler: &str) -> Scene {
 }
 
 const FILTERS: [(&str, &str); 5] = [
-    (
-        "nearest-no-mipmaps",
-        "filter = \"nearest\"\nmipmaps = false",
-    ),
-    (
-        "bilinear-no-mipmaps",
-        "filter = \"bilinear\"\nmipmaps = false",
-    ),
+    ("nearest-no-mipmaps", "filter = \"nearest\"\nmipmaps = false"),
+    ("bilinear-no-mipmaps", "filter = \"bilinear\"\nmipmaps = false"),
     ("bilinear", "filter = \"bilinear\""),
     ("trilinear", "filter = \"trilinear\""),
     ("anisotropic", "filter = \"anisotropic\"\nanisotropy = 16.0"),
 ];
 
 fn rmse(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
-    let sum: f64 = a
-        .as_raw()
-        .iter()
-        .zip(b.as_raw())
-        .map(|(x, y)| (*x as f64 - *y as f64).powi(2))
-        .sum();
+    let sum: f64 = a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| (*x as f64 - *y as f64).powi(2)).sum();
     (sum / a.as_raw().len() as f64).sqrt()
 }
 
@@ -399,10 +289,7 @@ fn minification_error_orders_the_filters() {
     const SIZE: u32 = 128;
     // The reference: 16×16 point samples per pixel of the unfiltered texture, averaged in
     // linear light (`--ssaa 16`).
-    let options = RasterOptions {
-        ssaa: 16,
-        ..Default::default()
-    };
+    let options = RasterOptions { ssaa: 16, ..Default::default() };
     let reference = render_with(&horizon_scene(FILTERS[0].1), SIZE, SIZE, &options);
     let mut errors = Vec::new();
     for (name, sampler) in FILTERS {
@@ -412,10 +299,7 @@ fn minification_error_orders_the_filters() {
         errors.push((name, flip, rms));
     }
     let flip = |n: &str| errors.iter().find(|e| e.0 == n).unwrap().1;
-    assert!(
-        flip("nearest-no-mipmaps") > flip("bilinear-no-mipmaps"),
-        "{errors:?}"
-    );
+    assert!(flip("nearest-no-mipmaps") > flip("bilinear-no-mipmaps"), "{errors:?}");
     assert!(flip("bilinear-no-mipmaps") > flip("bilinear"), "{errors:?}");
     assert!(flip("bilinear") > flip("trilinear"), "{errors:?}");
     assert!(flip("trilinear") >= flip("anisotropic"), "{errors:?}");
@@ -471,88 +355,56 @@ fn far_quads_scene() -> Scene {
 
 /// Pixels where the red quad behind shows through the green one, and where the green one is right.
 fn red_and_green_pixels(depth: DepthMode) -> (usize, usize) {
-    let options = RasterOptions {
-        depth,
-        ..Default::default()
-    };
+    let options = RasterOptions { depth, ..Default::default() };
     let img = render_with(&far_quads_scene(), 128, 128, &options);
     let green = img.pixels().filter(|p| p[1] > 128).count();
-    assert!(
-        green + img.pixels().filter(|p| p[0] > 128).count() > 128 * 100,
-        "the quads should fill the view"
-    );
+    assert!(green + img.pixels().filter(|p| p[0] > 128).count() > 128 * 100, "the quads should fill the view");
     (img.pixels().filter(|p| p[0] > 128).count(), green)
 }
 
 #[test]
 fn d16_standard_z_fights_at_distance_and_d32f_reverse_z_does_not() {
     let mut counts = Vec::new();
-    for (format, reverse_z) in [
-        (DepthFormat::D16, false),
-        (DepthFormat::D24, false),
-        (DepthFormat::D32f, false),
-        (DepthFormat::D32f, true),
-    ] {
+    for (format, reverse_z) in
+        [(DepthFormat::D16, false), (DepthFormat::D24, false), (DepthFormat::D32f, false), (DepthFormat::D32f, true)]
+    {
         let (red, green) = red_and_green_pixels(DepthMode { format, reverse_z });
-        eprintln!("{format:?} reverse-Z {reverse_z}: {red} of {} pixels show the quad behind, {green} the one in front", 128 * 128);
+        eprintln!(
+            "{format:?} reverse-Z {reverse_z}: {red} of {} pixels show the quad behind, {green} the one in front",
+            128 * 128
+        );
         counts.push((red, green));
     }
     // Mixed: both quads show, in bands where their depths round to the same value.
-    assert!(
-        counts[0].0 > 1000 && counts[0].1 > 100,
-        "D16 standard Z should fight: {counts:?}"
-    );
-    assert_eq!(
-        counts[3].0, 0,
-        "D32F reverse-Z should resolve the quads: {counts:?}"
-    );
+    assert!(counts[0].0 > 1000 && counts[0].1 > 100, "D16 standard Z should fight: {counts:?}");
+    assert_eq!(counts[3].0, 0, "D32F reverse-Z should resolve the quads: {counts:?}");
 }
 
 #[test]
 fn depth_options_on_the_command_line() {
-    for args in [
-        ["--depth-format", "d16", "--reverse-z", "off"],
-        ["--depth-format", "d24", "--reverse-z", "on"],
-    ] {
+    for args in [["--depth-format", "d16", "--reverse-z", "off"], ["--depth-format", "d24", "--reverse-z", "on"]] {
         let o = small_render(&[], &args);
         assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     }
     let o = ashlar(&["render", "--depth-format", "d8"]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "an unknown format is a usage error, status 1: {}",
-        stderr(&o)
-    );
+    assert_eq!(o.status.code(), Some(1), "an unknown format is a usage error, status 1: {}", stderr(&o));
 }
 
 // ---- MSAA ----
 
 fn render_msaa(s: &Scene, w: u32, h: u32, msaa: u32) -> image::RgbaImage {
-    let options = RasterOptions {
-        msaa,
-        ..Default::default()
-    };
+    let options = RasterOptions { msaa, ..Default::default() };
     render_with(s, w, h, &options)
 }
 
 #[test]
 fn msaa_4x_blends_edges_and_matches_its_golden() {
     let grey = |img: &image::RgbaImage| img.pixels().filter(|p| p[0] > 10 && p[0] < 245).count();
-    let (one, four) = (
-        render_msaa(&silhouette_scene(2.5), 128, 128, 1),
-        render_msaa(&silhouette_scene(2.5), 128, 128, 4),
-    );
-    eprintln!(
-        "edge pixels between black and white: 1× {}, 4× {}",
-        grey(&one),
-        grey(&four)
-    );
+    let (one, four) =
+        (render_msaa(&silhouette_scene(2.5), 128, 128, 1), render_msaa(&silhouette_scene(2.5), 128, 128, 4));
+    eprintln!("edge pixels between black and white: 1× {}, 4× {}", grey(&one), grey(&four));
     assert_eq!(grey(&one), 0, "without MSAA a pixel is covered or not");
-    assert!(
-        grey(&four) > 50,
-        "4× MSAA should give the silhouette partial-coverage pixels"
-    );
+    assert!(grey(&four) > 50, "4× MSAA should give the silhouette partial-coverage pixels");
     let img = render_msaa(&Scene::builtin(), 160, 120, 4);
     assert_golden("msaa-4x", &img);
     assert_gap("4× vs 1× MSAA", &img, &render_msaa(&Scene::builtin(), 160, 120, 1), &["msaa-4x"]);
@@ -573,72 +425,33 @@ fn an_msaa_count_the_device_lacks_is_a_clear_error() {
 #[test]
 fn circle_segments_are_the_fewest_that_meet_the_sagitta_bound() {
     use ashlar::tessellate::{circle_segments, sagitta};
-    for (r, tol) in [
-        (1.0, 0.001),
-        (1.0, 0.01),
-        (2.5, 0.003),
-        (0.3, 0.0005),
-        (1.0, 0.2),
-    ] {
+    for (r, tol) in [(1.0, 0.001), (1.0, 0.01), (2.5, 0.003), (0.3, 0.0005), (1.0, 0.2)] {
         let n = circle_segments(r, tol);
-        assert!(
-            sagitta(r, n) <= tol,
-            "r {r}: {n} chords deviate {} > {tol}",
-            sagitta(r, n)
-        );
-        assert!(
-            n == 3 || sagitta(r, n - 1) > tol,
-            "r {r}: {} chords would already do",
-            n - 1
-        );
+        assert!(sagitta(r, n) <= tol, "r {r}: {n} chords deviate {} > {tol}", sagitta(r, n));
+        assert!(n == 3 || sagitta(r, n - 1) > tol, "r {r}: {} chords would already do", n - 1);
     }
 }
 
 fn area2(p: &[glam::Vec2]) -> f32 {
-    (0..p.len())
-        .map(|i| p[i].perp_dot(p[(i + 1) % p.len()]))
-        .sum()
+    (0..p.len()).map(|i| p[i].perp_dot(p[(i + 1) % p.len()])).sum()
 }
 
 #[test]
 fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     use glam::Vec2;
-    let concave = [
-        Vec2::new(0.0, 0.0),
-        Vec2::new(4.0, 0.0),
-        Vec2::new(4.0, 3.0),
-        Vec2::new(2.0, 1.0),
-        Vec2::new(0.0, 3.0),
-    ];
+    let concave =
+        [Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(4.0, 3.0), Vec2::new(2.0, 1.0), Vec2::new(0.0, 3.0)];
     let tris = ashlar::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
     assert_eq!(tris.len(), 3 * (concave.len() - 2));
     let mut total = 0.0;
     for t in tris.chunks(3) {
-        let a = area2(&[
-            concave[t[0] as usize],
-            concave[t[1] as usize],
-            concave[t[2] as usize],
-        ]);
-        assert!(
-            a > 0.0,
-            "every triangle keeps the polygon's counter-clockwise winding"
-        );
+        let a = area2(&[concave[t[0] as usize], concave[t[1] as usize], concave[t[2] as usize]]);
+        assert!(a > 0.0, "every triangle keeps the polygon's counter-clockwise winding");
         total += a;
     }
-    assert!(
-        (total - area2(&concave)).abs() < 1e-4,
-        "the triangles cover the polygon exactly once"
-    );
-    let bow_tie = [
-        Vec2::new(0.0, 0.0),
-        Vec2::new(2.0, 2.0),
-        Vec2::new(2.0, 0.0),
-        Vec2::new(0.0, 2.0),
-    ];
-    assert!(
-        ashlar::tessellate::ear_clip(&bow_tie).is_none(),
-        "a crossing polygon cannot be triangulated"
-    );
+    assert!((total - area2(&concave)).abs() < 1e-4, "the triangles cover the polygon exactly once");
+    let bow_tie = [Vec2::new(0.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 2.0)];
+    assert!(ashlar::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
     // Two collinear edges that do not meet (the bottom of a U) are fine.
     let u = [
         Vec2::new(0.0, 0.0),
@@ -708,24 +521,15 @@ fn show_normals_and_depth() {
     use ashlar::shading::Show;
     let s = Scene::builtin();
     let view = |show: Show, reverse_z: bool| {
-        let options = RasterOptions {
-            show,
-            depth: DepthMode {
-                format: DepthFormat::D32f,
-                reverse_z,
-            },
-            ..Default::default()
-        };
+        let options =
+            RasterOptions { show, depth: DepthMode { format: DepthFormat::D32f, reverse_z }, ..Default::default() };
         render_with(&s, 160, 120, &options)
     };
     let normals = view(Show::Normals, true);
     // The floor's normal is +y: (0.5, 1, 0.5) as a colour.
     let floor = normals.get_pixel(80, 115);
     assert_eq!(floor[1], 255, "{floor:?}");
-    assert!(
-        (floor[0] as i32 - 128).abs() <= 4 && (floor[2] as i32 - 128).abs() <= 4,
-        "{floor:?}"
-    );
+    assert!((floor[0] as i32 - 128).abs() <= 4 && (floor[2] as i32 - 128).abs() <= 4, "{floor:?}");
     let (reverse, standard) = (view(Show::Depth, true), view(Show::Depth, false));
     let (near, far) = (reverse.get_pixel(80, 115)[0], reverse.get_pixel(80, 62)[0]);
     assert!(near > far + 5, "nearer floor is brighter: {near} vs {far}");
@@ -743,10 +547,7 @@ fn bright_scene() -> Scene {
 }
 
 fn render_post(post: Option<ashlar::hdr::PostOptions>) -> image::RgbaImage {
-    let options = RasterOptions {
-        post,
-        ..Default::default()
-    };
+    let options = RasterOptions { post, ..Default::default() };
     render_with(&bright_scene(), 160, 120, &options)
 }
 
@@ -757,95 +558,42 @@ fn hdr_post_chain_tone_maps_and_blooms() {
     let clipped = render_post(Some(PostOptions::default()));
     // Through the HDR image with no curve is the LDR picture (up to half-float rounding).
     let flip = mean_flip(&ldr, &clipped, None);
-    assert!(
-        flip < 0.005,
-        "HDR + clip should equal the direct LDR render: mean FLIP {flip}"
-    );
-    let saturated =
-        |img: &image::RgbaImage| img.pixels().filter(|p| p[0] == 255 && p[1] == 255).count();
-    let reinhard = render_post(Some(PostOptions {
-        tonemap: Tonemap::Reinhard,
-        ..Default::default()
-    }));
-    eprintln!(
-        "saturated pixels: clipped {}, Reinhard {}",
-        saturated(&clipped),
-        saturated(&reinhard)
-    );
-    assert!(
-        saturated(&clipped) > 500,
-        "the light should overexpose the floor when clipped"
-    );
-    assert!(
-        saturated(&reinhard) < saturated(&clipped) / 10,
-        "Reinhard keeps the floor below white"
-    );
-    let filmic = render_post(Some(PostOptions {
-        tonemap: Tonemap::Filmic,
-        ..Default::default()
-    }));
+    assert!(flip < 0.005, "HDR + clip should equal the direct LDR render: mean FLIP {flip}");
+    let saturated = |img: &image::RgbaImage| img.pixels().filter(|p| p[0] == 255 && p[1] == 255).count();
+    let reinhard = render_post(Some(PostOptions { tonemap: Tonemap::Reinhard, ..Default::default() }));
+    eprintln!("saturated pixels: clipped {}, Reinhard {}", saturated(&clipped), saturated(&reinhard));
+    assert!(saturated(&clipped) > 500, "the light should overexpose the floor when clipped");
+    assert!(saturated(&reinhard) < saturated(&clipped) / 10, "Reinhard keeps the floor below white");
+    let filmic = render_post(Some(PostOptions { tonemap: Tonemap::Filmic, ..Default::default() }));
     assert_golden("post-filmic", &filmic);
     assert_gap("filmic vs Reinhard", &filmic, &reinhard, &["post-filmic"]);
-    let bloom = render_post(Some(PostOptions {
-        tonemap: Tonemap::Filmic,
-        exposure: -1.0,
-        bloom: 0.8,
-        bloom_threshold: 1.0,
-    }));
+    let bloom =
+        render_post(Some(PostOptions { tonemap: Tonemap::Filmic, exposure: -1.0, bloom: 0.8, bloom_threshold: 1.0 }));
     assert_golden("post-filmic-bloom", &bloom);
     // Above the sphere (dark background), bloom adds light that the unbloomed picture lacks.
-    let dim = render_post(Some(PostOptions {
-        tonemap: Tonemap::Filmic,
-        exposure: -1.0,
-        ..Default::default()
-    }));
-    let glow = |img: &image::RgbaImage| {
-        (30..50)
-            .map(|y| img.get_pixel(88, y)[0] as u32)
-            .sum::<u32>()
-    };
-    eprintln!(
-        "glow above the sphere: {} with bloom, {} without",
-        glow(&bloom),
-        glow(&dim)
-    );
-    assert!(
-        glow(&bloom) > glow(&dim) + 20,
-        "bloom should spill light past the sphere's edge"
-    );    assert_gap("bloom vs none", &bloom, &dim, &["post-filmic-bloom"]);
+    let dim = render_post(Some(PostOptions { tonemap: Tonemap::Filmic, exposure: -1.0, ..Default::default() }));
+    let glow = |img: &image::RgbaImage| (30..50).map(|y| img.get_pixel(88, y)[0] as u32).sum::<u32>();
+    eprintln!("glow above the sphere: {} with bloom, {} without", glow(&bloom), glow(&dim));
+    assert!(glow(&bloom) > glow(&dim) + 20, "bloom should spill light past the sphere's edge");
+    assert_gap("bloom vs none", &bloom, &dim, &["post-filmic-bloom"]);
 }
 
 #[test]
 fn supersampling_averages_a_regular_grid() {
     let s = silhouette_scene(2.5);
     let ssaa = |k: u32| {
-        let options = RasterOptions {
-            ssaa: k,
-            ..Default::default()
-        };
+        let options = RasterOptions { ssaa: k, ..Default::default() };
         render_with(&s, 64, 64, &options)
     };
     let (one, four) = (ssaa(1), ssaa(4));
     assert_eq!(four.dimensions(), (64, 64));
     let grey = |img: &image::RgbaImage| img.pixels().filter(|p| p[0] > 10 && p[0] < 245).count();
     assert_eq!(grey(&one), 0);
-    assert!(
-        grey(&four) > 40,
-        "4×4 supersampling should give edge pixels partial coverage: {}",
-        grey(&four)
-    );
+    assert!(grey(&four) > 40, "4×4 supersampling should give edge pixels partial coverage: {}", grey(&four));
     // A pixel half covered is about half as bright in linear light, not in sRGB codes.
-    let mid = four
-        .pixels()
-        .map(|p| p[0])
-        .filter(|&v| v > 10 && v < 245)
-        .map(|v| v as f64)
-        .sum::<f64>()
-        / grey(&four) as f64;
-    assert!(
-        mid > 128.0,
-        "linear-light averaging puts edge pixels above the sRGB midpoint: {mid}"
-    );
+    let mid =
+        four.pixels().map(|p| p[0]).filter(|&v| v > 10 && v < 245).map(|v| v as f64).sum::<f64>() / grey(&four) as f64;
+    assert!(mid > 128.0, "linear-light averaging puts edge pixels above the sRGB midpoint: {mid}");
 }
 
 // ---- OBJ with MTL ----
@@ -861,15 +609,12 @@ fn mtl_dir(tag: &str, mtl: &str) -> std::path::PathBuf {
         usemtl red\nf 1/1 2/2 3/3 4/4\nusemtl checker\nf 5/1 6/2 7/3 8/4\n";
     std::fs::write(dir.join("quads.obj"), obj).unwrap();
     std::fs::write(dir.join("quads.mtl"), mtl).unwrap();
-    std::fs::copy(
-        common::root().join("assets/textures/checker.png"),
-        dir.join("checker.png"),
-    )
-    .unwrap();
+    std::fs::copy(common::root().join("assets/textures/checker.png"), dir.join("checker.png")).unwrap();
     dir
 }
 
-const QUADS_MTL: &str = "newmtl red\nKa 1 0 0\nKd 0 0 0\nKs 0 0 0\n\nnewmtl checker\nKa 1 1 1\nKd 0 0 0\nmap_Kd checker.png\n";
+const QUADS_MTL: &str =
+    "newmtl red\nKa 1 0 0\nKd 0 0 0\nKs 0 0 0\n\nnewmtl checker\nKa 1 1 1\nKd 0 0 0\nmap_Kd checker.png\n";
 
 fn mtl_scene(dir: &std::path::Path, material: &str) -> Scene {
     let text = format!(
@@ -877,12 +622,7 @@ fn mtl_scene(dir: &std::path::Path, material: &str) -> Scene {
          {}\n[[object]]\nshape = \"mesh\"\npath = \"quads.obj\"\n{material}\n",
         unlit("grey", "0.5, 0.5, 0.5", "")
     );
-    Scene::parse(
-        &text,
-        "mtl test",
-        ashlar::assets::Source::Dir(dir.to_path_buf()),
-    )
-    .unwrap()
+    Scene::parse(&text, "mtl test", ashlar::assets::Source::Dir(dir.to_path_buf())).unwrap()
 }
 
 #[test]
@@ -890,23 +630,13 @@ fn obj_mtl_materials_map_to_phong_parameters_and_textures() {
     let dir = mtl_dir("ok", QUADS_MTL);
     let img = render(&mtl_scene(&dir, ""), 128, 96, 0.5);
     let (left, right) = (img.get_pixel(40, 48), img.get_pixel(88, 48));
-    assert_eq!(
-        left.0,
-        [255, 0, 0, 255],
-        "Ka 1 0 0 under white ambient light"
-    );
+    assert_eq!(left.0, [255, 0, 0, 255], "Ka 1 0 0 under white ambient light");
     assert_ne!(right.0, left.0);
     // map_Kd: the right quad shows both colours of the checker texture.
     for c in [[214, 206, 190], [52, 60, 82]] {
-        let near = |p: &image::Rgba<u8>| {
-            c.iter()
-                .zip(p.0)
-                .all(|(a, b)| (*a - b as i32).abs() <= 12)
-        };
-        let n = (0..96)
-            .flat_map(|y| (70..110).map(move |x| (x, y)))
-            .filter(|&(x, y)| near(img.get_pixel(x, y)))
-            .count();
+        let near = |p: &image::Rgba<u8>| c.iter().zip(p.0).all(|(a, b)| (*a - b as i32).abs() <= 12);
+        let n =
+            (0..96).flat_map(|y| (70..110).map(move |x| (x, y))).filter(|&(x, y)| near(img.get_pixel(x, y))).count();
         assert!(n > 100, "map_Kd: only {n} pixels of {c:?}");
     }
     // With `material` given, the MTL is not used.
@@ -920,10 +650,7 @@ fn a_missing_mtl_is_an_error_naming_it() {
     std::fs::remove_file(dir.join("quads.mtl")).unwrap();
     let s = mtl_scene(&dir, "");
     let err = with_device(|d| {
-        render_with_options(d, &s, 32, 32, false, &RasterOptions::default())
-            .err()
-            .unwrap()
-            .to_string()
+        render_with_options(d, &s, 32, 32, false, &RasterOptions::default()).err().unwrap().to_string()
     });
     assert!(err.contains("quads.mtl"), "{err}");
 }
@@ -947,11 +674,8 @@ fn scene_with_height_map(name: &str, size: u32, h: impl Fn(f32, f32) -> f32, tex
 /// A plane seen from low down, displaced by a smooth bump h = exp(−8 r²) (r from the texture's
 /// centre) written to a temporary height map; `edge_px` is the tessellation target.
 fn displaced_render(displaced: bool, edge_px: f32) -> image::RgbaImage {
-    let displacement = if displaced {
-        "displacement = \"bump.png\"\ndisplacement_scale = 0.8\nwrap = \"clamp\""
-    } else {
-        ""
-    };
+    let displacement =
+        if displaced { "displacement = \"bump.png\"\ndisplacement_scale = 0.8\nwrap = \"clamp\"" } else { "" };
     let text = format!(
         "[camera]\neye = [0.0, 0.6, 4.0]\nlook = [0.0, 0.3, 0.0]\nfov_y = 45.0\n\
          [[light]]\nkind = \"directional\"\ndirection = [-0.5, -1.0, -0.3]\n\
@@ -960,21 +684,15 @@ fn displaced_render(displaced: bool, edge_px: f32) -> image::RgbaImage {
     );
     let bump = |u: f32, v: f32| (-32.0 * ((u - 0.5).powi(2) + (v - 0.5).powi(2))).exp();
     let s = scene_with_height_map("bump.png", 128, bump, &text);
-    let options = RasterOptions {
-        tess_edge_px: edge_px,
-        ..Default::default()
-    };
+    let options = RasterOptions { tess_edge_px: edge_px, ..Default::default() };
     render_with(&s, 160, 120, &options)
 }
 
 #[test]
 fn displacement_raises_the_surface_and_follows_the_edge_target() {
     let covered = |img: &image::RgbaImage| img.pixels().filter(|p| p[0] > 0).count();
-    let (flat, fine, coarse) = (
-        displaced_render(false, 8.0),
-        displaced_render(true, 4.0),
-        displaced_render(true, 64.0),
-    );
+    let (flat, fine, coarse) =
+        (displaced_render(false, 8.0), displaced_render(true, 4.0), displaced_render(true, 64.0));
     eprintln!(
         "covered pixels: flat {}, displaced (4 px edges) {}, (64 px edges) {}",
         covered(&flat),
@@ -982,10 +700,7 @@ fn displacement_raises_the_surface_and_follows_the_edge_target() {
         covered(&coarse)
     );
     // The bump rises above the plane's far edge, so more of the picture is covered.
-    assert!(
-        covered(&fine) > covered(&flat) + 300,
-        "the bump should rise above the plane"
-    );
+    assert!(covered(&fine) > covered(&flat) + 300, "the bump should rise above the plane");
     // Coarse tessellation samples the bump at few points: a visibly different silhouette.
     // Coarse tessellation is a visibly different silhouette, and the golden must tell it.
     assert_golden("displacement", &fine);
@@ -997,11 +712,7 @@ fn displacement_raises_the_surface_and_follows_the_edge_target() {
 /// A plane seen from straight above, lit from +x, with ripples h = ½ + ½ sin(8πu) bumped into it
 /// (or not); returns the picture and the scene's half-width in world units at the plane.
 fn bumped_render(bumped: bool) -> image::RgbaImage {
-    let bump = if bumped {
-        "bump = \"ripples.png\"\nbump_scale = 0.1"
-    } else {
-        ""
-    };
+    let bump = if bumped { "bump = \"ripples.png\"\nbump_scale = 0.1" } else { "" };
     let text = format!(
         "[camera]\neye = [0.0, 5.0, 0.0]\nlook = [0.0, 0.0, 0.0]\nup = [0.0, 0.0, -1.0]\nfov_y = 45.0\n\
          [render]\nambient = [0.0, 0.0, 0.0]\n\
@@ -1018,22 +729,11 @@ fn bumped_render(bumped: bool) -> image::RgbaImage {
 fn bump_mapping_shades_ripples_facing_the_light_brighter() {
     let column_means = |img: &image::RgbaImage| -> Vec<f64> {
         // Columns 10..118 lie on the plane (|x| < 1.9 of its 2).
-        (10..118)
-            .map(|x| (32..96).map(|y| img.get_pixel(x, y)[0] as f64).sum::<f64>() / 64.0)
-            .collect()
+        (10..118).map(|x| (32..96).map(|y| img.get_pixel(x, y)[0] as f64).sum::<f64>() / 64.0).collect()
     };
-    let (flat, bumped) = (
-        column_means(&bumped_render(false)),
-        column_means(&bumped_render(true)),
-    );
-    let spread = |v: &[f64]| {
-        v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
-    };
-    eprintln!(
-        "column brightness spread: flat {:.1}, bumped {:.1}",
-        spread(&flat),
-        spread(&bumped)
-    );
+    let (flat, bumped) = (column_means(&bumped_render(false)), column_means(&bumped_render(true)));
+    let spread = |v: &[f64]| v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min);
+    eprintln!("column brightness spread: flat {:.1}, bumped {:.1}", spread(&flat), spread(&bumped));
     assert!(spread(&flat) < 2.0 && spread(&bumped) > 20.0);
     // Where h falls towards +x the surface tilts towards the light: brighter. Column → world x
     // → u, and the slope's sign is that of cos(8πu).
@@ -1048,10 +748,7 @@ fn bump_mapping_shades_ripples_facing_the_light_brighter() {
             agree += ((slope < 0.0) == (*b > flat[px])) as usize;
         }
     }
-    assert!(
-        agree * 10 > counted * 9,
-        "bumps should face the light where h falls: {agree} of {counted}"
-    );
+    assert!(agree * 10 > counted * 9, "bumps should face the light where h falls: {agree} of {counted}");
     let bumped = bumped_render(true);
     assert_golden("bump", &bumped);
     assert_gap("bumped vs flat", &bumped, &bumped_render(false), &["bump"]);
@@ -1063,27 +760,14 @@ fn bump_mapping_shades_ripples_facing_the_light_brighter() {
 fn cube_map_faces_cover_every_direction_once() {
     use ashlar::sky::face_direction;
     // Each face's centre is its axis, and its corners are shared with neighbouring faces.
-    let axes = [
-        Vec3::X,
-        Vec3::NEG_X,
-        Vec3::Y,
-        Vec3::NEG_Y,
-        Vec3::Z,
-        Vec3::NEG_Z,
-    ];
+    let axes = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
     for (face, axis) in axes.iter().enumerate() {
-        assert!(
-            face_direction(face, 0.5, 0.5).distance(*axis) < 1e-6,
-            "face {face}"
-        );
+        assert!(face_direction(face, 0.5, 0.5).distance(*axis) < 1e-6, "face {face}");
         // The major axis of every texel of the face is the face's own.
         for (s, t) in [(0.01, 0.01), (0.99, 0.01), (0.01, 0.99), (0.99, 0.99)] {
             let d = face_direction(face, s, t);
             let major = d.abs().max_element();
-            assert!(
-                (d.dot(*axis) - major).abs() < 1e-6,
-                "face {face} at ({s}, {t}): {d}"
-            );
+            assert!((d.dot(*axis) - major).abs() < 1e-6, "face {face} at ({s}, {t}): {d}");
         }
     }
 }
@@ -1114,33 +798,17 @@ const SKY_SCENE: &str = r#"
 fn skybox_shows_the_sky_behind_the_scene() {
     let s = scene(SKY_SCENE);
     for reverse_z in [true, false] {
-        let options = RasterOptions {
-            depth: DepthMode {
-                format: DepthFormat::D32f,
-                reverse_z,
-            },
-            ..Default::default()
-        };
+        let options = RasterOptions { depth: DepthMode { format: DepthFormat::D32f, reverse_z }, ..Default::default() };
         let img = render_with(&s, 128, 96, &options);
-        assert!(
-            img.pixels()
-                .all(|p| !(p[0] > 250 && p[1] < 5 && p[2] > 250)),
-            "the clear colour must not show"
-        );
+        assert!(img.pixels().all(|p| !(p[0] > 250 && p[1] < 5 && p[2] > 250)), "the clear colour must not show");
         let top = img.get_pixel(10, 2);
         assert!(top[2] > top[0] + 30, "the sky above is blue: {top:?}");
         let centre = img.get_pixel(64, 48);
-        assert!(
-            centre[0] > centre[2],
-            "the sphere is drawn over the sky: {centre:?}"
-        );
+        assert!(centre[0] > centre[2], "the sphere is drawn over the sky: {centre:?}");
         // The sun (sky_radiance's, towards (0.4, 0.45, −0.8)) sits just behind the sphere: its
         // glow rims it, brighter than the sky further out.
         let (rim, away) = (img.get_pixel(64, 30), img.get_pixel(20, 30));
-        assert!(
-            rim[0] as u32 + rim[1] as u32 > away[0] as u32 + away[1] as u32 + 40,
-            "{rim:?} vs {away:?}"
-        );
+        assert!(rim[0] as u32 + rim[1] as u32 > away[0] as u32 + away[1] as u32 + 40, "{rim:?} vs {away:?}");
         if reverse_z {
             assert_golden("sky", &img);
             // The golden resolves the sky's direction to a degree: the camera turned by 1.1°.

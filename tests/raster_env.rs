@@ -202,7 +202,9 @@ fn bad_environment_files_are_errors_naming_them() {
             Ok(s) => s,
             Err(e) => return e.to_string(),
         };
-        with_device(|d| render_with_options(d, &s, 16, 16, false, &RasterOptions::default()).err().expect("an error").to_string())
+        with_device(|d| {
+            render_with_options(d, &s, 16, 16, false, &RasterOptions::default()).err().expect("an error").to_string()
+        })
     };
     let missing = error("environment = \"nowhere.png\"");
     assert!(missing.contains("nowhere.png"), "{missing}");
@@ -227,8 +229,14 @@ fn environment_made_only_when_used() {
         let s = common::scene(toml);
         with_device(|d| {
             let view = ViewBound::new(&s.camera, 32, 0.5);
-            let r = Renderer::new(d, &s, OFFSCREEN_FORMAT, Output::Readback, 1, false, &view, &RasterOptions::default()).unwrap();
-            let out = (r.environment.is_some(), r.sky.is_some(), r.raster.pipelines.iter().filter(|(k, _)| k.environment).count());
+            let r =
+                Renderer::new(d, &s, OFFSCREEN_FORMAT, Output::Readback, 1, false, &view, &RasterOptions::default())
+                    .unwrap();
+            let out = (
+                r.environment.is_some(),
+                r.sky.is_some(),
+                r.raster.pipelines.iter().filter(|(k, _)| k.environment).count(),
+            );
             r.destroy(d);
             out
         })

@@ -83,7 +83,12 @@ fn normal_map_tilts_follow_the_tangent_frame() {
     // whose u runs along +X and v along +Z: lit from +X, the +red tilt is brighter than −red;
     // lit from −Z, the +green tilt is brighter than −green.
     let dir = scratch_dir("maps-tilt");
-    let maps = [("px", Vec3::new(0.6, 0.0, 0.8)), ("nx", Vec3::new(-0.6, 0.0, 0.8)), ("pg", Vec3::new(0.0, 0.6, 0.8)), ("ng", Vec3::new(0.0, -0.6, 0.8))];
+    let maps = [
+        ("px", Vec3::new(0.6, 0.0, 0.8)),
+        ("nx", Vec3::new(-0.6, 0.0, 0.8)),
+        ("pg", Vec3::new(0.0, 0.6, 0.8)),
+        ("ng", Vec3::new(0.0, -0.6, 0.8)),
+    ];
     for (name, n) in maps {
         image::RgbaImage::from_pixel(8, 8, texel(n)).save(dir.join(format!("{name}.png"))).unwrap();
     }
@@ -186,7 +191,10 @@ fn tiles_scene(dir: &std::path::Path, atlas: Option<(&str, &[[f32; 4]])>, eye: [
             format!("texture = \"tile{i}.png\"\nwrap = \"clamp\"")
         };
         toml += &format!("[[material]]\nname = \"t{i}\"\nambient = [1.0, 1.0, 1.0]\ndiffuse = [0.0, 0.0, 0.0]\nfilter = \"trilinear\"\n{texture}\n");
-        toml += &format!("[[object]]\nshape = \"plane\"\nmaterial = \"t{i}\"\ntranslate = [{}, 0.0, 0.0]\n", -3.0 + 2.0 * i as f32);
+        toml += &format!(
+            "[[object]]\nshape = \"plane\"\nmaterial = \"t{i}\"\ntranslate = [{}, 0.0, 0.0]\n",
+            -3.0 + 2.0 * i as f32
+        );
     }
     Scene::parse(&toml, "(test scene)", ashlar::assets::Source::Dir(dir.to_path_buf())).unwrap()
 }
@@ -211,7 +219,11 @@ fn atlas_tiles_do_not_bleed_under_trilinear_filtering() {
         let b = render_default(&tiles_scene(&dir, None, eye), 192, 64);
         let c = render_default(&tiles_scene(&dir, Some(("bare.png", &bare_rects)), eye), 192, 64);
         let worst_of = |a: &image::RgbaImage| {
-            a.pixels().zip(b.pixels()).map(|(p, q)| (0..3).map(|c| (p[c] as i32 - q[c] as i32).abs()).max().unwrap()).max().unwrap()
+            a.pixels()
+                .zip(b.pixels())
+                .map(|(p, q)| (0..3).map(|c| (p[c] as i32 - q[c] as i32).abs()).max().unwrap())
+                .max()
+                .unwrap()
         };
         let (flip, worst) = (mean_flip(&b, &a, None), worst_of(&a));
         let (bare_flip, bare_worst) = (mean_flip(&b, &c, None), worst_of(&c));
@@ -227,7 +239,9 @@ fn atlas_tiles_do_not_bleed_under_trilinear_filtering() {
 #[test]
 fn bad_uv_rect_is_refused() {
     for rect in ["[0.5, 0.0, 0.5, 1.0]", "[0.0, 0.0, 1.5, 1.0]", "[-0.1, 0.0, 0.5, 0.5]", "[0.0, 0.6, 1.0, 0.2]"] {
-        let toml = format!("[camera]\neye = [0.0, 0.0, 1.0]\nlook = [0.0, 0.0, 0.0]\n[[material]]\nname = \"m\"\nuv_rect = {rect}\n");
+        let toml = format!(
+            "[camera]\neye = [0.0, 0.0, 1.0]\nlook = [0.0, 0.0, 0.0]\n[[material]]\nname = \"m\"\nuv_rect = {rect}\n"
+        );
         let e = Scene::parse(&toml, "(test scene)", ashlar::assets::Source::Embedded).unwrap_err().to_string();
         assert!(e.contains("uv_rect") && e.contains(":4:"), "{rect}: {e}");
     }

@@ -38,12 +38,7 @@ fn random_rays(n: usize, centre: Vec3, from: f32, spread: f32, seed: u64) -> Vec
         .map(|_| {
             let origin = centre + unit() * from;
             let target = centre + unit() * spread;
-            GpuRay {
-                origin,
-                dir: target - origin,
-                t_min: 0.0,
-                t_max: 1e30,
-            }
+            GpuRay { origin, dir: target - origin, t_min: 0.0, t_max: 1e30 }
         })
         .collect()
 }
@@ -64,11 +59,7 @@ fn compare(name: &str, gpu: &[GpuHit], cpu: &[Option<Hit>]) -> (f64, f64) {
                 both += 1;
                 max_rel = max_rel.max((g.t as f64 - c.t).abs() / c.t.abs());
                 let n = g.normal.as_dvec3();
-                assert!(
-                    n.dot(c.normal) > 0.99,
-                    "{name}: GPU normal {n} vs CPU {}",
-                    c.normal
-                );
+                assert!(n.dot(c.normal) > 0.99, "{name}: GPU normal {n} vs CPU {}", c.normal);
             }
             (false, None) => {}
             _ => disagree += 1,
@@ -76,28 +67,13 @@ fn compare(name: &str, gpu: &[GpuHit], cpu: &[Option<Hit>]) -> (f64, f64) {
     }
     let frac = disagree as f64 / gpu.len() as f64;
     eprintln!("{name}: {both} hits in both, max relative t error {max_rel:.3e}, hit/miss disagreement {frac:.4}");
-    assert!(
-        both > gpu.len() / 8,
-        "{name}: too few hits ({both}) to compare"
-    );
+    assert!(both > gpu.len() / 8, "{name}: too few hits ({both}) to compare");
     (max_rel, frac)
 }
 
-fn check_shape(
-    d: &ashlar::vk::Device,
-    name: &str,
-    object: &str,
-    cpu: &dyn Fn(&Ray) -> Option<Hit>,
-    spread: f32,
-) {
+fn check_shape(d: &ashlar::vk::Device, name: &str, object: &str, cpu: &dyn Fn(&Ray) -> Option<Hit>, spread: f32) {
     let s = one_object(object);
-    let rays = random_rays(
-        2000,
-        Vec3::new(0.3, -0.2, 0.1),
-        6.0,
-        spread,
-        name.len() as u64,
-    );
+    let rays = random_rays(2000, Vec3::new(0.3, -0.2, 0.1), 6.0, spread, name.len() as u64);
     let gpu_hits = gpu::trace_rays(d, &s, &rays, TraceFlags::default()).unwrap();
     let cpu_hits: Vec<Option<Hit>> = rays.iter().map(|r| cpu(&cpu_ray(r))).collect();
     let (max_rel, frac) = compare(name, &gpu_hits, &cpu_hits);
@@ -139,10 +115,7 @@ fn gpu_intersections_match_f64_reference_per_shape() {
         let unit = Sphere::new(DVec3::ZERO, 1.0, 0);
         let ellipsoid = |r: &Ray| {
             let h = unit.intersect(&Ray::new((r.origin - c) / scale, r.dir / scale), 0.0, 1e30)?;
-            Some(Hit {
-                normal: (h.normal / scale).normalize(),
-                ..h
-            })
+            Some(Hit { normal: (h.normal / scale).normalize(), ..h })
         };
         check_shape(
             d,
@@ -162,20 +135,10 @@ fn gpu_intersections_match_f64_reference_per_shape() {
                 let k = ashlar::raytrace::cpu::ray::max_axis(p.abs());
                 let mut n = DVec3::ZERO;
                 n[k] = p[k].signum();
-                Hit {
-                    t,
-                    normal: n,
-                    shape_id: 0,
-                }
+                Hit { t, normal: n, shape_id: 0 }
             })
         };
-        check_shape(
-            d,
-            "cube",
-            "shape = \"cube\"\ntranslate = [0.3, -0.2, 0.1]\nscale = 0.8",
-            &cube,
-            1.2,
-        );
+        check_shape(d, "cube", "shape = \"cube\"\ntranslate = [0.3, -0.2, 0.1]\nscale = 0.8", &cube, 1.2);
         let cyl = Cylinder::new(c - DVec3::Y, c + DVec3::Y, 1.0, 0);
         check_shape(
             d,
@@ -192,18 +155,9 @@ fn gpu_intersections_match_f64_reference_per_shape() {
             &|r| torus.intersect(r, 0.0, 1e30),
             1.3,
         );
-        let verts = [
-            [-0.7, -0.2, -1.0],
-            [1.6, -0.2, -0.6],
-            [1.2, -0.2, 1.3],
-            [0.3, -0.2, 0.4],
-            [-0.9, -0.2, 1.0],
-        ];
+        let verts = [[-0.7, -0.2, -1.0], [1.6, -0.2, -0.6], [1.2, -0.2, 1.3], [0.3, -0.2, 0.4], [-0.9, -0.2, 1.0]];
         let poly = Polygon::new(verts.iter().map(|v| DVec3::from(*v)).collect(), 0);
-        let vlist: Vec<String> = verts
-            .iter()
-            .map(|v| format!("[{}, {}, {}]", v[0], v[1], v[2]))
-            .collect();
+        let vlist: Vec<String> = verts.iter().map(|v| format!("[{}, {}, {}]", v[0], v[1], v[2])).collect();
         check_shape(
             d,
             "polygon",
@@ -217,11 +171,8 @@ fn gpu_intersections_match_f64_reference_per_shape() {
         )
         .unwrap();
         let p = |i: u32| DVec3::from(Vec3::from(mesh.vertices[i as usize].position));
-        let tris: Vec<Triangle> = mesh
-            .indices
-            .chunks_exact(3)
-            .map(|t| Triangle::new(p(t[0]), p(t[1]), p(t[2]), 0))
-            .collect();
+        let tris: Vec<Triangle> =
+            mesh.indices.chunks_exact(3).map(|t| Triangle::new(p(t[0]), p(t[1]), p(t[2]), 0)).collect();
         let bvh = Bvh::build(&tris);
         // The knot's centre is near the origin; its rays aim at the middle.
         check_shape(
@@ -236,30 +187,15 @@ fn gpu_intersections_match_f64_reference_per_shape() {
 
 /// Relative t errors of the naive and stable GPU sphere against the f64 reference, and the
 /// same errors as distances along the ray in units of the radius.
-fn sphere_errors(
-    d: &ashlar::vk::Device,
-    object: &str,
-    sphere: Sphere,
-    rays: &[GpuRay],
-) -> ([f64; 2], [f64; 2]) {
+fn sphere_errors(d: &ashlar::vk::Device, object: &str, sphere: Sphere, rays: &[GpuRay]) -> ([f64; 2], [f64; 2]) {
     let s = one_object(object);
-    let reference: Vec<Option<Hit>> = rays
-        .iter()
-        .map(|r| sphere.intersect_stable(&cpu_ray(r), 0.0, 1e30))
-        .collect();
+    let reference: Vec<Option<Hit>> = rays.iter().map(|r| sphere.intersect_stable(&cpu_ray(r), 0.0, 1e30)).collect();
     let (mut rel, mut radii) = ([0.0f64; 2], [0.0f64; 2]);
-    for (k, flags) in [TraceFlags::NAIVE_SPHERE, TraceFlags::default()]
-        .into_iter()
-        .enumerate()
-    {
+    for (k, flags) in [TraceFlags::NAIVE_SPHERE, TraceFlags::default()].into_iter().enumerate() {
         let hits = gpu::trace_rays(d, &s, rays, flags).unwrap();
         for ((h, r), ray) in hits.iter().zip(&reference).zip(rays) {
             let r = r.expect("reference hit");
-            let err = if h.t < 0.0 {
-                r.t
-            } else {
-                (h.t as f64 - r.t).abs()
-            };
+            let err = if h.t < 0.0 { r.t } else { (h.t as f64 - r.t).abs() };
             rel[k] = rel[k].max(err / r.t);
             radii[k] = radii[k].max(err * ray.dir.length() as f64 / sphere.radius);
         }
@@ -276,32 +212,20 @@ fn stable_sphere_survives_where_the_textbook_quadratic_fails() {
                 let a = i as f32 / 64.0 * std::f32::consts::TAU;
                 let target = Vec3::new(0.5 * a.cos(), 0.5 * a.sin(), 0.0);
                 let origin = Vec3::new(0.0, 0.0, 1e4);
-                GpuRay {
-                    origin,
-                    dir: target - origin,
-                    t_min: 0.0,
-                    t_max: 1e30,
-                }
+                GpuRay { origin, dir: target - origin, t_min: 0.0, t_max: 1e30 }
             })
             .collect();
         // The textbook form loses the sphere entirely here: in f32, c = |f|² − r² = 10⁸ − 1 rounds
         // to 10⁸ and b² − 4ac to 0, so every ray "grazes" at the sphere's centre distance. The
         // relative error in t is then r/|f| ≈ 1e-4 (the whole radius), not more: t is ~10⁴ radii.
-        let ([naive, stable], [naive_r, stable_r]) = sphere_errors(
-            d,
-            "shape = \"sphere\"",
-            Sphere::new(DVec3::ZERO, 1.0, 0),
-            &far,
-        );
+        let ([naive, stable], [naive_r, stable_r]) =
+            sphere_errors(d, "shape = \"sphere\"", Sphere::new(DVec3::ZERO, 1.0, 0), &far);
         eprintln!(
             "unit sphere from 1e4: max rel t error naive {naive:.3e}, stable {stable:.3e}; \
              in radii: naive {naive_r:.3e}, stable {stable_r:.3e}"
         );
         assert!(stable < 1e-6, "stable: {stable:e}");
-        assert!(
-            naive > 1e3 * stable && naive_r > 0.5,
-            "naive should fail: {naive:e} ({naive_r} radii)"
-        );
+        assert!(naive > 1e3 * stable && naive_r > 0.5, "naive should fail: {naive:e} ({naive_r} radii)");
 
         // A sphere of radius 10⁴ seen from 1 unit above its surface, rays down and slanted.
         let near: Vec<GpuRay> = (0..64)
@@ -309,26 +233,14 @@ fn stable_sphere_survives_where_the_textbook_quadratic_fails() {
                 let a = i as f32 / 64.0 * std::f32::consts::TAU;
                 let origin = Vec3::new(0.0, 1e4 + 1.0, 0.0);
                 let dir = Vec3::new(0.5 * a.cos(), -1.0, 0.5 * a.sin());
-                GpuRay {
-                    origin,
-                    dir,
-                    t_min: 0.0,
-                    t_max: 1e30,
-                }
+                GpuRay { origin, dir, t_min: 0.0, t_max: 1e30 }
             })
             .collect();
-        let ([naive, stable], _) = sphere_errors(
-            d,
-            "shape = \"sphere\"\nscale = 10000.0",
-            Sphere::new(DVec3::ZERO, 1e4, 0),
-            &near,
-        );
+        let ([naive, stable], _) =
+            sphere_errors(d, "shape = \"sphere\"\nscale = 10000.0", Sphere::new(DVec3::ZERO, 1e4, 0), &near);
         eprintln!("radius-1e4 sphere from its surface: max rel t error naive {naive:.3e}, stable {stable:.3e}");
         assert!(stable < 1e-4, "stable: {stable:e}");
-        assert!(
-            naive > 100.0 * stable,
-            "naive should be far worse: {naive:e} vs {stable:e}"
-        );
+        assert!(naive > 100.0 * stable, "naive should be far worse: {naive:e} vs {stable:e}");
     });
 }
 
@@ -344,23 +256,14 @@ fn grazing_rays_on_a_plane_stay_accurate() {
                 let angle = 10f32.powf(-1.0 - 2.0 * i as f32 / 47.0);
                 let az = i as f32 * 0.37;
                 let dir = Vec3::new(az.cos() * angle.cos(), -angle.sin(), az.sin() * angle.cos());
-                GpuRay {
-                    origin: Vec3::new(0.0, 1.0, 0.0),
-                    dir,
-                    t_min: 0.0,
-                    t_max: 1e30,
-                }
+                GpuRay { origin: Vec3::new(0.0, 1.0, 0.0), dir, t_min: 0.0, t_max: 1e30 }
             })
             .collect();
         let hits = gpu::trace_rays(d, &s, &rays, TraceFlags::default()).unwrap();
         let mut worst = 0.0f64;
         for (h, r) in hits.iter().zip(&rays) {
             let c = plane.intersect(&cpu_ray(r), 0.0, 1e30).unwrap();
-            assert!(
-                h.t > 0.0,
-                "grazing ray missed the plane (reference t = {})",
-                c.t
-            );
+            assert!(h.t > 0.0, "grazing ray missed the plane (reference t = {})", c.t);
             worst = worst.max((h.t as f64 - c.t).abs() / c.t);
         }
         eprintln!("grazing rays on a plane (angles 1e-1..1e-3 rad): max rel t error {worst:.3e}");
@@ -382,26 +285,15 @@ fn rays_along_the_torus_axis_pass_through_the_hole() {
                 let a = rng.next_f32() * std::f32::consts::TAU;
                 let origin = Vec3::new(rho * a.cos(), height, rho * a.sin());
                 let tilt = 1e-4 * (rng.next_f32() - 0.5);
-                GpuRay {
-                    origin,
-                    dir: Vec3::new(tilt, -1.0, -tilt),
-                    t_min: 0.0,
-                    t_max: 1e30,
-                }
+                GpuRay { origin, dir: Vec3::new(tilt, -1.0, -tilt), t_min: 0.0, t_max: 1e30 }
             })
             .collect();
         for r in &rays {
-            assert!(
-                torus.intersect(&cpu_ray(r), 0.0, 1e30).is_none(),
-                "the reference says the ray hits"
-            );
+            assert!(torus.intersect(&cpu_ray(r), 0.0, 1e30).is_none(), "the reference says the ray hits");
         }
         let hits = gpu::trace_rays(d, &s, &rays, TraceFlags::default()).unwrap();
         let false_hits = hits.iter().filter(|h| h.t >= 0.0).count();
-        eprintln!(
-            "rays along the torus axis: {false_hits} false hits of {}",
-            rays.len()
-        );
+        eprintln!("rays along the torus axis: {false_hits} false hits of {}", rays.len());
         assert_eq!(false_hits, 0);
     });
 }
@@ -436,10 +328,7 @@ scale = 20.0
 
 /// Pixels where two images differ by more than 8 levels in any channel.
 fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
-    a.pixels()
-        .zip(b.pixels())
-        .filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 8))
-        .count()
+    a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 8)).count()
 }
 
 #[test]
@@ -447,24 +336,13 @@ fn robust_offset_has_no_shadow_acne_where_a_tiny_epsilon_does() {
     let s = scene(ACNE);
     let (reference, robust, naive) = with_device(|d| {
         let render = |flags| {
-            let opts = TraceOptions {
-                flags,
-                naive_epsilon: 1e-6,
-                ..TraceOptions::default()
-            };
+            let opts = TraceOptions { flags, naive_epsilon: 1e-6, ..TraceOptions::default() };
             gpu::render(d, &s, 128, 96, &opts, false).unwrap().image
         };
-        (
-            render(TraceFlags::SHADOW_SKIP_SELF),
-            render(TraceFlags::default()),
-            render(TraceFlags::NAIVE_OFFSET),
-        )
+        (render(TraceFlags::SHADOW_SKIP_SELF), render(TraceFlags::default()), render(TraceFlags::NAIVE_OFFSET))
     });
     let n = (128 * 96) as f64;
-    let (bad_robust, bad_naive) = (
-        differing(&reference, &robust) as f64 / n,
-        differing(&reference, &naive) as f64 / n,
-    );
+    let (bad_robust, bad_naive) = (differing(&reference, &robust) as f64 / n, differing(&reference, &naive) as f64 / n);
     eprintln!("shadow acne: speckled pixels robust {bad_robust:.4}, naive ε=1e-6 {bad_naive:.4}");
     let failures = common::root().join("target/golden-failures");
     let _ = std::fs::create_dir_all(&failures);
@@ -485,12 +363,7 @@ fn whitted() -> Scene {
 fn whitted_scene_matches_golden() {
     let s = whitted();
     let img = with_device(|d| {
-        let opts = TraceOptions {
-            aa: AaMode::Fixed(Pattern::Jittered),
-            spp: 4,
-            seed: 1,
-            ..TraceOptions::default()
-        };
+        let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 4, seed: 1, ..TraceOptions::default() };
         gpu::render(d, &s, 256, 192, &opts, false).unwrap().image
     });
     assert_golden("rt-whitted", &img);
@@ -536,37 +409,18 @@ translate = [0.0, 0.6, 0.0]
 rotate = [70.0, 0.0, 0.0]
 "#;
 
-const STRATEGIES: [&str; 6] = [
-    "centre", "grid", "random", "poisson", "jittered", "adaptive",
-];
+const STRATEGIES: [&str; 6] = ["centre", "grid", "random", "poisson", "jittered", "adaptive"];
 
-fn edge_render(
-    d: &ashlar::vk::Device,
-    s: &Scene,
-    aa: &str,
-    spp: u32,
-    w: u32,
-    h: u32,
-) -> image::RgbaImage {
-    let opts = TraceOptions {
-        aa: aa.parse().unwrap(),
-        spp,
-        seed: 7,
-        threshold: 1e-5,
-        ..TraceOptions::default()
-    };
+fn edge_render(d: &ashlar::vk::Device, s: &Scene, aa: &str, spp: u32, w: u32, h: u32) -> image::RgbaImage {
+    let opts = TraceOptions { aa: aa.parse().unwrap(), spp, seed: 7, threshold: 1e-5, ..TraceOptions::default() };
     gpu::render(d, s, w, h, &opts, false).unwrap().image
 }
 
 #[test]
 fn each_sampling_strategy_matches_golden() {
     let s = scene(EDGES);
-    let images: Vec<image::RgbaImage> = with_device(|d| {
-        STRATEGIES
-            .iter()
-            .map(|aa| edge_render(d, &s, aa, 16, 96, 72))
-            .collect()
-    });
+    let images: Vec<image::RgbaImage> =
+        with_device(|d| STRATEGIES.iter().map(|aa| edge_render(d, &s, aa, 16, 96, 72)).collect());
     for (aa, img) in STRATEGIES.iter().zip(&images) {
         assert_golden(&format!("rt-aa-{aa}"), img);
     }
@@ -581,11 +435,8 @@ fn each_sampling_strategy_matches_golden() {
 
 /// Root-mean-square difference of two images in 8-bit sRGB levels.
 fn rmse(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
-    let sum: f64 = a
-        .pixels()
-        .zip(b.pixels())
-        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] as f64 - q[c] as f64).powi(2)))
-        .sum();
+    let sum: f64 =
+        a.pixels().zip(b.pixels()).flat_map(|(p, q)| (0..3).map(move |c| (p[c] as f64 - q[c] as f64).powi(2))).sum();
     (sum / (a.width() * a.height() * 3) as f64).sqrt()
 }
 
@@ -601,30 +452,14 @@ fn sampling_error_falls_with_more_samples_and_jittered_beats_random() {
             .collect::<Vec<_>>()
     });
     for (aa, e) in STRATEGIES.iter().zip(&errors) {
-        eprintln!(
-            "convergence {aa:>9}: RMSE vs 1024-spp jittered at 4/16/64 spp: {:.3} {:.3} {:.3}",
-            e[0], e[1], e[2]
-        );
+        eprintln!("convergence {aa:>9}: RMSE vs 1024-spp jittered at 4/16/64 spp: {:.3} {:.3} {:.3}", e[0], e[1], e[2]);
     }
     for (aa, e) in STRATEGIES.iter().zip(&errors).skip(1) {
-        assert!(
-            e[2] < e[0],
-            "{aa}: 64 spp ({}) not better than 4 ({})",
-            e[2],
-            e[0]
-        );
-        assert!(
-            e[1] < e[0] * 1.05,
-            "{aa}: 16 spp ({}) worse than 4 ({})",
-            e[1],
-            e[0]
-        );
+        assert!(e[2] < e[0], "{aa}: 64 spp ({}) not better than 4 ({})", e[2], e[0]);
+        assert!(e[1] < e[0] * 1.05, "{aa}: 16 spp ({}) worse than 4 ({})", e[1], e[0]);
     }
     let (random16, jittered16) = (errors[2][1], errors[4][1]);
-    assert!(
-        jittered16 < random16,
-        "jittered {jittered16} vs random {random16} at 16 spp"
-    );
+    assert!(jittered16 < random16, "jittered {jittered16} vs random {random16} at 16 spp");
 }
 
 const SPHERES: &str = r#"
@@ -672,19 +507,11 @@ const RASTER_RAYTRACE_FLIP: f32 = 0.03;
 fn raster_and_ray_traced_diffuse_scenes_agree() {
     let s = scene(SPHERES);
     let (raster, traced) = with_device(|d| {
-        let raster = ashlar::offscreen::render(d, &s, 192, 144, false)
-            .unwrap()
-            .image;
-        let traced = gpu::render(d, &s, 192, 144, &TraceOptions::default(), false)
-            .unwrap()
-            .image;
+        let raster = ashlar::offscreen::render(d, &s, 192, 144, false).unwrap().image;
+        let traced = gpu::render(d, &s, 192, 144, &TraceOptions::default(), false).unwrap().image;
         (raster, traced)
     });
-    let flip = mean_flip(
-        &raster,
-        &traced,
-        Some(&common::root().join("target/golden-failures/raster-vs-rt.flip.png")),
-    );
+    let flip = mean_flip(&raster, &traced, Some(&common::root().join("target/golden-failures/raster-vs-rt.flip.png")));
     eprintln!("raster vs ray-traced diffuse scene: mean FLIP {flip:.5} (stated bound {RASTER_RAYTRACE_FLIP})");
     assert!(flip <= RASTER_RAYTRACE_FLIP);
 }
@@ -692,25 +519,20 @@ fn raster_and_ray_traced_diffuse_scenes_agree() {
 #[test]
 fn glass_of_index_one_without_reflection_is_invisible() {
     let base = SPHERES.replace("\n[[object]]\nshape = \"plane\"", "\n[[material]]\nname = \"air\"\nambient = [0.0, 0.0, 0.0]\ndiffuse = [0.0, 0.0, 0.0]\ntransparency = 1.0\nior = 1.0\n[[object]]\nshape = \"plane\"");
-    let with_glass = format!("{base}\n[[object]]\nshape = \"sphere\"\nmaterial = \"air\"\ntranslate = [0.0, 0.8, 1.5]\nscale = 0.7\n");
+    let with_glass = format!(
+        "{base}\n[[object]]\nshape = \"sphere\"\nmaterial = \"air\"\ntranslate = [0.0, 0.8, 1.5]\nscale = 0.7\n"
+    );
     let (a, b) = with_device(|d| {
         let opts = TraceOptions::default();
         (
-            gpu::render(d, &scene(&base), 128, 96, &opts, false)
-                .unwrap()
-                .image,
-            gpu::render(d, &scene(&with_glass), 128, 96, &opts, false)
-                .unwrap()
-                .image,
+            gpu::render(d, &scene(&base), 128, 96, &opts, false).unwrap().image,
+            gpu::render(d, &scene(&with_glass), 128, 96, &opts, false).unwrap().image,
         )
     });
     let flip = mean_flip(&a, &b, None);
     let diff = differing(&a, &b);
     eprintln!("invisible glass: mean FLIP {flip:.5}, {diff} pixels differ by more than 8 levels");
-    assert!(
-        flip < 0.005 && diff == 0,
-        "ior-1 glass is visible: FLIP {flip}, {diff} pixels"
-    );
+    assert!(flip < 0.005 && diff == 0, "ior-1 glass is visible: FLIP {flip}, {diff} pixels");
 }
 
 #[test]
@@ -737,33 +559,19 @@ fn cli_renders_with_raytrace_and_reports_adaptive_rays() {
     let img = image::open(&out).unwrap();
     assert_eq!((img.width(), img.height()), (64, 48));
     let bad = common::ashlar(&["render", "--method", "raytrace", "--aa", "bogus"]);
-    assert_eq!(
-        bad.status.code(),
-        Some(1),
-        "an unknown strategy is a usage error, status 1"
-    );
+    assert_eq!(bad.status.code(), Some(1), "an unknown strategy is a usage error, status 1");
     let _ = std::fs::remove_file(out);
 }
 
 /// Distributed ray tracing (Cook, Porter & Carpenter 1984): a thin lens and a shutter interval.
 #[test]
 fn depth_of_field_and_motion_blur_match_goldens() {
-    let (dof, motion) = (
-        scene(include_str!("scenes/dof.toml")),
-        scene(include_str!("scenes/motion.toml")),
-    );
-    let opts = TraceOptions {
-        aa: AaMode::Fixed(Pattern::Jittered),
-        spp: 32,
-        seed: 3,
-        ..TraceOptions::default()
-    };
+    let (dof, motion) = (scene(include_str!("scenes/dof.toml")), scene(include_str!("scenes/motion.toml")));
+    let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 32, seed: 3, ..TraceOptions::default() };
     let (a, b) = with_device(|d| {
         (
             gpu::render(d, &dof, 128, 96, &opts, false).unwrap().image,
-            gpu::render(d, &motion, 128, 96, &opts, false)
-                .unwrap()
-                .image,
+            gpu::render(d, &motion, 128, 96, &opts, false).unwrap().image,
         )
     });
     assert_golden("rt-dof", &a);
@@ -774,7 +582,10 @@ fn depth_of_field_and_motion_blur_match_goldens() {
         scene(&include_str!("scenes/motion.toml").replace("velocity = [1.2, 0.0, 0.0]", "velocity = [0.0, 0.0, 0.0]")),
     );
     let (c, e) = with_device(|d| {
-        (gpu::render(d, &pinhole, 128, 96, &opts, false).unwrap().image, gpu::render(d, &still, 128, 96, &opts, false).unwrap().image)
+        (
+            gpu::render(d, &pinhole, 128, 96, &opts, false).unwrap().image,
+            gpu::render(d, &still, 128, 96, &opts, false).unwrap().image,
+        )
     });
     assert_gap("thin lens vs pinhole", &a, &c, &["rt-dof"]);
     assert_gap("moving vs still", &b, &e, &["rt-motion-blur"]);
@@ -783,16 +594,9 @@ fn depth_of_field_and_motion_blur_match_goldens() {
 /// Aperture 0 is the pinhole camera: the same image as no lens keys at all.
 #[test]
 fn zero_aperture_is_the_pinhole_camera() {
-    let still = scene(
-        include_str!("scenes/dof.toml")
-            .replace("aperture = 0.4", "aperture = 0.0")
-            .as_str(),
-    );
+    let still = scene(include_str!("scenes/dof.toml").replace("aperture = 0.4", "aperture = 0.0").as_str());
     let plain = scene(
-        include_str!("scenes/dof.toml")
-            .replace("aperture = 0.4\n", "")
-            .replace("focus_distance = 5.5\n", "")
-            .as_str(),
+        include_str!("scenes/dof.toml").replace("aperture = 0.4\n", "").replace("focus_distance = 5.5\n", "").as_str(),
     );
     let opts = TraceOptions::default();
     let (a, b) = with_device(|d| {
@@ -807,16 +611,15 @@ fn zero_aperture_is_the_pinhole_camera() {
 #[test]
 fn area_lights_give_soft_shadows_matching_golden() {
     let s = scene(include_str!("scenes/soft.toml"));
-    let opts = TraceOptions {
-        aa: AaMode::Fixed(Pattern::Jittered),
-        spp: 32,
-        seed: 3,
-        ..TraceOptions::default()
-    };
+    let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 32, seed: 3, ..TraceOptions::default() };
     let img = with_device(|d| gpu::render(d, &s, 128, 96, &opts, false).unwrap().image);
     assert_golden("rt-soft-shadows", &img);
     // The golden tells the area lights from a tenth of their size (near-hard shadows).
-    let small = scene(&include_str!("scenes/soft.toml").replace("size = [2.0, 1.0]", "size = [0.2, 0.1]").replace("radius = 0.4", "radius = 0.04"));
+    let small = scene(
+        &include_str!("scenes/soft.toml")
+            .replace("size = [2.0, 1.0]", "size = [0.2, 0.1]")
+            .replace("radius = 0.4", "radius = 0.04"),
+    );
     let hard = with_device(|d| gpu::render(d, &small, 128, 96, &opts, false).unwrap().image);
     assert_gap("area lights vs a tenth their size", &img, &hard, &["rt-soft-shadows"]);
 }
@@ -831,18 +634,12 @@ fn tiny_area_light_is_a_point_light() {
     let next = rect + 1 + full[rect + 1..].find("[[light]]").unwrap();
     let base = format!("{}{}", &full[..rect], &full[next..]);
     let area = base.replace("radius = 0.4", "radius = 1e-5");
-    let point = base
-        .replace("kind = \"area\"\nshape = \"sphere\"", "kind = \"point\"")
-        .replace("radius = 0.4\n", "");
+    let point = base.replace("kind = \"area\"\nshape = \"sphere\"", "kind = \"point\"").replace("radius = 0.4\n", "");
     let (a, b) = with_device(|d| {
         let o = TraceOptions::default();
         (
-            gpu::render(d, &scene(&area), 96, 72, &o, false)
-                .unwrap()
-                .image,
-            gpu::render(d, &scene(&point), 96, 72, &o, false)
-                .unwrap()
-                .image,
+            gpu::render(d, &scene(&area), 96, 72, &o, false).unwrap().image,
+            gpu::render(d, &scene(&point), 96, 72, &o, false).unwrap().image,
         )
     });
     let diff = differing(&a, &b);
@@ -901,10 +698,7 @@ fn cylinder_and_cone_sides_have_no_shadow_acne() {
     let s = scene(QUADRIC_ACNE);
     let (robust, reference) = with_device(|d| {
         let render = |flags| {
-            let opts = TraceOptions {
-                flags,
-                ..TraceOptions::default()
-            };
+            let opts = TraceOptions { flags, ..TraceOptions::default() };
             gpu::render(d, &s, 160, 120, &opts, false).unwrap().image
         };
         (render(TraceFlags::default()), render(TraceFlags::SHADOW_SKIP_SELF))

@@ -23,14 +23,7 @@ fn assets() -> Source {
 fn sphere_ground_of_radius_1000_has_no_acne() {
     let a = with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
-        let a = stability::acne(
-            d,
-            &tracer,
-            &assets(),
-            Receiver::Sphere,
-            Layout::Ground,
-            Placement::at_origin(1.0),
-        );
+        let a = stability::acne(d, &tracer, &assets(), Receiver::Sphere, Layout::Ground, Placement::at_origin(1.0));
         tracer.destroy(d);
         a.unwrap()
     });
@@ -40,10 +33,7 @@ fn sphere_ground_of_radius_1000_has_no_acne() {
         a.lit,
         a.fraction()
     );
-    assert!(
-        a.lit > 1000,
-        "the ground fills the lower part of the picture: {a:?}"
-    );
+    assert!(a.lit > 1000, "the ground fills the lower part of the picture: {a:?}");
     assert_eq!(a.acne, 0, "shadow acne on the sphere ground");
 }
 
@@ -56,11 +46,7 @@ fn no_shadow_acne_for_any_shape_scale_or_distance() {
             for r in RECEIVERS {
                 for far in [false, true] {
                     for k in SCALES {
-                        let at = if far {
-                            Placement::far(k)
-                        } else {
-                            Placement::at_origin(k)
-                        };
+                        let at = if far { Placement::far(k) } else { Placement::at_origin(k) };
                         let a = stability::acne(d, &tracer, &assets(), r, layout, at).unwrap();
                         out.push((layout, r, far, k, a));
                     }
@@ -73,28 +59,14 @@ fn no_shadow_acne_for_any_shape_scale_or_distance() {
     eprintln!("acne fraction (acne/lit pixels) by scale {SCALES:?}:");
     for row in results.chunks(SCALES.len()) {
         let (layout, r, far, _, _) = row[0];
-        let cells: Vec<String> = row
-            .iter()
-            .map(|x| format!("{:.4} ({}/{})", x.4.fraction(), x.4.acne, x.4.lit))
-            .collect();
-        eprintln!(
-            "  {layout:?} {r:?} {}: {}",
-            if far { "far" } else { "origin" },
-            cells.join("  ")
-        );
+        let cells: Vec<String> =
+            row.iter().map(|x| format!("{:.4} ({}/{})", x.4.fraction(), x.4.acne, x.4.lit)).collect();
+        eprintln!("  {layout:?} {r:?} {}: {}", if far { "far" } else { "origin" }, cells.join("  "));
     }
     let thin: Vec<_> = results.iter().filter(|x| x.4.lit < 200).collect();
-    assert!(
-        thin.is_empty(),
-        "receivers the lights barely reach: {thin:?}"
-    );
+    assert!(thin.is_empty(), "receivers the lights barely reach: {thin:?}");
     let bad: Vec<_> = results.iter().filter(|x| x.4.acne > 0).collect();
-    assert!(
-        bad.is_empty(),
-        "{} of {} cases have acne: {bad:?}",
-        bad.len(),
-        results.len()
-    );
+    assert!(bad.is_empty(), "{} of {} cases have acne: {bad:?}", bad.len(), results.len());
 }
 
 #[test]
@@ -104,11 +76,7 @@ fn thin_geometry_casts_full_shadows_at_every_scale() {
         let mut out = Vec::new();
         for far in [false, true] {
             for k in SCALES {
-                let at = if far {
-                    Placement::far(k)
-                } else {
-                    Placement::at_origin(k)
-                };
+                let at = if far { Placement::far(k) } else { Placement::at_origin(k) };
                 out.push((far, k, stability::leak(d, &tracer, at).unwrap()));
             }
         }
@@ -125,10 +93,8 @@ fn thin_geometry_casts_full_shadows_at_every_scale() {
             l.open
         );
     }
-    let bad: Vec<_> = results
-        .iter()
-        .filter(|x| x.2.leaked > 0 || x.2.darkened > 0 || x.2.shadowed < 500 || x.2.open < 500)
-        .collect();
+    let bad: Vec<_> =
+        results.iter().filter(|x| x.2.leaked > 0 || x.2.darkened > 0 || x.2.shadowed < 500 || x.2.open < 500).collect();
     assert!(bad.is_empty(), "{bad:?}");
 }
 
@@ -143,14 +109,9 @@ fn error_bounded_offset_clears_the_sphere_ground_where_an_ulp_offset_does_not() 
     let mut rng = Rng::new(8, 2);
     let (mut ulp, mut bounded, n) = (0, 0, 20_000);
     for _ in 0..n {
-        let target = Vec3::new(
-            rng.next_f32() * 16.0 - 8.0,
-            0.0,
-            rng.next_f32() * 12.0 - 10.0,
-        );
+        let target = Vec3::new(rng.next_f32() * 16.0 - 8.0, 0.0, rng.next_f32() * 12.0 - 10.0);
         let d = target - eye;
-        let (t, _) = roots_stable(eye.to_array(), d.to_array(), c.to_array(), r)
-            .expect("a ray at the ground hits it");
+        let (t, _) = roots_stable(eye.to_array(), d.to_array(), c.to_array(), r).expect("a ray at the ground hits it");
         let normal = (eye + t * d - c).normalize();
         let p = c + r * normal;
         let elevation = (2.0 + 78.0 * rng.next_f64()).to_radians();
@@ -160,15 +121,10 @@ fn error_bounded_offset_clears_the_sphere_ground_where_an_ulp_offset_does_not() 
         let tangent = tangent * azimuth.cos() + nd.cross(tangent) * azimuth.sin();
         let light = (tangent * elevation.cos() + nd * elevation.sin()).as_vec3();
         let self_hit = |o: Vec3| {
-            roots_stable(o.to_array(), light.to_array(), c.to_array(), r)
-                .is_some_and(|(t0, t1)| t0 > 0.0 || t1 > 0.0)
+            roots_stable(o.to_array(), light.to_array(), c.to_array(), r).is_some_and(|(t0, t1)| t0 > 0.0 || t1 > 0.0)
         };
         ulp += self_hit(offset_ray_origin(p, normal)) as u32;
-        bounded += self_hit(offset_by_error(
-            p,
-            normal,
-            sphere_point_error(c, r, p, normal),
-        )) as u32;
+        bounded += self_hit(offset_by_error(p, normal, sphere_point_error(c, r, p, normal))) as u32;
     }
     let (ulp, bounded) = (ulp as f64 / n as f64, bounded as f64 / n as f64);
     eprintln!("sphere ground, f32 shadow rays that hit the sphere they leave: ulp offset {ulp:.4}, error-bounded {bounded:.4}");
@@ -188,15 +144,9 @@ fn error_bounded_offset_moves_at_least_the_bound() {
         let err = (v().abs() + 1e-3) * p.abs().max_element().max(1e-6) * 1e-5;
         let o = offset_by_error(p, n, err);
         let moved = (o.as_dvec3() - p.as_dvec3()).dot(n.as_dvec3());
-        assert!(
-            moved >= err as f64 * (1.0 - 1e-6),
-            "p {p}, n {n}, err {err}: moved {moved}"
-        );
+        assert!(moved >= err as f64 * (1.0 - 1e-6), "p {p}, n {n}, err {err}: moved {moved}");
         for i in 0..3 {
-            assert!(
-                n[i] == 0.0 || (o[i] - p[i]) * n[i] > 0.0,
-                "coordinate {i} did not move along n"
-            );
+            assert!(n[i] == 0.0 || (o[i] - p[i]) * n[i] > 0.0, "coordinate {i} did not move along n");
         }
     }
 }

@@ -1,9 +1,7 @@
 //! Sub-pixel sampling patterns: counts, ranges, reproducibility, the Poisson distance, the
 //! strata, parsing, the adaptive test, and convergence on an edge-heavy pixel.
 
-use ashlar::sampling::{
-    needs_more, poisson_disc, samples, strata, variance, AaMode, Pattern, Rng, POISSON_RADIUS,
-};
+use ashlar::sampling::{needs_more, poisson_disc, samples, strata, variance, AaMode, Pattern, Rng, POISSON_RADIUS};
 
 const SIZES: [u32; 12] = [1, 2, 3, 4, 5, 7, 8, 9, 16, 17, 64, 100];
 
@@ -12,10 +10,7 @@ fn pcg32_matches_the_reference_sequence() {
     // pcg32-demo (O'Neill's reference implementation) with pcg32_srandom_r(&rng, 42, 54).
     let mut rng = Rng::new(42, 54);
     let got: Vec<u32> = (0..6).map(|_| rng.next_u32()).collect();
-    assert_eq!(
-        got,
-        [0xa15c02b7, 0x7b47f409, 0xba1d3330, 0x83d2f293, 0xbfa4784b, 0xcbed606e]
-    );
+    assert_eq!(got, [0xa15c02b7, 0x7b47f409, 0xba1d3330, 0x83d2f293, 0xbfa4784b, 0xcbed606e]);
 }
 
 #[test]
@@ -40,18 +35,11 @@ fn every_pattern_gives_its_count_in_the_unit_square() {
     for pattern in Pattern::ALL {
         for n in SIZES {
             let s = samples(pattern, n, &mut rng);
-            let want = if pattern == Pattern::Centre {
-                1
-            } else {
-                n as usize
-            };
+            let want = if pattern == Pattern::Centre { 1 } else { n as usize };
             assert_eq!(s.len(), want, "{pattern} n={n}");
             assert_eq!(s.len(), pattern.count(n));
             for p in &s {
-                assert!(
-                    p.iter().all(|c| (0.0..1.0).contains(c)),
-                    "{pattern} n={n}: {p:?} outside [0,1)²"
-                );
+                assert!(p.iter().all(|c| (0.0..1.0).contains(c)), "{pattern} n={n}: {p:?} outside [0,1)²");
             }
         }
     }
@@ -66,10 +54,7 @@ fn a_seed_reproduces_its_samples() {
         assert_eq!(a, b, "{pattern}");
         let c = samples(pattern, 16, &mut Rng::new(100, 5));
         let d = samples(pattern, 16, &mut Rng::new(99, 6));
-        let random = matches!(
-            pattern,
-            Pattern::Random | Pattern::Poisson | Pattern::Jittered
-        );
+        let random = matches!(pattern, Pattern::Random | Pattern::Poisson | Pattern::Jittered);
         assert_eq!(a != c, random, "{pattern}: another seed");
         assert_eq!(a != d, random, "{pattern}: another stream");
     }
@@ -99,11 +84,7 @@ fn strata_tile_the_pixel_with_equal_areas() {
         }
         for _ in 0..2000 {
             let p = [rng.next_f32(), rng.next_f32()];
-            assert_eq!(
-                cells.iter().filter(|c| c.contains(p)).count(),
-                1,
-                "n={n} {p:?}"
-            );
+            assert_eq!(cells.iter().filter(|c| c.contains(p)).count(), 1, "n={n} {p:?}");
         }
     }
 }
@@ -211,10 +192,7 @@ fn covered_area(c: [f64; 2], n: [f64; 2]) -> f64 {
         }
     }
     let m = poly.len();
-    (0..m)
-        .map(|i| poly[i][0] * poly[(i + 1) % m][1] - poly[(i + 1) % m][0] * poly[i][1])
-        .sum::<f64>()
-        / 2.0
+    (0..m).map(|i| poly[i][0] * poly[(i + 1) % m][1] - poly[(i + 1) % m][0] * poly[i][1]).sum::<f64>() / 2.0
 }
 
 #[test]
@@ -235,10 +213,8 @@ fn coverage_rms(pattern: Pattern, n: u32, edges: u32, seed: u64) -> f64 {
         let angle = std::f64::consts::TAU * rng.next_f64();
         let normal = [angle.cos(), angle.sin()];
         let s = samples(pattern, n, &mut rng);
-        let inside = s
-            .iter()
-            .filter(|p| (p[0] as f64 - c[0]) * normal[0] + (p[1] as f64 - c[1]) * normal[1] >= 0.0)
-            .count();
+        let inside =
+            s.iter().filter(|p| (p[0] as f64 - c[0]) * normal[0] + (p[1] as f64 - c[1]) * normal[1] >= 0.0).count();
         let err = inside as f64 / s.len() as f64 - covered_area(c, normal);
         sum += err * err;
     }
@@ -252,17 +228,8 @@ fn coverage_error_falls_with_samples_and_jittered_beats_random() {
     println!("coverage RMS over {edges} random edges: pattern, spp 4, 16, 64");
     let mut rms = std::collections::HashMap::new();
     for pattern in Pattern::ALL {
-        let row: Vec<f64> = spp
-            .iter()
-            .map(|&n| coverage_rms(pattern, n, edges, 2024))
-            .collect();
-        println!(
-            "coverage: {:9} {:.5} {:.5} {:.5}",
-            pattern.name(),
-            row[0],
-            row[1],
-            row[2]
-        );
+        let row: Vec<f64> = spp.iter().map(|&n| coverage_rms(pattern, n, edges, 2024)).collect();
+        println!("coverage: {:9} {:.5} {:.5} {:.5}", pattern.name(), row[0], row[1], row[2]);
         if pattern != Pattern::Centre {
             assert!(row[0] > row[1] && row[1] > row[2], "{pattern}: {row:?}");
         }

@@ -108,7 +108,8 @@ fn every_present_mode_and_a_resize_run_clean() {
         .expect("xdotool is needed for the resize test (Debian: xdotool)");
     let id = String::from_utf8_lossy(&found.stdout).lines().next().expect("the ashlar window").to_string();
     std::thread::sleep(Duration::from_millis(500));
-    let resized = Command::new("xdotool").args(["windowsize", &id, "420", "300"]).env("DISPLAY", &x.display).status().unwrap();
+    let resized =
+        Command::new("xdotool").args(["windowsize", &id, "420", "300"]).env("DISPLAY", &x.display).status().unwrap();
     assert!(resized.success());
     let o = child.wait_with_output().unwrap();
     assert!(o.status.success(), "resize run: status {:?}\n{}", o.status, common::stderr(&o));
@@ -125,15 +126,19 @@ fn progressive_ray_tracing_converges_and_keys_switch_methods() {
     let x = Xvfb::start();
     let scene = common::root().join("tests/data/small-default.toml").display().to_string();
     let shot = shot_path("progressive.png");
-    let o = view(&x.display, &[&scene, "--method", "raytrace", "--aa", "jittered", "--spp", "2", "--frames", "8", "--screenshot", &shot])
-        .output()
-        .unwrap();
+    let o = view(
+        &x.display,
+        &[&scene, "--method", "raytrace", "--aa", "jittered", "--spp", "2", "--frames", "8", "--screenshot", &shot],
+    )
+    .output()
+    .unwrap();
     assert!(o.status.success(), "status {:?}\n{}", o.status, common::stderr(&o));
     let progressive = assert_not_blank(&shot);
 
     let headless = |spp: &str, name: &str| {
         let out = shot_path(name);
-        let r = common::ashlar(&["render", &scene, "--method", "raytrace", "--aa", "jittered", "--spp", spp, "-o", &out]);
+        let r =
+            common::ashlar(&["render", &scene, "--method", "raytrace", "--aa", "jittered", "--spp", spp, "-o", &out]);
         assert!(r.status.success(), "{}", common::stderr(&r));
         image::open(&out).unwrap().to_rgba8()
     };
@@ -145,8 +150,13 @@ fn progressive_ray_tracing_converges_and_keys_switch_methods() {
 
     // Keys: S twice (flat, then Gouraud shading), P (next present mode), M (ray tracing).
     let shot = shot_path("keys.png");
-    let child = view(&x.display, &[&scene, "--frames", "300", "--screenshot", &shot]).stderr(Stdio::piped()).spawn().unwrap();
-    let found = Command::new("xdotool").args(["search", "--sync", "--name", "^ashlar"]).env("DISPLAY", &x.display).output().unwrap();
+    let child =
+        view(&x.display, &[&scene, "--frames", "300", "--screenshot", &shot]).stderr(Stdio::piped()).spawn().unwrap();
+    let found = Command::new("xdotool")
+        .args(["search", "--sync", "--name", "^ashlar"])
+        .env("DISPLAY", &x.display)
+        .output()
+        .unwrap();
     let id = String::from_utf8_lossy(&found.stdout).lines().next().expect("the ashlar window").to_string();
     let xdo = |args: &[&str]| {
         let ok = Command::new("xdotool").args(args).env("DISPLAY", &x.display).status().unwrap();

@@ -50,9 +50,7 @@ fn check_kelvin(kelvin: f64) -> Result<f64, ColourError> {
 /// The black body's spectral radiance over the CMF range, 1 nm steps, in W·sr⁻¹·m⁻²·nm⁻¹.
 pub fn blackbody_spectrum(kelvin: f64) -> Result<Spectrum, ColourError> {
     check_kelvin(kelvin)?;
-    Spectrum::from_fn(360.0, 830.0, 1.0, |nm| {
-        planck_radiance(nm * 1e-9, kelvin) * 1e-9
-    })
+    Spectrum::from_fn(360.0, 830.0, 1.0, |nm| planck_radiance(nm * 1e-9, kelvin) * 1e-9)
 }
 
 /// XYZ of a black body normalised to Y = 1.

@@ -60,11 +60,13 @@ pub fn cct(xy: [f64; 2]) -> Result<Cct, ColourError> {
     let xy = check_xy(xy)?;
     let p = xy_to_uv1960(xy);
     let table = locus_table();
-    let (best, _) = table
-        .iter()
-        .enumerate()
-        .map(|(i, (_, uv))| (i, dist2(p, *uv)))
-        .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+    let (best, _) = table.iter().enumerate().map(|(i, (_, uv))| (i, dist2(p, *uv))).fold((0, f64::INFINITY), |a, b| {
+        if b.1 < a.1 {
+            b
+        } else {
+            a
+        }
+    });
     if best == 0 || best == table.len() - 1 {
         return Err(ColourError::CctOutOfRange { x: xy[0], y: xy[1] });
     }
@@ -74,19 +76,9 @@ pub fn cct(xy: [f64; 2]) -> Result<Cct, ColourError> {
     // Sign of Duv: side of the locus, from the cross product of its direction of
     // increasing mired (towards red) with the offset of the point.
     let ahead = locus_uv(mired + 1e-3);
-    let (t, d) = (
-        [ahead[0] - on_locus[0], ahead[1] - on_locus[1]],
-        [p[0] - on_locus[0], p[1] - on_locus[1]],
-    );
-    let side = if t[0] * d[1] - t[1] * d[0] >= 0.0 {
-        1.0
-    } else {
-        -1.0
-    };
-    Ok(Cct {
-        kelvin: 1e6 / mired,
-        duv: side * dist2(p, on_locus).sqrt(),
-    })
+    let (t, d) = ([ahead[0] - on_locus[0], ahead[1] - on_locus[1]], [p[0] - on_locus[0], p[1] - on_locus[1]]);
+    let side = if t[0] * d[1] - t[1] * d[0] >= 0.0 { 1.0 } else { -1.0 };
+    Ok(Cct { kelvin: 1e6 / mired, duv: side * dist2(p, on_locus).sqrt() })
 }
 
 /// Minimum of a unimodal `f` on [a, b] by golden-section search, to an interval of `tol`.

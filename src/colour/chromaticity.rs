@@ -34,11 +34,7 @@ pub fn xyy_to_xyz(xyy: [f64; 3]) -> Result<[f64; 3], ColourError> {
         if big_y == 0.0 {
             return Ok([0.0; 3]);
         }
-        return Err(ColourError::InvalidChromaticity {
-            x,
-            y,
-            reason: "y = 0 with non-zero luminance",
-        });
+        return Err(ColourError::InvalidChromaticity { x, y, reason: "y = 0 with non-zero luminance" });
     }
     Ok([x * big_y / y, big_y, (1.0 - x - y) * big_y / y])
 }

@@ -162,12 +162,7 @@ pub fn run(args: &ColorArgs) -> anyhow::Result<()> {
 /// Computes a subcommand's report without printing it.
 pub fn evaluate(command: &ColorCommand) -> anyhow::Result<Report> {
     Ok(match command {
-        ColorCommand::Convert {
-            from,
-            to,
-            white,
-            values,
-        } => {
+        ColorCommand::Convert { from, to, white, values } => {
             let (from, to): (Space, Space) = (from.parse()?, to.parse()?);
             let white_xy = parse_white(white)?;
             let [a, b, c] = parse_numbers::<3>(values, "V1 V2 V3")?;
@@ -213,21 +208,13 @@ pub fn evaluate(command: &ColorCommand) -> anyhow::Result<Report> {
         }
         ColorCommand::DeltaE { values, formula } => {
             let [l1, a1, b1, l2, a2, b2] = parse_numbers::<6>(values, "L1 A1 B1 L2 A2 B2")?;
-            let (lab1, lab2) = (
-                Space::Lab.check([l1, a1, b1])?,
-                Space::Lab.check([l2, a2, b2])?,
-            );
+            let (lab1, lab2) = (Space::Lab.check([l1, a1, b1])?, Space::Lab.check([l2, a2, b2])?);
             let (formula, delta_e) = match formula.trim() {
                 "76" => ("76", delta_e_76(lab1, lab2)),
                 "2000" => ("2000", ciede2000(lab1, lab2)),
                 other => bail!("unknown delta-e formula '{other}': expected 76 or 2000"),
             };
-            Report::DeltaE(DeltaEReport {
-                formula,
-                lab1,
-                lab2,
-                delta_e,
-            })
+            Report::DeltaE(DeltaEReport { formula, lab1, lab2, delta_e })
         }
         ColorCommand::Cvd { kind, values } => {
             let cvd: Cvd = kind.parse()?;
@@ -247,11 +234,7 @@ pub fn evaluate(command: &ColorCommand) -> anyhow::Result<Report> {
 /// Exactly `N` finite numbers from the positional arguments, named `names` in errors.
 pub fn parse_numbers<const N: usize>(values: &[String], names: &str) -> anyhow::Result<[f64; N]> {
     if values.len() != N {
-        bail!(
-            "expected {N} value{} ({names}), got {}",
-            if N == 1 { "" } else { "s" },
-            values.len()
-        );
+        bail!("expected {N} value{} ({names}), got {}", if N == 1 { "" } else { "s" }, values.len());
     }
     let mut out = [0.0; N];
     for (slot, text) in out.iter_mut().zip(values) {
@@ -281,10 +264,7 @@ pub fn parse_white(text: &str) -> anyhow::Result<[f64; 2]> {
 }
 
 fn triple(v: &[f64]) -> String {
-    v.iter()
-        .map(|c| format!("{c:.6}"))
-        .collect::<Vec<_>>()
-        .join(" ")
+    v.iter().map(|c| format!("{c:.6}")).collect::<Vec<_>>().join(" ")
 }
 
 impl fmt::Display for Report {
@@ -302,31 +282,16 @@ impl fmt::Display for Report {
                 writeln!(f, "xy:            {}", triple(&r.xy))?;
                 writeln!(f, "u'v':          {}", triple(&r.uv_prime))?;
                 writeln!(f, "linear sRGB:   {} (Y = 1)", triple(&r.linear_srgb))?;
-                writeln!(
-                    f,
-                    "in sRGB gamut: {}",
-                    if r.in_srgb_gamut { "yes" } else { "no" }
-                )?;
-                writeln!(
-                    f,
-                    "light RGB:     {} (clipped, Y = 1)",
-                    triple(&r.light_rgb)
-                )?;
+                writeln!(f, "in sRGB gamut: {}", if r.in_srgb_gamut { "yes" } else { "no" })?;
+                writeln!(f, "light RGB:     {} (clipped, Y = 1)", triple(&r.light_rgb))?;
                 writeln!(f, "sRGB encoded:  {} (max = 1)", triple(&r.srgb_encoded))
             }
             Report::Cct(r) => {
-                writeln!(
-                    f,
-                    "accurate: {:.2} K (Duv {:+.5})",
-                    r.accurate.kelvin, r.accurate.duv
-                )?;
+                writeln!(f, "accurate: {:.2} K (Duv {:+.5})", r.accurate.kelvin, r.accurate.duv)?;
                 writeln!(f, "McCamy:   {:.2} K", r.mccamy_kelvin)?;
                 writeln!(f, "McCamy - accurate: {:+.2} K", r.difference_kelvin)?;
                 if !r.meaningful {
-                    writeln!(
-                        f,
-                        "(|Duv| > 0.05: CIE 015 considers a CCT meaningless here)"
-                    )?;
+                    writeln!(f, "(|Duv| > 0.05: CIE 015 considers a CCT meaningless here)")?;
                 }
                 Ok(())
             }

@@ -30,16 +30,8 @@ pub fn cie1931_2deg() -> &'static [CmfSample] {
     static TABLE: OnceLock<Vec<CmfSample>> = OnceLock::new();
     TABLE.get_or_init(|| {
         let (first, step, rows) = parse_uniform_table::<4>("ciexyz31_1nm.csv", CSV);
-        assert!(
-            first == CMF_FIRST_NM && step == CMF_STEP_NM,
-            "CMF table grid changed"
-        );
-        rows.iter()
-            .map(|r| CmfSample {
-                wavelength_nm: r[0],
-                xyz: [r[1], r[2], r[3]],
-            })
-            .collect()
+        assert!(first == CMF_FIRST_NM && step == CMF_STEP_NM, "CMF table grid changed");
+        rows.iter().map(|r| CmfSample { wavelength_nm: r[0], xyz: [r[1], r[2], r[3]] }).collect()
     })
 }
 

@@ -59,18 +59,11 @@ impl CvdKind {
 
     /// Whether this is a dichromacy (a missing cone class, severity fixed at 1).
     pub fn is_dichromacy(self) -> bool {
-        matches!(
-            self,
-            CvdKind::Protanopia | CvdKind::Deuteranopia | CvdKind::Tritanopia
-        )
+        matches!(self, CvdKind::Protanopia | CvdKind::Deuteranopia | CvdKind::Tritanopia)
     }
 
     fn anomaly(self) -> CvdKind {
-        [
-            CvdKind::Protanomaly,
-            CvdKind::Deuteranomaly,
-            CvdKind::Tritanomaly,
-        ][self.table_row()]
+        [CvdKind::Protanomaly, CvdKind::Deuteranomaly, CvdKind::Tritanomaly][self.table_row()]
     }
 }
 
@@ -115,8 +108,7 @@ impl FromStr for Cvd {
             Some((n, sev)) => (n.trim(), Some(sev.trim())),
             None => (s.trim(), None),
         };
-        let kind = find_by_name(&CvdKind::ALL, name)
-            .ok_or_else(|| ColourError::UnknownCvd(name.to_string()))?;
+        let kind = find_by_name(&CvdKind::ALL, name).ok_or_else(|| ColourError::UnknownCvd(name.to_string()))?;
         let severity = match severity {
             None => 1.0,
             Some(_) if kind.is_dichromacy() => {

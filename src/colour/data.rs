@@ -4,18 +4,9 @@
 /// header line (the first non-comment line whose first field is not a number).
 pub fn parse_rows<const N: usize>(text: &str) -> Result<Vec<[f64; N]>, String> {
     let mut rows = Vec::new();
-    let mut lines = text
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('#'))
-        .peekable();
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')).peekable();
     if let Some(first) = lines.peek() {
-        if first
-            .split(',')
-            .next()
-            .map(|f| f.trim().parse::<f64>().is_err())
-            == Some(true)
-        {
+        if first.split(',').next().map(|f| f.trim().parse::<f64>().is_err()) == Some(true) {
             lines.next();
         }
     }
@@ -26,9 +17,7 @@ pub fn parse_rows<const N: usize>(text: &str) -> Result<Vec<[f64; N]>, String> {
         }
         let mut row = [0.0; N];
         for (slot, field) in row.iter_mut().zip(&fields) {
-            *slot = field
-                .parse()
-                .map_err(|_| format!("'{field}' is not a number in '{line}'"))?;
+            *slot = field.parse().map_err(|_| format!("'{field}' is not a number in '{line}'"))?;
         }
         rows.push(row);
     }
@@ -40,10 +29,7 @@ pub fn parse_rows<const N: usize>(text: &str) -> Result<Vec<[f64; N]>, String> {
 /// are checked by the tests, so a malformed one is a packaging bug: it panics with the reason.
 pub fn parse_uniform_table<const N: usize>(name: &str, text: &str) -> (f64, f64, Vec<[f64; N]>) {
     let rows = parse_rows::<N>(text).unwrap_or_else(|e| panic!("shipped table {name}: {e}"));
-    assert!(
-        rows.len() >= 2,
-        "shipped table {name} has fewer than two rows"
-    );
+    assert!(rows.len() >= 2, "shipped table {name} has fewer than two rows");
     let (first, step) = (rows[0][0], rows[1][0] - rows[0][0]);
     for (i, r) in rows.iter().enumerate() {
         assert!(

@@ -2,10 +2,7 @@
 
 /// ΔE*76: the Euclidean distance in L*a*b*.
 pub fn delta_e_76(lab1: [f64; 3], lab2: [f64; 3]) -> f64 {
-    (0..3)
-        .map(|k| (lab1[k] - lab2[k]).powi(2))
-        .sum::<f64>()
-        .sqrt()
+    (0..3).map(|k| (lab1[k] - lab2[k]).powi(2)).sum::<f64>().sqrt()
 }
 
 /// Parametric weights of CIEDE2000 (all 1 under the reference conditions).
@@ -18,11 +15,7 @@ pub struct Ciede2000Weights {
 
 impl Default for Ciede2000Weights {
     fn default() -> Self {
-        Self {
-            k_l: 1.0,
-            k_c: 1.0,
-            k_h: 1.0,
-        }
+        Self { k_l: 1.0, k_c: 1.0, k_h: 1.0 }
     }
 }
 
@@ -50,11 +43,7 @@ pub fn ciede2000_weighted(lab1: [f64; 3], lab2: [f64; 3], w: Ciede2000Weights) -
         let a = (1.0 + g) * lab[1];
         let c = a.hypot(lab[2]);
         // Eq. 7: hue is 0 when a′ = b = 0.
-        let h = if c == 0.0 {
-            0.0
-        } else {
-            lab[2].atan2(a).to_degrees().rem_euclid(360.0)
-        };
+        let h = if c == 0.0 { 0.0 } else { lab[2].atan2(a).to_degrees().rem_euclid(360.0) };
         (c, h)
     };
     let ((c1, h1), (c2, h2)) = (prime(lab1), prime(lab2));
@@ -89,9 +78,8 @@ pub fn ciede2000_weighted(lab1: [f64; 3], lab2: [f64; 3], w: Ciede2000Weights) -
 
     // Eq. 15-22: weighting functions and the rotation term.
     let cosd = |deg: f64| deg.to_radians().cos();
-    let t =
-        1.0 - 0.17 * cosd(h_bar - 30.0) + 0.24 * cosd(2.0 * h_bar) + 0.32 * cosd(3.0 * h_bar + 6.0)
-            - 0.20 * cosd(4.0 * h_bar - 63.0);
+    let t = 1.0 - 0.17 * cosd(h_bar - 30.0) + 0.24 * cosd(2.0 * h_bar) + 0.32 * cosd(3.0 * h_bar + 6.0)
+        - 0.20 * cosd(4.0 * h_bar - 63.0);
     let d_theta = 30.0 * (-((h_bar - 275.0) / 25.0).powi(2)).exp();
     let r_c = 2.0 * (pow7(c_bar_p) / (pow7(c_bar_p) + pow7(25.0))).sqrt();
     let s_l = 1.0 + 0.015 * (l_bar - 50.0).powi(2) / (20.0 + (l_bar - 50.0).powi(2)).sqrt();

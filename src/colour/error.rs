@@ -8,11 +8,7 @@ pub enum ColourError {
     TemperatureOutOfRange(f64),
     /// A chromaticity that does not describe a colour (y = 0 with Y > 0, negative, NaN...).
     #[error("chromaticity ({x}, {y}) is invalid: {reason}")]
-    InvalidChromaticity {
-        x: f64,
-        y: f64,
-        reason: &'static str,
-    },
+    InvalidChromaticity { x: f64, y: f64, reason: &'static str },
     /// The correlated colour temperature search found no point of the Planckian locus
     /// between 1000 K and 100000 K nearest to the chromaticity.
     #[error("chromaticity ({x}, {y}) has no correlated colour temperature in 1000..=100000 K")]
@@ -43,10 +39,7 @@ pub enum ColourError {
     OutOfRange { space: &'static str, reason: String },
     /// A conversion whose result is not finite (e.g. L*u*v* with v′ = 0).
     #[error("the conversion from {from} to {to} is undefined for this colour")]
-    Undefined {
-        from: &'static str,
-        to: &'static str,
-    },
+    Undefined { from: &'static str, to: &'static str },
     /// A sampled spectrum that cannot be integrated.
     #[error("invalid spectrum: {0}")]
     InvalidSpectrum(&'static str),

@@ -11,8 +11,7 @@ pub const GAMUT_TOLERANCE: f64 = 1e-9;
 
 /// Whether linear sRGB components all lie in 0..=1 (within [`GAMUT_TOLERANCE`]).
 pub fn linear_rgb_in_gamut(rgb: [f64; 3]) -> bool {
-    rgb.iter()
-        .all(|c| (-GAMUT_TOLERANCE..=1.0 + GAMUT_TOLERANCE).contains(c))
+    rgb.iter().all(|c| (-GAMUT_TOLERANCE..=1.0 + GAMUT_TOLERANCE).contains(c))
 }
 
 /// Whether an XYZ colour (white Y = 1) can be shown on an sRGB display.

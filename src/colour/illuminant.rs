@@ -46,6 +46,5 @@ pub fn illuminant_a_power(wavelength_nm: f64) -> f64 {
 
 /// Illuminant A sampled at 1 nm over the colour-matching functions' range.
 pub fn illuminant_a_spectrum() -> Spectrum {
-    Spectrum::from_fn(360.0, 830.0, 1.0, illuminant_a_power)
-        .expect("a fixed 1 nm grid is a valid spectrum")
+    Spectrum::from_fn(360.0, 830.0, 1.0, illuminant_a_power).expect("a fixed 1 nm grid is a valid spectrum")
 }

@@ -23,9 +23,5 @@ pub fn luv_to_xyz(luv: [f64; 3], white: [f64; 3]) -> [f64; 3] {
     let up = u / (13.0 * l) + uvn[0];
     let vp = v / (13.0 * l) + uvn[1];
     let y = white[1] * lightness_inverse(l);
-    [
-        y * 9.0 * up / (4.0 * vp),
-        y,
-        y * (12.0 - 3.0 * up - 20.0 * vp) / (4.0 * vp),
-    ]
+    [y * 9.0 * up / (4.0 * vp), y, y * (12.0 - 3.0 * up - 20.0 * vp) / (4.0 * vp)]
 }

@@ -17,12 +17,8 @@ pub struct RgbSpace {
 }
 
 /// sRGB (IEC 61966-2-1): Rec. 709 primaries and D65, as in the notes' table.
-pub const SRGB: RgbSpace = RgbSpace {
-    red: [0.6400, 0.3300],
-    green: [0.3000, 0.6000],
-    blue: [0.1500, 0.0600],
-    white: [0.3127, 0.3290],
-};
+pub const SRGB: RgbSpace =
+    RgbSpace { red: [0.6400, 0.3300], green: [0.3000, 0.6000], blue: [0.1500, 0.0600], white: [0.3127, 0.3290] };
 
 impl RgbSpace {
     /// The linear RGB → XYZ matrix, derived (SMPTE RP 177): the columns are the primaries'
@@ -49,9 +45,7 @@ impl RgbSpace {
 fn srgb_matrices() -> &'static (Mat3, Mat3) {
     static M: OnceLock<(Mat3, Mat3)> = OnceLock::new();
     M.get_or_init(|| {
-        let to_xyz = SRGB
-            .rgb_to_xyz_matrix()
-            .expect("sRGB primaries are not collinear");
+        let to_xyz = SRGB.rgb_to_xyz_matrix().expect("sRGB primaries are not collinear");
         let to_rgb = inverse(&to_xyz).expect("sRGB matrix is invertible");
         (to_xyz, to_rgb)
     })

@@ -65,10 +65,7 @@ impl Space {
     /// is bounded (srgb, and the s/v/l of hsv and hls); non-negative XYZ, Y, L* and C*;
     /// a valid chromaticity for xyY. Hue may be any finite angle.
     pub fn check(self, v: [f64; 3]) -> Result<[f64; 3], ColourError> {
-        let fail = |reason: String| ColourError::OutOfRange {
-            space: self.name(),
-            reason,
-        };
+        let fail = |reason: String| ColourError::OutOfRange { space: self.name(), reason };
         if let Some(bad) = v.iter().find(|c| !c.is_finite()) {
             return Err(fail(format!("{bad} is not a finite number")));
         }
@@ -158,20 +155,12 @@ impl FromStr for Space {
 
 /// Checks `v` as an input of `from` and converts it to `to` through XYZ. Returns
 /// (result, XYZ). A result that is not finite is an error rather than a NaN.
-pub fn convert(
-    from: Space,
-    to: Space,
-    v: [f64; 3],
-    white_xy: [f64; 2],
-) -> Result<([f64; 3], [f64; 3]), ColourError> {
+pub fn convert(from: Space, to: Space, v: [f64; 3], white_xy: [f64; 2]) -> Result<([f64; 3], [f64; 3]), ColourError> {
     let xyz = from.to_xyz(from.check(v)?, white_xy)?;
     let out = to.from_xyz(xyz, white_xy)?;
     if out.iter().chain(&xyz).all(|c| c.is_finite()) {
         Ok((out, xyz))
     } else {
-        Err(ColourError::Undefined {
-            from: from.name(),
-            to: to.name(),
-        })
+        Err(ColourError::Undefined { from: from.name(), to: to.name() })
     }
 }

@@ -16,32 +16,20 @@ impl Spectrum {
         if samples.len() < 2 {
             return Err(ColourError::InvalidSpectrum("needs at least two samples"));
         }
-        if samples
-            .iter()
-            .any(|(l, v)| !l.is_finite() || !v.is_finite())
-        {
+        if samples.iter().any(|(l, v)| !l.is_finite() || !v.is_finite()) {
             return Err(ColourError::InvalidSpectrum("samples must be finite"));
         }
         if samples.windows(2).any(|w| w[1].0 <= w[0].0) {
-            return Err(ColourError::InvalidSpectrum(
-                "wavelengths must strictly increase",
-            ));
+            return Err(ColourError::InvalidSpectrum("wavelengths must strictly increase"));
         }
         Ok(Self { samples })
     }
 
     /// Samples `f(λ)` from `first_nm` to `last_nm` (inclusive) every `step_nm`.
-    pub fn from_fn(
-        first_nm: f64,
-        last_nm: f64,
-        step_nm: f64,
-        f: impl Fn(f64) -> f64,
-    ) -> Result<Self, ColourError> {
+    pub fn from_fn(first_nm: f64, last_nm: f64, step_nm: f64, f: impl Fn(f64) -> f64) -> Result<Self, ColourError> {
         let grid_ok = step_nm > 0.0 && last_nm > first_nm; // false for NaN too
         if !grid_ok {
-            return Err(ColourError::InvalidSpectrum(
-                "needs first < last and a positive step",
-            ));
+            return Err(ColourError::InvalidSpectrum("needs first < last and a positive step"));
         }
         let n = ((last_nm - first_nm) / step_nm + 1e-9).floor() as usize;
         Self::from_samples(
@@ -65,9 +53,7 @@ impl Spectrum {
         if wavelength_nm < s[0].0 || wavelength_nm > s[s.len() - 1].0 {
             return 0.0;
         }
-        let i = s
-            .partition_point(|(l, _)| *l <= wavelength_nm)
-            .clamp(1, s.len() - 1);
+        let i = s.partition_point(|(l, _)| *l <= wavelength_nm).clamp(1, s.len() - 1);
         let ((l0, v0), (l1, v1)) = (s[i - 1], s[i]);
         v0 + (v1 - v0) * (wavelength_nm - l0) / (l1 - l0)
     }
@@ -99,15 +85,10 @@ pub fn normalise_to_unit_y(xyz: [f64; 3]) -> [f64; 3] {
 
 /// Relative XYZ of a surface of spectral `reflectance` (0..1) lit by `illuminant`:
 /// L(λ) = I(λ)·R(λ) as in the notes, normalised so the perfect white (R = 1) has Y = 1.
-pub fn reflectance_to_xyz(
-    reflectance: &Spectrum,
-    illuminant: &Spectrum,
-) -> Result<[f64; 3], ColourError> {
+pub fn reflectance_to_xyz(reflectance: &Spectrum, illuminant: &Spectrum) -> Result<[f64; 3], ColourError> {
     let white_y = illuminant.to_xyz()[1];
     if white_y.is_nan() || white_y <= 0.0 {
-        return Err(ColourError::InvalidSpectrum(
-            "the illuminant has no luminance",
-        ));
+        return Err(ColourError::InvalidSpectrum("the illuminant has no luminance"));
     }
     let xyz = illuminant.weighted_xyz(|l| reflectance.value_at(l));
     Ok(xyz.map(|v| v / white_y))

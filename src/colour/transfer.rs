@@ -16,24 +16,12 @@ fn odd(v: f64, f: impl Fn(f64) -> f64) -> f64 {
 
 /// sRGB encoding of one linear component: 12.92 C below 0.0031308, else 1.055 C^(1/2.4) − 0.055.
 pub fn srgb_encode(linear: f64) -> f64 {
-    odd(linear, |c| {
-        if c <= SRGB_LINEAR_KNEE {
-            12.92 * c
-        } else {
-            (1.0 + SRGB_A) * c.powf(1.0 / 2.4) - SRGB_A
-        }
-    })
+    odd(linear, |c| if c <= SRGB_LINEAR_KNEE { 12.92 * c } else { (1.0 + SRGB_A) * c.powf(1.0 / 2.4) - SRGB_A })
 }
 
 /// sRGB decoding of one encoded component, the inverse of [`srgb_encode`].
 pub fn srgb_decode(encoded: f64) -> f64 {
-    odd(encoded, |e| {
-        if e <= SRGB_ENCODED_KNEE {
-            e / 12.92
-        } else {
-            ((e + SRGB_A) / (1.0 + SRGB_A)).powf(2.4)
-        }
-    })
+    odd(encoded, |e| if e <= SRGB_ENCODED_KNEE { e / 12.92 } else { ((e + SRGB_A) / (1.0 + SRGB_A)).powf(2.4) })
 }
 
 /// [`srgb_encode`] on each component.

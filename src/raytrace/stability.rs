@@ -92,18 +92,12 @@ pub struct Placement {
 impl Placement {
     /// At the origin.
     pub fn at_origin(scale: f64) -> Self {
-        Self {
-            scale,
-            centre: DVec3::ZERO,
-        }
+        Self { scale, centre: DVec3::ZERO }
     }
 
     /// [`FAR`] scales from the origin, along a direction with no zero component.
     pub fn far(scale: f64) -> Self {
-        Self {
-            scale,
-            centre: DVec3::new(0.6, 0.2, -0.77).normalize() * FAR * scale,
-        }
+        Self { scale, centre: DVec3::new(0.6, 0.2, -0.77).normalize() * FAR * scale }
     }
 }
 
@@ -146,10 +140,7 @@ fn vec3(v: DVec3) -> String {
 
 impl Toml {
     fn new(at: Placement) -> Self {
-        Self {
-            at,
-            text: String::new(),
-        }
+        Self { at, text: String::new() }
     }
 
     fn point(&self, p: DVec3) -> String {
@@ -159,26 +150,18 @@ impl Toml {
     fn camera(&mut self, eye: DVec3, look: DVec3, up: DVec3) {
         let near = 0.01 * self.at.scale;
         let (e, l) = (self.point(eye), self.point(look));
-        self.text += &format!(
-            "[camera]\neye = {e}\nlook = {l}\nup = {}\nfov_y = 40.0\nnear = {near:?}\n",
-            vec3(up)
-        );
+        self.text += &format!("[camera]\neye = {e}\nlook = {l}\nup = {}\nfov_y = 40.0\nnear = {near:?}\n", vec3(up));
     }
 
     /// `unit_intensity` is a point light's intensity at unit scale.
     fn point_light(&mut self, position: DVec3, unit_intensity: f64) {
-        let (p, i) = (
-            self.point(position),
-            unit_intensity * self.at.scale * self.at.scale,
-        );
+        let (p, i) = (self.point(position), unit_intensity * self.at.scale * self.at.scale);
         self.text += &format!("[[light]]\nkind = \"point\"\nposition = {p}\nintensity = {i:?}\n");
     }
 
     fn directional_light(&mut self, direction: DVec3, intensity: f64) {
-        self.text += &format!(
-            "[[light]]\nkind = \"directional\"\ndirection = {}\nintensity = {intensity:?}\n",
-            vec3(direction)
-        );
+        self.text +=
+            &format!("[[light]]\nkind = \"directional\"\ndirection = {}\nintensity = {intensity:?}\n", vec3(direction));
     }
 
     /// An object scaled by `scale`, rotated by `rotate`, then moved to `translate` (unit frame),
@@ -232,75 +215,40 @@ fn placement_of(receiver: Receiver, layout: Layout) -> (DVec3, DQuat, DVec3) {
     let id = DQuat::IDENTITY;
     // A ground: rotate, then move so that object-space point `top` (where the outward normal,
     // rotated, points straight up) lands on the scene's centre.
-    let ground =
-        |rotate: DQuat, scale: DVec3, top: DVec3| (-(rotate * (scale * top)), rotate, scale);
+    let ground = |rotate: DQuat, scale: DVec3, top: DVec3| (-(rotate * (scale * top)), rotate, scale);
     match (layout, receiver) {
         (Layout::Object, Receiver::Sphere) => (DVec3::ZERO, id, DVec3::ONE),
-        (Layout::Object, Receiver::Ellipsoid) => (
-            DVec3::ZERO,
-            axis_angle([1.0, 0.0, 1.0], 25.0),
-            DVec3::new(1.2, 0.8, 1.0),
-        ),
-        (Layout::Object, Receiver::Plane) => (
-            DVec3::ZERO,
-            axis_angle([1.0, 0.0, 0.0], 20.0),
-            DVec3::splat(1.3),
-        ),
-        (Layout::Object, Receiver::Disc) => (
-            DVec3::ZERO,
-            axis_angle([1.0, 0.0, -0.5], 25.0),
-            DVec3::splat(1.3),
-        ),
-        (Layout::Object, Receiver::Cube) => (
-            DVec3::ZERO,
-            axis_angle([0.2, 1.0, 0.1], 30.0),
-            DVec3::new(1.0, 0.7, 0.9),
-        ),
-        (Layout::Object, Receiver::Cylinder) => (
-            DVec3::ZERO,
-            axis_angle([0.0, 0.0, 1.0], 20.0),
-            DVec3::new(0.8, 1.0, 0.8),
-        ),
-        (Layout::Object, Receiver::Cone) => {
-            (DVec3::ZERO, axis_angle([1.0, 0.0, 0.0], 15.0), DVec3::ONE)
+        (Layout::Object, Receiver::Ellipsoid) => {
+            (DVec3::ZERO, axis_angle([1.0, 0.0, 1.0], 25.0), DVec3::new(1.2, 0.8, 1.0))
         }
+        (Layout::Object, Receiver::Plane) => (DVec3::ZERO, axis_angle([1.0, 0.0, 0.0], 20.0), DVec3::splat(1.3)),
+        (Layout::Object, Receiver::Disc) => (DVec3::ZERO, axis_angle([1.0, 0.0, -0.5], 25.0), DVec3::splat(1.3)),
+        (Layout::Object, Receiver::Cube) => (DVec3::ZERO, axis_angle([0.2, 1.0, 0.1], 30.0), DVec3::new(1.0, 0.7, 0.9)),
+        (Layout::Object, Receiver::Cylinder) => {
+            (DVec3::ZERO, axis_angle([0.0, 0.0, 1.0], 20.0), DVec3::new(0.8, 1.0, 0.8))
+        }
+        (Layout::Object, Receiver::Cone) => (DVec3::ZERO, axis_angle([1.0, 0.0, 0.0], 15.0), DVec3::ONE),
         // The axis along the lights: no point of the tube lit by them can see the tube again.
-        (Layout::Object, Receiver::Torus) => (
-            DVec3::ZERO,
-            DQuat::from_rotation_arc(DVec3::Y, towards_lights()),
-            DVec3::ONE,
-        ),
-        (Layout::Object, Receiver::Polygon) => {
-            (DVec3::ZERO, axis_angle([1.0, 0.0, 0.3], 15.0), DVec3::ONE)
+        (Layout::Object, Receiver::Torus) => {
+            (DVec3::ZERO, DQuat::from_rotation_arc(DVec3::Y, towards_lights()), DVec3::ONE)
         }
-        (Layout::Object, Receiver::Mesh) => (
-            DVec3::ZERO,
-            axis_angle([1.0, 1.0, 0.0], 30.0),
-            DVec3::new(1.0, 0.9, 1.1),
-        ),
+        (Layout::Object, Receiver::Polygon) => (DVec3::ZERO, axis_angle([1.0, 0.0, 0.3], 15.0), DVec3::ONE),
+        (Layout::Object, Receiver::Mesh) => (DVec3::ZERO, axis_angle([1.0, 1.0, 0.0], 30.0), DVec3::new(1.0, 0.9, 1.1)),
         (Layout::Ground, Receiver::Sphere) => ground(id, DVec3::splat(g), DVec3::Y),
-        (Layout::Ground, Receiver::Ellipsoid) => ground(
-            axis_angle([0.0, 1.0, 0.0], 30.0),
-            DVec3::new(1.5 * g, g, 0.8 * g),
-            DVec3::Y,
-        ),
+        (Layout::Ground, Receiver::Ellipsoid) => {
+            ground(axis_angle([0.0, 1.0, 0.0], 30.0), DVec3::new(1.5 * g, g, 0.8 * g), DVec3::Y)
+        }
         // Flat shapes: the centre of the scene off the object's own centre, and tilted, so that no
         // world coordinate is exact.
-        (Layout::Ground, Receiver::Plane) => ground(
-            axis_angle([1.0, 0.0, 0.5], 2.0),
-            DVec3::splat(g),
-            DVec3::new(-0.6, 0.0, 0.4),
-        ),
-        (Layout::Ground, Receiver::Disc) => ground(
-            axis_angle([0.0, 0.0, 1.0], 3.0),
-            DVec3::splat(g),
-            DVec3::new(-0.3, 0.0, -0.2),
-        ),
-        (Layout::Ground, Receiver::Cube) => ground(
-            axis_angle([1.0, 0.0, 1.0], 2.0),
-            DVec3::splat(g),
-            DVec3::new(-0.3, 1.0, 0.25),
-        ),
+        (Layout::Ground, Receiver::Plane) => {
+            ground(axis_angle([1.0, 0.0, 0.5], 2.0), DVec3::splat(g), DVec3::new(-0.6, 0.0, 0.4))
+        }
+        (Layout::Ground, Receiver::Disc) => {
+            ground(axis_angle([0.0, 0.0, 1.0], 3.0), DVec3::splat(g), DVec3::new(-0.3, 0.0, -0.2))
+        }
+        (Layout::Ground, Receiver::Cube) => {
+            ground(axis_angle([1.0, 0.0, 1.0], 2.0), DVec3::splat(g), DVec3::new(-0.3, 1.0, 0.25))
+        }
         // Lying along z: the side at z = −1 turned to face up.
         (Layout::Ground, Receiver::Cylinder) => ground(
             axis_angle([0.0, 1.0, 0.0], 10.0) * axis_angle([1.0, 0.0, 0.0], 90.0),
@@ -315,30 +263,19 @@ fn placement_of(receiver: Receiver, layout: Layout) -> (DVec3, DQuat, DVec3) {
             DVec3::new(0.5, 0.0, 0.0),
         ),
         // The top of the tube (major radius 1, minor 0.3).
-        (Layout::Ground, Receiver::Torus) => ground(
-            axis_angle([0.0, 1.0, 0.0], 20.0),
-            DVec3::splat(g),
-            DVec3::new(1.0, 0.3, 0.0),
-        ),
-        (Layout::Ground, Receiver::Polygon) => ground(
-            axis_angle([1.0, 0.0, 0.3], 2.0),
-            DVec3::splat(g),
-            DVec3::new(-0.5, 0.0, 0.5),
-        ),
-        // (0, 1, 0) is a vertex of the geodesic sphere (the midpoint of an icosahedron edge).
-        (Layout::Ground, Receiver::Mesh) => {
-            ground(axis_angle([0.0, 1.0, 0.0], 15.0), DVec3::splat(g), DVec3::Y)
+        (Layout::Ground, Receiver::Torus) => {
+            ground(axis_angle([0.0, 1.0, 0.0], 20.0), DVec3::splat(g), DVec3::new(1.0, 0.3, 0.0))
         }
+        (Layout::Ground, Receiver::Polygon) => {
+            ground(axis_angle([1.0, 0.0, 0.3], 2.0), DVec3::splat(g), DVec3::new(-0.5, 0.0, 0.5))
+        }
+        // (0, 1, 0) is a vertex of the geodesic sphere (the midpoint of an icosahedron edge).
+        (Layout::Ground, Receiver::Mesh) => ground(axis_angle([0.0, 1.0, 0.0], 15.0), DVec3::splat(g), DVec3::Y),
     }
 }
 
 /// The acne scene of `receiver`: `assets` resolves the mesh (`../meshes/icosphere.obj`).
-pub fn acne_scene(
-    receiver: Receiver,
-    layout: Layout,
-    at: Placement,
-    assets: &Source,
-) -> Result<Scene, UserError> {
+pub fn acne_scene(receiver: Receiver, layout: Layout, at: Placement, assets: &Source) -> Result<Scene, UserError> {
     let mut t = Toml::new(at);
     match layout {
         Layout::Object => t.camera(DVec3::new(0.0, 2.2, 4.2), DVec3::ZERO, DVec3::Y),
@@ -381,10 +318,7 @@ pub fn acne(
     let scene = acne_scene(receiver, layout, at, assets)?;
     let (w, h) = ACNE_SIZE;
     let plain = TraceOptions::default();
-    let reference = TraceOptions {
-        flags: TraceFlags::SHADOW_SKIP_SELF,
-        ..TraceOptions::default()
-    };
+    let reference = TraceOptions { flags: TraceFlags::SHADOW_SKIP_SELF, ..TraceOptions::default() };
     let image = tracer.render(device, &scene, w, h, &plain)?.0.image;
     let reference = tracer.render(device, &scene, w, h, &reference)?.0.image;
     Ok(count_acne(&image, &reference))
@@ -402,10 +336,7 @@ struct Aabb {
 impl Aabb {
     /// The box grown by `d` (negative: shrunk) along x and z, and by `dy` along y.
     fn grown(&self, d: f64, dy: f64) -> Self {
-        Self {
-            centre: self.centre,
-            half: self.half + DVec3::new(d, dy, d),
-        }
+        Self { centre: self.centre, half: self.half + DVec3::new(d, dy, d) }
     }
 
     /// Whether the ray o + t·d, t in (0, ∞), meets the box (the slab test, in f64).
@@ -420,15 +351,9 @@ impl Aabb {
 }
 
 /// The step: a closed box a hundredth of the scene high, lying on the ground.
-const STEP: Aabb = Aabb {
-    centre: DVec3::new(0.15, 0.005, -0.135),
-    half: DVec3::new(0.15, 0.005, 0.115),
-};
+const STEP: Aabb = Aabb { centre: DVec3::new(0.15, 0.005, -0.135), half: DVec3::new(0.15, 0.005, 0.115) };
 /// The slab: a thousandth thick, hovering half its height above the ground.
-const SLAB: Aabb = Aabb {
-    centre: DVec3::new(0.15, 0.0055, 0.135),
-    half: DVec3::new(0.15, 0.0005, 0.115),
-};
+const SLAB: Aabb = Aabb { centre: DVec3::new(0.15, 0.0055, 0.135), half: DVec3::new(0.15, 0.0005, 0.115) };
 /// The light's elevation above the ground, degrees.
 const LEAK_ELEVATION: f64 = 10.0;
 /// Ground: ambient I_a k_a = 0.1, direct k_d · 3 sin 10° = 0.417; a pixel is lit above the
@@ -472,30 +397,20 @@ pub fn leak_scene(at: Placement) -> Result<Scene, UserError> {
 fn leak_pixel(x: u32, y: u32) -> Option<bool> {
     let (w, h) = LEAK_SIZE;
     let cam = leak_camera();
-    let d = cam.primary_dir(
-        DVec2::new(x as f64 + 0.5, y as f64 + 0.5),
-        DVec2::new(w as f64, h as f64),
-    );
+    let d = cam.primary_dir(DVec2::new(x as f64 + 0.5, y as f64 + 0.5), DVec2::new(w as f64, h as f64));
     if d.y >= 0.0 {
         return None;
     }
     let t_ground = -cam.eye.y / d.y;
-    if [STEP, SLAB].iter().any(|b| {
-        b.grown(0.01, 0.001)
-            .hit(cam.eye, d)
-            .is_some_and(|t| t < t_ground)
-    }) {
+    if [STEP, SLAB].iter().any(|b| b.grown(0.01, 0.001).hit(cam.eye, d).is_some_and(|t| t < t_ground)) {
         return None;
     }
     let g = cam.eye + t_ground * d;
     let l = -leak_light();
     // Inside: the ray to the light meets a blocker shrunk by the margin (the step also a tenth
     // lower); outside: it misses them grown by it.
-    let inside = STEP.grown(-0.01, -0.0005).hit(g, l).is_some()
-        || SLAB.grown(-0.01, 0.0).hit(g, l).is_some();
-    let outside = [STEP, SLAB]
-        .iter()
-        .all(|b| b.grown(0.01, 0.001).hit(g, l).is_none());
+    let inside = STEP.grown(-0.01, -0.0005).hit(g, l).is_some() || SLAB.grown(-0.01, 0.0).hit(g, l).is_some();
+    let outside = [STEP, SLAB].iter().all(|b| b.grown(0.01, 0.001).hit(g, l).is_none());
     match (inside, outside) {
         (true, _) => Some(true),
         (false, true) => Some(false),
@@ -527,9 +442,6 @@ pub fn count_leak(image: &image::RgbaImage) -> Leak {
 pub fn leak(device: &Device, tracer: &Tracer, at: Placement) -> Result<Leak> {
     let scene = leak_scene(at)?;
     let (w, h) = LEAK_SIZE;
-    let image = tracer
-        .render(device, &scene, w, h, &TraceOptions::default())?
-        .0
-        .image;
+    let image = tracer.render(device, &scene, w, h, &TraceOptions::default())?.0.image;
     Ok(count_leak(&image))
 }

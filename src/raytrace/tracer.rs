@@ -6,9 +6,7 @@
 use anyhow::Result;
 use ash::vk;
 
-use super::gpu::{
-    check_trace_format, scene_layout, trace_compute, trace_scene, Compute, TraceOptions, TraceStats,
-};
+use super::gpu::{check_trace_format, scene_layout, trace_compute, trace_scene, Compute, TraceOptions, TraceStats};
 use crate::offscreen::Rendered;
 use crate::scene::Scene;
 use crate::vk::query::FrameTiming;
@@ -43,8 +41,7 @@ impl Tracer {
         height: u32,
         opts: &TraceOptions,
     ) -> Result<(Rendered, TraceStats)> {
-        self.trace(device, scene, width, height, opts, false, 1)
-            .map(|(r, _, stats)| (r, stats))
+        self.trace(device, scene, width, height, opts, false, 1).map(|(r, _, stats)| (r, stats))
     }
 
     /// `frames` traces of one frame: the last image, every frame's GPU times (with `timings`),
@@ -60,16 +57,7 @@ impl Tracer {
         timings: bool,
         frames: u32,
     ) -> Result<(Rendered, Vec<FrameTiming>, TraceStats)> {
-        trace_scene(
-            device,
-            &self.compute,
-            scene,
-            width,
-            height,
-            opts,
-            timings,
-            frames,
-        )
+        trace_scene(device, &self.compute, scene, width, height, opts, timings, frames)
     }
 
     pub fn destroy(self, device: &Device) {

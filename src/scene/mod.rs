@@ -35,10 +35,18 @@ pub enum LightType {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AreaShape {
     /// The parallelogram `position + s·u + t·v`, s, t in [−1, 1] (u, v: half-edges).
-    Rectangle { u: Vec3, v: Vec3 },
+    Rectangle {
+        u: Vec3,
+        v: Vec3,
+    },
     /// Radius `radius` in the plane through `position` with unit normal `normal`.
-    Disc { normal: Vec3, radius: f32 },
-    Sphere { radius: f32 },
+    Disc {
+        normal: Vec3,
+        radius: f32,
+    },
+    Sphere {
+        radius: f32,
+    },
 }
 
 /// Two unit vectors completing `n` (unit) to an orthonormal basis (Duff et al., "Building an
@@ -210,7 +218,12 @@ impl Scene {
             _ => None,
         });
         let maps = self.materials.iter().flat_map(|m| {
-            [m.texture.as_deref(), m.displacement.as_ref().map(|d| d.0.as_str()), m.bump.as_ref().map(|b| b.0.as_str()), m.normal_map.as_deref()]
+            [
+                m.texture.as_deref(),
+                m.displacement.as_ref().map(|d| d.0.as_str()),
+                m.bump.as_ref().map(|b| b.0.as_str()),
+                m.normal_map.as_deref(),
+            ]
         });
         let environment = self.environment.iter().flat_map(|e| e.files());
         for f in meshes.chain(maps.flatten()).chain(environment) {
@@ -224,10 +237,14 @@ impl Scene {
     /// Fails, naming the file, if any referenced file cannot be read: so that a scene is
     /// refused the same way whichever method renders it (each reads only what it uses).
     pub fn check_files(&self) -> Result<(), UserError> {
-        let meshes: std::collections::HashSet<&str> = self.objects.iter().filter_map(|o| match &o.shape {
-            Shape::Mesh { path } => Some(path.as_str()),
-            _ => None,
-        }).collect();
+        let meshes: std::collections::HashSet<&str> = self
+            .objects
+            .iter()
+            .filter_map(|o| match &o.shape {
+                Shape::Mesh { path } => Some(path.as_str()),
+                _ => None,
+            })
+            .collect();
         for f in self.referenced_files() {
             let kind = if meshes.contains(f) { FileKind::Mesh } else { FileKind::Image };
             self.source.read(f, kind)?;

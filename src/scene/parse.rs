@@ -11,9 +11,15 @@ use crate::error::UserError;
 use crate::limits::FileKind;
 use crate::transform::Rotation;
 
-use super::{AreaShape, DEFAULT_SCENE, Environment, Lens, Light, LightType, MAX_LIGHTS, MAX_TRACE_DEPTH, Material, Object, Scene, Shape, basis, polygon_normal};
-use super::file::{AreaShapeDef, EnvironmentDef, File, LightKind, RotateDef, ScaleDef, ShapeKind, default_ior, default_ka, default_kd, default_ks, default_shininess, default_uv_rect, default_uv_scale};
+use super::file::{
+    default_ior, default_ka, default_kd, default_ks, default_shininess, default_uv_rect, default_uv_scale,
+    AreaShapeDef, EnvironmentDef, File, LightKind, RotateDef, ScaleDef, ShapeKind,
+};
 use super::range;
+use super::{
+    basis, polygon_normal, AreaShape, Environment, Lens, Light, LightType, Material, Object, Scene, Shape,
+    DEFAULT_SCENE, MAX_LIGHTS, MAX_TRACE_DEPTH,
+};
 
 fn finite<T: Copy + Into<f64>>(values: &[T]) -> bool {
     values.iter().all(|&x| x.into().is_finite())
@@ -30,7 +36,8 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 impl Scene {
     pub fn load(path: &Path) -> Result<Self, UserError> {
         let bytes = crate::limits::read_file(path, FileKind::Scene)?;
-        let text = String::from_utf8(bytes).map_err(|e| UserError::file(path, format!("cannot read scene: not UTF-8 text ({e})")))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| UserError::file(path, format!("cannot read scene: not UTF-8 text ({e})")))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
         Self::parse(&text, &path.display().to_string(), Source::Dir(dir))
     }
@@ -46,16 +53,23 @@ impl Scene {
         };
         let file: File = toml::from_str(text).map_err(|e| match e.span() {
             // toml leaves the message empty where a value is missing (`key =` at the end).
-            Some(span) if e.message().trim().is_empty() => at(span.start, "invalid TOML: a value is missing here".into()),
+            Some(span) if e.message().trim().is_empty() => {
+                at(span.start, "invalid TOML: a value is missing here".into())
+            }
             // One line: toml's messages can span several.
             Some(span) => at(span.start, e.message().trim().replace('\n', "; ")),
             None => UserError::Message(format!("{origin}: {}", e.message())),
         })?;
         if let Some(bad) = range::first_out_of_range(text) {
-            return Err(at(bad.span.start, format!(
-                "`{}` = {:e} is out of range: scene numbers are 32-bit floats, at most ±{:e}",
-                bad.key, bad.value, f32::MAX
-            )));
+            return Err(at(
+                bad.span.start,
+                format!(
+                    "`{}` = {:e} is out of range: scene numbers are 32-bit floats, at most ±{:e}",
+                    bad.key,
+                    bad.value,
+                    f32::MAX
+                ),
+            ));
         }
 
         let c = &file.camera;
@@ -69,7 +83,8 @@ impl Scene {
         };
         let cam_err = |m: &str| UserError::Message(format!("{origin}: [camera] {m}"));
         // TOML has `nan` and `inf`; no number in a scene may be either.
-        if !finite(&[c.eye, c.look, c.up].concat()) || !c.fov_y.is_finite() || !c.near.is_finite() || !c.far.is_finite() {
+        if !finite(&[c.eye, c.look, c.up].concat()) || !c.fov_y.is_finite() || !c.near.is_finite() || !c.far.is_finite()
+        {
             return Err(cam_err("every number must be finite"));
         }
         if !(camera.fov_y > 0.0 && camera.fov_y < 180.0) {
@@ -99,7 +114,9 @@ impl Scene {
         let lens = Lens { aperture: c.aperture, focus_distance, shutter: c.shutter };
         let r = &file.render;
         if !finite(&[r.background, r.ambient].concat()) || r.background.iter().chain(&r.ambient).any(|&x| x < 0.0) {
-            return Err(UserError::Message(format!("{origin}: [render] background and ambient must be finite and not negative")));
+            return Err(UserError::Message(format!(
+                "{origin}: [render] background and ambient must be finite and not negative"
+            )));
         }
         if r.width == 0 || r.height == 0 || r.width > 16384 || r.height > 16384 {
             return Err(UserError::Message(format!("{origin}: [render] width and height must be 1..=16384")));
@@ -127,7 +144,9 @@ impl Scene {
             let start = l.span().start;
             let def = l.get_ref();
             let colour = match (def.color, def.temperature) {
-                (Some(_), Some(_)) => return Err(at(start, "give a light either `color` or `temperature`, not both".into())),
+                (Some(_), Some(_)) => {
+                    return Err(at(start, "give a light either `color` or `temperature`, not both".into()))
+                }
                 (Some(c), None) => Vec3::from(c),
                 (None, Some(k)) => {
                     let rgb = crate::colour::light_rgb_from_temperature(k).map_err(|e| at(start, e.to_string()))?;
@@ -152,7 +171,9 @@ impl Scene {
                     LightType::Directional { direction: d.normalize() }
                 }
                 LightKind::Point => LightType::Point {
-                    position: Vec3::from(def.position.ok_or_else(|| at(start, "a point light needs `position`".into()))?),
+                    position: Vec3::from(
+                        def.position.ok_or_else(|| at(start, "a point light needs `position`".into()))?,
+                    ),
                 },
                 LightKind::Area => {
                     let position =
@@ -167,7 +188,9 @@ impl Scene {
                         _ => Err(at(start, "this area light needs a positive `radius`".into())),
                     };
                     let shape = match def.shape {
-                        None => return Err(at(start, "an area light needs `shape` (rectangle, disc or sphere)".into())),
+                        None => {
+                            return Err(at(start, "an area light needs `shape` (rectangle, disc or sphere)".into()))
+                        }
                         Some(AreaShapeDef::Rectangle) => {
                             let [w, h] = def.size.ok_or_else(|| at(start, "a rectangle light needs `size`".into()))?;
                             if !(w > 0.0 && h > 0.0) {
@@ -188,7 +211,10 @@ impl Scene {
             }
             let radiance = colour * def.intensity;
             if !radiance.is_finite() {
-                return Err(at(start, format!("color × intensity overflows 32-bit floats (intensity {:e})", def.intensity)));
+                return Err(at(
+                    start,
+                    format!("color × intensity overflows 32-bit floats (intensity {:e})", def.intensity),
+                ));
             }
             lights.push(Light { ty, radiance });
         }
@@ -229,10 +255,16 @@ impl Scene {
             let r = def.uv_rect;
             let in_order = |lo: f32, hi: f32| (0.0..=1.0).contains(&lo) && lo < hi && hi <= 1.0;
             if !finite(&r) || !in_order(r[0], r[2]) || !in_order(r[1], r[3]) {
-                return Err(at(m.span().start, "uv_rect must be [u0, v0, u1, v1] with 0 ≤ u0 < u1 ≤ 1 and 0 ≤ v0 < v1 ≤ 1".into()));
+                return Err(at(
+                    m.span().start,
+                    "uv_rect must be [u0, v0, u1, v1] with 0 ≤ u0 < u1 ≤ 1 and 0 ≤ v0 < v1 ≤ 1".into(),
+                ));
             }
             if def.normal_map.is_some() && (def.displacement.is_some() || def.bump.is_some()) {
-                return Err(at(m.span().start, "a material takes one of `displacement`, `bump` and `normal_map`".into()));
+                return Err(at(
+                    m.span().start,
+                    "a material takes one of `displacement`, `bump` and `normal_map`".into(),
+                ));
             }
             if def.anisotropy.is_some() && def.filter != crate::sampler::Filter::Anisotropic {
                 return Err(at(m.span().start, "`anisotropy` needs filter = \"anisotropic\"".into()));
@@ -289,20 +321,40 @@ impl Scene {
                 ShapeKind::Polygon | ShapeKind::Triangle => {
                     let v = def.vertices.clone().ok_or_else(|| at(start, "a polygon needs `vertices`".into()))?;
                     if v.len() > crate::limits::MAX_POLYGON_VERTICES {
-                        return Err(at(start, format!("a polygon takes at most {} vertices, got {}", crate::limits::MAX_POLYGON_VERTICES, v.len())));
+                        return Err(at(
+                            start,
+                            format!(
+                                "a polygon takes at most {} vertices, got {}",
+                                crate::limits::MAX_POLYGON_VERTICES,
+                                v.len()
+                            ),
+                        ));
                     }
                     let want_three = matches!(def.shape, ShapeKind::Triangle);
                     if (want_three && v.len() != 3) || v.len() < 3 {
-                        return Err(at(start, format!("a {} needs {} vertices, got {}",
-                            if want_three { "triangle" } else { "polygon" }, if want_three { "exactly 3" } else { "at least 3" }, v.len())));
+                        return Err(at(
+                            start,
+                            format!(
+                                "a {} needs {} vertices, got {}",
+                                if want_three { "triangle" } else { "polygon" },
+                                if want_three { "exactly 3" } else { "at least 3" },
+                                v.len()
+                            ),
+                        ));
                     }
                     let vertices: Vec<Vec3> = v.into_iter().map(Vec3::from).collect();
                     let normal = polygon_normal(&vertices);
                     if normal.length() < 1e-9 {
-                        return Err(at(start, "the polygon's vertices are collinear, or its edges cross so that its area cancels".into()));
+                        return Err(at(
+                            start,
+                            "the polygon's vertices are collinear, or its edges cross so that its area cancels".into(),
+                        ));
                     }
                     let n = normal.normalize();
-                    if vertices.iter().any(|p| (*p - vertices[0]).dot(n).abs() > 1e-4 * (1.0 + (*p - vertices[0]).length())) {
+                    if vertices
+                        .iter()
+                        .any(|p| (*p - vertices[0]).dot(n).abs() > 1e-4 * (1.0 + (*p - vertices[0]).length()))
+                    {
                         return Err(at(start, "the polygon's vertices are not in one plane".into()));
                     }
                     Shape::Polygon { vertices }
@@ -310,7 +362,9 @@ impl Scene {
             };
             let uses = |k: &str| match k {
                 "caps" => def.caps.is_some() && !matches!(def.shape, ShapeKind::Cylinder | ShapeKind::Cone),
-                "radii" => (def.major_radius.is_some() || def.minor_radius.is_some()) && !matches!(def.shape, ShapeKind::Torus),
+                "radii" => {
+                    (def.major_radius.is_some() || def.minor_radius.is_some()) && !matches!(def.shape, ShapeKind::Torus)
+                }
                 "vertices" => def.vertices.is_some() && !matches!(def.shape, ShapeKind::Polygon | ShapeKind::Triangle),
                 "path" => def.path.is_some() && !matches!(def.shape, ShapeKind::Mesh),
                 _ => false,
@@ -369,7 +423,8 @@ impl Scene {
                 Some(RotateDef::Euler(d)) => d.to_vec(),
                 None => Vec::new(),
             };
-            let numbers: Vec<f32> = def.translate.iter().chain(&scale.to_array()).chain(&rotation_numbers).copied().collect();
+            let numbers: Vec<f32> =
+                def.translate.iter().chain(&scale.to_array()).chain(&rotation_numbers).copied().collect();
             if !finite(&numbers) {
                 return Err(at(start, "translate, rotate and scale must be finite".into()));
             }

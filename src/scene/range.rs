@@ -75,7 +75,9 @@ fn offender(item: Spanned<Node>, key: &str) -> Option<OutOfRange> {
     match item.into_inner() {
         Node::Float(value) if out_of_range(value) => Some(OutOfRange { key: key.to_string(), value, span }),
         Node::Float(_) => None,
-        Node::Other(found) => found.map(|f| if f.key.is_empty() { OutOfRange { key: key.to_string(), ..f } } else { f }),
+        Node::Other(found) => {
+            found.map(|f| if f.key.is_empty() { OutOfRange { key: key.to_string(), ..f } } else { f })
+        }
     }
 }
 

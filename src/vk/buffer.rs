@@ -42,10 +42,7 @@ impl Buffer {
 
     /// The persistently mapped bytes of a host-visible buffer.
     pub fn mapped(&mut self) -> &mut [u8] {
-        self.allocation
-            .as_mut()
-            .and_then(|a| a.mapped_slice_mut())
-            .expect("buffer is not host-visible")
+        self.allocation.as_mut().and_then(|a| a.mapped_slice_mut()).expect("buffer is not host-visible")
     }
 
     pub fn mapped_ref(&self) -> &[u8] {
@@ -66,10 +63,16 @@ impl Buffer {
     ) -> Result<Self> {
         let bytes = bytemuck::cast_slice::<T, u8>(data);
         let size = bytes.len().max(4) as vk::DeviceSize;
-        let mut staging =
-            Buffer::new(device, &format!("{name} staging"), size, vk::BufferUsageFlags::TRANSFER_SRC, MemoryLocation::CpuToGpu)?;
+        let mut staging = Buffer::new(
+            device,
+            &format!("{name} staging"),
+            size,
+            vk::BufferUsageFlags::TRANSFER_SRC,
+            MemoryLocation::CpuToGpu,
+        )?;
         staging.mapped()[..bytes.len()].copy_from_slice(bytes);
-        let buffer = Buffer::new(device, name, size, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
+        let buffer =
+            Buffer::new(device, name, size, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
         let result = commands::one_shot(device, |cmd| unsafe {
             let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size };
             device.raw.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region]);
@@ -105,6 +108,14 @@ pub fn host_read_barrier(
         .offset(0)
         .size(vk::WHOLE_SIZE);
     unsafe {
-        device.raw.cmd_pipeline_barrier(cmd, src_stage, vk::PipelineStageFlags::HOST, vk::DependencyFlags::empty(), &[], &[barrier], &[])
+        device.raw.cmd_pipeline_barrier(
+            cmd,
+            src_stage,
+            vk::PipelineStageFlags::HOST,
+            vk::DependencyFlags::empty(),
+            &[],
+            &[barrier],
+            &[],
+        )
     };
 }

@@ -67,18 +67,16 @@ pub fn format_name(f: vk::Format) -> String {
 }
 
 pub fn sample_counts(flags: vk::SampleCountFlags) -> Vec<u32> {
-    [1u32, 2, 4, 8, 16, 32, 64]
-        .into_iter()
-        .filter(|&n| flags.contains(vk::SampleCountFlags::from_raw(n)))
-        .collect()
+    [1u32, 2, 4, 8, 16, 32, 64].into_iter().filter(|&n| flags.contains(vk::SampleCountFlags::from_raw(n))).collect()
 }
 
 /// Bytes per texel of the colour formats the renderer reads back.
 pub fn bytes_per_pixel(f: vk::Format) -> Option<u32> {
     match f {
-        vk::Format::R8G8B8A8_SRGB | vk::Format::R8G8B8A8_UNORM | vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM => {
-            Some(4)
-        }
+        vk::Format::R8G8B8A8_SRGB
+        | vk::Format::R8G8B8A8_UNORM
+        | vk::Format::B8G8R8A8_SRGB
+        | vk::Format::B8G8R8A8_UNORM => Some(4),
         vk::Format::R16G16B16A16_SFLOAT => Some(8),
         _ => None,
     }

@@ -5,19 +5,24 @@ use ash::vk;
 
 use super::{Check, Device};
 
-pub fn layout(device: &Device, name: &str, bindings: &[vk::DescriptorSetLayoutBinding]) -> Result<vk::DescriptorSetLayout> {
+pub fn layout(
+    device: &Device,
+    name: &str,
+    bindings: &[vk::DescriptorSetLayoutBinding],
+) -> Result<vk::DescriptorSetLayout> {
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
-    let layout = unsafe { device.raw.create_descriptor_set_layout(&info, None) }.check("vkCreateDescriptorSetLayout")?;
+    let layout =
+        unsafe { device.raw.create_descriptor_set_layout(&info, None) }.check("vkCreateDescriptorSetLayout")?;
     device.name(layout, name);
     Ok(layout)
 }
 
-pub fn binding(index: u32, ty: vk::DescriptorType, stages: vk::ShaderStageFlags) -> vk::DescriptorSetLayoutBinding<'static> {
-    vk::DescriptorSetLayoutBinding::default()
-        .binding(index)
-        .descriptor_type(ty)
-        .descriptor_count(1)
-        .stage_flags(stages)
+pub fn binding(
+    index: u32,
+    ty: vk::DescriptorType,
+    stages: vk::ShaderStageFlags,
+) -> vk::DescriptorSetLayoutBinding<'static> {
+    vk::DescriptorSetLayoutBinding::default().binding(index).descriptor_type(ty).descriptor_count(1).stage_flags(stages)
 }
 
 /// A pool with room for `sets` sets and the given descriptor counts.
@@ -28,7 +33,11 @@ pub fn pool(device: &Device, name: &str, sets: u32, sizes: &[vk::DescriptorPoolS
     Ok(pool)
 }
 
-pub fn allocate(device: &Device, pool: vk::DescriptorPool, layouts: &[vk::DescriptorSetLayout]) -> Result<Vec<vk::DescriptorSet>> {
+pub fn allocate(
+    device: &Device,
+    pool: vk::DescriptorPool,
+    layouts: &[vk::DescriptorSetLayout],
+) -> Result<Vec<vk::DescriptorSet>> {
     let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(layouts);
     Ok(unsafe { device.raw.allocate_descriptor_sets(&info) }.check("vkAllocateDescriptorSets")?)
 }
@@ -40,18 +49,28 @@ pub fn single_image_set(
     name: &str,
     stages: vk::ShaderStageFlags,
 ) -> Result<(vk::DescriptorSetLayout, vk::DescriptorPool, vk::DescriptorSet)> {
-    let layout = self::layout(device, &format!("{name} set layout"), &[binding(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stages)])?;
-    let pool = pool(device, &format!("{name} descriptor pool"), 1, &[vk::DescriptorPoolSize {
-        ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-        descriptor_count: 1,
-    }])?;
+    let layout = self::layout(
+        device,
+        &format!("{name} set layout"),
+        &[binding(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stages)],
+    )?;
+    let pool = pool(
+        device,
+        &format!("{name} descriptor pool"),
+        1,
+        &[vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }],
+    )?;
     let set = allocate(device, pool, &[layout])?[0];
     Ok((layout, pool, set))
 }
 
 /// Points `binding` of `set` at `view` (in SHADER_READ_ONLY_OPTIMAL) through `sampler`.
 pub fn write_image(device: &Device, set: vk::DescriptorSet, binding: u32, sampler: vk::Sampler, view: vk::ImageView) {
-    let info = [vk::DescriptorImageInfo { sampler, image_view: view, image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL }];
+    let info = [vk::DescriptorImageInfo {
+        sampler,
+        image_view: view,
+        image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+    }];
     let write = vk::WriteDescriptorSet::default()
         .dst_set(set)
         .dst_binding(binding)

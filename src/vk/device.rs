@@ -70,7 +70,10 @@ impl Device {
     pub fn new(instance: Instance, request: &DeviceRequest) -> Result<Self> {
         let candidates = enumerate(&instance)?;
         if candidates.is_empty() {
-            return Err(UserError::Message("no Vulkan device found (install mesa-vulkan-drivers for lavapipe, or a GPU driver)".into()).into());
+            return Err(UserError::Message(
+                "no Vulkan device found (install mesa-vulkan-drivers for lavapipe, or a GPU driver)".into(),
+            )
+            .into());
         }
 
         // Usable = a Vulkan 1.2 device with a graphics queue that can present to the surface.
@@ -107,8 +110,12 @@ impl Device {
                     UserError::Message(format!("--device {sel:?} matches no device; available: {}", names.join(", ")))
                 })?;
                 if !usable(pd, &p) {
-                    return Err(UserError::Message(format!("device {:?} cannot be used: it needs Vulkan 1.2 and a graphics queue{}", device_name(&p),
-                        if request.surface.is_some() { " that presents to the window" } else { "" })).into());
+                    return Err(UserError::Message(format!(
+                        "device {:?} cannot be used: it needs Vulkan 1.2 and a graphics queue{}",
+                        device_name(&p),
+                        if request.surface.is_some() { " that presents to the window" } else { "" }
+                    ))
+                    .into());
                 }
                 (pd, p)
             }
@@ -132,7 +139,9 @@ impl Device {
         let families = unsafe { instance.raw.get_physical_device_queue_family_properties(physical) };
         let compute_family = families
             .iter()
-            .position(|f| f.queue_flags.contains(vk::QueueFlags::COMPUTE) && !f.queue_flags.contains(vk::QueueFlags::GRAPHICS))
+            .position(|f| {
+                f.queue_flags.contains(vk::QueueFlags::COMPUTE) && !f.queue_flags.contains(vk::QueueFlags::GRAPHICS)
+            })
             .map(|i| i as u32)
             .unwrap_or(graphics_family);
 
@@ -165,7 +174,11 @@ impl Device {
                 .check("vkEnumerateDeviceExtensionProperties")?;
             let want: &CStr = ash::khr::swapchain::NAME;
             if !available.iter().any(|e| e.extension_name_as_c_str() == Ok(want)) {
-                return Err(UserError::Message(format!("device {:?} lacks VK_KHR_swapchain, needed for a window", device_name(&properties))).into());
+                return Err(UserError::Message(format!(
+                    "device {:?} lacks VK_KHR_swapchain, needed for a window",
+                    device_name(&properties)
+                ))
+                .into());
             }
             extensions.push(want.as_ptr());
         }
@@ -182,10 +195,7 @@ impl Device {
             instance: instance.raw.clone(),
             device: raw.clone(),
             physical_device: physical,
-            debug_settings: gpu_allocator::AllocatorDebugSettings {
-                log_leaks_on_shutdown: true,
-                ..Default::default()
-            },
+            debug_settings: gpu_allocator::AllocatorDebugSettings { log_leaks_on_shutdown: true, ..Default::default() },
             buffer_device_address: false,
             allocation_sizes: Default::default(),
         })
@@ -201,7 +211,8 @@ impl Device {
         }
         .check("vkCreateCommandPool")?;
 
-        let debug_utils = instance.debug_utils.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
+        let debug_utils =
+            instance.debug_utils.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
         let swapchain_loader = request.surface.map(|_| ash::khr::swapchain::Device::new(&instance.raw, &raw));
 
         let device = Self {

@@ -133,7 +133,12 @@ pub fn create_view(
 }
 
 /// A cube view of the six layers of a CUBE_COMPATIBLE colour image.
-pub fn create_cube_view(device: &Device, image: vk::Image, format: vk::Format, mip_levels: u32) -> Result<vk::ImageView> {
+pub fn create_cube_view(
+    device: &Device,
+    image: vk::Image,
+    format: vk::Format,
+    mip_levels: u32,
+) -> Result<vk::ImageView> {
     let info = vk::ImageViewCreateInfo::default()
         .image(image)
         .view_type(vk::ImageViewType::CUBE)
@@ -159,7 +164,12 @@ pub const COLOR_RANGE: vk::ImageSubresourceRange = vk::ImageSubresourceRange {
 
 /// The colour aspect of one mip level of layer 0, for copies and blits.
 pub fn color_layers(mip_level: u32) -> vk::ImageSubresourceLayers {
-    vk::ImageSubresourceLayers { aspect_mask: vk::ImageAspectFlags::COLOR, mip_level, base_array_layer: 0, layer_count: 1 }
+    vk::ImageSubresourceLayers {
+        aspect_mask: vk::ImageAspectFlags::COLOR,
+        mip_level,
+        base_array_layer: 0,
+        layer_count: 1,
+    }
 }
 
 /// One image memory barrier, spelled out: the two scopes and the layout change.
@@ -172,7 +182,13 @@ pub struct Transition {
     pub dst_access: vk::AccessFlags,
 }
 
-pub fn transition(device: &Device, cmd: vk::CommandBuffer, image: vk::Image, range: vk::ImageSubresourceRange, t: Transition) {
+pub fn transition(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    range: vk::ImageSubresourceRange,
+    t: Transition,
+) {
     let barrier = vk::ImageMemoryBarrier::default()
         .old_layout(t.old)
         .new_layout(t.new)

@@ -9,8 +9,8 @@ use std::ffi::{c_void, CStr, CString};
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 
-use ash::vk;
 use anyhow::{anyhow, Context as _, Result};
+use ash::vk;
 
 use super::Check;
 use crate::error::UserError;
@@ -80,9 +80,7 @@ unsafe extern "system" fn debug_callback(
 
 fn messenger_info(counters: &Arc<ValidationCounters>) -> vk::DebugUtilsMessengerCreateInfoEXT<'static> {
     vk::DebugUtilsMessengerCreateInfoEXT::default()
-        .message_severity(
-            vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
-        )
+        .message_severity(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR)
         .message_type(
             vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
                 | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
@@ -97,10 +95,12 @@ impl Instance {
     /// empty for headless use (no surface, no display needed).
     pub fn new(validation: bool, surface_extensions: &[*const i8]) -> Result<Self> {
         // SAFETY: loading the system loader library; failure is an ordinary error.
-        let entry = unsafe { ash::Entry::load() }
-            .map_err(|e| UserError::Message(format!("no Vulkan loader (libvulkan.so.1): {e}; install libvulkan1 and a driver")))?;
+        let entry = unsafe { ash::Entry::load() }.map_err(|e| {
+            UserError::Message(format!("no Vulkan loader (libvulkan.so.1): {e}; install libvulkan1 and a driver"))
+        })?;
 
-        let layers = unsafe { entry.enumerate_instance_layer_properties() }.check("vkEnumerateInstanceLayerProperties")?;
+        let layers =
+            unsafe { entry.enumerate_instance_layer_properties() }.check("vkEnumerateInstanceLayerProperties")?;
         let has_layer = |name: &CStr| layers.iter().any(|l| l.layer_name_as_c_str() == Ok(name));
         if validation && !has_layer(VALIDATION_LAYER) {
             return Err(UserError::Message(format!(
@@ -164,7 +164,16 @@ impl Instance {
             _ => vk::DebugUtilsMessengerEXT::null(),
         };
         let surface = (!surface_extensions.is_empty()).then(|| ash::khr::surface::Instance::new(&entry, &raw));
-        Ok(Self { entry, raw, debug_utils, messenger, counters, validation, surface, window_surface: vk::SurfaceKHR::null() })
+        Ok(Self {
+            entry,
+            raw,
+            debug_utils,
+            messenger,
+            counters,
+            validation,
+            surface,
+            window_surface: vk::SurfaceKHR::null(),
+        })
     }
 
     /// Creates the surface of a window; the instance must have been made with that window's

@@ -98,7 +98,11 @@ fn header_matches(data: &[u8], props: &vk::PhysicalDeviceProperties) -> bool {
 }
 
 /// The driver's data in a cache file written for configuration `key`, or why it is not usable.
-pub fn driver_data<'a>(file: &'a [u8], key: u64, props: &vk::PhysicalDeviceProperties) -> Result<&'a [u8], &'static str> {
+pub fn driver_data<'a>(
+    file: &'a [u8],
+    key: u64,
+    props: &vk::PhysicalDeviceProperties,
+) -> Result<&'a [u8], &'static str> {
     if file.len() < HEADER_LEN || &file[..8] != MAGIC {
         return Err("not an ashlar pipeline cache");
     }
@@ -116,7 +120,8 @@ impl PipelineCache {
     pub fn new(device: &Device) -> Result<Self> {
         let p = &device.properties;
         let key = configuration_key(p);
-        let path = cache_dir().map(|d| d.join(format!("pipeline-cache-{:04x}-{:04x}-{key:016x}.bin", p.vendor_id, p.device_id)));
+        let path = cache_dir()
+            .map(|d| d.join(format!("pipeline-cache-{:04x}-{:04x}-{key:016x}.bin", p.vendor_id, p.device_id)));
         let file = path.as_ref().and_then(|p| std::fs::read(p).ok());
         let initial = match (&file, &path) {
             (Some(file), Some(path)) => match driver_data(file, key, p) {
@@ -156,21 +161,17 @@ impl PipelineCache {
     /// destroys it.
     pub fn destroy(self, device: &Device) {
         if let (Some(path), Ok(data)) = (&self.path, unsafe { device.raw.get_pipeline_cache_data(self.raw) }) {
-            let written = path
-                .parent()
-                .map(std::fs::create_dir_all)
-                .transpose()
-                .and_then(|_| {
-                    let mut file = Vec::with_capacity(HEADER_LEN + data.len());
-                    file.extend_from_slice(MAGIC);
-                    file.extend_from_slice(&self.key.to_le_bytes());
-                    file.extend_from_slice(&data);
-                    // Write then rename, so that a concurrent run never reads half a file.
-                    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-                    std::fs::write(&tmp, &file).and_then(|_| std::fs::rename(&tmp, path)).inspect_err(|_| {
-                        let _ = std::fs::remove_file(&tmp);
-                    })
-                });
+            let written = path.parent().map(std::fs::create_dir_all).transpose().and_then(|_| {
+                let mut file = Vec::with_capacity(HEADER_LEN + data.len());
+                file.extend_from_slice(MAGIC);
+                file.extend_from_slice(&self.key.to_le_bytes());
+                file.extend_from_slice(&data);
+                // Write then rename, so that a concurrent run never reads half a file.
+                let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+                std::fs::write(&tmp, &file).and_then(|_| std::fs::rename(&tmp, path)).inspect_err(|_| {
+                    let _ = std::fs::remove_file(&tmp);
+                })
+            });
             if let Err(e) = written {
                 crate::verbose!("pipeline cache not saved to {}: {e}", path.display());
             }

@@ -38,13 +38,21 @@ pub struct FrameTiming {
 impl PassTimer {
     pub fn new(device: &Device, name: &str, max_passes: u32) -> Result<Self> {
         if device.properties.limits.timestamp_compute_and_graphics == vk::FALSE {
-            return Err(UserError::Message(format!("device {:?} lacks timestampComputeAndGraphics, needed for --timings", device.name_string())).into());
+            return Err(UserError::Message(format!(
+                "device {:?} lacks timestampComputeAndGraphics, needed for --timings",
+                device.name_string()
+            ))
+            .into());
         }
         let valid_bits = unsafe { device.instance.raw.get_physical_device_queue_family_properties(device.physical) }
             [device.graphics_family as usize]
             .timestamp_valid_bits;
         if valid_bits == 0 {
-            return Err(UserError::Message(format!("the graphics queue of {:?} has no timestamp support (timestampValidBits = 0)", device.name_string())).into());
+            return Err(UserError::Message(format!(
+                "the graphics queue of {:?} has no timestamp support (timestampValidBits = 0)",
+                device.name_string()
+            ))
+            .into());
         }
         let capacity = max_passes * 2;
         let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(capacity);

@@ -12,8 +12,7 @@ use ashlar::vk::{Device, DeviceRequest, Instance, ValidationCounters};
 /// A lavapipe (or other) device with the validation layer and synchronization validation on.
 pub fn validated_device() -> (Device, Arc<ValidationCounters>) {
     quiet_loader();
-    let instance =
-        Instance::new(true, &[]).expect("a Vulkan instance with VK_LAYER_KHRONOS_validation");
+    let instance = Instance::new(true, &[]).expect("a Vulkan instance with VK_LAYER_KHRONOS_validation");
     let counters = instance.counters.clone();
     let device = Device::new(instance, &DeviceRequest::default()).expect("a Vulkan device");
     (device, counters)
@@ -25,11 +24,7 @@ pub fn with_device<T>(f: impl FnOnce(&Device) -> T) -> T {
     let (device, counters) = validated_device();
     let out = f(&device);
     drop(device);
-    assert_eq!(
-        counters.errors(),
-        0,
-        "the validation layer reported errors (see stderr)"
-    );
+    assert_eq!(counters.errors(), 0, "the validation layer reported errors (see stderr)");
     out
 }
 
@@ -57,10 +52,7 @@ pub fn ashlar(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ashlar"))
         .args(args)
         .env("ASHLAR_VALIDATION", "1")
-        .env(
-            "ASHLAR_CACHE_DIR",
-            std::env::temp_dir().join("ashlar-test-cache"),
-        )
+        .env("ASHLAR_CACHE_DIR", std::env::temp_dir().join("ashlar-test-cache"))
         .output()
         .expect("running ashlar")
 }
@@ -117,30 +109,15 @@ pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
         Ok(g) => g.to_rgba8(),
         Err(e) => {
             let p = save_actual();
-            panic!(
-                "golden {} missing or unreadable ({e}); actual written to {}",
-                golden_path.display(),
-                p.display()
-            );
+            panic!("golden {} missing or unreadable ({e}); actual written to {}", golden_path.display(), p.display());
         }
     };
-    assert_eq!(
-        golden.dimensions(),
-        actual.dimensions(),
-        "golden {name} has another size"
-    );
-    let mean = mean_flip(
-        &golden,
-        actual,
-        Some(&failures.join(format!("{name}.flip.png"))),
-    );
+    assert_eq!(golden.dimensions(), actual.dimensions(), "golden {name} has another size");
+    let mean = mean_flip(&golden, actual, Some(&failures.join(format!("{name}.flip.png"))));
     eprintln!("{name}: mean FLIP {mean:.5} (threshold {max_mean_flip})");
     if mean > max_mean_flip {
         let p = save_actual();
-        panic!(
-            "{name}: mean FLIP {mean:.5} > {max_mean_flip}; actual in {}",
-            p.display()
-        );
+        panic!("{name}: mean FLIP {mean:.5} > {max_mean_flip}; actual in {}", p.display());
     }
 }
 
@@ -161,31 +138,22 @@ fn rgb8(img: &image::RgbaImage) -> nv_flip::FlipImageRgb8 {
 
 /// Mean FLIP between two sRGB images; writes the error map (magma) to `map` when given.
 pub fn mean_flip(reference: &image::RgbaImage, test: &image::RgbaImage, map: Option<&Path>) -> f32 {
-    let error = nv_flip::flip(
-        rgb8(reference),
-        rgb8(test),
-        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
-    );
+    let error = nv_flip::flip(rgb8(reference), rgb8(test), nv_flip::DEFAULT_PIXELS_PER_DEGREE);
     let mean = nv_flip::FlipPool::from_image(&error).mean();
     if let Some(map) = map {
         if let Some(dir) = map.parent() {
             let _ = std::fs::create_dir_all(dir);
         }
         let rgb = error.apply_color_lut(&nv_flip::magma_lut());
-        let _ =
-            image::RgbImage::from_raw(rgb.width(), rgb.height(), rgb.to_vec()).map(|i| i.save(map));
+        let _ = image::RgbImage::from_raw(rgb.width(), rgb.height(), rgb.to_vec()).map(|i| i.save(map));
     }
     mean
 }
 
 /// A small scene from inline TOML; relative paths resolve from `assets/scenes/`.
 pub fn scene(toml: &str) -> ashlar::scene::Scene {
-    ashlar::scene::Scene::parse(
-        toml,
-        "(test scene)",
-        ashlar::assets::Source::Dir(root().join("assets/scenes")),
-    )
-    .expect("test scene parses")
+    ashlar::scene::Scene::parse(toml, "(test scene)", ashlar::assets::Source::Dir(root().join("assets/scenes")))
+        .expect("test scene parses")
 }
 
 /// A validated headless render of `s` with the default raster options.

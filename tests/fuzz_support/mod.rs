@@ -36,12 +36,55 @@ fn hostile_int() -> impl Strategy<Value = i64> {
 }
 
 /// Paths a scene might name: the case's own files, missing ones, a device, a directory.
-const PATHS: &[&str] = &["m.obj", "t.png", "t.png", "m.obj", "m.mtl", "missing.png", "missing.obj", "/dev/zero", "/dev/null", ".", "", "../m.obj", "t.png/x", "sub/../t.png"];
+const PATHS: &[&str] = &[
+    "m.obj",
+    "t.png",
+    "t.png",
+    "m.obj",
+    "m.mtl",
+    "missing.png",
+    "missing.obj",
+    "/dev/zero",
+    "/dev/null",
+    ".",
+    "",
+    "../m.obj",
+    "t.png/x",
+    "sub/../t.png",
+];
 
 const WORDS: &[&str] = &[
-    "sphere", "plane", "cube", "mesh", "disc", "cylinder", "cone", "torus", "polygon", "triangle", "directional",
-    "point", "area", "rectangle", "a", "b", "(default)", "nearest", "bilinear", "trilinear", "anisotropic", "repeat",
-    "clamp", "mirror", "flat", "gouraud", "phong", "blinn-phong", "", "é", "\u{0}",
+    "sphere",
+    "plane",
+    "cube",
+    "mesh",
+    "disc",
+    "cylinder",
+    "cone",
+    "torus",
+    "polygon",
+    "triangle",
+    "directional",
+    "point",
+    "area",
+    "rectangle",
+    "a",
+    "b",
+    "(default)",
+    "nearest",
+    "bilinear",
+    "trilinear",
+    "anisotropic",
+    "repeat",
+    "clamp",
+    "mirror",
+    "flat",
+    "gouraud",
+    "phong",
+    "blinn-phong",
+    "",
+    "é",
+    "\u{0}",
 ];
 
 fn leaf() -> BoxedStrategy<Value> {
@@ -62,7 +105,8 @@ pub fn any_value() -> BoxedStrategy<Value> {
         .prop_recursive(3, 24, 6, |inner| {
             prop_oneof![
                 prop::collection::vec(inner.clone(), 0..6).prop_map(Value::Array),
-                prop::collection::btree_map("[a-z_]{1,8}", inner, 0..4).prop_map(|m| Value::Table(m.into_iter().collect())),
+                prop::collection::btree_map("[a-z_]{1,8}", inner, 0..4)
+                    .prop_map(|m| Value::Table(m.into_iter().collect())),
             ]
         })
         .boxed()
@@ -103,7 +147,9 @@ pub enum Mode {
 
 fn ranged(lo: f64, hi: f64, mode: Mode) -> BoxedStrategy<Value> {
     match mode {
-        Mode::Clean => prop_oneof![60 => (lo..hi).prop_map(Value::Float), 1 => hostile_f64().prop_map(Value::Float)].boxed(),
+        Mode::Clean => {
+            prop_oneof![60 => (lo..hi).prop_map(Value::Float), 1 => hostile_f64().prop_map(Value::Float)].boxed()
+        }
         Mode::Hostile => prop_oneof![
             12 => (lo..hi).prop_map(Value::Float),
             4 => hostile_f64().prop_map(Value::Float),
@@ -138,7 +184,10 @@ fn words(list: &'static [&'static str], mode: Mode) -> BoxedStrategy<Value> {
     let chosen = prop::sample::select(list).prop_map(|s| Value::String(s.to_string()));
     match mode {
         Mode::Clean => chosen.boxed(),
-        Mode::Hostile => prop_oneof![6 => chosen, 1 => prop::sample::select(WORDS).prop_map(|s| Value::String(s.to_string()))].boxed(),
+        Mode::Hostile => {
+            prop_oneof![6 => chosen, 1 => prop::sample::select(WORDS).prop_map(|s| Value::String(s.to_string()))]
+                .boxed()
+        }
     }
 }
 
@@ -176,7 +225,9 @@ fn typed(ty: Ty, mode: Mode) -> BoxedStrategy<Value> {
             (len, flat)
                 .prop_flat_map(move |(n, flat)| {
                     let corner = if flat {
-                        (-2.0..2.0f64, -2.0..2.0f64).prop_map(|(x, z)| Value::Array(vec![Value::Float(x), Value::Float(0.0), Value::Float(z)])).boxed()
+                        (-2.0..2.0f64, -2.0..2.0f64)
+                            .prop_map(|(x, z)| Value::Array(vec![Value::Float(x), Value::Float(0.0), Value::Float(z)]))
+                            .boxed()
                     } else {
                         ranged_n(3, -2.0, 2.0, mode)
                     };
@@ -203,34 +254,76 @@ const UNIT: Ty = Ty::Rs(3, -1.0, 1.0);
 const RGB: Ty = Ty::Rs(3, 0.0, 1.0);
 
 const CAMERA: &[(&str, Ty)] = &[
-    ("eye", V), ("look", V), ("up", UNIT), ("fov_y", Ty::R(1.0, 170.0)), ("near", Ty::R(0.01, 1.0)),
-    ("far", Ty::R(10.0, 1000.0)), ("aperture", Ty::R(0.0, 0.5)), ("focus_distance", Ty::R(0.5, 10.0)), ("shutter", Ty::Interval),
+    ("eye", V),
+    ("look", V),
+    ("up", UNIT),
+    ("fov_y", Ty::R(1.0, 170.0)),
+    ("near", Ty::R(0.01, 1.0)),
+    ("far", Ty::R(10.0, 1000.0)),
+    ("aperture", Ty::R(0.0, 0.5)),
+    ("focus_distance", Ty::R(0.5, 10.0)),
+    ("shutter", Ty::Interval),
 ];
 const RENDER: &[(&str, Ty)] = &[
-    ("width", Ty::Int), ("height", Ty::Int), ("background", RGB), ("ambient", RGB), ("max_depth", Ty::Int),
-    ("sky", Ty::Bool), ("environment", Ty::Environment),
+    ("width", Ty::Int),
+    ("height", Ty::Int),
+    ("background", RGB),
+    ("ambient", RGB),
+    ("max_depth", Ty::Int),
+    ("sky", Ty::Bool),
+    ("environment", Ty::Environment),
 ];
 const LIGHT: &[(&str, Ty)] = &[
-    ("kind", Ty::Word(&["directional", "point", "area"])), ("direction", UNIT), ("position", V),
-    ("color", Ty::Rs(3, 0.0, 2.0)), ("temperature", Ty::R(1000.0, 20000.0)), ("intensity", Ty::R(0.0, 5.0)),
-    ("shape", Ty::Word(&["rectangle", "disc", "sphere"])), ("size", Ty::Rs(2, 0.1, 2.0)), ("radius", Ty::R(0.05, 1.0)),
+    ("kind", Ty::Word(&["directional", "point", "area"])),
+    ("direction", UNIT),
+    ("position", V),
+    ("color", Ty::Rs(3, 0.0, 2.0)),
+    ("temperature", Ty::R(1000.0, 20000.0)),
+    ("intensity", Ty::R(0.0, 5.0)),
+    ("shape", Ty::Word(&["rectangle", "disc", "sphere"])),
+    ("size", Ty::Rs(2, 0.1, 2.0)),
+    ("radius", Ty::R(0.05, 1.0)),
     ("normal", UNIT),
 ];
 const MATERIAL: &[(&str, Ty)] = &[
-    ("name", Ty::Word(NAMES)), ("ambient", RGB), ("diffuse", RGB), ("specular", RGB), ("shininess", Ty::R(0.0, 128.0)),
-    ("texture", Ty::File(IMAGES)), ("uv_scale", Ty::Rs(2, 0.1, 4.0)), ("uv_rect", Ty::UvRect), ("two_sided", Ty::Bool),
+    ("name", Ty::Word(NAMES)),
+    ("ambient", RGB),
+    ("diffuse", RGB),
+    ("specular", RGB),
+    ("shininess", Ty::R(0.0, 128.0)),
+    ("texture", Ty::File(IMAGES)),
+    ("uv_scale", Ty::Rs(2, 0.1, 4.0)),
+    ("uv_rect", Ty::UvRect),
+    ("two_sided", Ty::Bool),
     ("shading", Ty::Word(&["flat", "gouraud", "phong", "blinn-phong"])),
-    ("filter", Ty::Word(&["nearest", "bilinear", "trilinear", "anisotropic"])), ("anisotropy", Ty::R(1.0, 16.0)),
-    ("mipmaps", Ty::Bool), ("wrap", Ty::Word(&["repeat", "mirrored-repeat", "clamp"])), ("reflectivity", Ty::R(0.0, 1.0)),
-    ("transparency", Ty::R(0.0, 1.0)), ("ior", Ty::R(1.0, 2.0)), ("displacement", Ty::File(IMAGES)),
-    ("displacement_scale", Ty::R(-1.0, 1.0)), ("bump", Ty::File(IMAGES)), ("bump_scale", Ty::R(-1.0, 1.0)),
+    ("filter", Ty::Word(&["nearest", "bilinear", "trilinear", "anisotropic"])),
+    ("anisotropy", Ty::R(1.0, 16.0)),
+    ("mipmaps", Ty::Bool),
+    ("wrap", Ty::Word(&["repeat", "mirrored-repeat", "clamp"])),
+    ("reflectivity", Ty::R(0.0, 1.0)),
+    ("transparency", Ty::R(0.0, 1.0)),
+    ("ior", Ty::R(1.0, 2.0)),
+    ("displacement", Ty::File(IMAGES)),
+    ("displacement_scale", Ty::R(-1.0, 1.0)),
+    ("bump", Ty::File(IMAGES)),
+    ("bump_scale", Ty::R(-1.0, 1.0)),
     ("normal_map", Ty::File(IMAGES)),
 ];
 const OBJECT: &[(&str, Ty)] = &[
-    ("shape", Ty::Word(&["sphere", "plane", "cube", "mesh", "disc", "cylinder", "cone", "torus", "polygon", "triangle"])),
-    ("path", Ty::File(MESHES)), ("caps", Ty::Bool), ("major_radius", Ty::R(0.2, 2.0)), ("minor_radius", Ty::R(0.05, 0.5)),
-    ("vertices", Ty::Vertices), ("material", Ty::Word(NAMES)), ("translate", V), ("rotate", Ty::Rotate),
-    ("scale", Ty::Scale), ("velocity", UNIT),
+    (
+        "shape",
+        Ty::Word(&["sphere", "plane", "cube", "mesh", "disc", "cylinder", "cone", "torus", "polygon", "triangle"]),
+    ),
+    ("path", Ty::File(MESHES)),
+    ("caps", Ty::Bool),
+    ("major_radius", Ty::R(0.2, 2.0)),
+    ("minor_radius", Ty::R(0.05, 0.5)),
+    ("vertices", Ty::Vertices),
+    ("material", Ty::Word(NAMES)),
+    ("translate", V),
+    ("rotate", Ty::Rotate),
+    ("scale", Ty::Scale),
+    ("velocity", UNIT),
 ];
 
 /// The keys without which a table is refused at once.
@@ -251,7 +344,11 @@ fn table(keys: &'static [(&'static str, Ty)], presence: f64, mode: Mode) -> Boxe
                 (true, Mode::Hostile) => 0.98,
                 (false, _) => presence,
             };
-            let entry = if presence >= 1.0 { value.prop_map(Some).boxed() } else { prop::option::weighted(presence, value).boxed() };
+            let entry = if presence >= 1.0 {
+                value.prop_map(Some).boxed()
+            } else {
+                prop::option::weighted(presence, value).boxed()
+            };
             entry.prop_map(move |v| v.map(|v| (k.to_string(), v))).boxed()
         })
         .collect();
@@ -259,12 +356,15 @@ fn table(keys: &'static [(&'static str, Ty)], presence: f64, mode: Mode) -> Boxe
         Mode::Clean => Just(None).boxed(),
         Mode::Hostile => prop::option::weighted(0.05, ("[a-z]{1,6}".prop_map(String::from), any_value())).boxed(),
     };
-    (entries, unknown)
-        .prop_map(|(entries, unknown)| entries.into_iter().flatten().chain(unknown).collect())
-        .boxed()
+    (entries, unknown).prop_map(|(entries, unknown)| entries.into_iter().flatten().chain(unknown).collect()).boxed()
 }
 
-fn tables(keys: &'static [(&'static str, Ty)], presence: f64, counts: BoxedStrategy<usize>, mode: Mode) -> BoxedStrategy<Vec<toml::Table>> {
+fn tables(
+    keys: &'static [(&'static str, Ty)],
+    presence: f64,
+    counts: BoxedStrategy<usize>,
+    mode: Mode,
+) -> BoxedStrategy<Vec<toml::Table>> {
     counts.prop_flat_map(move |n| prop::collection::vec(table(keys, presence, mode), n)).boxed()
 }
 
@@ -392,10 +492,20 @@ fn clean_object(o: &mut toml::Table) {
             o.entry("path").or_insert_with(|| Value::String("m.obj".into()));
         }
         "triangle" => {
-            o.insert("vertices".into(), Value::Array(vec![three(0.0, 0.0, 0.0), three(1.0, 0.0, 0.0), three(0.0, 1.0, 0.0)]));
+            o.insert(
+                "vertices".into(),
+                Value::Array(vec![three(0.0, 0.0, 0.0), three(1.0, 0.0, 0.0), three(0.0, 1.0, 0.0)]),
+            );
         }
         "polygon" => {
-            o.entry("vertices").or_insert_with(|| Value::Array(vec![three(0.0, 0.0, 0.0), three(1.0, 0.0, 0.0), three(1.0, 1.0, 0.0), three(0.0, 1.0, 0.0)]));
+            o.entry("vertices").or_insert_with(|| {
+                Value::Array(vec![
+                    three(0.0, 0.0, 0.0),
+                    three(1.0, 0.0, 0.0),
+                    three(1.0, 1.0, 0.0),
+                    three(0.0, 1.0, 0.0),
+                ])
+            });
         }
         _ => {}
     }
@@ -463,7 +573,10 @@ pub fn obj_text() -> BoxedStrategy<Vec<u8>> {
         8 => prop::collection::vec(obj_line(), 0..40),
         1 => prop::collection::vec(obj_line(), 300..1200),
     ]
-    .prop_map(|lines| ("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 1\nvn 0 0 1\n".to_string() + &lines.join("\n") + "\n").into_bytes())
+    .prop_map(|lines| {
+        ("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 1\nvn 0 0 1\n".to_string() + &lines.join("\n") + "\n")
+            .into_bytes()
+    })
     .boxed()
 }
 
@@ -587,7 +700,11 @@ fn encoded_image() -> BoxedStrategy<Vec<u8>> {
 /// Image bytes: encoded or synthetic, then sometimes cut short or with bytes flipped.
 pub fn image_bytes() -> BoxedStrategy<Vec<u8>> {
     let base = prop_oneof![3 => encoded_image(), 3 => synthetic_png(), 1 => prop::collection::vec(any::<u8>(), 0..64)];
-    (base, prop::option::weighted(0.3, any::<prop::sample::Index>()), prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 0..3))
+    (
+        base,
+        prop::option::weighted(0.3, any::<prop::sample::Index>()),
+        prop::collection::vec((any::<prop::sample::Index>(), any::<u8>()), 0..3),
+    )
         .prop_map(|(mut bytes, cut, flips)| {
             if let Some(i) = cut {
                 bytes.truncate(i.index(bytes.len() + 1));
@@ -619,7 +736,12 @@ pub enum Case {
 /// A scene case: half clean (a document of the right types, a good OBJ, MTL and PNG), half hostile.
 pub fn scene_case() -> BoxedStrategy<Case> {
     let max_error = prop_oneof![4 => Just(0.5f32), 1 => prop::sample::select(vec![1e-9f32, 1e-3, 10.0, 1e30])];
-    let clean = (scene_toml(Mode::Clean), prop_oneof![3 => Just(GOOD_OBJ.as_bytes().to_vec()), 1 => obj_text()], Just(GOOD_MTL.as_bytes().to_vec()), encoded_image());
+    let clean = (
+        scene_toml(Mode::Clean),
+        prop_oneof![3 => Just(GOOD_OBJ.as_bytes().to_vec()), 1 => obj_text()],
+        Just(GOOD_MTL.as_bytes().to_vec()),
+        encoded_image(),
+    );
     let hostile = (scene_toml(Mode::Hostile), obj_text(), mtl_text(), image_bytes());
     (prop_oneof![clean, hostile], max_error)
         .prop_map(|((toml, obj, mtl, png), max_error)| Case::Scene { toml, obj, mtl, png, max_error })
@@ -627,7 +749,8 @@ pub fn scene_case() -> BoxedStrategy<Case> {
 }
 
 /// A unit quad with UVs and normals in two MTL materials (one textured).
-const GOOD_OBJ: &str = "mtllib m.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n\
+const GOOD_OBJ: &str =
+    "mtllib m.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n\
     usemtl a\nf 1/1/1 2/2/1 3/3/1\nusemtl b\nf 1/1/1 3/3/1 4/4/1\n";
 const GOOD_MTL: &str = "newmtl a\nKd 0.8 0.2 0.2\nnewmtl b\nKd 0.2 0.8 0.2\nmap_Kd t.png\n";
 
@@ -704,7 +827,9 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
                         .indices
                         .chunks_exact(3)
                         .enumerate()
-                        .map(|(k, t)| ashlar::raytrace::cpu::triangle::Triangle::new(v(t[0]), v(t[1]), v(t[2]), k as u32))
+                        .map(|(k, t)| {
+                            ashlar::raytrace::cpu::triangle::Triangle::new(v(t[0]), v(t[1]), v(t[2]), k as u32)
+                        })
                         .collect();
                     ashlar::raytrace::cpu::bvh::Bvh::build(&tris);
                     Ok(Outcome::Accepted)
@@ -772,6 +897,10 @@ pub fn scratch(name: &str) -> PathBuf {
 pub fn peak_rss_kib() -> u64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
-        .and_then(|s| s.lines().find_map(|l| l.strip_prefix("VmHWM:").map(|v| v.trim().trim_end_matches("kB").trim().parse().unwrap_or(0))))
+        .and_then(|s| {
+            s.lines().find_map(|l| {
+                l.strip_prefix("VmHWM:").map(|v| v.trim().trim_end_matches("kB").trim().parse().unwrap_or(0))
+            })
+        })
         .unwrap_or(0)
 }

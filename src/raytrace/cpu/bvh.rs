@@ -53,16 +53,10 @@ struct Aabb {
 }
 
 impl Aabb {
-    const EMPTY: Self = Self {
-        min: DVec3::INFINITY,
-        max: DVec3::NEG_INFINITY,
-    };
+    const EMPTY: Self = Self { min: DVec3::INFINITY, max: DVec3::NEG_INFINITY };
 
     fn grow(self, other: Self) -> Self {
-        Self {
-            min: self.min.min(other.min),
-            max: self.max.max(other.max),
-        }
+        Self { min: self.min.min(other.min), max: self.max.max(other.max) }
     }
 
     fn grow_point(self, p: DVec3) -> Self {
@@ -90,10 +84,7 @@ fn round_f32(x: f64, down: bool) -> f32 {
 }
 
 fn node_box(n: &BvhNode) -> Aabb {
-    Aabb {
-        min: DVec3::from(n.min.map(f64::from)),
-        max: DVec3::from(n.max.map(f64::from)),
-    }
+    Aabb { min: DVec3::from(n.min.map(f64::from)), max: DVec3::from(n.max.map(f64::from)) }
 }
 
 struct Builder {
@@ -106,12 +97,10 @@ struct Builder {
 
 impl Builder {
     fn bounds(&self, range: std::ops::Range<usize>) -> (Aabb, Aabb) {
-        self.indices[range]
-            .iter()
-            .fold((Aabb::EMPTY, Aabb::EMPTY), |(b, c), &i| {
-                let i = i as usize;
-                (b.grow(self.boxes[i]), c.grow_point(self.centroids[i]))
-            })
+        self.indices[range].iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(b, c), &i| {
+            let i = i as usize;
+            (b.grow(self.boxes[i]), c.grow_point(self.centroids[i]))
+        })
     }
 
     /// Fill node `node` with the triangles `indices[first..first + count]`, splitting it if the
@@ -151,9 +140,8 @@ impl Builder {
                     return None;
                 }
                 let c = &self.centroids;
-                self.indices[range].select_nth_unstable_by(count / 2, |&a, &b| {
-                    c[a as usize][axis].total_cmp(&c[b as usize][axis])
-                });
+                self.indices[range]
+                    .select_nth_unstable_by(count / 2, |&a, &b| c[a as usize][axis].total_cmp(&c[b as usize][axis]));
                 Some(first + count / 2)
             }
             SplitMethod::Sah => {
@@ -205,8 +193,7 @@ impl Builder {
                 if left.1 == 0 || nr == 0 {
                     continue;
                 }
-                let cost = TRAVERSAL_COST
-                    + (left.0.area() * left.1 as f64 + ar * nr as f64) / parent.area();
+                let cost = TRAVERSAL_COST + (left.0.area() * left.1 as f64 + ar * nr as f64) / parent.area();
                 if best.is_none_or(|(_, _, c)| cost < c) {
                     best = Some((axis, b, cost));
                 }
@@ -240,10 +227,7 @@ impl Bvh {
             builder.nodes.push(BvhNode::default());
             builder.build(0, 0, tris.len());
         }
-        Self {
-            nodes: builder.nodes,
-            indices: builder.indices,
-        }
+        Self { nodes: builder.nodes, indices: builder.indices }
     }
 
     /// The SAH cost of the tree (expected cost of a random ray that hits the root box, in units
@@ -256,24 +240,14 @@ impl Bvh {
         self.nodes
             .iter()
             .map(|n| {
-                let weight = if n.count == 0 {
-                    TRAVERSAL_COST
-                } else {
-                    n.count as f64
-                };
+                let weight = if n.count == 0 { TRAVERSAL_COST } else { n.count as f64 };
                 weight * node_box(n).area() / root_area
             })
             .sum()
     }
 
     /// The closest hit over `tris` (the list the BVH was built from), watertight test.
-    pub fn intersect(
-        &self,
-        tris: &[Triangle],
-        ray: &Ray,
-        t_min: f64,
-        mut t_max: f64,
-    ) -> Option<Hit> {
+    pub fn intersect(&self, tris: &[Triangle], ray: &Ray, t_min: f64, mut t_max: f64) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
@@ -298,16 +272,9 @@ impl Bvh {
             }
             // Push the farther child first so the nearer one is visited first.
             let (l, r) = (&self.nodes[first], &self.nodes[first + 1]);
-            let (tl, tr) = (
-                slab(l, ray.origin, inv, t_min, t_max),
-                slab(r, ray.origin, inv, t_min, t_max),
-            );
+            let (tl, tr) = (slab(l, ray.origin, inv, t_min, t_max), slab(r, ray.origin, inv, t_min, t_max));
             let near_first = tl.unwrap_or(f64::INFINITY) <= tr.unwrap_or(f64::INFINITY);
-            let order = if near_first {
-                [first + 1, first]
-            } else {
-                [first, first + 1]
-            };
+            let order = if near_first { [first + 1, first] } else { [first, first + 1] };
             stack.extend(order);
         }
         best

@@ -30,10 +30,7 @@ impl Cylinder {
     /// The bottom (at `p1`, facing away from `p2`) and top caps.
     pub fn caps(&self) -> [Disc; 2] {
         let va = self.axis();
-        [
-            Disc::new(self.p1, -va, self.radius, self.id),
-            Disc::new(self.p2, va, self.radius, self.id),
-        ]
+        [Disc::new(self.p1, -va, self.radius, self.id), Disc::new(self.p2, va, self.radius, self.id)]
     }
 
     /// The closest hit on the curved side only. The side equation is a quadratic in `t` with

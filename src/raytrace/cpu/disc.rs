@@ -17,12 +17,7 @@ pub struct Disc {
 impl Disc {
     /// `normal` is normalised here.
     pub fn new(center: DVec3, normal: DVec3, radius: f64, id: u32) -> Self {
-        Self {
-            center,
-            normal: normal.normalize(),
-            radius,
-            id,
-        }
+        Self { center, normal: normal.normalize(), radius, id }
     }
 
     pub fn plane(&self) -> Plane {

@@ -26,20 +26,12 @@ impl Plane {
     /// The plane through `point` with normal `normal` (normalised here).
     pub fn from_point_normal(point: DVec3, normal: DVec3, id: u32) -> Self {
         let normal = normal.normalize();
-        Self {
-            normal,
-            d: -normal.dot(point),
-            id,
-        }
+        Self { normal, d: -normal.dot(point), id }
     }
 
     /// Ray parameter of the plane crossing in `(t_min, t_max)`, if any.
     pub fn t(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<f64> {
-        let (n, o, d) = (
-            self.normal.to_array(),
-            ray.origin.to_array(),
-            ray.dir.to_array(),
-        );
+        let (n, o, d) = (self.normal.to_array(), ray.origin.to_array(), ray.dir.to_array());
         in_range(plane_t(n, self.d, o, d)?, t_min, t_max)
     }
 
@@ -51,10 +43,6 @@ impl Plane {
 
 impl Intersect for Plane {
     fn intersect(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        Some(Hit {
-            t: self.t(ray, t_min, t_max)?,
-            normal: self.normal,
-            shape_id: self.id,
-        })
+        Some(Hit { t: self.t(ray, t_min, t_max)?, normal: self.normal, shape_id: self.id })
     }
 }

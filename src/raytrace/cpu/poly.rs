@@ -15,9 +15,7 @@ pub fn eval(c: &[f64], x: f64) -> f64 {
 
 /// `(p(x), p'(x))` together (Horner on both).
 fn eval_with_derivative(c: &[f64], x: f64) -> (f64, f64) {
-    c.iter()
-        .rev()
-        .fold((0.0, 0.0), |(p, dp), &ci| (p * x + ci, dp * x + p))
+    c.iter().rev().fold((0.0, 0.0), |(p, dp), &ci| (p * x + ci, dp * x + p))
 }
 
 /// The root of `p` in the bracket `[a, b]` with `p(a)`, `p(b)` of opposite signs: Newton steps,
@@ -37,11 +35,7 @@ fn bracketed_newton(c: &[f64], mut a: f64, mut b: f64) -> f64 {
             b = x;
         }
         let newton = x - p / dp;
-        let next = if newton > a && newton < b {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
+        let next = if newton > a && newton < b { newton } else { 0.5 * (a + b) };
         // Converged: the step is below an ulp of the bracket's scale.
         if (next - x).abs() <= 4.0 * f64::EPSILON * x.abs().max(a.abs()).max(b.abs()) || b <= a {
             return next;

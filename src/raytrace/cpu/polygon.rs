@@ -19,9 +19,7 @@ impl Polygon {
     pub fn new(vertices: Vec<DVec3>, id: u32) -> Self {
         assert!(vertices.len() >= 3, "a polygon needs at least 3 vertices");
         let n = vertices.len();
-        let newell: DVec3 = (0..n)
-            .map(|i| vertices[i].cross(vertices[(i + 1) % n]))
-            .sum();
+        let newell: DVec3 = (0..n).map(|i| vertices[i].cross(vertices[(i + 1) % n])).sum();
         assert!(newell.length_squared() > 0.0, "degenerate polygon");
         let centroid = vertices.iter().copied().sum::<DVec3>() / n as f64;
         let plane = Plane::from_point_normal(centroid, newell, id);
@@ -41,10 +39,7 @@ impl Polygon {
         let n = self.vertices.len();
         let mut inside = false;
         for i in 0..n {
-            let (a, b) = (
-                project(self.vertices[i]),
-                project(self.vertices[(i + 1) % n]),
-            );
+            let (a, b) = (project(self.vertices[i]), project(self.vertices[(i + 1) % n]));
             // Half-open in y so a vertex exactly at q.y is counted once.
             if (a.y > q.y) != (b.y > q.y) {
                 let x = a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y);

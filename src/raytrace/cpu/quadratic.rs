@@ -23,11 +23,7 @@ pub fn stable_roots<T: Real>(a: T, half_b: T, quarter_disc: T, c: T) -> Option<(
         return None;
     }
     let root = quarter_disc.sqrt();
-    let q = if half_b < T::ZERO {
-        root - half_b
-    } else {
-        -(half_b + root)
-    };
+    let q = if half_b < T::ZERO { root - half_b } else { -(half_b + root) };
     if q == T::ZERO {
         // b = 0 and Δ = 0, hence c = 0: the double root 0.
         return Some((T::ZERO, T::ZERO));

@@ -53,18 +53,12 @@ pub fn first_hit(
     normal_at: impl Fn(f64) -> DVec3,
 ) -> Option<Hit> {
     let t = roots.iter().copied().find(|&t| t > t_min && t < t_max)?;
-    Some(Hit {
-        t,
-        normal: normal_at(t),
-        shape_id,
-    })
+    Some(Hit { t, normal: normal_at(t), shape_id })
 }
 
 /// The hit with the smallest `t` among candidates.
 pub fn closest(hits: impl IntoIterator<Item = Option<Hit>>) -> Option<Hit> {
-    hits.into_iter()
-        .flatten()
-        .min_by(|a, b| a.t.total_cmp(&b.t))
+    hits.into_iter().flatten().min_by(|a, b| a.t.total_cmp(&b.t))
 }
 
 /// Index of the largest component (ties: the first).

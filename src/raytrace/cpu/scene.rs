@@ -44,7 +44,5 @@ pub fn closest_hit(shapes: &[Shape], ray: &Ray, t_min: f64, t_max: f64) -> Optio
 
 /// Whether anything lies in `(t_min, t_max)` (shadow rays: set `t_max` to the light's distance).
 pub fn any_hit(shapes: &[Shape], ray: &Ray, t_min: f64, t_max: f64) -> bool {
-    shapes
-        .iter()
-        .any(|s| s.intersect(ray, t_min, t_max).is_some())
+    shapes.iter().any(|s| s.intersect(ray, t_min, t_max).is_some())
 }

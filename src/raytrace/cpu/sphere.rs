@@ -39,12 +39,7 @@ pub fn roots_naive<T: Real>(origin: V3<T>, dir: V3<T>, center: V3<T>, radius: T)
 /// when the origin is at height `h` above a sphere of radius `r`: measured 5.5e-4 for r = 10⁴,
 /// h = 1, against 3e-6 compensated (tests/intersect_cpu.rs). A GLSL port needs `fma` and
 /// `precise` on the compensation so the compiler cannot re-associate it away.
-pub fn roots_stable<T: Real>(
-    origin: V3<T>,
-    dir: V3<T>,
-    center: V3<T>,
-    radius: T,
-) -> Option<(T, T)> {
+pub fn roots_stable<T: Real>(origin: V3<T>, dir: V3<T>, center: V3<T>, radius: T) -> Option<(T, T)> {
     let len = dot(dir, dir).sqrt();
     let d = scale(T::ONE / len, dir);
     let f = sub(origin, center);
@@ -78,15 +73,9 @@ impl Sphere {
     }
 
     fn hit_with(&self, roots: Roots, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
-        let (o, d, c) = (
-            ray.origin.to_array(),
-            ray.dir.to_array(),
-            self.center.to_array(),
-        );
+        let (o, d, c) = (ray.origin.to_array(), ray.dir.to_array(), self.center.to_array());
         let (t0, t1) = roots(o, d, c, self.radius)?;
-        first_hit(&[t0, t1], t_min, t_max, self.id, |t| {
-            self.normal_at(ray.at(t))
-        })
+        first_hit(&[t0, t1], t_min, t_max, self.id, |t| self.normal_at(ray.at(t)))
     }
 }
 

@@ -41,28 +41,13 @@ pub struct Torus {
 pub fn quartic(o: DVec3, d: DVec3, major: f64, minor: f64) -> [f64; 5] {
     let (a, b, m) = (d.dot(d), o.dot(d), o.dot(o) + major * major - minor * minor);
     let r4 = 4.0 * major * major;
-    let (dxz, oxz, odxz) = (
-        d.x * d.x + d.z * d.z,
-        o.x * o.x + o.z * o.z,
-        o.x * d.x + o.z * d.z,
-    );
-    [
-        m * m - r4 * oxz,
-        4.0 * b * m - 2.0 * r4 * odxz,
-        2.0 * a * m + 4.0 * b * b - r4 * dxz,
-        4.0 * a * b,
-        a * a,
-    ]
+    let (dxz, oxz, odxz) = (d.x * d.x + d.z * d.z, o.x * o.x + o.z * o.z, o.x * d.x + o.z * d.z);
+    [m * m - r4 * oxz, 4.0 * b * m - 2.0 * r4 * odxz, 2.0 * a * m + 4.0 * b * b - r4 * dxz, 4.0 * a * b, a * a]
 }
 
 impl Torus {
     pub fn new(center: DVec3, major: f64, minor: f64, id: u32) -> Self {
-        Self {
-            center,
-            major,
-            minor,
-            id,
-        }
+        Self { center, major, minor, id }
     }
 
     /// Unit outward normal at a point on the surface: away from the nearest tube-centre point.
@@ -106,17 +91,13 @@ impl Torus {
     /// The closest hit with the robust solve (the renderer's).
     pub fn intersect_robust(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
         let (roots, n) = self.roots_robust(ray);
-        first_hit(&roots[..n], t_min, t_max, self.id, |t| {
-            self.normal_at(ray.at(t))
-        })
+        first_hit(&roots[..n], t_min, t_max, self.id, |t| self.normal_at(ray.at(t)))
     }
 
     /// The closest hit with the textbook Ferrari solve (comparison variant).
     pub fn intersect_ferrari(&self, ray: &Ray, t_min: f64, t_max: f64) -> Option<Hit> {
         let (roots, n) = self.roots_ferrari(ray);
-        first_hit(&roots[..n], t_min, t_max, self.id, |t| {
-            self.normal_at(ray.at(t))
-        })
+        first_hit(&roots[..n], t_min, t_max, self.id, |t| self.normal_at(ray.at(t)))
     }
 }
 

@@ -14,25 +14,16 @@ pub struct Triangle {
 
 impl Triangle {
     pub fn new(v0: DVec3, v1: DVec3, v2: DVec3, id: u32) -> Self {
-        Self {
-            v: [v0, v1, v2],
-            id,
-        }
+        Self { v: [v0, v1, v2], id }
     }
 
     /// Unit geometric normal (winding order).
     pub fn normal(&self) -> DVec3 {
-        (self.v[1] - self.v[0])
-            .cross(self.v[2] - self.v[0])
-            .normalize()
+        (self.v[1] - self.v[0]).cross(self.v[2] - self.v[0]).normalize()
     }
 
     fn hit(&self, t: f64) -> Hit {
-        Hit {
-            t,
-            normal: self.normal(),
-            shape_id: self.id,
-        }
+        Hit { t, normal: self.normal(), shape_id: self.id }
     }
 
     /// Watertight test (Woop et al. 2013, Fig. 2 / listing in §3): translate the vertices to the
@@ -66,13 +57,8 @@ impl Triangle {
         }
         // t = T / det with the test done before the division, as in the paper.
         let t_scaled = u * az + v * bz + w * cz;
-        let (t_scaled, det_abs) = if det < 0.0 {
-            (-t_scaled, -det)
-        } else {
-            (t_scaled, det)
-        };
-        (t_scaled > t_min * det_abs && t_scaled < t_max * det_abs)
-            .then(|| self.hit(t_scaled / det_abs))
+        let (t_scaled, det_abs) = if det < 0.0 { (-t_scaled, -det) } else { (t_scaled, det) };
+        (t_scaled > t_min * det_abs && t_scaled < t_max * det_abs).then(|| self.hit(t_scaled / det_abs))
     }
 
     /// Möller & Trumbore, "Fast, Minimum Storage Ray/Triangle Intersection", JGT 2(1), 1997:

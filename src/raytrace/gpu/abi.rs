@@ -3,8 +3,6 @@
 
 use glam::Vec3;
 
-
-
 /// `OBJ_*` in rt_scene.glsl.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]

@@ -4,7 +4,7 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::vk::{descriptors, Device, pipeline};
+use crate::vk::{descriptors, pipeline, Device};
 
 use super::abi::Push;
 use super::scene::storage;
@@ -33,18 +33,14 @@ impl Compute {
             offset: 0,
             size: std::mem::size_of::<Push>() as u32,
         }];
-        let layout = match pipeline::layout(
-            device,
-            &format!("{name} pipeline layout"),
-            &[scene_layout, set1_layout],
-            &push,
-        ) {
-            Ok(l) => l,
-            Err(e) => {
-                unsafe { device.raw.destroy_descriptor_set_layout(set1_layout, None) };
-                return Err(e);
-            }
-        };
+        let layout =
+            match pipeline::layout(device, &format!("{name} pipeline layout"), &[scene_layout, set1_layout], &push) {
+                Ok(l) => l,
+                Err(e) => {
+                    unsafe { device.raw.destroy_descriptor_set_layout(set1_layout, None) };
+                    return Err(e);
+                }
+            };
         let mut me = Self {
             set1_layout,
             layout,
@@ -58,19 +54,11 @@ impl Compute {
                 .stage(vk::ShaderStageFlags::COMPUTE)
                 .module(module)
                 .name(c"main");
-            let info = vk::ComputePipelineCreateInfo::default()
-                .stage(stage)
-                .layout(me.layout);
-            let created = unsafe {
-                device
-                    .raw
-                    .create_compute_pipelines(vk::PipelineCache::null(), &[info], None)
-            };
+            let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(me.layout);
+            let created = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
             unsafe { device.raw.destroy_shader_module(module, None) };
-            me.pipeline = created.map_err(|(_, r)| crate::vk::VkError {
-                call: "vkCreateComputePipelines",
-                result: r,
-            })?[0];
+            me.pipeline =
+                created.map_err(|(_, r)| crate::vk::VkError { call: "vkCreateComputePipelines", result: r })?[0];
             device.name(me.pipeline, name);
             me.pool = descriptors::pool(device, &format!("{name} descriptor pool"), 1, pool_sizes)?;
             me.set1 = descriptors::allocate(device, me.pool, &[me.set1_layout])?[0];
@@ -93,9 +81,7 @@ impl Compute {
         groups: [u32; 2],
     ) {
         unsafe {
-            device
-                .raw
-                .cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
+            device.raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
             device.raw.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::COMPUTE,
@@ -104,13 +90,7 @@ impl Compute {
                 &[scene_set, self.set1],
                 &[],
             );
-            device.raw.cmd_push_constants(
-                cmd,
-                self.layout,
-                vk::ShaderStageFlags::COMPUTE,
-                0,
-                bytemuck::bytes_of(push),
-            );
+            device.raw.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::COMPUTE, 0, bytemuck::bytes_of(push));
             device.raw.cmd_dispatch(cmd, groups[0], groups[1], 1);
         }
     }
@@ -124,9 +104,7 @@ impl Compute {
                 device.raw.destroy_pipeline(self.pipeline, None);
             }
             device.raw.destroy_pipeline_layout(self.layout, None);
-            device
-                .raw
-                .destroy_descriptor_set_layout(self.set1_layout, None);
+            device.raw.destroy_descriptor_set_layout(self.set1_layout, None);
         }
     }
 }
@@ -152,8 +130,19 @@ pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::Desc
 }
 
 /// Points set 1's two storage images (both in GENERAL) at `output` and `accum`.
-pub(in crate::raytrace) fn bind_images(device: &Device, set1: vk::DescriptorSet, output: vk::ImageView, accum: vk::ImageView) {
-    let info = |view| [vk::DescriptorImageInfo { sampler: vk::Sampler::null(), image_view: view, image_layout: vk::ImageLayout::GENERAL }];
+pub(in crate::raytrace) fn bind_images(
+    device: &Device,
+    set1: vk::DescriptorSet,
+    output: vk::ImageView,
+    accum: vk::ImageView,
+) {
+    let info = |view| {
+        [vk::DescriptorImageInfo {
+            sampler: vk::Sampler::null(),
+            image_view: view,
+            image_layout: vk::ImageLayout::GENERAL,
+        }]
+    };
     let (out_info, accum_info) = (info(output), info(accum));
     let writes = [
         vk::WriteDescriptorSet::default()

@@ -9,15 +9,15 @@ use crate::limits::TextureBudget;
 use crate::offscreen::{read_pixels, record_readback, Rendered};
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::{Buffer, commands, Device, Image};
-use crate::vk::image::{ImageDesc, Transition, transition};
+use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::query::PassTimer;
+use crate::vk::{commands, Buffer, Device, Image};
 
-use super::{poisson_table, push_constants, TRACE_FORMAT, TraceOptions, TraceStats};
 use super::abi::Push;
-use super::compute::{ACCUM_FORMAT, bind_images, Compute};
+use super::compute::{bind_images, Compute, ACCUM_FORMAT};
 use super::pack::SceneData;
-use super::scene::{GpuTraceScene, storage_buffer, write_buffers};
+use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
+use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
 
 /// Ray-traces `scene` at `width`×`height`; with `timings`, the GPU time of the "trace" pass.
 pub fn render(
@@ -73,16 +73,8 @@ pub(in crate::raytrace) fn trace_with(
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
 pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {
-    let props = unsafe {
-        device
-            .instance
-            .raw
-            .get_physical_device_format_properties(device.physical, TRACE_FORMAT)
-    };
-    if !props
-        .optimal_tiling_features
-        .contains(vk::FormatFeatureFlags::STORAGE_IMAGE)
-    {
+    let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, TRACE_FORMAT) };
+    if !props.optimal_tiling_features.contains(vk::FormatFeatureFlags::STORAGE_IMAGE) {
         return Err(UserError::Message(format!(
             "device {:?} cannot write {TRACE_FORMAT:?} storage images (needed for --method raytrace)",
             device.name_string()
@@ -106,23 +98,12 @@ pub(in crate::raytrace) fn trace_scene(
 ) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
-    let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) {
-        poisson_table(opts.spp.max(1), opts.seed)
-    } else {
-        Vec::new()
-    };
+    let poisson =
+        if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
     let gpu_scene = GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?;
-    let result = trace_image(
-        device,
-        &gpu_scene,
-        compute,
-        &push,
-        &poisson,
-        vk::Extent2D { width, height },
-        timings,
-        frames,
-    );
+    let result =
+        trace_image(device, &gpu_scene, compute, &push, &poisson, vk::Extent2D { width, height }, timings, frames);
     gpu_scene.destroy(device);
     result
 }
@@ -139,21 +120,13 @@ pub(in crate::raytrace) fn trace_image(
     frames: u32,
 ) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    let target = Image::new(
-        device,
-        &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage),
-    )?;
+    let target = Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?;
     let mut buffers: Vec<Buffer> = Vec::new();
     let mut images: Vec<Image> = Vec::new();
     let result = (|| {
         buffers.push(storage_buffer(device, "poisson patterns", poisson)?);
-        let mut stats = Buffer::new(
-            device,
-            "ray-trace stats",
-            16,
-            vk::BufferUsageFlags::STORAGE_BUFFER,
-            MemoryLocation::GpuToCpu,
-        )?;
+        let mut stats =
+            Buffer::new(device, "ray-trace stats", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?;
         stats.write(0, &[0u32; 4]);
         buffers.push(stats);
         let size = extent.width as u64 * extent.height as u64 * 4;
@@ -169,23 +142,18 @@ pub(in crate::raytrace) fn trace_image(
         // The accumulation image is only read when accumulating (the window); one texel here.
         let accum = Image::new(
             device,
-            &ImageDesc::new("ray-trace accumulation (unused)", ACCUM_FORMAT, vk::Extent2D { width: 1, height: 1 }, vk::ImageUsageFlags::STORAGE),
+            &ImageDesc::new(
+                "ray-trace accumulation (unused)",
+                ACCUM_FORMAT,
+                vk::Extent2D { width: 1, height: 1 },
+                vk::ImageUsageFlags::STORAGE,
+            ),
         )?;
         bind_images(device, compute.set1, target.view, accum.view);
         images.push(accum);
-        write_buffers(
-            device,
-            compute.set1,
-            1,
-            vk::DescriptorType::STORAGE_BUFFER,
-            &[poisson, stats],
-        );
+        write_buffers(device, compute.set1, 1, vk::DescriptorType::STORAGE_BUFFER, &[poisson, stats]);
 
-        let mut timer = if timings {
-            Some(PassTimer::new(device, "ray-trace timer", 1)?)
-        } else {
-            None
-        };
+        let mut timer = if timings { Some(PassTimer::new(device, "ray-trace timer", 1)?) } else { None };
         let mut all_times = Vec::new();
         let mut outcome = Ok(());
         for _ in 0..frames {
@@ -216,13 +184,7 @@ pub(in crate::raytrace) fn trace_image(
                 if let Some(t) = &mut timer {
                     t.begin(device, cmd, "trace");
                 }
-                compute.record(
-                    device,
-                    cmd,
-                    scene.set,
-                    push,
-                    [extent.width.div_ceil(8), extent.height.div_ceil(8)],
-                );
+                compute.record(device, cmd, scene.set, push, [extent.width.div_ceil(8), extent.height.div_ceil(8)]);
                 if let Some(t) = &mut timer {
                     t.end(device, cmd);
                 }
@@ -240,7 +202,13 @@ pub(in crate::raytrace) fn trace_image(
                         dst_access: vk::AccessFlags::TRANSFER_READ,
                     },
                 );
-                crate::vk::buffer::host_read_barrier(device, cmd, stats, vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_WRITE);
+                crate::vk::buffer::host_read_barrier(
+                    device,
+                    cmd,
+                    stats,
+                    vk::PipelineStageFlags::COMPUTE_SHADER,
+                    vk::AccessFlags::SHADER_WRITE,
+                );
                 record_readback(device, cmd, target.raw, extent, readback);
             });
             let times = match (&recorded, &timer) {
@@ -248,10 +216,8 @@ pub(in crate::raytrace) fn trace_image(
                 _ => Ok(Vec::new()),
             };
             match recorded.and(times) {
-                Ok(passes) => all_times.push(crate::vk::query::FrameTiming {
-                    passes,
-                    wall_ms: start.elapsed().as_secs_f64() * 1e3,
-                }),
+                Ok(passes) => all_times
+                    .push(crate::vk::query::FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 }),
                 Err(e) => {
                     outcome = Err(e);
                     break;
@@ -264,10 +230,7 @@ pub(in crate::raytrace) fn trace_image(
         outcome?;
         let (stats, readback) = (&buffers[1], &buffers[2]);
         let counters: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
-        let stats = TraceStats {
-            camera_rays: counters[0] as u64,
-            all_rays: counters[1] as u64,
-        };
+        let stats = TraceStats { camera_rays: counters[0] as u64, all_rays: counters[1] as u64 };
         Ok((
             Rendered {
                 image: read_pixels(readback, extent),

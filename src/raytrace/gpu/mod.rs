@@ -21,18 +21,18 @@ mod scene;
 
 pub use abi::{GpuHit, GpuRay, ObjectKind};
 pub use compute::ACCUM_FORMAT;
+pub(in crate::raytrace) use compute::{trace_compute, Compute};
+pub(in crate::raytrace) use headless::{check_trace_format, trace_scene};
 pub use headless::{render, render_with_stats, trace_frames};
 pub use progressive::Progressive;
 pub use rays::trace_rays;
-pub(in crate::raytrace) use compute::{trace_compute, Compute};
-pub(in crate::raytrace) use headless::{check_trace_format, trace_scene};
 pub(in crate::raytrace) use scene::scene_layout;
 
 use anyhow::Result;
 use ash::vk;
 
 use crate::error::UserError;
-use crate::sampling::{AaMode, Pattern, poisson_disc, Rng};
+use crate::sampling::{poisson_disc, AaMode, Pattern, Rng};
 use crate::scene::Scene;
 
 use self::abi::Push;
@@ -124,35 +124,17 @@ fn aa_code(aa: AaMode) -> u32 {
     }
 }
 
-fn push_constants(
-    scene: &Scene,
-    data: &SceneData,
-    opts: &TraceOptions,
-    size: [u32; 2],
-) -> Result<Push, UserError> {
+fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u32; 2]) -> Result<Push, UserError> {
     let depth = opts.max_depth.unwrap_or(scene.max_depth);
     if depth == 0 || depth > crate::scene::MAX_TRACE_DEPTH {
-        return Err(UserError::Message(format!(
-            "max depth must be 1..={}",
-            crate::scene::MAX_TRACE_DEPTH
-        )));
+        return Err(UserError::Message(format!("max depth must be 1..={}", crate::scene::MAX_TRACE_DEPTH)));
     }
     Ok(Push {
         size_spp_seed: [size[0], size[1], opts.spp.max(1), opts.seed],
-        mode: [
-            aa_code(opts.aa),
-            depth,
-            opts.flags.0,
-            data.objects.len() as u32,
-        ],
+        mode: [aa_code(opts.aa), depth, opts.flags.0, data.objects.len() as u32],
         background_threshold: scene.background.extend(opts.threshold).into(),
         misc: [opts.naive_epsilon, 0.0, 0.0, 0.0],
-        lens: [
-            0.5 * scene.lens.aperture,
-            scene.lens.focus_distance,
-            scene.lens.shutter[0],
-            scene.lens.shutter[1],
-        ],
+        lens: [0.5 * scene.lens.aperture, scene.lens.focus_distance, scene.lens.shutter[0], scene.lens.shutter[1]],
     })
 }
 
@@ -161,7 +143,5 @@ fn push_constants(
 /// relaxed from 0.8/√spp only when darts run out), seeded from `seed`.
 fn poisson_table(spp: u32, seed: u32) -> Vec<[f32; 2]> {
     let mut rng = Rng::new(seed as u64, 0x9015_5011);
-    (0..POISSON_PATTERNS)
-        .flat_map(|_| poisson_disc(spp, &mut rng).points)
-        .collect()
+    (0..POISSON_PATTERNS).flat_map(|_| poisson_disc(spp, &mut rng).points).collect()
 }

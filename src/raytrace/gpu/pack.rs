@@ -6,17 +6,16 @@ use std::collections::HashMap;
 use anyhow::Result;
 use glam::{DVec3, Mat4, Vec3};
 
-use crate::texture;
 use crate::error::UserError;
 use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::raytrace::cpu::bvh::Bvh;
 use crate::raytrace::cpu::triangle::Triangle;
 use crate::scene::{polygon_normal, Scene, Shape};
+use crate::texture;
 use crate::transform::{model_matrix, normal_matrix};
 
-use super::{BVH_STACK, MAX_TEXTURES};
 use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
-
+use super::{BVH_STACK, MAX_TEXTURES};
 
 pub(in crate::raytrace) struct SceneData {
     /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*` in rt_scene.glsl).
@@ -68,12 +67,7 @@ pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<G
     let nodes = bvh
         .nodes
         .iter()
-        .map(|n| GpuNode {
-            min: n.min,
-            left_or_first: n.left_or_first,
-            max: n.max,
-            count: n.count,
-        })
+        .map(|n| GpuNode { min: n.min, left_or_first: n.left_or_first, max: n.max, count: n.count })
         .collect();
     let triangles = bvh
         .indices
@@ -83,10 +77,7 @@ pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<G
             let (a, b, c) = (v(t[0]), v(t[1]), v(t[2]));
             let p = |x: crate::mesh::Vertex| [x.position[0], x.position[1], x.position[2], x.uv[0]];
             let n = |x: crate::mesh::Vertex| [x.normal[0], x.normal[1], x.normal[2], x.uv[1]];
-            RtTriangle {
-                p: [p(a), p(b), p(c)],
-                n: [n(a), n(b), n(c)],
-            }
+            RtTriangle { p: [p(a), p(b), p(c)], n: [n(a), n(b), n(c)] }
         })
         .collect();
     Ok((nodes, triangles))
@@ -111,7 +102,12 @@ impl SceneData {
                                 )));
                             }
                             let name = scene.source.describe(path);
-                            images.push(texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, ImageUse::Texture)?);
+                            images.push(texture::decode(
+                                &scene.source.read(path, FileKind::Image)?,
+                                &name,
+                                budget,
+                                ImageUse::Texture,
+                            )?);
                             texture_paths.push(path);
                             texture_paths.len() - 1
                         }
@@ -140,10 +136,7 @@ impl SceneData {
             let n = normal_matrix(&model);
             let mut info = [0u32, o.material as u32, 0, 0];
             let mut params = [0.0f32; 4];
-            let uniform = (o.scale.abs() - Vec3::splat(o.scale.x.abs()))
-                .abs()
-                .max_element()
-                <= 1e-6 * o.scale.x.abs();
+            let uniform = (o.scale.abs() - Vec3::splat(o.scale.x.abs())).abs().max_element() <= 1e-6 * o.scale.x.abs();
             let kind = match &o.shape {
                 Shape::Sphere if uniform => {
                     params = [o.translate.x, o.translate.y, o.translate.z, o.scale.x.abs()];

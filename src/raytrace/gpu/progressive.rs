@@ -8,15 +8,15 @@ use crate::frame::FrameUniforms;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::{Buffer, commands, Device, Image};
-use crate::vk::image::{ImageDesc, Transition, transition};
+use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::query::PassTimer;
+use crate::vk::{commands, Buffer, Device, Image};
 
-use super::{poisson_table, push_constants, TRACE_FORMAT, TraceOptions};
 use super::abi::Push;
-use super::compute::{ACCUM_FORMAT, bind_images, Compute, trace_compute};
+use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT};
 use super::pack::SceneData;
-use super::scene::{GpuTraceScene, storage_buffer, write_buffers};
+use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
+use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
 
 /// The ray tracer kept alive for the window: its scene and pipeline stay, and each frame traces
 /// `spp` more samples per pixel, adds them to an accumulation image, and writes the running mean
@@ -42,7 +42,11 @@ impl Progressive {
     pub fn new(device: &Device, scene: &Scene, opts: &TraceOptions) -> Result<Self> {
         let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
         let push = push_constants(scene, &data, opts, [1, 1])?;
-        let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
+        let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) {
+            poisson_table(opts.spp.max(1), opts.seed)
+        } else {
+            Vec::new()
+        };
         let gpu_scene = GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?;
         let compute = match trace_compute(device, gpu_scene.layout) {
             Ok(c) => c,
@@ -64,9 +68,21 @@ impl Progressive {
         };
         let made = (|| -> Result<()> {
             me.buffers.push(storage_buffer(device, "progressive poisson patterns", &poisson)?);
-            let stats = Buffer::new(device, "progressive ray counters", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?;
+            let stats = Buffer::new(
+                device,
+                "progressive ray counters",
+                16,
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+                MemoryLocation::GpuToCpu,
+            )?;
             me.buffers.push(stats);
-            write_buffers(device, me.compute.set1, 1, vk::DescriptorType::STORAGE_BUFFER, &[&me.buffers[0], &me.buffers[1]]);
+            write_buffers(
+                device,
+                me.compute.set1,
+                1,
+                vk::DescriptorType::STORAGE_BUFFER,
+                &[&me.buffers[0], &me.buffers[1]],
+            );
             Ok(())
         })();
         if let Err(e) = made {
@@ -83,8 +99,12 @@ impl Progressive {
             a.destroy(device);
         }
         let storage = vk::ImageUsageFlags::STORAGE;
-        let output = Image::new(device, &ImageDesc::new("progressive output", TRACE_FORMAT, extent, storage | vk::ImageUsageFlags::TRANSFER_SRC))?;
-        let accum = match Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage)) {
+        let output = Image::new(
+            device,
+            &ImageDesc::new("progressive output", TRACE_FORMAT, extent, storage | vk::ImageUsageFlags::TRANSFER_SRC),
+        )?;
+        let accum = match Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage))
+        {
             Ok(a) => a,
             Err(e) => {
                 output.destroy(device);
@@ -93,14 +113,20 @@ impl Progressive {
         };
         let layouts = commands::one_shot(device, |cmd| {
             for image in [&output, &accum] {
-                transition(device, cmd, image.raw, image.full_range(), Transition {
-                    old: vk::ImageLayout::UNDEFINED,
-                    new: vk::ImageLayout::GENERAL,
-                    src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                    src_access: vk::AccessFlags::empty(),
-                    dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                    dst_access: vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
-                });
+                transition(
+                    device,
+                    cmd,
+                    image.raw,
+                    image.full_range(),
+                    Transition {
+                        old: vk::ImageLayout::UNDEFINED,
+                        new: vk::ImageLayout::GENERAL,
+                        src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
+                        src_access: vk::AccessFlags::empty(),
+                        dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                        dst_access: vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+                    },
+                );
             }
         });
         bind_images(device, self.compute.set1, output.view, accum.view);
@@ -170,48 +196,80 @@ impl Progressive {
         }
         let range = crate::vk::image::COLOR_RANGE;
         // The trace's writes before the copy reads them, in the layout copies want.
-        transition(device, cmd, output.raw, range, Transition {
-            old: vk::ImageLayout::GENERAL,
-            new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            src_access: vk::AccessFlags::SHADER_WRITE,
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_READ,
-        });
-        transition(device, cmd, target, range, Transition {
-            old: vk::ImageLayout::UNDEFINED,
-            new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_WRITE,
-        });
+        transition(
+            device,
+            cmd,
+            output.raw,
+            range,
+            Transition {
+                old: vk::ImageLayout::GENERAL,
+                new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                src_access: vk::AccessFlags::SHADER_WRITE,
+                dst_stage: vk::PipelineStageFlags::TRANSFER,
+                dst_access: vk::AccessFlags::TRANSFER_READ,
+            },
+        );
+        transition(
+            device,
+            cmd,
+            target,
+            range,
+            Transition {
+                old: vk::ImageLayout::UNDEFINED,
+                new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::TRANSFER,
+                dst_access: vk::AccessFlags::TRANSFER_WRITE,
+            },
+        );
         let layers = crate::vk::image::color_layers(0);
-        let copy = vk::ImageCopy::default()
-            .src_subresource(layers)
-            .dst_subresource(layers)
-            .extent(vk::Extent3D { width: self.extent.width, height: self.extent.height, depth: 1 });
+        let copy = vk::ImageCopy::default().src_subresource(layers).dst_subresource(layers).extent(vk::Extent3D {
+            width: self.extent.width,
+            height: self.extent.height,
+            depth: 1,
+        });
         // A bit-for-bit copy: the shader already encoded sRGB and ordered the channels.
         unsafe {
-            d.cmd_copy_image(cmd, output.raw, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, target, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[copy])
+            d.cmd_copy_image(
+                cmd,
+                output.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                target,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[copy],
+            )
         };
         // Back to GENERAL for the next frame's trace (its first barrier orders the copy first).
-        transition(device, cmd, output.raw, range, Transition {
-            old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            new: vk::ImageLayout::GENERAL,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-            dst_access: vk::AccessFlags::SHADER_WRITE,
-        });
-        transition(device, cmd, target, range, Transition {
-            old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            new: vk::ImageLayout::PRESENT_SRC_KHR,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::TRANSFER_WRITE,
-            dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-            dst_access: vk::AccessFlags::empty(),
-        });
+        transition(
+            device,
+            cmd,
+            output.raw,
+            range,
+            Transition {
+                old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                new: vk::ImageLayout::GENERAL,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                dst_access: vk::AccessFlags::SHADER_WRITE,
+            },
+        );
+        transition(
+            device,
+            cmd,
+            target,
+            range,
+            Transition {
+                old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                new: vk::ImageLayout::PRESENT_SRC_KHR,
+                src_stage: vk::PipelineStageFlags::TRANSFER,
+                src_access: vk::AccessFlags::TRANSFER_WRITE,
+                dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+                dst_access: vk::AccessFlags::empty(),
+            },
+        );
         self.frames += 1;
     }
 

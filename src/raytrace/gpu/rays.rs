@@ -8,28 +8,20 @@ use gpu_allocator::MemoryLocation;
 
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
-use crate::vk::{Buffer, commands, Device};
+use crate::vk::{commands, Buffer, Device};
 
-use super::{push_constants, TraceFlags, TraceOptions};
 use super::abi::{GpuHit, GpuRay, Push};
 use super::compute::Compute;
 use super::pack::SceneData;
-use super::scene::{GpuTraceScene, storage, storage_buffer, write_buffers};
+use super::scene::{storage, storage_buffer, write_buffers, GpuTraceScene};
+use super::{push_constants, TraceFlags, TraceOptions};
 
 /// The GPU's closest hits of `rays` in `scene` (its objects, in order), with the shape variants
 /// of `flags` ([`TraceFlags::NAIVE_SPHERE`]): the compute path the intersection tests compare
 /// with the f64 reference. A miss has `t = -1` and `object = u32::MAX`.
-pub fn trace_rays(
-    device: &Device,
-    scene: &Scene,
-    rays: &[GpuRay],
-    flags: TraceFlags,
-) -> Result<Vec<GpuHit>> {
+pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceFlags) -> Result<Vec<GpuHit>> {
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
-    let opts = TraceOptions {
-        flags,
-        ..TraceOptions::default()
-    };
+    let opts = TraceOptions { flags, ..TraceOptions::default() };
     let push = push_constants(scene, &data, &opts, [rays.len() as u32, 1])?;
     let gpu_scene = GpuTraceScene::new(device, scene, &data, 1.0)?;
     let result = (|| {
@@ -39,10 +31,7 @@ pub fn trace_rays(
             crate::shaders::RAYTRACE_RAYS_COMP,
             gpu_scene.layout,
             &[storage(0), storage(1)],
-            &[vk::DescriptorPoolSize {
-                ty: vk::DescriptorType::STORAGE_BUFFER,
-                descriptor_count: 2,
-            }],
+            &[vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 }],
         )?;
         let r = trace_batch(device, &gpu_scene, &compute, &push, rays);
         compute.destroy(device);
@@ -61,43 +50,28 @@ pub(in crate::raytrace) fn trace_batch(
 ) -> Result<Vec<GpuHit>> {
     let packed: Vec<[f32; 8]> = rays
         .iter()
-        .map(|r| {
-            [
-                r.origin.x, r.origin.y, r.origin.z, r.t_min, r.dir.x, r.dir.y, r.dir.z, r.t_max,
-            ]
-        })
+        .map(|r| [r.origin.x, r.origin.y, r.origin.z, r.t_min, r.dir.x, r.dir.y, r.dir.z, r.t_max])
         .collect();
     let input = storage_buffer(device, "rays", &packed)?;
     let size = (rays.len().max(1) * 32) as u64;
-    let output = match Buffer::new(
-        device,
-        "hits",
-        size,
-        vk::BufferUsageFlags::STORAGE_BUFFER,
-        MemoryLocation::GpuToCpu,
-    ) {
+    let output = match Buffer::new(device, "hits", size, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)
+    {
         Ok(b) => b,
         Err(e) => {
             input.destroy(device);
             return Err(e);
         }
     };
-    write_buffers(
-        device,
-        compute.set1,
-        0,
-        vk::DescriptorType::STORAGE_BUFFER,
-        &[&input, &output],
-    );
+    write_buffers(device, compute.set1, 0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output]);
     let recorded = commands::one_shot(device, |cmd| {
-        compute.record(
+        compute.record(device, cmd, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
+        crate::vk::buffer::host_read_barrier(
             device,
             cmd,
-            scene.set,
-            push,
-            [(rays.len() as u32).div_ceil(64), 1],
+            &output,
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::AccessFlags::SHADER_WRITE,
         );
-        crate::vk::buffer::host_read_barrier(device, cmd, &output, vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_WRITE);
     });
     let hits = recorded.map(|()| {
         let words: &[[u32; 8]] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * 32]);
@@ -105,11 +79,7 @@ pub(in crate::raytrace) fn trace_batch(
             .iter()
             .map(|w| GpuHit {
                 t: f32::from_bits(w[3]),
-                normal: Vec3::new(
-                    f32::from_bits(w[0]),
-                    f32::from_bits(w[1]),
-                    f32::from_bits(w[2]),
-                ),
+                normal: Vec3::new(f32::from_bits(w[0]), f32::from_bits(w[1]), f32::from_bits(w[2])),
                 object: w[4],
             })
             .collect()

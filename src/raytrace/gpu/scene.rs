@@ -7,11 +7,10 @@ use gpu_allocator::MemoryLocation;
 use crate::frame::FrameUniforms;
 use crate::scene::Scene;
 use crate::texture::Texture;
-use crate::vk::{Buffer, descriptors, Device};
+use crate::vk::{descriptors, Buffer, Device};
 
-use super::MAX_TEXTURES;
 use super::pack::SceneData;
-
+use super::MAX_TEXTURES;
 
 /// Set 0 of both ray-tracing shaders, and everything it points to.
 pub(in crate::raytrace) struct GpuTraceScene {
@@ -24,11 +23,7 @@ pub(in crate::raytrace) struct GpuTraceScene {
 }
 
 pub(in crate::raytrace) fn storage(i: u32) -> vk::DescriptorSetLayoutBinding<'static> {
-    descriptors::binding(
-        i,
-        vk::DescriptorType::STORAGE_BUFFER,
-        vk::ShaderStageFlags::COMPUTE,
-    )
+    descriptors::binding(i, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)
 }
 
 /// A device-local storage buffer holding `data` (one zero element when empty: a descriptor needs
@@ -52,13 +47,7 @@ pub(in crate::raytrace) fn write_buffers(
 ) {
     let infos: Vec<[vk::DescriptorBufferInfo; 1]> = buffers
         .iter()
-        .map(|b| {
-            [vk::DescriptorBufferInfo {
-                buffer: b.raw,
-                offset: 0,
-                range: vk::WHOLE_SIZE,
-            }]
-        })
+        .map(|b| [vk::DescriptorBufferInfo { buffer: b.raw, offset: 0, range: vk::WHOLE_SIZE }])
         .collect();
     let writes: Vec<vk::WriteDescriptorSet> = infos
         .iter()
@@ -127,42 +116,19 @@ impl GpuTraceScene {
         )?;
         frame.write(0, &[uniforms]);
         self.buffers.push(frame);
-        self.buffers
-            .push(storage_buffer(device, "ray-trace objects", &data.objects)?);
-        self.buffers.push(storage_buffer(
-            device,
-            "ray-trace materials",
-            &data.materials,
-        )?);
-        self.buffers.push(storage_buffer(
-            device,
-            "ray-trace polygon vertices",
-            &data.polygon_vertices,
-        )?);
-        self.buffers
-            .push(storage_buffer(device, "ray-trace BVH nodes", &data.nodes)?);
-        self.buffers.push(storage_buffer(
-            device,
-            "ray-trace triangles",
-            &data.triangles,
-        )?);
-        self.buffers.push(storage_buffer(
-            device,
-            "ray-trace area lights",
-            &data.area_lights,
-        )?);
+        self.buffers.push(storage_buffer(device, "ray-trace objects", &data.objects)?);
+        self.buffers.push(storage_buffer(device, "ray-trace materials", &data.materials)?);
+        self.buffers.push(storage_buffer(device, "ray-trace polygon vertices", &data.polygon_vertices)?);
+        self.buffers.push(storage_buffer(device, "ray-trace BVH nodes", &data.nodes)?);
+        self.buffers.push(storage_buffer(device, "ray-trace triangles", &data.triangles)?);
+        self.buffers.push(storage_buffer(device, "ray-trace area lights", &data.area_lights)?);
         for (i, img) in data.images.iter().enumerate() {
-            self.textures.push(Texture::from_rgba(
-                device,
-                &format!("ray-trace texture {i}"),
-                img,
-            )?);
+            self.textures.push(Texture::from_rgba(device, &format!("ray-trace texture {i}"), img)?);
         }
         // Unused slots get a white texel: every element of a bound array must be valid.
         if self.textures.len() < MAX_TEXTURES {
             let white = image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4]));
-            self.textures
-                .push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
+            self.textures.push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
         }
         // One trilinear repeating sampler for the texture array (per-material samplers are the rasterizer's).
         self.sampler = crate::sampler::SamplerDesc::default().create(device)?;
@@ -172,14 +138,8 @@ impl GpuTraceScene {
             "ray-trace scene descriptor pool",
             1,
             &[
-                vk::DescriptorPoolSize {
-                    ty: vk::DescriptorType::UNIFORM_BUFFER,
-                    descriptor_count: 1,
-                },
-                vk::DescriptorPoolSize {
-                    ty: vk::DescriptorType::STORAGE_BUFFER,
-                    descriptor_count: 6,
-                },
+                vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
+                vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 6 },
                 vk::DescriptorPoolSize {
                     ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
                     descriptor_count: MAX_TEXTURES as u32,
@@ -188,27 +148,9 @@ impl GpuTraceScene {
         )?;
         self.set = descriptors::allocate(device, self.pool, &[self.layout])?[0];
         let b = &self.buffers;
-        write_buffers(
-            device,
-            self.set,
-            0,
-            vk::DescriptorType::UNIFORM_BUFFER,
-            &[&b[0]],
-        );
-        write_buffers(
-            device,
-            self.set,
-            1,
-            vk::DescriptorType::STORAGE_BUFFER,
-            &[&b[1], &b[2], &b[3], &b[4], &b[5]],
-        );
-        write_buffers(
-            device,
-            self.set,
-            7,
-            vk::DescriptorType::STORAGE_BUFFER,
-            &[&b[6]],
-        );
+        write_buffers(device, self.set, 0, vk::DescriptorType::UNIFORM_BUFFER, &[&b[0]]);
+        write_buffers(device, self.set, 1, vk::DescriptorType::STORAGE_BUFFER, &[&b[1], &b[2], &b[3], &b[4], &b[5]]);
+        write_buffers(device, self.set, 7, vk::DescriptorType::STORAGE_BUFFER, &[&b[6]]);
         let images: Vec<vk::DescriptorImageInfo> = (0..MAX_TEXTURES)
             .map(|i| vk::DescriptorImageInfo {
                 sampler: self.sampler,
