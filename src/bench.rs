@@ -7,52 +7,15 @@
 //! percentile; comparisons are printed as ratios measured in the same run, since absolute times
 //! on a shared machine are noisy.
 
-use std::path::PathBuf;
-
 use anyhow::Result;
 use serde::Serialize;
 
-use crate::cli::{load_scene, Session};
+use crate::cli::{BenchArgs, BenchMethod};
 use crate::error::UserError;
 use crate::raster::RasterOptions;
 use crate::raytrace::gpu::TraceOptions;
-use crate::sampling::AaMode;
+use crate::session::{load_scene, Session};
 use crate::vk::query::FrameTiming;
-
-#[derive(clap::Args, Debug)]
-pub struct BenchArgs {
-    /// Scenes to time (TOML); the built-in scene when none is given.
-    pub scenes: Vec<PathBuf>,
-    /// Which renderers to time.
-    #[arg(long, value_enum, default_value = "both")]
-    pub method: BenchMethod,
-    /// Timed frames per case.
-    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10000))]
-    pub frames: u32,
-    /// Untimed frames first, per case.
-    #[arg(long, default_value_t = 2)]
-    pub warmup: u32,
-    #[arg(long, default_value_t = 640)]
-    pub width: u32,
-    #[arg(long, default_value_t = 480)]
-    pub height: u32,
-    /// Ray tracing: samples per pixel.
-    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
-    pub spp: u32,
-    /// Ray tracing: the sampling strategy.
-    #[arg(long, default_value = "jittered")]
-    pub aa: AaMode,
-    /// Also write the results as JSON to this file.
-    #[arg(long)]
-    pub json: Option<PathBuf>,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum BenchMethod {
-    Raster,
-    Raytrace,
-    Both,
-}
 
 /// Summary statistics of one pass over the timed frames, in milliseconds.
 #[derive(Serialize, Debug, Clone)]

@@ -1,7 +1,7 @@
-//! The command line: `render`, `view`, `info` and `color`, with global options.
+//! The command line: the arguments of every command and the global options (clap), and the
+//! checked options they give. Running them is `app`'s.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -9,7 +9,6 @@ use clap::{Parser, Subcommand};
 use crate::error::UserError;
 use crate::scene::Scene;
 use crate::vk::convert::PresentMode;
-use crate::vk::{Device, DeviceRequest, Instance, ValidationCounters};
 
 #[derive(Parser, Debug)]
 #[command(name = "ashlar", version, about = "A low-level Vulkan renderer that makes a graphics course real")]
@@ -39,7 +38,7 @@ pub enum Command {
     /// Colour science: conversions, black bodies, colour temperature, ΔE, colour-vision deficiency.
     Color(crate::colour::cli::ColorArgs),
     /// Time scenes with GPU timestamps (raster and ray tracing), for comparing devices.
-    Bench(crate::bench::BenchArgs),
+    Bench(BenchArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -279,113 +278,38 @@ impl TraceArgs {
     }
 }
 
-/// What a run shares across commands: the global options and the validation counters of every
-/// instance it made (checked after all Vulkan objects are gone, so leaks count too).
-pub struct Session {
-    pub validation: bool,
-    pub device: Option<String>,
-    counters: Vec<Arc<ValidationCounters>>,
+/// `ashlar bench`.
+#[derive(clap::Args, Debug)]
+pub struct BenchArgs {
+    /// Scenes to time (TOML); the built-in scene when none is given.
+    pub scenes: Vec<PathBuf>,
+    /// Which renderers to time.
+    #[arg(long, value_enum, default_value = "both")]
+    pub method: BenchMethod,
+    /// Timed frames per case.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=10000))]
+    pub frames: u32,
+    /// Untimed frames first, per case.
+    #[arg(long, default_value_t = 2)]
+    pub warmup: u32,
+    #[arg(long, default_value_t = 640)]
+    pub width: u32,
+    #[arg(long, default_value_t = 480)]
+    pub height: u32,
+    /// Ray tracing: samples per pixel.
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub spp: u32,
+    /// Ray tracing: the sampling strategy.
+    #[arg(long, default_value = "jittered")]
+    pub aa: crate::sampling::AaMode,
+    /// Also write the results as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
 }
 
-impl Session {
-    pub fn new(args: &Args) -> Self {
-        let env = std::env::var("ASHLAR_VALIDATION").is_ok_and(|v| v == "1");
-        Self { validation: args.validation || env, device: args.device.clone(), counters: Vec::new() }
-    }
-
-    pub fn instance(&mut self, surface_extensions: &[*const i8]) -> Result<Instance> {
-        let instance = Instance::new(self.validation, surface_extensions)?;
-        self.counters.push(instance.counters.clone());
-        Ok(instance)
-    }
-
-    /// A headless device.
-    pub fn headless_device(&mut self) -> Result<Device> {
-        let instance = self.instance(&[])?;
-        Device::new(instance, &DeviceRequest { selector: self.device.as_deref(), surface: None })
-    }
-
-    pub fn validation_errors(&self) -> u32 {
-        self.counters.iter().map(|c| c.errors()).sum()
-    }
-}
-
-pub fn load_scene(path: Option<&PathBuf>) -> Result<Scene, UserError> {
-    match path {
-        Some(p) => Scene::load(p),
-        None => Ok(Scene::builtin()),
-    }
-}
-
-pub fn run(args: &Args, session: &mut Session) -> Result<()> {
-    match &args.command {
-        Command::Render(r) => render(r, session),
-        Command::View(v) => crate::view::run(v, session),
-        Command::Info(i) => crate::info::run(i, session),
-        // Everything `color` refuses is its arguments' fault (it touches no device or file).
-        Command::Color(c) => crate::colour::cli::run(c).map_err(|e| {
-            let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            UserError::Message(chain.join(": ")).into()
-        }),
-        Command::Bench(b) => crate::bench::run(b, session),
-    }
-}
-
-fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
-    let scene = load_scene(args.scene.as_ref())?;
-    let width = args.width.unwrap_or(scene.width);
-    let height = args.height.unwrap_or(scene.height);
-    if width == 0 || height == 0 || width > 16384 || height > 16384 {
-        return Err(UserError::Message(format!("--width and --height must be 1..=16384 (got {width}×{height})")).into());
-    }
-    let mut scene = scene;
-    args.raster.apply(&mut scene);
-    let options = args.raster.options(args.ssaa)?;
-    let device = session.headless_device()?;
-    let mut rendered = match args.trace.method {
-        Method::Raster => {
-            crate::offscreen::render_with_options(&device, &scene, width, height, args.timings, &options)?
-        }
-        Method::Raytrace => {
-            scene.check_files()?;
-            args.raster.reject_for_raytrace()?;
-            if args.ssaa > 1 {
-                return Err(UserError::Message(
-                    "--ssaa applies to --method raster (the ray tracer samples with --aa and --spp)".into(),
-                )
-                .into());
-            }
-            let opts = args.trace.options()?;
-            let (rendered, stats) =
-                crate::raytrace::gpu::render_with_stats(&device, &scene, width, height, &opts, args.timings)?;
-            let pixels = (width as u64 * height as u64) as f64;
-            if args.trace.aa == crate::sampling::AaMode::Adaptive {
-                eprintln!("adaptive: {:.2} camera rays per pixel on average", stats.camera_rays as f64 / pixels);
-            }
-            if args.timings {
-                let ms: f64 = rendered.timings.iter().map(|t| t.ms).sum();
-                println!("rays: {} ({:.2} Mrays/s)", stats.all_rays, stats.all_rays as f64 / (ms * 1e3));
-            }
-            rendered
-        }
-    };
-    if args.timings {
-        print_timings(&device.name_string(), &rendered.timings);
-    }
-    drop(device);
-
-    if let Some(cvd) = &args.cvd {
-        crate::post::apply_cvd(&mut rendered.image, cvd);
-    }
-    crate::output::save_image(&rendered.image, &args.output)?;
-    crate::verbose!("wrote {} ({width}×{height})", args.output.display());
-    Ok(())
-}
-
-pub fn print_timings(device: &str, timings: &[crate::vk::query::PassTime]) {
-    println!("device: {device}");
-    for t in timings {
-        println!("{:<10} {:>9.3} ms", t.pass, t.ms);
-    }
-    println!("{:<10} {:>9.3} ms", "total", timings.iter().map(|t| t.ms).sum::<f64>());
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchMethod {
+    Raster,
+    Raytrace,
+    Both,
 }

@@ -20,6 +20,16 @@ use crate::texture::{self, Texture};
 use crate::transform::{model_matrix, normal_matrix};
 use crate::vk::{descriptors, Buffer, Device};
 
+/// What distinguishes the mesh pipelines from each other.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct PipelineKey {
+    pub shading: ShadingModel,
+    /// Through the tessellation stages, displaced by a height map.
+    pub displaced: bool,
+    /// Reflects or refracts the environment cube map (mesh_env.frag, set 2).
+    pub environment: bool,
+}
+
 /// Per-object push constants (`Object` in shaders/mesh.vert): 128 bytes, the guaranteed minimum.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
@@ -77,8 +87,8 @@ pub struct Draw {
 }
 
 impl Draw {
-    pub fn key(&self) -> crate::raster::PipelineKey {
-        crate::raster::PipelineKey { shading: self.shading, displaced: self.displaced, environment: self.environment }
+    pub fn key(&self) -> PipelineKey {
+        PipelineKey { shading: self.shading, displaced: self.displaced, environment: self.environment }
     }
 }
 
@@ -264,7 +274,7 @@ impl SceneData {
     }
 
     /// The pipeline variants the draws use, each once.
-    pub fn pipeline_keys(&self) -> Vec<crate::raster::PipelineKey> {
+    pub fn pipeline_keys(&self) -> Vec<PipelineKey> {
         let mut keys: Vec<_> = self.draws.iter().map(Draw::key).collect();
         keys.sort();
         keys.dedup();

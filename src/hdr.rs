@@ -5,7 +5,7 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::raster::Output;
+use crate::pass::Output;
 use crate::sampler::{Filter, SamplerDesc, Wrap};
 use crate::vk::{descriptors, pipeline, Check, Device};
 

@@ -8,6 +8,7 @@
 // `x <= 0.0` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::nonminimal_bool)]
 
+pub mod app;
 pub mod area_light;
 pub mod assets;
 pub mod bench;
@@ -24,13 +25,16 @@ pub mod limits;
 pub mod mesh;
 pub mod offscreen;
 pub mod output;
+pub mod pass;
 pub mod post;
 pub mod raster;
 pub mod raytrace;
+pub mod readback;
 pub mod renderer;
 pub mod sampler;
 pub mod sampling;
 pub mod scene;
+pub mod session;
 pub mod shading;
 pub mod sky;
 pub mod swapchain;

@@ -17,10 +17,10 @@ fn main() -> ExitCode {
         }
     };
     ashlar::set_verbose(args.verbose);
-    let mut session = ashlar::cli::Session::new(&args);
+    let mut session = ashlar::session::Session::new(&args);
     // A panic is a bug in ashlar; it must still end in a message and a status, not a trace
     // alone (the default hook prints the location, which is what a bug report needs).
-    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| ashlar::cli::run(&args, &mut session)));
+    let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| ashlar::app::run(&args, &mut session)));
     let mut code = match outcome {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(e)) => {

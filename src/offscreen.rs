@@ -6,24 +6,19 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
-use crate::raster::{Output, RasterOptions};
+use crate::pass::Output;
+use crate::raster::RasterOptions;
+use crate::readback::{read_pixels, record_readback, Rendered};
 use crate::renderer::Renderer;
 use crate::scene::Scene;
 use crate::targets::Targets;
 use crate::tessellate::ViewBound;
-use crate::vk::buffer::host_read_barrier;
 use crate::vk::image::ImageDesc;
-use crate::vk::query::{FrameTiming, PassTime};
+use crate::vk::query::FrameTiming;
 use crate::vk::{Buffer, Check, Device, Image};
 
 /// The headless colour target: 8-bit sRGB, so lighting stays linear and the hardware encodes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
-
-pub struct Rendered {
-    pub image: image::RgbaImage,
-    /// GPU time per pass, when timings were asked for.
-    pub timings: Vec<PassTime>,
-}
 
 pub fn render(device: &Device, scene: &Scene, width: u32, height: u32, timings: bool) -> Result<Rendered> {
     render_with_options(device, scene, width, height, timings, &RasterOptions::default())
@@ -157,30 +152,4 @@ fn draw_and_read(
         None => Vec::new(),
     };
     Ok(Rendered { image: read_pixels(readback, extent), timings })
-}
-
-/// Records the copy of a 4-byte-per-texel colour image (in TRANSFER_SRC_OPTIMAL, its writes
-/// already ordered before TRANSFER) into a host-visible buffer, and the barrier that makes the
-/// copy visible to the host read after the fence. Shared by the rasterizer's and the ray
-/// tracer's headless paths.
-pub fn record_readback(
-    device: &Device,
-    cmd: vk::CommandBuffer,
-    image: vk::Image,
-    extent: vk::Extent2D,
-    readback: &Buffer,
-) {
-    let copy = vk::BufferImageCopy::default()
-        .image_subresource(crate::vk::image::color_layers(0))
-        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
-    unsafe {
-        device.raw.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[copy])
-    };
-    host_read_barrier(device, cmd, readback, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE);
-}
-
-/// The RGBA8 pixels of a readback buffer filled by [`record_readback`] (after its fence).
-pub fn read_pixels(readback: &Buffer, extent: vk::Extent2D) -> image::RgbaImage {
-    let pixels = readback.mapped_ref()[..(extent.width * extent.height * 4) as usize].to_vec();
-    image::RgbaImage::from_raw(extent.width, extent.height, pixels).expect("readback size matches")
 }

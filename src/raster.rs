@@ -7,60 +7,12 @@ use ash::vk;
 
 use crate::depth::DepthMode;
 use crate::error::UserError;
-use crate::gpu_scene::{GpuScene, ObjectPush};
+use crate::gpu_scene::{GpuScene, ObjectPush, PipelineKey};
 use crate::mesh::Vertex;
-use crate::shading::ShadingModel;
+use crate::pass::Output;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{descriptors, pipeline, Check, Device, Image};
-
-/// What happens to the colour attachment after the pass.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Output {
-    /// Copied to a buffer for a PNG (headless).
-    Readback,
-    /// Presented to a window.
-    Present,
-    /// Sampled by a later pass (the HDR image the post chain reads).
-    Sampled,
-}
-
-impl Output {
-    pub fn final_layout(self) -> vk::ImageLayout {
-        match self {
-            Output::Readback => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            Output::Present => vk::ImageLayout::PRESENT_SRC_KHR,
-            Output::Sampled => vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-        }
-    }
-
-    /// The dependency from a pass's colour writes to what uses the image next: the readback
-    /// copy, presentation, or the next pass's fragment shader.
-    pub fn dependency_out(self) -> vk::SubpassDependency {
-        let (stage, access) = match self {
-            Output::Readback => (vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_READ),
-            Output::Present => (vk::PipelineStageFlags::BOTTOM_OF_PIPE, vk::AccessFlags::empty()),
-            Output::Sampled => (vk::PipelineStageFlags::FRAGMENT_SHADER, vk::AccessFlags::SHADER_READ),
-        };
-        vk::SubpassDependency::default()
-            .src_subpass(0)
-            .dst_subpass(vk::SUBPASS_EXTERNAL)
-            .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)
-            .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE)
-            .dst_stage_mask(stage)
-            .dst_access_mask(access)
-    }
-}
-
-/// What distinguishes the mesh pipelines from each other.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub struct PipelineKey {
-    pub shading: ShadingModel,
-    /// Through the tessellation stages, displaced by a height map.
-    pub displaced: bool,
-    /// Reflects or refracts the environment cube map (mesh_env.frag, set 2).
-    pub environment: bool,
-}
 
 /// The rasterizer's switches that are not part of the scene.
 #[derive(Clone, Copy, Debug)]

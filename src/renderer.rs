@@ -7,10 +7,12 @@ use ash::vk;
 
 use crate::camera::Camera;
 use crate::frame::{FrameUniforms, Frames};
+use crate::gpu_scene::PipelineKey;
 use crate::gpu_scene::{GpuScene, SceneData};
 use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::limits::Budget;
-use crate::raster::{Output, PipelineKey, Raster, RasterOptions};
+use crate::pass::Output;
+use crate::raster::{Raster, RasterOptions};
 use crate::scene::Scene;
 use crate::sky::{self, Environment, Sky};
 use crate::targets::Targets;

@@ -21,13 +21,15 @@ use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
 use crate::camera::Camera;
-use crate::cli::{load_scene, Method, Session, ViewArgs};
+use crate::cli::{Method, ViewArgs};
 use crate::error::UserError;
 use crate::frame::FRAMES_IN_FLIGHT;
-use crate::raster::{Output, RasterOptions};
+use crate::pass::Output;
+use crate::raster::RasterOptions;
 use crate::raytrace::gpu::{Progressive, TraceOptions};
 use crate::renderer::Renderer;
 use crate::scene::Scene;
+use crate::session::{load_scene, Session};
 use crate::shading::ShadingModel;
 use crate::swapchain::{choose_format, choose_present_mode, Swapchain};
 use crate::tessellate::ViewBound;
@@ -478,7 +480,7 @@ fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent:
             dst_access: vk::AccessFlags::TRANSFER_READ,
         },
     );
-    crate::offscreen::record_readback(d, cmd, image, extent, buffer);
+    crate::readback::record_readback(d, cmd, image, extent, buffer);
     transition(
         d,
         cmd,

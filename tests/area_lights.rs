@@ -11,8 +11,8 @@ mod common;
 
 use ashlar::area_light;
 use ashlar::colour::transfer::{srgb_decode, srgb_encode};
+use ashlar::raytrace::gpu::Tracer;
 use ashlar::raytrace::gpu::{self, GpuRay, TraceOptions};
-use ashlar::raytrace::tracer::Tracer;
 use ashlar::sampling::{AaMode, Pattern};
 use ashlar::scene::Scene;
 use common::{scene, with_device};

@@ -5,7 +5,8 @@
 mod common;
 
 use ashlar::offscreen::{render_with_options, OFFSCREEN_FORMAT};
-use ashlar::raster::{Output, RasterOptions};
+use ashlar::pass::Output;
+use ashlar::raster::RasterOptions;
 use ashlar::renderer::Renderer;
 use ashlar::scene::Scene;
 use ashlar::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};

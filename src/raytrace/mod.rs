@@ -5,4 +5,3 @@
 pub mod cpu;
 pub mod gpu;
 pub mod stability;
-pub mod tracer;

@@ -26,8 +26,8 @@ use glam::{DQuat, DVec2, DVec3};
 use crate::assets::Source;
 use crate::camera::Camera;
 use crate::error::UserError;
+use crate::raytrace::gpu::Tracer;
 use crate::raytrace::gpu::{TraceFlags, TraceOptions};
-use crate::raytrace::tracer::Tracer;
 use crate::scene::Scene;
 use crate::vk::Device;
 

@@ -6,7 +6,7 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::limits::TextureBudget;
-use crate::offscreen::{read_pixels, record_readback, Rendered};
+use crate::readback::{read_pixels, record_readback, Rendered};
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::image::{transition, ImageDesc, Transition};
@@ -18,58 +18,6 @@ use super::compute::{bind_images, Compute, ACCUM_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
-
-/// Ray-traces `scene` at `width`×`height`; with `timings`, the GPU time of the "trace" pass.
-pub fn render(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    timings: bool,
-) -> Result<Rendered> {
-    render_with_stats(device, scene, width, height, opts, timings).map(|(r, _)| r)
-}
-
-/// [`render`], and the shader's ray counters.
-pub fn render_with_stats(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    timings: bool,
-) -> Result<(Rendered, TraceStats)> {
-    trace_with(device, scene, width, height, opts, timings, 1).map(|(r, _, stats)| (r, stats))
-}
-
-/// Traces the same frame `frames` times with one setup, for the benchmark: the GPU times of
-/// every frame, and the ray counters of the last.
-pub fn trace_frames(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    frames: u32,
-) -> Result<(Vec<crate::vk::query::FrameTiming>, TraceStats)> {
-    trace_with(device, scene, width, height, opts, true, frames.max(1)).map(|(_, all, stats)| (all, stats))
-}
-
-pub(in crate::raytrace) fn trace_with(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    timings: bool,
-    frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
-    let tracer = crate::raytrace::tracer::Tracer::new(device)?;
-    let result = tracer.trace(device, scene, width, height, opts, timings, frames);
-    tracer.destroy(device);
-    result
-}
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
 pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {

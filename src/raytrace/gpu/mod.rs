@@ -1,7 +1,7 @@
 //! The Vulkan compute ray tracer: the scene in storage buffers, one dispatch of
 //! `shaders/raytrace/trace.comp` (8×8 workgroups, one invocation per pixel) into an
 //! `R8G8B8A8_UNORM` storage image that the shader sRGB-encodes itself, read back like the
-//! rasterizer's headless path ([`crate::offscreen::record_readback`]).
+//! rasterizer's headless path ([`crate::readback::record_readback`]).
 //!
 //! Analytic shapes stay analytic: each object carries its inverse model matrix, and the shader
 //! intersects the ray in object space (a sphere under a similarity transform is intersected in
@@ -18,15 +18,13 @@ mod pack;
 mod progressive;
 mod rays;
 mod scene;
+mod tracer;
 
 pub use abi::{GpuHit, GpuRay, ObjectKind};
 pub use compute::ACCUM_FORMAT;
-pub(in crate::raytrace) use compute::{trace_compute, Compute};
-pub(in crate::raytrace) use headless::{check_trace_format, trace_scene};
-pub use headless::{render, render_with_stats, trace_frames};
 pub use progressive::Progressive;
 pub use rays::trace_rays;
-pub(in crate::raytrace) use scene::scene_layout;
+pub use tracer::{render, render_with_stats, trace_frames, Tracer};
 
 use anyhow::Result;
 use ash::vk;

@@ -64,7 +64,7 @@ pub(in crate::raytrace) fn write_buffers(
 }
 
 /// Set 0's layout. Every scene's is defined the same, so a pipeline made with one takes the sets
-/// of any ([`crate::raytrace::tracer::Tracer`] keeps one pipeline across scenes).
+/// of any ([`super::Tracer`] keeps one pipeline across scenes).
 pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::DescriptorSetLayout> {
     let bindings = [
         descriptors::binding(0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),

@@ -1,13 +1,16 @@
 //! The trace pipeline kept across renders. Compiling `trace.comp` is most of a small render's
 //! time on lavapipe (about a second, against milliseconds for a 64×48 frame), so a study that
 //! traces many small scenes ([`crate::raytrace::stability`]) makes one [`Tracer`] and renders
-//! every scene with it. [`crate::raytrace::gpu::render`] is a tracer used once.
+//! every scene with it. [`render`] is a tracer used once.
 
 use anyhow::Result;
 use ash::vk;
 
-use super::gpu::{check_trace_format, scene_layout, trace_compute, trace_scene, Compute, TraceOptions, TraceStats};
-use crate::offscreen::Rendered;
+use super::compute::{trace_compute, Compute};
+use super::headless::{check_trace_format, trace_scene};
+use super::scene::scene_layout;
+use super::{TraceOptions, TraceStats};
+use crate::readback::Rendered;
 use crate::scene::Scene;
 use crate::vk::query::FrameTiming;
 use crate::vk::Device;
@@ -64,4 +67,56 @@ impl Tracer {
         self.compute.destroy(device);
         unsafe { device.raw.destroy_descriptor_set_layout(self.layout, None) };
     }
+}
+
+/// Ray-traces `scene` at `width`×`height`; with `timings`, the GPU time of the "trace" pass.
+pub fn render(
+    device: &Device,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    opts: &TraceOptions,
+    timings: bool,
+) -> Result<Rendered> {
+    render_with_stats(device, scene, width, height, opts, timings).map(|(r, _)| r)
+}
+
+/// [`render`], and the shader's ray counters.
+pub fn render_with_stats(
+    device: &Device,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    opts: &TraceOptions,
+    timings: bool,
+) -> Result<(Rendered, TraceStats)> {
+    trace_with(device, scene, width, height, opts, timings, 1).map(|(r, _, stats)| (r, stats))
+}
+
+/// Traces the same frame `frames` times with one setup, for the benchmark: the GPU times of
+/// every frame, and the ray counters of the last.
+pub fn trace_frames(
+    device: &Device,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    opts: &TraceOptions,
+    frames: u32,
+) -> Result<(Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    trace_with(device, scene, width, height, opts, true, frames.max(1)).map(|(_, all, stats)| (all, stats))
+}
+
+fn trace_with(
+    device: &Device,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    opts: &TraceOptions,
+    timings: bool,
+    frames: u32,
+) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    let tracer = Tracer::new(device)?;
+    let result = tracer.trace(device, scene, width, height, opts, timings, frames);
+    tracer.destroy(device);
+    result
 }

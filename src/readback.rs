@@ -1,0 +1,40 @@
+//! What a headless render returns, and the readback both renderers end a headless frame with:
+//! the copy of the final colour image into a host-visible buffer, and its pixels after the fence.
+
+use ash::vk;
+
+use crate::vk::buffer::host_read_barrier;
+use crate::vk::query::PassTime;
+use crate::vk::{Buffer, Device};
+
+pub struct Rendered {
+    pub image: image::RgbaImage,
+    /// GPU time per pass, when timings were asked for.
+    pub timings: Vec<PassTime>,
+}
+
+/// Records the copy of a 4-byte-per-texel colour image (in TRANSFER_SRC_OPTIMAL, its writes
+/// already ordered before TRANSFER) into a host-visible buffer, and the barrier that makes the
+/// copy visible to the host read after the fence. Shared by the rasterizer's and the ray
+/// tracer's headless paths.
+pub fn record_readback(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    image: vk::Image,
+    extent: vk::Extent2D,
+    readback: &Buffer,
+) {
+    let copy = vk::BufferImageCopy::default()
+        .image_subresource(crate::vk::image::color_layers(0))
+        .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    unsafe {
+        device.raw.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[copy])
+    };
+    host_read_barrier(device, cmd, readback, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE);
+}
+
+/// The RGBA8 pixels of a readback buffer filled by [`record_readback`] (after its fence).
+pub fn read_pixels(readback: &Buffer, extent: vk::Extent2D) -> image::RgbaImage {
+    let pixels = readback.mapped_ref()[..(extent.width * extent.height * 4) as usize].to_vec();
+    image::RgbaImage::from_raw(extent.width, extent.height, pixels).expect("readback size matches")
+}
