@@ -7,7 +7,6 @@ use ash::vk;
 
 use crate::camera::Camera;
 use crate::frame::{FrameUniforms, Frames};
-use crate::gpu_scene::PipelineKey;
 use crate::gpu_scene::{GpuScene, SceneData};
 use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::limits::Budget;
@@ -17,6 +16,7 @@ use crate::scene::Scene;
 use crate::sky::{self, Environment, Sky};
 use crate::targets::Targets;
 use crate::tessellate::ViewBound;
+use crate::vk::guard::Guard;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::Device;
 
@@ -31,40 +31,6 @@ pub struct Renderer {
     pub environment: Option<Environment>,
     /// The skybox, when the scene asks for the sky.
     pub sky: Option<Sky>,
-}
-
-/// What `Renderer::new` has made so far, freed in reverse if a later part fails.
-#[derive(Default)]
-struct Parts {
-    cache: Option<PipelineCache>,
-    environment: Option<Environment>,
-    raster: Option<Raster>,
-    gpu_scene: Option<GpuScene>,
-    sky: Option<Sky>,
-    post: Option<PostPass>,
-}
-
-impl Parts {
-    fn destroy(self, device: &Device) {
-        if let Some(p) = self.post {
-            p.destroy(device);
-        }
-        if let Some(s) = self.sky {
-            s.destroy(device);
-        }
-        if let Some(g) = self.gpu_scene {
-            g.destroy(device);
-        }
-        if let Some(r) = self.raster {
-            r.destroy(device);
-        }
-        if let Some(e) = self.environment {
-            e.destroy(device);
-        }
-        if let Some(c) = self.cache {
-            c.destroy(device);
-        }
-    }
 }
 
 impl Renderer {
@@ -88,70 +54,22 @@ impl Renderer {
             (scene.sky || reflecting).then(|| sky::environment_faces(scene, &mut budget.textures)).transpose()?;
         // Pipelines only for the variants the scene's objects use.
         let keys = data.pipeline_keys();
-        // A part that fails (an unsupported option, a bad file) frees the parts made before it,
-        // so that a user error leaves no Vulkan object behind.
-        let mut parts = Parts::default();
-        match Self::build(
-            device,
-            scene,
-            data,
-            environment_faces,
-            reflecting,
-            &keys,
-            color_format,
-            output,
-            frames_in_flight,
-            timings,
-            options,
-            &mut parts,
-        ) {
-            Ok(r) => Ok(r),
-            Err(e) => {
-                parts.destroy(device);
-                Err(e)
-            }
-        }
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn build(
-        device: &Device,
-        scene: &Scene,
-        data: SceneData,
-        environment_faces: Option<image::RgbaImage>,
-        reflecting: bool,
-        keys: &[PipelineKey],
-        color_format: vk::Format,
-        output: Output,
-        frames_in_flight: usize,
-        timings: bool,
-        options: &RasterOptions,
-        parts: &mut Parts,
-    ) -> Result<Self> {
-        let cache = &*parts.cache.insert(PipelineCache::new(device)?);
-        let environment = match environment_faces {
-            Some(faces) => Some(&*parts.environment.insert(Environment::new(device, &faces)?)),
-            None => None,
-        };
+        // Each part goes into a guard as it is made: a part that fails (an unsupported option,
+        // a device limit) frees the parts made before it, so that no Vulkan object is left.
+        let cache = Guard::new(device, PipelineCache::new(device)?);
+        let environment = Guard::new(device, environment_faces.map(|f| Environment::new(device, &f)).transpose()?);
         // With the post chain the scene pass draws into the HDR image, which the post pass
         // samples and writes, tone mapped, to the real target.
         let (scene_format, scene_output) = match options.post {
             Some(_) => (HDR_FORMAT, Output::Sampled),
             None => (color_format, output),
         };
-        let env_layout = environment.filter(|_| reflecting).map(|e| e.set_layout);
-        let raster = &*parts.raster.insert(Raster::new(
-            device,
-            cache.raw,
-            scene_format,
-            scene_output,
-            keys,
-            options,
-            env_layout,
-        )?);
-        parts.gpu_scene = Some(GpuScene::new(device, scene, data, raster.material_layout)?);
-        if let (true, Some(env)) = (scene.sky, environment) {
-            parts.sky = Some(Sky::new(
+        let env_layout = environment.as_ref().filter(|_| reflecting).map(|e| e.set_layout);
+        let raster =
+            Guard::new(device, Raster::new(device, cache.raw, scene_format, scene_output, &keys, options, env_layout)?);
+        let gpu_scene = Guard::new(device, GpuScene::new(device, scene, data, raster.material_layout)?);
+        let sky = match (scene.sky, environment.as_ref()) {
+            (true, Some(env)) => Some(Sky::new(
                 device,
                 cache.raw,
                 raster.render_pass,
@@ -159,19 +77,23 @@ impl Renderer {
                 env,
                 raster.samples,
                 raster.depth,
-            )?);
-        }
-        parts.post = options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?;
+            )?),
+            _ => None,
+        };
+        let sky = Guard::new(device, sky);
+        let post = Guard::new(
+            device,
+            options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?,
+        );
         let frames = Frames::new(device, raster.frame_layout, frames_in_flight, timings)?;
-        let p = std::mem::take(parts);
         Ok(Self {
-            cache: p.cache.expect("made above"),
-            raster: p.raster.expect("made above"),
-            gpu_scene: p.gpu_scene.expect("made above"),
             frames,
-            post: p.post,
-            environment: p.environment,
-            sky: p.sky,
+            post: post.disarm(),
+            sky: sky.disarm(),
+            gpu_scene: gpu_scene.disarm(),
+            raster: raster.disarm(),
+            environment: environment.disarm(),
+            cache: cache.disarm(),
         })
     }
 
@@ -269,3 +191,5 @@ impl Renderer {
         self.cache.destroy(device);
     }
 }
+
+crate::vk::guard::impl_destroy!(PipelineCache, Environment, Raster, GpuScene, Sky, PostPass);

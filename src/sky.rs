@@ -14,6 +14,7 @@ use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::sampler::{Filter, SamplerDesc, Wrap};
 use crate::scene::{Environment as EnvironmentFiles, Scene};
 use crate::texture::Texture;
+use crate::vk::guard::Guard;
 use crate::vk::{descriptors, pipeline, Device};
 
 /// Texels along a cube face's edge.
@@ -169,26 +170,15 @@ pub struct Environment {
 impl Environment {
     /// `faces` from [`environment_faces`].
     pub fn new(device: &Device, faces: &image::RgbaImage) -> Result<Self> {
-        let cube = Texture::cube_from_faces(device, "environment cube map", faces)?;
-        let sampler = SamplerDesc { filter: Filter::Trilinear, wrap: Wrap::Clamp, ..Default::default() }.create(device);
-        let sampler = match sampler {
-            Ok(s) => s,
-            Err(e) => {
-                cube.destroy(device);
-                return Err(e);
-            }
-        };
+        let cube = Guard::new(device, Texture::cube_from_faces(device, "environment cube map", faces)?);
+        let sampler = Guard::new(
+            device,
+            SamplerDesc { filter: Filter::Trilinear, wrap: Wrap::Clamp, ..Default::default() }.create(device)?,
+        );
         let (set_layout, pool, set) =
-            match descriptors::single_image_set(device, "environment", vk::ShaderStageFlags::FRAGMENT) {
-                Ok(x) => x,
-                Err(e) => {
-                    unsafe { device.raw.destroy_sampler(sampler, None) };
-                    cube.destroy(device);
-                    return Err(e);
-                }
-            };
-        descriptors::write_image(device, set, 0, sampler, cube.image.view);
-        Ok(Self { cube, sampler, set_layout, pool, set })
+            descriptors::single_image_set(device, "environment", vk::ShaderStageFlags::FRAGMENT)?;
+        descriptors::write_image(device, set, 0, *sampler, cube.image.view);
+        Ok(Self { cube: cube.disarm(), sampler: sampler.disarm(), set_layout, pool, set })
     }
 
     pub fn destroy(self, device: &Device) {
@@ -219,15 +209,12 @@ impl Sky {
         samples: vk::SampleCountFlags,
         depth: DepthMode,
     ) -> Result<Self> {
-        let layout = pipeline::layout(device, "sky pipeline layout", &[frame_layout, environment.set_layout], &[])?;
-        let pipeline = match sky_pipeline(device, cache, render_pass, layout, samples, depth) {
-            Ok(p) => p,
-            Err(e) => {
-                unsafe { device.raw.destroy_pipeline_layout(layout, None) };
-                return Err(e);
-            }
-        };
-        Ok(Self { layout, pipeline })
+        let layout = Guard::new(
+            device,
+            pipeline::layout(device, "sky pipeline layout", &[frame_layout, environment.set_layout], &[])?,
+        );
+        let pipeline = sky_pipeline(device, cache, render_pass, *layout, samples, depth)?;
+        Ok(Self { layout: layout.disarm(), pipeline })
     }
 
     /// Inside the scene pass, after the objects (the depth test keeps it behind them).

@@ -14,7 +14,7 @@ use ash::vk;
 use crate::depth::depth_image;
 use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::raster::Raster;
-use crate::vk::guard::{Destroy, Guard};
+use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{Device, Image};
 
@@ -88,8 +88,4 @@ impl Targets {
     }
 }
 
-impl Destroy for Targets {
-    unsafe fn destroy(self, device: &Device) {
-        Targets::destroy(self, device)
-    }
-}
+crate::vk::guard::impl_destroy!(Targets);

@@ -264,3 +264,5 @@ impl Texture {
         self.image.destroy(device);
     }
 }
+
+crate::vk::guard::impl_destroy!(Texture);

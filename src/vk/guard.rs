@@ -54,17 +54,20 @@ impl Destroy for vk::SwapchainKHR {
     }
 }
 
-impl Destroy for super::Image {
-    unsafe fn destroy(self, device: &Device) {
-        super::Image::destroy(self, device)
-    }
+/// `Destroy` for types that free themselves with a `destroy(self, &Device)` method of their own
+/// (whose callers already promise what `Destroy` asks).
+macro_rules! impl_destroy {
+    ($($ty:ty),* $(,)?) => {
+        $(impl $crate::vk::guard::Destroy for $ty {
+            unsafe fn destroy(self, device: &$crate::vk::Device) {
+                <$ty>::destroy(self, device)
+            }
+        })*
+    };
 }
+pub(crate) use impl_destroy;
 
-impl Destroy for super::Buffer {
-    unsafe fn destroy(self, device: &Device) {
-        super::Buffer::destroy(self, device)
-    }
-}
+impl_destroy!(super::Image, super::Buffer);
 
 /// In reverse order: the last made is freed first.
 impl<T: Destroy> Destroy for Vec<T> {
