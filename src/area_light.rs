@@ -62,12 +62,16 @@ pub fn stand_in_lobe(light: &Light) -> [f32; 4] {
 pub fn sampling_record(light: &Light) -> [[f32; 4]; 3] {
     let v4 = |v: Vec3| v.extend(0.0).to_array();
     match light.ty {
-        LightType::Area { shape: AreaShape::Rectangle { u, v }, .. } => [[1.0, 0.0, 0.0, 0.0], v4(u), v4(v)],
+        LightType::Area { shape: AreaShape::Rectangle { u, v }, .. } => {
+            [[crate::abi::AREA_RECTANGLE, 0.0, 0.0, 0.0], v4(u), v4(v)]
+        }
         LightType::Area { shape: AreaShape::Disc { normal, radius }, .. } => {
             let (u, v) = basis(normal);
-            [[2.0, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
+            [[crate::abi::AREA_DISC, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
         }
-        LightType::Area { shape: AreaShape::Sphere { radius }, .. } => [[3.0, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]],
-        _ => [[0.0; 4]; 3],
+        LightType::Area { shape: AreaShape::Sphere { radius }, .. } => {
+            [[crate::abi::AREA_SPHERE, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]]
+        }
+        _ => [[crate::abi::AREA_NONE, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
     }
 }

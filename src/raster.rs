@@ -303,7 +303,14 @@ fn mesh_pipelines(
     let max_level = device.properties.limits.max_tessellation_generation_level.max(1) as f32;
     let spec_values: Vec<[u32; 4]> = keys
         .iter()
-        .map(|k| [k.shading.spec_constant(), options.show as u32, options.tess_edge_px.to_bits(), max_level.to_bits()])
+        .map(|k| {
+            [
+                k.shading.spec_constant(),
+                options.show.spec_constant(),
+                options.tess_edge_px.to_bits(),
+                max_level.to_bits(),
+            ]
+        })
         .collect();
     let spec_infos: Vec<vk::SpecializationInfo> = spec_values
         .iter()

@@ -31,12 +31,28 @@ pub enum Show {
     Normals,
 }
 
+impl Show {
+    /// The value of the `SHOW` specialization constant (`crate::abi::SHOW_*`).
+    pub fn spec_constant(self) -> u32 {
+        match self {
+            Self::Shaded => crate::abi::SHOW_SHADED,
+            Self::Depth => crate::abi::SHOW_DEPTH,
+            Self::Normals => crate::abi::SHOW_NORMALS,
+        }
+    }
+}
+
 impl ShadingModel {
     pub const ALL: [ShadingModel; 4] = [Self::Flat, Self::Gouraud, Self::Phong, Self::BlinnPhong];
 
-    /// The value of the `SHADING` specialization constant (`SHADING_*` in mesh_interface.glsl).
+    /// The value of the `SHADING` specialization constant (`crate::abi::SHADING_*`).
     pub fn spec_constant(self) -> u32 {
-        self as u32
+        match self {
+            Self::Flat => crate::abi::SHADING_FLAT,
+            Self::Gouraud => crate::abi::SHADING_GOURAUD,
+            Self::Phong => crate::abi::SHADING_PHONG,
+            Self::BlinnPhong => crate::abi::SHADING_BLINN_PHONG,
+        }
     }
 
     pub fn name(self) -> &'static str {

@@ -2,9 +2,8 @@
 #ifndef FRAME_GLSL
 #define FRAME_GLSL
 
-#define MAX_LIGHTS 8
-#define LIGHT_DIRECTIONAL 0.0
-#define LIGHT_POINT 1.0
+// MAX_LIGHTS and LIGHT_* come from src/abi/constants.rs.
+#include "abi.glsl"
 
 struct Light {
     // xyz: for a directional light the way the light travels; for a point light its position.

@@ -6,18 +6,12 @@
 #include "frame.glsl"
 #include "phong.glsl"
 
-// The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs).
-#define SHADING_FLAT 0u
-#define SHADING_GOURAUD 1u
-#define SHADING_PHONG 2u
-#define SHADING_BLINN_PHONG 3u
+// The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
+// SHADING_* and SHOW_* come from src/abi/constants.rs through frame.glsl's abi.glsl).
 layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 
 // What the fragment stage writes (Show in src/shading.rs): the shaded colour, or for inspection
 // the z-buffer (linearised) or the shading normal.
-#define SHOW_SHADED 0u
-#define SHOW_DEPTH 1u
-#define SHOW_NORMALS 2u
 layout(constant_id = 1) const uint SHOW = SHOW_SHADED;
 
 layout(push_constant) uniform Object {

@@ -6,24 +6,10 @@
 #include "frame.glsl"
 #include "intersect.glsl"
 
-// `RtObject::kind` in gpu.rs.
-#define OBJ_SPHERE 0u       // unit sphere in object space (a non-uniform scale made it an ellipsoid)
-#define OBJ_SPHERE_WORLD 1u // a sphere under a similarity transform: params = world centre, radius
-#define OBJ_PLANE 2u
-#define OBJ_DISC 3u
-#define OBJ_CYLINDER 4u
-#define OBJ_CONE 5u
-#define OBJ_TORUS 6u
-#define OBJ_POLYGON 7u
-#define OBJ_MESH 8u
-#define OBJ_CUBE 9u
-
-// `TraceFlags` in gpu.rs.
-#define FLAG_NAIVE_SPHERE 1u
-#define FLAG_NAIVE_OFFSET 2u
-#define FLAG_SHADOW_SKIP_SELF 4u
-
-#define MAX_TEXTURES 4
+// OBJ_* (RtObject.info.x: OBJ_SPHERE is the unit sphere in object space, which a non-uniform
+// scale made an ellipsoid; OBJ_SPHERE_WORLD a sphere under a similarity transform, params = world
+// centre and radius), FLAG_*, AREA_*, MAX_TEXTURES and BVH_STACK come from src/abi/constants.rs.
+#include "abi.glsl"
 
 struct RtObject {
     mat4 world_to_object;
@@ -69,10 +55,6 @@ struct AreaLight {
     vec4 v;
 };
 layout(std430, set = 0, binding = 7) readonly buffer AreaLights { AreaLight area_lights[]; };
-#define AREA_NONE 0.0
-#define AREA_RECTANGLE 1.0
-#define AREA_DISC 2.0
-#define AREA_SPHERE 3.0
 
 layout(push_constant) uniform Push {
     uvec4 size_spp_seed;    // x, y: image size; z: samples per pixel; w: seed
@@ -117,7 +99,6 @@ float slab(BvhNode n, vec3 o, vec3 inv, float t_min, float t_max) {
     return near <= far ? near : NO_HIT;
 }
 
-#define BVH_STACK 32
 
 // Closest triangle of a mesh's BVH in (t_min, t_max); `any` stops at the first hit (shadows).
 // The stack holds 32 entries: an SAH tree over n triangles with leaves of ≤ 8 is far shallower

@@ -17,13 +17,7 @@ layout(std430, set = 1, binding = 2) buffer Stats { uint camera_rays; uint all_r
 // Progressive accumulation (the window): rgb the sum of every sample so far, a their count.
 layout(set = 1, binding = 3, rgba32f) uniform image2D accum;
 
-#define POISSON_PATTERNS 64u
-#define AA_CENTRE 0u
-#define AA_GRID 1u
-#define AA_RANDOM 2u
-#define AA_POISSON 3u
-#define AA_JITTERED 4u
-#define AA_ADAPTIVE 5u
+// POISSON_PATTERNS and AA_* come from src/abi/constants.rs (abi.glsl, through rt_scene.glsl).
 
 // ---- Random numbers: PCG, 32-bit state (the RXS-M-XS output of O'Neill 2014, as "pcg" in
 // Jarzynski & Olano, "Hash Functions for GPU Rendering", JCGT 9(3), 2020). The CPU Rng is the
@@ -213,8 +207,7 @@ struct Pending {
 };
 
 // Max depth is clamped to this on the CPU; a depth-first walk pushes at most 2 rays per level
-// and pops one, so MAX_DEPTH + 2 entries suffice.
-#define MAX_DEPTH 16
+// and pops one, so MAX_DEPTH (src/abi/constants.rs) + 2 entries suffice.
 #define STACK (MAX_DEPTH + 2)
 
 // The colour seen along a camera ray: the Whitted tree walked depth-first with an explicit stack.

@@ -1,0 +1,61 @@
+// The constants Rust and GLSL share: the one place they are written. Each becomes a Rust `pub
+// const` (src/abi/mod.rs) and a `#define` in the shaders' generated `abi.glsl` (build.rs); the
+// type decides the GLSL literal (i32 `8`, u32 `8u`, f32 `1.0`).
+abi_constants! {
+    /// The most lights one frame carries: the light array of frame.glsl.
+    MAX_LIGHTS: i32 = 8;
+    /// `Light.position_or_direction.w`: a directional light.
+    LIGHT_DIRECTIONAL: f32 = 0.0;
+    /// `Light.position_or_direction.w`: a point light.
+    LIGHT_POINT: f32 = 1.0;
+
+    /// The rasterizer's shading models (specialization constant `SHADING`).
+    SHADING_FLAT: u32 = 0;
+    SHADING_GOURAUD: u32 = 1;
+    SHADING_PHONG: u32 = 2;
+    SHADING_BLINN_PHONG: u32 = 3;
+    /// What the fragment stage writes (specialization constant `SHOW`).
+    SHOW_SHADED: u32 = 0;
+    SHOW_DEPTH: u32 = 1;
+    SHOW_NORMALS: u32 = 2;
+
+    /// The ray tracer's object kinds (`RtObject.info.x`).
+    OBJ_SPHERE: u32 = 0;
+    OBJ_SPHERE_WORLD: u32 = 1;
+    OBJ_PLANE: u32 = 2;
+    OBJ_DISC: u32 = 3;
+    OBJ_CYLINDER: u32 = 4;
+    OBJ_CONE: u32 = 5;
+    OBJ_TORUS: u32 = 6;
+    OBJ_POLYGON: u32 = 7;
+    OBJ_MESH: u32 = 8;
+    OBJ_CUBE: u32 = 9;
+
+    /// The ray tracer's test variants (`Push.mode.z` bits).
+    FLAG_NAIVE_SPHERE: u32 = 1;
+    FLAG_NAIVE_OFFSET: u32 = 2;
+    FLAG_SHADOW_SKIP_SELF: u32 = 4;
+
+    /// The sampling strategies (`Push.mode.x`).
+    AA_CENTRE: u32 = 0;
+    AA_GRID: u32 = 1;
+    AA_RANDOM: u32 = 2;
+    AA_POISSON: u32 = 3;
+    AA_JITTERED: u32 = 4;
+    AA_ADAPTIVE: u32 = 5;
+
+    /// How an area light is sampled (`AreaLight.kind_radius.x`).
+    AREA_NONE: f32 = 0.0;
+    AREA_RECTANGLE: f32 = 1.0;
+    AREA_DISC: f32 = 2.0;
+    AREA_SPHERE: f32 = 3.0;
+
+    /// Distinct albedo textures one ray-traced scene may use.
+    MAX_TEXTURES: i32 = 4;
+    /// Poisson-disc patterns uploaded per render; each pixel picks one by a hash.
+    POISSON_PATTERNS: u32 = 64;
+    /// The BVH traversal stack of rt_scene.glsl: a deeper BVH is refused.
+    BVH_STACK: i32 = 32;
+    /// The deepest ray tree the ray tracer walks.
+    MAX_DEPTH: i32 = 16;
+}
