@@ -148,7 +148,7 @@ fn progressive_ray_tracing_converges_and_keys_switch_methods() {
     eprintln!("FLIP vs 16 spp: 8 frames × 2 spp {accumulated:.4}, one frame of 2 spp {one_frame:.4}");
     assert!(accumulated < 0.75 * one_frame, "accumulation did not converge: {accumulated} vs {one_frame}");
 
-    // Keys: S twice (flat, then Gouraud shading), P (next present mode), M (ray tracing).
+    // Keys: S twice (flat, then Gouraud shading), M (ray tracing), P (next present mode).
     let shot = shot_path("keys.png");
     let child =
         view(&x.display, &[&scene, "--frames", "300", "--screenshot", &shot]).stderr(Stdio::piped()).spawn().unwrap();
@@ -164,7 +164,9 @@ fn progressive_ray_tracing_converges_and_keys_switch_methods() {
         std::thread::sleep(Duration::from_millis(300));
     };
     xdo(&["windowfocus", "--sync", &id]);
-    for key in ["s", "s", "p", "m"] {
+    // P last: under MAILBOX the window runs unthrottled and could reach its frame count before
+    // a later key arrived (seen once: M was lost after P).
+    for key in ["s", "s", "m", "p"] {
         xdo(&["key", key]);
     }
     let o = child.wait_with_output().unwrap();
