@@ -199,24 +199,9 @@ fn print_report(r: &Report) {
                 rays
             );
         }
-        println!(
-            "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}",
-            truncate(&c.scene, 24),
-            c.method,
-            size,
-            spp,
-            "total",
-            c.total_median_ms
-        );
-        println!(
-            "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}",
-            truncate(&c.scene, 24),
-            c.method,
-            size,
-            spp,
-            "wall",
-            c.wall_median_ms
-        );
+        for (row, ms) in [("total", c.total_median_ms), ("wall", c.wall_median_ms)] {
+            println!("{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}", truncate(&c.scene, 24), c.method, size, spp, row, ms);
+        }
         if !c.timestamps_trusted() {
             println!("  warning: the GPU timestamps ({:.3} ms) cover less than a quarter of the wall time ({:.3} ms); trust the wall time for this case", c.total_median_ms, c.wall_median_ms);
         }

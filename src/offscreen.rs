@@ -13,6 +13,7 @@ use crate::renderer::Renderer;
 use crate::scene::Scene;
 use crate::targets::Targets;
 use crate::tessellate::ViewBound;
+use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::FrameTiming;
 use crate::vk::{Buffer, Check, Device, Image};
@@ -78,42 +79,30 @@ fn render_with(
     frames: u32,
 ) -> Result<(Rendered, Vec<FrameTiming>)> {
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
-    let color = Image::new(device, &ImageDesc::new("offscreen colour", OFFSCREEN_FORMAT, extent, usage))?;
-    let targets = Targets::new(device, "offscreen", &renderer.raster, renderer.post.as_ref(), extent);
-    let result = targets.and_then(|targets| {
-        let size = extent.width as u64 * extent.height as u64 * 4;
-        let r = Buffer::new(device, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)
-            .and_then(|readback| {
-                let r = targets
-                    .output_framebuffer(device, &renderer.raster, renderer.post.as_ref(), color.view, extent)
-                    .and_then(|fb| {
-                        device.name(fb, "offscreen framebuffer");
-                        let mut all = Vec::new();
-                        let r = (|| {
-                            let mut last = None;
-                            for _ in 0..frames {
-                                let start = std::time::Instant::now();
-                                let r =
-                                    draw_and_read(device, renderer, scene, extent, &targets, fb, &color, &readback)?;
-                                all.push(FrameTiming {
-                                    passes: r.timings.clone(),
-                                    wall_ms: start.elapsed().as_secs_f64() * 1e3,
-                                });
-                                last = Some(r);
-                            }
-                            Ok((last.expect("at least one frame"), std::mem::take(&mut all)))
-                        })();
-                        unsafe { device.raw.destroy_framebuffer(fb, None) };
-                        r
-                    });
-                readback.destroy(device);
-                r
-            });
-        targets.destroy(device);
-        r
-    });
-    color.destroy(device);
-    result
+    let color =
+        Guard::new(device, Image::new(device, &ImageDesc::new("offscreen colour", OFFSCREEN_FORMAT, extent, usage))?);
+    let targets =
+        Guard::new(device, Targets::new(device, "offscreen", &renderer.raster, renderer.post.as_ref(), extent)?);
+    let size = extent.width as u64 * extent.height as u64 * 4;
+    let readback = Guard::new(
+        device,
+        Buffer::new(device, "readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?,
+    );
+    let fb = Guard::new(
+        device,
+        targets.output_framebuffer(device, &renderer.raster, renderer.post.as_ref(), color.view, extent)?,
+    );
+    device.name(*fb, "offscreen framebuffer");
+    let mut all = Vec::new();
+    let mut last = None;
+    for _ in 0..frames {
+        let start = std::time::Instant::now();
+        let r = draw_and_read(device, renderer, scene, extent, &targets, *fb, &color, &readback)?;
+        all.push(FrameTiming { passes: r.timings.clone(), wall_ms: start.elapsed().as_secs_f64() * 1e3 });
+        last = Some(r);
+    }
+    // Each frame waited for its fence, so the guards free what the GPU is done with.
+    Ok((last.expect("at least one frame"), all))
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -2,8 +2,8 @@
 //! [`Guard`] as soon as it exists, and the constructor [`Guard::disarm`]s them all when it
 //! succeeds. A `?` midway drops the guards made so far, which free their objects in reverse
 //! order of creation (Rust drops locals in reverse order), so an error leaves nothing behind.
-//! A guard that is never disarmed is a scoped object (a shader module freed after pipeline
-//! creation).
+//! A guard that is never disarmed is a scoped object: a shader module freed after pipeline
+//! creation, or a headless frame's attachments freed once its fence has signalled.
 
 use ash::vk;
 
@@ -88,8 +88,9 @@ impl<T: Destroy> Destroy for Option<T> {
     }
 }
 
-/// Frees its object when dropped, unless [`disarm`](Guard::disarm)ed. For constructors only:
-/// the object must not have been used by any submitted work while the guard holds it.
+/// Frees its object when dropped, unless [`disarm`](Guard::disarm)ed. The holder promises that
+/// no pending submission uses the object when the guard drops: a constructor that has submitted
+/// nothing with it, or a scope that waited for its work.
 pub struct Guard<'d, T: Destroy> {
     device: &'d Device,
     value: Option<T>,
@@ -122,8 +123,8 @@ impl<T: Destroy> std::ops::DerefMut for Guard<'_, T> {
 impl<T: Destroy> Drop for Guard<'_, T> {
     fn drop(&mut self) {
         if let Some(v) = self.value.take() {
-            // SAFETY: a guard lives inside a constructor that has not handed the object out or
-            // submitted work that uses it (the type's contract), so nothing else refers to it.
+            // SAFETY: the holder's promise (see the type): no pending work uses the object, and it
+            // was not handed out, so nothing refers to it afterwards.
             unsafe { v.destroy(self.device) };
         }
     }

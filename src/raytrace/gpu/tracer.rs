@@ -12,6 +12,7 @@ use super::scene::scene_layout;
 use super::{TraceOptions, TraceStats};
 use crate::readback::Rendered;
 use crate::scene::Scene;
+use crate::vk::guard::Guard;
 use crate::vk::query::FrameTiming;
 use crate::vk::Device;
 
@@ -25,14 +26,9 @@ pub struct Tracer {
 impl Tracer {
     pub fn new(device: &Device) -> Result<Self> {
         check_trace_format(device)?;
-        let layout = scene_layout(device)?;
-        match trace_compute(device, layout) {
-            Ok(compute) => Ok(Self { layout, compute }),
-            Err(e) => {
-                unsafe { device.raw.destroy_descriptor_set_layout(layout, None) };
-                Err(e)
-            }
-        }
+        let layout = Guard::new(device, scene_layout(device)?);
+        let compute = trace_compute(device, *layout)?;
+        Ok(Self { layout: layout.disarm(), compute })
     }
 
     /// [`crate::raytrace::gpu::render_with_stats`] with this pipeline.
@@ -102,7 +98,7 @@ pub fn trace_frames(
     height: u32,
     opts: &TraceOptions,
     frames: u32,
-) -> Result<(Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+) -> Result<(Vec<FrameTiming>, TraceStats)> {
     trace_with(device, scene, width, height, opts, true, frames.max(1)).map(|(_, all, stats)| (all, stats))
 }
 
@@ -114,7 +110,7 @@ fn trace_with(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+) -> Result<(Rendered, Vec<FrameTiming>, TraceStats)> {
     let tracer = Tracer::new(device)?;
     let result = tracer.trace(device, scene, width, height, opts, timings, frames);
     tracer.destroy(device);
