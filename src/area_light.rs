@@ -63,15 +63,15 @@ pub fn sampling_record(light: &Light) -> [[f32; 4]; 3] {
     let v4 = |v: Vec3| v.extend(0.0).to_array();
     match light.ty {
         LightType::Area { shape: AreaShape::Rectangle { u, v }, .. } => {
-            [[crate::abi::AREA_RECTANGLE, 0.0, 0.0, 0.0], v4(u), v4(v)]
+            [[crate::gpu::abi::AREA_RECTANGLE, 0.0, 0.0, 0.0], v4(u), v4(v)]
         }
         LightType::Area { shape: AreaShape::Disc { normal, radius }, .. } => {
             let (u, v) = basis(normal);
-            [[crate::abi::AREA_DISC, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
+            [[crate::gpu::abi::AREA_DISC, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
         }
         LightType::Area { shape: AreaShape::Sphere { radius }, .. } => {
-            [[crate::abi::AREA_SPHERE, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]]
+            [[crate::gpu::abi::AREA_SPHERE, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]]
         }
-        _ => [[crate::abi::AREA_NONE, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+        _ => [[crate::gpu::abi::AREA_NONE, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
     }
 }

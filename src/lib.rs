@@ -1,49 +1,29 @@
 //! ashlar: a low-level Vulkan renderer on `ash` that makes a graphics course real.
 //!
-//! One module per concept of the course notes (`camera`, `transform`, `mesh`, `texture`,
-//! `depth`, `raster`, `swapchain`, `colour`, `raytrace`, `sampling`, ...), over a thin Vulkan
-//! layer in [`vk`].
+//! One module per concept of the course notes, in layers (docs/architecture.md draws them):
+//! [`vk`], the thin Vulkan layer; the methods that need no device ([`colour`], [`sampling`],
+//! [`shading`], [`area_light`]), the checked [`scene`] and its [`geometry`] (camera, transforms,
+//! meshes, tessellation); [`gpu`], what both techniques share on the device (the Rust/GLSL ABI,
+//! frames in flight, textures, samplers); the two techniques, [`raster`] and [`raytrace`]; and
+//! [`app`], the commands and the window on top.
 
 // Range checks are written `!(x > 0.0)` on purpose: the negation refuses NaN as well, which
 // `x <= 0.0` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::nonminimal_bool)]
 
-pub mod abi;
 pub mod app;
 pub mod area_light;
 pub mod assets;
-pub mod bench;
-pub mod camera;
-pub mod cli;
 pub mod colour;
-pub mod depth;
 pub mod error;
-pub mod frame;
-pub mod gpu_scene;
-pub mod hdr;
-pub mod info;
+pub mod geometry;
+pub mod gpu;
 pub mod limits;
-pub mod mesh;
-pub mod offscreen;
-pub mod output;
-pub mod pass;
-pub mod post;
 pub mod raster;
 pub mod raytrace;
-pub mod readback;
-pub mod renderer;
-pub mod sampler;
 pub mod sampling;
 pub mod scene;
-pub mod session;
 pub mod shading;
-pub mod sky;
-pub mod swapchain;
-pub mod targets;
-pub mod tessellate;
-pub mod texture;
-pub mod transform;
-pub mod view;
 pub mod vk;
 
 /// SPIR-V of every shader under `shaders/`, compiled and validated by build.rs.

@@ -9,7 +9,7 @@ use clap::Parser;
 fn main() -> ExitCode {
     // Usage errors are user errors too: status 1 (clap's own default is 2); help and version
     // print and succeed.
-    let args = match ashlar::cli::Args::try_parse() {
+    let args = match ashlar::app::cli::Args::try_parse() {
         Ok(a) => a,
         Err(e) => {
             let _ = e.print();
@@ -17,7 +17,7 @@ fn main() -> ExitCode {
         }
     };
     ashlar::set_verbose(args.verbose);
-    let mut session = ashlar::session::Session::new(&args);
+    let mut session = ashlar::app::session::Session::new(&args);
     // A panic is a bug in ashlar; it must still end in a message and a status, not a trace
     // alone (the default hook prints the location, which is what a bug report needs).
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| ashlar::app::run(&args, &mut session)));

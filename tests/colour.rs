@@ -1,5 +1,6 @@
 //! Tests of `ashlar::colour` against published values, round trips and invariants.
 
+use ashlar::app::color::{evaluate, parse_numbers, parse_white, ColorArgs, Report};
 use ashlar::colour::blackbody::{
     blackbody_xy, light_rgb_from_temperature, planck_radiance, wien_peak_wavelength_m, C2,
 };
@@ -7,7 +8,6 @@ use ashlar::colour::cct::{cct, mccamy_cct};
 use ashlar::colour::chromaticity::{
     uv_prime_to_xy, white_xyz, xy_to_uv1960, xy_to_uv_prime, xyz_to_uv_prime, xyz_to_xyy,
 };
-use ashlar::colour::cli::{evaluate, parse_numbers, parse_white, ColorArgs, Report};
 use ashlar::colour::cmf::{cie1931_2deg, cmf_at};
 use ashlar::colour::cvd::{Cvd, CvdKind};
 use ashlar::colour::delta_e::{ciede2000, delta_e_76};

@@ -318,10 +318,16 @@ fn a_zero_obj_normal_is_shaded_with_the_face_normal_by_both_methods() {
     );
     let scene = ashlar::scene::Scene::parse(&toml, "(zero normals)", ashlar::assets::Source::Dir(dir.clone())).unwrap();
     let (raster, traced) = common::with_device(|d| {
-        let r =
-            ashlar::offscreen::render_with_options(d, &scene, 32, 32, false, &ashlar::raster::RasterOptions::default())
-                .unwrap()
-                .image;
+        let r = ashlar::raster::offscreen::render_with_options(
+            d,
+            &scene,
+            32,
+            32,
+            false,
+            &ashlar::raster::pass::RasterOptions::default(),
+        )
+        .unwrap()
+        .image;
         let t =
             ashlar::raytrace::gpu::render(d, &scene, 32, 32, &ashlar::raytrace::gpu::TraceOptions::default(), false)
                 .unwrap()

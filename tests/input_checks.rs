@@ -8,9 +8,9 @@ mod common;
 use std::time::{Duration, Instant};
 
 use ashlar::error::{exit_status, UserError};
+use ashlar::geometry::tessellate::{self, ViewBound};
 use ashlar::limits::{ImageUse, TextureBudget};
 use ashlar::scene::{Scene, Shape};
-use ashlar::tessellate::{self, ViewBound};
 use glam::{Mat4, Vec3};
 use proptest::prelude::*;
 
@@ -49,7 +49,7 @@ fn a_write_that_fails_midway_leaves_the_old_file_and_no_temporary() {
     let target = dir.join("out.png");
     std::fs::write(&target, b"the old picture").unwrap();
     // As a full disk does: some bytes go out, then a write fails.
-    let e = ashlar::output::write_file(&target, |w| {
+    let e = ashlar::app::output::write_file(&target, |w| {
         std::io::Write::write_all(w, &[7u8; 100_000]).unwrap();
         Err("No space left on device (os error 28)".into())
     })
@@ -59,14 +59,15 @@ fn a_write_that_fails_midway_leaves_the_old_file_and_no_temporary() {
     assert_eq!(std::fs::read(&target).unwrap(), b"the old picture");
     assert_eq!(leftovers(&dir), Vec::<String>::new());
     // A panic inside the writer cleans up too.
-    let panicked = std::panic::catch_unwind(|| ashlar::output::write_file(&target, |_| panic!("encoder bug")));
+    let panicked = std::panic::catch_unwind(|| ashlar::app::output::write_file(&target, |_| panic!("encoder bug")));
     assert!(panicked.is_err());
     assert_eq!(leftovers(&dir), Vec::<String>::new());
     // And a write that succeeds replaces the file, through a symbolic link the file it names.
     let link = dir.join("link.png");
     let _ = std::fs::remove_file(&link);
     std::os::unix::fs::symlink(&target, &link).unwrap();
-    ashlar::output::write_file(&link, |w| std::io::Write::write_all(w, b"new").map_err(|e| e.to_string())).unwrap();
+    ashlar::app::output::write_file(&link, |w| std::io::Write::write_all(w, b"new").map_err(|e| e.to_string()))
+        .unwrap();
     assert_eq!(std::fs::read(&target).unwrap(), b"new");
     assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link is still a link");
     assert_eq!(leftovers(&dir), Vec::<String>::new());
@@ -74,7 +75,7 @@ fn a_write_that_fails_midway_leaves_the_old_file_and_no_temporary() {
 
 #[test]
 fn dev_full_is_written_in_place_and_its_error_reported() {
-    let e = ashlar::output::write_file(std::path::Path::new("/dev/full"), |w| {
+    let e = ashlar::app::output::write_file(std::path::Path::new("/dev/full"), |w| {
         std::io::Write::write_all(w, &[0u8; 65536]).map_err(|e| e.to_string())
     })
     .unwrap_err()
@@ -120,16 +121,19 @@ fn png(w: u32, h: u32) -> Vec<u8> {
 #[test]
 fn textures_are_checked_against_the_dimension_limits_and_the_budget_before_decoding() {
     let mut budget = TextureBudget::new(16, 8, 20 * 20 * 4 + 100);
-    let e = ashlar::texture::decode(&png(17, 4), "wide.png", &mut budget, ImageUse::Texture).unwrap_err().to_string();
+    let e =
+        ashlar::gpu::texture::decode(&png(17, 4), "wide.png", &mut budget, ImageUse::Texture).unwrap_err().to_string();
     assert_eq!(e, "wide.png: the image is 17×4, larger than the device's maxImageDimension2D of 16");
-    let e = ashlar::texture::decode(&png(9, 9), "face.png", &mut budget, ImageUse::CubeFace).unwrap_err().to_string();
+    let e =
+        ashlar::gpu::texture::decode(&png(9, 9), "face.png", &mut budget, ImageUse::CubeFace).unwrap_err().to_string();
     assert_eq!(e, "face.png: the image is 9×9, larger than the device's maxImageDimensionCube of 8");
     assert_eq!(budget.left, budget.total, "refusals charge nothing");
     // An equirectangular image is resampled on the CPU: only memory limits it.
-    let img = ashlar::texture::decode(&png(20, 20), "sky.png", &mut budget, ImageUse::Equirect).unwrap();
+    let img = ashlar::gpu::texture::decode(&png(20, 20), "sky.png", &mut budget, ImageUse::Equirect).unwrap();
     assert_eq!(img.dimensions(), (20, 20));
     assert_eq!(budget.left, 100);
-    let e = ashlar::texture::decode(&png(8, 8), "more.png", &mut budget, ImageUse::Texture).unwrap_err().to_string();
+    let e =
+        ashlar::gpu::texture::decode(&png(8, 8), "more.png", &mut budget, ImageUse::Texture).unwrap_err().to_string();
     assert!(e.starts_with("more.png: the image is 8×8 (256 bytes decoded), more than the 100 bytes left"), "{e}");
     assert!(e.contains("(1.6 KiB used by its other images)"), "{e}");
 }
@@ -160,7 +164,7 @@ fn spheres(n: usize) -> Vec<(Shape, Mat4)> {
 
 #[test]
 fn a_too_fine_error_bound_is_coarsened_to_the_triangle_budget_at_once() {
-    let camera = ashlar::camera::Camera {
+    let camera = ashlar::geometry::camera::Camera {
         eye: glam::DVec3::new(0.0, 0.0, 60.0),
         look: glam::DVec3::ZERO,
         up: glam::DVec3::Y,
@@ -216,7 +220,7 @@ proptest! {
     /// The budget counts what the tessellator makes, for every shape and any error bound.
     #[test]
     fn the_triangle_count_is_what_the_tessellator_makes(shape in any_shape(), distance in 1.5..200.0f64, error in 1e-4..10.0f32) {
-        let camera = ashlar::camera::Camera { eye: glam::DVec3::new(0.0, 0.0, distance), look: glam::DVec3::ZERO, up: glam::DVec3::Y, fov_y: 45.0, near: 0.1, far: 1000.0 };
+        let camera = ashlar::geometry::camera::Camera { eye: glam::DVec3::new(0.0, 0.0, distance), look: glam::DVec3::ZERO, up: glam::DVec3::Y, fov_y: 45.0, near: 0.1, far: 1000.0 };
         let view = ViewBound::new(&camera, 480, error);
         let (_, mesh) = tessellate::shape_mesh(&shape, &Mat4::IDENTITY, &view).unwrap().unwrap();
         prop_assert_eq!(tessellate::triangle_count(&shape, &Mat4::IDENTITY, &view), mesh.triangle_count() as u64);
@@ -310,12 +314,12 @@ fn a_value_missing_at_the_end_of_a_cut_off_file_says_so() {
 // ---- OBJ and MTL ----
 
 /// `files` written into a fresh directory; the OBJ loaded from there.
-fn load_obj(name: &str, files: &[(&str, &str)]) -> Result<ashlar::mesh::ObjFile, String> {
+fn load_obj(name: &str, files: &[(&str, &str)]) -> Result<ashlar::geometry::mesh::ObjFile, String> {
     let dir = common::scratch_dir(name);
     for (f, text) in files {
         std::fs::write(dir.join(f), text).unwrap();
     }
-    ashlar::mesh::load_obj_parts(&ashlar::assets::Source::Dir(dir), "m.obj", true).map_err(|e| e.to_string())
+    ashlar::geometry::mesh::load_obj_parts(&ashlar::assets::Source::Dir(dir), "m.obj", true).map_err(|e| e.to_string())
 }
 
 const QUAD: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";

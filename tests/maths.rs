@@ -1,7 +1,7 @@
 //! The transforms against the notes' constructions and their defining properties.
 
-use ashlar::camera::{notes_viewing_transform, perspective_reverse_z, view_matrix};
-use ashlar::transform::{model_matrix, normal_matrix, Rotation};
+use ashlar::geometry::camera::{notes_viewing_transform, perspective_reverse_z, view_matrix};
+use ashlar::geometry::transform::{model_matrix, normal_matrix, Rotation};
 use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
 
 /// A small deterministic generator, so failures reproduce.

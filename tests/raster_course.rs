@@ -3,12 +3,12 @@
 
 mod common;
 
-use ashlar::depth::{DepthFormat, DepthMode};
-use ashlar::offscreen::render_with_options;
-use ashlar::raster::RasterOptions;
+use ashlar::geometry::tessellate::{sphere_segments, ViewBound};
+use ashlar::raster::depth::{DepthFormat, DepthMode};
+use ashlar::raster::offscreen::render_with_options;
+use ashlar::raster::pass::RasterOptions;
 use ashlar::scene::Scene;
 use ashlar::shading::ShadingModel;
-use ashlar::tessellate::{sphere_segments, ViewBound};
 use common::{ashlar, assert_gap, assert_golden, mean_flip, scene, stderr, with_device};
 use glam::{Mat4, Vec3};
 
@@ -38,7 +38,7 @@ fn unlit(name: &str, rgb: &str, extra: &str) -> String {
 /// triangle, 1 − (its distance to the centre). That distance is reached at the foot of the
 /// perpendicular from the centre (the circumcentre, as the corners are equidistant) when it lies
 /// inside the triangle, else at the middle of an edge.
-fn sphere_mesh_error(m: &ashlar::mesh::MeshData) -> f64 {
+fn sphere_mesh_error(m: &ashlar::geometry::mesh::MeshData) -> f64 {
     let p = |i: u32| Vec3::from(m.vertices[i as usize].position).as_dvec3();
     let mut worst = 0.0f64;
     for t in m.indices.chunks_exact(3) {
@@ -68,7 +68,7 @@ fn view_from(distance: f32, height: u32, max_error_px: f32) -> ViewBound {
 fn far_sphere_gets_few_triangles_and_near_one_many() {
     let tol = |d: f32| view_from(d, 480, 0.5).object_tolerance(&Mat4::IDENTITY, 1.0);
     let (near, far) = (sphere_segments(1.0, tol(3.0)), sphere_segments(1.0, tol(60.0)));
-    let tris = |n: u32| ashlar::mesh::sphere(n, n.div_ceil(2)).triangle_count();
+    let tris = |n: u32| ashlar::geometry::mesh::sphere(n, n.div_ceil(2)).triangle_count();
     eprintln!(
         "near (d = 3): {near} segments, {} triangles; far (d = 60): {far} segments, {} triangles",
         tris(near),
@@ -84,7 +84,7 @@ fn sphere_tessellation_meets_the_bound_within_twice_the_minimum() {
         let view = view_from(d, 480, e);
         let tol = view.object_tolerance(&Mat4::IDENTITY, 1.0);
         let chosen = sphere_segments(1.0, tol);
-        let error = |n: u32| sphere_mesh_error(&ashlar::mesh::sphere(n, n.div_ceil(2)));
+        let error = |n: u32| sphere_mesh_error(&ashlar::geometry::mesh::sphere(n, n.div_ceil(2)));
         // Measured against the nearest point of the sphere, as the renderer bounds it.
         let ppu = view.pixels_per_unit((d - 1.0) as f64);
         assert!(
@@ -424,7 +424,7 @@ fn an_msaa_count_the_device_lacks_is_a_clear_error() {
 
 #[test]
 fn circle_segments_are_the_fewest_that_meet_the_sagitta_bound() {
-    use ashlar::tessellate::{circle_segments, sagitta};
+    use ashlar::geometry::tessellate::{circle_segments, sagitta};
     for (r, tol) in [(1.0, 0.001), (1.0, 0.01), (2.5, 0.003), (0.3, 0.0005), (1.0, 0.2)] {
         let n = circle_segments(r, tol);
         assert!(sagitta(r, n) <= tol, "r {r}: {n} chords deviate {} > {tol}", sagitta(r, n));
@@ -441,7 +441,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     use glam::Vec2;
     let concave =
         [Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(4.0, 3.0), Vec2::new(2.0, 1.0), Vec2::new(0.0, 3.0)];
-    let tris = ashlar::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
+    let tris = ashlar::geometry::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
     assert_eq!(tris.len(), 3 * (concave.len() - 2));
     let mut total = 0.0;
     for t in tris.chunks(3) {
@@ -451,7 +451,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     }
     assert!((total - area2(&concave)).abs() < 1e-4, "the triangles cover the polygon exactly once");
     let bow_tie = [Vec2::new(0.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 2.0)];
-    assert!(ashlar::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
+    assert!(ashlar::geometry::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
     // Two collinear edges that do not meet (the bottom of a U) are fine.
     let u = [
         Vec2::new(0.0, 0.0),
@@ -463,7 +463,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
         Vec2::new(3.0, 3.0),
         Vec2::new(0.0, 3.0),
     ];
-    assert_eq!(ashlar::tessellate::ear_clip(&u).map(|t| t.len()), Some(18));
+    assert_eq!(ashlar::geometry::tessellate::ear_clip(&u).map(|t| t.len()), Some(18));
 }
 
 #[test]
@@ -546,14 +546,14 @@ fn bright_scene() -> Scene {
     scene(include_str!("scenes/bright.toml"))
 }
 
-fn render_post(post: Option<ashlar::hdr::PostOptions>) -> image::RgbaImage {
+fn render_post(post: Option<ashlar::raster::post::PostOptions>) -> image::RgbaImage {
     let options = RasterOptions { post, ..Default::default() };
     render_with(&bright_scene(), 160, 120, &options)
 }
 
 #[test]
 fn hdr_post_chain_tone_maps_and_blooms() {
-    use ashlar::hdr::{PostOptions, Tonemap};
+    use ashlar::raster::post::{PostOptions, Tonemap};
     let ldr = render_post(None);
     let clipped = render_post(Some(PostOptions::default()));
     // Through the HDR image with no curve is the LDR picture (up to half-float rounding).
@@ -758,7 +758,7 @@ fn bump_mapping_shades_ripples_facing_the_light_brighter() {
 
 #[test]
 fn cube_map_faces_cover_every_direction_once() {
-    use ashlar::sky::face_direction;
+    use ashlar::raster::sky::face_direction;
     // Each face's centre is its axis, and its corners are shared with neighbouring faces.
     let axes = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
     for (face, axis) in axes.iter().enumerate() {

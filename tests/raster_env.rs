@@ -4,13 +4,13 @@
 
 mod common;
 
-use ashlar::offscreen::{render_with_options, OFFSCREEN_FORMAT};
-use ashlar::pass::Output;
-use ashlar::raster::RasterOptions;
-use ashlar::renderer::Renderer;
+use ashlar::geometry::tessellate::ViewBound;
+use ashlar::raster::offscreen::{render_with_options, OFFSCREEN_FORMAT};
+use ashlar::raster::output::Output;
+use ashlar::raster::pass::RasterOptions;
+use ashlar::raster::renderer::Renderer;
+use ashlar::raster::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
 use ashlar::scene::Scene;
-use ashlar::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
-use ashlar::tessellate::ViewBound;
 use common::{assert_gap, assert_golden, mean_flip, render_default, scratch_dir, with_device};
 use glam::Vec3;
 

@@ -155,7 +155,7 @@ fn atlas_tiles() -> Vec<image::RgbaImage> {
 /// The shipped atlas (assets/textures/atlas.png): the four tiles in 2 × 2 cells of 80 × 80 with
 /// 8-texel gutters replicated from the tile edges. `ASHLAR_BLESS=1` rewrites it.
 fn shipped_atlas() -> (image::RgbaImage, Vec<[f32; 4]>) {
-    ashlar::texture::atlas(&atlas_tiles(), 2, 8)
+    ashlar::gpu::texture::atlas(&atlas_tiles(), 2, 8)
 }
 
 #[test]
@@ -205,7 +205,7 @@ fn atlas_tiles_do_not_bleed_under_trilinear_filtering() {
     let (img, rects) = shipped_atlas();
     img.save(dir.join("atlas.png")).unwrap();
     // The control: the same tiles packed without gutters, which bleed.
-    let (bare, bare_rects) = ashlar::texture::atlas(&atlas_tiles(), 2, 0);
+    let (bare, bare_rects) = ashlar::gpu::texture::atlas(&atlas_tiles(), 2, 0);
     bare.save(dir.join("bare.png")).unwrap();
     for (i, t) in atlas_tiles().iter().enumerate() {
         t.save(dir.join(format!("tile{i}.png"))).unwrap();

@@ -165,7 +165,7 @@ fn gpu_intersections_match_f64_reference_per_shape() {
             &|r| poly.intersect(r, 0.0, 1e30),
             1.5,
         );
-        let mesh = ashlar::mesh::load_obj(
+        let mesh = ashlar::geometry::mesh::load_obj(
             &ashlar::assets::Source::Dir(common::root().join("assets/scenes")),
             "../meshes/knot.obj",
         )
@@ -507,7 +507,7 @@ const RASTER_RAYTRACE_FLIP: f32 = 0.03;
 fn raster_and_ray_traced_diffuse_scenes_agree() {
     let s = scene(SPHERES);
     let (raster, traced) = with_device(|d| {
-        let raster = ashlar::offscreen::render(d, &s, 192, 144, false).unwrap().image;
+        let raster = ashlar::raster::offscreen::render(d, &s, 192, 144, false).unwrap().image;
         let traced = gpu::render(d, &s, 192, 144, &TraceOptions::default(), false).unwrap().image;
         (raster, traced)
     });

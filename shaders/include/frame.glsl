@@ -1,4 +1,4 @@
-// Per-frame data, set 0 binding 0: camera and lights. Mirrors `FrameUniforms` in src/frame.rs.
+// Per-frame data, set 0 binding 0: camera and lights. Mirrors `FrameUniforms` in src/gpu/frame.rs.
 #ifndef FRAME_GLSL
 #define FRAME_GLSL
 

@@ -23,7 +23,7 @@ layout(push_constant) uniform Object {
     uvec4 flags;
 } object;
 
-// `MaterialUniform` in src/gpu_scene.rs.
+// `MaterialUniform` in src/raster/scene.rs.
 // The height map of displacement (mesh.tese) or bump mapping (mesh.frag).
 layout(set = 1, binding = 2) uniform sampler2D height_map;
 

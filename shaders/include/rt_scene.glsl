@@ -316,7 +316,7 @@ float object_point_error(RtObject ob, mat3 nm, vec3 p, vec3 n, vec3 p_w, vec3 sh
 }
 
 // The surface at hit h of ray o + t·d: object-space normal and texture coordinates per shape
-// (the coordinates match the rasterizer's tessellations in src/mesh.rs), then to world space with
+// (the coordinates match the rasterizer's tessellations in src/geometry/mesh.rs), then to world space with
 // the normal matrix. Every shape's point is re-projected onto its surface (or, for meshes, taken
 // from the barycentrics), so that its error follows from the object's centre, size and transform
 // (s.err, for spawn_origin), not from the distance the ray travelled.

@@ -3,7 +3,7 @@
 // back), exposure, a tone curve, and the sRGB encode (done by the sRGB colour attachment).
 layout(set = 0, binding = 0) uniform sampler2D hdr;
 
-// `PostPush` in src/hdr.rs.
+// `PostPush` in src/raster/post.rs.
 layout(push_constant) uniform Post {
     float exposure;   // linear multiplier, 2^stops
     uint tonemap;     // 0 none (clip), 1 Reinhard, 2 filmic (ACES fit)

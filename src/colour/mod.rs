@@ -1,7 +1,7 @@
 //! Colour science from the course notes' colour chapter, in f64 and without Vulkan:
 //! CIE 1931 colour matching, black bodies and colour temperature, chromaticity, RGB
 //! spaces derived from primaries, transfer functions, HSV/HLS, CIELAB/CIELUV, colour
-//! differences, colour-vision deficiency and gamut handling. `cli` is `ashlar color`.
+//! differences, colour-vision deficiency and gamut handling. `ashlar color` is `app::color`.
 //!
 //! Conventions: XYZ is relative with the white's Y = 1 (the notes' Yn = 100 scaled by
 //! 1/100); "linear" RGB is proportional to light, "encoded" RGB is after the transfer
@@ -10,7 +10,6 @@
 pub mod blackbody;
 pub mod cct;
 pub mod chromaticity;
-pub mod cli;
 pub mod cmf;
 pub mod cvd;
 mod data;
@@ -19,12 +18,13 @@ pub mod error;
 pub mod gamut;
 pub mod hsv;
 pub mod illuminant;
+pub mod image;
 pub mod lab;
 pub mod lch;
 pub mod luma;
 pub mod luv;
 pub mod matrix;
-mod names;
+pub(crate) mod names;
 pub mod rgb_space;
 pub mod space;
 pub mod spectrum;

@@ -24,8 +24,8 @@ use anyhow::Result;
 use glam::{DQuat, DVec2, DVec3};
 
 use crate::assets::Source;
-use crate::camera::Camera;
 use crate::error::UserError;
+use crate::geometry::camera::Camera;
 use crate::raytrace::gpu::Tracer;
 use crate::raytrace::gpu::{TraceFlags, TraceOptions};
 use crate::scene::Scene;

@@ -69,7 +69,7 @@ pub(super) struct RenderDef {
     /// Ray tracing: the most bounces of a ray tree (camera ray = depth 1).
     #[serde(default = "default_max_depth")]
     pub(super) max_depth: u32,
-    /// The rasterizer draws its procedural sky cube map behind the scene (src/sky.rs).
+    /// The rasterizer draws its procedural sky cube map behind the scene (src/raster/sky.rs).
     #[serde(default)]
     pub(super) sky: bool,
     /// The rasterizer's environment cube map from files: an equirectangular image or six faces.
@@ -173,14 +173,14 @@ pub(super) struct MaterialDef {
     /// The rasterizer's shading model (src/shading.rs).
     #[serde(default)]
     pub(super) shading: crate::shading::ShadingModel,
-    /// Texture sampling (src/sampler.rs).
+    /// Texture sampling (src/gpu/sampler.rs).
     #[serde(default)]
-    pub(super) filter: crate::sampler::Filter,
+    pub(super) filter: crate::gpu::sampler::Filter,
     pub(super) anisotropy: Option<f32>,
     #[serde(default = "yes")]
     pub(super) mipmaps: bool,
     #[serde(default)]
-    pub(super) wrap: crate::sampler::Wrap,
+    pub(super) wrap: crate::gpu::sampler::Wrap,
     /// Ray tracing: the fraction of light mirrored, k_r.
     #[serde(default)]
     pub(super) reflectivity: f32,

@@ -9,15 +9,15 @@ mod range;
 use glam::Vec3;
 
 use crate::assets::Source;
-use crate::camera::Camera;
 use crate::error::UserError;
+use crate::geometry::camera::Camera;
+use crate::geometry::transform::Rotation;
 use crate::limits::FileKind;
-use crate::transform::Rotation;
 
 /// The most lights one frame carries (the size of the light array in `shaders/include/frame.glsl`).
-pub const MAX_LIGHTS: usize = crate::abi::MAX_LIGHTS as usize;
+pub const MAX_LIGHTS: usize = crate::gpu::abi::MAX_LIGHTS as usize;
 /// The deepest ray tree the ray tracer walks (`MAX_DEPTH` in `shaders/raytrace/trace.comp`).
-pub const MAX_TRACE_DEPTH: u32 = crate::abi::MAX_DEPTH as u32;
+pub const MAX_TRACE_DEPTH: u32 = crate::gpu::abi::MAX_DEPTH as u32;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum LightType {
@@ -79,7 +79,7 @@ pub struct Material {
     pub uv_rect: [f32; 4],
     pub two_sided: bool,
     pub shading: crate::shading::ShadingModel,
-    pub sampler: crate::sampler::SamplerDesc,
+    pub sampler: crate::gpu::sampler::SamplerDesc,
     /// Ray tracing: k_r, k_t and the index of refraction.
     pub reflectivity: f32,
     pub transparency: f32,

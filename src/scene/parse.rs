@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 use glam::{DVec3, Vec3};
 
 use crate::assets::Source;
-use crate::camera::Camera;
 use crate::error::UserError;
+use crate::geometry::camera::Camera;
+use crate::geometry::transform::Rotation;
 use crate::limits::FileKind;
-use crate::transform::Rotation;
 
 use super::file::{
     default_ior, default_ka, default_kd, default_ks, default_shininess, default_uv_rect, default_uv_scale,
@@ -237,9 +237,9 @@ impl Scene {
             if def.shininess < 0.0 {
                 return Err(at(m.span().start, "shininess must not be negative".into()));
             }
-            let sampler = crate::sampler::SamplerDesc {
+            let sampler = crate::gpu::sampler::SamplerDesc {
                 filter: def.filter,
-                anisotropy: def.anisotropy.unwrap_or(crate::sampler::DEFAULT_ANISOTROPY),
+                anisotropy: def.anisotropy.unwrap_or(crate::gpu::sampler::DEFAULT_ANISOTROPY),
                 mipmaps: def.mipmaps,
                 wrap: def.wrap,
             };
@@ -266,7 +266,7 @@ impl Scene {
                     "a material takes one of `displacement`, `bump` and `normal_map`".into(),
                 ));
             }
-            if def.anisotropy.is_some() && def.filter != crate::sampler::Filter::Anisotropic {
+            if def.anisotropy.is_some() && def.filter != crate::gpu::sampler::Filter::Anisotropic {
                 return Err(at(m.span().start, "`anisotropy` needs filter = \"anisotropic\"".into()));
             }
             if !(0.0..=1.0).contains(&def.reflectivity) || !(0.0..=1.0).contains(&def.transparency) {

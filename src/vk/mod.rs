@@ -14,6 +14,7 @@ pub mod instance;
 pub mod pipeline;
 pub mod pipeline_cache;
 pub mod query;
+pub mod readback;
 
 pub use buffer::Buffer;
 pub use device::{Device, DeviceRequest};

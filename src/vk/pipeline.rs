@@ -1,5 +1,5 @@
 //! Shader modules, pipeline layouts and framebuffers. Each technique builds its own pipeline in
-//! full view (see `raster.rs`); only these steps repeat everywhere.
+//! full view (see `raster/pass.rs`); only these steps repeat everywhere.
 
 use anyhow::{Context as _, Result};
 use ash::vk;

@@ -159,9 +159,16 @@ pub fn scene(toml: &str) -> ashlar::scene::Scene {
 /// A validated headless render of `s` with the default raster options.
 pub fn render_default(s: &ashlar::scene::Scene, w: u32, h: u32) -> image::RgbaImage {
     with_device(|d| {
-        ashlar::offscreen::render_with_options(d, s, w, h, false, &ashlar::raster::RasterOptions::default())
-            .unwrap()
-            .image
+        ashlar::raster::offscreen::render_with_options(
+            d,
+            s,
+            w,
+            h,
+            false,
+            &ashlar::raster::pass::RasterOptions::default(),
+        )
+        .unwrap()
+        .image
     })
 }
 

@@ -801,12 +801,12 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
             write(dir, &[("scene.toml", toml.as_bytes()), ("m.obj", obj), ("m.mtl", mtl), ("t.png", png)]);
             let loaded = ashlar::scene::Scene::load(&dir.join("scene.toml")).and_then(|scene| {
                 let height = scene.height.min(4096);
-                let view = ashlar::tessellate::ViewBound::new(&scene.camera, height, *max_error);
+                let view = ashlar::geometry::tessellate::ViewBound::new(&scene.camera, height, *max_error);
                 let mut budget = budget();
-                ashlar::gpu_scene::SceneData::load(&scene, &view, &mut budget)?;
+                ashlar::raster::scene::SceneData::load(&scene, &view, &mut budget)?;
                 scene.check_files()?;
                 if scene.sky || scene.environment.is_some() {
-                    ashlar::sky::environment_faces(&scene, &mut budget.textures)?;
+                    ashlar::raster::sky::environment_faces(&scene, &mut budget.textures)?;
                 }
                 Ok(())
             });
@@ -818,7 +818,7 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
         Case::Obj { obj, mtl } => {
             write(dir, &[("m.obj", obj), ("m.mtl", mtl), ("t.png", b"")]);
             let source = ashlar::assets::Source::Dir(dir.to_path_buf());
-            match ashlar::mesh::load_obj_parts(&source, "m.obj", true) {
+            match ashlar::geometry::mesh::load_obj_parts(&source, "m.obj", true) {
                 Ok(file) => {
                     let mesh = file.merged();
                     check_mesh(&mesh)?;
@@ -839,7 +839,7 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
         }
         Case::Image { bytes, usage } => {
             let mut budget = TextureBudget::new(16384, 16384, FUZZ_TEXTURE_BYTES);
-            match ashlar::texture::decode(bytes, "fuzz-image.png", &mut budget, *usage) {
+            match ashlar::gpu::texture::decode(bytes, "fuzz-image.png", &mut budget, *usage) {
                 Ok(img) => {
                     let spent = budget.total - budget.left;
                     if spent != img.width() as u64 * img.height() as u64 * 4 {
@@ -856,7 +856,7 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
 /// What an accepted mesh promises the renderers: indices in range, whole triangles, finite
 /// positions, and unit-length-able normals (a zero one was replaced by the face normal) except
 /// on triangles of no area.
-fn check_mesh(mesh: &ashlar::mesh::MeshData) -> Result<(), String> {
+fn check_mesh(mesh: &ashlar::geometry::mesh::MeshData) -> Result<(), String> {
     if !mesh.indices.len().is_multiple_of(3) {
         return Err(format!("{} indices is not whole triangles", mesh.indices.len()));
     }

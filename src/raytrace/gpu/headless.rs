@@ -6,11 +6,11 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::limits::TextureBudget;
-use crate::readback::{read_pixels, record_readback, Rendered};
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::query::PassTimer;
+use crate::vk::readback::{read_pixels, record_readback, Rendered};
 use crate::vk::{commands, Buffer, Device, Image};
 
 use super::abi::Push;

@@ -7,12 +7,12 @@ use anyhow::Result;
 use glam::{DVec3, Mat4, Vec3};
 
 use crate::error::UserError;
+use crate::geometry::transform::{model_matrix, normal_matrix};
+use crate::gpu::texture;
 use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::raytrace::cpu::bvh::Bvh;
 use crate::raytrace::cpu::triangle::Triangle;
 use crate::scene::{polygon_normal, Scene, Shape};
-use crate::texture;
-use crate::transform::{model_matrix, normal_matrix};
 
 use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
 use super::{BVH_STACK, MAX_TEXTURES};
@@ -44,7 +44,7 @@ pub(in crate::raytrace) fn bvh_depth(bvh: &Bvh, node: usize) -> usize {
 
 /// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes.
 pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<GpuNode>, Vec<RtTriangle>), UserError> {
-    let mesh = crate::mesh::load_obj(&scene.source, path)?;
+    let mesh = crate::geometry::mesh::load_obj(&scene.source, path)?;
     let v = |i: u32| mesh.vertices[i as usize];
     let tris: Vec<Triangle> = mesh
         .indices
@@ -75,8 +75,8 @@ pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<G
         .map(|&k| {
             let t = &mesh.indices[3 * k as usize..3 * k as usize + 3];
             let (a, b, c) = (v(t[0]), v(t[1]), v(t[2]));
-            let p = |x: crate::mesh::Vertex| [x.position[0], x.position[1], x.position[2], x.uv[0]];
-            let n = |x: crate::mesh::Vertex| [x.normal[0], x.normal[1], x.normal[2], x.uv[1]];
+            let p = |x: crate::geometry::mesh::Vertex| [x.position[0], x.position[1], x.position[2], x.uv[0]];
+            let n = |x: crate::geometry::mesh::Vertex| [x.normal[0], x.normal[1], x.normal[2], x.uv[1]];
             RtTriangle { p: [p(a), p(b), p(c)], n: [n(a), n(b), n(c)] }
         })
         .collect();

@@ -4,7 +4,7 @@ use anyhow::Result;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::frame::FrameUniforms;
+use crate::gpu::frame::FrameUniforms;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
@@ -35,7 +35,7 @@ pub struct Progressive {
     /// Frames accumulated since the last reset.
     pub frames: u32,
     /// The camera the accumulated frames were traced with.
-    camera: Option<crate::camera::Camera>,
+    camera: Option<crate::geometry::camera::Camera>,
 }
 
 impl Progressive {
@@ -147,7 +147,7 @@ impl Progressive {
         device: &Device,
         cmd: vk::CommandBuffer,
         scene: &Scene,
-        camera: &crate::camera::Camera,
+        camera: &crate::geometry::camera::Camera,
         target: vk::Image,
         target_is_bgra: bool,
         timer: Option<&mut PassTimer>,

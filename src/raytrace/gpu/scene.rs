@@ -4,9 +4,9 @@ use anyhow::Result;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::frame::FrameUniforms;
+use crate::gpu::frame::FrameUniforms;
+use crate::gpu::texture::Texture;
 use crate::scene::Scene;
-use crate::texture::Texture;
 use crate::vk::{descriptors, Buffer, Device};
 
 use super::pack::SceneData;
@@ -131,7 +131,7 @@ impl GpuTraceScene {
             self.textures.push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
         }
         // One trilinear repeating sampler for the texture array (per-material samplers are the rasterizer's).
-        self.sampler = crate::sampler::SamplerDesc::default().create(device)?;
+        self.sampler = crate::gpu::sampler::SamplerDesc::default().create(device)?;
 
         self.pool = descriptors::pool(
             device,

@@ -10,10 +10,10 @@ use super::compute::{trace_compute, Compute};
 use super::headless::{check_trace_format, trace_scene};
 use super::scene::scene_layout;
 use super::{TraceOptions, TraceStats};
-use crate::readback::Rendered;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::query::FrameTiming;
+use crate::vk::readback::Rendered;
 use crate::vk::Device;
 
 /// The trace pipeline and the set-0 layout it was made with; any scene's set is compatible

@@ -1,7 +1,7 @@
 //! The attachments a raster frame draws into besides its final colour image, for one extent:
 //! the z-buffer, the MSAA colour target and, with the post chain, the HDR image that the scene
 //! pass writes and the post pass samples (the notes' frame buffer object). The headless path
-//! (`offscreen.rs`) makes one set for its one image; the swapchain makes one set shared by all
+//! (`raster/offscreen.rs`) makes one set for its one image; the swapchain makes one set shared by all
 //! of its images (the frames in flight are ordered by the passes' external dependencies).
 //!
 //! Per output image there is one *output framebuffer*: the post pass's over that image when the
@@ -11,9 +11,9 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::depth::depth_image;
-use crate::hdr::{PostPass, HDR_FORMAT};
-use crate::raster::Raster;
+use crate::raster::depth::depth_image;
+use crate::raster::pass::Raster;
+use crate::raster::post::{PostPass, HDR_FORMAT};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{Device, Image};

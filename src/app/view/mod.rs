@@ -6,6 +6,8 @@
 //! moves), S cycles the shading model, Esc or Q quits. The title shows the method, the present
 //! mode, the swapchain's image count and the frame time.
 
+pub mod swapchain;
+
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -20,19 +22,19 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
-use crate::camera::Camera;
-use crate::cli::{Method, ViewArgs};
+use crate::app::cli::{Method, ViewArgs};
+use crate::app::session::{load_scene, Session};
+use crate::app::view::swapchain::{choose_format, choose_present_mode, Swapchain};
 use crate::error::UserError;
-use crate::frame::FRAMES_IN_FLIGHT;
-use crate::pass::Output;
-use crate::raster::RasterOptions;
+use crate::geometry::camera::Camera;
+use crate::geometry::tessellate::ViewBound;
+use crate::gpu::frame::FRAMES_IN_FLIGHT;
+use crate::raster::output::Output;
+use crate::raster::pass::RasterOptions;
+use crate::raster::renderer::Renderer;
 use crate::raytrace::gpu::{Progressive, TraceOptions};
-use crate::renderer::Renderer;
 use crate::scene::Scene;
-use crate::session::{load_scene, Session};
 use crate::shading::ShadingModel;
-use crate::swapchain::{choose_format, choose_present_mode, Swapchain};
-use crate::tessellate::ViewBound;
 use crate::vk::convert::{is_bgra, present_mode_name, PresentMode};
 use crate::vk::{Buffer, Check, Device, DeviceRequest};
 
@@ -480,7 +482,7 @@ fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent:
             dst_access: vk::AccessFlags::TRANSFER_READ,
         },
     );
-    crate::readback::record_readback(d, cmd, image, extent, buffer);
+    crate::vk::readback::record_readback(d, cmd, image, extent, buffer);
     transition(
         d,
         cmd,
@@ -509,7 +511,7 @@ fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &std::path::Path) -> R
         p[3] = 255;
     }
     let img = image::RgbaImage::from_raw(sc.extent.width, sc.extent.height, pixels).expect("size matches");
-    crate::output::save_image(&img, path)?;
+    crate::app::output::save_image(&img, path)?;
     Ok(())
 }
 

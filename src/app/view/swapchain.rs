@@ -8,8 +8,8 @@ use anyhow::{bail, Result};
 use ash::vk;
 
 use crate::error::UserError;
-use crate::renderer::Renderer;
-use crate::targets::Targets;
+use crate::raster::renderer::Renderer;
+use crate::raster::targets::Targets;
 use crate::vk::convert::{present_mode_name, PresentMode};
 use crate::vk::guard::Guard;
 use crate::vk::{image::create_view, Check, Device};

@@ -7,7 +7,7 @@ use anyhow::Result;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::camera::Camera;
+use crate::geometry::camera::Camera;
 use crate::scene::{LightType, Scene, MAX_LIGHTS};
 use crate::vk::guard::{Destroy, Guard};
 use crate::vk::query::PassTimer;
@@ -42,11 +42,11 @@ impl FrameUniforms {
         let mut lights = [LightUniform::default(); MAX_LIGHTS];
         for (u, l) in lights.iter_mut().zip(&scene.lights) {
             u.position_or_direction = match l.ty {
-                LightType::Directional { direction } => direction.extend(crate::abi::LIGHT_DIRECTIONAL).into(),
-                LightType::Point { position } => position.extend(crate::abi::LIGHT_POINT).into(),
+                LightType::Directional { direction } => direction.extend(crate::gpu::abi::LIGHT_DIRECTIONAL).into(),
+                LightType::Point { position } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
                 // The rasterizer has no soft shadows: an area light is a point light at its centre,
                 // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
-                LightType::Area { position, .. } => position.extend(crate::abi::LIGHT_POINT).into(),
+                LightType::Area { position, .. } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
             };
             u.radiance = l.radiance.extend(0.0).into();
             u.emitter = crate::area_light::stand_in_lobe(l);

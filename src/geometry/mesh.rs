@@ -6,7 +6,7 @@ use crate::assets::Source;
 use crate::error::UserError;
 use crate::limits::FileKind;
 
-/// The vertex layout of every rasterized mesh (`shaders/mesh.vert` inputs 0..3).
+/// The vertex layout of every rasterized mesh (`shaders/raster/mesh.vert` inputs 0..3).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Vertex {

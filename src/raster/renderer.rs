@@ -1,21 +1,21 @@
 //! The rasterizer as one object: pipeline cache, the raster pass, the scene's GPU resources and
-//! the frames in flight. The headless path (`offscreen.rs`) and the window (`view.rs`) both drive
+//! the frames in flight. The headless path (`raster/offscreen.rs`) and the window (`app/view/`) both drive
 //! it; they differ only in where the colour attachment comes from and where it goes.
 
 use anyhow::Result;
 use ash::vk;
 
-use crate::camera::Camera;
-use crate::frame::{FrameUniforms, Frames};
-use crate::gpu_scene::{GpuScene, SceneData};
-use crate::hdr::{PostPass, HDR_FORMAT};
+use crate::geometry::camera::Camera;
+use crate::geometry::tessellate::ViewBound;
+use crate::gpu::frame::{FrameUniforms, Frames};
 use crate::limits::Budget;
-use crate::pass::Output;
-use crate::raster::{Raster, RasterOptions};
+use crate::raster::output::Output;
+use crate::raster::pass::{Raster, RasterOptions};
+use crate::raster::post::{PostPass, HDR_FORMAT};
+use crate::raster::scene::{GpuScene, SceneData};
+use crate::raster::sky::{self, Environment, Sky};
+use crate::raster::targets::Targets;
 use crate::scene::Scene;
-use crate::sky::{self, Environment, Sky};
-use crate::targets::Targets;
-use crate::tessellate::ViewBound;
 use crate::vk::guard::Guard;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::Device;

@@ -8,12 +8,12 @@ use anyhow::Result;
 use ash::vk;
 use glam::Vec3;
 
-use crate::depth::DepthMode;
 use crate::error::UserError;
+use crate::gpu::sampler::{Filter, SamplerDesc, Wrap};
+use crate::gpu::texture::Texture;
 use crate::limits::{FileKind, ImageUse, TextureBudget};
-use crate::sampler::{Filter, SamplerDesc, Wrap};
+use crate::raster::depth::DepthMode;
 use crate::scene::{Environment as EnvironmentFiles, Scene};
-use crate::texture::Texture;
 use crate::vk::guard::Guard;
 use crate::vk::{descriptors, pipeline, Device};
 
@@ -108,7 +108,7 @@ pub fn environment_faces(scene: &Scene, budget: &mut TextureBudget) -> Result<im
     let mut load = |path: &str, usage| {
         let name = scene.source.describe(path);
         Ok::<_, UserError>((
-            crate::texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, usage)?,
+            crate::gpu::texture::decode(&scene.source.read(path, FileKind::Image)?, &name, budget, usage)?,
             name,
         ))
     };
@@ -255,8 +255,8 @@ fn sky_pipeline(
     samples: vk::SampleCountFlags,
     depth: DepthMode,
 ) -> Result<vk::Pipeline> {
-    let vert = pipeline::shader_module(device, "sky.vert", crate::shaders::SKY_VERT)?;
-    let frag = pipeline::shader_module(device, "sky.frag", crate::shaders::SKY_FRAG)?;
+    let vert = pipeline::shader_module(device, "raster/sky.vert", crate::shaders::RASTER_SKY_VERT)?;
+    let frag = pipeline::shader_module(device, "raster/sky.frag", crate::shaders::RASTER_SKY_FRAG)?;
     let far = [if depth.reverse_z { 0.0f32 } else { 1.0 }];
     let entries = [vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 }];
     let spec = vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(&far));

@@ -10,14 +10,14 @@ use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
+use crate::geometry::mesh::{self, MeshData};
+use crate::geometry::tessellate::{self, ViewBound};
+use crate::geometry::transform::{model_matrix, normal_matrix};
+use crate::gpu::sampler::SamplerDesc;
+use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
-use crate::mesh::{self, MeshData};
-use crate::sampler::SamplerDesc;
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::ShadingModel;
-use crate::tessellate::{self, ViewBound};
-use crate::texture::{self, Texture};
-use crate::transform::{model_matrix, normal_matrix};
 use crate::vk::{descriptors, Buffer, Device};
 
 /// What distinguishes the mesh pipelines from each other.
@@ -30,7 +30,7 @@ pub struct PipelineKey {
     pub environment: bool,
 }
 
-/// Per-object push constants (`Object` in shaders/mesh.vert): 128 bytes, the guaranteed minimum.
+/// Per-object push constants (`Object` in shaders/raster/mesh.vert): 128 bytes, the guaranteed minimum.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct ObjectPush {
@@ -52,7 +52,7 @@ impl ObjectPush {
     }
 }
 
-/// `MaterialBlock` in shaders/mesh.frag.
+/// `MaterialBlock` in shaders/raster/mesh.frag.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct MaterialUniform {
@@ -105,7 +105,7 @@ pub struct GpuScene {
 }
 
 /// The meshes an object draws, each with its label (objects with equal labels share the mesh)
-/// and its material: a procedural shape tessellated for `view` (src/tessellate.rs), an OBJ, or,
+/// and its material: a procedural shape tessellated for `view` (src/geometry/tessellate.rs), an OBJ, or,
 /// for a mesh object without `material`, one part per MTL material of its OBJ (the MTL
 /// materials are appended to `materials`, once per file). `objs`: the scene's OBJ files, loaded.
 #[allow(clippy::too_many_arguments)]
@@ -323,7 +323,7 @@ impl GpuScene {
     ) -> Result<()> {
         let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white } = data;
         self.draws = draws;
-        if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::sampler::Filter::Anisotropic) {
+        if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::gpu::sampler::Filter::Anisotropic) {
             if device.features.sampler_anisotropy == vk::FALSE {
                 return Err(UserError::Message(format!(
                     "{}: material {:?} asks for filter = \"anisotropic\", but device {:?} lacks samplerAnisotropy",

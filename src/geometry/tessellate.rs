@@ -10,9 +10,9 @@
 
 use glam::{Mat4, Vec2, Vec3};
 
-use crate::camera::Camera;
 use crate::error::UserError;
-use crate::mesh::MeshData;
+use crate::geometry::camera::Camera;
+use crate::geometry::mesh::MeshData;
 use crate::scene::{polygon_normal, Shape};
 
 /// The default `--max-error`, in pixels.
@@ -210,9 +210,11 @@ fn number(x: f32) -> String {
 pub fn shape_mesh(shape: &Shape, model: &Mat4, view: &ViewBound) -> Result<Option<(String, MeshData)>, UserError> {
     Ok(Some(match (plan(shape, model, view), shape) {
         (_, Shape::Mesh { .. }) => return Ok(None),
-        (Plan::Sphere(n), _) => (format!("sphere {n}×{}", n.div_ceil(2)), crate::mesh::sphere(n, n.div_ceil(2))),
-        (_, Shape::Plane) => ("plane".into(), crate::mesh::plane()),
-        (_, Shape::Cube) => ("cube".into(), crate::mesh::cube()),
+        (Plan::Sphere(n), _) => {
+            (format!("sphere {n}×{}", n.div_ceil(2)), crate::geometry::mesh::sphere(n, n.div_ceil(2)))
+        }
+        (_, Shape::Plane) => ("plane".into(), crate::geometry::mesh::plane()),
+        (_, Shape::Cube) => ("cube".into(), crate::geometry::mesh::cube()),
         (Plan::Disc(n), _) => {
             let mut m = MeshData::default();
             cap(&mut m, 0.0, Vec3::Y, n);

@@ -6,16 +6,16 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
-use crate::pass::Output;
-use crate::raster::RasterOptions;
-use crate::readback::{read_pixels, record_readback, Rendered};
-use crate::renderer::Renderer;
+use crate::geometry::tessellate::ViewBound;
+use crate::raster::output::Output;
+use crate::raster::pass::RasterOptions;
+use crate::raster::renderer::Renderer;
+use crate::raster::targets::Targets;
 use crate::scene::Scene;
-use crate::targets::Targets;
-use crate::tessellate::ViewBound;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::FrameTiming;
+use crate::vk::readback::{read_pixels, record_readback, Rendered};
 use crate::vk::{Buffer, Check, Device, Image};
 
 /// The headless colour target: 8-bit sRGB, so lighting stays linear and the hardware encodes.
@@ -66,7 +66,7 @@ pub fn render_frames(
     renderer.destroy(device);
     let (mut rendered, all) = result?;
     if k > 1 {
-        rendered.image = crate::post::box_downsample(&rendered.image, k);
+        rendered.image = crate::colour::image::box_downsample(&rendered.image, k);
     }
     Ok((rendered, all))
 }

@@ -10,11 +10,11 @@
 use anyhow::Result;
 use serde::Serialize;
 
-use crate::cli::{BenchArgs, BenchMethod};
+use crate::app::cli::{BenchArgs, BenchMethod};
+use crate::app::session::{load_scene, Session};
 use crate::error::UserError;
-use crate::raster::RasterOptions;
+use crate::raster::pass::RasterOptions;
 use crate::raytrace::gpu::TraceOptions;
-use crate::session::{load_scene, Session};
 use crate::vk::query::FrameTiming;
 
 /// Summary statistics of one pass over the timed frames, in milliseconds.
@@ -116,7 +116,7 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
     let mut cases = Vec::new();
     for (name, scene) in &scenes {
         if matches!(args.method, BenchMethod::Raster | BenchMethod::Both) {
-            let (_, frames) = crate::offscreen::render_frames(
+            let (_, frames) = crate::raster::offscreen::render_frames(
                 &device,
                 scene,
                 args.width,
@@ -167,7 +167,9 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
     print_report(&report);
     if let Some(path) = &args.json {
         let json = serde_json::to_string_pretty(&report)?;
-        crate::output::write_file(path, |w| std::io::Write::write_all(w, json.as_bytes()).map_err(|e| e.to_string()))?;
+        crate::app::output::write_file(path, |w| {
+            std::io::Write::write_all(w, json.as_bytes()).map_err(|e| e.to_string())
+        })?;
     }
     Ok(())
 }

@@ -7,16 +7,16 @@ use std::fmt;
 use anyhow::{anyhow, bail, Context};
 use serde::Serialize;
 
-use super::blackbody::{blackbody_xy, blackbody_xyz, light_rgb_from_temperature};
-use super::cct::{cct, mccamy_cct, Cct, MAX_MEANINGFUL_DUV};
-use super::chromaticity::{check_xy, xy_to_uv_prime};
-use super::cvd::Cvd;
-use super::delta_e::{ciede2000, delta_e_76};
-use super::gamut::linear_rgb_in_gamut;
-use super::illuminant::{A_XY, D65_XY};
-use super::rgb_space::xyz_to_linear_srgb;
-use super::space::{convert, Space};
-use super::transfer::{srgb_decode_rgb, srgb_encode_rgb};
+use crate::colour::blackbody::{blackbody_xy, blackbody_xyz, light_rgb_from_temperature};
+use crate::colour::cct::{cct, mccamy_cct, Cct, MAX_MEANINGFUL_DUV};
+use crate::colour::chromaticity::{check_xy, xy_to_uv_prime};
+use crate::colour::cvd::Cvd;
+use crate::colour::delta_e::{ciede2000, delta_e_76};
+use crate::colour::gamut::linear_rgb_in_gamut;
+use crate::colour::illuminant::{A_XY, D65_XY};
+use crate::colour::rgb_space::xyz_to_linear_srgb;
+use crate::colour::space::{convert, Space};
+use crate::colour::transfer::{srgb_decode_rgb, srgb_encode_rgb};
 
 /// Colour science: conversions, black bodies, colour temperature, colour differences and
 /// colour-vision deficiency.

@@ -36,7 +36,7 @@ pub enum Command {
     /// List the Vulkan devices and what the renderer relies on from each.
     Info(InfoArgs),
     /// Colour science: conversions, black bodies, colour temperature, ΔE, colour-vision deficiency.
-    Color(crate::colour::cli::ColorArgs),
+    Color(crate::app::color::ColorArgs),
     /// Time scenes with GPU timestamps (raster and ray tracing), for comparing devices.
     Bench(BenchArgs),
 }
@@ -79,11 +79,11 @@ pub struct RasterFlags {
     pub shading: Option<crate::shading::ShadingModel>,
     /// Tessellate procedural shapes so that no point is further than this from the true surface
     /// on screen, in pixels.
-    #[arg(long, default_value_t = crate::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true, value_parser = f32_arg)]
+    #[arg(long, default_value_t = crate::geometry::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true, value_parser = f32_arg)]
     pub max_error: f32,
     /// The z-buffer's format.
     #[arg(long, value_enum, default_value = "d32f")]
-    pub depth_format: crate::depth::DepthFormat,
+    pub depth_format: crate::raster::depth::DepthFormat,
     /// on: reverse-Z (clear 0, GREATER, infinite far plane); off: standard Z (clear 1, LESS, the
     /// camera's `far`).
     #[arg(long, default_value = "on", value_name = "on|off", hide_possible_values = true, action = clap::ArgAction::Set, value_parser = clap::builder::BoolishValueParser::new())]
@@ -100,7 +100,7 @@ pub struct RasterFlags {
     /// Render into an HDR image and tone map it: none (clip), reinhard, filmic. Any of
     /// --tonemap, --exposure and --bloom turns the HDR path on.
     #[arg(long, value_enum)]
-    pub tonemap: Option<crate::hdr::Tonemap>,
+    pub tonemap: Option<crate::raster::post::Tonemap>,
     /// Exposure in stops (the HDR image is scaled by 2^stops before the tone curve).
     #[arg(long, allow_negative_numbers = true, value_parser = f32_arg)]
     pub exposure: Option<f32>,
@@ -213,7 +213,7 @@ impl RasterFlags {
     }
 
     /// The checked options; `ssaa` is the headless supersampling factor (1 in the window).
-    pub fn options(&self, ssaa: u32) -> Result<crate::raster::RasterOptions, UserError> {
+    pub fn options(&self, ssaa: u32) -> Result<crate::raster::pass::RasterOptions, UserError> {
         if !(self.max_error > 0.0 && self.max_error.is_finite()) {
             return Err(UserError::Message(format!(
                 "--max-error must be a positive number of pixels (got {})",
@@ -226,9 +226,9 @@ impl RasterFlags {
                 self.tess_edge_px
             )));
         }
-        Ok(crate::raster::RasterOptions {
+        Ok(crate::raster::pass::RasterOptions {
             max_error_px: self.max_error,
-            depth: crate::depth::DepthMode { format: self.depth_format, reverse_z: self.reverse_z },
+            depth: crate::raster::depth::DepthMode { format: self.depth_format, reverse_z: self.reverse_z },
             msaa: self.msaa,
             tess_edge_px: self.tess_edge_px,
             ssaa,
@@ -238,11 +238,11 @@ impl RasterFlags {
     }
 
     /// The post chain's settings, when any of its options was given.
-    fn post_options(&self) -> Result<Option<crate::hdr::PostOptions>, UserError> {
+    fn post_options(&self) -> Result<Option<crate::raster::post::PostOptions>, UserError> {
         if self.tonemap.is_none() && self.exposure.is_none() && self.bloom.is_none() {
             return Ok(None);
         }
-        let post = crate::hdr::PostOptions {
+        let post = crate::raster::post::PostOptions {
             tonemap: self.tonemap.unwrap_or_default(),
             exposure: self.exposure.unwrap_or(0.0),
             bloom: self.bloom.unwrap_or(0.0),

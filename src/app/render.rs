@@ -1,26 +1,12 @@
-//! The commands: `ashlar`'s dispatch from the parsed [`Args`] to each command, and `render`.
+//! `ashlar render`: one frame, headless, by either method, to a PNG.
 
 use anyhow::Result;
 
-use crate::cli::{Args, Command, Method, RenderArgs};
+use crate::app::cli::{Method, RenderArgs};
+use crate::app::session::{load_scene, Session};
 use crate::error::UserError;
-use crate::session::{load_scene, Session};
 
-pub fn run(args: &Args, session: &mut Session) -> Result<()> {
-    match &args.command {
-        Command::Render(r) => render(r, session),
-        Command::View(v) => crate::view::run(v, session),
-        Command::Info(i) => crate::info::run(i, session),
-        // Everything `color` refuses is its arguments' fault (it touches no device or file).
-        Command::Color(c) => crate::colour::cli::run(c).map_err(|e| {
-            let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            UserError::Message(chain.join(": ")).into()
-        }),
-        Command::Bench(b) => crate::bench::run(b, session),
-    }
-}
-
-fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
+pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
     let scene = load_scene(args.scene.as_ref())?;
     let width = args.width.unwrap_or(scene.width);
     let height = args.height.unwrap_or(scene.height);
@@ -33,7 +19,7 @@ fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
     let device = session.headless_device()?;
     let mut rendered = match args.trace.method {
         Method::Raster => {
-            crate::offscreen::render_with_options(&device, &scene, width, height, args.timings, &options)?
+            crate::raster::offscreen::render_with_options(&device, &scene, width, height, args.timings, &options)?
         }
         Method::Raytrace => {
             scene.check_files()?;
@@ -64,9 +50,9 @@ fn render(args: &RenderArgs, session: &mut Session) -> Result<()> {
     drop(device);
 
     if let Some(cvd) = &args.cvd {
-        crate::post::apply_cvd(&mut rendered.image, cvd);
+        crate::colour::image::apply_cvd(&mut rendered.image, cvd);
     }
-    crate::output::save_image(&rendered.image, &args.output)?;
+    crate::app::output::save_image(&rendered.image, &args.output)?;
     crate::verbose!("wrote {} ({width}×{height})", args.output.display());
     Ok(())
 }

@@ -1,5 +1,5 @@
 //! The z-buffer. Default: D32_SFLOAT with reverse-Z (clear to 0, keep the GREATER depth), paired
-//! with the infinite-far projection in `camera.rs`. `--depth-format` and `--reverse-z off` give
+//! with the infinite-far projection in `geometry/camera.rs`. `--depth-format` and `--reverse-z off` give
 //! the fixed-point formats and the standard mapping (clear to 1, keep the LESS depth, finite
 //! far plane), so that z-fighting at distance can be shown and measured.
 

@@ -1,5 +1,5 @@
 //! Textures: decoded with `image` (PNG, JPEG), uploaded to an sRGB image through a staging
-//! buffer and mipmapped on the GPU with blits; `sampler.rs` makes the samplers.
+//! buffer and mipmapped on the GPU with blits; `gpu/sampler.rs` makes the samplers.
 
 use anyhow::Result;
 use ash::vk;

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use anyhow::Result;
 
-use crate::cli::Args;
+use crate::app::cli::Args;
 use crate::error::UserError;
 use crate::scene::Scene;
 use crate::vk::{Device, DeviceRequest, Instance, ValidationCounters};

@@ -7,8 +7,8 @@ use ash::vk;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use serde::Serialize;
 
-use crate::cli::InfoArgs;
-use crate::session::Session;
+use crate::app::cli::InfoArgs;
+use crate::app::session::Session;
 use crate::vk::convert::{device_type_name, format_name, present_mode_name, sample_counts};
 use crate::vk::device::{device_name, enumerate};
 use crate::vk::{Check, Instance};

@@ -5,8 +5,8 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::pass::Output;
-use crate::sampler::{Filter, SamplerDesc, Wrap};
+use crate::gpu::sampler::{Filter, SamplerDesc, Wrap};
+use crate::raster::output::Output;
 use crate::vk::{descriptors, pipeline, Check, Device};
 
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;

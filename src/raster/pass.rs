@@ -5,11 +5,11 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::depth::DepthMode;
 use crate::error::UserError;
-use crate::gpu_scene::{GpuScene, ObjectPush, PipelineKey};
-use crate::mesh::Vertex;
-use crate::pass::Output;
+use crate::geometry::mesh::Vertex;
+use crate::raster::depth::DepthMode;
+use crate::raster::output::Output;
+use crate::raster::scene::{GpuScene, ObjectPush, PipelineKey};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{descriptors, pipeline, Check, Device, Image};
@@ -30,13 +30,13 @@ pub struct RasterOptions {
     /// Supersampling: render at k×k the size and box-filter down (1 = off).
     pub ssaa: u32,
     /// Render through the HDR image and the post chain (`--tonemap`, `--exposure`, `--bloom`).
-    pub post: Option<crate::hdr::PostOptions>,
+    pub post: Option<crate::raster::post::PostOptions>,
 }
 
 impl Default for RasterOptions {
     fn default() -> Self {
         Self {
-            max_error_px: crate::tessellate::DEFAULT_MAX_ERROR_PX,
+            max_error_px: crate::geometry::tessellate::DEFAULT_MAX_ERROR_PX,
             depth: DepthMode::default(),
             tess_edge_px: 8.0,
             msaa: 1,
@@ -232,16 +232,16 @@ fn mesh_pipelines(
         return Ok(Vec::new());
     }
     let module = |name: &str, code: &[u8]| pipeline::shader_module(device, name, code).map(|m| Guard::new(device, m));
-    let vert = module("mesh.vert", crate::shaders::MESH_VERT)?;
-    let frag = module("mesh.frag", crate::shaders::MESH_FRAG)?;
+    let vert = module("raster/mesh.vert", crate::shaders::RASTER_MESH_VERT)?;
+    let frag = module("raster/mesh.frag", crate::shaders::RASTER_MESH_FRAG)?;
     let env_frag = keys
         .iter()
         .any(|k| k.environment)
-        .then(|| module("mesh_env.frag", crate::shaders::MESH_ENV_FRAG))
+        .then(|| module("raster/mesh_env.frag", crate::shaders::RASTER_MESH_ENV_FRAG))
         .transpose()?;
     let displacing = keys.iter().any(|k| k.displaced);
-    let tesc = displacing.then(|| module("mesh.tesc", crate::shaders::MESH_TESC)).transpose()?;
-    let tese = displacing.then(|| module("mesh.tese", crate::shaders::MESH_TESE)).transpose()?;
+    let tesc = displacing.then(|| module("raster/mesh.tesc", crate::shaders::RASTER_MESH_TESC)).transpose()?;
+    let tese = displacing.then(|| module("raster/mesh.tese", crate::shaders::RASTER_MESH_TESE)).transpose()?;
 
     let bindings = [vk::VertexInputBindingDescription {
         binding: 0,
@@ -451,8 +451,8 @@ impl Raster {
         extent: vk::Extent2D,
         frame_set: vk::DescriptorSet,
         scene: &GpuScene,
-        environment: Option<&crate::sky::Environment>,
-        sky: Option<&crate::sky::Sky>,
+        environment: Option<&crate::raster::sky::Environment>,
+        sky: Option<&crate::raster::sky::Sky>,
     ) {
         let d = &device.raw;
         let bg = scene.background;

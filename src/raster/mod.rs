@@ -1,0 +1,15 @@
+//! The rasterizer, one file per concept: the render pass and pipelines ([`pass`]), where its
+//! output goes ([`output`]), the z-buffer ([`depth`]), the attachments of a frame ([`targets`]),
+//! the scene's GPU resources ([`scene`]), the sky cube map ([`sky`]), the HDR post chain
+//! ([`post`]), the whole rasterizer as one object ([`renderer`]) and headless rendering
+//! ([`offscreen`]).
+
+pub mod depth;
+pub mod offscreen;
+pub mod output;
+pub mod pass;
+pub mod post;
+pub mod renderer;
+pub mod scene;
+pub mod sky;
+pub mod targets;
