@@ -18,6 +18,7 @@ pub mod colour;
 pub mod error;
 pub mod geometry;
 pub mod gpu;
+pub mod headless;
 pub mod limits;
 pub mod raster;
 pub mod raytrace;

@@ -22,6 +22,10 @@ pub const MAX_TEXTURE_BYTES: u64 = 2 << 30;
 /// Triangles the rasterizer may draw in one frame, counting every object's mesh (shared meshes
 /// once per object that draws them). A finer `--max-error` than this allows is coarsened to fit.
 pub const MAX_SCENE_TRIANGLES: u64 = 10_000_000;
+/// The largest image a scene may ask for (`[render]` width and height): lavapipe's and most
+/// GPUs' `maxImageDimension2D`. A device with a smaller limit refuses at render time
+/// ([`crate::headless::check_size`]).
+pub const MAX_IMAGE_SIZE: u32 = 16384;
 /// Corners of one polygon object (its triangulation and simplicity test are quadratic).
 pub const MAX_POLYGON_VERTICES: usize = 1024;
 

@@ -155,7 +155,7 @@ fn render_all(scenes: &[&Scene], spp: u32) -> Vec<image::RgbaImage> {
     let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp, seed: 11, ..TraceOptions::default() };
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
-        let out = scenes.iter().map(|s| tracer.render(d, s, SIZE, SIZE, &opts).unwrap().0.image).collect();
+        let out = scenes.iter().map(|s| tracer.render(d, s, SIZE, SIZE, &opts).unwrap().0).collect();
         tracer.destroy(d);
         out
     })
@@ -314,7 +314,7 @@ fn tiny_one_sided_lights_are_point_lights_with_the_emitters_cosine() {
     let (imgs, hits) = with_device(|d| {
         let o = TraceOptions::default();
         let imgs: Vec<_> =
-            [&rect, &disc, &point].iter().map(|t| gpu::render(d, &scene(t), w, h, &o, false).unwrap().image).collect();
+            [&rect, &disc, &point].iter().map(|t| common::trace(d, &scene(t), w, h, &o).unwrap()).collect();
         let c = &point_scene.camera;
         let rays: Vec<GpuRay> = (0..w * h)
             .map(|i| GpuRay {

@@ -318,20 +318,8 @@ fn a_zero_obj_normal_is_shaded_with_the_face_normal_by_both_methods() {
     );
     let scene = ashlar::scene::Scene::parse(&toml, "(zero normals)", ashlar::assets::Source::Dir(dir.clone())).unwrap();
     let (raster, traced) = common::with_device(|d| {
-        let r = ashlar::raster::offscreen::render_with_options(
-            d,
-            &scene,
-            32,
-            32,
-            false,
-            &ashlar::raster::pass::RasterOptions::default(),
-        )
-        .unwrap()
-        .image;
-        let t =
-            ashlar::raytrace::gpu::render(d, &scene, 32, 32, &ashlar::raytrace::gpu::TraceOptions::default(), false)
-                .unwrap()
-                .image;
+        let r = common::raster(d, &scene, 32, 32, &Default::default()).unwrap();
+        let t = common::trace(d, &scene, 32, 32, &Default::default()).unwrap();
         (r, t)
     });
     // N = +z (the face normal), L·N = 1: I = k_d I_i = 0.5, stored sRGB-encoded (188).

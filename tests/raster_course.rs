@@ -5,7 +5,6 @@ mod common;
 
 use ashlar::geometry::tessellate::{sphere_segments, ViewBound};
 use ashlar::raster::depth::{DepthFormat, DepthMode};
-use ashlar::raster::offscreen::render_with_options;
 use ashlar::raster::pass::RasterOptions;
 use ashlar::scene::Scene;
 use ashlar::shading::ShadingModel;
@@ -18,7 +17,7 @@ fn render(s: &Scene, w: u32, h: u32, max_error_px: f32) -> image::RgbaImage {
 
 /// A validated headless render of `s` with `options`.
 fn render_with(s: &Scene, w: u32, h: u32, options: &RasterOptions) -> image::RgbaImage {
-    with_device(|d| render_with_options(d, s, w, h, false, options).unwrap().image)
+    with_device(|d| common::raster(d, s, w, h, options).unwrap())
 }
 
 fn with_shading(mut s: Scene, model: ShadingModel) -> Scene {
@@ -649,9 +648,7 @@ fn a_missing_mtl_is_an_error_naming_it() {
     let dir = mtl_dir("missing", QUADS_MTL);
     std::fs::remove_file(dir.join("quads.mtl")).unwrap();
     let s = mtl_scene(&dir, "");
-    let err = with_device(|d| {
-        render_with_options(d, &s, 32, 32, false, &RasterOptions::default()).err().unwrap().to_string()
-    });
+    let err = with_device(|d| common::raster(d, &s, 32, 32, &RasterOptions::default()).unwrap_err().to_string());
     assert!(err.contains("quads.mtl"), "{err}");
 }
 

@@ -5,7 +5,7 @@
 mod common;
 
 use ashlar::geometry::tessellate::ViewBound;
-use ashlar::raster::offscreen::{render_with_options, OFFSCREEN_FORMAT};
+use ashlar::raster::offscreen::OFFSCREEN_FORMAT;
 use ashlar::raster::output::Output;
 use ashlar::raster::pass::RasterOptions;
 use ashlar::raster::renderer::Renderer;
@@ -203,9 +203,7 @@ fn bad_environment_files_are_errors_naming_them() {
             Ok(s) => s,
             Err(e) => return e.to_string(),
         };
-        with_device(|d| {
-            render_with_options(d, &s, 16, 16, false, &RasterOptions::default()).err().expect("an error").to_string()
-        })
+        with_device(|d| common::raster(d, &s, 16, 16, &RasterOptions::default()).expect_err("an error").to_string())
     };
     let missing = error("environment = \"nowhere.png\"");
     assert!(missing.contains("nowhere.png"), "{missing}");

@@ -337,7 +337,7 @@ fn robust_offset_has_no_shadow_acne_where_a_tiny_epsilon_does() {
     let (reference, robust, naive) = with_device(|d| {
         let render = |flags| {
             let opts = TraceOptions { flags, naive_epsilon: 1e-6, ..TraceOptions::default() };
-            gpu::render(d, &s, 128, 96, &opts, false).unwrap().image
+            common::trace(d, &s, 128, 96, &opts).unwrap()
         };
         (render(TraceFlags::SHADOW_SKIP_SELF), render(TraceFlags::default()), render(TraceFlags::NAIVE_OFFSET))
     });
@@ -364,14 +364,14 @@ fn whitted_scene_matches_golden() {
     let s = whitted();
     let img = with_device(|d| {
         let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 4, seed: 1, ..TraceOptions::default() };
-        gpu::render(d, &s, 256, 192, &opts, false).unwrap().image
+        common::trace(d, &s, 256, 192, &opts).unwrap()
     });
     assert_golden("rt-whitted", &img);
     // The golden tells glass (n = 1.5) from water (n = 1.33) in the refracting sphere.
     let water = scene(&include_str!("scenes/whitted.toml").replace("ior = 1.5", "ior = 1.33"));
     let other = with_device(|d| {
         let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 4, seed: 1, ..TraceOptions::default() };
-        gpu::render(d, &water, 256, 192, &opts, false).unwrap().image
+        common::trace(d, &water, 256, 192, &opts).unwrap()
     });
     assert_gap("glass vs water", &img, &other, &["rt-whitted"]);
 }
@@ -413,7 +413,7 @@ const STRATEGIES: [&str; 6] = ["centre", "grid", "random", "poisson", "jittered"
 
 fn edge_render(d: &ashlar::vk::Device, s: &Scene, aa: &str, spp: u32, w: u32, h: u32) -> image::RgbaImage {
     let opts = TraceOptions { aa: aa.parse().unwrap(), spp, seed: 7, threshold: 1e-5, ..TraceOptions::default() };
-    gpu::render(d, s, w, h, &opts, false).unwrap().image
+    common::trace(d, s, w, h, &opts).unwrap()
 }
 
 #[test]
@@ -507,8 +507,8 @@ const RASTER_RAYTRACE_FLIP: f32 = 0.03;
 fn raster_and_ray_traced_diffuse_scenes_agree() {
     let s = scene(SPHERES);
     let (raster, traced) = with_device(|d| {
-        let raster = ashlar::raster::offscreen::render(d, &s, 192, 144, false).unwrap().image;
-        let traced = gpu::render(d, &s, 192, 144, &TraceOptions::default(), false).unwrap().image;
+        let raster = common::raster(d, &s, 192, 144, &Default::default()).unwrap();
+        let traced = common::trace(d, &s, 192, 144, &TraceOptions::default()).unwrap();
         (raster, traced)
     });
     let flip = mean_flip(&raster, &traced, Some(&common::root().join("target/golden-failures/raster-vs-rt.flip.png")));
@@ -525,8 +525,8 @@ fn glass_of_index_one_without_reflection_is_invisible() {
     let (a, b) = with_device(|d| {
         let opts = TraceOptions::default();
         (
-            gpu::render(d, &scene(&base), 128, 96, &opts, false).unwrap().image,
-            gpu::render(d, &scene(&with_glass), 128, 96, &opts, false).unwrap().image,
+            common::trace(d, &scene(&base), 128, 96, &opts).unwrap(),
+            common::trace(d, &scene(&with_glass), 128, 96, &opts).unwrap(),
         )
     });
     let flip = mean_flip(&a, &b, None);
@@ -569,10 +569,7 @@ fn depth_of_field_and_motion_blur_match_goldens() {
     let (dof, motion) = (scene(include_str!("scenes/dof.toml")), scene(include_str!("scenes/motion.toml")));
     let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 32, seed: 3, ..TraceOptions::default() };
     let (a, b) = with_device(|d| {
-        (
-            gpu::render(d, &dof, 128, 96, &opts, false).unwrap().image,
-            gpu::render(d, &motion, 128, 96, &opts, false).unwrap().image,
-        )
+        (common::trace(d, &dof, 128, 96, &opts).unwrap(), common::trace(d, &motion, 128, 96, &opts).unwrap())
     });
     assert_golden("rt-dof", &a);
     assert_golden("rt-motion-blur", &b);
@@ -582,10 +579,7 @@ fn depth_of_field_and_motion_blur_match_goldens() {
         scene(&include_str!("scenes/motion.toml").replace("velocity = [1.2, 0.0, 0.0]", "velocity = [0.0, 0.0, 0.0]")),
     );
     let (c, e) = with_device(|d| {
-        (
-            gpu::render(d, &pinhole, 128, 96, &opts, false).unwrap().image,
-            gpu::render(d, &still, 128, 96, &opts, false).unwrap().image,
-        )
+        (common::trace(d, &pinhole, 128, 96, &opts).unwrap(), common::trace(d, &still, 128, 96, &opts).unwrap())
     });
     assert_gap("thin lens vs pinhole", &a, &c, &["rt-dof"]);
     assert_gap("moving vs still", &b, &e, &["rt-motion-blur"]);
@@ -600,10 +594,7 @@ fn zero_aperture_is_the_pinhole_camera() {
     );
     let opts = TraceOptions::default();
     let (a, b) = with_device(|d| {
-        (
-            gpu::render(d, &still, 64, 48, &opts, false).unwrap().image,
-            gpu::render(d, &plain, 64, 48, &opts, false).unwrap().image,
-        )
+        (common::trace(d, &still, 64, 48, &opts).unwrap(), common::trace(d, &plain, 64, 48, &opts).unwrap())
     });
     assert_eq!(differing(&a, &b), 0);
 }
@@ -612,7 +603,7 @@ fn zero_aperture_is_the_pinhole_camera() {
 fn area_lights_give_soft_shadows_matching_golden() {
     let s = scene(include_str!("scenes/soft.toml"));
     let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 32, seed: 3, ..TraceOptions::default() };
-    let img = with_device(|d| gpu::render(d, &s, 128, 96, &opts, false).unwrap().image);
+    let img = with_device(|d| common::trace(d, &s, 128, 96, &opts).unwrap());
     assert_golden("rt-soft-shadows", &img);
     // The golden tells the area lights from a tenth of their size (near-hard shadows).
     let small = scene(
@@ -620,7 +611,7 @@ fn area_lights_give_soft_shadows_matching_golden() {
             .replace("size = [2.0, 1.0]", "size = [0.2, 0.1]")
             .replace("radius = 0.4", "radius = 0.04"),
     );
-    let hard = with_device(|d| gpu::render(d, &small, 128, 96, &opts, false).unwrap().image);
+    let hard = with_device(|d| common::trace(d, &small, 128, 96, &opts).unwrap());
     assert_gap("area lights vs a tenth their size", &img, &hard, &["rt-soft-shadows"]);
 }
 
@@ -637,10 +628,7 @@ fn tiny_area_light_is_a_point_light() {
     let point = base.replace("kind = \"area\"\nshape = \"sphere\"", "kind = \"point\"").replace("radius = 0.4\n", "");
     let (a, b) = with_device(|d| {
         let o = TraceOptions::default();
-        (
-            gpu::render(d, &scene(&area), 96, 72, &o, false).unwrap().image,
-            gpu::render(d, &scene(&point), 96, 72, &o, false).unwrap().image,
-        )
+        (common::trace(d, &scene(&area), 96, 72, &o).unwrap(), common::trace(d, &scene(&point), 96, 72, &o).unwrap())
     });
     let diff = differing(&a, &b);
     eprintln!("tiny area light vs point light: {diff} pixels differ by more than 8 levels");
@@ -699,7 +687,7 @@ fn cylinder_and_cone_sides_have_no_shadow_acne() {
     let (robust, reference) = with_device(|d| {
         let render = |flags| {
             let opts = TraceOptions { flags, ..TraceOptions::default() };
-            gpu::render(d, &s, 160, 120, &opts, false).unwrap().image
+            common::trace(d, &s, 160, 120, &opts).unwrap()
         };
         (render(TraceFlags::default()), render(TraceFlags::SHADOW_SKIP_SELF))
     });

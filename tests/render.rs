@@ -8,7 +8,7 @@ use common::{assert_gap, assert_golden, scene, with_device};
 
 fn render(toml: &str, w: u32, h: u32) -> image::RgbaImage {
     let s = scene(toml);
-    with_device(|d| ashlar::raster::offscreen::render(d, &s, w, h, false).unwrap().image)
+    with_device(|d| common::raster(d, &s, w, h, &Default::default()).unwrap())
 }
 
 /// The 8-bit sRGB code of a linear value, as the colour attachment stores it.
@@ -56,12 +56,12 @@ const SUN_UP: &str = "[[light]]\nkind = \"directional\"\ndirection = [0.0, 1.0, 
 #[test]
 fn default_scene_matches_golden() {
     let s = ashlar::scene::Scene::builtin();
-    let img = with_device(|d| ashlar::raster::offscreen::render(d, &s, 256, 192, false).unwrap().image);
+    let img = with_device(|d| common::raster(d, &s, 256, 192, &Default::default()).unwrap());
     assert_golden("default", &img);
     // The golden tells the scene's per-fragment shading from per-vertex (Gouraud) shading.
     let mut gouraud = s.clone();
     gouraud.materials.iter_mut().for_each(|m| m.shading = ashlar::shading::ShadingModel::Gouraud);
-    let other = with_device(|d| ashlar::raster::offscreen::render(d, &gouraud, 256, 192, false).unwrap().image);
+    let other = with_device(|d| common::raster(d, &gouraud, 256, 192, &Default::default()).unwrap());
     assert_gap("Phong vs Gouraud", &img, &other, &["default"]);
 }
 

@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use crate::app::cli::{BenchArgs, BenchMethod};
 use crate::app::session::{load_scene, Session};
-use crate::error::UserError;
+use crate::headless::{self, Method, Request};
 use crate::raster::pass::RasterOptions;
 use crate::raytrace::gpu::TraceOptions;
 use crate::vk::query::FrameTiming;
@@ -101,9 +101,6 @@ pub fn summarise(frames: &[FrameTiming]) -> (Vec<PassStats>, f64, f64) {
 }
 
 pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
-    if args.width == 0 || args.height == 0 || args.width > 16384 || args.height > 16384 {
-        return Err(UserError::Message("--width and --height must be 1..=16384".into()).into());
-    }
     let mut scenes = Vec::new();
     if args.scenes.is_empty() {
         scenes.push(("(built-in)".to_string(), load_scene(None)?));
@@ -113,52 +110,36 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
     }
     let device = session.headless_device()?;
     let total_frames = args.warmup + args.frames;
+    let mut methods = Vec::new();
+    if matches!(args.method, BenchMethod::Raster | BenchMethod::Both) {
+        methods.push(Method::Raster(RasterOptions::default()));
+    }
+    if matches!(args.method, BenchMethod::Raytrace | BenchMethod::Both) {
+        methods.push(Method::Raytrace(TraceOptions { aa: args.aa, spp: args.spp, ..Default::default() }));
+    }
     let mut cases = Vec::new();
     for (name, scene) in &scenes {
-        if matches!(args.method, BenchMethod::Raster | BenchMethod::Both) {
-            let (_, frames) = crate::raster::offscreen::render_frames(
-                &device,
-                scene,
-                args.width,
-                args.height,
-                true,
-                &RasterOptions::default(),
-                total_frames,
-            )?;
-            let (passes, total, wall) = summarise(&frames[args.warmup as usize..]);
-            cases.push(CaseResult {
-                scene: name.clone(),
-                method: "raster",
-                width: args.width,
-                height: args.height,
-                spp: None,
-                frames: args.frames,
-                passes,
-                total_median_ms: total,
-                wall_median_ms: wall,
-                mrays_per_s: None,
-            });
-        }
-        if matches!(args.method, BenchMethod::Raytrace | BenchMethod::Both) {
-            let opts = TraceOptions { aa: args.aa, spp: args.spp, ..Default::default() };
-            let (frames, stats) =
-                crate::raytrace::gpu::trace_frames(&device, scene, args.width, args.height, &opts, total_frames)?;
-            let (passes, total, wall) = summarise(&frames[args.warmup as usize..]);
-            let trace_ms = passes.iter().find(|p| p.pass == "trace").map_or(total, |p| p.median_ms);
+        for method in &methods {
+            let request = Request::new(scene, args.width, args.height, method.clone()).timed(true).frames(total_frames);
+            let rendered = headless::render(&device, &request)?;
+            let (passes, total, wall) = summarise(&rendered.frames[args.warmup as usize..]);
             let mut case = CaseResult {
                 scene: name.clone(),
-                method: "raytrace",
+                method: method.name(),
                 width: args.width,
                 height: args.height,
-                spp: Some(args.spp),
+                spp: matches!(method, Method::Raytrace(_)).then_some(args.spp),
                 frames: args.frames,
                 passes,
                 total_median_ms: total,
                 wall_median_ms: wall,
                 mrays_per_s: None,
             };
-            let ms = if case.timestamps_trusted() { trace_ms } else { wall };
-            case.mrays_per_s = Some(stats.all_rays as f64 / (ms * 1e3));
+            if let Some(stats) = rendered.rays {
+                let trace_ms = case.passes.iter().find(|p| p.pass == "trace").map_or(total, |p| p.median_ms);
+                let ms = if case.timestamps_trusted() { trace_ms } else { wall };
+                case.mrays_per_s = Some(stats.all_rays as f64 / (ms * 1e3));
+            }
             cases.push(case);
         }
     }

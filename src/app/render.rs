@@ -5,22 +5,15 @@ use anyhow::Result;
 use crate::app::cli::{Method, RenderArgs};
 use crate::app::session::{load_scene, Session};
 use crate::error::UserError;
+use crate::headless::{self, Request};
 
 pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
-    let scene = load_scene(args.scene.as_ref())?;
+    let mut scene = load_scene(args.scene.as_ref())?;
     let width = args.width.unwrap_or(scene.width);
     let height = args.height.unwrap_or(scene.height);
-    if width == 0 || height == 0 || width > 16384 || height > 16384 {
-        return Err(UserError::Message(format!("--width and --height must be 1..=16384 (got {width}×{height})")).into());
-    }
-    let mut scene = scene;
     args.raster.apply(&mut scene);
-    let options = args.raster.options(args.ssaa)?;
-    let device = session.headless_device()?;
-    let mut rendered = match args.trace.method {
-        Method::Raster => {
-            crate::raster::offscreen::render_with_options(&device, &scene, width, height, args.timings, &options)?
-        }
+    let method = match args.trace.method {
+        Method::Raster => headless::Method::Raster(args.raster.options(args.ssaa)?),
         Method::Raytrace => {
             scene.check_files()?;
             args.raster.reject_for_raytrace()?;
@@ -30,22 +23,24 @@ pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
                 )
                 .into());
             }
-            let opts = args.trace.options()?;
-            let (rendered, stats) =
-                crate::raytrace::gpu::render_with_stats(&device, &scene, width, height, &opts, args.timings)?;
-            let pixels = (width as u64 * height as u64) as f64;
-            if args.trace.aa == crate::sampling::AaMode::Adaptive {
-                eprintln!("adaptive: {:.2} camera rays per pixel on average", stats.camera_rays as f64 / pixels);
-            }
-            if args.timings {
-                let ms: f64 = rendered.timings.iter().map(|t| t.ms).sum();
-                println!("rays: {} ({:.2} Mrays/s)", stats.all_rays, stats.all_rays as f64 / (ms * 1e3));
-            }
-            rendered
+            headless::Method::Raytrace(args.trace.options()?)
         }
     };
+    let device = session.headless_device()?;
+    let request = Request::new(&scene, width, height, method).timed(args.timings);
+    let mut rendered = headless::render(&device, &request)?;
+    if let Some(stats) = rendered.rays {
+        let pixels = (width as u64 * height as u64) as f64;
+        if args.trace.aa == crate::sampling::AaMode::Adaptive {
+            eprintln!("adaptive: {:.2} camera rays per pixel on average", stats.camera_rays as f64 / pixels);
+        }
+        if args.timings {
+            let ms: f64 = rendered.timings().iter().map(|t| t.ms).sum();
+            println!("rays: {} ({:.2} Mrays/s)", stats.all_rays, stats.all_rays as f64 / (ms * 1e3));
+        }
+    }
     if args.timings {
-        print_timings(&device.name_string(), &rendered.timings);
+        print_timings(&device.name_string(), rendered.timings());
     }
     drop(device);
 

@@ -14,30 +14,16 @@ use crate::raster::targets::Targets;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
-use crate::vk::query::FrameTiming;
-use crate::vk::readback::{read_pixels, record_readback, Rendered};
+use crate::vk::query::{FrameTiming, PassTime};
+use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{Buffer, Check, Device, Image};
 
 /// The headless colour target: 8-bit sRGB, so lighting stays linear and the hardware encodes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
-pub fn render(device: &Device, scene: &Scene, width: u32, height: u32, timings: bool) -> Result<Rendered> {
-    render_with_options(device, scene, width, height, timings, &RasterOptions::default())
-}
-
-pub fn render_with_options(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    timings: bool,
-    options: &RasterOptions,
-) -> Result<Rendered> {
-    render_frames(device, scene, width, height, timings, options, 1).map(|(r, _)| r)
-}
-
 /// Renders the same frame `frames` times with one renderer and one target, and returns the last
-/// image with the GPU times of every frame (empty without `timings`). The benchmark uses it: the
+/// image with the GPU times of every frame (passes empty without `timings`). Callers go through
+/// [`crate::headless::render`]. The benchmark uses it: the
 /// first frames pay one-time costs (on lavapipe the first draw of a pipeline is many times
 /// slower than the next), so it reports warm frames only.
 pub fn render_frames(
@@ -48,11 +34,12 @@ pub fn render_frames(
     timings: bool,
     options: &RasterOptions,
     frames: u32,
-) -> Result<(Rendered, Vec<FrameTiming>)> {
+) -> Result<(image::RgbaImage, Vec<FrameTiming>)> {
     let k = options.ssaa.max(1);
-    if width.checked_mul(k).is_none_or(|w| w > 16384) || height.checked_mul(k).is_none_or(|h| h > 16384) {
+    let max = device.properties.limits.max_image_dimension2_d;
+    if width.checked_mul(k).is_none_or(|w| w > max) || height.checked_mul(k).is_none_or(|h| h > max) {
         return Err(UserError::Message(format!(
-            "--ssaa {k}: {width}×{height} would render at {}×{}, beyond 16384",
+            "--ssaa {k}: {width}×{height} would render at {}×{}, beyond this device's {max}",
             width as u64 * k as u64,
             height as u64 * k as u64
         ))
@@ -64,11 +51,9 @@ pub fn render_frames(
     let mut renderer = Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, 1, timings, &view, options)?;
     let result = render_with(device, &mut renderer, scene, extent, frames.max(1));
     renderer.destroy(device);
-    let (mut rendered, all) = result?;
-    if k > 1 {
-        rendered.image = crate::colour::image::box_downsample(&rendered.image, k);
-    }
-    Ok((rendered, all))
+    let (image, all) = result?;
+    let image = if k > 1 { crate::colour::image::box_downsample(&image, k) } else { image };
+    Ok((image, all))
 }
 
 fn render_with(
@@ -77,7 +62,7 @@ fn render_with(
     scene: &Scene,
     extent: vk::Extent2D,
     frames: u32,
-) -> Result<(Rendered, Vec<FrameTiming>)> {
+) -> Result<(image::RgbaImage, Vec<FrameTiming>)> {
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
     let color =
         Guard::new(device, Image::new(device, &ImageDesc::new("offscreen colour", OFFSCREEN_FORMAT, extent, usage))?);
@@ -97,9 +82,9 @@ fn render_with(
     let mut last = None;
     for _ in 0..frames {
         let start = std::time::Instant::now();
-        let r = draw_and_read(device, renderer, scene, extent, &targets, *fb, &color, &readback)?;
-        all.push(FrameTiming { passes: r.timings.clone(), wall_ms: start.elapsed().as_secs_f64() * 1e3 });
-        last = Some(r);
+        let (image, passes) = draw_and_read(device, renderer, scene, extent, &targets, *fb, &color, &readback)?;
+        all.push(FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 });
+        last = Some(image);
     }
     // Each frame waited for its fence, so the guards free what the GPU is done with.
     Ok((last.expect("at least one frame"), all))
@@ -115,7 +100,7 @@ fn draw_and_read(
     framebuffer: vk::Framebuffer,
     color: &Image,
     readback: &Buffer,
-) -> Result<Rendered> {
+) -> Result<(image::RgbaImage, Vec<PassTime>)> {
     let slot = renderer.frames.begin(device)?;
     let cmd = renderer.frames.begin_commands(device)?;
     renderer.record_frame(device, cmd, targets, framebuffer, extent, scene, &scene.camera);
@@ -140,5 +125,5 @@ fn draw_and_read(
         Some(t) => t.read(device)?,
         None => Vec::new(),
     };
-    Ok(Rendered { image: read_pixels(readback, extent), timings })
+    Ok((read_pixels(readback, extent), timings))
 }

@@ -319,8 +319,8 @@ pub fn acne(
     let (w, h) = ACNE_SIZE;
     let plain = TraceOptions::default();
     let reference = TraceOptions { flags: TraceFlags::SHADOW_SKIP_SELF, ..TraceOptions::default() };
-    let image = tracer.render(device, &scene, w, h, &plain)?.0.image;
-    let reference = tracer.render(device, &scene, w, h, &reference)?.0.image;
+    let image = tracer.render(device, &scene, w, h, &plain)?.0;
+    let reference = tracer.render(device, &scene, w, h, &reference)?.0;
     Ok(count_acne(&image, &reference))
 }
 
@@ -442,6 +442,6 @@ pub fn count_leak(image: &image::RgbaImage) -> Leak {
 pub fn leak(device: &Device, tracer: &Tracer, at: Placement) -> Result<Leak> {
     let scene = leak_scene(at)?;
     let (w, h) = LEAK_SIZE;
-    let image = tracer.render(device, &scene, w, h, &TraceOptions::default())?.0.image;
+    let image = tracer.render(device, &scene, w, h, &TraceOptions::default())?.0;
     Ok(count_leak(&image))
 }

@@ -9,7 +9,7 @@ use crate::assets::Source;
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
 use crate::geometry::transform::Rotation;
-use crate::limits::FileKind;
+use crate::limits::{FileKind, MAX_IMAGE_SIZE};
 
 use super::file::{
     default_ior, default_ka, default_kd, default_ks, default_shininess, default_uv_rect, default_uv_scale,
@@ -118,8 +118,10 @@ impl Scene {
                 "{origin}: [render] background and ambient must be finite and not negative"
             )));
         }
-        if r.width == 0 || r.height == 0 || r.width > 16384 || r.height > 16384 {
-            return Err(UserError::Message(format!("{origin}: [render] width and height must be 1..=16384")));
+        if r.width == 0 || r.height == 0 || r.width > MAX_IMAGE_SIZE || r.height > MAX_IMAGE_SIZE {
+            return Err(UserError::Message(format!(
+                "{origin}: [render] width and height must be 1..={MAX_IMAGE_SIZE}"
+            )));
         }
         let environment = match &r.environment {
             None => None,

@@ -1,17 +1,10 @@
-//! What a headless render returns, and the readback both renderers end a headless frame with:
+//! The readback both renderers end a headless frame with:
 //! the copy of the final colour image into a host-visible buffer, and its pixels after the fence.
 
 use ash::vk;
 
 use crate::vk::buffer::host_read_barrier;
-use crate::vk::query::PassTime;
 use crate::vk::{Buffer, Device};
-
-pub struct Rendered {
-    pub image: image::RgbaImage,
-    /// GPU time per pass, when timings were asked for.
-    pub timings: Vec<PassTime>,
-}
 
 /// Records the copy of a 4-byte-per-texel colour image (in TRANSFER_SRC_OPTIMAL, its writes
 /// already ordered before TRANSFER) into a host-visible buffer, and the barrier that makes the

@@ -156,20 +156,32 @@ pub fn scene(toml: &str) -> ashlar::scene::Scene {
         .expect("test scene parses")
 }
 
+/// A headless raster render of `s` through the one entry point, `ashlar::headless::render`.
+pub fn raster(
+    d: &ashlar::vk::Device,
+    s: &ashlar::scene::Scene,
+    w: u32,
+    h: u32,
+    options: &ashlar::raster::pass::RasterOptions,
+) -> anyhow::Result<image::RgbaImage> {
+    let request = ashlar::headless::Request::new(s, w, h, ashlar::headless::Method::Raster(*options));
+    Ok(ashlar::headless::render(d, &request)?.image)
+}
+
+/// A headless ray-traced render of `s` through the one entry point.
+pub fn trace(
+    d: &ashlar::vk::Device,
+    s: &ashlar::scene::Scene,
+    w: u32,
+    h: u32,
+    opts: &ashlar::raytrace::gpu::TraceOptions,
+) -> anyhow::Result<image::RgbaImage> {
+    Ok(ashlar::headless::render(d, &ashlar::headless::Request::raytrace(s, w, h, opts))?.image)
+}
+
 /// A validated headless render of `s` with the default raster options.
 pub fn render_default(s: &ashlar::scene::Scene, w: u32, h: u32) -> image::RgbaImage {
-    with_device(|d| {
-        ashlar::raster::offscreen::render_with_options(
-            d,
-            s,
-            w,
-            h,
-            false,
-            &ashlar::raster::pass::RasterOptions::default(),
-        )
-        .unwrap()
-        .image
-    })
+    with_device(|d| raster(d, s, w, h, &Default::default()).unwrap())
 }
 
 /// A fresh directory for files a test writes (images a scene then reads).

@@ -10,7 +10,7 @@ use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::query::PassTimer;
-use crate::vk::readback::{read_pixels, record_readback, Rendered};
+use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{commands, Buffer, Device, Image};
 
 use super::abi::Push;
@@ -43,7 +43,7 @@ pub(in crate::raytrace) fn trace_scene(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+) -> Result<(image::RgbaImage, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let poisson =
@@ -66,7 +66,7 @@ pub(in crate::raytrace) fn trace_image(
     extent: vk::Extent2D,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+) -> Result<(image::RgbaImage, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
     let target = Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?;
     let mut buffers: Vec<Buffer> = Vec::new();
@@ -179,14 +179,7 @@ pub(in crate::raytrace) fn trace_image(
         let (stats, readback) = (&buffers[1], &buffers[2]);
         let counters: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
         let stats = TraceStats { camera_rays: counters[0] as u64, all_rays: counters[1] as u64 };
-        Ok((
-            Rendered {
-                image: read_pixels(readback, extent),
-                timings: all_times.last().map(|f| f.passes.clone()).unwrap_or_default(),
-            },
-            all_times,
-            stats,
-        ))
+        Ok((read_pixels(readback, extent), all_times, stats))
     })();
     for b in buffers.into_iter().rev() {
         b.destroy(device);

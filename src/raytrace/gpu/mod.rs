@@ -24,7 +24,7 @@ pub use abi::{GpuHit, GpuRay, ObjectKind};
 pub use compute::ACCUM_FORMAT;
 pub use progressive::Progressive;
 pub use rays::trace_rays;
-pub use tracer::{render, render_with_stats, trace_frames, Tracer};
+pub use tracer::{render_frames, Tracer};
 
 use anyhow::Result;
 use ash::vk;

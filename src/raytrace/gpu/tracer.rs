@@ -1,7 +1,7 @@
 //! The trace pipeline kept across renders. Compiling `trace.comp` is most of a small render's
 //! time on lavapipe (about a second, against milliseconds for a 64×48 frame), so a study that
 //! traces many small scenes ([`crate::raytrace::stability`]) makes one [`Tracer`] and renders
-//! every scene with it. [`render`] is a tracer used once.
+//! every scene with it. [`render_frames`] is a tracer used once.
 
 use anyhow::Result;
 use ash::vk;
@@ -13,7 +13,6 @@ use super::{TraceOptions, TraceStats};
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::query::FrameTiming;
-use crate::vk::readback::Rendered;
 use crate::vk::Device;
 
 /// The trace pipeline and the set-0 layout it was made with; any scene's set is compatible
@@ -31,7 +30,7 @@ impl Tracer {
         Ok(Self { layout: layout.disarm(), compute })
     }
 
-    /// [`crate::raytrace::gpu::render_with_stats`] with this pipeline.
+    /// One untimed frame with this pipeline: the image and the ray counters.
     pub fn render(
         &self,
         device: &Device,
@@ -39,7 +38,7 @@ impl Tracer {
         width: u32,
         height: u32,
         opts: &TraceOptions,
-    ) -> Result<(Rendered, TraceStats)> {
+    ) -> Result<(image::RgbaImage, TraceStats)> {
         self.trace(device, scene, width, height, opts, false, 1).map(|(r, _, stats)| (r, stats))
     }
 
@@ -55,7 +54,7 @@ impl Tracer {
         opts: &TraceOptions,
         timings: bool,
         frames: u32,
-    ) -> Result<(Rendered, Vec<FrameTiming>, TraceStats)> {
+    ) -> Result<(image::RgbaImage, Vec<FrameTiming>, TraceStats)> {
         trace_scene(device, &self.compute, scene, width, height, opts, timings, frames)
     }
 
@@ -65,44 +64,10 @@ impl Tracer {
     }
 }
 
-/// Ray-traces `scene` at `width`×`height`; with `timings`, the GPU time of the "trace" pass.
-pub fn render(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    timings: bool,
-) -> Result<Rendered> {
-    render_with_stats(device, scene, width, height, opts, timings).map(|(r, _)| r)
-}
-
-/// [`render`], and the shader's ray counters.
-pub fn render_with_stats(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    timings: bool,
-) -> Result<(Rendered, TraceStats)> {
-    trace_with(device, scene, width, height, opts, timings, 1).map(|(r, _, stats)| (r, stats))
-}
-
-/// Traces the same frame `frames` times with one setup, for the benchmark: the GPU times of
-/// every frame, and the ray counters of the last.
-pub fn trace_frames(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    frames: u32,
-) -> Result<(Vec<FrameTiming>, TraceStats)> {
-    trace_with(device, scene, width, height, opts, true, frames.max(1)).map(|(_, all, stats)| (all, stats))
-}
-
-fn trace_with(
+/// `frames` traces of one frame with a tracer used once: the last image, every frame's GPU times
+/// (passes empty without `timings`) and the last frame's ray counters. Callers go through
+/// [`crate::headless::render`].
+pub fn render_frames(
     device: &Device,
     scene: &Scene,
     width: u32,
@@ -110,9 +75,9 @@ fn trace_with(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<FrameTiming>, TraceStats)> {
+) -> Result<(image::RgbaImage, Vec<FrameTiming>, TraceStats)> {
     let tracer = Tracer::new(device)?;
-    let result = tracer.trace(device, scene, width, height, opts, timings, frames);
+    let result = tracer.trace(device, scene, width, height, opts, timings, frames.max(1));
     tracer.destroy(device);
     result
 }
