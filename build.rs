@@ -76,11 +76,44 @@ macro_rules! abi_constants {
                 let value: $ty = $value;
                 s += &format!("#define {} {}\n", stringify!($name), value.glsl());
             )*
-            s + "#endif\n"
+            s + &abi_records_glsl() + "#endif\n"
         }
     };
 }
 include!("src/gpu/abi/constants.rs");
+
+/// One record field's GLSL declaration: `vec4 name` or, for `[T; N]`, `T name[N]`.
+macro_rules! glsl_member {
+    ($field:ident, [$t:tt; $n:expr]) => {
+        format!("{} {}[{}]", stringify!($t), stringify!($field), stringify!($n))
+    };
+    ($field:ident, $t:tt) => {
+        format!("{} {}", stringify!($t), stringify!($field))
+    };
+}
+
+/// The records of `src/gpu/abi/records.rs` as GLSL structs, their doc comments as comments.
+macro_rules! abi_records {
+    ($($(#[doc = $doc:literal])* $layout:ident struct $name:ident {
+        $($(#[doc = $fdoc:literal])* $field:ident: $ty:tt),* $(,)?
+    })*) => {
+        fn abi_records_glsl() -> String {
+            let mut s = String::new();
+            $(
+                s += "\n";
+                $(s += &format!("//{}\n", $doc);)*
+                s += &format!("// ({}; `{}` in Rust, crate::gpu::abi)\nstruct {} {{\n", stringify!($layout), stringify!($name), stringify!($name));
+                $(
+                    $(s += &format!("    //{}\n", $fdoc);)*
+                    s += &format!("    {};\n", glsl_member!($field, $ty));
+                )*
+                s += "};\n";
+            )*
+            s
+        }
+    };
+}
+include!("src/gpu/abi/records.rs");
 
 fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap());
@@ -92,6 +125,7 @@ fn main() {
     // Re-run only when a shader (or an include) changes: a directory watch catches new files.
     println!("cargo:rerun-if-changed=shaders");
     println!("cargo:rerun-if-changed=src/gpu/abi/constants.rs");
+    println!("cargo:rerun-if-changed=src/gpu/abi/records.rs");
     let abi = abi_glsl();
     let mut files = Vec::new();
     collect(&shader_dir, &mut files);
@@ -179,4 +213,6 @@ fn main() {
         panic!("{} shader(s) failed to compile or validate", errors.len());
     }
     std::fs::write(out_dir.join("shaders.rs"), generated).unwrap();
+    // The generated header, for a reader who wants to see what the shaders include.
+    std::fs::write(out_dir.join("abi.glsl"), &abi).unwrap();
 }

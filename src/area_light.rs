@@ -56,7 +56,7 @@ pub fn stand_in_lobe(light: &Light) -> [f32; 4] {
     }
 }
 
-/// The ray tracer's sampling record of one light (`AreaLight` in rt_scene.glsl): kind 0 (not an
+/// The ray tracer's sampling record of one light (`AreaLightRecord`, src/gpu/abi/records.rs): kind 0 (not an
 /// area light), 1 rectangle (u, v half-edges), 2 disc (u, v: an orthonormal basis of its plane
 /// times the radius), 3 sphere (radius).
 pub fn sampling_record(light: &Light) -> [[f32; 4]; 3] {

@@ -1,29 +1,11 @@
-// Per-frame data, set 0 binding 0: camera and lights. Mirrors `FrameUniforms` in src/gpu/frame.rs.
+// Per-frame data, set 0 binding 0: camera and lights (`FrameUniforms`, src/gpu/abi/records.rs).
 #ifndef FRAME_GLSL
 #define FRAME_GLSL
 
-// MAX_LIGHTS and LIGHT_* come from src/abi/constants.rs.
+// FrameUniforms, LightUniform, MAX_LIGHTS and LIGHT_* come from the generated abi.glsl.
 #include "abi.glsl"
 
-struct Light {
-    // xyz: for a directional light the way the light travels; for a point light its position.
-    // w: LIGHT_DIRECTIONAL or LIGHT_POINT.
-    vec4 position_or_direction;
-    // rgb: colour × intensity (for a point light, the intensity at unit distance).
-    vec4 radiance;
-    // xyz: the unit normal of a one-sided area emitter standing in as this point light; w: 1 for
-    // one (src/area_light.rs), else 0.
-    vec4 emitter;
-};
-
-layout(set = 0, binding = 0) uniform Frame {
-    mat4 view;
-    mat4 proj;
-    vec4 camera_position;
-    vec4 ambient;       // rgb: I_a
-    uvec4 light_count;  // x
-    Light lights[MAX_LIGHTS];
-} frame;
+layout(set = 0, binding = 0) uniform FrameBlock { FrameUniforms frame; };
 
 // The notes' L (unit vector from the surface point towards the light) and I_i (the light's
 // intensity arriving at the point): I_i = colour × intensity for a directional light,
@@ -31,7 +13,7 @@ layout(set = 0, binding = 0) uniform Frame {
 // (the rasterizer's stand-in for an area light, or one sample of it in the ray tracer) also
 // × max(0, cos θ) from the emitter's normal: radiance L over area A seen at θ has intensity
 // L·A·cos θ (Lambert's cosine law), and L·A = colour × intensity.
-void light_at(Light light, vec3 p, out vec3 L, out vec3 intensity) {
+void light_at(LightUniform light, vec3 p, out vec3 L, out vec3 intensity) {
     if (light.position_or_direction.w == LIGHT_POINT) {
         vec3 to_light = light.position_or_direction.xyz - p;
         float d2 = max(dot(to_light, to_light), 1e-12);

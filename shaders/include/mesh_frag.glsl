@@ -84,7 +84,7 @@ void main() {
         ? texture(albedo, material_uv(in_uv)).rgb
         : vec3(1.0);
     PhongMaterial m = untextured_material();
-    bool front = gl_FrontFacing != (object.flags.x != 0u);
+    bool front = gl_FrontFacing != (object.mirrored != 0u);
 
     vec3 diffuse, specular;
     // The shading normal, before it is turned to the viewer (Gouraud: the interpolated one).

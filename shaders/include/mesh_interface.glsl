@@ -7,37 +7,20 @@
 #include "phong.glsl"
 
 // The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
-// SHADING_* and SHOW_* come from src/abi/constants.rs through frame.glsl's abi.glsl).
+// SHADING_* and SHOW_* come from src/gpu/abi/constants.rs through frame.glsl's abi.glsl).
 layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 
 // What the fragment stage writes (Show in src/shading.rs): the shaded colour, or for inspection
 // the z-buffer (linearised) or the shading normal.
 layout(constant_id = 1) const uint SHOW = SHOW_SHADED;
 
-layout(push_constant) uniform Object {
-    mat4 model;
-    // The normal matrix (inverse transpose of the model's 3×3), as three columns.
-    vec4 normal_cols[3];
-    // x: 1 when the model matrix mirrors (negative determinant), which flips the winding.
-    // y, z: the viewport's width and height in pixels (for the tessellation level).
-    uvec4 flags;
-} object;
+// ObjectPush and MaterialUniform: src/gpu/abi/records.rs.
+layout(push_constant) uniform ObjectBlock { ObjectPush object; };
 
-// `MaterialUniform` in src/raster/scene.rs.
 // The height map of displacement (mesh.tese) or bump mapping (mesh.frag).
 layout(set = 1, binding = 2) uniform sampler2D height_map;
 
-layout(set = 1, binding = 0) uniform MaterialBlock {
-    vec4 ka;
-    vec4 kd;
-    vec4 ks_shininess;   // rgb: k_s, a: n
-    vec4 uv_scale_flags; // xy: texture-coordinate scale, z: two-sided, w: textured
-    vec4 displacement;   // x: world units the surface moves along its normal at height 1;
-                         // y: the same for bump mapping (the normal bends, the surface stays)
-                         // z: 1 when binding 2 is a tangent-space normal map instead
-    vec4 environment;    // x: reflectivity k_r, y: transparency k_t, z: ior (mesh_env.frag)
-    vec4 uv_rect;        // the texture's sub-rectangle (u0, v0, u1, v1) the mesh's [0, 1]² maps to
-} material;
+layout(set = 1, binding = 0) uniform MaterialBlock { MaterialUniform material; };
 
 // The texture coordinate of mesh coordinate `uv` in the material's textures: scaled by
 // `uv_scale`, then mapped into the atlas sub-rectangle `uv_rect` (the whole image by default).

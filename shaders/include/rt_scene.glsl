@@ -1,4 +1,4 @@
-// The ray tracer's scene in storage buffers (set 0), mirroring src/raytrace/gpu.rs, and the
+// The ray tracer's scene in storage buffers (set 0), whose records are src/gpu/abi/records.rs, and the
 // queries on it: closest hit, shadow transmittance, and the surface at a hit.
 #ifndef RT_SCENE_GLSL
 #define RT_SCENE_GLSL
@@ -6,64 +6,22 @@
 #include "frame.glsl"
 #include "intersect.glsl"
 
-// OBJ_* (RtObject.info.x: OBJ_SPHERE is the unit sphere in object space, which a non-uniform
-// scale made an ellipsoid; OBJ_SPHERE_WORLD a sphere under a similarity transform, params = world
-// centre and radius), FLAG_*, AREA_*, MAX_TEXTURES and BVH_STACK come from src/abi/constants.rs.
+// The records (RtObject, RtMaterial, GpuNode, RtTriangle, AreaLightRecord, TracePush) and OBJ_*
+// (RtObject.info.x: OBJ_SPHERE is the unit sphere in object space, which a non-uniform scale made
+// an ellipsoid; OBJ_SPHERE_WORLD a sphere under a similarity transform, params = world centre and
+// radius), FLAG_*, AREA_*, MAX_TEXTURES and BVH_STACK come from src/gpu/abi/ (records.rs,
+// constants.rs) through the generated abi.glsl.
 #include "abi.glsl"
-
-struct RtObject {
-    mat4 world_to_object;
-    mat4 object_to_world;
-    vec4 normal_cols[3]; // the normal matrix (inverse transpose of the model's 3×3), by columns
-    uvec4 info;          // x: kind, y: material, z: first (polygon vertex / BVH node), w: count (polygon vertices) or first triangle
-    vec4 params;         // per kind: sphere-world centre + radius; torus R, r; cylinder/cone x = caps; polygon object-space plane n, d
-    vec4 velocity;       // xyz: world units per unit of shutter time (motion blur); w: the largest
-                         // |coordinate| of the object in object space (its size, for spawn errors)
-};
-
-struct RtMaterial {
-    vec4 ka;
-    vec4 kd;
-    vec4 ks_n;           // rgb: k_s, a: n
-    vec4 rti;            // x: reflectivity, y: transparency, z: ior, w: texture index (< 0: none)
-    vec4 uv_scale_flags; // xy: texture-coordinate scale, z: two-sided
-    vec4 uv_rect;        // the atlas sub-rectangle (u0, v0, u1, v1), as the rasterizer's
-};
-
-struct BvhNode {
-    vec3 min_corner;
-    uint left_or_first;
-    vec3 max_corner;
-    uint count;
-};
-
-struct RtTriangle {
-    vec4 p[3]; // xyz position, w: u texture coordinate
-    vec4 n[3]; // xyz vertex normal, w: v texture coordinate
-};
 
 layout(std430, set = 0, binding = 1) readonly buffer Objects { RtObject objects[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Materials { RtMaterial materials[]; };
 layout(std430, set = 0, binding = 3) readonly buffer PolygonVertices { vec4 polygon_vertices[]; };
-layout(std430, set = 0, binding = 4) readonly buffer Nodes { BvhNode nodes[]; };
+layout(std430, set = 0, binding = 4) readonly buffer Nodes { GpuNode nodes[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Triangles { RtTriangle triangles[]; };
 layout(set = 0, binding = 6) uniform sampler2D textures[MAX_TEXTURES];
-// Per light of `frame.lights`: how to sample it over its area (gpu.rs `area_record`).
-struct AreaLight {
-    vec4 kind_radius; // x: AREA_* kind, y: radius (disc, sphere)
-    vec4 u;           // rectangle: half-edge; disc: in-plane axis × radius
-    vec4 v;
-};
-layout(std430, set = 0, binding = 7) readonly buffer AreaLights { AreaLight area_lights[]; };
+layout(std430, set = 0, binding = 7) readonly buffer AreaLights { AreaLightRecord area_lights[]; };
 
-layout(push_constant) uniform Push {
-    uvec4 size_spp_seed;    // x, y: image size; z: samples per pixel; w: seed
-    uvec4 mode;             // x: AA strategy; y: max depth; z: TraceFlags; w: object count
-    vec4 background_threshold; // rgb: background; a: adaptive threshold
-    vec4 misc;              // x: naive-offset epsilon, y: frames accumulated before this one,
-                            // z: write blue first, w: accumulate (progressive)
-    vec4 lens;              // x: lens radius; y: focus distance; zw: shutter open, close
-} pc;
+layout(push_constant) uniform TracePushBlock { TracePush pc; };
 
 // The shutter time of the camera ray being traced, shared by its whole ray tree: every object
 // is at its position at this time (Cook, Porter & Carpenter 1984, motion blur).
@@ -89,7 +47,7 @@ vec3 obj_vector(RtObject ob, vec3 v) {
 
 // Ray/box slab test (entry distance, or NO_HIT), exit widened by 1 + 2γ₃ (Ize, "Robust BVH Ray
 // Traversal", JCGT 2(2), 2013) so rounding never culls a box the ray touches.
-float slab(BvhNode n, vec3 o, vec3 inv, float t_min, float t_max) {
+float slab(GpuNode n, vec3 o, vec3 inv, float t_min, float t_max) {
     vec3 t0 = (n.min_corner - o) * inv;
     vec3 t1 = (n.max_corner - o) * inv;
     vec3 tn = min(t0, t1);
@@ -112,7 +70,7 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
     stack[sp++] = 0u;
     float best = NO_HIT;
     while (sp > 0) {
-        BvhNode n = nodes[node_base + stack[--sp]];
+        GpuNode n = nodes[node_base + stack[--sp]];
         if (slab(n, o, inv, t_min, t_max) == NO_HIT) {
             continue;
         }
@@ -175,7 +133,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
     // An object moved by v·t is the ray moved by −v·t.
     o -= ob.velocity.xyz * g_time;
     if (kind == OBJ_SPHERE_WORLD) {
-        return (pc.mode.z & FLAG_NAIVE_SPHERE) != 0u
+        return (pc.flags & FLAG_NAIVE_SPHERE) != 0u
             ? sphere_naive(o, d, ob.params.xyz, ob.params.w, t_min, t_max)
             : sphere_stable(o, d, ob.params.xyz, ob.params.w, t_min, t_max);
     }
@@ -183,7 +141,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
     vec3 od = obj_vector(ob, d);
     switch (kind) {
     case OBJ_SPHERE:
-        return (pc.mode.z & FLAG_NAIVE_SPHERE) != 0u
+        return (pc.flags & FLAG_NAIVE_SPHERE) != 0u
             ? sphere_naive(oo, od, vec3(0.0), 1.0, t_min, t_max)
             : sphere_stable(oo, od, vec3(0.0), 1.0, t_min, t_max);
     case OBJ_PLANE:
@@ -239,7 +197,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
 Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max) {
     g_rays += 1u;
     Hit h = Hit(NO_HIT, 0xffffffffu, 0u, vec2(0.0));
-    for (uint i = 0u; i < pc.mode.w; ++i) {
+    for (uint i = 0u; i < pc.object_count; ++i) {
         uint prim = 0u;
         vec2 bary = vec2(0.0);
         float t = object_hit(i, o, d, t_min, t_max, false, prim, bary);
@@ -258,7 +216,7 @@ Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max) {
 float transmittance(vec3 o, vec3 d, float t_max, uint skip) {
     g_rays += 1u;
     float through = 1.0;
-    for (uint i = 0u; i < pc.mode.w; ++i) {
+    for (uint i = 0u; i < pc.object_count; ++i) {
         if (i == skip) {
             continue;
         }
@@ -333,7 +291,7 @@ Surface surface_at(Hit h, vec3 o, vec3 d) {
         vec3 c = ob.params.xyz;
         vec3 dir = normalize(o + h.t * d - c);
         // Re-projected onto the sphere: p from the surface, not o + t·d (Wächter & Binder §6.2.2).
-        s.p = (pc.mode.z & FLAG_NAIVE_OFFSET) != 0u ? o + h.t * d : c + ob.params.w * dir;
+        s.p = (pc.flags & FLAG_NAIVE_OFFSET) != 0u ? o + h.t * d : c + ob.params.w * dir;
         // c + R·d̂: the sum's rounding, γ(|c| + |p|), and radially a few roundings of R: d̂'s length,
         // R·d̂, and object_hit's f = o − c and its compensated f·f − R².
         s.err = dot(abs(dir), gamma_n(4.0) * (abs(c) + abs(s.p) + abs(shift))) + gamma_n(SHAPE_ROUNDINGS) * ob.params.w;
@@ -423,7 +381,7 @@ Surface surface_at(Hit h, vec3 o, vec3 d) {
     }
     s.p = (ob.object_to_world * vec4(p, 1.0)).xyz;
     s.err = object_point_error(ob, nm, p, n, s.p, shift);
-    if ((pc.mode.z & FLAG_NAIVE_OFFSET) != 0u) {
+    if ((pc.flags & FLAG_NAIVE_OFFSET) != 0u) {
         // The textbook pairing the ε-offset comparison stands for: p = o + t·d, not re-projected.
         s.p = o + h.t * d;
     }
@@ -452,7 +410,7 @@ vec3 albedo(RtMaterial m, vec2 uv) {
 // The secondary-ray origin off surface s on the side of `n_side` (±s.ng): moved past the bound on
 // its point's error, or (FLAG_NAIVE_OFFSET, the comparison) p + ε·n with one world-space ε.
 vec3 spawn_origin(Surface s, vec3 n_side) {
-    return (pc.mode.z & FLAG_NAIVE_OFFSET) != 0u ? s.p + pc.misc.x * n_side : offset_by_error(s.p, n_side, s.err);
+    return (pc.flags & FLAG_NAIVE_OFFSET) != 0u ? s.p + pc.naive_epsilon * n_side : offset_by_error(s.p, n_side, s.err);
 }
 
 #endif

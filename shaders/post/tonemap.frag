@@ -3,13 +3,10 @@
 // back), exposure, a tone curve, and the sRGB encode (done by the sRGB colour attachment).
 layout(set = 0, binding = 0) uniform sampler2D hdr;
 
-// `PostPush` in src/raster/post.rs.
-layout(push_constant) uniform Post {
-    float exposure;   // linear multiplier, 2^stops
-    uint tonemap;     // 0 none (clip), 1 Reinhard, 2 filmic (ACES fit)
-    float bloom;      // strength of the added glow; 0 turns it off
-    float threshold;  // radiance above which light blooms
-} post;
+#include "abi.glsl"
+
+// PostPush: src/gpu/abi/records.rs.
+layout(push_constant) uniform PostBlock { PostPush post; };
 
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;

@@ -28,7 +28,7 @@ void main() {
     out_uv = in_uv;
     // A tangent is a direction along the surface: it transforms with the model matrix itself
     // (not its inverse transpose); a mirroring model flips the bitangent's handedness.
-    out_tangent = vec4(mat3(object.model) * in_tangent.xyz, object.flags.x != 0u ? -in_tangent.w : in_tangent.w);
+    out_tangent = vec4(mat3(object.model) * in_tangent.xyz, object.mirrored != 0u ? -in_tangent.w : in_tangent.w);
     gl_Position = frame.proj * frame.view * world;
 
     out_front_diffuse = vec3(0.0);

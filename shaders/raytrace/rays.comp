@@ -5,21 +5,13 @@
 
 layout(local_size_x = 64) in;
 
-struct RayIn {
-    vec4 origin; // xyz; w: t_min
-    vec4 dir;    // xyz; w: t_max
-};
-struct HitOut {
-    vec4 normal_t; // xyz: unit outward world normal; w: t (NO_HIT for a miss)
-    uvec4 id;      // x: object index (0xffffffff for a miss)
-};
-
+// RayIn and HitOut: src/gpu/abi/records.rs.
 layout(std430, set = 1, binding = 0) readonly buffer Rays { RayIn rays[]; };
 layout(std430, set = 1, binding = 1) writeonly buffer Hits { HitOut hits[]; };
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
-    if (i >= pc.size_spp_seed.x) {
+    if (i >= pc.width) {
         return;
     }
     RayIn r = rays[i];

@@ -122,7 +122,7 @@ void basis(vec3 n, out vec3 b1, out vec3 b2) {
 //   sample is L·Ω per unit of cos θ_s: a point light at distance r with w = Ω r² / (πR²). Unlike
 //   uniform points of the surface, a small or distant sphere gets the same value from every
 //   sample. p inside the sphere sees none of it (w = 0).
-vec4 area_sample(AreaLight a, vec3 c, vec3 p) {
+vec4 area_sample(AreaLightRecord a, vec3 c, vec3 p) {
     float s = rnd();
     float t = rnd();
     if (a.kind_radius.x == AREA_RECTANGLE) {
@@ -169,9 +169,9 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
     if (!front) {
         Ng = -Ng;
     }
-    uint skip = (pc.mode.z & FLAG_SHADOW_SKIP_SELF) != 0u ? object : 0xffffffffu;
+    uint skip = (pc.flags & FLAG_SHADOW_SKIP_SELF) != 0u ? object : 0xffffffffu;
     for (uint i = 0u; i < frame.light_count.x; ++i) {
-        Light light = frame.lights[i];
+        LightUniform light = frame.lights[i];
         if (area_lights[i].kind_radius.x != AREA_NONE) {
             // The notes' distributed ray tracing: each camera sample sends its shadow ray to
             // one point of the emitter, weighted as a point light there.
@@ -223,7 +223,7 @@ vec3 radiance(vec3 o, vec3 d) {
         Pending r = stack[--sp];
         Hit h = closest_hit(r.o, r.d, 0.0, 1e30);
         if (h.t == NO_HIT) {
-            color += r.weight * pc.background_threshold.rgb;
+            color += r.weight * pc.background;
             continue;
         }
         Surface s = surface_at(h, r.o, r.d);
@@ -236,7 +236,7 @@ vec3 radiance(vec3 o, vec3 d) {
         if (kt < 1.0) {
             color += r.weight * (1.0 - kt) * shade_local(s, h.object, V, m, texel);
         }
-        if (r.depth + 1u >= pc.mode.y || (kr <= 0.0 && kt <= 0.0)) {
+        if (r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
             continue;
         }
         // Which side the ray arrives from: outside (against the outward normal) or inside.
@@ -285,18 +285,18 @@ vec3 camera_dir(vec2 pixel, vec2 size) {
 vec3 camera_sample(vec2 pixel, vec2 size) {
     vec3 eye = frame.camera_position.xyz;
     vec3 dir = camera_dir(pixel, size);
-    if (pc.lens.w > pc.lens.z) {
-        g_time = mix(pc.lens.z, pc.lens.w, rnd());
+    if (pc.shutter_close > pc.shutter_open) {
+        g_time = mix(pc.shutter_open, pc.shutter_close, rnd());
     } else {
-        g_time = pc.lens.z;
+        g_time = pc.shutter_open;
     }
-    if (pc.lens.x > 0.0) {
-        float r = pc.lens.x * sqrt(rnd());
+    if (pc.lens_radius > 0.0) {
+        float r = pc.lens_radius * sqrt(rnd());
         float a = TAU * rnd();
         vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
         vec3 up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
         vec3 origin = eye + r * cos(a) * right + r * sin(a) * up;
-        return radiance(origin, eye + pc.lens.y * dir - origin);
+        return radiance(origin, eye + pc.focus_distance * dir - origin);
     }
     return radiance(eye, dir);
 }
@@ -313,15 +313,15 @@ vec3 srgb_encode(vec3 c) {
 }
 
 void main() {
-    uvec2 size = pc.size_spp_seed.xy;
+    uvec2 size = uvec2(pc.width, pc.height);
     uvec2 px = gl_GlobalInvocationID.xy;
     if (px.x >= size.x || px.y >= size.y) {
         return;
     }
     uint pixel = px.y * size.x + px.x;
-    g_rng = pcg_hash(pixel ^ pcg_hash(pc.size_spp_seed.w));
-    uint pattern = pc.mode.x;
-    uint spp = pattern == AA_CENTRE ? 1u : max(pc.size_spp_seed.z, 1u);
+    g_rng = pcg_hash(pixel ^ pcg_hash(pc.seed));
+    uint pattern = pc.aa;
+    uint spp = pattern == AA_CENTRE ? 1u : max(pc.spp, 1u);
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
 
     vec3 sum = vec3(0.0);
@@ -342,7 +342,7 @@ void main() {
             float delta = y - mean;
             mean += delta / float(n);
             m2 += delta * (y - mean);
-            if (n >= first && n >= 2u && (m2 / float(n - 1u)) / float(n) <= pc.background_threshold.a) {
+            if (n >= first && n >= 2u && (m2 / float(n - 1u)) / float(n) <= pc.threshold) {
                 break;
             }
         }
@@ -355,15 +355,15 @@ void main() {
     atomicAdd(stats.camera_rays, n);
     atomicAdd(stats.all_rays, g_rays);
     vec3 mean = sum / float(n);
-    if (pc.misc.w > 0.5) {
+    if (pc.accumulate != 0u) {
         // Progressive: add this frame's samples to those of the frames before (misc.y of them;
         // 0 starts afresh, after a camera move) and show the mean of all.
-        vec4 acc = pc.misc.y > 0.0 ? imageLoad(accum, ivec2(px)) : vec4(0.0);
+        vec4 acc = pc.accumulated > 0u ? imageLoad(accum, ivec2(px)) : vec4(0.0);
         acc += vec4(sum, float(n));
         imageStore(accum, ivec2(px), acc);
         mean = acc.rgb / acc.a;
     }
     vec3 encoded = srgb_encode(mean);
     // misc.z: the target stores blue first (a BGRA swapchain image, copied to bit for bit).
-    imageStore(out_image, ivec2(px), vec4(pc.misc.z > 0.5 ? encoded.bgr : encoded, 1.0));
+    imageStore(out_image, ivec2(px), vec4(pc.blue_first != 0u ? encoded.bgr : encoded, 1.0));
 }

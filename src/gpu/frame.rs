@@ -15,27 +15,7 @@ use crate::vk::{descriptors, Buffer, Check, Device};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// `Light` in shaders/include/frame.glsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct LightUniform {
-    pub position_or_direction: [f32; 4],
-    pub radiance: [f32; 4],
-    /// An area light's stand-in lobe ([`crate::area_light::stand_in_lobe`]).
-    pub emitter: [f32; 4],
-}
-
-/// `Frame` in shaders/include/frame.glsl (std140).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct FrameUniforms {
-    pub view: [[f32; 4]; 4],
-    pub proj: [[f32; 4]; 4],
-    pub camera_position: [f32; 4],
-    pub ambient: [f32; 4],
-    pub light_count: [u32; 4],
-    pub lights: [LightUniform; MAX_LIGHTS],
-}
+pub use crate::gpu::abi::{FrameUniforms, LightUniform};
 
 impl FrameUniforms {
     pub fn new(scene: &Scene, camera: &Camera, aspect: f64, reverse_z: bool) -> Self {

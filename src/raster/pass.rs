@@ -500,8 +500,8 @@ impl Raster {
                 }
                 // The viewport size rides in the push constants for the tessellation level.
                 let mut push = draw.push;
-                push.flags[1] = extent.width;
-                push.flags[2] = extent.height;
+                push.viewport_width = extent.width;
+                push.viewport_height = extent.height;
                 let mesh = &scene.meshes[draw.mesh];
                 d.cmd_bind_descriptor_sets(
                     cmd,

@@ -39,15 +39,7 @@ impl Default for PostOptions {
     }
 }
 
-/// `Post` in shaders/post/tonemap.frag.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct PostPush {
-    exposure: f32,
-    tonemap: u32,
-    bloom: f32,
-    threshold: f32,
-}
+use crate::gpu::abi::PostPush;
 
 pub struct PostPass {
     pub render_pass: vk::RenderPass,

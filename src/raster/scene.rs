@@ -30,14 +30,8 @@ pub struct PipelineKey {
     pub environment: bool,
 }
 
-/// Per-object push constants (`Object` in shaders/raster/mesh.vert): 128 bytes, the guaranteed minimum.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct ObjectPush {
-    pub model: [[f32; 4]; 4],
-    pub normal_cols: [[f32; 4]; 3],
-    pub flags: [u32; 4],
-}
+use crate::gpu::abi::MaterialUniform;
+pub use crate::gpu::abi::ObjectPush;
 
 impl ObjectPush {
     pub fn new(model: Mat4) -> Self {
@@ -47,25 +41,12 @@ impl ObjectPush {
         Self {
             model: model.to_cols_array_2d(),
             normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
-            flags: [mirrored as u32, 0, 0, 0],
+            mirrored: mirrored as u32,
+            viewport_width: 0,
+            viewport_height: 0,
+            pad: 0,
         }
     }
-}
-
-/// `MaterialBlock` in shaders/raster/mesh.frag.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct MaterialUniform {
-    ka: [f32; 4],
-    kd: [f32; 4],
-    ks_shininess: [f32; 4],
-    uv_scale_flags: [f32; 4],
-    /// x: the displacement scale, y: the bump scale (0 where the material has none).
-    displacement: [f32; 4],
-    /// x: reflectivity, y: transparency, z: ior (environment mapping, mesh_env.frag).
-    environment: [f32; 4],
-    /// The atlas sub-rectangle (u0, v0, u1, v1).
-    uv_rect: [f32; 4],
 }
 
 pub struct GpuMesh {

@@ -1,5 +1,6 @@
-//! The GPU records (std430) the trace shaders read, mirrored in `shaders/include/rt_scene.glsl`:
-//! objects, materials, BVH nodes, triangles, the push constants, and the test rays and hits.
+//! The ray tracer's side of the GPU interface: the object kinds, and the test rays and hits as
+//! the API gives them. The std430 records themselves (objects, materials, BVH nodes, triangles,
+//! the push constants) are written once in src/gpu/abi/records.rs, with their GLSL.
 
 use glam::Vec3;
 
@@ -24,55 +25,7 @@ pub enum ObjectKind {
     Cube = crate::gpu::abi::OBJ_CUBE,
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub(in crate::raytrace) struct RtObject {
-    pub(in crate::raytrace) world_to_object: [[f32; 4]; 4],
-    pub(in crate::raytrace) object_to_world: [[f32; 4]; 4],
-    pub(in crate::raytrace) normal_cols: [[f32; 4]; 3],
-    pub(in crate::raytrace) info: [u32; 4],
-    pub(in crate::raytrace) params: [f32; 4],
-    pub(in crate::raytrace) velocity: [f32; 4],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub(in crate::raytrace) struct RtMaterial {
-    pub(in crate::raytrace) ka: [f32; 4],
-    pub(in crate::raytrace) kd: [f32; 4],
-    pub(in crate::raytrace) ks_n: [f32; 4],
-    pub(in crate::raytrace) rti: [f32; 4],
-    pub(in crate::raytrace) uv_scale_flags: [f32; 4],
-    /// The atlas sub-rectangle (u0, v0, u1, v1).
-    pub(in crate::raytrace) uv_rect: [f32; 4],
-}
-
-/// [`crate::raytrace::cpu::bvh::BvhNode`] as plain data for the upload.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub(in crate::raytrace) struct GpuNode {
-    pub(in crate::raytrace) min: [f32; 3],
-    pub(in crate::raytrace) left_or_first: u32,
-    pub(in crate::raytrace) max: [f32; 3],
-    pub(in crate::raytrace) count: u32,
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub(in crate::raytrace) struct RtTriangle {
-    pub(in crate::raytrace) p: [[f32; 4]; 3],
-    pub(in crate::raytrace) n: [[f32; 4]; 3],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub(in crate::raytrace) struct Push {
-    pub(in crate::raytrace) size_spp_seed: [u32; 4],
-    pub(in crate::raytrace) mode: [u32; 4],
-    pub(in crate::raytrace) background_threshold: [f32; 4],
-    pub(in crate::raytrace) misc: [f32; 4],
-    pub(in crate::raytrace) lens: [f32; 4],
-}
+pub use crate::gpu::abi::{GpuNode, RtMaterial, RtObject, RtTriangle, TracePush as Push};
 
 /// A ray for [`trace_rays`]: `origin + t·dir`, `t` in `(t_min, t_max)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,17 +43,4 @@ pub struct GpuHit {
     pub t: f32,
     pub normal: Vec3,
     pub object: u32,
-}
-
-// Zeroed records fill an empty list's one placeholder element (see `storage_buffer`).
-impl Default for RtObject {
-    fn default() -> Self {
-        bytemuck::Zeroable::zeroed()
-    }
-}
-
-impl Default for RtMaterial {
-    fn default() -> Self {
-        bytemuck::Zeroable::zeroed()
-    }
 }

@@ -128,11 +128,24 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
         return Err(UserError::Message(format!("max depth must be 1..={}", crate::scene::MAX_TRACE_DEPTH)));
     }
     Ok(Push {
-        size_spp_seed: [size[0], size[1], opts.spp.max(1), opts.seed],
-        mode: [aa_code(opts.aa), depth, opts.flags.0, data.objects.len() as u32],
-        background_threshold: scene.background.extend(opts.threshold).into(),
-        misc: [opts.naive_epsilon, 0.0, 0.0, 0.0],
-        lens: [0.5 * scene.lens.aperture, scene.lens.focus_distance, scene.lens.shutter[0], scene.lens.shutter[1]],
+        width: size[0],
+        height: size[1],
+        spp: opts.spp.max(1),
+        seed: opts.seed,
+        aa: aa_code(opts.aa),
+        max_depth: depth,
+        flags: opts.flags.0,
+        object_count: data.objects.len() as u32,
+        background: scene.background.into(),
+        threshold: opts.threshold,
+        naive_epsilon: opts.naive_epsilon,
+        accumulated: 0,
+        blue_first: 0,
+        accumulate: 0,
+        lens_radius: 0.5 * scene.lens.aperture,
+        focus_distance: scene.lens.focus_distance,
+        shutter_open: scene.lens.shutter[0],
+        shutter_close: scene.lens.shutter[1],
     })
 }
 

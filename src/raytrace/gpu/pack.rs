@@ -19,7 +19,7 @@ use super::{BVH_STACK, MAX_TEXTURES};
 
 pub(in crate::raytrace) struct SceneData {
     /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*` in rt_scene.glsl).
-    pub(in crate::raytrace) area_lights: Vec<[[f32; 4]; 3]>,
+    pub(in crate::raytrace) area_lights: Vec<crate::gpu::abi::AreaLightRecord>,
     pub(in crate::raytrace) objects: Vec<RtObject>,
     pub(in crate::raytrace) materials: Vec<RtMaterial>,
     pub(in crate::raytrace) polygon_vertices: Vec<[f32; 4]>,
@@ -67,7 +67,7 @@ pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<G
     let nodes = bvh
         .nodes
         .iter()
-        .map(|n| GpuNode { min: n.min, left_or_first: n.left_or_first, max: n.max, count: n.count })
+        .map(|n| GpuNode { min_corner: n.min, left_or_first: n.left_or_first, max_corner: n.max, count: n.count })
         .collect();
     let triangles = bvh
         .indices
@@ -193,7 +193,7 @@ impl SceneData {
                 Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),
                 Shape::Mesh { .. } => {
                     let root = &nodes[info[2] as usize];
-                    Vec3::from(root.min).abs().max(Vec3::from(root.max).abs()).max_element()
+                    Vec3::from(root.min_corner).abs().max(Vec3::from(root.max_corner).abs()).max_element()
                 }
                 _ => 1.0,
             };
@@ -210,7 +210,14 @@ impl SceneData {
             });
         }
         Ok(Self {
-            area_lights: scene.lights.iter().map(crate::area_light::sampling_record).collect(),
+            area_lights: scene
+                .lights
+                .iter()
+                .map(|l| {
+                    let [kind_radius, u, v] = crate::area_light::sampling_record(l);
+                    crate::gpu::abi::AreaLightRecord { kind_radius, u, v }
+                })
+                .collect(),
             objects,
             materials,
             polygon_vertices,

@@ -132,8 +132,8 @@ impl Progressive {
         bind_images(device, self.compute.set1, output.view, accum.view);
         self.images = Some((output, accum));
         self.extent = extent;
-        self.push.size_spp_seed[0] = extent.width;
-        self.push.size_spp_seed[1] = extent.height;
+        self.push.width = extent.width;
+        self.push.height = extent.height;
         self.frames = 0;
         layouts
     }
@@ -181,10 +181,10 @@ impl Progressive {
         );
 
         let mut push = self.push;
-        push.size_spp_seed[3] = self.base_seed.wrapping_add(self.frames.wrapping_mul(0x9E37_79B9));
-        push.misc[1] = self.frames as f32;
-        push.misc[2] = if target_is_bgra { 1.0 } else { 0.0 };
-        push.misc[3] = 1.0;
+        push.seed = self.base_seed.wrapping_add(self.frames.wrapping_mul(0x9E37_79B9));
+        push.accumulated = self.frames;
+        push.blue_first = target_is_bgra as u32;
+        push.accumulate = 1;
         let groups = [self.extent.width.div_ceil(8), self.extent.height.div_ceil(8)];
         let mut timer = timer;
         if let Some(t) = timer.as_deref_mut() {

@@ -6,6 +6,7 @@ use ash::vk;
 use glam::Vec3;
 use gpu_allocator::MemoryLocation;
 
+use crate::gpu::abi::{HitOut, RayIn};
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
 use crate::vk::{commands, Buffer, Device};
@@ -48,12 +49,12 @@ pub(in crate::raytrace) fn trace_batch(
     push: &Push,
     rays: &[GpuRay],
 ) -> Result<Vec<GpuHit>> {
-    let packed: Vec<[f32; 8]> = rays
+    let packed: Vec<RayIn> = rays
         .iter()
-        .map(|r| [r.origin.x, r.origin.y, r.origin.z, r.t_min, r.dir.x, r.dir.y, r.dir.z, r.t_max])
+        .map(|r| RayIn { origin: r.origin.extend(r.t_min).into(), dir: r.dir.extend(r.t_max).into() })
         .collect();
     let input = storage_buffer(device, "rays", &packed)?;
-    let size = (rays.len().max(1) * 32) as u64;
+    let size = (rays.len().max(1) * std::mem::size_of::<HitOut>()) as u64;
     let output = match Buffer::new(device, "hits", size, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)
     {
         Ok(b) => b,
@@ -74,14 +75,9 @@ pub(in crate::raytrace) fn trace_batch(
         );
     });
     let hits = recorded.map(|()| {
-        let words: &[[u32; 8]] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * 32]);
-        words
-            .iter()
-            .map(|w| GpuHit {
-                t: f32::from_bits(w[3]),
-                normal: Vec3::new(f32::from_bits(w[0]), f32::from_bits(w[1]), f32::from_bits(w[2])),
-                object: w[4],
-            })
+        let out: &[HitOut] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * std::mem::size_of::<HitOut>()]);
+        out.iter()
+            .map(|h| GpuHit { t: h.normal_t[3], normal: Vec3::from_slice(&h.normal_t[..3]), object: h.id[0] })
             .collect()
     });
     output.destroy(device);
