@@ -228,9 +228,7 @@ fn environment_made_only_when_used() {
         let s = common::scene(toml);
         with_device(|d| {
             let view = ViewBound::new(&s.camera, 32, 0.5);
-            let r =
-                Renderer::new(d, &s, OFFSCREEN_FORMAT, Output::Readback, 1, false, &view, &RasterOptions::default())
-                    .unwrap();
+            let r = Renderer::new(d, &s, OFFSCREEN_FORMAT, Output::Readback, &view, &RasterOptions::default()).unwrap();
             let out = (
                 r.environment.is_some(),
                 r.sky.is_some(),

@@ -129,6 +129,11 @@ impl Frames {
         self.current
     }
 
+    /// The frame being recorded (after [`Frames::begin`], until [`Frames::submit`]).
+    pub fn current(&mut self) -> &mut Frame {
+        &mut self.frames[self.current]
+    }
+
     /// Waits until the GPU is done with the next frame slot (submitted FRAMES_IN_FLIGHT frames
     /// ago), so that its command buffer and uniforms can be rewritten. Returns the slot; the
     /// fence stays signalled until [`Frames::submitted`] is about to reuse it.

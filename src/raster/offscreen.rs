@@ -7,6 +7,7 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::geometry::tessellate::ViewBound;
+use crate::gpu::frame::Frames;
 use crate::raster::output::Output;
 use crate::raster::pass::RasterOptions;
 use crate::raster::renderer::Renderer;
@@ -48,9 +49,11 @@ pub fn render_frames(
     let extent = vk::Extent2D { width: width * k, height: height * k };
     // The error bound is in final pixels: tessellate for the final image, not the k× one.
     let view = ViewBound::new(&scene.camera, height, options.max_error_px);
-    let mut renderer = Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, 1, timings, &view, options)?;
-    let result = render_with(device, &mut renderer, scene, extent, frames.max(1));
-    renderer.destroy(device);
+    let renderer =
+        Guard::new(device, Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, &view, options)?);
+    // One frame in flight: each headless frame is waited for before the next.
+    let mut in_flight = Guard::new(device, Frames::new(device, renderer.raster.frame_layout, 1, timings)?);
+    let result = render_with(device, &renderer, &mut in_flight, scene, extent, frames.max(1));
     let (image, all) = result?;
     let image = if k > 1 { crate::colour::image::box_downsample(&image, k) } else { image };
     Ok((image, all))
@@ -58,7 +61,8 @@ pub fn render_frames(
 
 fn render_with(
     device: &Device,
-    renderer: &mut Renderer,
+    renderer: &Renderer,
+    in_flight: &mut Frames,
     scene: &Scene,
     extent: vk::Extent2D,
     frames: u32,
@@ -82,7 +86,8 @@ fn render_with(
     let mut last = None;
     for _ in 0..frames {
         let start = std::time::Instant::now();
-        let (image, passes) = draw_and_read(device, renderer, scene, extent, &targets, *fb, &color, &readback)?;
+        let (image, passes) =
+            draw_and_read(device, renderer, in_flight, scene, extent, &targets, *fb, &color, &readback)?;
         all.push(FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 });
         last = Some(image);
     }
@@ -93,7 +98,8 @@ fn render_with(
 #[allow(clippy::too_many_arguments)]
 fn draw_and_read(
     device: &Device,
-    renderer: &mut Renderer,
+    renderer: &Renderer,
+    in_flight: &mut Frames,
     scene: &Scene,
     extent: vk::Extent2D,
     targets: &Targets,
@@ -101,11 +107,10 @@ fn draw_and_read(
     color: &Image,
     readback: &Buffer,
 ) -> Result<(image::RgbaImage, Vec<PassTime>)> {
-    let slot = renderer.frames.begin(device)?;
-    let cmd = renderer.frames.begin_commands(device)?;
-    renderer.record_frame(device, cmd, targets, framebuffer, extent, scene, &scene.camera);
-
-    let frame = &mut renderer.frames.frames[slot];
+    let slot = in_flight.begin(device)?;
+    let cmd = in_flight.begin_commands(device)?;
+    let frame = in_flight.current();
+    renderer.record_frame(device, frame, targets, framebuffer, extent, scene, &scene.camera);
     if let Some(t) = &mut frame.timer {
         t.begin(device, cmd, "readback");
     }
@@ -115,13 +120,13 @@ fn draw_and_read(
     if let Some(t) = &mut frame.timer {
         t.end(device, cmd);
     }
-    renderer.frames.submit(device, &[], &[])?;
+    in_flight.submit(device, &[], &[])?;
 
     // A headless render is one frame: waiting for it here is the point, not a stall.
-    let fence = renderer.frames.frames[slot].fence;
+    let fence = in_flight.frames[slot].fence;
     unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.check("vkWaitForFences")?;
 
-    let timings = match &renderer.frames.frames[slot].timer {
+    let timings = match &in_flight.frames[slot].timer {
         Some(t) => t.read(device)?,
         None => Vec::new(),
     };

@@ -1,13 +1,14 @@
-//! The rasterizer as one object: pipeline cache, the raster pass, the scene's GPU resources and
-//! the frames in flight. The headless path (`raster/offscreen.rs`) and the window (`app/view/`) both drive
-//! it; they differ only in where the colour attachment comes from and where it goes.
+//! The rasterizer as one object: pipeline cache, the raster pass, the scene's GPU resources, sky
+//! and post chain. The frames in flight are not its own: the front end (the headless path,
+//! `raster/offscreen.rs`, or the window, `app/view/`) owns them and hands each frame in, so that
+//! the window's raster and ray-tracing modes share one frame loop.
 
 use anyhow::Result;
 use ash::vk;
 
 use crate::geometry::camera::Camera;
 use crate::geometry::tessellate::ViewBound;
-use crate::gpu::frame::{FrameUniforms, Frames};
+use crate::gpu::frame::{Frame, FrameUniforms};
 use crate::limits::Budget;
 use crate::raster::output::Output;
 use crate::raster::pass::{Raster, RasterOptions};
@@ -24,7 +25,6 @@ pub struct Renderer {
     pub cache: PipelineCache,
     pub raster: Raster,
     pub gpu_scene: GpuScene,
-    pub frames: Frames,
     /// The post chain, when the scene renders into the HDR image.
     pub post: Option<PostPass>,
     /// The environment cube map, when the skybox or a material samples it.
@@ -40,8 +40,6 @@ impl Renderer {
         scene: &Scene,
         color_format: vk::Format,
         output: Output,
-        frames_in_flight: usize,
-        timings: bool,
         view: &ViewBound,
         options: &RasterOptions,
     ) -> Result<Self> {
@@ -85,9 +83,7 @@ impl Renderer {
             device,
             options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?,
         );
-        let frames = Frames::new(device, raster.frame_layout, frames_in_flight, timings)?;
         Ok(Self {
-            frames,
             post: post.disarm(),
             sky: sky.disarm(),
             gpu_scene: gpu_scene.disarm(),
@@ -98,37 +94,37 @@ impl Renderer {
     }
 
     /// Records one whole raster frame into `output` (an output framebuffer of `targets`): the
-    /// scene pass, into the HDR image when there is a post chain, then the post chain. The
-    /// frame slot must have been claimed with `frames.begin`.
+    /// scene pass, into the HDR image when there is a post chain, then the post chain, into
+    /// `frame`'s command buffer (claimed and begun by the front end's `Frames`), its set-0
+    /// uniforms written and its timer used.
     #[allow(clippy::too_many_arguments)]
     pub fn record_frame(
-        &mut self,
+        &self,
         device: &Device,
-        cmd: vk::CommandBuffer,
+        frame: &mut Frame,
         targets: &Targets,
         output: vk::Framebuffer,
         extent: vk::Extent2D,
         scene: &Scene,
         camera: &Camera,
     ) {
-        self.record_scene(device, cmd, targets.scene_framebuffer(output), extent, scene, camera);
-        self.record_post(device, cmd, output, extent);
+        self.record_scene(device, frame, targets.scene_framebuffer(output), extent, scene, camera);
+        self.record_post(device, frame, output, extent);
     }
 
     /// Writes this frame's camera and lights, and records the scene pass (timed when timings
     /// are on).
     fn record_scene(
-        &mut self,
+        &self,
         device: &Device,
-        cmd: vk::CommandBuffer,
+        frame: &mut Frame,
         framebuffer: vk::Framebuffer,
         extent: vk::Extent2D,
         scene: &Scene,
         camera: &Camera,
     ) {
         let aspect = extent.width as f64 / extent.height.max(1) as f64;
-        let slot = self.frames.current_index();
-        let frame = &mut self.frames.frames[slot];
+        let cmd = frame.cmd;
         frame.uniforms.write(0, &[FrameUniforms::new(scene, camera, aspect, self.raster.depth.reverse_z)]);
         if let Some(t) = &mut frame.timer {
             t.begin(device, cmd, "raster");
@@ -154,16 +150,9 @@ impl Renderer {
 
     /// Records the post chain into `framebuffer` (the output framebuffer), after the scene pass
     /// in the same command buffer. Does nothing without a post chain.
-    fn record_post(
-        &mut self,
-        device: &Device,
-        cmd: vk::CommandBuffer,
-        framebuffer: vk::Framebuffer,
-        extent: vk::Extent2D,
-    ) {
+    fn record_post(&self, device: &Device, frame: &mut Frame, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
         let Some(post) = &self.post else { return };
-        let slot = self.frames.current_index();
-        let frame = &mut self.frames.frames[slot];
+        let cmd = frame.cmd;
         match &mut frame.timer {
             Some(t) => t.begin(device, cmd, "post"),
             None => device.begin_label(cmd, "post"),
@@ -182,7 +171,6 @@ impl Renderer {
         if let Some(s) = self.sky {
             s.destroy(device);
         }
-        self.frames.destroy(device);
         self.gpu_scene.destroy(device);
         self.raster.destroy(device);
         if let Some(e) = self.environment {
@@ -192,4 +180,13 @@ impl Renderer {
     }
 }
 
-crate::vk::guard::impl_destroy!(PipelineCache, Environment, Raster, GpuScene, Sky, PostPass);
+crate::vk::guard::impl_destroy!(
+    PipelineCache,
+    Environment,
+    Raster,
+    GpuScene,
+    Sky,
+    PostPass,
+    Renderer,
+    crate::gpu::frame::Frames
+);

@@ -28,7 +28,7 @@ use crate::app::view::swapchain::{choose_format, choose_present_mode, Swapchain}
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
 use crate::geometry::tessellate::ViewBound;
-use crate::gpu::frame::FRAMES_IN_FLIGHT;
+use crate::gpu::frame::{Frames, FRAMES_IN_FLIGHT};
 use crate::raster::output::Output;
 use crate::raster::pass::RasterOptions;
 use crate::raster::renderer::Renderer;
@@ -83,9 +83,12 @@ struct App<'a> {
 }
 
 /// Everything that lives as long as the window. Declared so that `finish` can free it in
-/// reverse order of creation: renderer, swapchain, semaphores, surface, device, window.
+/// reverse order of creation: frames, renderer, swapchain, semaphores, surface, device, window.
 struct ViewState {
     renderer: Renderer,
+    /// The frames in flight, shared by both methods: one frame loop (`draw`) records either the
+    /// raster frame or the ray tracer's into the same command buffer, fence and timer.
+    frames: Frames,
     /// The ray tracer, made the first time ray tracing is chosen.
     tracer: Option<Progressive>,
     method: Method,
@@ -146,16 +149,8 @@ impl ViewState {
         // Procedural shapes are tessellated once, for the scene's camera and the window's initial
         // height: re-tessellating as the camera moves would allocate GPU buffers in the frame loop.
         let view = ViewBound::new(&app.scene.camera, app.scene.height, app.options.max_error_px);
-        let renderer = Renderer::new(
-            &device,
-            &app.scene,
-            format.format,
-            Output::Present,
-            FRAMES_IN_FLIGHT,
-            true,
-            &view,
-            &app.options,
-        )?;
+        let renderer = Renderer::new(&device, &app.scene, format.format, Output::Present, &view, &app.options)?;
+        let frames = Frames::new(&device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
         let mut image_available = Vec::new();
         for i in 0..FRAMES_IN_FLIGHT {
             let s = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
@@ -165,6 +160,7 @@ impl ViewState {
         }
         let mut state = Self {
             renderer,
+            frames,
             tracer: None,
             method: Method::Raster,
             trace: app.trace.clone(),
@@ -285,16 +281,16 @@ impl ViewState {
         let mut scene = self.scene.clone();
         scene.materials.iter_mut().for_each(|m| m.shading = next);
         let view = ViewBound::new(&scene.camera, scene.height, self.options.max_error_px);
-        let renderer = Renderer::new(
-            &self.device,
-            &scene,
-            self.format.format,
-            Output::Present,
-            FRAMES_IN_FLIGHT,
-            true,
-            &view,
-            &self.options,
-        )?;
+        let renderer = Renderer::new(&self.device, &scene, self.format.format, Output::Present, &view, &self.options)?;
+        // The frames' set-0 descriptor sets were allocated with the old renderer's layout.
+        let frames = match Frames::new(&self.device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true) {
+            Ok(f) => f,
+            Err(e) => {
+                renderer.destroy(&self.device);
+                return Err(e);
+            }
+        };
+        std::mem::replace(&mut self.frames, frames).destroy(&self.device);
         std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
         self.shading = Some(next);
         // The framebuffers belong to the old render pass.
@@ -336,8 +332,8 @@ impl ViewState {
         let loader = d.swapchain_loader.as_ref().unwrap();
 
         // The one CPU wait of the frame loop: for the frame FRAMES_IN_FLIGHT submissions ago.
-        let slot = self.renderer.frames.begin(d)?;
-        if let Some(t) = &self.renderer.frames.frames[slot].timer {
+        let slot = self.frames.begin(d)?;
+        if let Some(t) = &self.frames.frames[slot].timer {
             // Nothing was recorded in this slot before its first use.
             if let Ok(times) = t.read(d) {
                 if !times.is_empty() {
@@ -363,19 +359,20 @@ impl ViewState {
         };
 
         let sc = self.swapchain.as_ref().unwrap();
-        let cmd = self.renderer.frames.begin_commands(d)?;
+        let cmd = self.frames.begin_commands(d)?;
+        let frame = self.frames.current();
         // Where the first use of the acquired image is: the raster pass writes it as a colour
         // attachment, the ray tracer copies into it.
         let first_use = match (self.method, &mut self.tracer) {
             (Method::Raytrace, Some(tracer)) => {
-                let timer = self.renderer.frames.frames[slot].timer.as_mut();
+                let timer = frame.timer.as_mut();
                 tracer.record(d, cmd, &self.scene, &self.camera, sc.images[index as usize], is_bgra(sc.format), timer);
                 vk::PipelineStageFlags::TRANSFER
             }
             _ => {
                 self.renderer.record_frame(
                     d,
-                    cmd,
+                    frame,
                     &sc.targets,
                     sc.framebuffers[index as usize],
                     extent,
@@ -389,7 +386,7 @@ impl ViewState {
             record_copy_out(d, cmd, sc.images[index as usize], extent, buffer);
         }
         let render_finished = sc.render_finished[index as usize];
-        self.renderer.frames.submit(d, &[(self.image_available[slot], first_use)], &[render_finished])?;
+        self.frames.submit(d, &[(self.image_available[slot], first_use)], &[render_finished])?;
 
         let waits = [render_finished];
         let swapchains = [raw_swapchain];
@@ -444,6 +441,7 @@ impl ViewState {
         if let Some(t) = self.tracer.take() {
             t.destroy(d);
         }
+        self.frames.destroy(d);
         self.renderer.destroy(d);
         for b in self.readbacks.drain(..) {
             b.destroy(d);
