@@ -56,22 +56,22 @@ pub fn stand_in_lobe(light: &Light) -> [f32; 4] {
     }
 }
 
-/// The ray tracer's sampling record of one light (`AreaLightRecord`, src/gpu/abi/records.rs): kind 0 (not an
+/// The ray tracer's sampling record of one light (`AreaLightRecord`, src/abi/records.rs): kind 0 (not an
 /// area light), 1 rectangle (u, v half-edges), 2 disc (u, v: an orthonormal basis of its plane
 /// times the radius), 3 sphere (radius).
 pub fn sampling_record(light: &Light) -> [[f32; 4]; 3] {
     let v4 = |v: Vec3| v.extend(0.0).to_array();
     match light.ty {
         LightType::Area { shape: AreaShape::Rectangle { u, v }, .. } => {
-            [[crate::gpu::abi::AREA_RECTANGLE, 0.0, 0.0, 0.0], v4(u), v4(v)]
+            [[crate::abi::AREA_RECTANGLE, 0.0, 0.0, 0.0], v4(u), v4(v)]
         }
         LightType::Area { shape: AreaShape::Disc { normal, radius }, .. } => {
             let (u, v) = basis(normal);
-            [[crate::gpu::abi::AREA_DISC, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
+            [[crate::abi::AREA_DISC, radius, 0.0, 0.0], v4(u * radius), v4(v * radius)]
         }
         LightType::Area { shape: AreaShape::Sphere { radius }, .. } => {
-            [[crate::gpu::abi::AREA_SPHERE, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]]
+            [[crate::abi::AREA_SPHERE, radius, 0.0, 0.0], [0.0; 4], [0.0; 4]]
         }
-        _ => [[crate::gpu::abi::AREA_NONE, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+        _ => [[crate::abi::AREA_NONE, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
     }
 }

@@ -11,6 +11,7 @@
 // `x <= 0.0` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::nonminimal_bool)]
 
+pub mod abi;
 pub mod app;
 pub mod area_light;
 pub mod assets;

@@ -32,12 +32,12 @@ pub enum Show {
 }
 
 impl Show {
-    /// The value of the `SHOW` specialization constant (`crate::gpu::abi::SHOW_*`).
+    /// The value of the `SHOW` specialization constant (`crate::abi::SHOW_*`).
     pub fn spec_constant(self) -> u32 {
         match self {
-            Self::Shaded => crate::gpu::abi::SHOW_SHADED,
-            Self::Depth => crate::gpu::abi::SHOW_DEPTH,
-            Self::Normals => crate::gpu::abi::SHOW_NORMALS,
+            Self::Shaded => crate::abi::SHOW_SHADED,
+            Self::Depth => crate::abi::SHOW_DEPTH,
+            Self::Normals => crate::abi::SHOW_NORMALS,
         }
     }
 }
@@ -45,13 +45,13 @@ impl Show {
 impl ShadingModel {
     pub const ALL: [ShadingModel; 4] = [Self::Flat, Self::Gouraud, Self::Phong, Self::BlinnPhong];
 
-    /// The value of the `SHADING` specialization constant (`crate::gpu::abi::SHADING_*`).
+    /// The value of the `SHADING` specialization constant (`crate::abi::SHADING_*`).
     pub fn spec_constant(self) -> u32 {
         match self {
-            Self::Flat => crate::gpu::abi::SHADING_FLAT,
-            Self::Gouraud => crate::gpu::abi::SHADING_GOURAUD,
-            Self::Phong => crate::gpu::abi::SHADING_PHONG,
-            Self::BlinnPhong => crate::gpu::abi::SHADING_BLINN_PHONG,
+            Self::Flat => crate::abi::SHADING_FLAT,
+            Self::Gouraud => crate::abi::SHADING_GOURAUD,
+            Self::Phong => crate::abi::SHADING_PHONG,
+            Self::BlinnPhong => crate::abi::SHADING_BLINN_PHONG,
         }
     }
 

@@ -8,8 +8,8 @@ mod common;
 use std::time::{Duration, Instant};
 
 use ashlar::error::{exit_status, UserError};
-use ashlar::geometry::tessellate::{self, ViewBound};
 use ashlar::limits::{ImageUse, TextureBudget};
+use ashlar::raster::tessellate::{self, ViewBound};
 use ashlar::scene::{Scene, Shape};
 use glam::{Mat4, Vec3};
 use proptest::prelude::*;

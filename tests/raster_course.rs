@@ -3,9 +3,9 @@
 
 mod common;
 
-use ashlar::geometry::tessellate::{sphere_segments, ViewBound};
 use ashlar::raster::depth::{DepthFormat, DepthMode};
 use ashlar::raster::pass::RasterOptions;
+use ashlar::raster::tessellate::{sphere_segments, ViewBound};
 use ashlar::scene::Scene;
 use ashlar::shading::ShadingModel;
 use common::{ashlar, assert_gap, assert_golden, mean_flip, scene, stderr, with_device};
@@ -423,7 +423,7 @@ fn an_msaa_count_the_device_lacks_is_a_clear_error() {
 
 #[test]
 fn circle_segments_are_the_fewest_that_meet_the_sagitta_bound() {
-    use ashlar::geometry::tessellate::{circle_segments, sagitta};
+    use ashlar::raster::tessellate::{circle_segments, sagitta};
     for (r, tol) in [(1.0, 0.001), (1.0, 0.01), (2.5, 0.003), (0.3, 0.0005), (1.0, 0.2)] {
         let n = circle_segments(r, tol);
         assert!(sagitta(r, n) <= tol, "r {r}: {n} chords deviate {} > {tol}", sagitta(r, n));
@@ -440,7 +440,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     use glam::Vec2;
     let concave =
         [Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(4.0, 3.0), Vec2::new(2.0, 1.0), Vec2::new(0.0, 3.0)];
-    let tris = ashlar::geometry::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
+    let tris = ashlar::raster::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
     assert_eq!(tris.len(), 3 * (concave.len() - 2));
     let mut total = 0.0;
     for t in tris.chunks(3) {
@@ -450,7 +450,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     }
     assert!((total - area2(&concave)).abs() < 1e-4, "the triangles cover the polygon exactly once");
     let bow_tie = [Vec2::new(0.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 2.0)];
-    assert!(ashlar::geometry::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
+    assert!(ashlar::raster::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
     // Two collinear edges that do not meet (the bottom of a U) are fine.
     let u = [
         Vec2::new(0.0, 0.0),
@@ -462,7 +462,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
         Vec2::new(3.0, 3.0),
         Vec2::new(0.0, 3.0),
     ];
-    assert_eq!(ashlar::geometry::tessellate::ear_clip(&u).map(|t| t.len()), Some(18));
+    assert_eq!(ashlar::raster::tessellate::ear_clip(&u).map(|t| t.len()), Some(18));
 }
 
 #[test]

@@ -4,12 +4,12 @@
 
 mod common;
 
-use ashlar::geometry::tessellate::ViewBound;
 use ashlar::raster::offscreen::OFFSCREEN_FORMAT;
 use ashlar::raster::output::Output;
 use ashlar::raster::pass::RasterOptions;
 use ashlar::raster::renderer::Renderer;
 use ashlar::raster::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
+use ashlar::raster::tessellate::ViewBound;
 use ashlar::scene::Scene;
 use common::{assert_gap, assert_golden, mean_flip, render_default, scratch_dir, with_device};
 use glam::Vec3;

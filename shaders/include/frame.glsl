@@ -1,4 +1,4 @@
-// Per-frame data, set 0 binding 0: camera and lights (`FrameUniforms`, src/gpu/abi/records.rs).
+// Per-frame data, set 0 binding 0: camera and lights (`FrameUniforms`, src/abi/records.rs).
 #ifndef FRAME_GLSL
 #define FRAME_GLSL
 

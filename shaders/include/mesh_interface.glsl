@@ -7,14 +7,14 @@
 #include "phong.glsl"
 
 // The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
-// SHADING_* and SHOW_* come from src/gpu/abi/constants.rs through frame.glsl's abi.glsl).
+// SHADING_* and SHOW_* come from src/abi/constants.rs through frame.glsl's abi.glsl).
 layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 
 // What the fragment stage writes (Show in src/shading.rs): the shaded colour, or for inspection
 // the z-buffer (linearised) or the shading normal.
 layout(constant_id = 1) const uint SHOW = SHOW_SHADED;
 
-// ObjectPush and MaterialUniform: src/gpu/abi/records.rs.
+// ObjectPush and MaterialUniform: src/abi/records.rs.
 layout(push_constant) uniform ObjectBlock { ObjectPush object; };
 
 // The height map of displacement (mesh.tese) or bump mapping (mesh.frag).

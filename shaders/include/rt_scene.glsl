@@ -1,4 +1,4 @@
-// The ray tracer's scene in storage buffers (set 0), whose records are src/gpu/abi/records.rs, and the
+// The ray tracer's scene in storage buffers (set 0), whose records are src/abi/records.rs, and the
 // queries on it: closest hit, shadow transmittance, and the surface at a hit.
 #ifndef RT_SCENE_GLSL
 #define RT_SCENE_GLSL
@@ -9,7 +9,7 @@
 // The records (RtObject, RtMaterial, GpuNode, RtTriangle, AreaLightRecord, TracePush) and OBJ_*
 // (RtObject.info.x: OBJ_SPHERE is the unit sphere in object space, which a non-uniform scale made
 // an ellipsoid; OBJ_SPHERE_WORLD a sphere under a similarity transform, params = world centre and
-// radius), FLAG_*, AREA_*, MAX_TEXTURES and BVH_STACK come from src/gpu/abi/ (records.rs,
+// radius), FLAG_*, AREA_*, MAX_TEXTURES and BVH_STACK come from src/abi/ (records.rs,
 // constants.rs) through the generated abi.glsl.
 #include "abi.glsl"
 

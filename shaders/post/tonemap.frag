@@ -5,7 +5,7 @@ layout(set = 0, binding = 0) uniform sampler2D hdr;
 
 #include "abi.glsl"
 
-// PostPush: src/gpu/abi/records.rs.
+// PostPush: src/abi/records.rs.
 layout(push_constant) uniform PostBlock { PostPush post; };
 
 layout(location = 0) in vec2 in_uv;

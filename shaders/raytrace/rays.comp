@@ -5,7 +5,7 @@
 
 layout(local_size_x = 64) in;
 
-// RayIn and HitOut: src/gpu/abi/records.rs.
+// RayIn and HitOut: src/abi/records.rs.
 layout(std430, set = 1, binding = 0) readonly buffer Rays { RayIn rays[]; };
 layout(std430, set = 1, binding = 1) writeonly buffer Hits { HitOut hits[]; };
 

@@ -79,7 +79,7 @@ pub struct RasterFlags {
     pub shading: Option<crate::shading::ShadingModel>,
     /// Tessellate procedural shapes so that no point is further than this from the true surface
     /// on screen, in pixels.
-    #[arg(long, default_value_t = crate::geometry::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true, value_parser = f32_arg)]
+    #[arg(long, default_value_t = crate::raster::tessellate::DEFAULT_MAX_ERROR_PX, allow_negative_numbers = true, value_parser = f32_arg)]
     pub max_error: f32,
     /// The z-buffer's format.
     #[arg(long, value_enum, default_value = "d32f")]

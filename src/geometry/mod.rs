@@ -1,8 +1,8 @@
 //! The scene's geometry on the CPU: the viewing transform and projection ([`camera`]), model
-//! transforms ([`transform`]), triangle meshes from OBJ and the built-in shapes ([`mesh`]), and
-//! procedural shapes tessellated to a screen-space error bound ([`tessellate`]).
+//! transforms ([`transform`]) and triangle meshes from OBJ and the built-in shapes ([`mesh`]).
+//! Procedural shapes tessellated to a screen-space error bound are the rasterizer's
+//! (`raster::tessellate`): the ray tracer keeps them analytic.
 
 pub mod camera;
 pub mod mesh;
-pub mod tessellate;
 pub mod transform;

@@ -15,18 +15,18 @@ use crate::vk::{descriptors, Buffer, Check, Device};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-pub use crate::gpu::abi::{FrameUniforms, LightUniform};
+pub use crate::abi::{FrameUniforms, LightUniform};
 
 impl FrameUniforms {
     pub fn new(scene: &Scene, camera: &Camera, aspect: f64, reverse_z: bool) -> Self {
         let mut lights = [LightUniform::default(); MAX_LIGHTS];
         for (u, l) in lights.iter_mut().zip(&scene.lights) {
             u.position_or_direction = match l.ty {
-                LightType::Directional { direction } => direction.extend(crate::gpu::abi::LIGHT_DIRECTIONAL).into(),
-                LightType::Point { position } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
+                LightType::Directional { direction } => direction.extend(crate::abi::LIGHT_DIRECTIONAL).into(),
+                LightType::Point { position } => position.extend(crate::abi::LIGHT_POINT).into(),
                 // The rasterizer has no soft shadows: an area light is a point light at its centre,
                 // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
-                LightType::Area { position, .. } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
+                LightType::Area { position, .. } => position.extend(crate::abi::LIGHT_POINT).into(),
             };
             u.radiance = l.radiance.extend(0.0).into();
             u.emitter = crate::area_light::stand_in_lobe(l);

@@ -1,8 +1,7 @@
-//! What the rasterizer and the ray tracer share on the device: the Rust/GLSL interface
-//! ([`abi`]), frames in flight and their set-0 uniforms ([`frame`]), textures ([`texture`]) and
-//! the notes' texture filters as samplers ([`sampler`]).
+//! What the rasterizer and the ray tracer share on the device: frames in flight and their set-0
+//! uniforms ([`frame`]), textures ([`texture`]) and the notes' texture filters as samplers
+//! ([`sampler`]). The Rust/GLSL interface they both speak is [`crate::abi`].
 
-pub mod abi;
 pub mod frame;
 pub mod sampler;
 pub mod texture;

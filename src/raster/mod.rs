@@ -1,8 +1,8 @@
 //! The rasterizer, one file per concept: the render pass and pipelines ([`pass`]), where its
 //! output goes ([`output`]), the z-buffer ([`depth`]), the attachments of a frame ([`targets`]),
 //! the scene's GPU resources ([`scene`]), the sky cube map ([`sky`]), the HDR post chain
-//! ([`post`]), the whole rasterizer as one object ([`renderer`]) and headless rendering
-//! ([`offscreen`]).
+//! ([`post`]), procedural shapes tessellated to a screen-space error bound ([`tessellate`]), the
+//! whole rasterizer as one object ([`renderer`]) and headless rendering ([`offscreen`]).
 
 pub mod depth;
 pub mod offscreen;
@@ -13,3 +13,4 @@ pub mod renderer;
 pub mod scene;
 pub mod sky;
 pub mod targets;
+pub mod tessellate;

@@ -6,12 +6,12 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
-use crate::geometry::tessellate::ViewBound;
 use crate::gpu::frame::Frames;
 use crate::raster::output::Output;
 use crate::raster::pass::RasterOptions;
 use crate::raster::renderer::Renderer;
 use crate::raster::targets::Targets;
+use crate::raster::tessellate::ViewBound;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;

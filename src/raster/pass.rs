@@ -36,7 +36,7 @@ pub struct RasterOptions {
 impl Default for RasterOptions {
     fn default() -> Self {
         Self {
-            max_error_px: crate::geometry::tessellate::DEFAULT_MAX_ERROR_PX,
+            max_error_px: crate::raster::tessellate::DEFAULT_MAX_ERROR_PX,
             depth: DepthMode::default(),
             tess_edge_px: 8.0,
             msaa: 1,

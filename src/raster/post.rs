@@ -39,7 +39,7 @@ impl Default for PostOptions {
     }
 }
 
-use crate::gpu::abi::PostPush;
+use crate::abi::PostPush;
 
 pub struct PostPass {
     pub render_pass: vk::RenderPass,

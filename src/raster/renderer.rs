@@ -7,7 +7,6 @@ use anyhow::Result;
 use ash::vk;
 
 use crate::geometry::camera::Camera;
-use crate::geometry::tessellate::ViewBound;
 use crate::gpu::frame::{Frame, FrameUniforms};
 use crate::limits::Budget;
 use crate::raster::output::Output;
@@ -16,6 +15,7 @@ use crate::raster::post::{PostPass, HDR_FORMAT};
 use crate::raster::scene::{GpuScene, SceneData};
 use crate::raster::sky::{self, Environment, Sky};
 use crate::raster::targets::Targets;
+use crate::raster::tessellate::ViewBound;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::pipeline_cache::PipelineCache;

@@ -11,11 +11,11 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::geometry::mesh::{self, MeshData};
-use crate::geometry::tessellate::{self, ViewBound};
 use crate::geometry::transform::{model_matrix, normal_matrix};
 use crate::gpu::sampler::SamplerDesc;
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
+use crate::raster::tessellate::{self, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::ShadingModel;
 use crate::vk::{descriptors, Buffer, Device};
@@ -30,8 +30,8 @@ pub struct PipelineKey {
     pub environment: bool,
 }
 
-use crate::gpu::abi::MaterialUniform;
-pub use crate::gpu::abi::ObjectPush;
+use crate::abi::MaterialUniform;
+pub use crate::abi::ObjectPush;
 
 impl ObjectPush {
     pub fn new(model: Mat4) -> Self {
@@ -86,7 +86,7 @@ pub struct GpuScene {
 }
 
 /// The meshes an object draws, each with its label (objects with equal labels share the mesh)
-/// and its material: a procedural shape tessellated for `view` (src/geometry/tessellate.rs), an OBJ, or,
+/// and its material: a procedural shape tessellated for `view` (src/raster/tessellate.rs), an OBJ, or,
 /// for a mesh object without `material`, one part per MTL material of its OBJ (the MTL
 /// materials are appended to `materials`, once per file). `objs`: the scene's OBJ files, loaded.
 #[allow(clippy::too_many_arguments)]

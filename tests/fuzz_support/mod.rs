@@ -801,7 +801,7 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
             write(dir, &[("scene.toml", toml.as_bytes()), ("m.obj", obj), ("m.mtl", mtl), ("t.png", png)]);
             let loaded = ashlar::scene::Scene::load(&dir.join("scene.toml")).and_then(|scene| {
                 let height = scene.height.min(4096);
-                let view = ashlar::geometry::tessellate::ViewBound::new(&scene.camera, height, *max_error);
+                let view = ashlar::raster::tessellate::ViewBound::new(&scene.camera, height, *max_error);
                 let mut budget = budget();
                 ashlar::raster::scene::SceneData::load(&scene, &view, &mut budget)?;
                 scene.check_files()?;

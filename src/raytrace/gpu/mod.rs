@@ -39,11 +39,11 @@ use self::pack::SceneData;
 /// The storage image format: lavapipe offers no sRGB storage images, so the shader encodes.
 pub const TRACE_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// Distinct albedo textures one scene may use (`MAX_TEXTURES` in rt_scene.glsl).
-pub const MAX_TEXTURES: usize = crate::gpu::abi::MAX_TEXTURES as usize;
+pub const MAX_TEXTURES: usize = crate::abi::MAX_TEXTURES as usize;
 /// Poisson-disc patterns uploaded per render; each pixel picks one by a hash (trace.comp).
-pub const POISSON_PATTERNS: usize = crate::gpu::abi::POISSON_PATTERNS as usize;
+pub const POISSON_PATTERNS: usize = crate::abi::POISSON_PATTERNS as usize;
 /// The BVH traversal stack in rt_scene.glsl (`BVH_STACK`).
-const BVH_STACK: usize = crate::gpu::abi::BVH_STACK as usize;
+const BVH_STACK: usize = crate::abi::BVH_STACK as usize;
 
 /// Variants for the tests: the comparison methods the stability tests show failing.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -51,13 +51,13 @@ pub struct TraceFlags(pub u32);
 
 impl TraceFlags {
     /// The notes' textbook sphere quadratic instead of the stable one.
-    pub const NAIVE_SPHERE: Self = Self(crate::gpu::abi::FLAG_NAIVE_SPHERE);
+    pub const NAIVE_SPHERE: Self = Self(crate::abi::FLAG_NAIVE_SPHERE);
     /// `p + ε·n` with [`TraceOptions::naive_epsilon`] instead of the offset past the hit point's
     /// error bound.
-    pub const NAIVE_OFFSET: Self = Self(crate::gpu::abi::FLAG_NAIVE_OFFSET);
+    pub const NAIVE_OFFSET: Self = Self(crate::abi::FLAG_NAIVE_OFFSET);
     /// Shadow rays ignore the object they leave (a reference without self-intersection, exact
     /// for convex objects; for the acne test only).
-    pub const SHADOW_SKIP_SELF: Self = Self(crate::gpu::abi::FLAG_SHADOW_SKIP_SELF);
+    pub const SHADOW_SKIP_SELF: Self = Self(crate::abi::FLAG_SHADOW_SKIP_SELF);
 
     pub fn contains(self, other: Self) -> bool {
         self.0 & other.0 == other.0
@@ -110,15 +110,15 @@ pub struct TraceStats {
     pub all_rays: u64,
 }
 
-/// The `crate::gpu::abi::AA_*` code trace.comp reads.
+/// The `crate::abi::AA_*` code trace.comp reads.
 fn aa_code(aa: AaMode) -> u32 {
     match aa {
-        AaMode::Fixed(Pattern::Centre) => crate::gpu::abi::AA_CENTRE,
-        AaMode::Fixed(Pattern::Grid) => crate::gpu::abi::AA_GRID,
-        AaMode::Fixed(Pattern::Random) => crate::gpu::abi::AA_RANDOM,
-        AaMode::Fixed(Pattern::Poisson) => crate::gpu::abi::AA_POISSON,
-        AaMode::Fixed(Pattern::Jittered) => crate::gpu::abi::AA_JITTERED,
-        AaMode::Adaptive => crate::gpu::abi::AA_ADAPTIVE,
+        AaMode::Fixed(Pattern::Centre) => crate::abi::AA_CENTRE,
+        AaMode::Fixed(Pattern::Grid) => crate::abi::AA_GRID,
+        AaMode::Fixed(Pattern::Random) => crate::abi::AA_RANDOM,
+        AaMode::Fixed(Pattern::Poisson) => crate::abi::AA_POISSON,
+        AaMode::Fixed(Pattern::Jittered) => crate::abi::AA_JITTERED,
+        AaMode::Adaptive => crate::abi::AA_ADAPTIVE,
     }
 }
 

@@ -19,7 +19,7 @@ use super::{BVH_STACK, MAX_TEXTURES};
 
 pub(in crate::raytrace) struct SceneData {
     /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*` in rt_scene.glsl).
-    pub(in crate::raytrace) area_lights: Vec<crate::gpu::abi::AreaLightRecord>,
+    pub(in crate::raytrace) area_lights: Vec<crate::abi::AreaLightRecord>,
     pub(in crate::raytrace) objects: Vec<RtObject>,
     pub(in crate::raytrace) materials: Vec<RtMaterial>,
     pub(in crate::raytrace) polygon_vertices: Vec<[f32; 4]>,
@@ -215,7 +215,7 @@ impl SceneData {
                 .iter()
                 .map(|l| {
                     let [kind_radius, u, v] = crate::area_light::sampling_record(l);
-                    crate::gpu::abi::AreaLightRecord { kind_radius, u, v }
+                    crate::abi::AreaLightRecord { kind_radius, u, v }
                 })
                 .collect(),
             objects,

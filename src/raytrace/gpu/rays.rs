@@ -6,7 +6,7 @@ use ash::vk;
 use glam::Vec3;
 use gpu_allocator::MemoryLocation;
 
-use crate::gpu::abi::{HitOut, RayIn};
+use crate::abi::{HitOut, RayIn};
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
 use crate::vk::{commands, Buffer, Device};

@@ -1,6 +1,6 @@
 // The records Rust and GLSL share (storage buffers, uniform blocks, push constants): the one place
 // they are written. Each becomes a `#[repr(C)]` Rust struct whose every field offset and whose size
-// are asserted at compile time against the std430 rules (src/gpu/abi/mod.rs), and a GLSL `struct`
+// are asserted at compile time against the std430 rules (src/abi/mod.rs), and a GLSL `struct`
 // in the shaders' generated `abi.glsl` (build.rs). Shaders wrap them in their blocks, e.g.
 // `layout(push_constant) uniform TracePushBlock { TracePush pc; };`. Field types are GLSL's
 // (float, uint, vec2, vec3, vec4, uvec4, mat4, arrays `[T; N]`, and records defined above).
