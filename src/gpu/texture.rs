@@ -7,7 +7,8 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::limits::{ImageUse, TextureBudget};
-use crate::vk::image::{transition, ImageDesc, Transition};
+use crate::vk::barrier::{self, Use};
+use crate::vk::image::ImageDesc;
 use crate::vk::{commands, Buffer, Device, Image};
 
 /// Colour textures hold sRGB-encoded values; sampling decodes them to linear light, and blits
@@ -149,20 +150,7 @@ impl Texture {
                 base_array_layer: 0,
                 layer_count: layers,
             };
-            transition(
-                device,
-                cmd,
-                image.raw,
-                level(0, levels),
-                Transition {
-                    old: vk::ImageLayout::UNDEFINED,
-                    new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                    src_access: vk::AccessFlags::empty(),
-                    dst_stage: vk::PipelineStageFlags::TRANSFER,
-                    dst_access: vk::AccessFlags::TRANSFER_WRITE,
-                },
-            );
+            barrier::image(device, cmd, image.raw, level(0, levels), Use::Nothing, Use::TransferDst);
             let copy = vk::BufferImageCopy::default()
                 .image_subresource(vk::ImageSubresourceLayers {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -184,20 +172,7 @@ impl Texture {
             // Each level is a linear-filtered blit of the one above, which is then read-only.
             let (mut w, mut h) = (width as i32, height as i32);
             for i in 1..levels {
-                transition(
-                    device,
-                    cmd,
-                    image.raw,
-                    level(i - 1, 1),
-                    Transition {
-                        old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                        new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                        src_stage: vk::PipelineStageFlags::TRANSFER,
-                        src_access: vk::AccessFlags::TRANSFER_WRITE,
-                        dst_stage: vk::PipelineStageFlags::TRANSFER,
-                        dst_access: vk::AccessFlags::TRANSFER_READ,
-                    },
-                );
+                barrier::image(device, cmd, image.raw, level(i - 1, 1), Use::TransferDst, Use::TransferSrc);
                 let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
                 let layers = |mip_level| vk::ImageSubresourceLayers {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -221,36 +196,10 @@ impl Texture {
                         vk::Filter::LINEAR,
                     )
                 };
-                transition(
-                    device,
-                    cmd,
-                    image.raw,
-                    level(i - 1, 1),
-                    Transition {
-                        old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                        new: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                        src_stage: vk::PipelineStageFlags::TRANSFER,
-                        src_access: vk::AccessFlags::TRANSFER_READ,
-                        dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                        dst_access: vk::AccessFlags::SHADER_READ,
-                    },
-                );
+                barrier::image(device, cmd, image.raw, level(i - 1, 1), Use::TransferSrc, Use::FragmentSampled);
                 (w, h) = (nw, nh);
             }
-            transition(
-                device,
-                cmd,
-                image.raw,
-                level(levels - 1, 1),
-                Transition {
-                    old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    new: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                    src_stage: vk::PipelineStageFlags::TRANSFER,
-                    src_access: vk::AccessFlags::TRANSFER_WRITE,
-                    dst_stage: vk::PipelineStageFlags::FRAGMENT_SHADER,
-                    dst_access: vk::AccessFlags::SHADER_READ,
-                },
-            );
+            barrier::image(device, cmd, image.raw, level(levels - 1, 1), Use::TransferDst, Use::FragmentSampled);
         });
         staging.destroy(device);
         if let Err(e) = result {

@@ -4,6 +4,8 @@
 
 use ash::vk;
 
+use crate::vk::barrier::{self, Use};
+
 /// What happens to the colour attachment after the pass.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Output {
@@ -16,28 +18,22 @@ pub enum Output {
 }
 
 impl Output {
-    pub fn final_layout(self) -> vk::ImageLayout {
+    /// How the image is used after the pass.
+    pub fn next_use(self) -> Use {
         match self {
-            Output::Readback => vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            Output::Present => vk::ImageLayout::PRESENT_SRC_KHR,
-            Output::Sampled => vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            Output::Readback => Use::TransferSrc,
+            Output::Present => Use::Present,
+            Output::Sampled => Use::FragmentSampled,
         }
+    }
+
+    pub fn final_layout(self) -> vk::ImageLayout {
+        self.next_use().layout()
     }
 
     /// The dependency from a pass's colour writes to what uses the image next: the readback
     /// copy, presentation, or the next pass's fragment shader.
     pub fn dependency_out(self) -> vk::SubpassDependency {
-        let (stage, access) = match self {
-            Output::Readback => (vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_READ),
-            Output::Present => (vk::PipelineStageFlags::BOTTOM_OF_PIPE, vk::AccessFlags::empty()),
-            Output::Sampled => (vk::PipelineStageFlags::FRAGMENT_SHADER, vk::AccessFlags::SHADER_READ),
-        };
-        vk::SubpassDependency::default()
-            .src_subpass(0)
-            .dst_subpass(vk::SUBPASS_EXTERNAL)
-            .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)
-            .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE)
-            .dst_stage_mask(stage)
-            .dst_access_mask(access)
+        barrier::subpass_dependency(0, &[Use::ColorAttachmentWrite], vk::SUBPASS_EXTERNAL, &[self.next_use()])
     }
 }

@@ -10,6 +10,7 @@ use crate::geometry::mesh::Vertex;
 use crate::raster::depth::DepthMode;
 use crate::raster::output::Output;
 use crate::raster::scene::{GpuScene, ObjectPush, PipelineKey};
+use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{descriptors, pipeline, Check, Device, Image};
@@ -137,22 +138,12 @@ fn render_pass(
         subpass = subpass.resolve_attachments(&resolve_ref);
     }
     let subpass = [subpass];
-    let fragment_tests = vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
+    let attachments_use = [Use::ColorAttachmentWrite, Use::DepthAttachment];
     let dependencies = [
         // The previous frame's use of the shared depth buffer, and the wait on image acquisition
         // (which the submit places at COLOR_ATTACHMENT_OUTPUT), come before this pass writes.
-        vk::SubpassDependency::default()
-            .src_subpass(vk::SUBPASS_EXTERNAL)
-            .dst_subpass(0)
-            .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | fragment_tests)
-            // Colour too: the window's one MSAA colour image is shared by the frames in flight.
-            .src_access_mask(vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE | vk::AccessFlags::COLOR_ATTACHMENT_WRITE)
-            .dst_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | fragment_tests)
-            .dst_access_mask(
-                vk::AccessFlags::COLOR_ATTACHMENT_WRITE
-                    | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE
-                    | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ,
-            ),
+        // Colour too: the window's one MSAA colour image is shared by the frames in flight.
+        barrier::subpass_dependency(vk::SUBPASS_EXTERNAL, &attachments_use, 0, &attachments_use),
         // The pass's colour writes come before the readback copy (headless), presentation, or
         // the post chain's reads.
         output.dependency_out(),

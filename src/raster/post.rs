@@ -7,6 +7,7 @@ use ash::vk;
 
 use crate::gpu::sampler::{Filter, SamplerDesc, Wrap};
 use crate::raster::output::Output;
+use crate::vk::barrier::{self, Use};
 use crate::vk::{descriptors, pipeline, Check, Device};
 
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
@@ -84,12 +85,12 @@ impl PostPass {
             // The wait on image acquisition (at COLOR_ATTACHMENT_OUTPUT) and earlier use of the
             // target come before the layout transition and the writes. The HDR image's writes
             // were ordered before this pass's reads by the scene pass's outgoing dependency.
-            vk::SubpassDependency::default()
-                .src_subpass(vk::SUBPASS_EXTERNAL)
-                .dst_subpass(0)
-                .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)
-                .dst_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)
-                .dst_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE),
+            barrier::subpass_dependency(
+                vk::SUBPASS_EXTERNAL,
+                &[Use::ColorAttachmentWrite],
+                0,
+                &[Use::ColorAttachmentWrite],
+            ),
             output.dependency_out(),
         ];
         let info = vk::RenderPassCreateInfo::default()

@@ -90,32 +90,3 @@ impl Buffer {
         }
     }
 }
-
-/// Makes `src_access` writes to `buffer` at `src_stage` visible to a host read after the fence.
-pub fn host_read_barrier(
-    device: &Device,
-    cmd: vk::CommandBuffer,
-    buffer: &Buffer,
-    src_stage: vk::PipelineStageFlags,
-    src_access: vk::AccessFlags,
-) {
-    let barrier = vk::BufferMemoryBarrier::default()
-        .src_access_mask(src_access)
-        .dst_access_mask(vk::AccessFlags::HOST_READ)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .buffer(buffer.raw)
-        .offset(0)
-        .size(vk::WHOLE_SIZE);
-    unsafe {
-        device.raw.cmd_pipeline_barrier(
-            cmd,
-            src_stage,
-            vk::PipelineStageFlags::HOST,
-            vk::DependencyFlags::empty(),
-            &[],
-            &[barrier],
-            &[],
-        )
-    };
-}

@@ -1,4 +1,4 @@
-//! Images, their views and memory, and layout transitions.
+//! Images, their views and memory (layout transitions are [`super::barrier`]'s).
 
 use anyhow::{Context as _, Result};
 use ash::vk;
@@ -170,43 +170,4 @@ pub fn color_layers(mip_level: u32) -> vk::ImageSubresourceLayers {
         base_array_layer: 0,
         layer_count: 1,
     }
-}
-
-/// One image memory barrier, spelled out: the two scopes and the layout change.
-pub struct Transition {
-    pub old: vk::ImageLayout,
-    pub new: vk::ImageLayout,
-    pub src_stage: vk::PipelineStageFlags,
-    pub src_access: vk::AccessFlags,
-    pub dst_stage: vk::PipelineStageFlags,
-    pub dst_access: vk::AccessFlags,
-}
-
-pub fn transition(
-    device: &Device,
-    cmd: vk::CommandBuffer,
-    image: vk::Image,
-    range: vk::ImageSubresourceRange,
-    t: Transition,
-) {
-    let barrier = vk::ImageMemoryBarrier::default()
-        .old_layout(t.old)
-        .new_layout(t.new)
-        .src_access_mask(t.src_access)
-        .dst_access_mask(t.dst_access)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .image(image)
-        .subresource_range(range);
-    unsafe {
-        device.raw.cmd_pipeline_barrier(
-            cmd,
-            t.src_stage,
-            t.dst_stage,
-            vk::DependencyFlags::empty(),
-            &[],
-            &[],
-            &[barrier],
-        )
-    };
 }

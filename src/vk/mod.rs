@@ -2,6 +2,7 @@
 //! `Drop` for the two roots, [`Instance`] and [`Device`]), in reverse order of creation. Calls
 //! to Vulkan stay visible in the code that needs them; this layer only removes repetition.
 
+pub mod barrier;
 pub mod buffer;
 pub mod commands;
 pub mod convert;

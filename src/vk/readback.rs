@@ -3,7 +3,7 @@
 
 use ash::vk;
 
-use crate::vk::buffer::host_read_barrier;
+use crate::vk::barrier::{self, Use};
 use crate::vk::query::PassTime;
 use crate::vk::{Buffer, Device};
 
@@ -30,7 +30,7 @@ pub fn record_readback(
     unsafe {
         device.raw.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[copy])
     };
-    host_read_barrier(device, cmd, readback, vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE);
+    barrier::buffer(device, cmd, readback.raw, Use::TransferDst, Use::HostRead);
 }
 
 /// The RGBA8 pixels of a readback buffer filled by [`record_readback`] (after its fence).

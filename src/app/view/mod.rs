@@ -465,38 +465,11 @@ impl ViewState {
 /// Copies the frame's swapchain image into `buffer` after the render pass (for `--screenshot`),
 /// leaving the image ready to present.
 fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent: vk::Extent2D, buffer: &Buffer) {
-    use crate::vk::image::{transition, Transition};
+    use crate::vk::barrier::{self, Use};
     let range = crate::vk::image::COLOR_RANGE;
-    // ALL_COMMANDS as the first scope chains with the render pass's final layout transition.
-    transition(
-        d,
-        cmd,
-        image,
-        range,
-        Transition {
-            old: vk::ImageLayout::PRESENT_SRC_KHR,
-            new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-            src_access: vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_READ,
-        },
-    );
+    barrier::image(d, cmd, image, range, Use::PresentableColorAttachment, Use::TransferSrc);
     crate::vk::readback::record_readback(d, cmd, image, extent, buffer);
-    transition(
-        d,
-        cmd,
-        image,
-        range,
-        Transition {
-            old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            new: vk::ImageLayout::PRESENT_SRC_KHR,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-            dst_access: vk::AccessFlags::empty(),
-        },
-    );
+    barrier::image(d, cmd, image, range, Use::TransferSrc, Use::Present);
 }
 
 fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &std::path::Path) -> Result<()> {

@@ -8,7 +8,8 @@ use crate::error::UserError;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::image::{transition, ImageDesc, Transition};
+use crate::vk::barrier::{self, Use};
+use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
 use crate::vk::readback::{read_pixels, record_readback, Rendered};
 use crate::vk::{commands, Buffer, Device, Image};
@@ -114,20 +115,7 @@ pub(in crate::raytrace) fn trace_image(
                     t.reset(device, cmd);
                 }
                 for image in [&target, &images[0]] {
-                    transition(
-                        device,
-                        cmd,
-                        image.raw,
-                        image.full_range(),
-                        Transition {
-                            old: vk::ImageLayout::UNDEFINED,
-                            new: vk::ImageLayout::GENERAL,
-                            src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                            src_access: vk::AccessFlags::empty(),
-                            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                            dst_access: vk::AccessFlags::SHADER_WRITE,
-                        },
-                    );
+                    barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeWrite);
                 }
                 if let Some(t) = &mut timer {
                     t.begin(device, cmd, "trace");
@@ -136,27 +124,8 @@ pub(in crate::raytrace) fn trace_image(
                 if let Some(t) = &mut timer {
                     t.end(device, cmd);
                 }
-                transition(
-                    device,
-                    cmd,
-                    target.raw,
-                    target.full_range(),
-                    Transition {
-                        old: vk::ImageLayout::GENERAL,
-                        new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                        src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                        src_access: vk::AccessFlags::SHADER_WRITE,
-                        dst_stage: vk::PipelineStageFlags::TRANSFER,
-                        dst_access: vk::AccessFlags::TRANSFER_READ,
-                    },
-                );
-                crate::vk::buffer::host_read_barrier(
-                    device,
-                    cmd,
-                    stats,
-                    vk::PipelineStageFlags::COMPUTE_SHADER,
-                    vk::AccessFlags::SHADER_WRITE,
-                );
+                barrier::image(device, cmd, target.raw, target.full_range(), Use::ComputeWrite, Use::TransferSrc);
+                barrier::buffer(device, cmd, stats.raw, Use::ComputeWrite, Use::HostRead);
                 record_readback(device, cmd, target.raw, extent, readback);
             });
             let times = match (&recorded, &timer) {

@@ -8,7 +8,8 @@ use crate::gpu::frame::FrameUniforms;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::image::{transition, ImageDesc, Transition};
+use crate::vk::barrier::{self, Use};
+use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
 use crate::vk::{commands, Buffer, Device, Image};
 
@@ -113,20 +114,7 @@ impl Progressive {
         };
         let layouts = commands::one_shot(device, |cmd| {
             for image in [&output, &accum] {
-                transition(
-                    device,
-                    cmd,
-                    image.raw,
-                    image.full_range(),
-                    Transition {
-                        old: vk::ImageLayout::UNDEFINED,
-                        new: vk::ImageLayout::GENERAL,
-                        src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                        src_access: vk::AccessFlags::empty(),
-                        dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                        dst_access: vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
-                    },
-                );
+                barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeReadWrite);
             }
         });
         bind_images(device, self.compute.set1, output.view, accum.view);
@@ -160,25 +148,16 @@ impl Progressive {
         }
         let aspect = self.extent.width as f64 / self.extent.height.max(1) as f64;
         let uniforms = FrameUniforms::new(scene, camera, aspect, true);
-        let memory = |src_stage, src_access, dst_stage, dst_access| unsafe {
-            let barrier = vk::MemoryBarrier::default().src_access_mask(src_access).dst_access_mask(dst_access);
-            d.cmd_pipeline_barrier(cmd, src_stage, dst_stage, vk::DependencyFlags::empty(), &[barrier], &[], &[]);
-        };
         // The previous frame's trace read the uniforms and wrote the images, and its copy read
         // the output: all of it before this frame writes them again.
-        memory(
-            vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
-            vk::AccessFlags::SHADER_WRITE,
-            vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::AccessFlags::TRANSFER_WRITE | vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+        barrier::memory(
+            device,
+            cmd,
+            &[Use::ComputeUniformRead, Use::ComputeReadWrite, Use::TransferSrc],
+            &[Use::TransferDst, Use::ComputeReadWrite],
         );
         unsafe { d.cmd_update_buffer(cmd, self.scene.buffers[0].raw, 0, bytemuck::bytes_of(&uniforms)) };
-        memory(
-            vk::PipelineStageFlags::TRANSFER,
-            vk::AccessFlags::TRANSFER_WRITE,
-            vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::AccessFlags::UNIFORM_READ,
-        );
+        barrier::memory(device, cmd, &[Use::TransferDst], &[Use::ComputeUniformRead]);
 
         let mut push = self.push;
         push.size_spp_seed[3] = self.base_seed.wrapping_add(self.frames.wrapping_mul(0x9E37_79B9));
@@ -196,34 +175,8 @@ impl Progressive {
         }
         let range = crate::vk::image::COLOR_RANGE;
         // The trace's writes before the copy reads them, in the layout copies want.
-        transition(
-            device,
-            cmd,
-            output.raw,
-            range,
-            Transition {
-                old: vk::ImageLayout::GENERAL,
-                new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                src_access: vk::AccessFlags::SHADER_WRITE,
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_READ,
-            },
-        );
-        transition(
-            device,
-            cmd,
-            target,
-            range,
-            Transition {
-                old: vk::ImageLayout::UNDEFINED,
-                new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_WRITE,
-            },
-        );
+        barrier::image(device, cmd, output.raw, range, Use::ComputeReadWrite, Use::TransferSrc);
+        barrier::image(device, cmd, target, range, Use::AcquiredForTransfer, Use::TransferDst);
         let layers = crate::vk::image::color_layers(0);
         let copy = vk::ImageCopy::default().src_subresource(layers).dst_subresource(layers).extent(vk::Extent3D {
             width: self.extent.width,
@@ -242,34 +195,8 @@ impl Progressive {
             )
         };
         // Back to GENERAL for the next frame's trace (its first barrier orders the copy first).
-        transition(
-            device,
-            cmd,
-            output.raw,
-            range,
-            Transition {
-                old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                new: vk::ImageLayout::GENERAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                dst_access: vk::AccessFlags::SHADER_WRITE,
-            },
-        );
-        transition(
-            device,
-            cmd,
-            target,
-            range,
-            Transition {
-                old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                new: vk::ImageLayout::PRESENT_SRC_KHR,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::TRANSFER_WRITE,
-                dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-                dst_access: vk::AccessFlags::empty(),
-            },
-        );
+        barrier::image(device, cmd, output.raw, range, Use::TransferSrc, Use::ComputeReadWrite);
+        barrier::image(device, cmd, target, range, Use::TransferDst, Use::Present);
         self.frames += 1;
     }
 

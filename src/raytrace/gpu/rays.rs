@@ -8,6 +8,7 @@ use gpu_allocator::MemoryLocation;
 
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
+use crate::vk::barrier::{self, Use};
 use crate::vk::{commands, Buffer, Device};
 
 use super::abi::{GpuHit, GpuRay, Push};
@@ -65,13 +66,7 @@ pub(in crate::raytrace) fn trace_batch(
     write_buffers(device, compute.set1, 0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output]);
     let recorded = commands::one_shot(device, |cmd| {
         compute.record(device, cmd, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
-        crate::vk::buffer::host_read_barrier(
-            device,
-            cmd,
-            &output,
-            vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::AccessFlags::SHADER_WRITE,
-        );
+        barrier::buffer(device, cmd, output.raw, Use::ComputeWrite, Use::HostRead);
     });
     let hits = recorded.map(|()| {
         let words: &[[u32; 8]] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * 32]);
