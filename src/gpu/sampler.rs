@@ -1,13 +1,14 @@
 //! Texture samplers as the notes' filtering methods: nearest, bilinear, trilinear (mipmapped) and
-//! anisotropic, each with or without mipmaps, and the three wrap modes. A scene creates one
-//! sampler per distinct description its materials use.
+//! anisotropic, each with or without mipmaps, and the three wrap modes, as keys of the device's
+//! sampler cache ([`crate::vk::samplers`]), which makes one sampler per distinct key.
 
 use anyhow::Result;
 use ash::vk;
 use serde::Deserialize;
 
 use crate::error::UserError;
-use crate::vk::{Check, Device};
+use crate::vk::samplers::SamplerKey;
+use crate::vk::Device;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
@@ -55,17 +56,15 @@ impl Default for SamplerDesc {
 }
 
 impl SamplerDesc {
-    pub fn label(&self) -> String {
-        format!("{:?} {:?} mipmaps={} aniso={}", self.filter, self.wrap, self.mipmaps, self.anisotropy)
-    }
-
-    pub fn create(&self, device: &Device) -> Result<vk::Sampler> {
-        let (texel, mip) = match self.filter {
+    /// The device's sampler key for this description (a user error where the device cannot
+    /// filter anisotropically).
+    pub fn key(&self, device: &Device) -> Result<SamplerKey> {
+        let (filter, mipmap_mode) = match self.filter {
             Filter::Nearest => (vk::Filter::NEAREST, vk::SamplerMipmapMode::NEAREST),
             Filter::Bilinear => (vk::Filter::LINEAR, vk::SamplerMipmapMode::NEAREST),
             Filter::Trilinear | Filter::Anisotropic => (vk::Filter::LINEAR, vk::SamplerMipmapMode::LINEAR),
         };
-        let address = match self.wrap {
+        let address_mode = match self.wrap {
             Wrap::Repeat => vk::SamplerAddressMode::REPEAT,
             Wrap::MirroredRepeat => vk::SamplerAddressMode::MIRRORED_REPEAT,
             Wrap::Clamp => vk::SamplerAddressMode::CLAMP_TO_EDGE,
@@ -78,23 +77,17 @@ impl SamplerDesc {
             ))
             .into());
         }
-        let max_anisotropy = self.anisotropy.clamp(1.0, device.properties.limits.max_sampler_anisotropy);
+        // Clamped here, not only at creation, so that two asks above the device's limit share one.
+        let max_anisotropy =
+            anisotropic.then(|| self.anisotropy.clamp(1.0, device.properties.limits.max_sampler_anisotropy));
         // max_lod = 0 keeps sampling in level 0: the texture still has its mip chain, but the
         // sampler ignores it, which is what "no mipmaps" means for the picture.
         let max_lod = if self.mipmaps { vk::LOD_CLAMP_NONE } else { 0.0 };
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(texel)
-            .min_filter(texel)
-            .mipmap_mode(mip)
-            .address_mode_u(address)
-            .address_mode_v(address)
-            .address_mode_w(address)
-            .anisotropy_enable(anisotropic)
-            .max_anisotropy(if anisotropic { max_anisotropy } else { 1.0 })
-            .min_lod(0.0)
-            .max_lod(max_lod);
-        let sampler = unsafe { device.raw.create_sampler(&info, None) }.check("vkCreateSampler")?;
-        device.name(sampler, &format!("sampler {}", self.label()));
-        Ok(sampler)
+        Ok(SamplerKey { filter, mipmap_mode, address_mode, max_anisotropy, max_lod })
+    }
+
+    /// The device's sampler for this description (shared, freed with the device).
+    pub fn sampler(&self, device: &Device) -> Result<vk::Sampler> {
+        device.sampler(&self.key(device)?)
     }
 }

@@ -57,6 +57,7 @@ pub struct PostPass {
     pipeline: vk::Pipeline,
     pool: vk::DescriptorPool,
     set: vk::DescriptorSet,
+    /// The device's (not freed here).
     sampler: vk::Sampler,
     push: PostPush,
 }
@@ -110,7 +111,7 @@ impl PostPass {
         let pipeline = fullscreen_pipeline(device, cache, render_pass, pipeline_layout)?;
         // Clamped so that the bloom's taps past the border repeat the edge, not the far side.
         let sampler = SamplerDesc { filter: Filter::Bilinear, mipmaps: false, wrap: Wrap::Clamp, ..Default::default() }
-            .create(device)?;
+            .sampler(device)?;
         let push = PostPush {
             exposure: options.exposure.exp2(),
             tonemap: options.tonemap as u32,
@@ -153,7 +154,6 @@ impl PostPass {
 
     pub fn destroy(self, device: &Device) {
         unsafe {
-            device.raw.destroy_sampler(self.sampler, None);
             device.raw.destroy_descriptor_pool(self.pool, None);
             device.raw.destroy_pipeline(self.pipeline, None);
             device.raw.destroy_pipeline_layout(self.pipeline_layout, None);

@@ -100,8 +100,6 @@ pub struct GpuScene {
     material_buffer: Option<Buffer>,
     pool: vk::DescriptorPool,
     textures: Vec<Texture>,
-    /// One per distinct sampler description the textured materials use.
-    samplers: Vec<(SamplerDesc, vk::Sampler)>,
 }
 
 /// The meshes an object draws, each with its label (objects with equal labels share the mesh)
@@ -303,7 +301,6 @@ impl GpuScene {
             material_buffer: None,
             pool: vk::DescriptorPool::null(),
             textures: Vec::new(),
-            samplers: Vec::new(),
         };
         match gpu.upload(device, scene, data, material_layout) {
             Ok(()) => Ok(gpu),
@@ -375,15 +372,6 @@ impl GpuScene {
         } else {
             None
         };
-        // Untextured materials sample the white texel with any sampler; give them the first in use.
-        for m in &materials {
-            let textured = m.texture.is_some() || m.height_map().is_some();
-            let desc = if textured { m.sampler } else { SamplerDesc::default() };
-            if !self.samplers.iter().any(|(d, _)| *d == desc) && (textured || self.samplers.is_empty()) {
-                let sampler = desc.create(device)?;
-                self.samplers.push((desc, sampler));
-            }
-        }
 
         let align = device.properties.limits.min_uniform_buffer_offset_alignment.max(1) as usize;
         let stride = std::mem::size_of::<MaterialUniform>().div_ceil(align) * align;
@@ -445,7 +433,9 @@ impl GpuScene {
                 offset: (i * stride) as u64,
                 range: std::mem::size_of::<MaterialUniform>() as u64,
             }];
-            let sampler = self.samplers.iter().find(|(d, _)| *d == m.sampler).unwrap_or(&self.samplers[0]).1;
+            // Untextured materials sample the white texel: any sampler does, so the default one.
+            let textured = m.texture.is_some() || m.height_map().is_some();
+            let sampler = if textured { m.sampler } else { SamplerDesc::default() }.sampler(device)?;
             let image_info = |t: usize| {
                 [vk::DescriptorImageInfo {
                     sampler,
@@ -485,9 +475,6 @@ impl GpuScene {
     pub fn destroy(self, device: &Device) {
         unsafe {
             device.raw.destroy_descriptor_pool(self.pool, None);
-            for (_, s) in &self.samplers {
-                device.raw.destroy_sampler(*s, None);
-            }
         }
         if let Some(b) = self.material_buffer {
             b.destroy(device);

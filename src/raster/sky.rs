@@ -161,7 +161,6 @@ pub fn environment_faces(scene: &Scene, budget: &mut TextureBudget) -> Result<im
 /// that the skybox and the reflecting materials' pipelines bind; made only when a scene uses it.
 pub struct Environment {
     cube: Texture,
-    sampler: vk::Sampler,
     pub set_layout: vk::DescriptorSetLayout,
     pool: vk::DescriptorPool,
     pub set: vk::DescriptorSet,
@@ -171,21 +170,18 @@ impl Environment {
     /// `faces` from [`environment_faces`].
     pub fn new(device: &Device, faces: &image::RgbaImage) -> Result<Self> {
         let cube = Guard::new(device, Texture::cube_from_faces(device, "environment cube map", faces)?);
-        let sampler = Guard::new(
-            device,
-            SamplerDesc { filter: Filter::Trilinear, wrap: Wrap::Clamp, ..Default::default() }.create(device)?,
-        );
+        let sampler =
+            SamplerDesc { filter: Filter::Trilinear, wrap: Wrap::Clamp, ..Default::default() }.sampler(device)?;
         let (set_layout, pool, set) =
             descriptors::single_image_set(device, "environment", vk::ShaderStageFlags::FRAGMENT)?;
-        descriptors::write_image(device, set, 0, *sampler, cube.image.view);
-        Ok(Self { cube: cube.disarm(), sampler: sampler.disarm(), set_layout, pool, set })
+        descriptors::write_image(device, set, 0, sampler, cube.image.view);
+        Ok(Self { cube: cube.disarm(), set_layout, pool, set })
     }
 
     pub fn destroy(self, device: &Device) {
         unsafe {
             device.raw.destroy_descriptor_pool(self.pool, None);
             device.raw.destroy_descriptor_set_layout(self.set_layout, None);
-            device.raw.destroy_sampler(self.sampler, None);
         }
         self.cube.destroy(device);
     }

@@ -2,7 +2,7 @@
 //!
 //! [`Device`] is the one owner of shared device state (as in wgpu-hal): everything else borrows
 //! it. It owns the [`Instance`] too, so that dropping a `Device` tears down in reverse order of
-//! creation: allocator, command pool, device, messenger, instance.
+//! creation: allocator, samplers, command pool, device, messenger, instance.
 
 use std::ffi::CStr;
 use std::mem::ManuallyDrop;
@@ -13,6 +13,7 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
 use super::convert::device_type_name;
+use super::samplers::SamplerCache;
 use super::{Check, Instance};
 use crate::error::UserError;
 
@@ -39,6 +40,8 @@ pub struct Device {
     pub debug_utils: Option<ash::ext::debug_utils::Device>,
     pub swapchain_loader: Option<ash::khr::swapchain::Device>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
+    /// Every sampler, shared by key ([`Device::sampler`]).
+    pub(super) samplers: SamplerCache,
     /// For one-time uploads and setup work, never for per-frame recording.
     pub upload_pool: vk::CommandPool,
     pub instance: Instance,
@@ -227,6 +230,7 @@ impl Device {
             debug_utils,
             swapchain_loader,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            samplers: SamplerCache::default(),
             upload_pool,
             instance,
         };
@@ -257,6 +261,7 @@ impl Drop for Device {
             // Nothing may be in flight while we free; errors here cannot be acted on.
             let _ = self.raw.device_wait_idle();
             ManuallyDrop::drop(&mut self.allocator);
+            self.samplers.destroy(&self.raw);
             self.raw.destroy_command_pool(self.upload_pool, None);
             self.raw.destroy_device(None);
         }

@@ -16,6 +16,7 @@ pub mod pipeline;
 pub mod pipeline_cache;
 pub mod query;
 pub mod readback;
+pub mod samplers;
 
 pub use buffer::Buffer;
 pub use device::{Device, DeviceRequest};

@@ -19,7 +19,6 @@ pub(in crate::raytrace) struct GpuTraceScene {
     pub(in crate::raytrace) set: vk::DescriptorSet,
     pub(in crate::raytrace) buffers: Vec<Buffer>,
     pub(in crate::raytrace) textures: Vec<Texture>,
-    pub(in crate::raytrace) sampler: vk::Sampler,
 }
 
 pub(in crate::raytrace) fn storage(i: u32) -> vk::DescriptorSetLayoutBinding<'static> {
@@ -89,7 +88,6 @@ impl GpuTraceScene {
             set: vk::DescriptorSet::null(),
             buffers: Vec::new(),
             textures: Vec::new(),
-            sampler: vk::Sampler::null(),
         };
         if let Err(e) = me.fill(device, scene, data, aspect) {
             me.destroy(device);
@@ -131,7 +129,7 @@ impl GpuTraceScene {
             self.textures.push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
         }
         // One trilinear repeating sampler for the texture array (per-material samplers are the rasterizer's).
-        self.sampler = crate::gpu::sampler::SamplerDesc::default().create(device)?;
+        let sampler = crate::gpu::sampler::SamplerDesc::default().sampler(device)?;
 
         self.pool = descriptors::pool(
             device,
@@ -153,7 +151,7 @@ impl GpuTraceScene {
         write_buffers(device, self.set, 7, vk::DescriptorType::STORAGE_BUFFER, &[&b[6]]);
         let images: Vec<vk::DescriptorImageInfo> = (0..MAX_TEXTURES)
             .map(|i| vk::DescriptorImageInfo {
-                sampler: self.sampler,
+                sampler,
                 image_view: self.textures[i.min(self.textures.len() - 1)].image.view,
                 image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             })
@@ -171,9 +169,6 @@ impl GpuTraceScene {
         unsafe {
             if self.pool != vk::DescriptorPool::null() {
                 device.raw.destroy_descriptor_pool(self.pool, None);
-            }
-            if self.sampler != vk::Sampler::null() {
-                device.raw.destroy_sampler(self.sampler, None);
             }
             device.raw.destroy_descriptor_set_layout(self.layout, None);
         }
