@@ -1,9 +1,15 @@
-//! The thin Vulkan layer's shared idioms on lavapipe, validation on: the device's sampler cache.
+//! The thin Vulkan layer's shared idioms on lavapipe, validation on: the device's sampler cache
+//! and the descriptor-writing helper.
 
 mod common;
 
+use ash::vk;
 use ashlar::gpu::sampler::{Filter, SamplerDesc, Wrap};
+use ashlar::vk::descriptors::{self, Writes};
+use ashlar::vk::image::{Image, ImageDesc};
+use ashlar::vk::Buffer;
 use common::with_device;
+use gpu_allocator::MemoryLocation;
 
 #[test]
 fn equal_sampler_descriptions_share_one_sampler_freed_with_the_device() {
@@ -42,5 +48,59 @@ fn frames_of_both_techniques_make_no_sampler_of_their_own() {
             ashlar::raytrace::gpu::render(device, &scene, 32, 24, &opts, false).unwrap();
         }
         assert_eq!(device.sampler_count(), after_raster);
+    });
+}
+
+#[test]
+fn writes_fill_buffers_arrays_and_images_of_one_set() {
+    with_device(|device| {
+        let (c, s) = (vk::ShaderStageFlags::COMPUTE, vk::DescriptorType::STORAGE_BUFFER);
+        let bindings = [
+            descriptors::binding(0, vk::DescriptorType::UNIFORM_BUFFER, c),
+            descriptors::binding(1, s, c),
+            descriptors::binding(2, s, c),
+            descriptors::binding(3, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, c).descriptor_count(2),
+            descriptors::binding(4, vk::DescriptorType::STORAGE_IMAGE, c),
+        ];
+        let layout = descriptors::layout(device, "test layout", &bindings).unwrap();
+        let sizes = [
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
+            vk::DescriptorPoolSize { ty: s, descriptor_count: 2 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 2 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 1 },
+        ];
+        let pool = descriptors::pool(device, "test pool", 1, &sizes).unwrap();
+        let set = descriptors::allocate(device, pool, &[layout]).unwrap()[0];
+        let buffer = |usage| Buffer::new(device, "test buffer", 256, usage, MemoryLocation::CpuToGpu).unwrap();
+        let uniform = buffer(vk::BufferUsageFlags::UNIFORM_BUFFER);
+        let (a, b) = (buffer(vk::BufferUsageFlags::STORAGE_BUFFER), buffer(vk::BufferUsageFlags::STORAGE_BUFFER));
+        let extent = vk::Extent2D { width: 4, height: 4 };
+        let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::STORAGE;
+        let image =
+            Image::new(device, &ImageDesc::new("test image", vk::Format::R8G8B8A8_UNORM, extent, usage)).unwrap();
+        let sampler = SamplerDesc::default().sampler(device).unwrap();
+        // The validation layer checks each write against the layout: type, count, buffer and
+        // image usage, and the range within the buffer.
+        Writes::new(set)
+            .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, uniform.raw, 64, 128)
+            .buffers(1, s, &[&a, &b])
+            .images(
+                3,
+                vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                &[image.view, image.view],
+                vk::ImageLayout::GENERAL,
+                sampler,
+            )
+            .storage_image(4, image.view)
+            .submit(device);
+        image.destroy(device);
+        for x in [uniform, a, b] {
+            x.destroy(device);
+        }
+        // SAFETY: nothing was submitted with the set or its layout.
+        unsafe {
+            device.raw.destroy_descriptor_pool(pool, None);
+            device.raw.destroy_descriptor_set_layout(layout, None);
+        }
     });
 }

@@ -132,13 +132,7 @@ impl Frames {
                     MemoryLocation::CpuToGpu,
                 )?,
             );
-            let info = [vk::DescriptorBufferInfo { buffer: uniforms.raw, offset: 0, range: vk::WHOLE_SIZE }];
-            let write = vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .buffer_info(&info);
-            unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
+            descriptors::Writes::new(set).buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &uniforms).submit(device);
             let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 4)).transpose()?;
             frames.push(Frame { cmd, fence: fence.disarm(), uniforms: uniforms.disarm(), set, timer });
         }

@@ -123,7 +123,7 @@ impl PostPass {
 
     /// Points the pass at the HDR image it reads (at setup or resize, never per frame).
     pub fn bind_input(&self, device: &Device, hdr_view: vk::ImageView) {
-        descriptors::write_image(device, self.set, 0, self.sampler, hdr_view);
+        descriptors::Writes::new(self.set).sampled(0, hdr_view, self.sampler).submit(device);
     }
 
     pub fn framebuffer(&self, device: &Device, view: vk::ImageView, extent: vk::Extent2D) -> Result<vk::Framebuffer> {

@@ -428,40 +428,15 @@ impl GpuScene {
                 uv_rect: m.uv_rect,
             };
             material_buffer.write(i * stride, &[uniform]);
-            let buffer_info = [vk::DescriptorBufferInfo {
-                buffer: material_buffer.raw,
-                offset: (i * stride) as u64,
-                range: std::mem::size_of::<MaterialUniform>() as u64,
-            }];
             // Untextured materials sample the white texel: any sampler does, so the default one.
             let textured = m.texture.is_some() || m.height_map().is_some();
             let sampler = if textured { m.sampler } else { SamplerDesc::default() }.sampler(device)?;
-            let image_info = |t: usize| {
-                [vk::DescriptorImageInfo {
-                    sampler,
-                    image_view: self.textures[t].image.view,
-                    image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-                }]
-            };
-            let (albedo_info, height_info) = (image_info(texture), image_info(height));
-            let writes = [
-                vk::WriteDescriptorSet::default()
-                    .dst_set(set)
-                    .dst_binding(0)
-                    .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                    .buffer_info(&buffer_info),
-                vk::WriteDescriptorSet::default()
-                    .dst_set(set)
-                    .dst_binding(1)
-                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                    .image_info(&albedo_info),
-                vk::WriteDescriptorSet::default()
-                    .dst_set(set)
-                    .dst_binding(2)
-                    .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-                    .image_info(&height_info),
-            ];
-            unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
+            let size = std::mem::size_of::<MaterialUniform>() as u64;
+            descriptors::Writes::new(set)
+                .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, material_buffer.raw, (i * stride) as u64, size)
+                .sampled(1, self.textures[texture].image.view, sampler)
+                .sampled(2, self.textures[height].image.view, sampler)
+                .submit(device);
             device.name(set, &format!("material {:?}", m.name));
         }
 

@@ -174,7 +174,7 @@ impl Environment {
             SamplerDesc { filter: Filter::Trilinear, wrap: Wrap::Clamp, ..Default::default() }.sampler(device)?;
         let (set_layout, pool, set) =
             descriptors::single_image_set(device, "environment", vk::ShaderStageFlags::FRAGMENT)?;
-        descriptors::write_image(device, set, 0, sampler, cube.image.view);
+        descriptors::Writes::new(set).sampled(0, cube.image.view, sampler).submit(device);
         Ok(Self { cube: cube.disarm(), set_layout, pool, set })
     }
 

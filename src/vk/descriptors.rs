@@ -1,9 +1,10 @@
-//! Descriptor set layouts and a pool sized for exactly what a scene uses.
+//! Descriptor set layouts, a pool sized for exactly what a scene uses, and the one way to write
+//! descriptors ([`Writes`]).
 
 use anyhow::Result;
 use ash::vk;
 
-use super::{Check, Device};
+use super::{Buffer, Check, Device};
 
 pub fn layout(
     device: &Device,
@@ -64,17 +65,102 @@ pub fn single_image_set(
     Ok((layout, pool, set))
 }
 
-/// Points `binding` of `set` at `view` (in SHADER_READ_ONLY_OPTIMAL) through `sampler`.
-pub fn write_image(device: &Device, set: vk::DescriptorSet, binding: u32, sampler: vk::Sampler, view: vk::ImageView) {
-    let info = [vk::DescriptorImageInfo {
-        sampler,
-        image_view: view,
-        image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-    }];
-    let write = vk::WriteDescriptorSet::default()
-        .dst_set(set)
-        .dst_binding(binding)
-        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-        .image_info(&info);
-    unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
+/// One descriptor set's writes, gathered and then made by one vkUpdateDescriptorSets:
+/// `Writes::new(set).buffer(0, ty, &buf).sampled(1, view, sampler).submit(device)`. The
+/// builder owns the buffer and image infos, so the writes' pointers stay valid until submit.
+pub struct Writes {
+    set: vk::DescriptorSet,
+    entries: Vec<(u32, vk::DescriptorType, Infos)>,
+}
+
+enum Infos {
+    Buffers(Vec<vk::DescriptorBufferInfo>),
+    Images(Vec<vk::DescriptorImageInfo>),
+}
+
+impl Writes {
+    pub fn new(set: vk::DescriptorSet) -> Self {
+        Self { set, entries: Vec::new() }
+    }
+
+    /// The whole of `buffer` at `binding`.
+    pub fn buffer(self, binding: u32, ty: vk::DescriptorType, buffer: &Buffer) -> Self {
+        self.buffer_range(binding, ty, buffer.raw, 0, vk::WHOLE_SIZE)
+    }
+
+    /// `range` bytes of `buffer` from `offset` at `binding`.
+    pub fn buffer_range(
+        mut self,
+        binding: u32,
+        ty: vk::DescriptorType,
+        buffer: vk::Buffer,
+        offset: vk::DeviceSize,
+        range: vk::DeviceSize,
+    ) -> Self {
+        self.entries.push((binding, ty, Infos::Buffers(vec![vk::DescriptorBufferInfo { buffer, offset, range }])));
+        self
+    }
+
+    /// The whole of each buffer at consecutive bindings from `first`.
+    pub fn buffers(self, first: u32, ty: vk::DescriptorType, buffers: &[&Buffer]) -> Self {
+        buffers.iter().zip(first..).fold(self, |w, (b, binding)| w.buffer(binding, ty, b))
+    }
+
+    /// `view`, in `layout`, at `binding` (`sampler` null unless `ty` samples).
+    pub fn image(
+        self,
+        binding: u32,
+        ty: vk::DescriptorType,
+        view: vk::ImageView,
+        layout: vk::ImageLayout,
+        sampler: vk::Sampler,
+    ) -> Self {
+        self.images(binding, ty, &[view], layout, sampler)
+    }
+
+    /// The array binding `binding`, element i being `views[i]`, all in `layout` through `sampler`.
+    pub fn images(
+        mut self,
+        binding: u32,
+        ty: vk::DescriptorType,
+        views: &[vk::ImageView],
+        layout: vk::ImageLayout,
+        sampler: vk::Sampler,
+    ) -> Self {
+        let infos =
+            views.iter().map(|&image_view| vk::DescriptorImageInfo { sampler, image_view, image_layout: layout });
+        self.entries.push((binding, ty, Infos::Images(infos.collect())));
+        self
+    }
+
+    /// A combined image sampler reading `view` in SHADER_READ_ONLY_OPTIMAL (a texture).
+    pub fn sampled(self, binding: u32, view: vk::ImageView, sampler: vk::Sampler) -> Self {
+        let layout = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
+        self.image(binding, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, view, layout, sampler)
+    }
+
+    /// A storage image in GENERAL (what compute shaders write).
+    pub fn storage_image(self, binding: u32, view: vk::ImageView) -> Self {
+        let (ty, layout) = (vk::DescriptorType::STORAGE_IMAGE, vk::ImageLayout::GENERAL);
+        self.image(binding, ty, view, layout, vk::Sampler::null())
+    }
+
+    /// Makes the writes. Nothing may be using the set (it is not bound in a pending submission).
+    pub fn submit(self, device: &Device) {
+        let writes: Vec<vk::WriteDescriptorSet> = self
+            .entries
+            .iter()
+            .map(|(binding, ty, infos)| {
+                let write =
+                    vk::WriteDescriptorSet::default().dst_set(self.set).dst_binding(*binding).descriptor_type(*ty);
+                match infos {
+                    Infos::Buffers(b) => write.buffer_info(b),
+                    Infos::Images(i) => write.image_info(i),
+                }
+            })
+            .collect();
+        // SAFETY: every handle in the infos is alive (the caller's), the infos outlive the call,
+        // and no pending submission uses the set (the contract above).
+        unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
+    }
 }

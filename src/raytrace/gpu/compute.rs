@@ -136,25 +136,5 @@ pub(in crate::raytrace) fn bind_images(
     output: vk::ImageView,
     accum: vk::ImageView,
 ) {
-    let info = |view| {
-        [vk::DescriptorImageInfo {
-            sampler: vk::Sampler::null(),
-            image_view: view,
-            image_layout: vk::ImageLayout::GENERAL,
-        }]
-    };
-    let (out_info, accum_info) = (info(output), info(accum));
-    let writes = [
-        vk::WriteDescriptorSet::default()
-            .dst_set(set1)
-            .dst_binding(0)
-            .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
-            .image_info(&out_info),
-        vk::WriteDescriptorSet::default()
-            .dst_set(set1)
-            .dst_binding(3)
-            .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
-            .image_info(&accum_info),
-    ];
-    unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
+    descriptors::Writes::new(set1).storage_image(0, output).storage_image(3, accum).submit(device);
 }

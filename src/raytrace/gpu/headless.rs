@@ -12,12 +12,12 @@ use crate::vk::barrier::{self, Use};
 use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
 use crate::vk::readback::{read_pixels, record_readback, Rendered};
-use crate::vk::{commands, Buffer, Device, Image};
+use crate::vk::{commands, descriptors, Buffer, Device, Image};
 
 use super::abi::Push;
 use super::compute::{bind_images, Compute, ACCUM_FORMAT};
 use super::pack::SceneData;
-use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
+use super::scene::{storage_buffer, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
@@ -100,7 +100,9 @@ pub(in crate::raytrace) fn trace_image(
         )?;
         bind_images(device, compute.set1, target.view, accum.view);
         images.push(accum);
-        write_buffers(device, compute.set1, 1, vk::DescriptorType::STORAGE_BUFFER, &[poisson, stats]);
+        descriptors::Writes::new(compute.set1)
+            .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[poisson, stats])
+            .submit(device);
 
         let mut timer = if timings { Some(PassTimer::new(device, "ray-trace timer", 1)?) } else { None };
         let mut all_times = Vec::new();

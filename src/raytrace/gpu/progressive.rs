@@ -11,12 +11,12 @@ use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
 use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
-use crate::vk::{commands, Buffer, Device, Image};
+use crate::vk::{commands, descriptors, Buffer, Device, Image};
 
 use super::abi::Push;
 use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT};
 use super::pack::SceneData;
-use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
+use super::scene::{storage_buffer, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
 
 /// The ray tracer kept alive for the window: its scene and pipeline stay, and each frame traces
@@ -77,13 +77,9 @@ impl Progressive {
                 MemoryLocation::GpuToCpu,
             )?;
             me.buffers.push(stats);
-            write_buffers(
-                device,
-                me.compute.set1,
-                1,
-                vk::DescriptorType::STORAGE_BUFFER,
-                &[&me.buffers[0], &me.buffers[1]],
-            );
+            descriptors::Writes::new(me.compute.set1)
+                .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&me.buffers[0], &me.buffers[1]])
+                .submit(device);
             Ok(())
         })();
         if let Err(e) = made {

@@ -9,12 +9,12 @@ use gpu_allocator::MemoryLocation;
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
-use crate::vk::{commands, Buffer, Device};
+use crate::vk::{commands, descriptors, Buffer, Device};
 
 use super::abi::{GpuHit, GpuRay, Push};
 use super::compute::Compute;
 use super::pack::SceneData;
-use super::scene::{storage, storage_buffer, write_buffers, GpuTraceScene};
+use super::scene::{storage, storage_buffer, GpuTraceScene};
 use super::{push_constants, TraceFlags, TraceOptions};
 
 /// The GPU's closest hits of `rays` in `scene` (its objects, in order), with the shape variants
@@ -63,7 +63,9 @@ pub(in crate::raytrace) fn trace_batch(
             return Err(e);
         }
     };
-    write_buffers(device, compute.set1, 0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output]);
+    descriptors::Writes::new(compute.set1)
+        .buffers(0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output])
+        .submit(device);
     let recorded = commands::one_shot(device, |cmd| {
         compute.record(device, cmd, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
         barrier::buffer(device, cmd, output.raw, Use::ComputeWrite, Use::HostRead);

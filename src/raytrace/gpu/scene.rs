@@ -37,31 +37,6 @@ pub(in crate::raytrace) fn storage_buffer<T: bytemuck::Pod + Default>(
     Buffer::device_local_with(device, name, vk::BufferUsageFlags::STORAGE_BUFFER, data)
 }
 
-pub(in crate::raytrace) fn write_buffers(
-    device: &Device,
-    set: vk::DescriptorSet,
-    first: u32,
-    ty: vk::DescriptorType,
-    buffers: &[&Buffer],
-) {
-    let infos: Vec<[vk::DescriptorBufferInfo; 1]> = buffers
-        .iter()
-        .map(|b| [vk::DescriptorBufferInfo { buffer: b.raw, offset: 0, range: vk::WHOLE_SIZE }])
-        .collect();
-    let writes: Vec<vk::WriteDescriptorSet> = infos
-        .iter()
-        .enumerate()
-        .map(|(i, info)| {
-            vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(first + i as u32)
-                .descriptor_type(ty)
-                .buffer_info(info)
-        })
-        .collect();
-    unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
-}
-
 /// Set 0's layout. Every scene's is defined the same, so a pipeline made with one takes the sets
 /// of any ([`super::Tracer`] keeps one pipeline across scenes).
 pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::DescriptorSetLayout> {
@@ -146,22 +121,15 @@ impl GpuTraceScene {
         )?;
         self.set = descriptors::allocate(device, self.pool, &[self.layout])?[0];
         let b = &self.buffers;
-        write_buffers(device, self.set, 0, vk::DescriptorType::UNIFORM_BUFFER, &[&b[0]]);
-        write_buffers(device, self.set, 1, vk::DescriptorType::STORAGE_BUFFER, &[&b[1], &b[2], &b[3], &b[4], &b[5]]);
-        write_buffers(device, self.set, 7, vk::DescriptorType::STORAGE_BUFFER, &[&b[6]]);
-        let images: Vec<vk::DescriptorImageInfo> = (0..MAX_TEXTURES)
-            .map(|i| vk::DescriptorImageInfo {
-                sampler,
-                image_view: self.textures[i.min(self.textures.len() - 1)].image.view,
-                image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-            })
-            .collect();
-        let write = vk::WriteDescriptorSet::default()
-            .dst_set(self.set)
-            .dst_binding(6)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .image_info(&images);
-        unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
+        let views: Vec<vk::ImageView> =
+            (0..MAX_TEXTURES).map(|i| self.textures[i.min(self.textures.len() - 1)].image.view).collect();
+        let (storage, sampled) = (vk::DescriptorType::STORAGE_BUFFER, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
+        descriptors::Writes::new(self.set)
+            .buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &b[0])
+            .buffers(1, storage, &[&b[1], &b[2], &b[3], &b[4], &b[5]])
+            .images(6, sampled, &views, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, sampler)
+            .buffer(7, storage, &b[6])
+            .submit(device);
         Ok(())
     }
 
