@@ -156,7 +156,8 @@ fn render_all(scenes: &[&Scene], spp: u32) -> Vec<image::RgbaImage> {
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
         let out = scenes.iter().map(|s| tracer.render(d, s, SIZE, SIZE, &opts).unwrap().0.image).collect();
-        tracer.destroy(d);
+        // SAFETY: every render waited for its fence.
+        unsafe { tracer.destroy(d) };
         out
     })
 }

@@ -238,7 +238,8 @@ fn environment_made_only_when_used() {
                 r.sky.is_some(),
                 r.raster.pipelines.iter().filter(|(k, _)| k.environment).count(),
             );
-            r.destroy(d);
+            // SAFETY: nothing was submitted with the renderer.
+            unsafe { r.destroy(d) };
             out
         })
     };

@@ -24,7 +24,8 @@ fn sphere_ground_of_radius_1000_has_no_acne() {
     let a = with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
         let a = stability::acne(d, &tracer, &assets(), Receiver::Sphere, Layout::Ground, Placement::at_origin(1.0));
-        tracer.destroy(d);
+        // SAFETY: every render waited for its fence.
+        unsafe { tracer.destroy(d) };
         a.unwrap()
     });
     eprintln!(
@@ -53,7 +54,8 @@ fn no_shadow_acne_for_any_shape_scale_or_distance() {
                 }
             }
         }
-        tracer.destroy(d);
+        // SAFETY: every render waited for its fence.
+        unsafe { tracer.destroy(d) };
         out
     });
     eprintln!("acne fraction (acne/lit pixels) by scale {SCALES:?}:");
@@ -80,7 +82,8 @@ fn thin_geometry_casts_full_shadows_at_every_scale() {
                 out.push((far, k, stability::leak(d, &tracer, at).unwrap()));
             }
         }
-        tracer.destroy(d);
+        // SAFETY: every render waited for its fence.
+        unsafe { tracer.destroy(d) };
         out
     });
     for (far, k, l) in &results {

@@ -93,12 +93,12 @@ fn writes_fill_buffers_arrays_and_images_of_one_set() {
             )
             .storage_image(4, image.view)
             .submit(device);
-        image.destroy(device);
-        for x in [uniform, a, b] {
-            x.destroy(device);
-        }
-        // SAFETY: nothing was submitted with the set or its layout.
+        // SAFETY: nothing was submitted with the set, its layout or what it points at.
         unsafe {
+            image.destroy(device);
+            for x in [uniform, a, b] {
+                x.destroy(device);
+            }
             device.raw.destroy_descriptor_pool(pool, None);
             device.raw.destroy_descriptor_set_layout(layout, None);
         }

@@ -198,7 +198,11 @@ impl Frames {
         Ok(())
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         // SAFETY: the caller waited for the device (see the Renderer's destroy).
         unsafe { self.frames.destroy(device) };
         unsafe {

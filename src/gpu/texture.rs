@@ -8,6 +8,7 @@ use gpu_allocator::MemoryLocation;
 use crate::error::UserError;
 use crate::limits::{ImageUse, TextureBudget};
 use crate::vk::barrier::{self, Use};
+use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{commands, Buffer, Device, Image};
 
@@ -117,32 +118,39 @@ impl Texture {
 
         let levels = mip_count(width, height);
         let extent = vk::Extent2D { width, height };
-        let image = Image::new(
+        let image = Guard::new(
             device,
-            &ImageDesc {
-                mip_levels: levels,
-                cube,
-                ..ImageDesc::new(
-                    name,
-                    format,
-                    extent,
-                    vk::ImageUsageFlags::SAMPLED
-                        | vk::ImageUsageFlags::TRANSFER_SRC
-                        | vk::ImageUsageFlags::TRANSFER_DST,
-                )
-            },
-        )?;
+            Image::new(
+                device,
+                &ImageDesc {
+                    mip_levels: levels,
+                    cube,
+                    ..ImageDesc::new(
+                        name,
+                        format,
+                        extent,
+                        vk::ImageUsageFlags::SAMPLED
+                            | vk::ImageUsageFlags::TRANSFER_SRC
+                            | vk::ImageUsageFlags::TRANSFER_DST,
+                    )
+                },
+            )?,
+        );
         let raw = pixels.as_raw();
-        let mut staging = Buffer::new(
+        let mut staging = Guard::new(
             device,
-            &format!("{name} staging"),
-            raw.len() as u64,
-            vk::BufferUsageFlags::TRANSFER_SRC,
-            MemoryLocation::CpuToGpu,
-        )?;
+            Buffer::new(
+                device,
+                &format!("{name} staging"),
+                raw.len() as u64,
+                vk::BufferUsageFlags::TRANSFER_SRC,
+                MemoryLocation::CpuToGpu,
+            )?,
+        );
         staging.mapped()[..raw.len()].copy_from_slice(raw);
 
-        let result = commands::one_shot(device, |cmd| {
+        // one_shot waits: the staging buffer's guard frees it after the GPU has read it.
+        commands::one_shot(device, |cmd| {
             let level = |base: u32, count: u32| vk::ImageSubresourceRange {
                 aspect_mask: vk::ImageAspectFlags::COLOR,
                 base_mip_level: base,
@@ -200,17 +208,15 @@ impl Texture {
                 (w, h) = (nw, nh);
             }
             barrier::image(device, cmd, image.raw, level(levels - 1, 1), Use::TransferDst, Use::FragmentSampled);
-        });
-        staging.destroy(device);
-        if let Err(e) = result {
-            image.destroy(device);
-            return Err(e);
-        }
-        Ok(Self { image })
+        })?;
+        Ok(Self { image: image.disarm() })
     }
 
-    pub fn destroy(self, device: &Device) {
-        self.image.destroy(device);
+    /// # Safety
+    /// As [`Image::destroy`].
+    pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract.
+        unsafe { self.image.destroy(device) };
     }
 }
 

@@ -61,10 +61,12 @@ pub fn render_frames(
     let extent = vk::Extent2D { width: width * k, height: height * k };
     // The error bound is in final pixels: tessellate for the final image, not the k× one.
     let view = ViewBound::new(&scene.camera, height, options.max_error_px);
-    let mut renderer = Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, 1, timings, &view, options)?;
-    let result = render_with(device, &mut renderer, scene, extent, frames.max(1));
-    renderer.destroy(device);
-    let (mut rendered, all) = result?;
+    // render_with waits for its frames, so the guard frees the renderer after the GPU is done.
+    let mut renderer = Guard::new(
+        device,
+        Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, 1, timings, &view, options)?,
+    );
+    let (mut rendered, all) = render_with(device, &mut renderer, scene, extent, frames.max(1))?;
     if k > 1 {
         rendered.image = crate::colour::image::box_downsample(&rendered.image, k);
     }

@@ -544,7 +544,11 @@ impl Raster {
         Ok(Some(Image::new(device, &desc)?))
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         unsafe {
             for (_, p) in &self.pipelines {
                 device.raw.destroy_pipeline(*p, None);

@@ -8,6 +8,7 @@ use ash::vk;
 use crate::gpu::sampler::{Filter, SamplerDesc, Wrap};
 use crate::raster::output::Output;
 use crate::vk::barrier::{self, Use};
+use crate::vk::guard::Guard;
 use crate::vk::{descriptors, pipeline, Check, Device};
 
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
@@ -98,17 +99,21 @@ impl PostPass {
             .attachments(&attachment)
             .subpasses(&subpass)
             .dependencies(&dependencies);
-        let render_pass = unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
-        device.name(render_pass, "post render pass");
+        // SAFETY: `info` and the arrays it points at outlive the call.
+        let render_pass =
+            Guard::new(device, unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?);
+        device.name(*render_pass, "post render pass");
 
         let (set_layout, pool, set) = descriptors::single_image_set(device, "post", vk::ShaderStageFlags::FRAGMENT)?;
+        let (set_layout, pool) = (Guard::new(device, set_layout), Guard::new(device, pool));
         let push = [vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::FRAGMENT,
             offset: 0,
             size: std::mem::size_of::<PostPush>() as u32,
         }];
-        let pipeline_layout = pipeline::layout(device, "post pipeline layout", &[set_layout], &push)?;
-        let pipeline = fullscreen_pipeline(device, cache, render_pass, pipeline_layout)?;
+        let pipeline_layout =
+            Guard::new(device, pipeline::layout(device, "post pipeline layout", &[*set_layout], &push)?);
+        let pipeline = Guard::new(device, fullscreen_pipeline(device, cache, *render_pass, *pipeline_layout)?);
         // Clamped so that the bloom's taps past the border repeat the edge, not the far side.
         let sampler = SamplerDesc { filter: Filter::Bilinear, mipmaps: false, wrap: Wrap::Clamp, ..Default::default() }
             .sampler(device)?;
@@ -118,7 +123,16 @@ impl PostPass {
             bloom: options.bloom,
             threshold: options.bloom_threshold,
         };
-        Ok(Self { render_pass, set_layout, pipeline_layout, pipeline, pool, set, sampler, push })
+        Ok(Self {
+            render_pass: render_pass.disarm(),
+            set_layout: set_layout.disarm(),
+            pipeline_layout: pipeline_layout.disarm(),
+            pipeline: pipeline.disarm(),
+            pool: pool.disarm(),
+            set,
+            sampler,
+            push,
+        })
     }
 
     /// Points the pass at the HDR image it reads (at setup or resize, never per frame).
@@ -152,7 +166,11 @@ impl PostPass {
         }
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// # Safety
+    /// No pending submission uses the pass, and nothing uses it afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract; every object is this pass's own (the sampler is the
+        // device's), freed in reverse order of creation.
         unsafe {
             device.raw.destroy_descriptor_pool(self.pool, None);
             device.raw.destroy_pipeline(self.pipeline, None);
@@ -170,13 +188,18 @@ fn fullscreen_pipeline(
     render_pass: vk::RenderPass,
     layout: vk::PipelineLayout,
 ) -> Result<vk::Pipeline> {
-    let vert = pipeline::shader_module(device, "post/fullscreen.vert", crate::shaders::POST_FULLSCREEN_VERT)?;
-    let frag = pipeline::shader_module(device, "post/tonemap.frag", crate::shaders::POST_TONEMAP_FRAG)?;
+    // Scoped: the modules are freed once the pipeline exists (or failed).
+    let vert = Guard::new(
+        device,
+        pipeline::shader_module(device, "post/fullscreen.vert", crate::shaders::POST_FULLSCREEN_VERT)?,
+    );
+    let frag =
+        Guard::new(device, pipeline::shader_module(device, "post/tonemap.frag", crate::shaders::POST_TONEMAP_FRAG)?);
     let stages = [
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vert).name(c"main"),
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(frag).name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(*vert).name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(*frag).name(c"main"),
     ];
-    let pipeline = pipeline::fullscreen(
+    pipeline::fullscreen(
         device,
         cache,
         render_pass,
@@ -185,10 +208,5 @@ fn fullscreen_pipeline(
         vk::SampleCountFlags::TYPE_1,
         None,
         "post pipeline",
-    );
-    unsafe {
-        device.raw.destroy_shader_module(vert, None);
-        device.raw.destroy_shader_module(frag, None);
-    }
-    pipeline
+    )
 }

@@ -175,7 +175,11 @@ impl Renderer {
         }
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         if let Some(p) = self.post {
             p.destroy(device);
         }
@@ -192,4 +196,4 @@ impl Renderer {
     }
 }
 
-crate::vk::guard::impl_destroy!(PipelineCache, Environment, Raster, GpuScene, Sky, PostPass);
+crate::vk::guard::impl_destroy!(PipelineCache, Environment, Raster, GpuScene, Sky, PostPass, Renderer);

@@ -18,6 +18,7 @@ use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::ShadingModel;
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{descriptors, Buffer, Device};
 
 /// What distinguishes the mesh pipelines from each other.
@@ -75,6 +76,16 @@ pub struct GpuMesh {
     pub label: String,
 }
 
+impl Destroy for GpuMesh {
+    unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract.
+        unsafe {
+            self.indices.destroy(device);
+            self.vertices.destroy(device);
+        }
+    }
+}
+
 pub struct Draw {
     pub mesh: usize,
     pub material: usize,
@@ -97,7 +108,7 @@ pub struct GpuScene {
     pub draws: Vec<Draw>,
     pub material_sets: Vec<vk::DescriptorSet>,
     pub background: Vec3,
-    material_buffer: Option<Buffer>,
+    material_buffer: Buffer,
     pool: vk::DescriptorPool,
     textures: Vec<Texture>,
 }
@@ -293,33 +304,7 @@ impl GpuScene {
         data: SceneData,
         material_layout: vk::DescriptorSetLayout,
     ) -> Result<Self> {
-        let mut gpu = Self {
-            meshes: Vec::new(),
-            draws: Vec::new(),
-            material_sets: Vec::new(),
-            background: scene.background,
-            material_buffer: None,
-            pool: vk::DescriptorPool::null(),
-            textures: Vec::new(),
-        };
-        match gpu.upload(device, scene, data, material_layout) {
-            Ok(()) => Ok(gpu),
-            Err(e) => {
-                gpu.destroy(device);
-                Err(e)
-            }
-        }
-    }
-
-    fn upload(
-        &mut self,
-        device: &Device,
-        scene: &Scene,
-        data: SceneData,
-        material_layout: vk::DescriptorSetLayout,
-    ) -> Result<()> {
         let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white } = data;
-        self.draws = draws;
         if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::gpu::sampler::Filter::Anisotropic) {
             if device.features.sampler_anisotropy == vk::FALSE {
                 return Err(UserError::Message(format!(
@@ -332,43 +317,42 @@ impl GpuScene {
             }
         }
 
+        // Each object goes into a guard as it is made: an error midway frees what exists.
+        let mut meshes = Guard::new(device, Vec::new());
         for (label, data) in &cpu_meshes {
-            let vertices = Buffer::device_local_with(
+            let vertices = Guard::new(
                 device,
-                &format!("{label} vertices"),
-                vk::BufferUsageFlags::VERTEX_BUFFER,
-                &data.vertices,
-            )?;
+                Buffer::device_local_with(
+                    device,
+                    &format!("{label} vertices"),
+                    vk::BufferUsageFlags::VERTEX_BUFFER,
+                    &data.vertices,
+                )?,
+            );
             let indices = Buffer::device_local_with(
                 device,
                 &format!("{label} indices"),
                 vk::BufferUsageFlags::INDEX_BUFFER,
                 &data.indices,
-            );
-            let indices = match indices {
-                Ok(i) => i,
-                Err(e) => {
-                    vertices.destroy(device);
-                    return Err(e);
-                }
-            };
-            self.meshes.push(GpuMesh {
-                vertices,
+            )?;
+            meshes.push(GpuMesh {
+                vertices: vertices.disarm(),
                 indices,
                 index_count: data.indices.len() as u32,
                 label: label.clone(),
             });
         }
+        let mut textures = Guard::new(device, Vec::new());
         for ((path, format), img) in texture_keys.iter().zip(&images) {
-            self.textures.push(Texture::from_rgba_as(device, path, img, *format)?);
+            textures.push(Texture::from_rgba_as(device, path, img, *format)?);
         }
         let white = if needs_white {
-            self.textures.push(Texture::from_rgba(
+            textures.push(Texture::from_rgba(
                 device,
                 "white 1x1",
                 &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
             )?);
-            Some(self.textures.len() - 1)
+            Some(textures.len() - 1)
         } else {
             None
         };
@@ -376,32 +360,40 @@ impl GpuScene {
         let align = device.properties.limits.min_uniform_buffer_offset_alignment.max(1) as usize;
         let stride = std::mem::size_of::<MaterialUniform>().div_ceil(align) * align;
         let count = materials.len().max(1);
-        let material_buffer = self.material_buffer.insert(Buffer::new(
+        let mut material_buffer = Guard::new(
             device,
-            "material uniforms",
-            (stride * count) as u64,
-            vk::BufferUsageFlags::UNIFORM_BUFFER,
-            MemoryLocation::CpuToGpu,
-        )?);
-        self.pool = descriptors::pool(
+            Buffer::new(
+                device,
+                "material uniforms",
+                (stride * count) as u64,
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+                MemoryLocation::CpuToGpu,
+            )?,
+        );
+        let pool = Guard::new(
             device,
-            "material descriptor pool",
-            count as u32,
-            &[
-                vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
-                vk::DescriptorPoolSize {
-                    ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                    descriptor_count: 2 * count as u32,
-                },
-            ],
-        )?;
+            descriptors::pool(
+                device,
+                "material descriptor pool",
+                count as u32,
+                &[
+                    vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
+                    vk::DescriptorPoolSize {
+                        ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                        descriptor_count: 2 * count as u32,
+                    },
+                ],
+            )?,
+        );
         // An empty scene has no materials, and zero sets may not be allocated.
-        if !materials.is_empty() {
-            self.material_sets = descriptors::allocate(device, self.pool, &vec![material_layout; materials.len()])?;
-        }
+        let material_sets = if materials.is_empty() {
+            Vec::new()
+        } else {
+            descriptors::allocate(device, *pool, &vec![material_layout; materials.len()])?
+        };
         let by_key: HashMap<(&str, vk::Format), usize> =
             texture_keys.iter().enumerate().map(|(i, (p, f))| ((p.as_str(), *f), i)).collect();
-        for (i, (m, &set)) in materials.iter().zip(&self.material_sets).enumerate() {
+        for (i, (m, &set)) in materials.iter().zip(&material_sets).enumerate() {
             // Every key was loaded above, and white exists when some material lacks one.
             let index = |key: Option<(&str, vk::Format)>| {
                 key.map_or(white, |k| by_key.get(&k).copied()).expect("texture loaded")
@@ -434,32 +426,37 @@ impl GpuScene {
             let size = std::mem::size_of::<MaterialUniform>() as u64;
             descriptors::Writes::new(set)
                 .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, material_buffer.raw, (i * stride) as u64, size)
-                .sampled(1, self.textures[texture].image.view, sampler)
-                .sampled(2, self.textures[height].image.view, sampler)
+                .sampled(1, textures[texture].image.view, sampler)
+                .sampled(2, textures[height].image.view, sampler)
                 .submit(device);
             device.name(set, &format!("material {:?}", m.name));
         }
 
-        Ok(())
+        Ok(Self {
+            meshes: meshes.disarm(),
+            draws,
+            material_sets,
+            background: scene.background,
+            material_buffer: material_buffer.disarm(),
+            pool: pool.disarm(),
+            textures: textures.disarm(),
+        })
     }
 
     pub fn triangle_count(&self) -> u64 {
         self.draws.iter().map(|d| self.meshes[d.mesh].index_count as u64 / 3).sum()
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// # Safety
+    /// No pending submission uses the scene's buffers, textures or sets, and nothing uses them
+    /// afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract, for every object (the sets go with their pool).
         unsafe {
             device.raw.destroy_descriptor_pool(self.pool, None);
-        }
-        if let Some(b) = self.material_buffer {
-            b.destroy(device);
-        }
-        for t in self.textures.into_iter().rev() {
-            t.destroy(device);
-        }
-        for m in self.meshes.into_iter().rev() {
-            m.indices.destroy(device);
-            m.vertices.destroy(device);
+            self.material_buffer.destroy(device);
+            self.textures.destroy(device);
+            self.meshes.destroy(device);
         }
     }
 }

@@ -178,7 +178,11 @@ impl Environment {
         Ok(Self { cube: cube.disarm(), set_layout, pool, set })
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         unsafe {
             device.raw.destroy_descriptor_pool(self.pool, None);
             device.raw.destroy_descriptor_set_layout(self.set_layout, None);
@@ -235,7 +239,11 @@ impl Sky {
         }
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         unsafe {
             device.raw.destroy_pipeline(self.pipeline, None);
             device.raw.destroy_pipeline_layout(self.layout, None);

@@ -76,7 +76,11 @@ impl Targets {
     }
 
     /// The caller makes sure the GPU no longer uses them.
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         if let Some((image, fb)) = self.hdr {
             unsafe { device.raw.destroy_framebuffer(fb, None) };
             image.destroy(device);

@@ -5,6 +5,7 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
+use super::guard::{Destroy, Guard};
 use super::{commands, Check, Device};
 
 pub struct Buffer {
@@ -22,8 +23,10 @@ impl Buffer {
         location: MemoryLocation,
     ) -> Result<Self> {
         let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
-        let raw = unsafe { device.raw.create_buffer(&info, None) }.check("vkCreateBuffer")?;
-        let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
+        // SAFETY: a valid create info on a live device.
+        let raw = Guard::new(device, unsafe { device.raw.create_buffer(&info, None) }.check("vkCreateBuffer")?);
+        // SAFETY: `raw` is alive.
+        let requirements = unsafe { device.raw.get_buffer_memory_requirements(*raw) };
         let allocation = device
             .allocator()
             .allocate(&AllocationCreateDesc {
@@ -34,10 +37,12 @@ impl Buffer {
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
             .with_context(|| format!("allocating {size} bytes for buffer {name:?}"))?;
-        unsafe { device.raw.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) }
+        let allocation = Guard::new(device, allocation);
+        // SAFETY: the memory was allocated for `raw`'s requirements and is bound once.
+        unsafe { device.raw.bind_buffer_memory(*raw, allocation.memory(), allocation.offset()) }
             .check("vkBindBufferMemory")?;
-        device.name(raw, name);
-        Ok(Self { raw, size, allocation: Some(allocation) })
+        device.name(*raw, name);
+        Ok(Self { raw: raw.disarm(), size, allocation: Some(allocation.disarm()) })
     }
 
     /// The persistently mapped bytes of a host-visible buffer.
@@ -63,30 +68,40 @@ impl Buffer {
     ) -> Result<Self> {
         let bytes = bytemuck::cast_slice::<T, u8>(data);
         let size = bytes.len().max(4) as vk::DeviceSize;
-        let mut staging = Buffer::new(
+        let mut staging = Guard::new(
             device,
-            &format!("{name} staging"),
-            size,
-            vk::BufferUsageFlags::TRANSFER_SRC,
-            MemoryLocation::CpuToGpu,
-        )?;
+            Buffer::new(
+                device,
+                &format!("{name} staging"),
+                size,
+                vk::BufferUsageFlags::TRANSFER_SRC,
+                MemoryLocation::CpuToGpu,
+            )?,
+        );
         staging.mapped()[..bytes.len()].copy_from_slice(bytes);
-        let buffer =
-            Buffer::new(device, name, size, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?;
-        let result = commands::one_shot(device, |cmd| unsafe {
-            let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size };
-            device.raw.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region]);
-        });
-        staging.destroy(device);
-        result?;
-        Ok(buffer)
+        let buffer = Guard::new(
+            device,
+            Buffer::new(device, name, size, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?,
+        );
+        let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size };
+        // SAFETY: both buffers are alive and `size` fits both; one_shot waits for the copy, so the
+        // staging buffer's guard frees it only after the GPU is done.
+        commands::one_shot(device, |cmd| unsafe {
+            device.raw.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region])
+        })?;
+        Ok(buffer.disarm())
     }
 
-    pub fn destroy(mut self, device: &Device) {
+    /// Frees the buffer and its memory.
+    ///
+    /// # Safety
+    /// No pending submission uses the buffer, and nothing uses it afterwards.
+    pub unsafe fn destroy(mut self, device: &Device) {
+        // SAFETY: the caller's contract; the buffer is this object's own.
         unsafe { device.raw.destroy_buffer(self.raw, None) };
         if let Some(a) = self.allocation.take() {
-            // Freeing only fails for a foreign allocation, which this one never is.
-            let _ = device.allocator().free(a);
+            // SAFETY: the buffer that used the memory is gone.
+            unsafe { a.destroy(device) };
         }
     }
 }

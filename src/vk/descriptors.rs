@@ -4,6 +4,7 @@
 use anyhow::Result;
 use ash::vk;
 
+use super::guard::Guard;
 use super::{Buffer, Check, Device};
 
 pub fn layout(
@@ -50,19 +51,25 @@ pub fn single_image_set(
     name: &str,
     stages: vk::ShaderStageFlags,
 ) -> Result<(vk::DescriptorSetLayout, vk::DescriptorPool, vk::DescriptorSet)> {
-    let layout = self::layout(
+    let layout = Guard::new(
         device,
-        &format!("{name} set layout"),
-        &[binding(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stages)],
-    )?;
-    let pool = pool(
+        self::layout(
+            device,
+            &format!("{name} set layout"),
+            &[binding(0, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, stages)],
+        )?,
+    );
+    let pool = Guard::new(
         device,
-        &format!("{name} descriptor pool"),
-        1,
-        &[vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }],
-    )?;
-    let set = allocate(device, pool, &[layout])?[0];
-    Ok((layout, pool, set))
+        pool(
+            device,
+            &format!("{name} descriptor pool"),
+            1,
+            &[vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }],
+        )?,
+    );
+    let set = allocate(device, *pool, &[*layout])?[0];
+    Ok((layout.disarm(), pool.disarm(), set))
 }
 
 /// One descriptor set's writes, gathered and then made by one vkUpdateDescriptorSets:

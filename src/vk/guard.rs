@@ -31,6 +31,8 @@ macro_rules! destroy_handles {
 }
 
 destroy_handles!(
+    vk::Image => destroy_image,
+    vk::Buffer => destroy_buffer,
     vk::Framebuffer => destroy_framebuffer,
     vk::ImageView => destroy_image_view,
     vk::Semaphore => destroy_semaphore,
@@ -54,13 +56,22 @@ impl Destroy for vk::SwapchainKHR {
     }
 }
 
-/// `Destroy` for types that free themselves with a `destroy(self, &Device)` method of their own
-/// (whose callers already promise what `Destroy` asks).
+/// Memory from the device's allocator.
+impl Destroy for gpu_allocator::vulkan::Allocation {
+    unsafe fn destroy(self, device: &Device) {
+        // Freeing only fails for a foreign allocation, which none of the device's is.
+        let _ = device.allocator().free(self);
+    }
+}
+
+/// `Destroy` for types that free themselves with an `unsafe fn destroy(self, &Device)` of their
+/// own, whose contract is the trait's.
 macro_rules! impl_destroy {
     ($($ty:ty),* $(,)?) => {
         $(impl $crate::vk::guard::Destroy for $ty {
             unsafe fn destroy(self, device: &$crate::vk::Device) {
-                <$ty>::destroy(self, device)
+                // SAFETY: the same contract, passed on.
+                unsafe { <$ty>::destroy(self, device) }
             }
         })*
     };
@@ -75,6 +86,17 @@ impl<T: Destroy> Destroy for Vec<T> {
         for x in self.into_iter().rev() {
             // SAFETY: the caller's contract covers every element.
             unsafe { x.destroy(device) };
+        }
+    }
+}
+
+/// The second first: a pair made in order.
+impl<A: Destroy, B: Destroy> Destroy for (A, B) {
+    unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract covers both.
+        unsafe {
+            self.1.destroy(device);
+            self.0.destroy(device);
         }
     }
 }

@@ -5,6 +5,7 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
+use super::guard::{Destroy, Guard};
 use super::{Check, Device};
 
 pub struct ImageDesc<'a> {
@@ -58,8 +59,10 @@ impl Image {
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
-        let raw = unsafe { device.raw.create_image(&info, None) }.check("vkCreateImage")?;
-        let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
+        // SAFETY: a valid create info on a live device.
+        let raw = Guard::new(device, unsafe { device.raw.create_image(&info, None) }.check("vkCreateImage")?);
+        // SAFETY: `raw` is alive.
+        let requirements = unsafe { device.raw.get_image_memory_requirements(*raw) };
         let allocation = device
             .allocator()
             .allocate(&AllocationCreateDesc {
@@ -70,23 +73,26 @@ impl Image {
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
             .with_context(|| format!("allocating image {:?}", desc.name))?;
-        unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) }
+        let allocation = Guard::new(device, allocation);
+        // SAFETY: the memory was allocated for `raw`'s requirements and is bound once.
+        unsafe { device.raw.bind_image_memory(*raw, allocation.memory(), allocation.offset()) }
             .check("vkBindImageMemory")?;
         let view = if desc.cube {
-            create_cube_view(device, raw, desc.format, desc.mip_levels)?
+            create_cube_view(device, *raw, desc.format, desc.mip_levels)?
         } else {
-            create_view(device, raw, desc.format, desc.aspect, desc.mip_levels)?
+            create_view(device, *raw, desc.format, desc.aspect, desc.mip_levels)?
         };
-        device.name(raw, desc.name);
+        device.name(*raw, desc.name);
         device.name(view, &format!("{} view", desc.name));
+        // The view is the last object made: nothing can fail after it, so it needs no guard.
         Ok(Self {
-            raw,
+            raw: raw.disarm(),
             view,
             format: desc.format,
             extent: desc.extent,
             mip_levels: desc.mip_levels,
             aspect: desc.aspect,
-            allocation: Some(allocation),
+            allocation: Some(allocation.disarm()),
         })
     }
 
@@ -100,13 +106,19 @@ impl Image {
         }
     }
 
-    pub fn destroy(mut self, device: &Device) {
+    /// Frees the view, the image and its memory.
+    ///
+    /// # Safety
+    /// No pending submission uses the image, and nothing uses it afterwards.
+    pub unsafe fn destroy(mut self, device: &Device) {
+        // SAFETY: the caller's contract; the view and image are this object's own.
         unsafe {
             device.raw.destroy_image_view(self.view, None);
             device.raw.destroy_image(self.raw, None);
         }
         if let Some(a) = self.allocation.take() {
-            let _ = device.allocator().free(a);
+            // SAFETY: the image that used the memory is gone.
+            unsafe { a.destroy(device) };
         }
     }
 }

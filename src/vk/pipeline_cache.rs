@@ -159,7 +159,11 @@ impl PipelineCache {
 
     /// Writes the cache to disk (best effort: a read-only home must not fail a render) and
     /// destroys it.
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         if let (Some(path), Ok(data)) = (&self.path, unsafe { device.raw.get_pipeline_cache_data(self.raw) }) {
             let written = path.parent().map(std::fs::create_dir_all).transpose().and_then(|_| {
                 let mut file = Vec::with_capacity(HEADER_LEN + data.len());

@@ -119,7 +119,11 @@ impl PassTimer {
             .collect())
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         unsafe { device.raw.destroy_query_pool(self.pool, None) };
     }
 }
@@ -136,3 +140,5 @@ unsafe fn barrier(device: &Device, cmd: vk::CommandBuffer) {
         &[],
     );
 }
+
+crate::vk::guard::impl_destroy!(PassTimer);

@@ -36,6 +36,7 @@ use crate::raytrace::gpu::{Progressive, TraceOptions};
 use crate::scene::Scene;
 use crate::shading::ShadingModel;
 use crate::vk::convert::{is_bgra, present_mode_name, PresentMode};
+use crate::vk::guard::Destroy;
 use crate::vk::{Buffer, Check, Device, DeviceRequest};
 
 pub fn run(args: &ViewArgs, session: &mut Session) -> Result<()> {
@@ -214,7 +215,8 @@ impl ViewState {
     fn recreate(&mut self) -> Result<()> {
         self.device.wait_idle()?;
         for b in self.readbacks.drain(..) {
-            b.destroy(&self.device);
+            // SAFETY: the device is idle.
+            unsafe { b.destroy(&self.device) };
         }
         let old = self.swapchain.take();
         self.swapchain = Swapchain::new(
@@ -295,7 +297,8 @@ impl ViewState {
             &view,
             &self.options,
         )?;
-        std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
+        // SAFETY: the device is idle (waited for above), so no frame uses the old renderer.
+        unsafe { std::mem::replace(&mut self.renderer, renderer).destroy(&self.device) };
         self.shading = Some(next);
         // The framebuffers belong to the old render pass.
         self.needs_recreate = true;
@@ -441,18 +444,18 @@ impl ViewState {
             _ => Ok(()),
         };
         let d = &self.device;
-        if let Some(t) = self.tracer.take() {
-            t.destroy(d);
-        }
-        self.renderer.destroy(d);
-        for b in self.readbacks.drain(..) {
-            b.destroy(d);
-        }
-        if let Some(sc) = self.swapchain.take() {
-            sc.destroy(d);
-        }
-        for &s in &self.image_available {
-            unsafe { d.raw.destroy_semaphore(s, None) };
+        // SAFETY: the device was waited for (`idle`; if that failed the device is lost, and a
+        // lost device's objects may be freed), and nothing is used after the window closes.
+        unsafe {
+            self.tracer.take().destroy(d);
+            self.renderer.destroy(d);
+            for b in self.readbacks.drain(..) {
+                b.destroy(d);
+            }
+            self.swapchain.take().destroy(d);
+            for &s in &self.image_available {
+                d.raw.destroy_semaphore(s, None);
+            }
         }
         // The device's drop frees the surface too (the instance owns it).
         drop(self.device);

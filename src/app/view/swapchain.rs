@@ -100,7 +100,8 @@ impl Swapchain {
         };
         if extent.width == 0 || extent.height == 0 {
             if let Some(old) = old {
-                old.destroy(device);
+                // SAFETY: the caller waited for the device before re-creating (see `recreate`).
+                unsafe { old.destroy(device) };
             }
             return Ok(None);
         }
@@ -145,7 +146,9 @@ impl Swapchain {
         let raw = unsafe { loader.create_swapchain(&info, None) }.check("vkCreateSwapchainKHR");
         // The old swapchain is retired by the create call; free it whether or not that worked.
         if let Some(old) = old {
-            old.destroy(device);
+            // SAFETY: the device is idle (the caller waited), and the new swapchain does not
+            // refer to the old one's images, views or framebuffers.
+            unsafe { old.destroy(device) };
         }
         let raw = Guard::new(device, raw?);
         device.name(*raw, "swapchain");
@@ -193,7 +196,11 @@ impl Swapchain {
     }
 
     /// The caller makes sure the GPU no longer uses any of it (device idle).
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         let loader = device.swapchain_loader.as_ref().expect("device made with a surface");
         unsafe {
             for &s in &self.render_finished {
@@ -210,3 +217,5 @@ impl Swapchain {
         unsafe { loader.destroy_swapchain(self.raw, None) };
     }
 }
+
+crate::vk::guard::impl_destroy!(Swapchain);

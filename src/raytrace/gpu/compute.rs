@@ -4,6 +4,7 @@
 use anyhow::Result;
 use ash::vk;
 
+use crate::vk::guard::Guard;
 use crate::vk::{descriptors, pipeline, Device};
 
 use super::abi::Push;
@@ -27,48 +28,35 @@ impl Compute {
         set1: &[vk::DescriptorSetLayoutBinding],
         pool_sizes: &[vk::DescriptorPoolSize],
     ) -> Result<Self> {
-        let set1_layout = descriptors::layout(device, &format!("{name} set layout (set 1)"), set1)?;
+        let set1_layout = Guard::new(device, descriptors::layout(device, &format!("{name} set layout (set 1)"), set1)?);
         let push = [vk::PushConstantRange {
             stage_flags: vk::ShaderStageFlags::COMPUTE,
             offset: 0,
             size: std::mem::size_of::<Push>() as u32,
         }];
-        let layout =
-            match pipeline::layout(device, &format!("{name} pipeline layout"), &[scene_layout, set1_layout], &push) {
-                Ok(l) => l,
-                Err(e) => {
-                    unsafe { device.raw.destroy_descriptor_set_layout(set1_layout, None) };
-                    return Err(e);
-                }
-            };
-        let mut me = Self {
-            set1_layout,
-            layout,
-            pipeline: vk::Pipeline::null(),
-            pool: vk::DescriptorPool::null(),
-            set1: vk::DescriptorSet::null(),
-        };
-        let made = (|| -> Result<()> {
-            let module = pipeline::shader_module(device, name, spirv)?;
-            let stage = vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::COMPUTE)
-                .module(module)
-                .name(c"main");
-            let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(me.layout);
-            let created = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
-            unsafe { device.raw.destroy_shader_module(module, None) };
-            me.pipeline =
-                created.map_err(|(_, r)| crate::vk::VkError { call: "vkCreateComputePipelines", result: r })?[0];
-            device.name(me.pipeline, name);
-            me.pool = descriptors::pool(device, &format!("{name} descriptor pool"), 1, pool_sizes)?;
-            me.set1 = descriptors::allocate(device, me.pool, &[me.set1_layout])?[0];
-            Ok(())
-        })();
-        if let Err(e) = made {
-            me.destroy(device);
-            return Err(e);
-        }
-        Ok(me)
+        let layouts = [scene_layout, *set1_layout];
+        let layout = Guard::new(device, pipeline::layout(device, &format!("{name} pipeline layout"), &layouts, &push)?);
+        // Scoped: the module is freed once the pipeline exists.
+        let module = Guard::new(device, pipeline::shader_module(device, name, spirv)?);
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(*module)
+            .name(c"main");
+        let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(*layout);
+        // SAFETY: the layout and module are alive; `info` points at locals that outlive the call.
+        let created = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
+        let pipeline = created.map_err(|(_, r)| crate::vk::VkError { call: "vkCreateComputePipelines", result: r })?[0];
+        let pipeline = Guard::new(device, pipeline);
+        device.name(*pipeline, name);
+        let pool = Guard::new(device, descriptors::pool(device, &format!("{name} descriptor pool"), 1, pool_sizes)?);
+        let set1 = descriptors::allocate(device, *pool, &[*set1_layout])?[0];
+        Ok(Self {
+            set1_layout: set1_layout.disarm(),
+            layout: layout.disarm(),
+            pipeline: pipeline.disarm(),
+            pool: pool.disarm(),
+            set1,
+        })
     }
 
     /// Binds the pipeline, both sets and the push constants, and dispatches `groups`.
@@ -95,14 +83,13 @@ impl Compute {
         }
     }
 
-    pub(in crate::raytrace) fn destroy(self, device: &Device) {
+    /// # Safety
+    /// No pending submission uses the pipeline or set 1, and nothing uses them afterwards.
+    pub(in crate::raytrace) unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract; each object is this one's own, freed in reverse order.
         unsafe {
-            if self.pool != vk::DescriptorPool::null() {
-                device.raw.destroy_descriptor_pool(self.pool, None);
-            }
-            if self.pipeline != vk::Pipeline::null() {
-                device.raw.destroy_pipeline(self.pipeline, None);
-            }
+            device.raw.destroy_descriptor_pool(self.pool, None);
+            device.raw.destroy_pipeline(self.pipeline, None);
             device.raw.destroy_pipeline_layout(self.layout, None);
             device.raw.destroy_descriptor_set_layout(self.set1_layout, None);
         }
@@ -138,3 +125,5 @@ pub(in crate::raytrace) fn bind_images(
 ) {
     descriptors::Writes::new(set1).storage_image(0, output).storage_image(3, accum).submit(device);
 }
+
+crate::vk::guard::impl_destroy!(Compute);

@@ -9,6 +9,7 @@ use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
+use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
 use crate::vk::readback::{read_pixels, record_readback, Rendered};
@@ -50,11 +51,9 @@ pub(in crate::raytrace) fn trace_scene(
     let poisson =
         if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
-    let gpu_scene = GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?;
-    let result =
-        trace_image(device, &gpu_scene, compute, &push, &poisson, vk::Extent2D { width, height }, timings, frames);
-    gpu_scene.destroy(device);
-    result
+    // trace_image waits for its work, so the guard frees the scene after the GPU is done.
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?);
+    trace_image(device, &gpu_scene, compute, &push, &poisson, vk::Extent2D { width, height }, timings, frames)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -69,27 +68,24 @@ pub(in crate::raytrace) fn trace_image(
     frames: u32,
 ) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    let target = Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?;
-    let mut buffers: Vec<Buffer> = Vec::new();
-    let mut images: Vec<Image> = Vec::new();
-    let result = (|| {
-        buffers.push(storage_buffer(device, "poisson patterns", poisson)?);
-        let mut stats =
-            Buffer::new(device, "ray-trace stats", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?;
-        stats.write(0, &[0u32; 4]);
-        buffers.push(stats);
-        let size = extent.width as u64 * extent.height as u64 * 4;
-        buffers.push(Buffer::new(
-            device,
-            "ray-trace readback",
-            size,
-            vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuToCpu,
-        )?);
-        let (poisson, stats) = (&buffers[0], &buffers[1]);
-
-        // The accumulation image is only read when accumulating (the window); one texel here.
-        let accum = Image::new(
+    // Every object is guarded: each frame's one_shot waits for its fence, so whenever the
+    // guards drop (at the end or on an error) the GPU is done with them.
+    let target =
+        Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
+    let poisson = Guard::new(device, storage_buffer(device, "poisson patterns", poisson)?);
+    let mut stats = Guard::new(
+        device,
+        Buffer::new(device, "ray-trace stats", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?,
+    );
+    let size = extent.width as u64 * extent.height as u64 * 4;
+    let readback = Guard::new(
+        device,
+        Buffer::new(device, "ray-trace readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?,
+    );
+    // The accumulation image is only read when accumulating (the window); one texel here.
+    let accum = Guard::new(
+        device,
+        Image::new(
             device,
             &ImageDesc::new(
                 "ray-trace accumulation (unused)",
@@ -97,74 +93,51 @@ pub(in crate::raytrace) fn trace_image(
                 vk::Extent2D { width: 1, height: 1 },
                 vk::ImageUsageFlags::STORAGE,
             ),
-        )?;
-        bind_images(device, compute.set1, target.view, accum.view);
-        images.push(accum);
-        descriptors::Writes::new(compute.set1)
-            .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[poisson, stats])
-            .submit(device);
+        )?,
+    );
+    bind_images(device, compute.set1, target.view, accum.view);
+    descriptors::Writes::new(compute.set1)
+        .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])
+        .submit(device);
 
-        let mut timer = if timings { Some(PassTimer::new(device, "ray-trace timer", 1)?) } else { None };
-        let mut all_times = Vec::new();
-        let mut outcome = Ok(());
-        for _ in 0..frames {
-            let start = std::time::Instant::now();
-            // The counters count one frame; the previous frame's fence has signalled.
-            buffers[1].write(0, &[0u32; 4]);
-            let (stats, readback) = (&buffers[1], &buffers[2]);
-            let recorded = commands::one_shot(device, |cmd| {
-                if let Some(t) = &mut timer {
-                    t.reset(device, cmd);
-                }
-                for image in [&target, &images[0]] {
-                    barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeWrite);
-                }
-                if let Some(t) = &mut timer {
-                    t.begin(device, cmd, "trace");
-                }
-                compute.record(device, cmd, scene.set, push, [extent.width.div_ceil(8), extent.height.div_ceil(8)]);
-                if let Some(t) = &mut timer {
-                    t.end(device, cmd);
-                }
-                barrier::image(device, cmd, target.raw, target.full_range(), Use::ComputeWrite, Use::TransferSrc);
-                barrier::buffer(device, cmd, stats.raw, Use::ComputeWrite, Use::HostRead);
-                record_readback(device, cmd, target.raw, extent, readback);
-            });
-            let times = match (&recorded, &timer) {
-                (Ok(()), Some(t)) => t.read(device),
-                _ => Ok(Vec::new()),
-            };
-            match recorded.and(times) {
-                Ok(passes) => all_times
-                    .push(crate::vk::query::FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 }),
-                Err(e) => {
-                    outcome = Err(e);
-                    break;
-                }
+    let mut timer = Guard::new(device, timings.then(|| PassTimer::new(device, "ray-trace timer", 1)).transpose()?);
+    let mut all_times = Vec::new();
+    for _ in 0..frames {
+        let start = std::time::Instant::now();
+        // The counters count one frame; the previous frame's fence has signalled.
+        stats.write(0, &[0u32; 4]);
+        commands::one_shot(device, |cmd| {
+            if let Some(t) = timer.as_mut() {
+                t.reset(device, cmd);
             }
-        }
-        if let Some(t) = timer {
-            t.destroy(device);
-        }
-        outcome?;
-        let (stats, readback) = (&buffers[1], &buffers[2]);
-        let counters: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
-        let stats = TraceStats { camera_rays: counters[0] as u64, all_rays: counters[1] as u64 };
-        Ok((
-            Rendered {
-                image: read_pixels(readback, extent),
-                timings: all_times.last().map(|f| f.passes.clone()).unwrap_or_default(),
-            },
-            all_times,
-            stats,
-        ))
-    })();
-    for b in buffers.into_iter().rev() {
-        b.destroy(device);
+            for image in [&target, &accum] {
+                barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeWrite);
+            }
+            if let Some(t) = timer.as_mut() {
+                t.begin(device, cmd, "trace");
+            }
+            compute.record(device, cmd, scene.set, push, [extent.width.div_ceil(8), extent.height.div_ceil(8)]);
+            if let Some(t) = timer.as_mut() {
+                t.end(device, cmd);
+            }
+            barrier::image(device, cmd, target.raw, target.full_range(), Use::ComputeWrite, Use::TransferSrc);
+            barrier::buffer(device, cmd, stats.raw, Use::ComputeWrite, Use::HostRead);
+            record_readback(device, cmd, target.raw, extent, &readback);
+        })?;
+        let passes = match timer.as_ref() {
+            Some(t) => t.read(device)?,
+            None => Vec::new(),
+        };
+        all_times.push(crate::vk::query::FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 });
     }
-    for i in images.into_iter().rev() {
-        i.destroy(device);
-    }
-    target.destroy(device);
-    result
+    let counters: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
+    let stats = TraceStats { camera_rays: counters[0] as u64, all_rays: counters[1] as u64 };
+    Ok((
+        Rendered {
+            image: read_pixels(&readback, extent),
+            timings: all_times.last().map(|f| f.passes.clone()).unwrap_or_default(),
+        },
+        all_times,
+        stats,
+    ))
 }

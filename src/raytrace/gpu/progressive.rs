@@ -9,6 +9,7 @@ use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
 use crate::vk::{commands, descriptors, Buffer, Device, Image};
@@ -48,78 +49,72 @@ impl Progressive {
         } else {
             Vec::new()
         };
-        let gpu_scene = GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?;
-        let compute = match trace_compute(device, gpu_scene.layout) {
-            Ok(c) => c,
-            Err(e) => {
-                gpu_scene.destroy(device);
-                return Err(e);
-            }
-        };
-        let mut me = Self {
-            scene: gpu_scene,
-            compute,
-            buffers: Vec::new(),
+        let gpu_scene =
+            Guard::new(device, GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?);
+        let compute = Guard::new(device, trace_compute(device, gpu_scene.layout)?);
+        let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
+        let stats = Guard::new(
+            device,
+            Buffer::new(
+                device,
+                "progressive ray counters",
+                16,
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+                MemoryLocation::GpuToCpu,
+            )?,
+        );
+        descriptors::Writes::new(compute.set1)
+            .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])
+            .submit(device);
+        Ok(Self {
+            buffers: vec![poisson.disarm(), stats.disarm()],
+            compute: compute.disarm(),
+            scene: gpu_scene.disarm(),
             images: None,
             extent: vk::Extent2D::default(),
             push,
             base_seed: opts.seed,
             frames: 0,
             camera: None,
-        };
-        let made = (|| -> Result<()> {
-            me.buffers.push(storage_buffer(device, "progressive poisson patterns", &poisson)?);
-            let stats = Buffer::new(
-                device,
-                "progressive ray counters",
-                16,
-                vk::BufferUsageFlags::STORAGE_BUFFER,
-                MemoryLocation::GpuToCpu,
-            )?;
-            me.buffers.push(stats);
-            descriptors::Writes::new(me.compute.set1)
-                .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&me.buffers[0], &me.buffers[1]])
-                .submit(device);
-            Ok(())
-        })();
-        if let Err(e) = made {
-            me.destroy(device);
-            return Err(e);
-        }
-        Ok(me)
+        })
     }
 
     /// Makes the images for `extent` (the device must be idle: the old ones may be in use).
     pub fn resize(&mut self, device: &Device, extent: vk::Extent2D) -> Result<()> {
-        if let Some((o, a)) = self.images.take() {
-            o.destroy(device);
-            a.destroy(device);
+        if let Some(images) = self.images.take() {
+            // SAFETY: the caller's promise: the device is idle.
+            unsafe { images.destroy(device) };
         }
         let storage = vk::ImageUsageFlags::STORAGE;
-        let output = Image::new(
+        let output = Guard::new(
             device,
-            &ImageDesc::new("progressive output", TRACE_FORMAT, extent, storage | vk::ImageUsageFlags::TRANSFER_SRC),
-        )?;
-        let accum = match Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage))
-        {
-            Ok(a) => a,
-            Err(e) => {
-                output.destroy(device);
-                return Err(e);
-            }
-        };
-        let layouts = commands::one_shot(device, |cmd| {
+            Image::new(
+                device,
+                &ImageDesc::new(
+                    "progressive output",
+                    TRACE_FORMAT,
+                    extent,
+                    storage | vk::ImageUsageFlags::TRANSFER_SRC,
+                ),
+            )?,
+        );
+        let accum = Guard::new(
+            device,
+            Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage))?,
+        );
+        // one_shot waits, so on an error the guards free images the GPU is done with.
+        commands::one_shot(device, |cmd| {
             for image in [&output, &accum] {
                 barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeReadWrite);
             }
-        });
+        })?;
         bind_images(device, self.compute.set1, output.view, accum.view);
-        self.images = Some((output, accum));
+        self.images = Some((output.disarm(), accum.disarm()));
         self.extent = extent;
         self.push.size_spp_seed[0] = extent.width;
         self.push.size_spp_seed[1] = extent.height;
         self.frames = 0;
-        layouts
+        Ok(())
     }
 
     /// Records one frame: the camera (restarting the accumulation when it moved), the trace,
@@ -196,15 +191,18 @@ impl Progressive {
         self.frames += 1;
     }
 
-    pub fn destroy(self, device: &Device) {
-        if let Some((o, a)) = self.images {
-            o.destroy(device);
-            a.destroy(device);
+    /// # Safety
+    /// No pending submission uses the ray tracer (the window waits for the device to be idle),
+    /// and nothing uses it afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract, for every object; freed in reverse order of creation.
+        unsafe {
+            self.images.destroy(device);
+            self.buffers.destroy(device);
+            self.compute.destroy(device);
+            self.scene.destroy(device);
         }
-        for b in self.buffers.into_iter().rev() {
-            b.destroy(device);
-        }
-        self.compute.destroy(device);
-        self.scene.destroy(device);
     }
 }
+
+crate::vk::guard::impl_destroy!(Progressive);

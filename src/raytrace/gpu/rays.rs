@@ -9,6 +9,7 @@ use gpu_allocator::MemoryLocation;
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
+use crate::vk::guard::Guard;
 use crate::vk::{commands, descriptors, Buffer, Device};
 
 use super::abi::{GpuHit, GpuRay, Push};
@@ -24,22 +25,20 @@ pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceF
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let opts = TraceOptions { flags, ..TraceOptions::default() };
     let push = push_constants(scene, &data, &opts, [rays.len() as u32, 1])?;
-    let gpu_scene = GpuTraceScene::new(device, scene, &data, 1.0)?;
-    let result = (|| {
-        let compute = Compute::new(
+    // trace_batch waits for its work: the guards free the scene and pipeline after the GPU.
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, 1.0)?);
+    let compute = Guard::new(
+        device,
+        Compute::new(
             device,
             "raytrace/rays.comp",
             crate::shaders::RAYTRACE_RAYS_COMP,
             gpu_scene.layout,
             &[storage(0), storage(1)],
             &[vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 }],
-        )?;
-        let r = trace_batch(device, &gpu_scene, &compute, &push, rays);
-        compute.destroy(device);
-        r
-    })();
-    gpu_scene.destroy(device);
-    result
+        )?,
+    );
+    trace_batch(device, &gpu_scene, &compute, &push, rays)
 }
 
 pub(in crate::raytrace) fn trace_batch(
@@ -53,35 +52,27 @@ pub(in crate::raytrace) fn trace_batch(
         .iter()
         .map(|r| [r.origin.x, r.origin.y, r.origin.z, r.t_min, r.dir.x, r.dir.y, r.dir.z, r.t_max])
         .collect();
-    let input = storage_buffer(device, "rays", &packed)?;
+    // one_shot waits: the guards free the buffers after the GPU is done with them.
+    let input = Guard::new(device, storage_buffer(device, "rays", &packed)?);
     let size = (rays.len().max(1) * 32) as u64;
-    let output = match Buffer::new(device, "hits", size, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)
-    {
-        Ok(b) => b,
-        Err(e) => {
-            input.destroy(device);
-            return Err(e);
-        }
-    };
+    let output = Guard::new(
+        device,
+        Buffer::new(device, "hits", size, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?,
+    );
     descriptors::Writes::new(compute.set1)
         .buffers(0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output])
         .submit(device);
-    let recorded = commands::one_shot(device, |cmd| {
+    commands::one_shot(device, |cmd| {
         compute.record(device, cmd, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
         barrier::buffer(device, cmd, output.raw, Use::ComputeWrite, Use::HostRead);
-    });
-    let hits = recorded.map(|()| {
-        let words: &[[u32; 8]] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * 32]);
-        words
-            .iter()
-            .map(|w| GpuHit {
-                t: f32::from_bits(w[3]),
-                normal: Vec3::new(f32::from_bits(w[0]), f32::from_bits(w[1]), f32::from_bits(w[2])),
-                object: w[4],
-            })
-            .collect()
-    });
-    output.destroy(device);
-    input.destroy(device);
-    hits
+    })?;
+    let words: &[[u32; 8]] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * 32]);
+    Ok(words
+        .iter()
+        .map(|w| GpuHit {
+            t: f32::from_bits(w[3]),
+            normal: Vec3::new(f32::from_bits(w[0]), f32::from_bits(w[1]), f32::from_bits(w[2])),
+            object: w[4],
+        })
+        .collect())
 }

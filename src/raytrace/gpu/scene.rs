@@ -7,6 +7,7 @@ use gpu_allocator::MemoryLocation;
 use crate::gpu::frame::FrameUniforms;
 use crate::gpu::texture::Texture;
 use crate::scene::Scene;
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{descriptors, Buffer, Device};
 
 use super::pack::SceneData;
@@ -56,28 +57,9 @@ pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::Descripto
 
 impl GpuTraceScene {
     pub(in crate::raytrace) fn new(device: &Device, scene: &Scene, data: &SceneData, aspect: f64) -> Result<Self> {
-        let layout = scene_layout(device)?;
-        let mut me = Self {
-            layout,
-            pool: vk::DescriptorPool::null(),
-            set: vk::DescriptorSet::null(),
-            buffers: Vec::new(),
-            textures: Vec::new(),
-        };
-        if let Err(e) = me.fill(device, scene, data, aspect) {
-            me.destroy(device);
-            return Err(e);
-        }
-        Ok(me)
-    }
-
-    pub(in crate::raytrace) fn fill(
-        &mut self,
-        device: &Device,
-        scene: &Scene,
-        data: &SceneData,
-        aspect: f64,
-    ) -> Result<()> {
+        let layout = Guard::new(device, scene_layout(device)?);
+        let mut buffers = Guard::new(device, Vec::new());
+        let mut textures = Guard::new(device, Vec::new());
         let uniforms = FrameUniforms::new(scene, &scene.camera, aspect, true);
         let mut frame = Buffer::new(
             device,
@@ -88,63 +70,73 @@ impl GpuTraceScene {
             MemoryLocation::CpuToGpu,
         )?;
         frame.write(0, &[uniforms]);
-        self.buffers.push(frame);
-        self.buffers.push(storage_buffer(device, "ray-trace objects", &data.objects)?);
-        self.buffers.push(storage_buffer(device, "ray-trace materials", &data.materials)?);
-        self.buffers.push(storage_buffer(device, "ray-trace polygon vertices", &data.polygon_vertices)?);
-        self.buffers.push(storage_buffer(device, "ray-trace BVH nodes", &data.nodes)?);
-        self.buffers.push(storage_buffer(device, "ray-trace triangles", &data.triangles)?);
-        self.buffers.push(storage_buffer(device, "ray-trace area lights", &data.area_lights)?);
+        buffers.push(frame);
+        buffers.push(storage_buffer(device, "ray-trace objects", &data.objects)?);
+        buffers.push(storage_buffer(device, "ray-trace materials", &data.materials)?);
+        buffers.push(storage_buffer(device, "ray-trace polygon vertices", &data.polygon_vertices)?);
+        buffers.push(storage_buffer(device, "ray-trace BVH nodes", &data.nodes)?);
+        buffers.push(storage_buffer(device, "ray-trace triangles", &data.triangles)?);
+        buffers.push(storage_buffer(device, "ray-trace area lights", &data.area_lights)?);
         for (i, img) in data.images.iter().enumerate() {
-            self.textures.push(Texture::from_rgba(device, &format!("ray-trace texture {i}"), img)?);
+            textures.push(Texture::from_rgba(device, &format!("ray-trace texture {i}"), img)?);
         }
         // Unused slots get a white texel: every element of a bound array must be valid.
-        if self.textures.len() < MAX_TEXTURES {
+        if textures.len() < MAX_TEXTURES {
             let white = image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4]));
-            self.textures.push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
+            textures.push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
         }
         // One trilinear repeating sampler for the texture array (per-material samplers are the rasterizer's).
         let sampler = crate::gpu::sampler::SamplerDesc::default().sampler(device)?;
 
-        self.pool = descriptors::pool(
+        let pool = Guard::new(
             device,
-            "ray-trace scene descriptor pool",
-            1,
-            &[
-                vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
-                vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 6 },
-                vk::DescriptorPoolSize {
-                    ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                    descriptor_count: MAX_TEXTURES as u32,
-                },
-            ],
-        )?;
-        self.set = descriptors::allocate(device, self.pool, &[self.layout])?[0];
-        let b = &self.buffers;
+            descriptors::pool(
+                device,
+                "ray-trace scene descriptor pool",
+                1,
+                &[
+                    vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
+                    vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 6 },
+                    vk::DescriptorPoolSize {
+                        ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                        descriptor_count: MAX_TEXTURES as u32,
+                    },
+                ],
+            )?,
+        );
+        let set = descriptors::allocate(device, *pool, &[*layout])?[0];
+        let b = &buffers;
         let views: Vec<vk::ImageView> =
-            (0..MAX_TEXTURES).map(|i| self.textures[i.min(self.textures.len() - 1)].image.view).collect();
+            (0..MAX_TEXTURES).map(|i| textures[i.min(textures.len() - 1)].image.view).collect();
         let (storage, sampled) = (vk::DescriptorType::STORAGE_BUFFER, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
-        descriptors::Writes::new(self.set)
+        descriptors::Writes::new(set)
             .buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &b[0])
             .buffers(1, storage, &[&b[1], &b[2], &b[3], &b[4], &b[5]])
             .images(6, sampled, &views, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, sampler)
             .buffer(7, storage, &b[6])
             .submit(device);
-        Ok(())
+        Ok(Self {
+            layout: layout.disarm(),
+            pool: pool.disarm(),
+            set,
+            buffers: buffers.disarm(),
+            textures: textures.disarm(),
+        })
     }
 
-    pub(in crate::raytrace) fn destroy(self, device: &Device) {
+    /// # Safety
+    /// No pending submission uses the scene's set, buffers or textures, and nothing uses them
+    /// afterwards.
+    pub(in crate::raytrace) unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract; every object is this scene's own, the set freed with its
+        // pool, the layout after the pool.
         unsafe {
-            if self.pool != vk::DescriptorPool::null() {
-                device.raw.destroy_descriptor_pool(self.pool, None);
-            }
+            device.raw.destroy_descriptor_pool(self.pool, None);
             device.raw.destroy_descriptor_set_layout(self.layout, None);
-        }
-        for t in self.textures.into_iter().rev() {
-            t.destroy(device);
-        }
-        for b in self.buffers.into_iter().rev() {
-            b.destroy(device);
+            self.textures.destroy(device);
+            self.buffers.destroy(device);
         }
     }
 }
+
+crate::vk::guard::impl_destroy!(GpuTraceScene);

@@ -59,7 +59,11 @@ impl Tracer {
         trace_scene(device, &self.compute, scene, width, height, opts, timings, frames)
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         self.compute.destroy(device);
         unsafe { device.raw.destroy_descriptor_set_layout(self.layout, None) };
     }
@@ -111,8 +115,9 @@ fn trace_with(
     timings: bool,
     frames: u32,
 ) -> Result<(Rendered, Vec<FrameTiming>, TraceStats)> {
-    let tracer = Tracer::new(device)?;
-    let result = tracer.trace(device, scene, width, height, opts, timings, frames);
-    tracer.destroy(device);
-    result
+    // The trace waits for its work: the guard frees the pipeline after the GPU is done.
+    let tracer = Guard::new(device, Tracer::new(device)?);
+    tracer.trace(device, scene, width, height, opts, timings, frames)
 }
+
+crate::vk::guard::impl_destroy!(Tracer);
