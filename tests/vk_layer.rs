@@ -34,8 +34,7 @@ fn frames_of_both_techniques_make_no_sampler_of_their_own() {
         let scene = ashlar::scene::Scene::builtin();
         let post = ashlar::raster::post::PostOptions::default();
         let options = ashlar::raster::pass::RasterOptions { post: Some(post), ..Default::default() };
-        let raster =
-            || ashlar::raster::offscreen::render_with_options(device, &scene, 64, 48, false, &options).unwrap();
+        let raster = || common::raster(device, &scene, 64, 48, &options).unwrap();
         raster();
         // The scene's trilinear sampler and the post chain's bilinear clamped one.
         let after_raster = device.sampler_count();
@@ -45,7 +44,7 @@ fn frames_of_both_techniques_make_no_sampler_of_their_own() {
         raster();
         let opts = ashlar::raytrace::gpu::TraceOptions::default();
         for _ in 0..2 {
-            ashlar::raytrace::gpu::render(device, &scene, 32, 24, &opts, false).unwrap();
+            common::trace(device, &scene, 32, 24, &opts).unwrap();
         }
         assert_eq!(device.sampler_count(), after_raster);
     });

@@ -12,7 +12,7 @@ use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
-use crate::vk::readback::{read_pixels, record_readback, Rendered};
+use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{commands, descriptors, Buffer, Device, Image};
 
 use super::abi::Push;
@@ -45,7 +45,7 @@ pub(in crate::raytrace) fn trace_scene(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+) -> Result<(image::RgbaImage, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let poisson =
@@ -66,7 +66,7 @@ pub(in crate::raytrace) fn trace_image(
     extent: vk::Extent2D,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+) -> Result<(image::RgbaImage, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
     // Every object is guarded: each frame's one_shot waits for its fence, so whenever the
     // guards drop (at the end or on an error) the GPU is done with them.
@@ -132,12 +132,5 @@ pub(in crate::raytrace) fn trace_image(
     }
     let counters: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
     let stats = TraceStats { camera_rays: counters[0] as u64, all_rays: counters[1] as u64 };
-    Ok((
-        Rendered {
-            image: read_pixels(&readback, extent),
-            timings: all_times.last().map(|f| f.passes.clone()).unwrap_or_default(),
-        },
-        all_times,
-        stats,
-    ))
+    Ok((read_pixels(&readback, extent), all_times, stats))
 }

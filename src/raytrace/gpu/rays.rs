@@ -6,6 +6,7 @@ use ash::vk;
 use glam::Vec3;
 use gpu_allocator::MemoryLocation;
 
+use crate::gpu::abi::{HitOut, RayIn};
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
@@ -48,13 +49,13 @@ pub(in crate::raytrace) fn trace_batch(
     push: &Push,
     rays: &[GpuRay],
 ) -> Result<Vec<GpuHit>> {
-    let packed: Vec<[f32; 8]> = rays
+    let packed: Vec<RayIn> = rays
         .iter()
-        .map(|r| [r.origin.x, r.origin.y, r.origin.z, r.t_min, r.dir.x, r.dir.y, r.dir.z, r.t_max])
+        .map(|r| RayIn { origin: r.origin.extend(r.t_min).into(), dir: r.dir.extend(r.t_max).into() })
         .collect();
     // one_shot waits: the guards free the buffers after the GPU is done with them.
     let input = Guard::new(device, storage_buffer(device, "rays", &packed)?);
-    let size = (rays.len().max(1) * 32) as u64;
+    let size = (rays.len().max(1) * std::mem::size_of::<HitOut>()) as u64;
     let output = Guard::new(
         device,
         Buffer::new(device, "hits", size, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?,
@@ -66,13 +67,9 @@ pub(in crate::raytrace) fn trace_batch(
         compute.record(device, cmd, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
         barrier::buffer(device, cmd, output.raw, Use::ComputeWrite, Use::HostRead);
     })?;
-    let words: &[[u32; 8]] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * 32]);
-    Ok(words
+    let out: &[HitOut] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * std::mem::size_of::<HitOut>()]);
+    Ok(out
         .iter()
-        .map(|w| GpuHit {
-            t: f32::from_bits(w[3]),
-            normal: Vec3::new(f32::from_bits(w[0]), f32::from_bits(w[1]), f32::from_bits(w[2])),
-            object: w[4],
-        })
+        .map(|h| GpuHit { t: h.normal_t[3], normal: Vec3::from_slice(&h.normal_t[..3]), object: h.id[0] })
         .collect())
 }
