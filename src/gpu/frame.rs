@@ -112,13 +112,7 @@ impl Frames {
                     MemoryLocation::CpuToGpu,
                 )?,
             );
-            let info = [vk::DescriptorBufferInfo { buffer: uniforms.raw, offset: 0, range: vk::WHOLE_SIZE }];
-            let write = vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .buffer_info(&info);
-            unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
+            descriptors::Writes::new(set).buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &uniforms).submit(device);
             let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 4)).transpose()?;
             frames.push(Frame { cmd, fence: fence.disarm(), uniforms: uniforms.disarm(), set, timer });
         }
@@ -189,7 +183,11 @@ impl Frames {
         Ok(())
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         // SAFETY: the caller waited for the device (see the Renderer's destroy).
         unsafe { self.frames.destroy(device) };
         unsafe {

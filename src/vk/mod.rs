@@ -2,6 +2,7 @@
 //! `Drop` for the two roots, [`Instance`] and [`Device`]), in reverse order of creation. Calls
 //! to Vulkan stay visible in the code that needs them; this layer only removes repetition.
 
+pub mod barrier;
 pub mod buffer;
 pub mod commands;
 pub mod convert;
@@ -15,6 +16,7 @@ pub mod pipeline;
 pub mod pipeline_cache;
 pub mod query;
 pub mod readback;
+pub mod samplers;
 
 pub use buffer::Buffer;
 pub use device::{Device, DeviceRequest};
