@@ -17,6 +17,7 @@ pub mod area_light;
 pub mod assets;
 pub mod colour;
 pub mod error;
+pub mod filtering;
 pub mod geometry;
 pub mod gpu;
 pub mod headless;

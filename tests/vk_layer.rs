@@ -4,7 +4,7 @@
 mod common;
 
 use ash::vk;
-use ashlar::gpu::sampler::{Filter, SamplerDesc, Wrap};
+use ashlar::filtering::{Filter, SamplerDesc, Wrap};
 use ashlar::vk::descriptors::{self, Writes};
 use ashlar::vk::image::{Image, ImageDesc};
 use ashlar::vk::Buffer;

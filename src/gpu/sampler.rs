@@ -1,59 +1,13 @@
-//! Texture samplers as the notes' filtering methods: nearest, bilinear, trilinear (mipmapped) and
-//! anisotropic, each with or without mipmaps, and the three wrap modes, as keys of the device's
-//! sampler cache ([`crate::vk::samplers`]), which makes one sampler per distinct key.
+//! The notes' filtering methods ([`crate::filtering`]) as keys of the device's sampler cache
+//! ([`crate::vk::samplers`]), which makes one sampler per distinct key.
 
 use anyhow::Result;
 use ash::vk;
-use serde::Deserialize;
 
 use crate::error::UserError;
+use crate::filtering::{Filter, SamplerDesc, Wrap};
 use crate::vk::samplers::SamplerKey;
 use crate::vk::Device;
-
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum Filter {
-    /// The nearest texel (and the nearest mip level when mipmapped).
-    Nearest,
-    /// The notes' bilinear interpolation of the four nearest texels; nearest mip level.
-    Bilinear,
-    /// Bilinear in the two nearest mip levels, then linear between them.
-    #[default]
-    Trilinear,
-    /// Trilinear with up to `anisotropy` samples along the pixel footprint's long axis.
-    Anisotropic,
-}
-
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum Wrap {
-    /// Tiling.
-    #[default]
-    Repeat,
-    MirroredRepeat,
-    /// Clamp to the edge texel.
-    Clamp,
-}
-
-/// What a material asks of its sampler.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SamplerDesc {
-    pub filter: Filter,
-    /// The most samples anisotropic filtering may take (≥ 1); clamped to the device's limit.
-    pub anisotropy: f32,
-    /// false: sample level 0 only, to show minification aliasing.
-    pub mipmaps: bool,
-    pub wrap: Wrap,
-}
-
-/// The default anisotropy when `filter = "anisotropic"` gives none.
-pub const DEFAULT_ANISOTROPY: f32 = 16.0;
-
-impl Default for SamplerDesc {
-    fn default() -> Self {
-        Self { filter: Filter::default(), anisotropy: DEFAULT_ANISOTROPY, mipmaps: true, wrap: Wrap::default() }
-    }
-}
 
 impl SamplerDesc {
     /// The device's sampler key for this description (a user error where the device cannot

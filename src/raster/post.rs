@@ -5,7 +5,7 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::gpu::sampler::{Filter, SamplerDesc, Wrap};
+use crate::filtering::{Filter, SamplerDesc, Wrap};
 use crate::raster::output::Output;
 use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;

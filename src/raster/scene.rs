@@ -10,9 +10,9 @@ use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
+use crate::filtering::SamplerDesc;
 use crate::geometry::mesh::{self, MeshData};
 use crate::geometry::transform::{model_matrix, normal_matrix};
-use crate::gpu::sampler::SamplerDesc;
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::tessellate::{self, ViewBound};
@@ -286,7 +286,7 @@ impl GpuScene {
         material_layout: vk::DescriptorSetLayout,
     ) -> Result<Self> {
         let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white } = data;
-        if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::gpu::sampler::Filter::Anisotropic) {
+        if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::filtering::Filter::Anisotropic) {
             if device.features.sampler_anisotropy == vk::FALSE {
                 return Err(UserError::Message(format!(
                     "{}: material {:?} asks for filter = \"anisotropic\", but device {:?} lacks samplerAnisotropy",

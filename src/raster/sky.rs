@@ -9,7 +9,7 @@ use ash::vk;
 use glam::Vec3;
 
 use crate::error::UserError;
-use crate::gpu::sampler::{Filter, SamplerDesc, Wrap};
+use crate::filtering::{Filter, SamplerDesc, Wrap};
 use crate::gpu::texture::Texture;
 use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::raster::depth::DepthMode;

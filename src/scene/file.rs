@@ -175,12 +175,12 @@ pub(super) struct MaterialDef {
     pub(super) shading: crate::shading::ShadingModel,
     /// Texture sampling (src/gpu/sampler.rs).
     #[serde(default)]
-    pub(super) filter: crate::gpu::sampler::Filter,
+    pub(super) filter: crate::filtering::Filter,
     pub(super) anisotropy: Option<f32>,
     #[serde(default = "yes")]
     pub(super) mipmaps: bool,
     #[serde(default)]
-    pub(super) wrap: crate::gpu::sampler::Wrap,
+    pub(super) wrap: crate::filtering::Wrap,
     /// Ray tracing: the fraction of light mirrored, k_r.
     #[serde(default)]
     pub(super) reflectivity: f32,

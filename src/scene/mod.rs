@@ -79,7 +79,7 @@ pub struct Material {
     pub uv_rect: [f32; 4],
     pub two_sided: bool,
     pub shading: crate::shading::ShadingModel,
-    pub sampler: crate::gpu::sampler::SamplerDesc,
+    pub sampler: crate::filtering::SamplerDesc,
     /// Ray tracing: k_r, k_t and the index of refraction.
     pub reflectivity: f32,
     pub transparency: f32,

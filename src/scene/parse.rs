@@ -239,9 +239,9 @@ impl Scene {
             if def.shininess < 0.0 {
                 return Err(at(m.span().start, "shininess must not be negative".into()));
             }
-            let sampler = crate::gpu::sampler::SamplerDesc {
+            let sampler = crate::filtering::SamplerDesc {
                 filter: def.filter,
-                anisotropy: def.anisotropy.unwrap_or(crate::gpu::sampler::DEFAULT_ANISOTROPY),
+                anisotropy: def.anisotropy.unwrap_or(crate::filtering::DEFAULT_ANISOTROPY),
                 mipmaps: def.mipmaps,
                 wrap: def.wrap,
             };
@@ -268,7 +268,7 @@ impl Scene {
                     "a material takes one of `displacement`, `bump` and `normal_map`".into(),
                 ));
             }
-            if def.anisotropy.is_some() && def.filter != crate::gpu::sampler::Filter::Anisotropic {
+            if def.anisotropy.is_some() && def.filter != crate::filtering::Filter::Anisotropic {
                 return Err(at(m.span().start, "`anisotropy` needs filter = \"anisotropic\"".into()));
             }
             if !(0.0..=1.0).contains(&def.reflectivity) || !(0.0..=1.0).contains(&def.transparency) {

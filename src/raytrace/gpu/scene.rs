@@ -86,7 +86,7 @@ impl GpuTraceScene {
             textures.push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
         }
         // One trilinear repeating sampler for the texture array (per-material samplers are the rasterizer's).
-        let sampler = crate::gpu::sampler::SamplerDesc::default().sampler(device)?;
+        let sampler = crate::filtering::SamplerDesc::default().sampler(device)?;
 
         let pool = Guard::new(
             device,
