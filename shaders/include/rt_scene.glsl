@@ -63,6 +63,8 @@ layout(push_constant) uniform Push {
     vec4 misc;              // x: naive-offset epsilon, y: frames accumulated before this one,
                             // z: write blue first, w: accumulate (progressive)
     vec4 lens;              // x: lens radius; y: focus distance; zw: shutter open, close
+    uvec4 batch;            // x: first sample of this submission, y: its sample count,
+                            // z: BATCH_* flags (trace.comp: a long render in submissions)
 } pc;
 
 // The shutter time of the camera ray being traced, shared by its whole ray tree: every object

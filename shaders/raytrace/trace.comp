@@ -16,6 +16,10 @@ layout(std430, set = 1, binding = 1) readonly buffer Poisson { vec2 poisson[]; }
 layout(std430, set = 1, binding = 2) buffer Stats { uint camera_rays; uint all_rays; } stats;
 // Progressive accumulation (the window): rgb the sum of every sample so far, a their count.
 layout(set = 1, binding = 3, rgba32f) uniform image2D accum;
+// A headless render in several submissions (src/raytrace/gpu/batches.rs): each pixel's random
+// state between them, so that the samples, and their sum in `accum`, are those of one dispatch.
+// An image, not a buffer: a storage buffer's range is limited (128 MiB on lavapipe).
+layout(set = 1, binding = 4, r32ui) uniform uimage2D rng_state;
 
 // POISSON_PATTERNS and AA_* come from src/abi/constants.rs (abi.glsl, through rt_scene.glsl).
 
@@ -323,9 +327,16 @@ void main() {
     uint pattern = pc.mode.x;
     uint spp = pattern == AA_CENTRE ? 1u : max(pc.size_spp_seed.z, 1u);
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
-
-    vec3 sum = vec3(0.0);
-    uint n = 0u;
+    // This submission traces samples [n, end) of the pixel's spp; a later one goes on where the
+    // last stopped, with the same random stream and the same running sum (bit for bit the
+    // single dispatch's: the sum is carried, not a sum of per-batch sums).
+    uint n = min(pc.batch.x, spp);
+    uint end = min(n + pc.batch.y, spp);
+    bool carry_in = (pc.batch.z & BATCH_CARRY_IN) != 0u;
+    vec3 sum = carry_in ? imageLoad(accum, ivec2(px)).rgb : vec3(0.0);
+    if (carry_in) {
+        g_rng = imageLoad(rng_state, ivec2(px)).r;
+    }
     if (pattern == AA_ADAPTIVE) {
         // Adaptive super-sampling (the notes): a few rays, then more while the variance of the
         // pixel's estimate, s²/n (sampling::needs_more), exceeds the threshold. Welford's running
@@ -347,14 +358,18 @@ void main() {
             }
         }
     } else {
-        for (; n < spp; ++n) {
+        for (; n < end; ++n) {
             vec2 sp = sample_position(n, spp, pattern, poisson_pattern);
             sum += camera_sample(vec2(px) + sp, vec2(size));
         }
     }
-    atomicAdd(stats.camera_rays, n);
+    atomicAdd(stats.camera_rays, n - min(pc.batch.x, spp));
     atomicAdd(stats.all_rays, g_rays);
     vec3 mean = sum / float(n);
+    if ((pc.batch.z & BATCH_CARRY_OUT) != 0u) {
+        imageStore(accum, ivec2(px), vec4(sum, float(n)));
+        imageStore(rng_state, ivec2(px), uvec4(g_rng));
+    }
     if (pc.misc.w > 0.5) {
         // Progressive: add this frame's samples to those of the frames before (misc.y of them;
         // 0 starts afresh, after a camera move) and show the mean of all.

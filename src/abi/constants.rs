@@ -44,6 +44,12 @@ abi_constants! {
     AA_JITTERED: u32 = 4;
     AA_ADAPTIVE: u32 = 5;
 
+    /// A headless render in several submissions (`Push.batch.z` bits): this one continues the
+    /// pixel's sum and random stream from the last (carry in) and leaves them for the next
+    /// (carry out).
+    BATCH_CARRY_IN: u32 = 1;
+    BATCH_CARRY_OUT: u32 = 2;
+
     /// How an area light is sampled (`AreaLight.kind_radius.x`).
     AREA_NONE: f32 = 0.0;
     AREA_RECTANGLE: f32 = 1.0;

@@ -136,3 +136,4 @@ unsafe fn barrier(device: &Device, cmd: vk::CommandBuffer) {
         &[],
     );
 }
+crate::vk::guard::impl_destroy!(PassTimer);

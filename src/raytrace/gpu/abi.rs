@@ -72,6 +72,8 @@ pub(in crate::raytrace) struct Push {
     pub(in crate::raytrace) background_threshold: [f32; 4],
     pub(in crate::raytrace) misc: [f32; 4],
     pub(in crate::raytrace) lens: [f32; 4],
+    /// First sample, sample count and `crate::abi::BATCH_*` flags of one submission.
+    pub(in crate::raytrace) batch: [u32; 4],
 }
 
 /// A ray for [`trace_rays`]: `origin + t·dir`, `t` in `(t_min, t_max)`.

@@ -112,8 +112,11 @@ impl Compute {
 /// The running sums of progressive accumulation: rgb the sum of the samples, a their count.
 pub const ACCUM_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
+/// The random state a long headless render carries between submissions, one texel per pixel.
+pub(in crate::raytrace) const RNG_FORMAT: vk::Format = vk::Format::R32_UINT;
+
 /// The trace pipeline: set 0 the scene, set 1 the output image (0), the Poisson table (1), the
-/// ray counters (2) and the accumulation image (3).
+/// ray counters (2), the accumulation image (3) and the random state (4).
 pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::DescriptorSetLayout) -> Result<Compute> {
     let image = |i| descriptors::binding(i, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE);
     Compute::new(
@@ -121,20 +124,21 @@ pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::Desc
         "raytrace/trace.comp",
         crate::shaders::RAYTRACE_TRACE_COMP,
         scene_layout,
-        &[image(0), storage(1), storage(2), image(3)],
+        &[image(0), storage(1), storage(2), image(3), image(4)],
         &[
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 2 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 3 },
             vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 },
         ],
     )
 }
 
-/// Points set 1's two storage images (both in GENERAL) at `output` and `accum`.
+/// Points set 1's three storage images (all in GENERAL) at `output`, `accum` and `rng`.
 pub(in crate::raytrace) fn bind_images(
     device: &Device,
     set1: vk::DescriptorSet,
     output: vk::ImageView,
     accum: vk::ImageView,
+    rng: vk::ImageView,
 ) {
     let info = |view| {
         [vk::DescriptorImageInfo {
@@ -143,7 +147,7 @@ pub(in crate::raytrace) fn bind_images(
             image_layout: vk::ImageLayout::GENERAL,
         }]
     };
-    let (out_info, accum_info) = (info(output), info(accum));
+    let (out_info, accum_info, rng_info) = (info(output), info(accum), info(rng));
     let writes = [
         vk::WriteDescriptorSet::default()
             .dst_set(set1)
@@ -155,6 +159,11 @@ pub(in crate::raytrace) fn bind_images(
             .dst_binding(3)
             .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
             .image_info(&accum_info),
+        vk::WriteDescriptorSet::default()
+            .dst_set(set1)
+            .dst_binding(4)
+            .descriptor_type(vk::DescriptorType::STORAGE_IMAGE)
+            .image_info(&rng_info),
     ];
     unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
 }

@@ -10,11 +10,14 @@ use crate::readback::{read_pixels, record_readback, Rendered};
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::image::{transition, ImageDesc, Transition};
-use crate::vk::query::PassTimer;
+use crate::vk::guard::Guard;
+use crate::vk::query::{FrameTiming, PassTimer};
 use crate::vk::{commands, Buffer, Device, Image};
+use std::time::Instant;
 
 use super::abi::Push;
-use super::compute::{bind_images, Compute, ACCUM_FORMAT};
+use super::batches::{is_set, Control, Planner, Reached, Stop};
+use super::compute::{bind_images, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
@@ -43,157 +46,185 @@ pub(in crate::raytrace) fn trace_scene(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    control: &mut Control,
+) -> Result<Traced> {
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let poisson =
         if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
     let gpu_scene = GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?;
-    let result =
-        trace_image(device, &gpu_scene, compute, &push, &poisson, vk::Extent2D { width, height }, timings, frames);
+    let job = Job { scene: &gpu_scene, compute, push: &push, extent: vk::Extent2D { width, height } };
+    let result = trace_image(device, &job, &poisson, timings, frames, control);
     gpu_scene.destroy(device);
     result
 }
 
-#[allow(clippy::too_many_arguments)]
+/// A headless trace's results: the last frame's image, every frame's GPU times (with timings),
+/// the last frame's ray counters, and how far its samples got.
+pub(in crate::raytrace) type Traced = (Rendered, Vec<FrameTiming>, TraceStats, Reached);
+
+/// What one trace draws with: the scene's set, the pipeline, the push constants (the whole
+/// render's: each batch sets its own range of samples) and the image size.
+pub(in crate::raytrace) struct Job<'a> {
+    pub(in crate::raytrace) scene: &'a GpuTraceScene,
+    pub(in crate::raytrace) compute: &'a Compute,
+    pub(in crate::raytrace) push: &'a Push,
+    pub(in crate::raytrace) extent: vk::Extent2D,
+}
+
+/// The largest image whose samples are carried between submissions (16 bytes of running sum
+/// and 4 of random state per pixel: 1.25 GiB here); a larger one is traced in one submission.
+const MAX_CARRIED_PIXELS: u64 = 8192 * 8192;
+
+/// `frames` traces of the job, each in batches of samples ([`super::batches`]), then the
+/// readback of the last.
 pub(in crate::raytrace) fn trace_image(
     device: &Device,
-    scene: &GpuTraceScene,
-    compute: &Compute,
-    push: &Push,
+    job: &Job,
     poisson: &[[f32; 2]],
-    extent: vk::Extent2D,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    control: &mut Control,
+) -> Result<Traced> {
+    let extent = job.extent;
+    let spp = if job.push.mode[0] == crate::abi::AA_CENTRE { 1 } else { job.push.size_spp_seed[2].max(1) };
+    let pixels = extent.width as u64 * extent.height as u64;
+    let splittable = job.push.mode[0] != crate::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    let target = Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?;
-    let mut buffers: Vec<Buffer> = Vec::new();
-    let mut images: Vec<Image> = Vec::new();
-    let result = (|| {
-        buffers.push(storage_buffer(device, "poisson patterns", poisson)?);
-        let mut stats =
-            Buffer::new(device, "ray-trace stats", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?;
-        stats.write(0, &[0u32; 4]);
-        buffers.push(stats);
-        let size = extent.width as u64 * extent.height as u64 * 4;
-        buffers.push(Buffer::new(
-            device,
-            "ray-trace readback",
-            size,
-            vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuToCpu,
-        )?);
-        let (poisson, stats) = (&buffers[0], &buffers[1]);
+    let target = Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
+    // The running sums and random states are only read when a render is split; one texel else.
+    let carried = if splittable { extent } else { vk::Extent2D { width: 1, height: 1 } };
+    let storage = vk::ImageUsageFlags::STORAGE;
+    let accum =
+        Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace running sums", ACCUM_FORMAT, carried, storage))?);
+    let rng =
+        Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace random state", RNG_FORMAT, carried, storage))?);
+    let poisson = Guard::new(device, storage_buffer(device, "poisson patterns", poisson)?);
+    let mut stats = Guard::new(
+        device,
+        Buffer::new(device, "ray-trace stats", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?,
+    );
+    let readback = Guard::new(
+        device,
+        Buffer::new(device, "ray-trace readback", pixels * 4, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?,
+    );
+    bind_images(device, job.compute.set1, target.view, accum.view, rng.view);
+    write_buffers(device, job.compute.set1, 1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats]);
+    let timer = if timings { Some(PassTimer::new(device, "ray-trace timer", 1)?) } else { None };
+    let mut timer = timer.map(|t| Guard::new(device, t));
 
-        // The accumulation image is only read when accumulating (the window); one texel here.
-        let accum = Image::new(
-            device,
-            &ImageDesc::new(
-                "ray-trace accumulation (unused)",
-                ACCUM_FORMAT,
-                vk::Extent2D { width: 1, height: 1 },
-                vk::ImageUsageFlags::STORAGE,
-            ),
-        )?;
-        bind_images(device, compute.set1, target.view, accum.view);
-        images.push(accum);
-        write_buffers(device, compute.set1, 1, vk::DescriptorType::STORAGE_BUFFER, &[poisson, stats]);
+    let groups = [extent.width.div_ceil(8), extent.height.div_ceil(8)];
+    let images = [target.raw, accum.raw, rng.raw];
+    // lavapipe compiles the kernel at its first dispatch: one workgroup tracing no samples does
+    // that before the clock of the time limit starts (it writes nothing that the first batch
+    // does not write again).
+    let mut warm = *job.push;
+    warm.batch = [0, 0, 0, 0];
+    commands::one_shot(device, |cmd| {
+        to_general(device, cmd, &images);
+        job.compute.record(device, cmd, job.scene.set, &warm, [1, 1]);
+    })?;
 
-        let mut timer = if timings { Some(PassTimer::new(device, "ray-trace timer", 1)?) } else { None };
-        let mut all_times = Vec::new();
-        let mut outcome = Ok(());
-        for _ in 0..frames {
-            let start = std::time::Instant::now();
-            // The counters count one frame; the previous frame's fence has signalled.
-            buffers[1].write(0, &[0u32; 4]);
-            let (stats, readback) = (&buffers[1], &buffers[2]);
-            let recorded = commands::one_shot(device, |cmd| {
-                if let Some(t) = &mut timer {
-                    t.reset(device, cmd);
-                }
-                for image in [&target, &images[0]] {
-                    transition(
-                        device,
-                        cmd,
-                        image.raw,
-                        image.full_range(),
-                        Transition {
-                            old: vk::ImageLayout::UNDEFINED,
-                            new: vk::ImageLayout::GENERAL,
-                            src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                            src_access: vk::AccessFlags::empty(),
-                            dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                            dst_access: vk::AccessFlags::SHADER_WRITE,
-                        },
-                    );
-                }
-                if let Some(t) = &mut timer {
-                    t.begin(device, cmd, "trace");
-                }
-                compute.record(device, cmd, scene.set, push, [extent.width.div_ceil(8), extent.height.div_ceil(8)]);
-                if let Some(t) = &mut timer {
-                    t.end(device, cmd);
-                }
-                transition(
-                    device,
-                    cmd,
-                    target.raw,
-                    target.full_range(),
-                    Transition {
-                        old: vk::ImageLayout::GENERAL,
-                        new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                        src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                        src_access: vk::AccessFlags::SHADER_WRITE,
-                        dst_stage: vk::PipelineStageFlags::TRANSFER,
-                        dst_access: vk::AccessFlags::TRANSFER_READ,
-                    },
-                );
-                crate::vk::buffer::host_read_barrier(
-                    device,
-                    cmd,
-                    stats,
-                    vk::PipelineStageFlags::COMPUTE_SHADER,
-                    vk::AccessFlags::SHADER_WRITE,
-                );
-                record_readback(device, cmd, target.raw, extent, readback);
-            });
-            let times = match (&recorded, &timer) {
-                (Ok(()), Some(t)) => t.read(device),
-                _ => Ok(Vec::new()),
-            };
-            match recorded.and(times) {
-                Ok(passes) => all_times
-                    .push(crate::vk::query::FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 }),
-                Err(e) => {
-                    outcome = Err(e);
+    let mut all_times = Vec::new();
+    let mut counters = TraceStats::default();
+    let mut reached = Reached { spp: 0, of: spp, stop: Stop::Done };
+    for _ in 0..frames {
+        let frame_start = Instant::now();
+        let mut planner = Planner::new(spp, splittable, control.time_limit, control.max_batch);
+        let mut gpu_ms = 0.0;
+        counters = TraceStats::default();
+        loop {
+            let (first, count) = match planner.next(is_set(control.interrupt)) {
+                Ok(b) => b,
+                Err(stop) => {
+                    reached = Reached { spp: planner.done(), of: spp, stop };
                     break;
                 }
+            };
+            let mut push = *job.push;
+            let carry_in = if first > 0 { crate::abi::BATCH_CARRY_IN } else { 0 };
+            let carry_out = if splittable { crate::abi::BATCH_CARRY_OUT } else { 0 };
+            push.batch = [first, count, carry_in | carry_out, 0];
+            stats.write(0, &[0u32; 4]);
+            let batch_start = Instant::now();
+            commands::one_shot(device, |cmd| {
+                // The last batch's (or the warm-up's) writes of all three images come first.
+                compute_to_compute(device, cmd);
+                if let Some(t) = timer.as_deref_mut() {
+                    t.reset(device, cmd);
+                    t.begin(device, cmd, "trace");
+                }
+                job.compute.record(device, cmd, job.scene.set, &push, groups);
+                if let Some(t) = timer.as_deref_mut() {
+                    t.end(device, cmd);
+                }
+                let (src_stage, src_access) = (vk::PipelineStageFlags::COMPUTE_SHADER, vk::AccessFlags::SHADER_WRITE);
+                crate::vk::buffer::host_read_barrier(device, cmd, &stats, src_stage, src_access);
+            })?;
+            planner.record(count, batch_start.elapsed());
+            if let Some(t) = timer.as_deref() {
+                gpu_ms += t.read(device)?.iter().map(|p| p.ms).sum::<f64>();
+            }
+            let c: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
+            counters.camera_rays += c[0] as u64;
+            counters.all_rays += c[1] as u64;
+            if let Some(progress) = control.progress.as_deref_mut() {
+                progress(planner.done(), spp);
             }
         }
-        if let Some(t) = timer {
-            t.destroy(device);
+        let passes = if timings { vec![crate::vk::query::PassTime { pass: "trace", ms: gpu_ms }] } else { Vec::new() };
+        all_times.push(FrameTiming { passes, wall_ms: frame_start.elapsed().as_secs_f64() * 1e3 });
+        if reached.stop != Stop::Done {
+            break;
         }
-        outcome?;
-        let (stats, readback) = (&buffers[1], &buffers[2]);
-        let counters: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
-        let stats = TraceStats { camera_rays: counters[0] as u64, all_rays: counters[1] as u64 };
-        Ok((
-            Rendered {
-                image: read_pixels(readback, extent),
-                timings: all_times.last().map(|f| f.passes.clone()).unwrap_or_default(),
+    }
+    commands::one_shot(device, |cmd| {
+        transition(
+            device,
+            cmd,
+            target.raw,
+            target.full_range(),
+            Transition {
+                old: vk::ImageLayout::GENERAL,
+                new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                src_access: vk::AccessFlags::SHADER_WRITE,
+                dst_stage: vk::PipelineStageFlags::TRANSFER,
+                dst_access: vk::AccessFlags::TRANSFER_READ,
             },
-            all_times,
-            stats,
-        ))
-    })();
-    for b in buffers.into_iter().rev() {
-        b.destroy(device);
+        );
+        record_readback(device, cmd, target.raw, extent, &readback);
+    })?;
+    let timings = all_times.last().map(|f| f.passes.clone()).unwrap_or_default();
+    Ok((Rendered { image: read_pixels(&readback, extent), timings }, all_times, counters, reached))
+}
+
+/// The images from whatever they held to GENERAL, for the trace to write.
+fn to_general(device: &Device, cmd: vk::CommandBuffer, images: &[vk::Image]) {
+    for &image in images {
+        transition(
+            device,
+            cmd,
+            image,
+            crate::vk::image::COLOR_RANGE,
+            Transition {
+                old: vk::ImageLayout::UNDEFINED,
+                new: vk::ImageLayout::GENERAL,
+                src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
+                src_access: vk::AccessFlags::empty(),
+                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
+                dst_access: vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+            },
+        );
     }
-    for i in images.into_iter().rev() {
-        i.destroy(device);
-    }
-    target.destroy(device);
-    result
+}
+
+/// One batch's writes (images and counters) before the next batch reads or writes them again.
+fn compute_to_compute(device: &Device, cmd: vk::CommandBuffer) {
+    let barrier = vk::MemoryBarrier::default()
+        .src_access_mask(vk::AccessFlags::SHADER_WRITE)
+        .dst_access_mask(vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE);
+    let stage = vk::PipelineStageFlags::COMPUTE_SHADER;
+    unsafe { device.raw.cmd_pipeline_barrier(cmd, stage, stage, vk::DependencyFlags::empty(), &[barrier], &[], &[]) };
 }

@@ -1,5 +1,6 @@
-//! The Vulkan compute ray tracer: the scene in storage buffers, one dispatch of
-//! `shaders/raytrace/trace.comp` (8×8 workgroups, one invocation per pixel) into an
+//! The Vulkan compute ray tracer: the scene in storage buffers, dispatches of
+//! `shaders/raytrace/trace.comp` (8×8 workgroups, one invocation per pixel; the samples per
+//! pixel in batches, one submission each: [`batches`]) into an
 //! `R8G8B8A8_UNORM` storage image that the shader sRGB-encodes itself, read back like the
 //! rasterizer's headless path ([`crate::readback::record_readback`]).
 //!
@@ -12,6 +13,7 @@
 //! scene buffers, for the intersection tests.
 
 mod abi;
+pub mod batches;
 mod compute;
 mod headless;
 mod pack;
@@ -24,7 +26,8 @@ pub use abi::{GpuHit, GpuRay, ObjectKind};
 pub use compute::ACCUM_FORMAT;
 pub use progressive::Progressive;
 pub use rays::trace_rays;
-pub use tracer::{render, render_with_stats, trace_frames, Tracer};
+pub use batches::{Control, Reached, Stop};
+pub use tracer::{render, render_controlled, render_with_stats, trace_frames, Tracer};
 
 use anyhow::Result;
 use ash::vk;
@@ -133,6 +136,7 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
         background_threshold: scene.background.extend(opts.threshold).into(),
         misc: [opts.naive_epsilon, 0.0, 0.0, 0.0],
         lens: [0.5 * scene.lens.aperture, scene.lens.focus_distance, scene.lens.shutter[0], scene.lens.shutter[1]],
+        batch: [0, opts.spp.max(1), 0, 0],
     })
 }
 

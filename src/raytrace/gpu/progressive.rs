@@ -13,7 +13,7 @@ use crate::vk::query::PassTimer;
 use crate::vk::{commands, Buffer, Device, Image};
 
 use super::abi::Push;
-use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT};
+use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
@@ -27,8 +27,9 @@ pub struct Progressive {
     scene: GpuTraceScene,
     compute: Compute,
     buffers: Vec<Buffer>,
-    /// (output, accumulation), for the current size.
-    images: Option<(Image, Image)>,
+    /// (output, accumulation, the batches' random state: one texel, unused here), for the
+    /// current size.
+    images: Option<(Image, Image, Image)>,
     extent: vk::Extent2D,
     push: Push,
     base_seed: u32,
@@ -94,9 +95,10 @@ impl Progressive {
 
     /// Makes the images for `extent` (the device must be idle: the old ones may be in use).
     pub fn resize(&mut self, device: &Device, extent: vk::Extent2D) -> Result<()> {
-        if let Some((o, a)) = self.images.take() {
+        if let Some((o, a, r)) = self.images.take() {
             o.destroy(device);
             a.destroy(device);
+            r.destroy(device);
         }
         let storage = vk::ImageUsageFlags::STORAGE;
         let output = Image::new(
@@ -111,8 +113,17 @@ impl Progressive {
                 return Err(e);
             }
         };
+        let one = vk::Extent2D { width: 1, height: 1 };
+        let rng = match Image::new(device, &ImageDesc::new("progressive random state (unused)", RNG_FORMAT, one, storage)) {
+            Ok(r) => r,
+            Err(e) => {
+                output.destroy(device);
+                accum.destroy(device);
+                return Err(e);
+            }
+        };
         let layouts = commands::one_shot(device, |cmd| {
-            for image in [&output, &accum] {
+            for image in [&output, &accum, &rng] {
                 transition(
                     device,
                     cmd,
@@ -129,8 +140,8 @@ impl Progressive {
                 );
             }
         });
-        bind_images(device, self.compute.set1, output.view, accum.view);
-        self.images = Some((output, accum));
+        bind_images(device, self.compute.set1, output.view, accum.view, rng.view);
+        self.images = Some((output, accum, rng));
         self.extent = extent;
         self.push.size_spp_seed[0] = extent.width;
         self.push.size_spp_seed[1] = extent.height;
@@ -152,7 +163,7 @@ impl Progressive {
         target_is_bgra: bool,
         timer: Option<&mut PassTimer>,
     ) {
-        let Some((output, _)) = &self.images else { return };
+        let Some((output, _, _)) = &self.images else { return };
         let d = &device.raw;
         if self.camera.as_ref() != Some(camera) {
             self.frames = 0;
@@ -274,9 +285,10 @@ impl Progressive {
     }
 
     pub fn destroy(self, device: &Device) {
-        if let Some((o, a)) = self.images {
+        if let Some((o, a, r)) = self.images {
             o.destroy(device);
             a.destroy(device);
+            r.destroy(device);
         }
         for b in self.buffers.into_iter().rev() {
             b.destroy(device);

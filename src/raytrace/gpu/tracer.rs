@@ -7,7 +7,8 @@ use anyhow::Result;
 use ash::vk;
 
 use super::compute::{trace_compute, Compute};
-use super::headless::{check_trace_format, trace_scene};
+use super::batches::{Control, Reached};
+use super::headless::{check_trace_format, trace_scene, Traced};
 use super::scene::scene_layout;
 use super::{TraceOptions, TraceStats};
 use crate::readback::Rendered;
@@ -40,11 +41,25 @@ impl Tracer {
         height: u32,
         opts: &TraceOptions,
     ) -> Result<(Rendered, TraceStats)> {
-        self.trace(device, scene, width, height, opts, false, 1).map(|(r, _, stats)| (r, stats))
+        self.trace(device, scene, width, height, opts, false, 1, &mut Control::default())
+            .map(|(r, _, stats, _)| (r, stats))
     }
 
-    /// `frames` traces of one frame: the last image, every frame's GPU times (with `timings`),
-    /// and the last frame's ray counters.
+    /// [`crate::raytrace::gpu::render_controlled`] with this pipeline.
+    pub fn render_controlled(
+        &self,
+        device: &Device,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        opts: &TraceOptions,
+        control: &mut Control,
+    ) -> Result<(Rendered, TraceStats, Reached)> {
+        self.trace(device, scene, width, height, opts, false, 1, control).map(|(r, _, stats, reached)| (r, stats, reached))
+    }
+
+    /// `frames` traces of one frame under `control`: the last image, every frame's GPU times
+    /// (with `timings`), the last frame's ray counters, and how far its samples got.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn trace(
         &self,
@@ -55,8 +70,9 @@ impl Tracer {
         opts: &TraceOptions,
         timings: bool,
         frames: u32,
-    ) -> Result<(Rendered, Vec<FrameTiming>, TraceStats)> {
-        trace_scene(device, &self.compute, scene, width, height, opts, timings, frames)
+        control: &mut Control,
+    ) -> Result<Traced> {
+        trace_scene(device, &self.compute, scene, width, height, opts, timings, frames, control)
     }
 
     pub fn destroy(self, device: &Device) {
@@ -86,7 +102,22 @@ pub fn render_with_stats(
     opts: &TraceOptions,
     timings: bool,
 ) -> Result<(Rendered, TraceStats)> {
-    trace_with(device, scene, width, height, opts, timings, 1).map(|(r, _, stats)| (r, stats))
+    render_controlled(device, scene, width, height, opts, timings, &mut Control::default())
+        .map(|(r, stats, _)| (r, stats))
+}
+
+/// [`render_with_stats`] as a long render: in batches of samples, stopping early at `control`'s
+/// time limit or interrupt, with its progress reported ([`crate::raytrace::gpu::batches`]).
+pub fn render_controlled(
+    device: &Device,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    opts: &TraceOptions,
+    timings: bool,
+    control: &mut Control,
+) -> Result<(Rendered, TraceStats, Reached)> {
+    trace_with(device, scene, width, height, opts, timings, 1, control).map(|(r, _, stats, reached)| (r, stats, reached))
 }
 
 /// Traces the same frame `frames` times with one setup, for the benchmark: the GPU times of
@@ -99,9 +130,11 @@ pub fn trace_frames(
     opts: &TraceOptions,
     frames: u32,
 ) -> Result<(Vec<FrameTiming>, TraceStats)> {
-    trace_with(device, scene, width, height, opts, true, frames.max(1)).map(|(_, all, stats)| (all, stats))
+    trace_with(device, scene, width, height, opts, true, frames.max(1), &mut Control::default())
+        .map(|(_, all, stats, _)| (all, stats))
 }
 
+#[allow(clippy::too_many_arguments)]
 fn trace_with(
     device: &Device,
     scene: &Scene,
@@ -110,9 +143,10 @@ fn trace_with(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(Rendered, Vec<FrameTiming>, TraceStats)> {
+    control: &mut Control,
+) -> Result<Traced> {
     let tracer = Tracer::new(device)?;
-    let result = tracer.trace(device, scene, width, height, opts, timings, frames);
+    let result = tracer.trace(device, scene, width, height, opts, timings, frames, control);
     tracer.destroy(device);
     result
 }

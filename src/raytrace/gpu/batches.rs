@@ -1,0 +1,119 @@
+//! A long headless render in short submissions: the samples per pixel are traced a batch at a
+//! time (whole samples over the whole image), each batch its own submission, so that no
+//! dispatch runs for long (a real GPU's watchdog resets a device after about 2 s), progress can
+//! be shown between them, and a render can stop early at a whole number of samples per pixel:
+//! at a time limit, or when interrupted (Ctrl-C). trace.comp carries each pixel's running sum and
+//! random state from one batch to the next, so the batches make bit for bit the picture of one
+//! dispatch, however the work is split.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// What a submission's GPU time aims at: short enough to stay well inside a watchdog's 2 s and
+/// to update a progress bar twice a second, long enough that a submission's fixed cost is small.
+pub const BATCH_TARGET: Duration = Duration::from_millis(500);
+
+/// How a long render may stop early and report its progress. The default runs to the end.
+#[derive(Default)]
+pub struct Control<'a> {
+    /// Stop before a batch that would end past this much time after the first batch began (the
+    /// pipeline's compile before it is not counted).
+    pub time_limit: Option<Duration>,
+    /// Stop before the next batch once this is set (a Ctrl-C handler sets it).
+    pub interrupt: Option<&'a AtomicBool>,
+    /// Called after each batch with the samples per pixel done and asked for.
+    pub progress: Option<&'a mut dyn FnMut(u32, u32)>,
+    /// The most samples per pixel in one submission (tests: force the split).
+    pub max_batch: Option<u32>,
+}
+
+/// Why a render stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// Every sample asked for was traced.
+    Done,
+    /// The next batch would have ended past [`Control::time_limit`].
+    TimeLimit,
+    /// [`Control::interrupt`] was set.
+    Interrupted,
+}
+
+/// How far a render got: `spp` of the `of` samples per pixel asked for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Reached {
+    pub spp: u32,
+    pub of: u32,
+    pub stop: Stop,
+}
+
+/// Chooses each batch: one sample first (its time is the estimate; on lavapipe it includes
+/// the kernel's JIT compile at first dispatch, so the estimate only falls after it), then as
+/// many samples as the last batch's time per sample says fit in [`BATCH_TARGET`] and in the
+/// time left.
+pub(super) struct Planner {
+    spp: u32,
+    done: u32,
+    /// Seconds per sample per pixel, from the last batch.
+    per_sample: Option<f64>,
+    started: Option<Instant>,
+    time_limit: Option<Duration>,
+    max_batch: u32,
+    /// Whether the render can be split at all (adaptive sampling cannot: its stopping rule
+    /// needs every sample of a pixel in one invocation).
+    splittable: bool,
+}
+
+impl Planner {
+    pub(super) fn new(spp: u32, splittable: bool, time_limit: Option<Duration>, max_batch: Option<u32>) -> Self {
+        Self {
+            spp,
+            done: 0,
+            per_sample: None,
+            started: None,
+            time_limit,
+            max_batch: max_batch.unwrap_or(u32::MAX).max(1),
+            splittable,
+        }
+    }
+
+    /// The next batch as (first sample, count), or why to stop. The first batch always runs:
+    /// an image needs one sample.
+    pub(super) fn next(&mut self, interrupted: bool) -> Result<(u32, u32), Stop> {
+        if self.done >= self.spp {
+            return Err(Stop::Done);
+        }
+        let started = *self.started.get_or_insert_with(Instant::now);
+        if self.done > 0 && interrupted {
+            return Err(Stop::Interrupted);
+        }
+        if !self.splittable {
+            return Ok((0, self.spp));
+        }
+        let left = self.spp - self.done;
+        let Some(per_sample) = self.per_sample else { return Ok((self.done, 1.min(left))) };
+        let mut count = (BATCH_TARGET.as_secs_f64() / per_sample).floor();
+        if let Some(limit) = self.time_limit {
+            let remaining = limit.as_secs_f64() - started.elapsed().as_secs_f64();
+            count = count.min((remaining / per_sample).floor());
+            if count < 1.0 {
+                return Err(Stop::TimeLimit);
+            }
+        }
+        Ok((self.done, (count.max(1.0) as u32).min(left).min(self.max_batch)))
+    }
+
+    /// `count` samples were traced in `took`.
+    pub(super) fn record(&mut self, count: u32, took: Duration) {
+        self.done += count;
+        self.per_sample = Some(took.as_secs_f64() / count.max(1) as f64);
+    }
+
+    pub(super) fn done(&self) -> u32 {
+        self.done
+    }
+}
+
+/// Whether `flag` is set (absent: never).
+pub(super) fn is_set(flag: Option<&AtomicBool>) -> bool {
+    flag.is_some_and(|f| f.load(Ordering::Relaxed))
+}
