@@ -6,12 +6,12 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::limits::TextureBudget;
-use crate::readback::{read_pixels, record_readback, Rendered};
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::guard::Guard;
 use crate::vk::query::{FrameTiming, PassTimer};
+use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{commands, Buffer, Device, Image};
 use std::time::Instant;
 
@@ -62,7 +62,7 @@ pub(in crate::raytrace) fn trace_scene(
 
 /// A headless trace's results: the last frame's image, every frame's GPU times (with timings),
 /// the last frame's ray counters, and how far its samples got.
-pub(in crate::raytrace) type Traced = (Rendered, Vec<FrameTiming>, TraceStats, Reached);
+pub(in crate::raytrace) type Traced = (image::RgbaImage, Vec<FrameTiming>, TraceStats, Reached);
 
 /// What one trace draws with: the scene's set, the pipeline, the push constants (the whole
 /// render's: each batch sets its own range of samples) and the image size.
@@ -88,9 +88,9 @@ pub(in crate::raytrace) fn trace_image(
     control: &mut Control,
 ) -> Result<Traced> {
     let extent = job.extent;
-    let spp = if job.push.mode[0] == crate::abi::AA_CENTRE { 1 } else { job.push.size_spp_seed[2].max(1) };
+    let spp = if job.push.mode[0] == crate::gpu::abi::AA_CENTRE { 1 } else { job.push.size_spp_seed[2].max(1) };
     let pixels = extent.width as u64 * extent.height as u64;
-    let splittable = job.push.mode[0] != crate::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
+    let splittable = job.push.mode[0] != crate::gpu::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
     let target = Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
     // The running sums and random states are only read when a render is split; one texel else.
@@ -143,8 +143,8 @@ pub(in crate::raytrace) fn trace_image(
                 }
             };
             let mut push = *job.push;
-            let carry_in = if first > 0 { crate::abi::BATCH_CARRY_IN } else { 0 };
-            let carry_out = if splittable { crate::abi::BATCH_CARRY_OUT } else { 0 };
+            let carry_in = if first > 0 { crate::gpu::abi::BATCH_CARRY_IN } else { 0 };
+            let carry_out = if splittable { crate::gpu::abi::BATCH_CARRY_OUT } else { 0 };
             push.batch = [first, count, carry_in | carry_out, 0];
             stats.write(0, &[0u32; 4]);
             let batch_start = Instant::now();
@@ -196,8 +196,7 @@ pub(in crate::raytrace) fn trace_image(
         );
         record_readback(device, cmd, target.raw, extent, &readback);
     })?;
-    let timings = all_times.last().map(|f| f.passes.clone()).unwrap_or_default();
-    Ok((Rendered { image: read_pixels(&readback, extent), timings }, all_times, counters, reached))
+    Ok((read_pixels(&readback, extent), all_times, counters, reached))
 }
 
 /// The images from whatever they held to GENERAL, for the trace to write.
