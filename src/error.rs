@@ -23,9 +23,17 @@ pub fn is_user_error(error: &anyhow::Error) -> bool {
     error.chain().any(|cause| cause.downcast_ref::<UserError>().is_some())
 }
 
-/// The exit status for an error: 1 a user error, 2 an internal one.
+/// A render stopped by Ctrl-C after writing what it had: exit status 130 (128 + SIGINT, what a
+/// shell reports for a process the signal ended).
+#[derive(Debug, thiserror::Error)]
+#[error("interrupted: {0}")]
+pub struct Interrupted(pub String);
+
+/// The exit status for an error: 130 an interrupt, 1 a user error, 2 an internal one.
 pub fn exit_status(error: &anyhow::Error) -> u8 {
-    if is_user_error(error) {
+    if error.chain().any(|cause| cause.downcast_ref::<Interrupted>().is_some()) {
+        130
+    } else if is_user_error(error) {
         1
     } else {
         2

@@ -26,7 +26,7 @@ fn main() -> ExitCode {
         Ok(Err(e)) => {
             let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
             let status = ashlar::error::exit_status(&e);
-            eprintln!("ashlar: {}{}", if status == 1 { "" } else { "internal error: " }, chain.join(": "));
+            eprintln!("ashlar: {}{}", if status == 2 { "internal error: " } else { "" }, chain.join(": "));
             ExitCode::from(status)
         }
         Err(_) => {

@@ -65,6 +65,13 @@ pub struct RenderArgs {
     /// Supersampling: render at k×k the size and average each block in linear light (1 = off).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=16))]
     pub ssaa: u32,
+    /// Ray tracing: stop after about this many seconds of tracing (the kernel's compile before
+    /// it not counted) at a whole number of samples per pixel, and say how many it reached.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub time_limit: Option<f64>,
+    /// No progress bar (there is none either when stderr is not a terminal).
+    #[arg(short, long)]
+    pub quiet: bool,
     #[command(flatten)]
     pub raster: RasterFlags,
     #[command(flatten)]

@@ -7,6 +7,7 @@ pub mod cli;
 pub mod color;
 pub mod info;
 pub mod output;
+pub mod progress;
 pub mod render;
 pub mod session;
 pub mod view;

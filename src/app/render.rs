@@ -2,10 +2,14 @@
 
 use anyhow::Result;
 
+use std::time::Duration;
+
 use crate::app::cli::{Method, RenderArgs};
+use crate::app::progress;
 use crate::app::session::{load_scene, Session};
-use crate::error::UserError;
+use crate::error::{Interrupted, UserError};
 use crate::headless::{self, Request};
+use crate::raytrace::gpu::{Control, Reached, Stop};
 
 pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
     let mut scene = load_scene(args.scene.as_ref())?;
@@ -26,9 +30,26 @@ pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
             headless::Method::Raytrace(args.trace.options()?)
         }
     };
+    let time_limit = time_limit(args)?;
     let device = session.headless_device()?;
     let request = Request::new(&scene, width, height, method).timed(args.timings);
-    let mut rendered = headless::render(&device, &request)?;
+    let mut rendered = match &request.method {
+        headless::Method::Raytrace(opts) => {
+            let bar = progress::bar(opts.spp, args.quiet, time_limit);
+            // Elapsed time and estimate count from the first sample, not from the compile.
+            let mut report = |done: u32, _of: u32| if done == 0 { bar.reset() } else { bar.set_position(done as u64) };
+            let mut control = Control {
+                time_limit,
+                interrupt: Some(progress::interrupt_flag()),
+                progress: Some(&mut report),
+                batch: None,
+            };
+            let rendered = headless::render_with(&device, &request, &mut control);
+            bar.finish_and_clear();
+            rendered?
+        }
+        headless::Method::Raster(_) => headless::render(&device, &request)?,
+    };
     if let Some(stats) = rendered.rays {
         let pixels = (width as u64 * height as u64) as f64;
         if args.trace.aa == crate::sampling::AaMode::Adaptive {
@@ -49,7 +70,33 @@ pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
     }
     crate::app::output::save_image(&rendered.image, &args.output)?;
     crate::verbose!("wrote {} ({width}×{height})", args.output.display());
-    Ok(())
+    match rendered.reached {
+        Some(Reached { spp, of, stop: Stop::Interrupted }) => {
+            Err(Interrupted(format!("wrote {} with {spp} of {of} samples per pixel", args.output.display())).into())
+        }
+        Some(Reached { spp, of, stop: Stop::TimeLimit }) => {
+            let limit = time_limit.map(progress::seconds).unwrap_or_default();
+            eprintln!("ashlar: time limit {limit} reached at {spp} of {of} samples per pixel");
+            Ok(())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// `--time-limit`, checked: positive seconds, for a ray tracer that can stop between samples.
+fn time_limit(args: &RenderArgs) -> Result<Option<Duration>, UserError> {
+    let Some(seconds) = args.time_limit else { return Ok(None) };
+    if !(seconds > 0.0) || Duration::try_from_secs_f64(seconds).is_err() {
+        return Err(UserError::Message(format!("--time-limit must be a positive number of seconds (got {seconds})")));
+    }
+    if args.trace.method != Method::Raytrace {
+        return Err(UserError::Message("--time-limit applies to --method raytrace".into()));
+    }
+    if args.trace.aa == crate::sampling::AaMode::Adaptive {
+        // Its stopping rule needs all of a pixel's samples in one invocation: it cannot be split.
+        return Err(UserError::Message("--time-limit cannot stop --aa adaptive between samples".into()));
+    }
+    Ok(Some(Duration::from_secs_f64(seconds)))
 }
 
 pub fn print_timings(device: &str, timings: &[crate::vk::query::PassTime]) {

@@ -48,13 +48,35 @@ pub fn root() -> PathBuf {
 
 /// Runs the built `ashlar` binary with validation forced on through the environment.
 pub fn ashlar(args: &[&str]) -> Output {
-    quiet_loader();
-    Command::new(env!("CARGO_BIN_EXE_ashlar"))
-        .args(args)
-        .env("ASHLAR_VALIDATION", "1")
-        .env("ASHLAR_CACHE_DIR", std::env::temp_dir().join("ashlar-test-cache"))
+    ashlar_command(args).output().expect("running ashlar")
+}
+
+/// [`ashlar`] not yet run: for a test that must act while it runs (send it a signal).
+pub fn ashlar_command(args: &[&str]) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_ashlar"));
+    command.args(args).envs(ashlar_env());
+    command
+}
+
+/// [`ashlar`] with a terminal for its stdin, stdout and stderr (a pseudo-terminal through
+/// util-linux's `script`): what it wrote to the terminal, both streams together, is the
+/// output's stdout, and the exit status is ashlar's.
+pub fn ashlar_in_terminal(args: &[&str]) -> Output {
+    let line: Vec<String> = std::iter::once(env!("CARGO_BIN_EXE_ashlar"))
+        .chain(args.iter().copied())
+        .map(|a| format!("'{}'", a.replace('\'', r"'\''")))
+        .collect();
+    Command::new("script")
+        .args(["--quiet", "--return", "--command", &line.join(" "), "/dev/null"])
+        .envs(ashlar_env())
         .output()
-        .expect("running ashlar")
+        .expect("running ashlar under script(1)")
+}
+
+/// What every run of the binary gets: validation on, and a pipeline cache of the tests' own.
+fn ashlar_env() -> [(&'static str, std::ffi::OsString); 2] {
+    quiet_loader();
+    [("ASHLAR_VALIDATION", "1".into()), ("ASHLAR_CACHE_DIR", std::env::temp_dir().join("ashlar-test-cache").into())]
 }
 
 pub fn stderr(o: &Output) -> String {

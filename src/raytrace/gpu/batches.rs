@@ -21,10 +21,12 @@ pub struct Control<'a> {
     pub time_limit: Option<Duration>,
     /// Stop before the next batch once this is set (a Ctrl-C handler sets it).
     pub interrupt: Option<&'a AtomicBool>,
-    /// Called after each batch with the samples per pixel done and asked for.
+    /// Called with the samples per pixel done and asked for: with 0 when sampling begins (the
+    /// kernel compiled), then after each batch.
     pub progress: Option<&'a mut dyn FnMut(u32, u32)>,
-    /// The most samples per pixel in one submission (tests: force the split).
-    pub max_batch: Option<u32>,
+    /// Every batch this many samples per pixel instead of what [`BATCH_TARGET`] asks (tests:
+    /// force a split, or one dispatch for all).
+    pub batch: Option<u32>,
 }
 
 /// Why a render stopped.
@@ -46,10 +48,8 @@ pub struct Reached {
     pub stop: Stop,
 }
 
-/// Chooses each batch: one sample first (its time is the estimate; on lavapipe it includes
-/// the kernel's JIT compile at first dispatch, so the estimate only falls after it), then as
-/// many samples as the last batch's time per sample says fit in [`BATCH_TARGET`] and in the
-/// time left.
+/// Chooses each batch: one sample first (its time is the first estimate), then as many samples
+/// as the last batch's time per sample says fit in [`BATCH_TARGET`] and in the time left.
 pub(super) struct Planner {
     spp: u32,
     done: u32,
@@ -57,23 +57,15 @@ pub(super) struct Planner {
     per_sample: Option<f64>,
     started: Option<Instant>,
     time_limit: Option<Duration>,
-    max_batch: u32,
+    fixed: Option<u32>,
     /// Whether the render can be split at all (adaptive sampling cannot: its stopping rule
     /// needs every sample of a pixel in one invocation).
     splittable: bool,
 }
 
 impl Planner {
-    pub(super) fn new(spp: u32, splittable: bool, time_limit: Option<Duration>, max_batch: Option<u32>) -> Self {
-        Self {
-            spp,
-            done: 0,
-            per_sample: None,
-            started: None,
-            time_limit,
-            max_batch: max_batch.unwrap_or(u32::MAX).max(1),
-            splittable,
-        }
+    pub(super) fn new(spp: u32, splittable: bool, time_limit: Option<Duration>, fixed: Option<u32>) -> Self {
+        Self { spp, done: 0, per_sample: None, started: None, time_limit, fixed, splittable }
     }
 
     /// The next batch as (first sample, count), or why to stop. The first batch always runs:
@@ -90,16 +82,19 @@ impl Planner {
             return Ok((0, self.spp));
         }
         let left = self.spp - self.done;
-        let Some(per_sample) = self.per_sample else { return Ok((self.done, 1.min(left))) };
-        let mut count = (BATCH_TARGET.as_secs_f64() / per_sample).floor();
-        if let Some(limit) = self.time_limit {
+        let mut count = match (self.fixed, self.per_sample) {
+            (Some(n), _) => n as f64,
+            (None, None) => 1.0,
+            (None, Some(per_sample)) => (BATCH_TARGET.as_secs_f64() / per_sample).floor(),
+        };
+        if let (Some(limit), Some(per_sample)) = (self.time_limit, self.per_sample) {
             let remaining = limit.as_secs_f64() - started.elapsed().as_secs_f64();
             count = count.min((remaining / per_sample).floor());
             if count < 1.0 {
                 return Err(Stop::TimeLimit);
             }
         }
-        Ok((self.done, (count.max(1.0) as u32).min(left).min(self.max_batch)))
+        Ok((self.done, (count.max(1.0) as u32).min(left)))
     }
 
     /// `count` samples were traced in `took`.

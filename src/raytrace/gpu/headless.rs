@@ -8,8 +8,8 @@ use crate::error::UserError;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::guard::Guard;
+use crate::vk::image::{transition, ImageDesc, Transition};
 use crate::vk::query::{FrameTiming, PassTimer};
 use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{commands, Buffer, Device, Image};
@@ -92,14 +92,19 @@ pub(in crate::raytrace) fn trace_image(
     let pixels = extent.width as u64 * extent.height as u64;
     let splittable = job.push.mode[0] != crate::gpu::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    let target = Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
+    let target =
+        Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
     // The running sums and random states are only read when a render is split; one texel else.
     let carried = if splittable { extent } else { vk::Extent2D { width: 1, height: 1 } };
     let storage = vk::ImageUsageFlags::STORAGE;
-    let accum =
-        Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace running sums", ACCUM_FORMAT, carried, storage))?);
-    let rng =
-        Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace random state", RNG_FORMAT, carried, storage))?);
+    let accum = Guard::new(
+        device,
+        Image::new(device, &ImageDesc::new("ray-trace running sums", ACCUM_FORMAT, carried, storage))?,
+    );
+    let rng = Guard::new(
+        device,
+        Image::new(device, &ImageDesc::new("ray-trace random state", RNG_FORMAT, carried, storage))?,
+    );
     let poisson = Guard::new(device, storage_buffer(device, "poisson patterns", poisson)?);
     let mut stats = Guard::new(
         device,
@@ -107,7 +112,13 @@ pub(in crate::raytrace) fn trace_image(
     );
     let readback = Guard::new(
         device,
-        Buffer::new(device, "ray-trace readback", pixels * 4, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?,
+        Buffer::new(
+            device,
+            "ray-trace readback",
+            pixels * 4,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?,
     );
     bind_images(device, job.compute.set1, target.view, accum.view, rng.view);
     write_buffers(device, job.compute.set1, 1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats]);
@@ -121,17 +132,22 @@ pub(in crate::raytrace) fn trace_image(
     // does not write again).
     let mut warm = *job.push;
     warm.batch = [0, 0, 0, 0];
+    let warm_start = Instant::now();
     commands::one_shot(device, |cmd| {
         to_general(device, cmd, &images);
         job.compute.record(device, cmd, job.scene.set, &warm, [1, 1]);
     })?;
+    crate::verbose!("trace: first dispatch (one workgroup, no samples) {:.2} s", warm_start.elapsed().as_secs_f64());
 
     let mut all_times = Vec::new();
     let mut counters = TraceStats::default();
     let mut reached = Reached { spp: 0, of: spp, stop: Stop::Done };
     for _ in 0..frames {
         let frame_start = Instant::now();
-        let mut planner = Planner::new(spp, splittable, control.time_limit, control.max_batch);
+        let mut planner = Planner::new(spp, splittable, control.time_limit, control.batch);
+        if let Some(progress) = control.progress.as_deref_mut() {
+            progress(0, spp);
+        }
         let mut gpu_ms = 0.0;
         counters = TraceStats::default();
         loop {

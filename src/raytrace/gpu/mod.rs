@@ -23,10 +23,10 @@ mod scene;
 mod tracer;
 
 pub use abi::{GpuHit, GpuRay, ObjectKind};
+pub use batches::{Control, Reached, Stop};
 pub use compute::ACCUM_FORMAT;
 pub use progressive::Progressive;
 pub use rays::trace_rays;
-pub use batches::{Control, Reached, Stop};
 pub use tracer::{render_frames, Tracer};
 
 use anyhow::Result;

@@ -114,14 +114,15 @@ impl Progressive {
             }
         };
         let one = vk::Extent2D { width: 1, height: 1 };
-        let rng = match Image::new(device, &ImageDesc::new("progressive random state (unused)", RNG_FORMAT, one, storage)) {
-            Ok(r) => r,
-            Err(e) => {
-                output.destroy(device);
-                accum.destroy(device);
-                return Err(e);
-            }
-        };
+        let rng =
+            match Image::new(device, &ImageDesc::new("progressive random state (unused)", RNG_FORMAT, one, storage)) {
+                Ok(r) => r,
+                Err(e) => {
+                    output.destroy(device);
+                    accum.destroy(device);
+                    return Err(e);
+                }
+            };
         let layouts = commands::one_shot(device, |cmd| {
             for image in [&output, &accum, &rng] {
                 transition(

@@ -6,8 +6,8 @@
 use anyhow::Result;
 use ash::vk;
 
-use super::compute::{trace_compute, Compute};
 use super::batches::{Control, Reached};
+use super::compute::{trace_compute, Compute};
 use super::headless::{check_trace_format, trace_scene, Traced};
 use super::scene::scene_layout;
 use super::{TraceOptions, TraceStats};
@@ -26,7 +26,9 @@ impl Tracer {
     pub fn new(device: &Device) -> Result<Self> {
         check_trace_format(device)?;
         let layout = Guard::new(device, scene_layout(device)?);
+        let start = std::time::Instant::now();
         let compute = trace_compute(device, *layout)?;
+        crate::verbose!("trace: pipeline created in {:.2} s", start.elapsed().as_secs_f64());
         Ok(Self { layout: layout.disarm(), compute })
     }
 
@@ -39,7 +41,8 @@ impl Tracer {
         height: u32,
         opts: &TraceOptions,
     ) -> Result<(image::RgbaImage, TraceStats)> {
-        self.render_controlled(device, scene, width, height, opts, &mut Control::default()).map(|(r, stats, _)| (r, stats))
+        self.render_controlled(device, scene, width, height, opts, &mut Control::default())
+            .map(|(r, stats, _)| (r, stats))
     }
 
     /// [`Tracer::render`] as a long render: in batches of samples, stopping early at `control`'s
@@ -53,7 +56,8 @@ impl Tracer {
         opts: &TraceOptions,
         control: &mut Control,
     ) -> Result<(image::RgbaImage, TraceStats, Reached)> {
-        self.trace(device, scene, width, height, opts, false, 1, control).map(|(r, _, stats, reached)| (r, stats, reached))
+        self.trace(device, scene, width, height, opts, false, 1, control)
+            .map(|(r, _, stats, reached)| (r, stats, reached))
     }
 
     /// `frames` traces of one frame: the last image, every frame's GPU times (with `timings`),

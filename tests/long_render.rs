@@ -1,0 +1,178 @@
+//! Long ray-traced renders: the samples per pixel in batches (one submission each) give the
+//! single dispatch's picture bit for bit; `--time-limit` stops at a whole number of samples and
+//! says how many; Ctrl-C writes the samples so far and exits 130; the progress bar shows on a
+//! terminal only, and not with `-q`. All validated (tests/common).
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::process::Stdio;
+
+use ashlar::raytrace::gpu::{Control, Stop, TraceOptions, Tracer};
+use ashlar::sampling::{AaMode, Pattern};
+use common::{ashlar, ashlar_command, ashlar_in_terminal, scene, scratch_dir, stderr, with_device};
+
+/// Every strategy that draws random numbers per sample (jittered, random, Poisson) or orders
+/// its strata by the sample count (grid), on scenes whose samples draw more of them (area lights:
+/// a point of the emitter; a thin lens: a point of the lens): split into batches of 1 and of 3
+/// samples (3 does not divide 8, so the last batch is short), the picture and the ray counts
+/// are those of one dispatch of all 8 samples. Without the random state carried between
+/// submissions (each batch reseeded), the split pictures differ.
+#[test]
+fn batches_give_the_single_dispatch_picture_bit_for_bit() {
+    let scenes = [scene(include_str!("scenes/soft.toml")), scene(include_str!("scenes/dof.toml"))];
+    let strategies = [Pattern::Jittered, Pattern::Random, Pattern::Poisson, Pattern::Grid];
+    with_device(|d| {
+        let tracer = Tracer::new(d).unwrap();
+        for (scene, name) in scenes.iter().zip(["soft", "dof"]) {
+            for pattern in strategies {
+                let opts = TraceOptions { aa: AaMode::Fixed(pattern), spp: 8, seed: 5, ..Default::default() };
+                let render = |batch| {
+                    let mut control = Control { batch: Some(batch), ..Default::default() };
+                    tracer.render_controlled(d, scene, 40, 30, &opts, &mut control).unwrap()
+                };
+                let (whole, whole_stats, whole_reached) = render(8);
+                assert_eq!((whole_reached.spp, whole_reached.stop), (8, Stop::Done));
+                assert_eq!(whole_stats.camera_rays, 8 * 40 * 30);
+                for batch in [1, 3] {
+                    let (split, stats, reached) = render(batch);
+                    assert_eq!((reached.spp, reached.stop), (8, Stop::Done));
+                    assert_eq!(stats, whole_stats, "{name}, {pattern:?}, batches of {batch}: ray counts");
+                    let differing = whole.pixels().zip(split.pixels()).filter(|(a, b)| a != b).count();
+                    assert_eq!(differing, 0, "{name}, {pattern:?}, batches of {batch}: {differing} pixels differ");
+                }
+            }
+        }
+        tracer.destroy(d);
+    });
+}
+
+/// The pixels of a PNG that ashlar wrote.
+fn pixels(path: &std::path::Path) -> image::RgbaImage {
+    image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8()
+}
+
+/// `N` in "... N of M samples per pixel" on stderr, after `marker`.
+fn samples_reached(err: &str, marker: &str) -> (u32, u32) {
+    let line = err.lines().find(|l| l.contains(marker)).unwrap_or_else(|| panic!("no {marker:?} line in:\n{err}"));
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let of = words.iter().position(|w| *w == "of").unwrap_or_else(|| panic!("no count in {line:?}"));
+    (words[of - 1].parse().unwrap(), words[of + 1].parse().unwrap())
+}
+
+// `--aa random` draws each sample's position from the pixel's own stream whatever the sample
+// count, so the first N samples of a 4096-sample render are exactly an N-sample render: the
+// image an early stop writes can be checked against that, pixel for pixel.
+const LONG: [&str; 10] =
+    ["render", "--method", "raytrace", "--aa", "random", "--spp", "4096", "--width", "64", "--height"];
+
+#[test]
+fn time_limit_stops_at_a_whole_sample_count_and_says_how_many() {
+    let dir = scratch_dir("time-limit");
+    let out = dir.join("limited.png");
+    let mut args = LONG.to_vec();
+    args.extend(["48", "--time-limit", "2", "-o", out.to_str().unwrap()]);
+    let run = ashlar(&args);
+    let err = stderr(&run);
+    assert!(run.status.success(), "{err}");
+    let (n, of) = samples_reached(&err, "time limit 2 s reached at");
+    assert_eq!(of, 4096);
+    assert!((1..4096).contains(&n), "{err}");
+
+    let exact = dir.join("exact.png");
+    let mut args = LONG.to_vec();
+    args.extend(["48", "-o", exact.to_str().unwrap()]);
+    let spp = n.to_string();
+    args[6] = &spp;
+    let run = ashlar(&args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(pixels(&out), pixels(&exact), "the time-limited image is not the mean of its {n} samples");
+}
+
+#[test]
+fn time_limit_is_checked() {
+    for (extra, says) in [
+        (&["--time-limit", "0"][..], "--time-limit must be a positive number of seconds"),
+        (&["--time-limit", "-3"][..], "--time-limit must be a positive number of seconds"),
+        (&["--time-limit", "nan"][..], "--time-limit must be a positive number of seconds"),
+        (&["--time-limit", "2", "--aa", "adaptive"][..], "cannot stop --aa adaptive"),
+    ] {
+        let mut args = vec!["render", "--method", "raytrace", "--width", "8", "--height", "8", "-o", "/dev/null"];
+        args.extend(extra);
+        let run = ashlar(&args);
+        assert_eq!(run.status.code(), Some(1), "{extra:?}: {}", stderr(&run));
+        assert!(stderr(&run).contains(says), "{extra:?}: {}", stderr(&run));
+    }
+    let run = ashlar(&["render", "--time-limit", "2", "--width", "8", "--height", "8", "-o", "/dev/null"]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(stderr(&run).contains("--time-limit applies to --method raytrace"), "{}", stderr(&run));
+}
+
+#[test]
+fn ctrl_c_writes_the_samples_so_far_and_exits_130() {
+    let dir = scratch_dir("interrupt");
+    let out = dir.join("interrupted.png");
+    let mut args = LONG.to_vec();
+    args.extend(["48", "-v", "-o", out.to_str().unwrap()]);
+    let mut child = ashlar_command(&args).stderr(Stdio::piped()).spawn().expect("running ashlar");
+    let mut err = String::new();
+    let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
+    // -v says when the kernel is compiled and sampling begins; interrupt a moment later.
+    for line in lines.by_ref() {
+        let line = line.unwrap();
+        err += &line;
+        err += "\n";
+        if line.contains("trace: first dispatch") {
+            break;
+        }
+    }
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let kill = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    for line in lines {
+        err += &line.unwrap();
+        err += "\n";
+    }
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{err}");
+    let (n, of) = samples_reached(&err, "interrupted: wrote");
+    assert_eq!(of, 4096);
+    assert!((1..4096).contains(&n), "{err}");
+
+    let exact = dir.join("exact.png");
+    let mut args = LONG.to_vec();
+    args.extend(["48", "-o", exact.to_str().unwrap()]);
+    let spp = n.to_string();
+    args[6] = &spp;
+    let run = ashlar(&args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(pixels(&out), pixels(&exact), "the interrupted image is not the mean of its {n} samples");
+}
+
+/// On a terminal the bar shows (its "N/M spp"); with -q it does not, and neither does it when
+/// stderr is a pipe.
+#[test]
+fn progress_bar_on_a_terminal_only_and_quiet_with_q() {
+    let dir = scratch_dir("quiet");
+    let out = dir.join("out.png");
+    let base = ["render", "--method", "raytrace", "--aa", "random", "--spp", "48", "--width", "64", "--height", "48"];
+    let with = |extra: &[&'static str]| {
+        let mut args = base.to_vec();
+        args.extend(extra);
+        args.extend(["-o", out.to_str().unwrap()]);
+        args
+    };
+    let shown = ashlar_in_terminal(&with(&[]));
+    let text = String::from_utf8_lossy(&shown.stdout).into_owned();
+    assert!(shown.status.success(), "{text}");
+    assert!(text.contains("/48 spp"), "no progress bar on the terminal:\n{text}");
+
+    let quiet = ashlar_in_terminal(&with(&["-q"]));
+    let text = String::from_utf8_lossy(&quiet.stdout).into_owned();
+    assert!(quiet.status.success(), "{text}");
+    assert!(!text.contains("spp"), "-q still drew:\n{text}");
+
+    let piped = ashlar(&with(&[]));
+    assert!(piped.status.success(), "{}", stderr(&piped));
+    assert!(!stderr(&piped).contains("spp"), "a bar on a pipe:\n{}", stderr(&piped));
+}
