@@ -4,12 +4,12 @@
 
 mod common;
 
-use ashlar::geometry::tessellate::ViewBound;
 use ashlar::raster::offscreen::OFFSCREEN_FORMAT;
 use ashlar::raster::output::Output;
 use ashlar::raster::pass::RasterOptions;
 use ashlar::raster::renderer::Renderer;
 use ashlar::raster::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
+use ashlar::raster::tessellate::ViewBound;
 use ashlar::scene::Scene;
 use common::{assert_gap, assert_golden, mean_flip, render_default, scratch_dir, with_device};
 use glam::Vec3;
@@ -228,9 +228,7 @@ fn environment_made_only_when_used() {
         let s = common::scene(toml);
         with_device(|d| {
             let view = ViewBound::new(&s.camera, 32, 0.5);
-            let r =
-                Renderer::new(d, &s, OFFSCREEN_FORMAT, Output::Readback, 1, false, &view, &RasterOptions::default())
-                    .unwrap();
+            let r = Renderer::new(d, &s, OFFSCREEN_FORMAT, Output::Readback, &view, &RasterOptions::default()).unwrap();
             let out = (
                 r.environment.is_some(),
                 r.sky.is_some(),

@@ -88,9 +88,9 @@ pub(in crate::raytrace) fn trace_image(
     control: &mut Control,
 ) -> Result<Traced> {
     let extent = job.extent;
-    let spp = if job.push.aa == crate::gpu::abi::AA_CENTRE { 1 } else { job.push.spp.max(1) };
+    let spp = if job.push.aa == crate::abi::AA_CENTRE { 1 } else { job.push.spp.max(1) };
     let pixels = extent.width as u64 * extent.height as u64;
-    let splittable = job.push.aa != crate::gpu::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
+    let splittable = job.push.aa != crate::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
     let target =
         Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
@@ -161,8 +161,8 @@ pub(in crate::raytrace) fn trace_image(
                 }
             };
             let mut push = *job.push;
-            let carry_in = if first > 0 { crate::gpu::abi::BATCH_CARRY_IN } else { 0 };
-            let carry_out = if splittable { crate::gpu::abi::BATCH_CARRY_OUT } else { 0 };
+            let carry_in = if first > 0 { crate::abi::BATCH_CARRY_IN } else { 0 };
+            let carry_out = if splittable { crate::abi::BATCH_CARRY_OUT } else { 0 };
             (push.batch_first, push.batch_count, push.batch_flags) = (first, count, carry_in | carry_out);
             stats.write(0, &[0u32; 4]);
             let batch_start = Instant::now();
