@@ -7,7 +7,7 @@ use anyhow::Result;
 
 use crate::error::UserError;
 use crate::raster::pass::RasterOptions;
-use crate::raytrace::gpu::{TraceOptions, TraceStats};
+use crate::raytrace::gpu::{Control, Reached, TraceOptions, TraceStats};
 use crate::scene::Scene;
 use crate::vk::query::{FrameTiming, PassTime};
 use crate::vk::Device;
@@ -67,11 +67,12 @@ impl<'a> Request<'a> {
 }
 
 /// What [`render`] returns: the last frame's image, every frame's GPU times (empty without
-/// `timings`) and, for the ray tracer, the last frame's ray counters.
+/// `timings`) and, for the ray tracer, the last frame's ray counters and how far its samples got.
 pub struct Rendered {
     pub image: image::RgbaImage,
     pub frames: Vec<FrameTiming>,
     pub rays: Option<TraceStats>,
+    pub reached: Option<Reached>,
 }
 
 impl Rendered {
@@ -84,6 +85,12 @@ impl Rendered {
 /// Renders `req` on `device`. The image size is checked here, once, against the device's
 /// `maxImageDimension2D` (16384 on lavapipe, the guaranteed minimum is 4096).
 pub fn render(device: &Device, req: &Request) -> Result<Rendered> {
+    render_with(device, req, &mut Control::default())
+}
+
+/// [`render`] under `control`: a ray-traced render may stop early (time limit, interrupt) and
+/// report its progress (`crate::raytrace::gpu::batches`); the rasterizer ignores it.
+pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Result<Rendered> {
     check_size(device, req.width, req.height)?;
     let frames = req.frames.max(1);
     match &req.method {
@@ -97,10 +104,10 @@ pub fn render(device: &Device, req: &Request) -> Result<Rendered> {
                 options,
                 frames,
             )?;
-            Ok(Rendered { image, frames: all, rays: None })
+            Ok(Rendered { image, frames: all, rays: None, reached: None })
         }
         Method::Raytrace(opts) => {
-            let (image, all, stats) = crate::raytrace::gpu::render_frames(
+            let (image, all, stats, reached) = crate::raytrace::gpu::render_frames(
                 device,
                 req.scene,
                 req.width,
@@ -108,8 +115,9 @@ pub fn render(device: &Device, req: &Request) -> Result<Rendered> {
                 opts,
                 req.timings,
                 frames,
+                control,
             )?;
-            Ok(Rendered { image, frames: all, rays: Some(stats) })
+            Ok(Rendered { image, frames: all, rays: Some(stats), reached: Some(reached) })
         }
     }
 }

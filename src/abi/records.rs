@@ -158,6 +158,12 @@ abi_records! {
         focus_distance: float,
         shutter_open: float,
         shutter_close: float,
+        /// A long headless render in submissions (src/raytrace/gpu/batches.rs): the first sample
+        /// this one traces, how many, and BATCH_* bits.
+        batch_first: uint,
+        batch_count: uint,
+        batch_flags: uint,
+        pad: uint,
     }
 
     /// A ray of a test batch (rays.comp).

@@ -101,6 +101,18 @@ impl<A: Destroy, B: Destroy> Destroy for (A, B) {
     }
 }
 
+/// The last first: a triple made in order.
+impl<A: Destroy, B: Destroy, C: Destroy> Destroy for (A, B, C) {
+    unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract covers all three.
+        unsafe {
+            self.2.destroy(device);
+            self.1.destroy(device);
+            self.0.destroy(device);
+        }
+    }
+}
+
 impl<T: Destroy> Destroy for Option<T> {
     unsafe fn destroy(self, device: &Device) {
         if let Some(x) = self {

@@ -99,8 +99,11 @@ impl Compute {
 /// The running sums of progressive accumulation: rgb the sum of the samples, a their count.
 pub const ACCUM_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
+/// The random state a long headless render carries between submissions, one texel per pixel.
+pub(in crate::raytrace) const RNG_FORMAT: vk::Format = vk::Format::R32_UINT;
+
 /// The trace pipeline: set 0 the scene, set 1 the output image (0), the Poisson table (1), the
-/// ray counters (2) and the accumulation image (3).
+/// ray counters (2), the accumulation image (3) and the random state (4).
 pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::DescriptorSetLayout) -> Result<Compute> {
     let image = |i| descriptors::binding(i, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE);
     Compute::new(
@@ -108,22 +111,27 @@ pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::Desc
         "raytrace/trace.comp",
         crate::shaders::RAYTRACE_TRACE_COMP,
         scene_layout,
-        &[image(0), storage(1), storage(2), image(3)],
+        &[image(0), storage(1), storage(2), image(3), image(4)],
         &[
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 2 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 3 },
             vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 },
         ],
     )
 }
 
-/// Points set 1's two storage images (both in GENERAL) at `output` and `accum`.
+/// Points set 1's three storage images (all in GENERAL) at `output`, `accum` and `rng`.
 pub(in crate::raytrace) fn bind_images(
     device: &Device,
     set1: vk::DescriptorSet,
     output: vk::ImageView,
     accum: vk::ImageView,
+    rng: vk::ImageView,
 ) {
-    descriptors::Writes::new(set1).storage_image(0, output).storage_image(3, accum).submit(device);
+    descriptors::Writes::new(set1)
+        .storage_image(0, output)
+        .storage_image(3, accum)
+        .storage_image(4, rng)
+        .submit(device);
 }
 
 crate::vk::guard::impl_destroy!(Compute);

@@ -11,12 +11,14 @@ use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
-use crate::vk::query::PassTimer;
+use crate::vk::query::{FrameTiming, PassTimer};
 use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{commands, descriptors, Buffer, Device, Image};
+use std::time::Instant;
 
 use super::abi::Push;
-use super::compute::{bind_images, Compute, ACCUM_FORMAT};
+use super::batches::{is_set, Control, Planner, Reached, Stop};
+use super::compute::{bind_images, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
@@ -45,7 +47,8 @@ pub(in crate::raytrace) fn trace_scene(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(image::RgbaImage, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    control: &mut Control,
+) -> Result<Traced> {
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let poisson =
@@ -53,84 +56,165 @@ pub(in crate::raytrace) fn trace_scene(
 
     // trace_image waits for its work, so the guard frees the scene after the GPU is done.
     let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?);
-    trace_image(device, &gpu_scene, compute, &push, &poisson, vk::Extent2D { width, height }, timings, frames)
+    let job = Job { scene: &gpu_scene, compute, push: &push, extent: vk::Extent2D { width, height } };
+    trace_image(device, &job, &poisson, timings, frames, control)
 }
 
-#[allow(clippy::too_many_arguments)]
+/// A headless trace's results: the last frame's image, every frame's GPU times (with timings),
+/// the last frame's ray counters, and how far its samples got.
+pub(in crate::raytrace) type Traced = (image::RgbaImage, Vec<FrameTiming>, TraceStats, Reached);
+
+/// What one trace draws with: the scene's set, the pipeline, the push constants (the whole
+/// render's: each batch sets its own range of samples) and the image size.
+pub(in crate::raytrace) struct Job<'a> {
+    pub(in crate::raytrace) scene: &'a GpuTraceScene,
+    pub(in crate::raytrace) compute: &'a Compute,
+    pub(in crate::raytrace) push: &'a Push,
+    pub(in crate::raytrace) extent: vk::Extent2D,
+}
+
+/// The largest image whose samples are carried between submissions (16 bytes of running sum
+/// and 4 of random state per pixel: 1.25 GiB here); a larger one is traced in one submission.
+const MAX_CARRIED_PIXELS: u64 = 8192 * 8192;
+
+/// `frames` traces of the job, each in batches of samples ([`super::batches`]), then the
+/// readback of the last.
 pub(in crate::raytrace) fn trace_image(
     device: &Device,
-    scene: &GpuTraceScene,
-    compute: &Compute,
-    push: &Push,
+    job: &Job,
     poisson: &[[f32; 2]],
-    extent: vk::Extent2D,
     timings: bool,
     frames: u32,
-) -> Result<(image::RgbaImage, Vec<crate::vk::query::FrameTiming>, TraceStats)> {
+    control: &mut Control,
+) -> Result<Traced> {
+    let extent = job.extent;
+    let spp = if job.push.aa == crate::abi::AA_CENTRE { 1 } else { job.push.spp.max(1) };
+    let pixels = extent.width as u64 * extent.height as u64;
+    let splittable = job.push.aa != crate::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
     let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
-    // Every object is guarded: each frame's one_shot waits for its fence, so whenever the
+    // Every object is guarded: each submission's one_shot waits for its fence, so whenever the
     // guards drop (at the end or on an error) the GPU is done with them.
     let target =
         Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
+    // The running sums and random states are only read when a render is split; one texel else.
+    let carried = if splittable { extent } else { vk::Extent2D { width: 1, height: 1 } };
+    let storage = vk::ImageUsageFlags::STORAGE;
+    let accum = Guard::new(
+        device,
+        Image::new(device, &ImageDesc::new("ray-trace running sums", ACCUM_FORMAT, carried, storage))?,
+    );
+    let rng = Guard::new(
+        device,
+        Image::new(device, &ImageDesc::new("ray-trace random state", RNG_FORMAT, carried, storage))?,
+    );
     let poisson = Guard::new(device, storage_buffer(device, "poisson patterns", poisson)?);
     let mut stats = Guard::new(
         device,
         Buffer::new(device, "ray-trace stats", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?,
     );
-    let size = extent.width as u64 * extent.height as u64 * 4;
     let readback = Guard::new(
         device,
-        Buffer::new(device, "ray-trace readback", size, vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuToCpu)?,
-    );
-    // The accumulation image is only read when accumulating (the window); one texel here.
-    let accum = Guard::new(
-        device,
-        Image::new(
+        Buffer::new(
             device,
-            &ImageDesc::new(
-                "ray-trace accumulation (unused)",
-                ACCUM_FORMAT,
-                vk::Extent2D { width: 1, height: 1 },
-                vk::ImageUsageFlags::STORAGE,
-            ),
+            "ray-trace readback",
+            pixels * 4,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
         )?,
     );
-    bind_images(device, compute.set1, target.view, accum.view);
-    descriptors::Writes::new(compute.set1)
+    bind_images(device, job.compute.set1, target.view, accum.view, rng.view);
+    descriptors::Writes::new(job.compute.set1)
         .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])
         .submit(device);
+    let timer = if timings { Some(PassTimer::new(device, "ray-trace timer", 1)?) } else { None };
+    let mut timer = timer.map(|t| Guard::new(device, t));
 
-    let mut timer = Guard::new(device, timings.then(|| PassTimer::new(device, "ray-trace timer", 1)).transpose()?);
+    let groups = [extent.width.div_ceil(8), extent.height.div_ceil(8)];
+    let images = [target.raw, accum.raw, rng.raw];
+    // A driver may finish compiling the kernel at its first dispatch (lavapipe: 5.2 s in
+    // vkCreateComputePipelines, then 0.38 s more in this dispatch, measured on a loaded 2-core
+    // machine): one workgroup tracing no samples pays that before the time limit's clock starts
+    // and before the first batch's time becomes the estimate (what it writes, the first batch
+    // writes again).
+    let mut warm = *job.push;
+    (warm.batch_first, warm.batch_count, warm.batch_flags) = (0, 0, 0);
+    let warm_start = Instant::now();
+    commands::one_shot(device, |cmd| {
+        to_general(device, cmd, &images);
+        job.compute.record(device, cmd, job.scene.set, &warm, [1, 1]);
+    })?;
+    crate::verbose!("trace: first dispatch (one workgroup, no samples) {:.2} s", warm_start.elapsed().as_secs_f64());
+
     let mut all_times = Vec::new();
+    let mut counters = TraceStats::default();
+    let mut reached = Reached { spp: 0, of: spp, stop: Stop::Done };
     for _ in 0..frames {
-        let start = std::time::Instant::now();
-        // The counters count one frame; the previous frame's fence has signalled.
-        stats.write(0, &[0u32; 4]);
-        commands::one_shot(device, |cmd| {
-            if let Some(t) = timer.as_mut() {
-                t.reset(device, cmd);
+        let frame_start = Instant::now();
+        let mut planner = Planner::new(spp, splittable, control.time_limit, control.batch);
+        if let Some(progress) = control.progress.as_deref_mut() {
+            progress(0, spp);
+        }
+        let mut gpu_ms = 0.0;
+        counters = TraceStats::default();
+        loop {
+            let (first, count) = match planner.next(is_set(control.interrupt)) {
+                Ok(b) => b,
+                Err(stop) => {
+                    reached = Reached { spp: planner.done(), of: spp, stop };
+                    break;
+                }
+            };
+            let mut push = *job.push;
+            let carry_in = if first > 0 { crate::abi::BATCH_CARRY_IN } else { 0 };
+            let carry_out = if splittable { crate::abi::BATCH_CARRY_OUT } else { 0 };
+            (push.batch_first, push.batch_count, push.batch_flags) = (first, count, carry_in | carry_out);
+            stats.write(0, &[0u32; 4]);
+            let batch_start = Instant::now();
+            commands::one_shot(device, |cmd| {
+                // The last batch's (or the warm-up's) writes of all three images come first.
+                compute_to_compute(device, cmd);
+                if let Some(t) = timer.as_deref_mut() {
+                    t.reset(device, cmd);
+                    t.begin(device, cmd, "trace");
+                }
+                job.compute.record(device, cmd, job.scene.set, &push, groups);
+                if let Some(t) = timer.as_deref_mut() {
+                    t.end(device, cmd);
+                }
+                barrier::buffer(device, cmd, stats.raw, Use::ComputeWrite, Use::HostRead);
+            })?;
+            planner.record(count, batch_start.elapsed());
+            if let Some(t) = timer.as_deref() {
+                gpu_ms += t.read(device)?.iter().map(|p| p.ms).sum::<f64>();
             }
-            for image in [&target, &accum] {
-                barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeWrite);
+            let c: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
+            counters.camera_rays += c[0] as u64;
+            counters.all_rays += c[1] as u64;
+            if let Some(progress) = control.progress.as_deref_mut() {
+                progress(planner.done(), spp);
             }
-            if let Some(t) = timer.as_mut() {
-                t.begin(device, cmd, "trace");
-            }
-            compute.record(device, cmd, scene.set, push, [extent.width.div_ceil(8), extent.height.div_ceil(8)]);
-            if let Some(t) = timer.as_mut() {
-                t.end(device, cmd);
-            }
-            barrier::image(device, cmd, target.raw, target.full_range(), Use::ComputeWrite, Use::TransferSrc);
-            barrier::buffer(device, cmd, stats.raw, Use::ComputeWrite, Use::HostRead);
-            record_readback(device, cmd, target.raw, extent, &readback);
-        })?;
-        let passes = match timer.as_ref() {
-            Some(t) => t.read(device)?,
-            None => Vec::new(),
-        };
-        all_times.push(crate::vk::query::FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 });
+        }
+        let passes = if timings { vec![crate::vk::query::PassTime { pass: "trace", ms: gpu_ms }] } else { Vec::new() };
+        all_times.push(FrameTiming { passes, wall_ms: frame_start.elapsed().as_secs_f64() * 1e3 });
+        if reached.stop != Stop::Done {
+            break;
+        }
     }
-    let counters: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
-    let stats = TraceStats { camera_rays: counters[0] as u64, all_rays: counters[1] as u64 };
-    Ok((read_pixels(&readback, extent), all_times, stats))
+    commands::one_shot(device, |cmd| {
+        barrier::image(device, cmd, target.raw, target.full_range(), Use::ComputeWrite, Use::TransferSrc);
+        record_readback(device, cmd, target.raw, extent, &readback);
+    })?;
+    Ok((read_pixels(&readback, extent), all_times, counters, reached))
+}
+
+/// The images from whatever they held to GENERAL, for the trace to read and write.
+fn to_general(device: &Device, cmd: vk::CommandBuffer, images: &[vk::Image]) {
+    for &image in images {
+        barrier::image(device, cmd, image, crate::vk::image::COLOR_RANGE, Use::Nothing, Use::ComputeReadWrite);
+    }
+}
+
+/// One batch's writes (images and counters) before the next batch reads or writes them again.
+fn compute_to_compute(device: &Device, cmd: vk::CommandBuffer) {
+    barrier::memory(device, cmd, &[Use::ComputeWrite], &[Use::ComputeReadWrite]);
 }

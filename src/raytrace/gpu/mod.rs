@@ -1,5 +1,6 @@
-//! The Vulkan compute ray tracer: the scene in storage buffers, one dispatch of
-//! `shaders/raytrace/trace.comp` (8×8 workgroups, one invocation per pixel) into an
+//! The Vulkan compute ray tracer: the scene in storage buffers, dispatches of
+//! `shaders/raytrace/trace.comp` (8×8 workgroups, one invocation per pixel; the samples per
+//! pixel in batches, one submission each: [`batches`]) into an
 //! `R8G8B8A8_UNORM` storage image that the shader sRGB-encodes itself, read back like the
 //! rasterizer's headless path ([`crate::vk::readback::record_readback`]).
 //!
@@ -12,6 +13,7 @@
 //! scene buffers, for the intersection tests.
 
 mod abi;
+pub mod batches;
 mod compute;
 mod headless;
 mod pack;
@@ -21,6 +23,7 @@ mod scene;
 mod tracer;
 
 pub use abi::{GpuHit, GpuRay, ObjectKind};
+pub use batches::{Control, Reached, Stop};
 pub use compute::ACCUM_FORMAT;
 pub use progressive::Progressive;
 pub use rays::trace_rays;
@@ -146,6 +149,10 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
         focus_distance: scene.lens.focus_distance,
         shutter_open: scene.lens.shutter[0],
         shutter_close: scene.lens.shutter[1],
+        batch_first: 0,
+        batch_count: opts.spp.max(1),
+        batch_flags: 0,
+        pad: 0,
     })
 }
 

@@ -15,7 +15,7 @@ use crate::vk::query::PassTimer;
 use crate::vk::{commands, descriptors, Buffer, Device, Image};
 
 use super::abi::Push;
-use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT};
+use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
@@ -29,8 +29,9 @@ pub struct Progressive {
     scene: GpuTraceScene,
     compute: Compute,
     buffers: Vec<Buffer>,
-    /// (output, accumulation), for the current size.
-    images: Option<(Image, Image)>,
+    /// (output, accumulation, the batches' random state: one texel, unused here), for the
+    /// current size.
+    images: Option<(Image, Image, Image)>,
     extent: vk::Extent2D,
     push: Push,
     base_seed: u32,
@@ -102,14 +103,20 @@ impl Progressive {
             device,
             Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage))?,
         );
+        // The random state is carried only between a headless render's batches; one texel here.
+        let one = vk::Extent2D { width: 1, height: 1 };
+        let rng = Guard::new(
+            device,
+            Image::new(device, &ImageDesc::new("progressive random state (unused)", RNG_FORMAT, one, storage))?,
+        );
         // one_shot waits, so on an error the guards free images the GPU is done with.
         commands::one_shot(device, |cmd| {
-            for image in [&output, &accum] {
+            for image in [&output, &accum, &rng] {
                 barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeReadWrite);
             }
         })?;
-        bind_images(device, self.compute.set1, output.view, accum.view);
-        self.images = Some((output.disarm(), accum.disarm()));
+        bind_images(device, self.compute.set1, output.view, accum.view, rng.view);
+        self.images = Some((output.disarm(), accum.disarm(), rng.disarm()));
         self.extent = extent;
         self.push.width = extent.width;
         self.push.height = extent.height;
@@ -131,7 +138,7 @@ impl Progressive {
         target_is_bgra: bool,
         timer: Option<&mut PassTimer>,
     ) {
-        let Some((output, _)) = &self.images else { return };
+        let Some((output, _, _)) = &self.images else { return };
         let d = &device.raw;
         if self.camera.as_ref() != Some(camera) {
             self.frames = 0;

@@ -6,13 +6,13 @@
 use anyhow::Result;
 use ash::vk;
 
+use super::batches::{Control, Reached};
 use super::compute::{trace_compute, Compute};
-use super::headless::{check_trace_format, trace_scene};
+use super::headless::{check_trace_format, trace_scene, Traced};
 use super::scene::scene_layout;
 use super::{TraceOptions, TraceStats};
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
-use crate::vk::query::FrameTiming;
 use crate::vk::Device;
 
 /// The trace pipeline and the set-0 layout it was made with; any scene's set is compatible
@@ -26,7 +26,9 @@ impl Tracer {
     pub fn new(device: &Device) -> Result<Self> {
         check_trace_format(device)?;
         let layout = Guard::new(device, scene_layout(device)?);
+        let start = std::time::Instant::now();
         let compute = trace_compute(device, *layout)?;
+        crate::verbose!("trace: pipeline created in {:.2} s", start.elapsed().as_secs_f64());
         Ok(Self { layout: layout.disarm(), compute })
     }
 
@@ -39,7 +41,23 @@ impl Tracer {
         height: u32,
         opts: &TraceOptions,
     ) -> Result<(image::RgbaImage, TraceStats)> {
-        self.trace(device, scene, width, height, opts, false, 1).map(|(r, _, stats)| (r, stats))
+        self.render_controlled(device, scene, width, height, opts, &mut Control::default())
+            .map(|(r, stats, _)| (r, stats))
+    }
+
+    /// [`Tracer::render`] as a long render: in batches of samples, stopping early at `control`'s
+    /// time limit or interrupt, with its progress reported ([`crate::raytrace::gpu::batches`]).
+    pub fn render_controlled(
+        &self,
+        device: &Device,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        opts: &TraceOptions,
+        control: &mut Control,
+    ) -> Result<(image::RgbaImage, TraceStats, Reached)> {
+        self.trace(device, scene, width, height, opts, false, 1, control)
+            .map(|(r, _, stats, reached)| (r, stats, reached))
     }
 
     /// `frames` traces of one frame: the last image, every frame's GPU times (with `timings`),
@@ -54,8 +72,9 @@ impl Tracer {
         opts: &TraceOptions,
         timings: bool,
         frames: u32,
-    ) -> Result<(image::RgbaImage, Vec<FrameTiming>, TraceStats)> {
-        trace_scene(device, &self.compute, scene, width, height, opts, timings, frames)
+        control: &mut Control,
+    ) -> Result<Traced> {
+        trace_scene(device, &self.compute, scene, width, height, opts, timings, frames, control)
     }
 
     /// Frees its Vulkan objects.
@@ -68,9 +87,10 @@ impl Tracer {
     }
 }
 
-/// `frames` traces of one frame with a tracer used once: the last image, every frame's GPU times
-/// (passes empty without `timings`) and the last frame's ray counters. Callers go through
-/// [`crate::headless::render`].
+/// `frames` traces of one frame with a tracer used once, under `control`: the last image, every
+/// frame's GPU times (passes empty without `timings`), the last frame's ray counters and how far
+/// its samples got. Callers go through [`crate::headless::render_with`].
+#[allow(clippy::too_many_arguments)]
 pub fn render_frames(
     device: &Device,
     scene: &Scene,
@@ -79,10 +99,11 @@ pub fn render_frames(
     opts: &TraceOptions,
     timings: bool,
     frames: u32,
-) -> Result<(image::RgbaImage, Vec<FrameTiming>, TraceStats)> {
+    control: &mut Control,
+) -> Result<Traced> {
     // The trace waits for its work: the guard frees the pipeline after the GPU is done.
     let tracer = Guard::new(device, Tracer::new(device)?);
-    tracer.trace(device, scene, width, height, opts, timings, frames.max(1))
+    tracer.trace(device, scene, width, height, opts, timings, frames.max(1), control)
 }
 
 crate::vk::guard::impl_destroy!(Tracer);
