@@ -37,20 +37,53 @@ pub struct FrameUniforms {
     pub lights: [LightUniform; MAX_LIGHTS],
 }
 
+/// The scene's lights as the shaders see them (`frame.lights`).
+fn light_uniforms(scene: &Scene) -> [LightUniform; MAX_LIGHTS] {
+    let mut lights = [LightUniform::default(); MAX_LIGHTS];
+    for (u, l) in lights.iter_mut().zip(&scene.lights) {
+        u.position_or_direction = match l.ty {
+            LightType::Directional { direction } => direction.extend(crate::abi::LIGHT_DIRECTIONAL).into(),
+            LightType::Point { position } => position.extend(crate::abi::LIGHT_POINT).into(),
+            // The rasterizer has no soft shadows: an area light is a point light at its centre,
+            // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
+            LightType::Area { position, .. } => position.extend(crate::abi::LIGHT_POINT).into(),
+        };
+        u.radiance = l.radiance.extend(0.0).into();
+        u.emitter = crate::area_light::stand_in_lobe(l);
+    }
+    lights
+}
+
+/// What the mesh pipelines are specialised for about the lights (`LIGHT_COUNT`, `LIGHT_POINTS`,
+/// `LIGHT_EMITTERS` in shaders/include/mesh_interface.glsl): their number and, bit i, whether
+/// light i is a point light and a one-sided emitter, read from the very uniforms each frame
+/// writes (the same tests light_at makes), so the two cannot disagree. A scene's lights are fixed
+/// for the life of its renderer.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LightLayout {
+    pub count: u32,
+    pub points: u32,
+    pub emitters: u32,
+}
+
+impl LightLayout {
+    pub fn of(scene: &Scene) -> Self {
+        let lights = light_uniforms(scene);
+        let count = scene.lights.len().min(MAX_LIGHTS);
+        let mask = |f: &dyn Fn(&LightUniform) -> bool| {
+            lights[..count].iter().enumerate().filter(|(_, l)| f(l)).fold(0u32, |m, (i, _)| m | 1 << i)
+        };
+        Self {
+            count: count as u32,
+            points: mask(&|l| l.position_or_direction[3] == crate::abi::LIGHT_POINT),
+            emitters: mask(&|l| l.emitter[3] > 0.5),
+        }
+    }
+}
+
 impl FrameUniforms {
     pub fn new(scene: &Scene, camera: &Camera, aspect: f64, reverse_z: bool) -> Self {
-        let mut lights = [LightUniform::default(); MAX_LIGHTS];
-        for (u, l) in lights.iter_mut().zip(&scene.lights) {
-            u.position_or_direction = match l.ty {
-                LightType::Directional { direction } => direction.extend(crate::abi::LIGHT_DIRECTIONAL).into(),
-                LightType::Point { position } => position.extend(crate::abi::LIGHT_POINT).into(),
-                // The rasterizer has no soft shadows: an area light is a point light at its centre,
-                // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
-                LightType::Area { position, .. } => position.extend(crate::abi::LIGHT_POINT).into(),
-            };
-            u.radiance = l.radiance.extend(0.0).into();
-            u.emitter = crate::area_light::stand_in_lobe(l);
-        }
+        let lights = light_uniforms(scene);
         let eye = camera.eye.as_vec3();
         Self {
             view: camera.view().to_cols_array_2d(),

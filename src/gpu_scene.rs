@@ -9,12 +9,13 @@ use ash::vk;
 use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
+use crate::cull::{closed_outward, Bounds, Cull, CullView};
 use crate::error::UserError;
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::mesh::{self, MeshData};
 use crate::sampler::SamplerDesc;
 use crate::scene::{Material, Object, Scene, Shape};
-use crate::shading::ShadingModel;
+use crate::shading::{ShadingModel, Surface};
 use crate::tessellate::{self, ViewBound};
 use crate::texture::{self, Texture};
 use crate::transform::{model_matrix, normal_matrix};
@@ -28,6 +29,12 @@ pub struct PipelineKey {
     pub displaced: bool,
     /// Reflects or refracts the environment cube map (mesh_env.frag, set 2).
     pub environment: bool,
+    /// Samples an albedo texture (`TEXTURED`).
+    pub textured: bool,
+    /// Where the shading normal comes from (`SURFACE`).
+    pub surface: Surface,
+    /// The faces it culls (src/cull.rs): chosen per frame for a closed mesh.
+    pub cull: Cull,
 }
 
 /// Per-object push constants (`Object` in shaders/mesh.vert): 128 bytes, the guaranteed minimum.
@@ -83,12 +90,38 @@ pub struct Draw {
     pub displaced: bool,
     /// Samples the environment cube map (reflects or refracts).
     pub environment: bool,
+    pub textured: bool,
+    pub surface: Surface,
+    /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
+    /// outside it, its inside faces are culled (src/cull.rs). None for every other draw.
+    pub closed_bounds: Option<Bounds>,
     pub push: ObjectPush,
 }
 
 impl Draw {
-    pub fn key(&self) -> PipelineKey {
-        PipelineKey { shading: self.shading, displaced: self.displaced, environment: self.environment }
+    /// The pipeline variant for this frame's `view` (which decides the culling).
+    pub fn key(&self, view: &CullView) -> PipelineKey {
+        PipelineKey { cull: view.cull(self.closed_bounds.as_ref(), self.push.flags[0] != 0), ..self.unculled_key() }
+    }
+
+    fn unculled_key(&self) -> PipelineKey {
+        PipelineKey {
+            shading: self.shading,
+            displaced: self.displaced,
+            environment: self.environment,
+            textured: self.textured,
+            surface: self.surface,
+            cull: Cull::None,
+        }
+    }
+
+    /// Every variant a frame may use: unculled, and for a closed mesh its culled one too.
+    fn keys(&self) -> impl Iterator<Item = PipelineKey> {
+        let culled = self.closed_bounds.map(|_| PipelineKey {
+            cull: if self.push.flags[0] != 0 { Cull::Front } else { Cull::Back },
+            ..self.unculled_key()
+        });
+        std::iter::once(self.unculled_key()).chain(culled)
     }
 }
 
@@ -217,6 +250,7 @@ impl SceneData {
         let mut draws = Vec::new();
         let mut materials: Vec<Material> = scene.materials.clone();
         let mut mtl_base: HashMap<String, usize> = HashMap::new();
+        let mut closed: HashMap<usize, bool> = HashMap::new();
         for (index, object) in scene.objects.iter().enumerate() {
             let model = model_matrix(object.translate, object.rotate, object.scale);
             for (label, data, material) in
@@ -237,8 +271,21 @@ impl SceneData {
                     cpu_meshes[mesh].1.triangle_count()
                 );
                 let m = &materials[material];
-                let (shading, displaced, environment) = (m.shading, m.displacement.is_some(), m.uses_environment());
-                draws.push(Draw { mesh, material, shading, displaced, environment, push: ObjectPush::new(model) });
+                let displaced = m.displacement.is_some();
+                // Displacement moves the surface in the tessellator, where a closed mesh with
+                // split normals can open: those are never culled.
+                let closed = !displaced && *closed.entry(mesh).or_insert_with(|| closed_outward(&cpu_meshes[mesh].1));
+                draws.push(Draw {
+                    mesh,
+                    material,
+                    shading: m.shading,
+                    displaced,
+                    environment: m.uses_environment(),
+                    textured: m.texture.is_some(),
+                    surface: Surface::of(m),
+                    closed_bounds: closed.then(|| Bounds::of(&cpu_meshes[mesh].1, &model)).flatten(),
+                    push: ObjectPush::new(model),
+                });
             }
         }
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.
@@ -275,7 +322,7 @@ impl SceneData {
 
     /// The pipeline variants the draws use, each once.
     pub fn pipeline_keys(&self) -> Vec<PipelineKey> {
-        let mut keys: Vec<_> = self.draws.iter().map(Draw::key).collect();
+        let mut keys: Vec<_> = self.draws.iter().flat_map(Draw::keys).collect();
         keys.sort();
         keys.dedup();
         keys

@@ -16,6 +16,7 @@ pub mod bench;
 pub mod camera;
 pub mod cli;
 pub mod colour;
+pub mod cull;
 pub mod depth;
 pub mod error;
 pub mod frame;

@@ -5,7 +5,9 @@
 use anyhow::Result;
 use ash::vk;
 
+use crate::cull::{Cull, CullView};
 use crate::depth::DepthMode;
+use crate::frame::LightLayout;
 use crate::error::UserError;
 use crate::gpu_scene::{GpuScene, ObjectPush, PipelineKey};
 use crate::mesh::Vertex;
@@ -217,6 +219,7 @@ struct PipelineTarget {
     layout: vk::PipelineLayout,
     samples: vk::SampleCountFlags,
     depth: DepthMode,
+    lights: LightLayout,
 }
 
 /// One mesh pipeline per key: the variant's shading model, SHOW and tessellation settings as
@@ -279,13 +282,19 @@ fn mesh_pipelines(
         vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::PATCH_LIST);
     let patches = vk::PipelineTessellationStateCreateInfo::default().patch_control_points(3);
     let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-    // No culling: a one-sided surface seen from behind is drawn dark, as the notes define it,
-    // rather than disappearing. Front faces are counter-clockwise in world space.
-    let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
-        .polygon_mode(vk::PolygonMode::FILL)
-        .cull_mode(vk::CullModeFlags::NONE)
-        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
-        .line_width(1.0);
+    // No culling but of a closed mesh's hidden inside (src/cull.rs): a one-sided surface seen
+    // from behind is drawn dark, as the notes define it, rather than disappearing. Front faces
+    // are counter-clockwise in world space.
+    let rasterizations: Vec<_> = keys
+        .iter()
+        .map(|k| {
+            vk::PipelineRasterizationStateCreateInfo::default()
+                .polygon_mode(vk::PolygonMode::FILL)
+                .cull_mode(k.cull.flags())
+                .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+                .line_width(1.0)
+        })
+        .collect();
     let multisample = vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(target.samples);
     let depth = vk::PipelineDepthStencilStateCreateInfo::default()
         .depth_test_enable(true)
@@ -297,11 +306,14 @@ fn mesh_pipelines(
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
     // `SHADING` (constant_id 0, one value per pipeline), `SHOW` (1) in mesh_interface.glsl;
-    // `TESS_EDGE_PX` (2) and `TESS_MAX_LEVEL` (3) in mesh.tesc.
+    // `TESS_EDGE_PX` (2) and `TESS_MAX_LEVEL` (3) in mesh.tesc; the material's `TEXTURED` (4) and
+    // `SURFACE` (5), and the scene's `LIGHT_COUNT`, `LIGHT_POINTS`, `LIGHT_EMITTERS` (6–8) in
+    // mesh_interface.glsl.
     let spec_entries: Vec<_> =
-        (0..4).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
+        (0..9).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
+    let lights = target.lights;
     let max_level = device.properties.limits.max_tessellation_generation_level.max(1) as f32;
-    let spec_values: Vec<[u32; 4]> = keys
+    let spec_values: Vec<[u32; 9]> = keys
         .iter()
         .map(|k| {
             [
@@ -309,6 +321,11 @@ fn mesh_pipelines(
                 options.show.spec_constant(),
                 options.tess_edge_px.to_bits(),
                 max_level.to_bits(),
+                k.textured as u32,
+                k.surface.spec_constant(),
+                lights.count,
+                lights.points,
+                lights.emitters,
             ]
         })
         .collect();
@@ -344,7 +361,6 @@ fn mesh_pipelines(
         .vertex_input_state(&vertex_input)
         .input_assembly_state(&input_assembly)
         .viewport_state(&viewport)
-        .rasterization_state(&rasterization)
         .multisample_state(&multisample)
         .depth_stencil_state(&depth)
         .color_blend_state(&blend)
@@ -355,8 +371,9 @@ fn mesh_pipelines(
     let infos: Vec<_> = keys
         .iter()
         .zip(&stages)
-        .map(|(key, st)| {
-            let info = base.stages(st);
+        .zip(&rasterizations)
+        .map(|((key, st), rasterization)| {
+            let info = base.stages(st).rasterization_state(rasterization);
             if key.displaced {
                 info.input_assembly_state(&patch_assembly).tessellation_state(&patches)
             } else {
@@ -375,7 +392,12 @@ fn mesh_pipelines(
     for (key, p) in keys.iter().zip(&pipelines) {
         let displaced = if key.displaced { ", displaced" } else { "" };
         let environment = if key.environment { ", environment" } else { "" };
-        device.name(*p, &format!("mesh pipeline ({}{displaced}{environment})", key.shading.name()));
+        let textured = if key.textured { ", textured" } else { "" };
+        let culled = if key.cull != Cull::None { ", culled" } else { "" };
+        device.name(
+            *p,
+            &format!("mesh pipeline ({}{displaced}{environment}{textured}, {:?}{culled})", key.shading.name(), key.surface),
+        );
     }
     Ok(pipelines)
 }
@@ -383,13 +405,16 @@ fn mesh_pipelines(
 impl Raster {
     /// `keys`: the pipeline variants the scene's draws use; a pipeline is made for each.
     /// `environment_layout`: the environment cube map's set layout (set 2), which must be given
-    /// when a key samples the environment.
+    /// when a key samples the environment. `lights`: the scene's, which every pipeline is
+    /// specialised for.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         device: &Device,
         cache: vk::PipelineCache,
         color_format: vk::Format,
         output: Output,
         keys: &[PipelineKey],
+        lights: LightLayout,
         options: &RasterOptions,
         environment_layout: Option<vk::DescriptorSetLayout>,
     ) -> Result<Self> {
@@ -421,7 +446,8 @@ impl Raster {
         set_layouts.extend(environment_layout);
         let pipeline_layout =
             Guard::new(device, pipeline::layout(device, "mesh pipeline layout", &set_layouts, &push)?);
-        let target = PipelineTarget { cache, render_pass: *render_pass, layout: *pipeline_layout, samples, depth };
+        let target =
+            PipelineTarget { cache, render_pass: *render_pass, layout: *pipeline_layout, samples, depth, lights };
         let pipelines = keys.iter().copied().zip(mesh_pipelines(device, &target, keys, options)?).collect();
         Ok(Self {
             render_pass: render_pass.disarm(),
@@ -441,7 +467,8 @@ impl Raster {
         self.pipelines.iter().find(|(k, _)| *k == key).map(|(_, p)| *p).expect("a pipeline for every key in use")
     }
 
-    /// Records the scene pass into `framebuffer`: clear, then every object's draw.
+    /// Records the scene pass into `framebuffer`: clear, then every object's draw, culled as
+    /// `view` (this frame's camera) allows.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -450,6 +477,7 @@ impl Raster {
         framebuffer: vk::Framebuffer,
         extent: vk::Extent2D,
         frame_set: vk::DescriptorSet,
+        view: &CullView,
         scene: &GpuScene,
         environment: Option<&crate::sky::Environment>,
         sky: Option<&crate::sky::Sky>,
@@ -493,7 +521,7 @@ impl Raster {
             }
             let mut bound = None;
             for draw in &scene.draws {
-                let key = draw.key();
+                let key = draw.key(view);
                 if bound != Some(key) {
                     d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline(key));
                     bound = Some(key);

@@ -6,7 +6,8 @@ use anyhow::Result;
 use ash::vk;
 
 use crate::camera::Camera;
-use crate::frame::{FrameUniforms, Frames};
+use crate::cull::CullView;
+use crate::frame::{FrameUniforms, Frames, LightLayout};
 use crate::gpu_scene::{GpuScene, SceneData};
 use crate::hdr::{PostPass, HDR_FORMAT};
 use crate::limits::Budget;
@@ -65,8 +66,11 @@ impl Renderer {
             None => (color_format, output),
         };
         let env_layout = environment.as_ref().filter(|_| reflecting).map(|e| e.set_layout);
-        let raster =
-            Guard::new(device, Raster::new(device, cache.raw, scene_format, scene_output, &keys, options, env_layout)?);
+        let lights = LightLayout::of(scene);
+        let raster = Guard::new(
+            device,
+            Raster::new(device, cache.raw, scene_format, scene_output, &keys, lights, options, env_layout)?,
+        );
         let gpu_scene = Guard::new(device, GpuScene::new(device, scene, data, raster.material_layout)?);
         let sky = match (scene.sky, environment.as_ref()) {
             (true, Some(env)) => Some(Sky::new(
@@ -135,12 +139,14 @@ impl Renderer {
         } else {
             device.begin_label(cmd, "raster");
         }
+        let view = CullView::new(camera, aspect, self.raster.depth.reverse_z);
         self.raster.record(
             device,
             cmd,
             framebuffer,
             extent,
             frame.set,
+            &view,
             &self.gpu_scene,
             self.environment.as_ref(),
             self.sky.as_ref(),

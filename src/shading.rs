@@ -42,6 +42,38 @@ impl Show {
     }
 }
 
+/// Where the fragment stage's shading normal comes from (`SURFACE` in
+/// shaders/include/mesh_interface.glsl): one pipeline variant each, so that a material without a
+/// bump or normal map does not pay for their lookups.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Surface {
+    #[default]
+    Interpolated,
+    Bump,
+    NormalMap,
+}
+
+impl Surface {
+    /// As the shader decided it from the material block before it was a constant: a bump map of
+    /// scale 0 bends nothing, and bump mapping wins over a normal map.
+    pub fn of(m: &crate::scene::Material) -> Self {
+        match (&m.bump, &m.normal_map) {
+            (Some((_, scale)), _) if *scale != 0.0 => Self::Bump,
+            (_, Some(_)) => Self::NormalMap,
+            _ => Self::Interpolated,
+        }
+    }
+
+    /// The value of the `SURFACE` specialization constant (`crate::abi::SURFACE_*`).
+    pub fn spec_constant(self) -> u32 {
+        match self {
+            Self::Interpolated => crate::abi::SURFACE_INTERPOLATED,
+            Self::Bump => crate::abi::SURFACE_BUMP,
+            Self::NormalMap => crate::abi::SURFACE_NORMAL_MAP,
+        }
+    }
+}
+
 impl ShadingModel {
     pub const ALL: [ShadingModel; 4] = [Self::Flat, Self::Gouraud, Self::Phong, Self::BlinnPhong];
 

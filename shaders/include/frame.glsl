@@ -31,19 +31,26 @@ layout(set = 0, binding = 0) uniform Frame {
 // (the rasterizer's stand-in for an area light, or one sample of it in the ray tracer) also
 // × max(0, cos θ) from the emitter's normal: radiance L over area A seen at θ has intensity
 // L·A·cos θ (Lambert's cosine law), and L·A = colour × intensity.
-void light_at(Light light, vec3 p, out vec3 L, out vec3 intensity) {
-    if (light.position_or_direction.w == LIGHT_POINT) {
+// `point` and `emitter` say what the light is (its w fields); the rasterizer passes them as
+// specialization constants (LIGHT_POINTS, LIGHT_EMITTERS in mesh_interface.glsl), so that only
+// the branch a light needs is compiled.
+void light_at_kind(Light light, bool point, bool emitter, vec3 p, out vec3 L, out vec3 intensity) {
+    if (point) {
         vec3 to_light = light.position_or_direction.xyz - p;
         float d2 = max(dot(to_light, to_light), 1e-12);
         L = to_light * inversesqrt(d2);
         intensity = light.radiance.rgb / d2;
-        if (light.emitter.w > 0.5) {
+        if (emitter) {
             intensity *= max(0.0, dot(light.emitter.xyz, -L));
         }
     } else {
         L = -normalize(light.position_or_direction.xyz);
         intensity = light.radiance.rgb;
     }
+}
+
+void light_at(Light light, vec3 p, out vec3 L, out vec3 intensity) {
+    light_at_kind(light, light.position_or_direction.w == LIGHT_POINT, light.emitter.w > 0.5, p, L, intensity);
 }
 
 #endif

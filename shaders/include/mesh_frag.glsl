@@ -80,9 +80,7 @@ vec3 normal_mapped(vec3 N) {
 }
 
 void main() {
-    vec3 texel = material.uv_scale_flags.w > 0.5
-        ? texture(albedo, material_uv(in_uv)).rgb
-        : vec3(1.0);
+    vec3 texel = TEXTURED ? texture(albedo, material_uv(in_uv)).rgb : vec3(1.0);
     PhongMaterial m = untextured_material();
     bool front = gl_FrontFacing != (object.flags.x != 0u);
 
@@ -103,9 +101,9 @@ void main() {
             N = normalize(cross(dFdx(in_world), dFdy(in_world)));
             N = dot(N, in_normal) < 0.0 ? -N : N;
         }
-        if (material.displacement.y != 0.0) {
+        if (SURFACE == SURFACE_BUMP) {
             N = bump(N);
-        } else if (material.displacement.z != 0.0) {
+        } else if (SURFACE == SURFACE_NORMAL_MAP) {
             N = normal_mapped(N);
         }
         vec3 Nlit = N;

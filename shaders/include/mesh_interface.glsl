@@ -14,6 +14,19 @@ layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 // the z-buffer (linearised) or the shading normal.
 layout(constant_id = 1) const uint SHOW = SHOW_SHADED;
 
+// What the material uses and what the scene's lights are, one pipeline per combination
+// (PipelineKey and LightLayout in src/gpu_scene.rs). On lavapipe a branch on a uniform value runs
+// both of its sides under a mask, so a plain material paid for the texture lookups and
+// derivatives of the textured and bumped ones, and every light for both light kinds; as
+// constants the unused code is not compiled. (constant_id 2 and 3 are mesh.tesc's.)
+layout(constant_id = 4) const bool TEXTURED = false;
+layout(constant_id = 5) const uint SURFACE = SURFACE_INTERPOLATED;
+// The number of lights (frame.light_count.x, fixed for a scene), and bit i set when light i is
+// a point light (else directional) and when it is a one-sided emitter (light_at_kind).
+layout(constant_id = 6) const uint LIGHT_COUNT = 0u;
+layout(constant_id = 7) const uint LIGHT_POINTS = 0u;
+layout(constant_id = 8) const uint LIGHT_EMITTERS = 0u;
+
 layout(push_constant) uniform Object {
     mat4 model;
     // The normal matrix (inverse transpose of the model's 3×3), as three columns.
@@ -62,9 +75,11 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
     if (!lit) {
         return;
     }
-    for (uint i = 0u; i < frame.light_count.x; ++i) {
+    // A constant trip count: the loop unrolls, and each light's kind is known.
+    for (uint i = 0u; i < LIGHT_COUNT; ++i) {
         vec3 L, intensity, d, s;
-        light_at(frame.lights[i], P, L, intensity);
+        bool point = ((LIGHT_POINTS >> i) & 1u) != 0u, emitter = ((LIGHT_EMITTERS >> i) & 1u) != 0u;
+        light_at_kind(frame.lights[i], point, emitter, P, L, intensity);
         phong_terms(m, N, V, L, intensity, SHADING == SHADING_BLINN_PHONG, d, s);
         diffuse += d;
         specular += s;

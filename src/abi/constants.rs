@@ -18,6 +18,11 @@ abi_constants! {
     SHOW_SHADED: u32 = 0;
     SHOW_DEPTH: u32 = 1;
     SHOW_NORMALS: u32 = 2;
+    /// Where the fragment stage's shading normal comes from (specialization constant `SURFACE`):
+    /// the interpolated vertex normal, bent by a bump map, or read from a normal map.
+    SURFACE_INTERPOLATED: u32 = 0;
+    SURFACE_BUMP: u32 = 1;
+    SURFACE_NORMAL_MAP: u32 = 2;
 
     /// The ray tracer's object kinds (`RtObject.info.x`).
     OBJ_SPHERE: u32 = 0;
