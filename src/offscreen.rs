@@ -39,7 +39,9 @@ pub fn render_with_options(
 /// Renders the same frame `frames` times with one renderer and one target, and returns the last
 /// image with the GPU times of every frame (empty without `timings`). The benchmark uses it: the
 /// first frames pay one-time costs (on lavapipe the first draw of a pipeline is many times
-/// slower than the next), so it reports warm frames only.
+/// slower than the next), so it reports warm frames only. Only the last frame is read back: the
+/// others' pixels would be thrown away, and their copy to the host (8 MB at 1080p) is not part
+/// of drawing a frame.
 pub fn render_frames(
     device: &Device,
     scene: &Scene,
@@ -95,9 +97,10 @@ fn render_with(
     device.name(*fb, "offscreen framebuffer");
     let mut all = Vec::new();
     let mut last = None;
-    for _ in 0..frames {
+    for i in 0..frames {
         let start = std::time::Instant::now();
-        let r = draw_and_read(device, renderer, scene, extent, &targets, *fb, &color, &readback)?;
+        let read = (i + 1 == frames).then_some((&*color, &*readback));
+        let r = draw_and_read(device, renderer, scene, extent, &targets, *fb, read)?;
         all.push(FrameTiming { passes: r.timings.clone(), wall_ms: start.elapsed().as_secs_f64() * 1e3 });
         last = Some(r);
     }
@@ -113,22 +116,23 @@ fn draw_and_read(
     extent: vk::Extent2D,
     targets: &Targets,
     framebuffer: vk::Framebuffer,
-    color: &Image,
-    readback: &Buffer,
+    read: Option<(&Image, &Buffer)>,
 ) -> Result<Rendered> {
     let slot = renderer.frames.begin(device)?;
     let cmd = renderer.frames.begin_commands(device)?;
     renderer.record_frame(device, cmd, targets, framebuffer, extent, scene, &scene.camera);
 
     let frame = &mut renderer.frames.frames[slot];
-    if let Some(t) = &mut frame.timer {
-        t.begin(device, cmd, "readback");
-    }
-    // The last pass left the image in TRANSFER_SRC_OPTIMAL, after a dependency that orders
-    // its colour writes before this transfer.
-    record_readback(device, cmd, color.raw, extent, readback);
-    if let Some(t) = &mut frame.timer {
-        t.end(device, cmd);
+    if let Some((color, readback)) = read {
+        if let Some(t) = &mut frame.timer {
+            t.begin(device, cmd, "readback");
+        }
+        // The last pass left the image in TRANSFER_SRC_OPTIMAL, after a dependency that orders
+        // its colour writes before this transfer.
+        record_readback(device, cmd, color.raw, extent, readback);
+        if let Some(t) = &mut frame.timer {
+            t.end(device, cmd);
+        }
     }
     renderer.frames.submit(device, &[], &[])?;
 
@@ -140,5 +144,7 @@ fn draw_and_read(
         Some(t) => t.read(device)?,
         None => Vec::new(),
     };
-    Ok(Rendered { image: read_pixels(readback, extent), timings })
+    // A frame that is not read back returns an empty image (render_with keeps the last only).
+    let image = read.map_or_else(|| image::RgbaImage::new(0, 0), |(_, readback)| read_pixels(readback, extent));
+    Ok(Rendered { image, timings })
 }

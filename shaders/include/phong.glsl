@@ -24,12 +24,7 @@ vec3 phong_ambient(PhongMaterial m, vec3 ia) {
 // positive for a light below the horizon.
 void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool blinn,
                  out vec3 diffuse, out vec3 specular) {
-    diffuse = vec3(0.0);
-    specular = vec3(0.0);
     float ndotl = dot(N, L);
-    if (ndotl <= 0.0) {
-        return;
-    }
     float c;
     if (blinn) {
         c = max(dot(N, normalize(L + V)), 0.0);
@@ -39,8 +34,11 @@ void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool b
     }
     // pow(0, 0) is undefined in GLSL; a shininess of 0 means a constant specular term.
     float spec = m.shininess > 0.0 ? pow(c, m.shininess) : 1.0;
-    diffuse = intensity * m.kd * ndotl;
-    specular = intensity * m.ks * spec;
+    // Selected, not branched on: lavapipe runs a branch's both sides under a mask anyway, and
+    // the early return cost it more than the select (docs/bench.md).
+    bool above = ndotl > 0.0;
+    diffuse = above ? intensity * m.kd * ndotl : vec3(0.0);
+    specular = above ? intensity * m.ks * spec : vec3(0.0);
 }
 
 // One light's diffuse and specular terms together (the notes' Phong model).
