@@ -72,9 +72,6 @@ bool material_two_sided() {
 void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffuse, out vec3 specular) {
     diffuse = vec3(0.0);
     specular = vec3(0.0);
-    if (!lit) {
-        return;
-    }
     // A constant trip count: the loop unrolls, and each light's kind is known.
     for (uint i = 0u; i < LIGHT_COUNT; ++i) {
         vec3 L, intensity, d, s;
@@ -84,6 +81,9 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
         diffuse += d;
         specular += s;
     }
+    // Selected, not returned early (as in phong_terms: lavapipe runs both sides of a branch).
+    diffuse = lit ? diffuse : vec3(0.0);
+    specular = lit ? specular : vec3(0.0);
 }
 
 // Gouraud shading's per-vertex work: the diffuse and specular sums for the front (fd, fs) and
