@@ -7,7 +7,7 @@
 #include "phong.glsl"
 
 // The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
-// SHADING_* and SHOW_* come from src/abi/constants.rs through frame.glsl's abi.glsl).
+// SHADING_* and SHOW_* come from src/gpu/abi/constants.rs through frame.glsl's abi.glsl).
 layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 
 // What the fragment stage writes (Show in src/shading.rs): the shaded colour, or for inspection
@@ -15,10 +15,10 @@ layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 layout(constant_id = 1) const uint SHOW = SHOW_SHADED;
 
 // What the material uses and what the scene's lights are, one pipeline per combination
-// (PipelineKey and LightLayout in src/gpu_scene.rs). On lavapipe a branch on a uniform value runs
-// both of its sides under a mask, so a plain material paid for the texture lookups and
-// derivatives of the textured and bumped ones, and every light for both light kinds; as
-// constants the unused code is not compiled. (constant_id 2 and 3 are mesh.tesc's.)
+// (PipelineKey in src/raster/scene.rs, LightLayout in src/gpu/frame.rs). On lavapipe a branch
+// on a uniform value runs both of its sides under a mask, so a plain material paid for the
+// texture lookups and derivatives of the textured and bumped ones, and every light for both
+// light kinds; as constants the unused code is not compiled. (constant_id 2 and 3 are mesh.tesc's.)
 layout(constant_id = 4) const bool TEXTURED = false;
 layout(constant_id = 5) const uint SURFACE = SURFACE_INTERPOLATED;
 // The number of lights (frame.light_count.x, fixed for a scene), and bit i set when light i is
@@ -27,30 +27,13 @@ layout(constant_id = 6) const uint LIGHT_COUNT = 0u;
 layout(constant_id = 7) const uint LIGHT_POINTS = 0u;
 layout(constant_id = 8) const uint LIGHT_EMITTERS = 0u;
 
-layout(push_constant) uniform Object {
-    mat4 model;
-    // The normal matrix (inverse transpose of the model's 3×3), as three columns.
-    vec4 normal_cols[3];
-    // x: 1 when the model matrix mirrors (negative determinant), which flips the winding.
-    // y, z: the viewport's width and height in pixels (for the tessellation level).
-    uvec4 flags;
-} object;
+// ObjectPush and MaterialUniform: src/gpu/abi/records.rs.
+layout(push_constant) uniform ObjectBlock { ObjectPush object; };
 
-// `MaterialUniform` in src/gpu_scene.rs.
 // The height map of displacement (mesh.tese) or bump mapping (mesh.frag).
 layout(set = 1, binding = 2) uniform sampler2D height_map;
 
-layout(set = 1, binding = 0) uniform MaterialBlock {
-    vec4 ka;
-    vec4 kd;
-    vec4 ks_shininess;   // rgb: k_s, a: n
-    vec4 uv_scale_flags; // xy: texture-coordinate scale, z: two-sided, w: textured
-    vec4 displacement;   // x: world units the surface moves along its normal at height 1;
-                         // y: the same for bump mapping (the normal bends, the surface stays)
-                         // z: 1 when binding 2 is a tangent-space normal map instead
-    vec4 environment;    // x: reflectivity k_r, y: transparency k_t, z: ior (mesh_env.frag)
-    vec4 uv_rect;        // the texture's sub-rectangle (u0, v0, u1, v1) the mesh's [0, 1]² maps to
-} material;
+layout(set = 1, binding = 0) uniform MaterialBlock { MaterialUniform material; };
 
 // The texture coordinate of mesh coordinate `uv` in the material's textures: scaled by
 // `uv_scale`, then mapped into the atlas sub-rectangle `uv_rect` (the whole image by default).

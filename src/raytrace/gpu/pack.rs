@@ -7,19 +7,19 @@ use anyhow::Result;
 use glam::{DVec3, Mat4, Vec3};
 
 use crate::error::UserError;
+use crate::geometry::transform::{model_matrix, normal_matrix};
+use crate::gpu::texture;
 use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::raytrace::cpu::bvh::Bvh;
 use crate::raytrace::cpu::triangle::Triangle;
 use crate::scene::{polygon_normal, Scene, Shape};
-use crate::texture;
-use crate::transform::{model_matrix, normal_matrix};
 
 use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
 use super::{BVH_STACK, MAX_TEXTURES};
 
 pub(in crate::raytrace) struct SceneData {
     /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*` in rt_scene.glsl).
-    pub(in crate::raytrace) area_lights: Vec<[[f32; 4]; 3]>,
+    pub(in crate::raytrace) area_lights: Vec<crate::gpu::abi::AreaLightRecord>,
     pub(in crate::raytrace) objects: Vec<RtObject>,
     pub(in crate::raytrace) materials: Vec<RtMaterial>,
     pub(in crate::raytrace) polygon_vertices: Vec<[f32; 4]>,
@@ -44,7 +44,7 @@ pub(in crate::raytrace) fn bvh_depth(bvh: &Bvh, node: usize) -> usize {
 
 /// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes.
 pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<GpuNode>, Vec<RtTriangle>), UserError> {
-    let mesh = crate::mesh::load_obj(&scene.source, path)?;
+    let mesh = crate::geometry::mesh::load_obj(&scene.source, path)?;
     let v = |i: u32| mesh.vertices[i as usize];
     let tris: Vec<Triangle> = mesh
         .indices
@@ -67,7 +67,7 @@ pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<G
     let nodes = bvh
         .nodes
         .iter()
-        .map(|n| GpuNode { min: n.min, left_or_first: n.left_or_first, max: n.max, count: n.count })
+        .map(|n| GpuNode { min_corner: n.min, left_or_first: n.left_or_first, max_corner: n.max, count: n.count })
         .collect();
     let triangles = bvh
         .indices
@@ -75,8 +75,8 @@ pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<G
         .map(|&k| {
             let t = &mesh.indices[3 * k as usize..3 * k as usize + 3];
             let (a, b, c) = (v(t[0]), v(t[1]), v(t[2]));
-            let p = |x: crate::mesh::Vertex| [x.position[0], x.position[1], x.position[2], x.uv[0]];
-            let n = |x: crate::mesh::Vertex| [x.normal[0], x.normal[1], x.normal[2], x.uv[1]];
+            let p = |x: crate::geometry::mesh::Vertex| [x.position[0], x.position[1], x.position[2], x.uv[0]];
+            let n = |x: crate::geometry::mesh::Vertex| [x.normal[0], x.normal[1], x.normal[2], x.uv[1]];
             RtTriangle { p: [p(a), p(b), p(c)], n: [n(a), n(b), n(c)] }
         })
         .collect();
@@ -193,7 +193,7 @@ impl SceneData {
                 Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),
                 Shape::Mesh { .. } => {
                     let root = &nodes[info[2] as usize];
-                    Vec3::from(root.min).abs().max(Vec3::from(root.max).abs()).max_element()
+                    Vec3::from(root.min_corner).abs().max(Vec3::from(root.max_corner).abs()).max_element()
                 }
                 _ => 1.0,
             };
@@ -210,7 +210,14 @@ impl SceneData {
             });
         }
         Ok(Self {
-            area_lights: scene.lights.iter().map(crate::area_light::sampling_record).collect(),
+            area_lights: scene
+                .lights
+                .iter()
+                .map(|l| {
+                    let [kind_radius, u, v] = crate::area_light::sampling_record(l);
+                    crate::gpu::abi::AreaLightRecord { kind_radius, u, v }
+                })
+                .collect(),
             objects,
             materials,
             polygon_vertices,

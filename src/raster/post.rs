@@ -5,8 +5,8 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::pass::Output;
-use crate::sampler::{Filter, SamplerDesc, Wrap};
+use crate::gpu::sampler::{Filter, SamplerDesc, Wrap};
+use crate::raster::output::Output;
 use crate::vk::{descriptors, pipeline, Check, Device};
 
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
@@ -39,15 +39,7 @@ impl Default for PostOptions {
     }
 }
 
-/// `Post` in shaders/post/tonemap.frag.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct PostPush {
-    exposure: f32,
-    tonemap: u32,
-    bloom: f32,
-    threshold: f32,
-}
+use crate::gpu::abi::PostPush;
 
 pub struct PostPass {
     pub render_pass: vk::RenderPass,

@@ -9,16 +9,16 @@ use ash::vk;
 use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
-use crate::cull::{closed_outward, Bounds, Cull, CullView};
 use crate::error::UserError;
+use crate::geometry::mesh::{self, MeshData};
+use crate::geometry::tessellate::{self, ViewBound};
+use crate::geometry::transform::{model_matrix, normal_matrix};
+use crate::gpu::sampler::SamplerDesc;
+use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
-use crate::mesh::{self, MeshData};
-use crate::sampler::SamplerDesc;
+use crate::raster::cull::{closed_outward, Bounds, Cull, CullView};
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::{ShadingModel, Surface};
-use crate::tessellate::{self, ViewBound};
-use crate::texture::{self, Texture};
-use crate::transform::{model_matrix, normal_matrix};
 use crate::vk::{descriptors, Buffer, Device};
 
 /// What distinguishes the mesh pipelines from each other.
@@ -33,18 +33,12 @@ pub struct PipelineKey {
     pub textured: bool,
     /// Where the shading normal comes from (`SURFACE`).
     pub surface: Surface,
-    /// The faces it culls (src/cull.rs): chosen per frame for a closed mesh.
+    /// The faces it culls (src/raster/cull.rs): chosen per frame for a closed mesh.
     pub cull: Cull,
 }
 
-/// Per-object push constants (`Object` in shaders/mesh.vert): 128 bytes, the guaranteed minimum.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct ObjectPush {
-    pub model: [[f32; 4]; 4],
-    pub normal_cols: [[f32; 4]; 3],
-    pub flags: [u32; 4],
-}
+use crate::gpu::abi::MaterialUniform;
+pub use crate::gpu::abi::ObjectPush;
 
 impl ObjectPush {
     pub fn new(model: Mat4) -> Self {
@@ -54,25 +48,12 @@ impl ObjectPush {
         Self {
             model: model.to_cols_array_2d(),
             normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
-            flags: [mirrored as u32, 0, 0, 0],
+            mirrored: mirrored as u32,
+            viewport_width: 0,
+            viewport_height: 0,
+            pad: 0,
         }
     }
-}
-
-/// `MaterialBlock` in shaders/mesh.frag.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-struct MaterialUniform {
-    ka: [f32; 4],
-    kd: [f32; 4],
-    ks_shininess: [f32; 4],
-    uv_scale_flags: [f32; 4],
-    /// x: the displacement scale, y: the bump scale (0 where the material has none).
-    displacement: [f32; 4],
-    /// x: reflectivity, y: transparency, z: ior (environment mapping, mesh_env.frag).
-    environment: [f32; 4],
-    /// The atlas sub-rectangle (u0, v0, u1, v1).
-    uv_rect: [f32; 4],
 }
 
 pub struct GpuMesh {
@@ -93,7 +74,7 @@ pub struct Draw {
     pub textured: bool,
     pub surface: Surface,
     /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
-    /// outside it, its inside faces are culled (src/cull.rs). None for every other draw.
+    /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
     pub closed_bounds: Option<Bounds>,
     pub push: ObjectPush,
 }
@@ -101,7 +82,7 @@ pub struct Draw {
 impl Draw {
     /// The pipeline variant for this frame's `view` (which decides the culling).
     pub fn key(&self, view: &CullView) -> PipelineKey {
-        PipelineKey { cull: view.cull(self.closed_bounds.as_ref(), self.push.flags[0] != 0), ..self.unculled_key() }
+        PipelineKey { cull: view.cull(self.closed_bounds.as_ref(), self.push.mirrored != 0), ..self.unculled_key() }
     }
 
     fn unculled_key(&self) -> PipelineKey {
@@ -118,7 +99,7 @@ impl Draw {
     /// Every variant a frame may use: unculled, and for a closed mesh its culled one too.
     fn keys(&self) -> impl Iterator<Item = PipelineKey> {
         let culled = self.closed_bounds.map(|_| PipelineKey {
-            cull: if self.push.flags[0] != 0 { Cull::Front } else { Cull::Back },
+            cull: if self.push.mirrored != 0 { Cull::Front } else { Cull::Back },
             ..self.unculled_key()
         });
         std::iter::once(self.unculled_key()).chain(culled)
@@ -138,7 +119,7 @@ pub struct GpuScene {
 }
 
 /// The meshes an object draws, each with its label (objects with equal labels share the mesh)
-/// and its material: a procedural shape tessellated for `view` (src/tessellate.rs), an OBJ, or,
+/// and its material: a procedural shape tessellated for `view` (src/geometry/tessellate.rs), an OBJ, or,
 /// for a mesh object without `material`, one part per MTL material of its OBJ (the MTL
 /// materials are appended to `materials`, once per file). `objs`: the scene's OBJ files, loaded.
 #[allow(clippy::too_many_arguments)]
@@ -370,7 +351,7 @@ impl GpuScene {
     ) -> Result<()> {
         let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white } = data;
         self.draws = draws;
-        if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::sampler::Filter::Anisotropic) {
+        if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::gpu::sampler::Filter::Anisotropic) {
             if device.features.sampler_anisotropy == vk::FALSE {
                 return Err(UserError::Message(format!(
                     "{}: material {:?} asks for filter = \"anisotropic\", but device {:?} lacks samplerAnisotropy",

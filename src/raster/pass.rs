@@ -5,13 +5,13 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::cull::{Cull, CullView};
-use crate::depth::DepthMode;
-use crate::frame::LightLayout;
+use crate::gpu::frame::LightLayout;
+use crate::raster::cull::{Cull, CullView};
 use crate::error::UserError;
-use crate::gpu_scene::{GpuScene, ObjectPush, PipelineKey};
-use crate::mesh::Vertex;
-use crate::pass::Output;
+use crate::geometry::mesh::Vertex;
+use crate::raster::depth::DepthMode;
+use crate::raster::output::Output;
+use crate::raster::scene::{GpuScene, ObjectPush, PipelineKey};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{descriptors, pipeline, Check, Device, Image};
@@ -32,13 +32,13 @@ pub struct RasterOptions {
     /// Supersampling: render at k×k the size and box-filter down (1 = off).
     pub ssaa: u32,
     /// Render through the HDR image and the post chain (`--tonemap`, `--exposure`, `--bloom`).
-    pub post: Option<crate::hdr::PostOptions>,
+    pub post: Option<crate::raster::post::PostOptions>,
 }
 
 impl Default for RasterOptions {
     fn default() -> Self {
         Self {
-            max_error_px: crate::tessellate::DEFAULT_MAX_ERROR_PX,
+            max_error_px: crate::geometry::tessellate::DEFAULT_MAX_ERROR_PX,
             depth: DepthMode::default(),
             tess_edge_px: 8.0,
             msaa: 1,
@@ -235,16 +235,16 @@ fn mesh_pipelines(
         return Ok(Vec::new());
     }
     let module = |name: &str, code: &[u8]| pipeline::shader_module(device, name, code).map(|m| Guard::new(device, m));
-    let vert = module("mesh.vert", crate::shaders::MESH_VERT)?;
-    let frag = module("mesh.frag", crate::shaders::MESH_FRAG)?;
+    let vert = module("raster/mesh.vert", crate::shaders::RASTER_MESH_VERT)?;
+    let frag = module("raster/mesh.frag", crate::shaders::RASTER_MESH_FRAG)?;
     let env_frag = keys
         .iter()
         .any(|k| k.environment)
-        .then(|| module("mesh_env.frag", crate::shaders::MESH_ENV_FRAG))
+        .then(|| module("raster/mesh_env.frag", crate::shaders::RASTER_MESH_ENV_FRAG))
         .transpose()?;
     let displacing = keys.iter().any(|k| k.displaced);
-    let tesc = displacing.then(|| module("mesh.tesc", crate::shaders::MESH_TESC)).transpose()?;
-    let tese = displacing.then(|| module("mesh.tese", crate::shaders::MESH_TESE)).transpose()?;
+    let tesc = displacing.then(|| module("raster/mesh.tesc", crate::shaders::RASTER_MESH_TESC)).transpose()?;
+    let tese = displacing.then(|| module("raster/mesh.tese", crate::shaders::RASTER_MESH_TESE)).transpose()?;
 
     let bindings = [vk::VertexInputBindingDescription {
         binding: 0,
@@ -282,7 +282,7 @@ fn mesh_pipelines(
         vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::PATCH_LIST);
     let patches = vk::PipelineTessellationStateCreateInfo::default().patch_control_points(3);
     let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-    // No culling but of a closed mesh's hidden inside (src/cull.rs): a one-sided surface seen
+    // No culling but of a closed mesh's hidden inside (src/raster/cull.rs): a one-sided surface seen
     // from behind is drawn dark, as the notes define it, rather than disappearing. Front faces
     // are counter-clockwise in world space.
     let rasterizations: Vec<_> = keys
@@ -479,8 +479,8 @@ impl Raster {
         frame_set: vk::DescriptorSet,
         view: &CullView,
         scene: &GpuScene,
-        environment: Option<&crate::sky::Environment>,
-        sky: Option<&crate::sky::Sky>,
+        environment: Option<&crate::raster::sky::Environment>,
+        sky: Option<&crate::raster::sky::Sky>,
     ) {
         let d = &device.raw;
         let bg = scene.background;
@@ -528,8 +528,8 @@ impl Raster {
                 }
                 // The viewport size rides in the push constants for the tessellation level.
                 let mut push = draw.push;
-                push.flags[1] = extent.width;
-                push.flags[2] = extent.height;
+                push.viewport_width = extent.width;
+                push.viewport_height = extent.height;
                 let mesh = &scene.meshes[draw.mesh];
                 d.cmd_bind_descriptor_sets(
                     cmd,

@@ -7,7 +7,7 @@ use anyhow::Result;
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 
-use crate::camera::Camera;
+use crate::geometry::camera::Camera;
 use crate::scene::{LightType, Scene, MAX_LIGHTS};
 use crate::vk::guard::{Destroy, Guard};
 use crate::vk::query::PassTimer;
@@ -15,38 +15,18 @@ use crate::vk::{descriptors, Buffer, Check, Device};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// `Light` in shaders/include/frame.glsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct LightUniform {
-    pub position_or_direction: [f32; 4],
-    pub radiance: [f32; 4],
-    /// An area light's stand-in lobe ([`crate::area_light::stand_in_lobe`]).
-    pub emitter: [f32; 4],
-}
-
-/// `Frame` in shaders/include/frame.glsl (std140).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct FrameUniforms {
-    pub view: [[f32; 4]; 4],
-    pub proj: [[f32; 4]; 4],
-    pub camera_position: [f32; 4],
-    pub ambient: [f32; 4],
-    pub light_count: [u32; 4],
-    pub lights: [LightUniform; MAX_LIGHTS],
-}
+pub use crate::gpu::abi::{FrameUniforms, LightUniform};
 
 /// The scene's lights as the shaders see them (`frame.lights`).
 fn light_uniforms(scene: &Scene) -> [LightUniform; MAX_LIGHTS] {
     let mut lights = [LightUniform::default(); MAX_LIGHTS];
     for (u, l) in lights.iter_mut().zip(&scene.lights) {
         u.position_or_direction = match l.ty {
-            LightType::Directional { direction } => direction.extend(crate::abi::LIGHT_DIRECTIONAL).into(),
-            LightType::Point { position } => position.extend(crate::abi::LIGHT_POINT).into(),
+            LightType::Directional { direction } => direction.extend(crate::gpu::abi::LIGHT_DIRECTIONAL).into(),
+            LightType::Point { position } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
             // The rasterizer has no soft shadows: an area light is a point light at its centre,
             // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
-            LightType::Area { position, .. } => position.extend(crate::abi::LIGHT_POINT).into(),
+            LightType::Area { position, .. } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
         };
         u.radiance = l.radiance.extend(0.0).into();
         u.emitter = crate::area_light::stand_in_lobe(l);
@@ -75,7 +55,7 @@ impl LightLayout {
         };
         Self {
             count: count as u32,
-            points: mask(&|l| l.position_or_direction[3] == crate::abi::LIGHT_POINT),
+            points: mask(&|l| l.position_or_direction[3] == crate::gpu::abi::LIGHT_POINT),
             emitters: mask(&|l| l.emitter[3] > 0.5),
         }
     }

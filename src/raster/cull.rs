@@ -19,8 +19,8 @@ use std::collections::HashMap;
 
 use glam::{DVec3, Mat4, Vec3};
 
-use crate::camera::Camera;
-use crate::mesh::MeshData;
+use crate::geometry::camera::Camera;
+use crate::geometry::mesh::MeshData;
 
 /// Which faces a mesh pipeline culls (`PipelineKey::cull`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
