@@ -5,6 +5,7 @@
 mod common;
 
 use ashlar::geometry::tessellate::ViewBound;
+use ashlar::raster::cull::Cull;
 use ashlar::raster::offscreen::OFFSCREEN_FORMAT;
 use ashlar::raster::output::Output;
 use ashlar::raster::pass::RasterOptions;
@@ -234,7 +235,8 @@ fn environment_made_only_when_used() {
             let out = (
                 r.environment.is_some(),
                 r.sky.is_some(),
-                r.raster.pipelines.iter().filter(|(k, _)| k.environment).count(),
+                // Unculled variants only: a closed mesh also gets a culled one (src/raster/cull.rs).
+                r.raster.pipelines.iter().filter(|(k, _)| k.environment && k.cull == Cull::None).count(),
             );
             r.destroy(d);
             out
