@@ -32,12 +32,12 @@ pub enum Show {
 }
 
 impl Show {
-    /// The value of the `SHOW` specialization constant (`crate::gpu::abi::SHOW_*`).
+    /// The value of the `SHOW` specialization constant (`crate::abi::SHOW_*`).
     pub fn spec_constant(self) -> u32 {
         match self {
-            Self::Shaded => crate::gpu::abi::SHOW_SHADED,
-            Self::Depth => crate::gpu::abi::SHOW_DEPTH,
-            Self::Normals => crate::gpu::abi::SHOW_NORMALS,
+            Self::Shaded => crate::abi::SHOW_SHADED,
+            Self::Depth => crate::abi::SHOW_DEPTH,
+            Self::Normals => crate::abi::SHOW_NORMALS,
         }
     }
 }
@@ -64,12 +64,12 @@ impl Surface {
         }
     }
 
-    /// The value of the `SURFACE` specialization constant (`crate::gpu::abi::SURFACE_*`).
+    /// The value of the `SURFACE` specialization constant (`crate::abi::SURFACE_*`).
     pub fn spec_constant(self) -> u32 {
         match self {
-            Self::Interpolated => crate::gpu::abi::SURFACE_INTERPOLATED,
-            Self::Bump => crate::gpu::abi::SURFACE_BUMP,
-            Self::NormalMap => crate::gpu::abi::SURFACE_NORMAL_MAP,
+            Self::Interpolated => crate::abi::SURFACE_INTERPOLATED,
+            Self::Bump => crate::abi::SURFACE_BUMP,
+            Self::NormalMap => crate::abi::SURFACE_NORMAL_MAP,
         }
     }
 }
@@ -77,13 +77,13 @@ impl Surface {
 impl ShadingModel {
     pub const ALL: [ShadingModel; 4] = [Self::Flat, Self::Gouraud, Self::Phong, Self::BlinnPhong];
 
-    /// The value of the `SHADING` specialization constant (`crate::gpu::abi::SHADING_*`).
+    /// The value of the `SHADING` specialization constant (`crate::abi::SHADING_*`).
     pub fn spec_constant(self) -> u32 {
         match self {
-            Self::Flat => crate::gpu::abi::SHADING_FLAT,
-            Self::Gouraud => crate::gpu::abi::SHADING_GOURAUD,
-            Self::Phong => crate::gpu::abi::SHADING_PHONG,
-            Self::BlinnPhong => crate::gpu::abi::SHADING_BLINN_PHONG,
+            Self::Flat => crate::abi::SHADING_FLAT,
+            Self::Gouraud => crate::abi::SHADING_GOURAUD,
+            Self::Phong => crate::abi::SHADING_PHONG,
+            Self::BlinnPhong => crate::abi::SHADING_BLINN_PHONG,
         }
     }
 

@@ -5,13 +5,13 @@ mod common;
 
 use ashlar::geometry::camera::Camera;
 use ashlar::geometry::mesh::{MeshData, Vertex};
-use ashlar::geometry::tessellate::{shape_mesh, ViewBound};
 use ashlar::gpu::frame::LightLayout;
 use ashlar::limits::Budget;
 use ashlar::raster::cull::{closed_outward, Bounds, Cull, CullView};
 use ashlar::raster::depth::DepthMode;
 use ashlar::raster::pass::RasterOptions;
 use ashlar::raster::scene::SceneData;
+use ashlar::raster::tessellate::{shape_mesh, ViewBound};
 use ashlar::scene::Shape;
 use ashlar::shading::Surface;
 use common::{scene, with_device};
@@ -136,7 +136,11 @@ fn pipelines_are_made_for_what_the_draws_use() {
     // The sphere: plain, closed (both cull variants); the plane: textured, open.
     assert_eq!(
         summary,
-        [(false, Surface::Interpolated, Cull::None), (false, Surface::Interpolated, Cull::Back), (true, Surface::Interpolated, Cull::None)]
+        [
+            (false, Surface::Interpolated, Cull::None),
+            (false, Surface::Interpolated, Cull::Back),
+            (true, Surface::Interpolated, Cull::None)
+        ]
     );
     // The lights: light 0 a point light, light 1 directional, no emitter.
     assert_eq!(LightLayout::of(&s), LightLayout { count: 2, points: 0b01, emitters: 0 });

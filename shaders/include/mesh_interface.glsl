@@ -7,7 +7,7 @@
 #include "phong.glsl"
 
 // The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
-// SHADING_* and SHOW_* come from src/gpu/abi/constants.rs through frame.glsl's abi.glsl).
+// SHADING_* and SHOW_* come from src/abi/constants.rs through frame.glsl's abi.glsl).
 layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 
 // What the fragment stage writes (Show in src/shading.rs): the shaded colour, or for inspection
@@ -27,7 +27,7 @@ layout(constant_id = 6) const uint LIGHT_COUNT = 0u;
 layout(constant_id = 7) const uint LIGHT_POINTS = 0u;
 layout(constant_id = 8) const uint LIGHT_EMITTERS = 0u;
 
-// ObjectPush and MaterialUniform: src/gpu/abi/records.rs.
+// ObjectPush and MaterialUniform: src/abi/records.rs.
 layout(push_constant) uniform ObjectBlock { ObjectPush object; };
 
 // The height map of displacement (mesh.tese) or bump mapping (mesh.frag).

@@ -54,15 +54,26 @@ pub struct Bounds {
 impl Bounds {
     /// The world box of `mesh` under `model` (the box of its object box's eight corners).
     pub fn of(mesh: &MeshData, model: &Mat4) -> Option<Self> {
-        let first = mesh.vertices.first()?;
-        let (lo, hi) = mesh.vertices.iter().fold((Vec3::from(first.position), Vec3::from(first.position)), |(lo, hi), v| {
-            (lo.min(v.position.into()), hi.max(v.position.into()))
-        });
-        let corner = |i: u32| Vec3::new([lo.x, hi.x][i as usize & 1], [lo.y, hi.y][(i >> 1) as usize & 1], [lo.z, hi.z][(i >> 2) as usize & 1]);
+        let (lo, hi) = object_box(mesh)?;
+        let corner = |i: u32| {
+            Vec3::new(
+                [lo.x, hi.x][i as usize & 1],
+                [lo.y, hi.y][(i >> 1) as usize & 1],
+                [lo.z, hi.z][(i >> 2) as usize & 1],
+            )
+        };
         let world = (0..8).map(|i| model.transform_point3(corner(i)));
         let (min, max) = world.fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), p| (a.min(p), b.max(p)));
         Some(Self { min, max })
     }
+}
+
+/// The corners (min, max) of `mesh`'s box in its own space; None for no vertices.
+fn object_box(mesh: &MeshData) -> Option<(Vec3, Vec3)> {
+    let first = Vec3::from(mesh.vertices.first()?.position);
+    Some(
+        mesh.vertices.iter().fold((first, first), |(lo, hi), v| (lo.min(v.position.into()), hi.max(v.position.into()))),
+    )
 }
 
 /// Whether `mesh` bounds a solid with its front faces (counter-clockwise) outwards: after
@@ -92,10 +103,7 @@ pub fn closed_outward(mesh: &MeshData) -> bool {
 /// One id per group of positions within the weld tolerance (a hash grid of tolerance-sized
 /// cells; a position joins the first earlier one in its own or a neighbouring cell).
 fn weld(mesh: &MeshData) -> Vec<u32> {
-    let Some(first) = mesh.vertices.first() else { return Vec::new() };
-    let (lo, hi) = mesh.vertices.iter().fold((Vec3::from(first.position), Vec3::from(first.position)), |(lo, hi), v| {
-        (lo.min(v.position.into()), hi.max(v.position.into()))
-    });
+    let Some((lo, hi)) = object_box(mesh) else { return Vec::new() };
     let eps = ((hi - lo).length() * 1e-6).max(f32::MIN_POSITIVE);
     let cell = |p: Vec3| ((p - lo) / eps).floor().as_ivec3();
     let mut grid: HashMap<glam::IVec3, Vec<u32>> = HashMap::new();

@@ -5,10 +5,10 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::gpu::frame::LightLayout;
-use crate::raster::cull::{Cull, CullView};
 use crate::error::UserError;
 use crate::geometry::mesh::Vertex;
+use crate::gpu::frame::LightLayout;
+use crate::raster::cull::{Cull, CullView};
 use crate::raster::depth::DepthMode;
 use crate::raster::output::Output;
 use crate::raster::scene::{GpuScene, ObjectPush, PipelineKey};
@@ -38,7 +38,7 @@ pub struct RasterOptions {
 impl Default for RasterOptions {
     fn default() -> Self {
         Self {
-            max_error_px: crate::geometry::tessellate::DEFAULT_MAX_ERROR_PX,
+            max_error_px: crate::raster::tessellate::DEFAULT_MAX_ERROR_PX,
             depth: DepthMode::default(),
             tess_edge_px: 8.0,
             msaa: 1,
@@ -396,7 +396,11 @@ fn mesh_pipelines(
         let culled = if key.cull != Cull::None { ", culled" } else { "" };
         device.name(
             *p,
-            &format!("mesh pipeline ({}{displaced}{environment}{textured}, {:?}{culled})", key.shading.name(), key.surface),
+            &format!(
+                "mesh pipeline ({}{displaced}{environment}{textured}, {:?}{culled})",
+                key.shading.name(),
+                key.surface
+            ),
         );
     }
     Ok(pipelines)
