@@ -54,16 +54,6 @@ pub enum Surface {
 }
 
 impl Surface {
-    /// As the shader decided it from the material block before it was a constant: a bump map of
-    /// scale 0 bends nothing, and bump mapping wins over a normal map.
-    pub fn of(m: &crate::scene::Material) -> Self {
-        match (&m.bump, &m.normal_map) {
-            (Some((_, scale)), _) if *scale != 0.0 => Self::Bump,
-            (_, Some(_)) => Self::NormalMap,
-            _ => Self::Interpolated,
-        }
-    }
-
     /// The value of the `SURFACE` specialization constant (`crate::abi::SURFACE_*`).
     pub fn spec_constant(self) -> u32 {
         match self {

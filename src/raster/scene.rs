@@ -118,6 +118,17 @@ pub struct GpuScene {
     samplers: Vec<(SamplerDesc, vk::Sampler)>,
 }
 
+/// Where `m`'s shading normal comes from, as the shader decided it from the material block
+/// before it was a constant: a bump map of scale 0 bends nothing, and bump mapping wins over a
+/// normal map.
+fn surface_of(m: &Material) -> Surface {
+    match (&m.bump, &m.normal_map) {
+        (Some((_, scale)), _) if *scale != 0.0 => Surface::Bump,
+        (_, Some(_)) => Surface::NormalMap,
+        _ => Surface::Interpolated,
+    }
+}
+
 /// The meshes an object draws, each with its label (objects with equal labels share the mesh)
 /// and its material: a procedural shape tessellated for `view` (src/raster/tessellate.rs), an OBJ, or,
 /// for a mesh object without `material`, one part per MTL material of its OBJ (the MTL
@@ -263,7 +274,7 @@ impl SceneData {
                     displaced,
                     environment: m.uses_environment(),
                     textured: m.texture.is_some(),
-                    surface: Surface::of(m),
+                    surface: surface_of(m),
                     closed_bounds: closed.then(|| Bounds::of(&cpu_meshes[mesh].1, &model)).flatten(),
                     push: ObjectPush::new(model),
                 });
