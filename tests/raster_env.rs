@@ -236,7 +236,8 @@ fn environment_made_only_when_used() {
                 // Unculled variants only: a closed mesh also gets a culled one (src/raster/cull.rs).
                 r.raster.pipelines.iter().filter(|(k, _)| k.environment && k.cull == Cull::None).count(),
             );
-            r.destroy(d);
+            // SAFETY: nothing was submitted with the renderer.
+            unsafe { r.destroy(d) };
             out
         })
     };

@@ -170,7 +170,11 @@ impl Renderer {
         }
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         if let Some(p) = self.post {
             p.destroy(device);
         }
