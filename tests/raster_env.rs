@@ -4,6 +4,7 @@
 
 mod common;
 
+use ashlar::raster::cull::Cull;
 use ashlar::raster::offscreen::OFFSCREEN_FORMAT;
 use ashlar::raster::output::Output;
 use ashlar::raster::pass::RasterOptions;
@@ -232,7 +233,8 @@ fn environment_made_only_when_used() {
             let out = (
                 r.environment.is_some(),
                 r.sky.is_some(),
-                r.raster.pipelines.iter().filter(|(k, _)| k.environment).count(),
+                // Unculled variants only: a closed mesh also gets a culled one (src/raster/cull.rs).
+                r.raster.pipelines.iter().filter(|(k, _)| k.environment && k.cull == Cull::None).count(),
             );
             // SAFETY: nothing was submitted with the renderer.
             unsafe { r.destroy(d) };

@@ -2,8 +2,10 @@
 //! output goes ([`output`]), the z-buffer ([`depth`]), the attachments of a frame ([`targets`]),
 //! the scene's GPU resources ([`scene`]), the sky cube map ([`sky`]), the HDR post chain
 //! ([`post`]), procedural shapes tessellated to a screen-space error bound ([`tessellate`]), the
-//! whole rasterizer as one object ([`renderer`]) and headless rendering ([`offscreen`]).
+//! whole rasterizer as one object ([`renderer`]), headless rendering ([`offscreen`]) and the
+//! culling of closed meshes' hidden insides ([`cull`]).
 
+pub mod cull;
 pub mod depth;
 pub mod offscreen;
 pub mod output;

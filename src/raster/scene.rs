@@ -15,9 +15,10 @@ use crate::geometry::mesh::{self, MeshData};
 use crate::geometry::transform::{model_matrix, normal_matrix};
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
+use crate::raster::cull::{closed_outward, Bounds, Cull, CullView};
 use crate::raster::tessellate::{self, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
-use crate::shading::ShadingModel;
+use crate::shading::{ShadingModel, Surface};
 use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{descriptors, Buffer, Device};
 
@@ -29,6 +30,12 @@ pub struct PipelineKey {
     pub displaced: bool,
     /// Reflects or refracts the environment cube map (mesh_env.frag, set 2).
     pub environment: bool,
+    /// Samples an albedo texture (`TEXTURED`).
+    pub textured: bool,
+    /// Where the shading normal comes from (`SURFACE`).
+    pub surface: Surface,
+    /// The faces it culls (src/raster/cull.rs): chosen per frame for a closed mesh.
+    pub cull: Cull,
 }
 
 use crate::abi::MaterialUniform;
@@ -75,12 +82,38 @@ pub struct Draw {
     pub displaced: bool,
     /// Samples the environment cube map (reflects or refracts).
     pub environment: bool,
+    pub textured: bool,
+    pub surface: Surface,
+    /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
+    /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
+    pub closed_bounds: Option<Bounds>,
     pub push: ObjectPush,
 }
 
 impl Draw {
-    pub fn key(&self) -> PipelineKey {
-        PipelineKey { shading: self.shading, displaced: self.displaced, environment: self.environment }
+    /// The pipeline variant for this frame's `view` (which decides the culling).
+    pub fn key(&self, view: &CullView) -> PipelineKey {
+        PipelineKey { cull: view.cull(self.closed_bounds.as_ref(), self.push.mirrored != 0), ..self.unculled_key() }
+    }
+
+    fn unculled_key(&self) -> PipelineKey {
+        PipelineKey {
+            shading: self.shading,
+            displaced: self.displaced,
+            environment: self.environment,
+            textured: self.textured,
+            surface: self.surface,
+            cull: Cull::None,
+        }
+    }
+
+    /// Every variant a frame may use: unculled, and for a closed mesh its culled one too.
+    fn keys(&self) -> impl Iterator<Item = PipelineKey> {
+        let culled = self.closed_bounds.map(|_| PipelineKey {
+            cull: if self.push.mirrored != 0 { Cull::Front } else { Cull::Back },
+            ..self.unculled_key()
+        });
+        std::iter::once(self.unculled_key()).chain(culled)
     }
 }
 
@@ -92,6 +125,17 @@ pub struct GpuScene {
     material_buffer: Buffer,
     pool: vk::DescriptorPool,
     textures: Vec<Texture>,
+}
+
+/// Where `m`'s shading normal comes from, as the shader decided it from the material block
+/// before it was a constant: a bump map of scale 0 bends nothing, and bump mapping wins over a
+/// normal map.
+fn surface_of(m: &Material) -> Surface {
+    match (&m.bump, &m.normal_map) {
+        (Some((_, scale)), _) if *scale != 0.0 => Surface::Bump,
+        (_, Some(_)) => Surface::NormalMap,
+        _ => Surface::Interpolated,
+    }
 }
 
 /// The meshes an object draws, each with its label (objects with equal labels share the mesh)
@@ -207,6 +251,7 @@ impl SceneData {
         let mut draws = Vec::new();
         let mut materials: Vec<Material> = scene.materials.clone();
         let mut mtl_base: HashMap<String, usize> = HashMap::new();
+        let mut closed: HashMap<usize, bool> = HashMap::new();
         for (index, object) in scene.objects.iter().enumerate() {
             let model = model_matrix(object.translate, object.rotate, object.scale);
             for (label, data, material) in
@@ -227,8 +272,21 @@ impl SceneData {
                     cpu_meshes[mesh].1.triangle_count()
                 );
                 let m = &materials[material];
-                let (shading, displaced, environment) = (m.shading, m.displacement.is_some(), m.uses_environment());
-                draws.push(Draw { mesh, material, shading, displaced, environment, push: ObjectPush::new(model) });
+                let displaced = m.displacement.is_some();
+                // Displacement moves the surface in the tessellator, where a closed mesh with
+                // split normals can open: those are never culled.
+                let closed = !displaced && *closed.entry(mesh).or_insert_with(|| closed_outward(&cpu_meshes[mesh].1));
+                draws.push(Draw {
+                    mesh,
+                    material,
+                    shading: m.shading,
+                    displaced,
+                    environment: m.uses_environment(),
+                    textured: m.texture.is_some(),
+                    surface: surface_of(m),
+                    closed_bounds: closed.then(|| Bounds::of(&cpu_meshes[mesh].1, &model)).flatten(),
+                    push: ObjectPush::new(model),
+                });
             }
         }
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.
@@ -265,7 +323,7 @@ impl SceneData {
 
     /// The pipeline variants the draws use, each once.
     pub fn pipeline_keys(&self) -> Vec<PipelineKey> {
-        let mut keys: Vec<_> = self.draws.iter().map(Draw::key).collect();
+        let mut keys: Vec<_> = self.draws.iter().flat_map(Draw::keys).collect();
         keys.sort();
         keys.dedup();
         keys
