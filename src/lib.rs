@@ -10,6 +10,9 @@
 // Range checks are written `!(x > 0.0)` on purpose: the negation refuses NaN as well, which
 // `x <= 0.0` would let through.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::nonminimal_bool)]
+// Every unsafe operation sits in a block that says why it is sound, inside unsafe fns too.
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(clippy::undocumented_unsafe_blocks)]
 
 pub mod app;
 pub mod area_light;

@@ -150,6 +150,7 @@ impl TextureBudget {
     /// The device's `maxImageDimension2D` / `maxImageDimensionCube`, and [`MAX_TEXTURE_BYTES`]
     /// or half the largest device-local heap if that is less.
     pub fn for_device(device: &crate::vk::Device) -> Self {
+        // SAFETY: the physical device (and surface) come from this live instance.
         let memory = unsafe { device.instance.raw.get_physical_device_memory_properties(device.physical) };
         let heap = memory
             .memory_heaps_as_slice()

@@ -81,11 +81,13 @@ fn describe(
     surface: Option<vk::SurfaceKHR>,
 ) -> DeviceInfo {
     let raw = &instance.raw;
+    // SAFETY: the physical device (and surface) come from this live instance.
     let f = unsafe { raw.get_physical_device_features(pd) };
     let l = &p.limits;
     let depth_formats = DEPTH_CANDIDATES
         .iter()
         .filter(|&&fmt| {
+            // SAFETY: the physical device (and surface) come from this live instance.
             let props = unsafe { raw.get_physical_device_format_properties(pd, fmt) };
             props.optimal_tiling_features.contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
         })
@@ -93,8 +95,11 @@ fn describe(
         .collect();
     let surface = surface.and_then(|s| {
         let loader = instance.surface.as_ref()?;
+        // SAFETY: the physical device (and surface) come from this live instance.
         let modes = unsafe { loader.get_physical_device_surface_present_modes(pd, s) }.ok()?;
+        // SAFETY: the physical device (and surface) come from this live instance.
         let formats = unsafe { loader.get_physical_device_surface_formats(pd, s) }.ok()?;
+        // SAFETY: the physical device (and surface) come from this live instance.
         let caps = unsafe { loader.get_physical_device_surface_capabilities(pd, s) }.ok()?;
         Some(SurfaceInfo {
             present_modes: modes.iter().map(|&m| present_mode_name(m)).collect(),

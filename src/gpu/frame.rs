@@ -61,6 +61,7 @@ pub struct Frames {
 
 impl Frames {
     pub fn new(device: &Device, frame_layout: vk::DescriptorSetLayout, count: usize, timings: bool) -> Result<Self> {
+        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
         let pool = unsafe {
             device.raw.create_command_pool(
                 &vk::CommandPoolCreateInfo::default()
@@ -82,6 +83,7 @@ impl Frames {
             )?,
         );
         // Command buffers and sets are freed with their pools.
+        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
         let cmds = unsafe {
             device.raw.allocate_command_buffers(
                 &vk::CommandBufferAllocateInfo::default()
@@ -96,6 +98,7 @@ impl Frames {
         for (i, (&cmd, &set)) in cmds.iter().zip(&sets).enumerate() {
             device.name(cmd, &format!("frame {i} commands"));
             // Created signalled, so that the first wait on each frame returns at once.
+            // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
             let fence = unsafe {
                 device.raw.create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None)
             }
@@ -128,6 +131,7 @@ impl Frames {
     /// fence stays signalled until [`Frames::submitted`] is about to reuse it.
     pub fn begin(&mut self, device: &Device) -> Result<usize> {
         let frame = &self.frames[self.current];
+        // SAFETY: the fence is this frame slot's own and alive.
         unsafe { device.raw.wait_for_fences(&[frame.fence], true, u64::MAX) }.check("vkWaitForFences")?;
         Ok(self.current)
     }
@@ -135,6 +139,7 @@ impl Frames {
     /// Starts recording the current frame's command buffer.
     pub fn begin_commands(&mut self, device: &Device) -> Result<vk::CommandBuffer> {
         let frame = &mut self.frames[self.current];
+        // SAFETY: the slot's fence was waited in `begin`, so the GPU is done with the command buffer (its pool allows reset).
         unsafe {
             device
                 .raw
@@ -162,6 +167,7 @@ impl Frames {
         signal: &[vk::Semaphore],
     ) -> Result<()> {
         let frame = &self.frames[self.current];
+        // SAFETY: `frame.cmd` is recording (begun in `begin_commands`).
         unsafe { device.raw.end_command_buffer(frame.cmd) }.check("vkEndCommandBuffer")?;
         let (wait_sems, wait_stages): (Vec<_>, Vec<_>) = wait.iter().copied().unzip();
         let cmds = [frame.cmd];
@@ -170,6 +176,7 @@ impl Frames {
             .wait_dst_stage_mask(&wait_stages)
             .command_buffers(&cmds)
             .signal_semaphores(signal);
+        // SAFETY: the fence was waited in `begin` (so reset is allowed); the submit's arrays outlive the call, the command buffer is executable.
         unsafe {
             device.raw.reset_fences(&[frame.fence]).check("vkResetFences")?;
             device.raw.queue_submit(device.graphics_queue, &[submit], frame.fence).check("vkQueueSubmit")?;
@@ -185,6 +192,7 @@ impl Frames {
     pub unsafe fn destroy(self, device: &Device) {
         // SAFETY: the caller waited for the device (see the Renderer's destroy).
         unsafe { self.frames.destroy(device) };
+        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
         unsafe {
             device.raw.destroy_descriptor_pool(self.descriptor_pool, None);
             device.raw.destroy_command_pool(self.pool, None);
@@ -194,11 +202,11 @@ impl Frames {
 
 impl Destroy for Frame {
     unsafe fn destroy(self, device: &Device) {
-        if let Some(t) = self.timer {
-            t.destroy(device);
-        }
-        self.uniforms.destroy(device);
         // SAFETY: the caller's contract (the frame's fence has signalled).
-        unsafe { device.raw.destroy_fence(self.fence, None) };
+        unsafe {
+            self.timer.destroy(device);
+            self.uniforms.destroy(device);
+            device.raw.destroy_fence(self.fence, None);
+        }
     }
 }

@@ -103,6 +103,7 @@ impl Texture {
     fn upload(device: &Device, name: &str, pixels: &image::RgbaImage, format: vk::Format, cube: bool) -> Result<Self> {
         let layers = if cube { 6 } else { 1 };
         let (width, height) = (pixels.width(), pixels.height() / layers);
+        // SAFETY: the physical device (and surface) come from this live instance.
         let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, format) };
         let needed = vk::FormatFeatureFlags::SAMPLED_IMAGE
             | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR
@@ -167,6 +168,7 @@ impl Texture {
                     layer_count: layers,
                 })
                 .image_extent(vk::Extent3D { width, height, depth: 1 });
+            // SAFETY: `cmd` is recording; the staging buffer holds the pixels and level 0 is in TRANSFER_DST_OPTIMAL (barrier above).
             unsafe {
                 device.raw.cmd_copy_buffer_to_image(
                     cmd,
@@ -193,6 +195,7 @@ impl Texture {
                     .src_offsets([vk::Offset3D::default(), vk::Offset3D { x: w, y: h, z: 1 }])
                     .dst_subresource(layers(i))
                     .dst_offsets([vk::Offset3D::default(), vk::Offset3D { x: nw, y: nh, z: 1 }]);
+                // SAFETY: `cmd` is recording; level i − 1 is TRANSFER_SRC_OPTIMAL and level i TRANSFER_DST_OPTIMAL (barriers above), both within the image.
                 unsafe {
                     device.raw.cmd_blit_image(
                         cmd,

@@ -65,6 +65,7 @@ impl DepthMode {
     /// An error naming the format when the device cannot use it as a depth attachment.
     pub fn check(self, device: &Device) -> Result<(), UserError> {
         let format = self.format.vk();
+        // SAFETY: the physical device (and surface) come from this live instance.
         let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, format) };
         if !props.optimal_tiling_features.contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT) {
             return Err(UserError::Message(format!(

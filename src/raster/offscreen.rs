@@ -121,6 +121,7 @@ fn draw_and_read(
 
     // A headless render is one frame: waiting for it here is the point, not a stall.
     let fence = renderer.frames.frames[slot].fence;
+    // SAFETY: the fence is the frame slot's own and was just submitted with.
     unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.check("vkWaitForFences")?;
 
     let timings = match &renderer.frames.frames[slot].timer {

@@ -150,6 +150,7 @@ fn render_pass(
     ];
     let info =
         vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpass).dependencies(&dependencies);
+    // SAFETY: `info` and the attachment, subpass and dependency arrays it points at outlive the call.
     let pass = unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
     device.name(pass, "raster render pass");
     Ok(pass)
@@ -355,10 +356,12 @@ fn mesh_pipelines(
             }
         })
         .collect();
+    // SAFETY: `infos` and every state struct they point at outlive the call; the layout, render pass and cache are alive.
     let created = unsafe { device.raw.create_graphics_pipelines(target.cache, &infos, None) };
     let pipelines = created.map_err(|(made, r)| {
         // Those that were made (the rest are null) go with the error.
         for p in made.into_iter().filter(|p| *p != vk::Pipeline::null()) {
+            // SAFETY: pipelines the failed call made; nothing has used them.
             unsafe { device.raw.destroy_pipeline(p, None) };
         }
         crate::vk::VkError { call: "vkCreateGraphicsPipelines", result: r }
@@ -459,6 +462,7 @@ impl Raster {
             .framebuffer(framebuffer)
             .render_area(area)
             .clear_values(&clears);
+        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
         unsafe {
             d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
             pipeline::set_full_viewport(device, cmd, extent);
@@ -549,6 +553,7 @@ impl Raster {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
         unsafe {
             for (_, p) in &self.pipelines {
                 device.raw.destroy_pipeline(*p, None);

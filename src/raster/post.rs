@@ -141,6 +141,7 @@ impl PostPass {
         let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
         let begin =
             vk::RenderPassBeginInfo::default().render_pass(self.render_pass).framebuffer(framebuffer).render_area(area);
+        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
         unsafe {
             d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);

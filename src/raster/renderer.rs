@@ -16,7 +16,7 @@ use crate::raster::scene::{GpuScene, SceneData};
 use crate::raster::sky::{self, Environment, Sky};
 use crate::raster::targets::Targets;
 use crate::scene::Scene;
-use crate::vk::guard::Guard;
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::Device;
 
@@ -180,19 +180,16 @@ impl Renderer {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
-        if let Some(p) = self.post {
-            p.destroy(device);
+        // SAFETY: the caller's contract covers every part; freed in reverse order of creation.
+        unsafe {
+            self.post.destroy(device);
+            self.sky.destroy(device);
+            self.frames.destroy(device);
+            self.gpu_scene.destroy(device);
+            self.raster.destroy(device);
+            self.environment.destroy(device);
+            self.cache.destroy(device);
         }
-        if let Some(s) = self.sky {
-            s.destroy(device);
-        }
-        self.frames.destroy(device);
-        self.gpu_scene.destroy(device);
-        self.raster.destroy(device);
-        if let Some(e) = self.environment {
-            e.destroy(device);
-        }
-        self.cache.destroy(device);
     }
 }
 

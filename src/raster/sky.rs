@@ -183,11 +183,12 @@ impl Environment {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
         unsafe {
             device.raw.destroy_descriptor_pool(self.pool, None);
             device.raw.destroy_descriptor_set_layout(self.set_layout, None);
+            self.cube.destroy(device);
         }
-        self.cube.destroy(device);
     }
 }
 
@@ -225,6 +226,7 @@ impl Sky {
         frame_set: vk::DescriptorSet,
         environment: &Environment,
     ) {
+        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
         unsafe {
             device.raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
             device.raw.cmd_bind_descriptor_sets(
@@ -244,6 +246,7 @@ impl Sky {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
         unsafe {
             device.raw.destroy_pipeline(self.pipeline, None);
             device.raw.destroy_pipeline_layout(self.layout, None);
@@ -284,6 +287,7 @@ fn sky_pipeline(
         .depth_compare_op(compare);
     let pipeline =
         pipeline::fullscreen(device, cache, render_pass, layout, &stages, samples, Some(&depth_state), "sky pipeline");
+    // SAFETY: the modules were only needed to create the pipeline, which is made (or failed).
     unsafe {
         device.raw.destroy_shader_module(vert, None);
         device.raw.destroy_shader_module(frag, None);

@@ -14,7 +14,7 @@ use ash::vk;
 use crate::raster::depth::depth_image;
 use crate::raster::pass::Raster;
 use crate::raster::post::{PostPass, HDR_FORMAT};
-use crate::vk::guard::Guard;
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::image::ImageDesc;
 use crate::vk::{Device, Image};
 
@@ -75,20 +75,20 @@ impl Targets {
         self.hdr.as_ref().map_or(output, |(_, fb)| *fb)
     }
 
-    /// The caller makes sure the GPU no longer uses them.
     /// Frees its Vulkan objects.
     ///
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
-        if let Some((image, fb)) = self.hdr {
-            unsafe { device.raw.destroy_framebuffer(fb, None) };
-            image.destroy(device);
+        // SAFETY: the caller's contract; each framebuffer goes before its image.
+        unsafe {
+            if let Some((image, fb)) = self.hdr {
+                device.raw.destroy_framebuffer(fb, None);
+                image.destroy(device);
+            }
+            self.msaa.destroy(device);
+            self.depth.destroy(device);
         }
-        if let Some(m) = self.msaa {
-            m.destroy(device);
-        }
-        self.depth.destroy(device);
     }
 }
 

@@ -13,6 +13,7 @@ impl Device {
         let Ok(name) = CString::new(name) else { return };
         let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
         // Naming is best effort: a failure changes nothing the renderer relies on.
+        // SAFETY: the handle is alive and the name a NUL-terminated string that outlives the call.
         let _ = unsafe { du.set_debug_utils_object_name(&info) };
     }
 
@@ -20,11 +21,13 @@ impl Device {
         let Some(du) = &self.debug_utils else { return };
         let Ok(name) = CString::new(label) else { return };
         let info = vk::DebugUtilsLabelEXT::default().label_name(&name).color([0.3, 0.6, 0.9, 1.0]);
+        // SAFETY: `cmd` is recording; the label string outlives the call.
         unsafe { du.cmd_begin_debug_utils_label(cmd, &info) };
     }
 
     pub fn end_label(&self, cmd: vk::CommandBuffer) {
         if let Some(du) = &self.debug_utils {
+            // SAFETY: `cmd` is recording, inside the label begun above.
             unsafe { du.cmd_end_debug_utils_label(cmd) };
         }
     }

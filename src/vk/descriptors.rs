@@ -14,6 +14,7 @@ pub fn layout(
 ) -> Result<vk::DescriptorSetLayout> {
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
     let layout =
+        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
         unsafe { device.raw.create_descriptor_set_layout(&info, None) }.check("vkCreateDescriptorSetLayout")?;
     device.name(layout, name);
     Ok(layout)
@@ -30,6 +31,7 @@ pub fn binding(
 /// A pool with room for `sets` sets and the given descriptor counts.
 pub fn pool(device: &Device, name: &str, sets: u32, sizes: &[vk::DescriptorPoolSize]) -> Result<vk::DescriptorPool> {
     let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets.max(1)).pool_sizes(sizes);
+    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
     let pool = unsafe { device.raw.create_descriptor_pool(&info, None) }.check("vkCreateDescriptorPool")?;
     device.name(pool, name);
     Ok(pool)
@@ -41,6 +43,7 @@ pub fn allocate(
     layouts: &[vk::DescriptorSetLayout],
 ) -> Result<Vec<vk::DescriptorSet>> {
     let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(layouts);
+    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
     Ok(unsafe { device.raw.allocate_descriptor_sets(&info) }.check("vkAllocateDescriptorSets")?)
 }
 

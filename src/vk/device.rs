@@ -65,7 +65,9 @@ pub fn device_name(props: &vk::PhysicalDeviceProperties) -> String {
 /// Every physical device with its properties, in the loader's order (the order `--device INDEX`
 /// refers to).
 pub fn enumerate(instance: &Instance) -> Result<Vec<(vk::PhysicalDevice, vk::PhysicalDeviceProperties)>> {
+    // SAFETY: the instance is alive.
     let devices = unsafe { instance.raw.enumerate_physical_devices() }.check("vkEnumeratePhysicalDevices")?;
+    // SAFETY: the physical device (and surface) come from this live instance.
     Ok(devices.into_iter().map(|d| (d, unsafe { instance.raw.get_physical_device_properties(d) })).collect())
 }
 
@@ -81,11 +83,14 @@ impl Device {
 
         // Usable = a Vulkan 1.2 device with a graphics queue that can present to the surface.
         let graphics_family = |pd: vk::PhysicalDevice| -> Option<u32> {
+            // SAFETY: the physical device (and surface) come from this live instance.
             let families = unsafe { instance.raw.get_physical_device_queue_family_properties(pd) };
             families.iter().enumerate().find_map(|(i, f)| {
                 let i = i as u32;
                 let graphics = f.queue_flags.contains(vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE);
                 let present = match (request.surface, &instance.surface) {
+                    // SAFETY: `pd` and the surface come from this live instance; `i` is one of
+                    // `pd`'s queue families.
                     (Some(s), Some(loader)) => unsafe {
                         loader.get_physical_device_surface_support(pd, i, s).unwrap_or(false)
                     },
@@ -139,6 +144,7 @@ impl Device {
         );
 
         let graphics_family = graphics_family(physical).unwrap();
+        // SAFETY: the physical device (and surface) come from this live instance.
         let families = unsafe { instance.raw.get_physical_device_queue_family_properties(physical) };
         let compute_family = families
             .iter()
@@ -160,6 +166,7 @@ impl Device {
 
         // Enable only the optional features the renderer uses, and only where offered; users of
         // a feature check `features` and report the missing one by name.
+        // SAFETY: the physical device (and surface) come from this live instance.
         let offered = unsafe { instance.raw.get_physical_device_features(physical) };
         let features = vk::PhysicalDeviceFeatures {
             sampler_anisotropy: offered.sampler_anisotropy,
@@ -173,6 +180,7 @@ impl Device {
 
         let mut extensions: Vec<*const i8> = Vec::new();
         if request.surface.is_some() {
+            // SAFETY: the physical device (and surface) come from this live instance.
             let available = unsafe { instance.raw.enumerate_device_extension_properties(physical) }
                 .check("vkEnumerateDeviceExtensionProperties")?;
             let want: &CStr = ash::khr::swapchain::NAME;
@@ -190,8 +198,11 @@ impl Device {
             .queue_create_infos(&queue_infos)
             .enabled_extension_names(&extensions)
             .enabled_features(&features);
+        // SAFETY: `physical` was enumerated from this instance; `info` and its queue, extension and feature arrays outlive the call.
         let raw = unsafe { instance.raw.create_device(physical, &info, None) }.check("vkCreateDevice")?;
+        // SAFETY: `raw` was created with a queue of this family.
         let graphics_queue = unsafe { raw.get_device_queue(graphics_family, 0) };
+        // SAFETY: `raw` was created with a queue of this family.
         let compute_queue = unsafe { raw.get_device_queue(compute_family, 0) };
 
         let allocator = Allocator::new(&AllocatorCreateDesc {
@@ -204,6 +215,7 @@ impl Device {
         })
         .context("creating the GPU memory allocator")?;
 
+        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
         let upload_pool = unsafe {
             raw.create_command_pool(
                 &vk::CommandPoolCreateInfo::default()
@@ -250,6 +262,7 @@ impl Device {
 
     /// Blocks until the device is idle. Only for teardown, resize and one-shot headless work.
     pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: a live device; callers use it only where no other thread records on its queues.
         unsafe { self.raw.device_wait_idle() }.check("vkDeviceWaitIdle")?;
         Ok(())
     }
@@ -257,6 +270,7 @@ impl Device {
 
 impl Drop for Device {
     fn drop(&mut self) {
+        // SAFETY: `drop` has the device to itself; after the wait nothing is in flight, and every object made from it was freed by its owner (the samplers and the upload pool are freed here, before the device).
         unsafe {
             // Nothing may be in flight while we free; errors here cannot be acted on.
             let _ = self.raw.device_wait_idle();

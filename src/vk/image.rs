@@ -141,6 +141,7 @@ pub fn create_view(
             base_array_layer: 0,
             layer_count: 1,
         });
+    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
     Ok(unsafe { device.raw.create_image_view(&info, None) }.check("vkCreateImageView")?)
 }
 
@@ -162,6 +163,7 @@ pub fn create_cube_view(
             base_array_layer: 0,
             layer_count: 6,
         });
+    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
     Ok(unsafe { device.raw.create_image_view(&info, None) }.check("vkCreateImageView")?)
 }
 

@@ -57,12 +57,12 @@ unsafe extern "system" fn debug_callback(
 ) -> vk::Bool32 {
     // SAFETY: `user` is the `ValidationCounters` the instance keeps alive until after
     // vkDestroyInstance; `data` is valid for the duration of the callback.
-    let counters = &*(user as *const ValidationCounters);
-    let data = &*data;
+    let (counters, data) = unsafe { (&*(user as *const ValidationCounters), &*data) };
     let message = if data.p_message.is_null() {
         std::borrow::Cow::Borrowed("(no message)")
     } else {
-        CStr::from_ptr(data.p_message).to_string_lossy()
+        // SAFETY: a non-null p_message is a NUL-terminated string valid during the callback.
+        unsafe { CStr::from_ptr(data.p_message) }.to_string_lossy()
     };
     let level = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
         counters.errors.fetch_add(1, Ordering::SeqCst);
@@ -100,6 +100,7 @@ impl Instance {
         })?;
 
         let layers =
+            // SAFETY: the entry holds a loaded Vulkan library.
             unsafe { entry.enumerate_instance_layer_properties() }.check("vkEnumerateInstanceLayerProperties")?;
         let has_layer = |name: &CStr| layers.iter().any(|l| l.layer_name_as_c_str() == Ok(name));
         if validation && !has_layer(VALIDATION_LAYER) {
@@ -109,6 +110,7 @@ impl Instance {
             ))
             .into());
         }
+        // SAFETY: the entry holds a loaded Vulkan library.
         let exts = unsafe { entry.enumerate_instance_extension_properties(None) }
             .check("vkEnumerateInstanceExtensionProperties")?;
         let has_debug_utils = exts.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
@@ -143,6 +145,7 @@ impl Instance {
             }
         }
         // No driver, or none with the window system's extensions, is the system's to fix (exit 1).
+        // SAFETY: a valid create info; the layer, extension and validation-feature arrays it points at outlive the call.
         let raw = match unsafe { entry.create_instance(&info, None) } {
             Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => {
                 return Err(UserError::Message(
@@ -158,6 +161,7 @@ impl Instance {
 
         let debug_utils = has_debug_utils.then(|| ash::ext::debug_utils::Instance::new(&entry, &raw));
         let messenger = match (&debug_utils, validation) {
+            // SAFETY: the instance is alive; the callback's user data (the counters) outlives the messenger.
             (Some(du), true) => unsafe { du.create_debug_utils_messenger(&messenger_info(&counters), None) }
                 .check("vkCreateDebugUtilsMessengerEXT")
                 .context("creating the validation messenger")?,
@@ -195,12 +199,14 @@ impl Instance {
 
     /// API version of the loader (instance-level), for `ashlar info`.
     pub fn loader_version(&self) -> u32 {
+        // SAFETY: the entry holds a loaded Vulkan library.
         unsafe { self.entry.try_enumerate_instance_version() }.ok().flatten().unwrap_or(vk::API_VERSION_1_0)
     }
 }
 
 impl Drop for Instance {
     fn drop(&mut self) {
+        // SAFETY: the device that used the surface and messenger is dropped before its instance (Device owns Instance), so nothing refers to them.
         unsafe {
             if let Some(loader) = &self.surface {
                 if self.window_surface != vk::SurfaceKHR::null() {

@@ -10,6 +10,7 @@ use super::{Check, Device};
 pub fn shader_module(device: &Device, name: &str, spirv: &[u8]) -> Result<vk::ShaderModule> {
     let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv)).with_context(|| format!("SPIR-V of {name}"))?;
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
+    // SAFETY: `words` is SPIR-V read and aligned by ash::util::read_spv (and validated by build.rs).
     let module = unsafe { device.raw.create_shader_module(&info, None) }.check("vkCreateShaderModule")?;
     device.name(module, name);
     Ok(module)
@@ -28,6 +29,7 @@ pub fn framebuffer(
         .width(extent.width)
         .height(extent.height)
         .layers(1);
+    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
     Ok(unsafe { device.raw.create_framebuffer(&info, None) }.check("vkCreateFramebuffer")?)
 }
 
@@ -42,6 +44,7 @@ pub fn set_full_viewport(device: &Device, cmd: vk::CommandBuffer, extent: vk::Ex
         max_depth: 1.0,
     };
     let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+    // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
     unsafe {
         device.raw.cmd_set_viewport(cmd, 0, &[viewport]);
         device.raw.cmd_set_scissor(cmd, 0, &[area]);
@@ -91,6 +94,7 @@ pub fn fullscreen(
     if let Some(d) = depth {
         info = info.depth_stencil_state(d);
     }
+    // SAFETY: `info` and the state structs it points at outlive the call; the layout, render pass and cache are alive.
     let created = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) };
     let pipeline = created.map_err(|(_, r)| super::VkError { call: "vkCreateGraphicsPipelines", result: r })?[0];
     device.name(pipeline, name);
@@ -104,6 +108,7 @@ pub fn layout(
     push: &[vk::PushConstantRange],
 ) -> Result<vk::PipelineLayout> {
     let info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets).push_constant_ranges(push);
+    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
     let layout = unsafe { device.raw.create_pipeline_layout(&info, None) }.check("vkCreatePipelineLayout")?;
     device.name(layout, name);
     Ok(layout)

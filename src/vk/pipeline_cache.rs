@@ -135,6 +135,7 @@ impl PipelineCache {
         };
         let create = |data: &[u8]| {
             let info = vk::PipelineCacheCreateInfo::default().initial_data(data);
+            // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
             unsafe { device.raw.create_pipeline_cache(&info, None) }.check("vkCreatePipelineCache")
         };
         let raw = match create(initial) {
@@ -164,6 +165,7 @@ impl PipelineCache {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the cache is alive (it is freed below).
         if let (Some(path), Ok(data)) = (&self.path, unsafe { device.raw.get_pipeline_cache_data(self.raw) }) {
             let written = path.parent().map(std::fs::create_dir_all).transpose().and_then(|_| {
                 let mut file = Vec::with_capacity(HEADER_LEN + data.len());
@@ -180,6 +182,7 @@ impl PipelineCache {
                 crate::verbose!("pipeline cache not saved to {}: {e}", path.display());
             }
         }
+        // SAFETY: the caller's contract: no pipeline creation uses the cache any more.
         unsafe { device.raw.destroy_pipeline_cache(self.raw, None) };
     }
 }

@@ -44,6 +44,7 @@ impl PassTimer {
             ))
             .into());
         }
+        // SAFETY: the physical device (and surface) come from this live instance.
         let valid_bits = unsafe { device.instance.raw.get_physical_device_queue_family_properties(device.physical) }
             [device.graphics_family as usize]
             .timestamp_valid_bits;
@@ -56,6 +57,7 @@ impl PassTimer {
         }
         let capacity = max_passes * 2;
         let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(capacity);
+        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
         let pool = unsafe { device.raw.create_query_pool(&info, None) }.check("vkCreateQueryPool")?;
         device.name(pool, name);
         Ok(Self {
@@ -69,6 +71,7 @@ impl PassTimer {
 
     /// Recorded at the start of a frame's command buffer.
     pub fn reset(&mut self, device: &Device, cmd: vk::CommandBuffer) {
+        // SAFETY: `cmd` is recording, outside a render pass; the pool is alive.
         unsafe { device.raw.cmd_reset_query_pool(cmd, self.pool, 0, self.capacity) };
         self.passes.clear();
     }
@@ -77,6 +80,7 @@ impl PassTimer {
         let index = self.passes.len() as u32 * 2;
         assert!(index + 1 < self.capacity, "more passes than the timer was made for");
         self.passes.push(pass);
+        // SAFETY: `cmd` is recording and the query index is within the pool (checked above).
         unsafe {
             device.raw.cmd_write_timestamp(cmd, vk::PipelineStageFlags::TOP_OF_PIPE, self.pool, index);
             // lavapipe (Mesa 22.3) defers a timestamp until its next flush, which came after the
@@ -90,6 +94,7 @@ impl PassTimer {
 
     pub fn end(&mut self, device: &Device, cmd: vk::CommandBuffer) {
         let index = self.passes.len() as u32 * 2 - 1;
+        // SAFETY: `cmd` is recording and the query index is within the pool.
         unsafe {
             // The pass's work, compute included, before its closing timestamp.
             barrier(device, cmd);
@@ -105,6 +110,7 @@ impl PassTimer {
             return Ok(Vec::new());
         }
         let mut ticks = vec![0u64; n];
+        // SAFETY: the caller's contract: the submission that wrote these queries has completed (its fence signalled).
         unsafe { device.raw.get_query_pool_results(self.pool, 0, &mut ticks, vk::QueryResultFlags::TYPE_64) }
             .check("vkGetQueryPoolResults")?;
         let mask = if self.valid_bits >= 64 { u64::MAX } else { (1u64 << self.valid_bits) - 1 };
@@ -124,21 +130,28 @@ impl PassTimer {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract.
         unsafe { device.raw.destroy_query_pool(self.pool, None) };
     }
 }
 
 /// A full execution dependency (everything before, everything after), around timestamps.
+///
+/// # Safety
+/// `cmd` is recording.
 unsafe fn barrier(device: &Device, cmd: vk::CommandBuffer) {
-    device.raw.cmd_pipeline_barrier(
-        cmd,
-        vk::PipelineStageFlags::ALL_COMMANDS,
-        vk::PipelineStageFlags::ALL_COMMANDS,
-        vk::DependencyFlags::empty(),
-        &[],
-        &[],
-        &[],
-    );
+    // SAFETY: the caller's contract; the barrier names no resources.
+    unsafe {
+        device.raw.cmd_pipeline_barrier(
+            cmd,
+            vk::PipelineStageFlags::ALL_COMMANDS,
+            vk::PipelineStageFlags::ALL_COMMANDS,
+            vk::DependencyFlags::empty(),
+            &[],
+            &[],
+            &[],
+        );
+    }
 }
 
 crate::vk::guard::impl_destroy!(PassTimer);

@@ -20,6 +20,7 @@ pub fn record_readback(
     let copy = vk::BufferImageCopy::default()
         .image_subresource(crate::vk::image::color_layers(0))
         .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
+    // SAFETY: `cmd` is recording; the image is in TRANSFER_SRC_OPTIMAL (the caller's) and the buffer holds width × height × 4 bytes.
     unsafe {
         device.raw.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[copy])
     };

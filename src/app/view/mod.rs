@@ -159,6 +159,7 @@ impl ViewState {
         )?;
         let mut image_available = Vec::new();
         for i in 0..FRAMES_IN_FLIGHT {
+            // SAFETY: a default create info on a live device.
             let s = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
                 .check("vkCreateSemaphore")?;
             device.name(s, &format!("image available {i}"));
@@ -349,6 +350,7 @@ impl ViewState {
                 }
             }
         }
+        // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
         let acquired = unsafe {
             loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null())
         };
@@ -399,6 +401,7 @@ impl ViewState {
         let indices = [index];
         let present =
             vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
+        // SAFETY: the swapchain and render-finished semaphore (one per image) are alive; the submit that signals it came first on this queue.
         match unsafe { loader.queue_present(d.graphics_queue, &present) } {
             Ok(suboptimal) => self.needs_recreate |= suboptimal,
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.needs_recreate = true,

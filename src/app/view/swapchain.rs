@@ -36,6 +36,7 @@ pub struct Swapchain {
 /// The sRGB surface format the renderer writes linear light into; the hardware encodes.
 pub fn choose_format(device: &Device, surface: vk::SurfaceKHR) -> Result<vk::SurfaceFormatKHR> {
     let loader = device.instance.surface.as_ref().expect("instance made for a window");
+    // SAFETY: the physical device (and surface) come from this live instance.
     let formats = unsafe { loader.get_physical_device_surface_formats(device.physical, surface) }
         .check("vkGetPhysicalDeviceSurfaceFormatsKHR")?;
     let preferred = [vk::Format::B8G8R8A8_SRGB, vk::Format::R8G8B8A8_SRGB];
@@ -57,6 +58,7 @@ pub fn choose_present_mode(
     wanted: PresentMode,
 ) -> Result<vk::PresentModeKHR> {
     let loader = device.instance.surface.as_ref().expect("instance made for a window");
+    // SAFETY: the physical device (and surface) come from this live instance.
     let modes = unsafe { loader.get_physical_device_surface_present_modes(device.physical, surface) }
         .check("vkGetPhysicalDeviceSurfacePresentModesKHR")?;
     if modes.contains(&wanted.to_vk()) {
@@ -87,6 +89,7 @@ impl Swapchain {
     ) -> Result<Option<Self>> {
         let surface_loader = device.instance.surface.as_ref().expect("instance made for a window");
         let loader = device.swapchain_loader.as_ref().expect("device made with a surface");
+        // SAFETY: the physical device (and surface) come from this live instance.
         let caps = unsafe { surface_loader.get_physical_device_surface_capabilities(device.physical, surface) }
             .check("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?;
         // u32::MAX means "the surface follows the swapchain": then the window's size decides.
@@ -143,6 +146,7 @@ impl Swapchain {
             .present_mode(present_mode)
             .clipped(true)
             .old_swapchain(old.as_ref().map_or(vk::SwapchainKHR::null(), |o| o.raw));
+        // SAFETY: the surface is alive and `info` (with the old swapchain, retired by this call) outlives it.
         let raw = unsafe { loader.create_swapchain(&info, None) }.check("vkCreateSwapchainKHR");
         // The old swapchain is retired by the create call; free it whether or not that worked.
         if let Some(old) = old {
@@ -152,6 +156,7 @@ impl Swapchain {
         }
         let raw = Guard::new(device, raw?);
         device.name(*raw, "swapchain");
+        // SAFETY: the swapchain was just created.
         let images = unsafe { loader.get_swapchain_images(*raw) }.check("vkGetSwapchainImagesKHR")?;
         if images.is_empty() {
             bail!("the swapchain has no images");
@@ -167,6 +172,7 @@ impl Swapchain {
             let fb = targets.output_framebuffer(device, raster, post, views[i], extent)?;
             framebuffers.push(fb);
             device.name(fb, &format!("swapchain framebuffer {i}"));
+            // SAFETY: a default create info on a live device.
             let sem = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
                 .check("vkCreateSemaphore")?;
             render_finished.push(sem);
@@ -195,13 +201,13 @@ impl Swapchain {
         }))
     }
 
-    /// The caller makes sure the GPU no longer uses any of it (device idle).
-    /// Frees its Vulkan objects.
+    /// Frees its Vulkan objects (the caller waits for the device first).
     ///
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
         let loader = device.swapchain_loader.as_ref().expect("device made with a surface");
+        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
         unsafe {
             for &s in &self.render_finished {
                 device.raw.destroy_semaphore(s, None);
@@ -213,8 +219,11 @@ impl Swapchain {
                 device.raw.destroy_image_view(v, None);
             }
         }
-        self.targets.destroy(device);
-        unsafe { loader.destroy_swapchain(self.raw, None) };
+        // SAFETY: the caller's contract; the views and framebuffers on the images went first.
+        unsafe {
+            self.targets.destroy(device);
+            loader.destroy_swapchain(self.raw, None);
+        }
     }
 }
 

@@ -68,6 +68,7 @@ impl Compute {
         push: &Push,
         groups: [u32; 2],
     ) {
+        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
         unsafe {
             device.raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
             device.raw.cmd_bind_descriptor_sets(

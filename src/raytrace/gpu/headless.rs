@@ -23,6 +23,7 @@ use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMA
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
 pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {
+    // SAFETY: the physical device (and surface) come from this live instance.
     let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, TRACE_FORMAT) };
     if !props.optimal_tiling_features.contains(vk::FormatFeatureFlags::STORAGE_IMAGE) {
         return Err(UserError::Message(format!(

@@ -147,6 +147,7 @@ impl Progressive {
             &[Use::ComputeUniformRead, Use::ComputeReadWrite, Use::TransferSrc],
             &[Use::TransferDst, Use::ComputeReadWrite],
         );
+        // SAFETY: `cmd` is recording; the uniform buffer is alive and has TRANSFER_DST usage, and the barrier before this orders the previous frame's reads first.
         unsafe { d.cmd_update_buffer(cmd, self.scene.buffers[0].raw, 0, bytemuck::bytes_of(&uniforms)) };
         barrier::memory(device, cmd, &[Use::TransferDst], &[Use::ComputeUniformRead]);
 
@@ -175,6 +176,7 @@ impl Progressive {
             depth: 1,
         });
         // A bit-for-bit copy: the shader already encoded sRGB and ordered the channels.
+        // SAFETY: `cmd` is recording; the output is TRANSFER_SRC_OPTIMAL and the acquired image TRANSFER_DST_OPTIMAL (barriers above), both of this extent.
         unsafe {
             d.cmd_copy_image(
                 cmd,

@@ -63,8 +63,11 @@ impl Tracer {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
-        self.compute.destroy(device);
-        unsafe { device.raw.destroy_descriptor_set_layout(self.layout, None) };
+        // SAFETY: the caller's contract; the pipeline goes before the set layout it was made with.
+        unsafe {
+            self.compute.destroy(device);
+            device.raw.destroy_descriptor_set_layout(self.layout, None);
+        }
     }
 }
 
