@@ -36,7 +36,7 @@ use crate::raytrace::gpu::{Progressive, TraceOptions};
 use crate::scene::Scene;
 use crate::shading::ShadingModel;
 use crate::vk::convert::{is_bgra, present_mode_name, PresentMode};
-use crate::vk::guard::Destroy;
+use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{Buffer, Check, Device, DeviceRequest};
 
 pub fn run(args: &ViewArgs, session: &mut Session) -> Result<()> {
@@ -154,6 +154,7 @@ impl ViewState {
         let frames = Frames::new(&device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
         let mut image_available = Vec::new();
         for i in 0..FRAMES_IN_FLIGHT {
+            // SAFETY: a default create info on a live device.
             let s = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
                 .check("vkCreateSemaphore")?;
             device.name(s, &format!("image available {i}"));
@@ -283,20 +284,16 @@ impl ViewState {
         let mut scene = self.scene.clone();
         scene.materials.iter_mut().for_each(|m| m.shading = next);
         let view = ViewBound::new(&scene.camera, scene.height, self.options.max_error_px);
-        let renderer = Renderer::new(&self.device, &scene, self.format.format, Output::Present, &view, &self.options)?;
+        let renderer = Guard::new(
+            &self.device,
+            Renderer::new(&self.device, &scene, self.format.format, Output::Present, &view, &self.options)?,
+        );
         // The frames' set-0 descriptor sets were allocated with the old renderer's layout.
-        let frames = match Frames::new(&self.device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true) {
-            Ok(f) => f,
-            Err(e) => {
-                // SAFETY: nothing was recorded with the new renderer.
-                unsafe { renderer.destroy(&self.device) };
-                return Err(e);
-            }
-        };
+        let frames = Frames::new(&self.device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
         // SAFETY: the device is idle (waited for above), so no frame uses the old frames or renderer.
         unsafe {
             std::mem::replace(&mut self.frames, frames).destroy(&self.device);
-            std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
+            std::mem::replace(&mut self.renderer, renderer.disarm()).destroy(&self.device);
         }
         self.shading = Some(next);
         // The framebuffers belong to the old render pass.
@@ -348,6 +345,7 @@ impl ViewState {
                 }
             }
         }
+        // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
         let acquired = unsafe {
             loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null())
         };
@@ -399,6 +397,7 @@ impl ViewState {
         let indices = [index];
         let present =
             vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
+        // SAFETY: the swapchain and render-finished semaphore (one per image) are alive; the submit that signals it came first on this queue.
         match unsafe { loader.queue_present(d.graphics_queue, &present) } {
             Ok(suboptimal) => self.needs_recreate |= suboptimal,
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.needs_recreate = true,
