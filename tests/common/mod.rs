@@ -152,8 +152,37 @@ pub fn mean_flip(reference: &image::RgbaImage, test: &image::RgbaImage, map: Opt
 
 /// A small scene from inline TOML; relative paths resolve from `assets/scenes/`.
 pub fn scene(toml: &str) -> ashlar::scene::Scene {
-    ashlar::scene::Scene::parse(toml, "(test scene)", ashlar::assets::Source::Dir(root().join("assets/scenes")))
-        .expect("test scene parses")
+    parse_scene(toml, "(test scene)")
+}
+
+/// `text`, named `name` in its errors, with relative paths resolving from `assets/scenes/`.
+fn parse_scene(text: &str, name: &str) -> ashlar::scene::Scene {
+    ashlar::scene::Scene::parse(text, name, ashlar::assets::Source::Dir(root().join("assets/scenes")))
+        .unwrap_or_else(|e| panic!("test scene {name} parses: {e:#}"))
+}
+
+/// The text of `tests/scenes/NAME` with each `{KEY}` placeholder replaced by its value. The
+/// file's first comment line names its placeholders without braces (a comment is replaced in
+/// too). A key the file lacks fails, so a renamed placeholder cannot be skipped silently.
+pub fn scene_text_with(name: &str, values: &[(&str, &str)]) -> String {
+    let path = root().join("tests/scenes").join(name);
+    let mut text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    for (key, value) in values {
+        let placeholder = format!("{{{key}}}");
+        assert!(text.contains(&placeholder), "{}: no {placeholder} to fill", path.display());
+        text = text.replace(&placeholder, value);
+    }
+    text
+}
+
+/// The scene `tests/scenes/NAME`; relative paths resolve from `assets/scenes/`, as for [`scene`].
+pub fn scene_file(name: &str) -> ashlar::scene::Scene {
+    scene_file_with(name, &[])
+}
+
+/// The scene `tests/scenes/NAME` with its placeholders filled (see [`scene_text_with`]).
+pub fn scene_file_with(name: &str, values: &[(&str, &str)]) -> ashlar::scene::Scene {
+    parse_scene(&scene_text_with(name, values), &format!("tests/scenes/{name}"))
 }
 
 /// A headless raster render of `s` through the one entry point, `ashlar::headless::render`.
@@ -177,6 +206,47 @@ pub fn trace(
     opts: &ashlar::raytrace::gpu::TraceOptions,
 ) -> anyhow::Result<image::RgbaImage> {
     Ok(ashlar::headless::render(d, &ashlar::headless::Request::raytrace(s, w, h, opts))?.image)
+}
+
+/// A validated headless raster render of `s` with `options`.
+pub fn render_with(
+    s: &ashlar::scene::Scene,
+    w: u32,
+    h: u32,
+    options: &ashlar::raster::pass::RasterOptions,
+) -> image::RgbaImage {
+    with_device(|d| raster(d, s, w, h, options).unwrap())
+}
+
+/// A validated headless raster render of `s`, tessellated to `max_error_px`.
+pub fn render_at_error(s: &ashlar::scene::Scene, w: u32, h: u32, max_error_px: f32) -> image::RgbaImage {
+    render_with(s, w, h, &ashlar::raster::pass::RasterOptions { max_error_px, ..Default::default() })
+}
+
+/// `ashlar GLOBAL.. render --width 64 --height 48 -o (temp) ARGS..` on the built-in scene.
+pub fn small_render(global: &[&str], args: &[&str]) -> Output {
+    let out = std::env::temp_dir().join(format!("ashlar-small-render-{}.png", std::process::id()));
+    let mut all: Vec<&str> = global.to_vec();
+    all.extend_from_slice(&["render", "--width", "64", "--height", "48", "-o", out.to_str().unwrap()]);
+    all.extend_from_slice(args);
+    ashlar(&all)
+}
+
+/// A white sphere (ambient only) at the centre of a black picture, the camera at distance `d`.
+pub fn silhouette_scene(d: f32) -> ashlar::scene::Scene {
+    scene_file_with("silhouette.toml", &[("distance", &d.to_string())])
+}
+
+/// Root-mean-square difference of two images in 8-bit sRGB levels (alpha left out).
+pub fn rmse(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let sum: f64 =
+        a.pixels().zip(b.pixels()).flat_map(|(p, q)| (0..3).map(move |c| (p[c] as f64 - q[c] as f64).powi(2))).sum();
+    (sum / (a.width() * a.height() * 3) as f64).sqrt()
+}
+
+/// Pixels where two images differ by more than 8 levels in any channel.
+pub fn differing(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
+    a.pixels().zip(b.pixels()).filter(|(p, q)| (0..3).any(|c| (p[c] as i32 - q[c] as i32).abs() > 8)).count()
 }
 
 /// A validated headless render of `s` with the default raster options.

@@ -1,0 +1,59 @@
+//! OBJ meshes with MTL materials in the rasterizer (lavapipe, validation on).
+
+mod common;
+
+use ashlar::raster::pass::RasterOptions;
+use ashlar::scene::Scene;
+use common::render_at_error as render;
+use common::{scene_text_with, with_device};
+
+/// A directory with two quads in one OBJ, one per MTL material (a red one and a textured one),
+/// and a scene that draws it with and without its own material.
+fn mtl_dir(tag: &str, mtl: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ashlar-mtl-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj = "mtllib quads.mtl\n\
+        v -2 -1 0\nv 0 -1 0\nv 0 1 0\nv -2 1 0\nv 0 -1 0\nv 2 -1 0\nv 2 1 0\nv 0 1 0\n\
+        vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+        usemtl red\nf 1/1 2/2 3/3 4/4\nusemtl checker\nf 5/1 6/2 7/3 8/4\n";
+    std::fs::write(dir.join("quads.obj"), obj).unwrap();
+    std::fs::write(dir.join("quads.mtl"), mtl).unwrap();
+    std::fs::copy(common::root().join("assets/textures/checker.png"), dir.join("checker.png")).unwrap();
+    dir
+}
+
+const QUADS_MTL: &str =
+    "newmtl red\nKa 1 0 0\nKd 0 0 0\nKs 0 0 0\n\nnewmtl checker\nKa 1 1 1\nKd 0 0 0\nmap_Kd checker.png\n";
+
+fn mtl_scene(dir: &std::path::Path, material: &str) -> Scene {
+    let text = scene_text_with("mtl_quads.toml", &[("material", material)]);
+    Scene::parse(&text, "mtl test", ashlar::assets::Source::Dir(dir.to_path_buf())).unwrap()
+}
+
+#[test]
+fn obj_mtl_materials_map_to_phong_parameters_and_textures() {
+    let dir = mtl_dir("ok", QUADS_MTL);
+    let img = render(&mtl_scene(&dir, ""), 128, 96, 0.5);
+    let (left, right) = (img.get_pixel(40, 48), img.get_pixel(88, 48));
+    assert_eq!(left.0, [255, 0, 0, 255], "Ka 1 0 0 under white ambient light");
+    assert_ne!(right.0, left.0);
+    // map_Kd: the right quad shows both colours of the checker texture.
+    for c in [[214, 206, 190], [52, 60, 82]] {
+        let near = |p: &image::Rgba<u8>| c.iter().zip(p.0).all(|(a, b)| (*a - b as i32).abs() <= 12);
+        let n =
+            (0..96).flat_map(|y| (70..110).map(move |x| (x, y))).filter(|&(x, y)| near(img.get_pixel(x, y))).count();
+        assert!(n > 100, "map_Kd: only {n} pixels of {c:?}");
+    }
+    // With `material` given, the MTL is not used.
+    let img = render(&mtl_scene(&dir, "material = \"grey\""), 128, 96, 0.5);
+    assert_eq!(img.get_pixel(40, 48), img.get_pixel(88, 48));
+}
+
+#[test]
+fn a_missing_mtl_is_an_error_naming_it() {
+    let dir = mtl_dir("missing", QUADS_MTL);
+    std::fs::remove_file(dir.join("quads.mtl")).unwrap();
+    let s = mtl_scene(&dir, "");
+    let err = with_device(|d| common::raster(d, &s, 32, 32, &RasterOptions::default()).unwrap_err().to_string());
+    assert!(err.contains("quads.mtl"), "{err}");
+}
