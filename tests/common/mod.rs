@@ -3,6 +3,8 @@
 //! running the `ashlar` binary.
 #![allow(dead_code)]
 
+pub mod cpu;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::Arc;
