@@ -22,28 +22,7 @@ fn scene_in(dir: &std::path::Path, toml: &str) -> anyhow::Result<Scene> {
 /// A unit sphere at the origin seen from (0, 3, 4), a mirror (k_a = k_d = k_s = 0, so the
 /// local colour is black and only the reflection shows), `render` keys given.
 fn mirror_scene(render_keys: &str, material_keys: &str) -> String {
-    format!(
-        r#"
-        [camera]
-        eye = [0.0, 3.0, 4.0]
-        look = [0.0, 0.0, 0.0]
-        fov_y = 40.0
-        [render]
-        background = [1.0, 0.0, 1.0]
-        {render_keys}
-        [[light]]
-        kind = "directional"
-        direction = [0.3, 1.0, 0.5]
-        [[material]]
-        name = "mirror"
-        ambient = [0.0, 0.0, 0.0]
-        diffuse = [0.0, 0.0, 0.0]
-        {material_keys}
-        [[object]]
-        shape = "sphere"
-        material = "mirror"
-        "#
-    )
+    common::scene_text_with("mirror.toml", &[("render_keys", render_keys), ("material_keys", material_keys)])
 }
 
 fn encode(c: Vec3) -> [f64; 3] {
@@ -84,52 +63,7 @@ fn mirror_shows_the_sky_in_the_reflected_direction() {
 
 /// A mirror (left) and a glass sphere (ior 1.5, right) in front of the skybox.
 fn spheres_scene(extra_render: &str) -> String {
-    format!(
-        r#"
-        [camera]
-        eye = [0.0, 0.6, 4.0]
-        look = [0.0, 0.2, 0.0]
-        fov_y = 45.0
-        [render]
-        sky = true
-        {extra_render}
-        [[light]]
-        kind = "directional"
-        direction = [-0.4, -0.8, -0.5]
-        [[material]]
-        name = "chrome"
-        ambient = [0.0, 0.0, 0.0]
-        diffuse = [0.05, 0.05, 0.05]
-        specular = [0.8, 0.8, 0.8]
-        shininess = 80.0
-        reflectivity = 0.9
-        [[material]]
-        name = "glass"
-        ambient = [0.0, 0.0, 0.0]
-        diffuse = [0.0, 0.0, 0.0]
-        specular = [1.0, 1.0, 1.0]
-        shininess = 200.0
-        transparency = 1.0
-        ior = 1.5
-        [[material]]
-        name = "floor"
-        diffuse = [0.6, 0.5, 0.4]
-        ambient = [0.3, 0.25, 0.2]
-        [[object]]
-        shape = "sphere"
-        material = "chrome"
-        translate = [-1.1, 0.5, 0.0]
-        [[object]]
-        shape = "sphere"
-        material = "glass"
-        translate = [1.1, 0.5, 0.0]
-        [[object]]
-        shape = "plane"
-        material = "floor"
-        translate = [0.0, -0.5, 0.0]
-        scale = 3.0
-        "#
-    )
+    common::scene_text_with("sky_spheres.toml", &[("extra_render", extra_render)])
 }
 
 #[test]

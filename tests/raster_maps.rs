@@ -16,36 +16,8 @@ fn texel(n: Vec3) -> image::Rgba<u8> {
 /// A sphere and a plane under a directional light from `light_dir` (the direction it travels),
 /// both with `material_keys` added to their material; files resolve from `dir`.
 fn maps_scene(dir: &std::path::Path, material_keys: &str, light_dir: [f32; 3]) -> Scene {
-    let toml = format!(
-        r#"
-        [camera]
-        eye = [0.0, 2.2, 3.2]
-        look = [0.0, 0.0, 0.0]
-        fov_y = 45.0
-        [render]
-        background = [0.05, 0.05, 0.1]
-        ambient = [0.05, 0.05, 0.05]
-        [[light]]
-        kind = "directional"
-        direction = [{}, {}, {}]
-        [[material]]
-        name = "m"
-        diffuse = [0.8, 0.7, 0.6]
-        specular = [0.4, 0.4, 0.4]
-        shininess = 40.0
-        {material_keys}
-        [[object]]
-        shape = "plane"
-        material = "m"
-        scale = 1.5
-        [[object]]
-        shape = "sphere"
-        material = "m"
-        translate = [0.0, 0.6, 0.0]
-        scale = 0.6
-        "#,
-        light_dir[0], light_dir[1], light_dir[2]
-    );
+    let light_dir = format!("{}, {}, {}", light_dir[0], light_dir[1], light_dir[2]);
+    let toml = common::scene_text_with("maps.toml", &[("light_dir", &light_dir), ("material_keys", material_keys)]);
     Scene::parse(&toml, "(test scene)", ashlar::assets::Source::Dir(dir.to_path_buf())).unwrap()
 }
 

@@ -25,28 +25,10 @@ fn assert_px(img: &image::RgbaImage, x: u32, y: u32, rgb: [i32; 3], tol: i32) {
 
 /// A 2×2 plane seen from straight above (or below), lit by `light`.
 fn plane_scene(eye_y: f64, light: &str, material_extra: &str) -> String {
-    format!(
-        r#"
-        [camera]
-        eye = [0.0, {eye_y}, 0.0]
-        look = [0.0, 0.0, 0.0]
-        up = [0.0, 0.0, -1.0]
-        fov_y = 30.0
-        [render]
-        ambient = [0.1, 0.1, 0.1]
-        background = [0.0, 0.0, 0.0]
-        {light}
-        [[material]]
-        name = "m"
-        ambient = [0.5, 0.5, 0.5]
-        diffuse = [0.5, 0.5, 0.5]
-        specular = [0.0, 0.0, 0.0]
-        {material_extra}
-        [[object]]
-        shape = "plane"
-        material = "m"
-        scale = 3.0
-        "#
+    let eye_y = eye_y.to_string();
+    common::scene_text_with(
+        "plane_above.toml",
+        &[("eye_y", &eye_y), ("light", light), ("material_extra", material_extra)],
     )
 }
 
@@ -105,25 +87,8 @@ fn nearer_surface_wins_the_depth_test_whatever_the_draw_order() {
             "near" => "[[object]]\nshape = \"cube\"\nmaterial = \"red\"\ntranslate = [0.0, 0.0, 1.0]\nscale = 0.5\n",
             _ => "[[object]]\nshape = \"sphere\"\nmaterial = \"blue\"\ntranslate = [0.0, 0.0, -2.0]\nscale = 1.5\n",
         };
-        let toml = format!(
-            r#"
-            [camera]
-            eye = [0.0, 0.0, 6.0]
-            look = [0.0, 0.0, 0.0]
-            [render]
-            ambient = [1.0, 1.0, 1.0]
-            [[material]]
-            name = "red"
-            ambient = [0.8, 0.0, 0.0]
-            diffuse = [0.0, 0.0, 0.0]
-            [[material]]
-            name = "blue"
-            ambient = [0.0, 0.0, 0.8]
-            diffuse = [0.0, 0.0, 0.0]
-            {}{}"#,
-            object(order[0]),
-            object(order[1])
-        );
+        let objects = format!("{}{}", object(order[0]), object(order[1]));
+        let toml = common::scene_text_with("depth_order.toml", &[("objects", &objects)]);
         let img = render(&toml, 64, 64);
         let red = code(0.8);
         assert_px(&img, 32, 32, [red, 0, 0], 1);
@@ -136,25 +101,7 @@ fn nearer_surface_wins_the_depth_test_whatever_the_draw_order() {
 fn textures_are_decoded_filtered_and_encoded_in_srgb() {
     // One checker square (32 texels of the 256² texture) magnified: its centre shows the
     // texel's colour unchanged, through sRGB decode, trilinear filtering and sRGB encode.
-    let toml = r#"
-        [camera]
-        eye = [0.0, 1.0, 0.0]
-        look = [0.0, 0.0, 0.0]
-        up = [0.0, 0.0, -1.0]
-        fov_y = 20.0
-        [render]
-        ambient = [1.0, 1.0, 1.0]
-        [[material]]
-        name = "checker"
-        ambient = [1.0, 1.0, 1.0]
-        diffuse = [0.0, 0.0, 0.0]
-        texture = "../textures/checker.png"
-        [[object]]
-        shape = "plane"
-        material = "checker"
-        scale = 8.0
-        translate = [-1.0, 0.0, -1.0]
-        "#;
+    let toml = &common::scene_text_with("checker_magnified.toml", &[]);
     let img = render(toml, 64, 64);
     let texels = image::open(common::root().join("assets/textures/checker.png")).unwrap().to_rgba8();
     // The plane spans 16 units over the texture (u along +x, v along +z), so the camera, looking
