@@ -1,6 +1,8 @@
-//! Tests of `ashlar::colour` against published values, round trips and invariants.
+//! Tests of `ashlar::colour` against published values, round trips and invariants. Colour-vision
+//! deficiency: colour_cvd.rs; the `ashlar color` command: colour_cli.rs.
 
-use ashlar::app::color::{evaluate, parse_numbers, parse_white, ColorArgs, Report};
+mod common;
+
 use ashlar::colour::blackbody::{
     blackbody_xy, light_rgb_from_temperature, planck_radiance, wien_peak_wavelength_m, C2,
 };
@@ -9,7 +11,6 @@ use ashlar::colour::chromaticity::{
     uv_prime_to_xy, white_xyz, xy_to_uv1960, xy_to_uv_prime, xyz_to_uv_prime, xyz_to_xyy,
 };
 use ashlar::colour::cmf::{cie1931_2deg, cmf_at};
-use ashlar::colour::cvd::{Cvd, CvdKind};
 use ashlar::colour::delta_e::{ciede2000, delta_e_76};
 use ashlar::colour::gamut::{clip_to_srgb, is_in_srgb_gamut, linear_rgb_in_gamut, map_to_srgb_gamut};
 use ashlar::colour::hsv::{hls_to_rgb, hsv_to_rgb, rgb_to_hls, rgb_to_hsv};
@@ -19,16 +20,12 @@ use ashlar::colour::lch::to_lch;
 use ashlar::colour::luma::{luma, relative_luminance};
 use ashlar::colour::matrix::{inverse, Mat3};
 use ashlar::colour::rgb_space::{linear_srgb_to_xyz, srgb_to_xyz_matrix, xyz_to_srgb_matrix};
-use ashlar::colour::space::{convert, Space};
+use ashlar::colour::space::Space;
 use ashlar::colour::spectrum::Spectrum;
 use ashlar::colour::transfer::{gamma_decode, gamma_encode, srgb_decode, srgb_encode};
 use ashlar::colour::ColourError;
-use clap::Parser;
+use common::cpu::{hue_diff, max_abs_diff};
 use proptest::prelude::*;
-
-fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
-}
 
 fn xy_of(xyz: [f64; 3]) -> [f64; 2] {
     let s = xyz[0] + xyz[1] + xyz[2];
@@ -484,11 +481,6 @@ proptest! {
     }
 }
 
-fn hue_diff(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(360.0);
-    d.min(360.0 - d)
-}
-
 #[test]
 fn hsv_hls_known_values() {
     assert_eq!(rgb_to_hsv([1.0, 0.0, 0.0]), [0.0, 1.0, 1.0]);
@@ -521,177 +513,4 @@ fn lab_and_lch_known_values() {
 #[test]
 fn xyy_of_black_is_the_white() {
     assert_eq!(xyz_to_xyy([0.0; 3], D65_XY), [0.3127, 0.3290, 0.0]);
-}
-
-// ---------------------------------------------------------------- CVD
-
-const ANOMALIES: [CvdKind; 3] = [CvdKind::Protanomaly, CvdKind::Deuteranomaly, CvdKind::Tritanomaly];
-const DICHROMACIES: [CvdKind; 3] = [CvdKind::Protanopia, CvdKind::Deuteranopia, CvdKind::Tritanopia];
-
-#[test]
-fn cvd_severity_zero_is_identity_and_one_is_the_dichromat() {
-    let colours = [[0.2, 0.5, 0.7], [1.0, 0.0, 0.0], [0.0, 0.3, 0.1]];
-    for (anomaly, dichromat) in ANOMALIES.into_iter().zip(DICHROMACIES) {
-        let zero = Cvd { kind: anomaly, severity: 0.0 };
-        let full = Cvd { kind: anomaly, severity: 1.0 };
-        let di = Cvd { kind: dichromat, severity: 1.0 };
-        for c in colours {
-            assert!(max_abs_diff(&zero.simulate_linear(c), &c) < 1e-12);
-            assert_eq!(full.simulate_linear(c), di.simulate_linear(c));
-        }
-    }
-}
-
-#[test]
-fn cvd_keeps_white_and_greys() {
-    for kind in ANOMALIES.into_iter().chain(DICHROMACIES) {
-        for severity in [0.0, 0.25, 0.6, 1.0] {
-            let cvd = Cvd { kind, severity };
-            for g in [1.0, 0.5, 0.18] {
-                let out = cvd.simulate_linear([g; 3]);
-                // The published matrices are rounded to 6 decimals: rows sum to 1 ± 2e-6.
-                assert!(max_abs_diff(&out, &[g; 3]) < 5e-6, "{kind:?} {severity}: {out:?}");
-            }
-        }
-    }
-}
-
-#[test]
-fn cvd_matches_published_matrix_and_interpolates() {
-    // Machado et al. 2009, protanopia (severity 1.0), first row.
-    let m = Cvd { kind: CvdKind::Protanopia, severity: 1.0 }.matrix();
-    assert_eq!(m[0], [0.152286, 1.052583, -0.204868]);
-    // Deuteranomaly 0.6, first row, from the published table.
-    let m = Cvd { kind: CvdKind::Deuteranomaly, severity: 0.6 }.matrix();
-    assert!(max_abs_diff(&m[0], &[0.498864, 0.674741, -0.173604]) < 1e-12, "{m:?}");
-    // Between tabulated severities: the average of the neighbours.
-    let c = [0.3, 0.6, 0.1];
-    let at = |s: f64| Cvd { kind: CvdKind::Tritanomaly, severity: s }.simulate_linear(c);
-    let (a, b, mid) = (at(0.5), at(0.6), at(0.55));
-    assert!(max_abs_diff(&mid, &[0, 1, 2].map(|k| (a[k] + b[k]) / 2.0)) < 1e-12);
-    // Red and green become hard to tell apart for a deuteranope: their difference shrinks.
-    let d = Cvd { kind: CvdKind::Deuteranopia, severity: 1.0 };
-    let (r, g) = (d.simulate_linear([0.8, 0.2, 0.1]), d.simulate_linear([0.2, 0.5, 0.1]));
-    let before = ciede2000(lab_of([0.8, 0.2, 0.1]), lab_of([0.2, 0.5, 0.1]));
-    let after = ciede2000(lab_of(r), lab_of(g));
-    assert!(after < 0.5 * before, "{before} -> {after}");
-}
-
-fn lab_of(linear: [f64; 3]) -> [f64; 3] {
-    xyz_to_lab(linear_srgb_to_xyz(linear), d65_white_xyz())
-}
-
-#[test]
-fn cvd_parsing() {
-    let p = |s: &str| s.parse::<Cvd>();
-    assert_eq!(p("deuteranopia").unwrap(), Cvd { kind: CvdKind::Deuteranopia, severity: 1.0 });
-    assert_eq!(p("protanomaly:0.6").unwrap(), Cvd { kind: CvdKind::Protanomaly, severity: 0.6 });
-    assert_eq!(p("Tritanomaly").unwrap().severity, 1.0);
-    for bad in ["protanomaly:1.5", "protanomaly:-0.1", "protanomaly:x", "protanomaly:nan"] {
-        let e = p(bad).unwrap_err();
-        assert!(matches!(e, ColourError::InvalidSeverity(_)), "{bad}: {e}");
-    }
-    let e = p("deuteranopia:0.5").unwrap_err().to_string();
-    assert!(e.contains("deuteranomaly:S"), "{e}");
-    let e = p("greenblind").unwrap_err().to_string();
-    assert!(e.contains("unknown colour-vision deficiency 'greenblind'"), "{e}");
-}
-
-// ---------------------------------------------------------------- CLI
-
-#[derive(Parser)]
-struct TestCli {
-    #[command(flatten)]
-    args: ColorArgs,
-}
-
-fn cli(argv: &[&str]) -> anyhow::Result<Report> {
-    let parsed = TestCli::try_parse_from(std::iter::once("color").chain(argv.iter().copied()))?;
-    evaluate(&parsed.args.command)
-}
-
-fn one_line_error(argv: &[&str]) -> String {
-    let e = format!("{:#}", cli(argv).unwrap_err());
-    assert!(!e.contains('\n'), "multi-line error: {e}");
-    e
-}
-
-#[test]
-fn cli_convert() {
-    let Report::Convert(r) = cli(&["convert", "--from", "srgb", "--to", "lab", "1", "1", "1"]).unwrap() else {
-        panic!("wrong report")
-    };
-    assert!(max_abs_diff(&r.output, &[100.0, 0.0, 0.0]) < 1e-9);
-    // Negative values and the global --json flag after them.
-    let parsed =
-        TestCli::try_parse_from(["color", "convert", "--from", "lab", "--to", "srgb", "50", "-20", "-30", "--json"])
-            .unwrap();
-    assert!(parsed.args.json);
-    let Report::Convert(r) = evaluate(&parsed.args.command).unwrap() else { panic!("wrong report") };
-    assert!(!r.in_srgb_gamut);
-    let json = serde_json::to_value(Report::Convert(r)).unwrap();
-    assert_eq!(json["to"], "srgb");
-    // Every pair of spaces converts a mid colour.
-    for (from, _) in Space::ALL {
-        let v = to_space(from, [0.4, 0.5, 0.3]);
-        for (to, to_name) in Space::ALL {
-            let (out, _) = convert(from, to, v, D65_XY).unwrap();
-            let expected = to_space(to, [0.4, 0.5, 0.3]);
-            let close = if matches!(to, Space::Hsv | Space::Hls | Space::LchAb | Space::LchUv) {
-                (out[0] - expected[0]).abs() < 1e-6 || hue_diff(out[0], expected[0]) < 1e-6
-            } else {
-                true
-            };
-            assert!(close && max_abs_diff(&out[1..], &expected[1..]) < 1e-6, "{to_name}");
-        }
-    }
-    // The white option.
-    assert_eq!(parse_white("a").unwrap(), A_XY);
-    assert_eq!(parse_white("0.3457,0.3585").unwrap(), [0.3457, 0.3585]);
-}
-
-fn to_space(space: Space, srgb: [f64; 3]) -> [f64; 3] {
-    space.from_xyz(Space::Srgb.to_xyz(srgb, D65_XY).unwrap(), D65_XY).unwrap()
-}
-
-#[test]
-fn cli_other_commands() {
-    let Report::Blackbody(r) = cli(&["blackbody", "6500"]).unwrap() else { panic!() };
-    assert!(r.in_srgb_gamut && max_abs_diff(&r.xy, &[0.3135, 0.3236]) < 1e-4);
-    let Report::Cct(r) = cli(&["cct", "0.31271", "0.32902"]).unwrap() else { panic!() };
-    assert!((r.accurate.kelvin - 6504.0).abs() < 1.0 && r.meaningful);
-    assert!((r.difference_kelvin - (r.mccamy_kelvin - r.accurate.kelvin)).abs() < 1e-12);
-    let Report::DeltaE(r) = cli(&["delta-e", "50", "2.6772", "-79.7751", "50", "0", "-82.7485"]).unwrap() else {
-        panic!()
-    };
-    assert!((r.delta_e - 2.0425).abs() < 1e-4);
-    let Report::DeltaE(r) = cli(&["delta-e", "50", "0", "0", "50", "3", "4", "--formula", "76"]).unwrap() else {
-        panic!()
-    };
-    assert_eq!(r.delta_e, 5.0);
-    let Report::Cvd(r) = cli(&["cvd", "protanomaly:0.6", "1", "1", "1"]).unwrap() else { panic!() };
-    assert!(max_abs_diff(&r.output_srgb, &[1.0; 3]) < 1e-5);
-}
-
-#[test]
-fn cli_errors_are_one_line() {
-    let cases: [(&[&str], &str); 12] = [
-        (&["convert", "--from", "rgb", "--to", "lab", "1", "1", "1"], "unknown colour space 'rgb'"),
-        (&["convert", "--from", "srgb", "--to", "lab", "1", "1"], "expected 3 values"),
-        (&["convert", "--from", "srgb", "--to", "lab", "1", "1", "1.5"], "outside 0..1"),
-        (&["convert", "--from", "srgb", "--to", "lab", "1", "x", "1"], "'x' is not a finite number"),
-        (&["convert", "--from", "xyz", "--to", "lab", "1", "-1", "1"], "negative"),
-        (&["convert", "--from", "xyy", "--to", "lab", "0.8", "0.5", "1"], "x + y <= 1"),
-        (&["convert", "--from", "lab", "--to", "srgb", "--white", "0.3,x", "50", "0", "0"], "--white"),
-        (&["blackbody", "500"], "outside the supported range"),
-        (&["blackbody", "inf"], "not a finite number"),
-        (&["cct", "0.9", "0.05"], "chromaticity"),
-        (&["delta-e", "50", "0", "0", "50", "0", "0", "--formula", "94"], "expected 76 or 2000"),
-        (&["cvd", "redblind", "1", "1", "1"], "unknown colour-vision deficiency"),
-    ];
-    for (argv, needle) in cases {
-        let e = one_line_error(argv);
-        assert!(e.contains(needle), "{argv:?}: '{e}' lacks '{needle}'");
-    }
-    assert!(parse_numbers::<2>(&["1".into(), "nan".into()], "X Y").is_err());
 }

@@ -1,4 +1,4 @@
-//! Small f64 helpers shared by the CPU reference tests (intersect_cpu*.rs).
+//! Small f64 helpers shared by the CPU-only tests (intersect_cpu*.rs, colour*.rs).
 
 use ashlar::sampling::Rng;
 use glam::DVec3;
@@ -21,4 +21,15 @@ pub fn unit(rng: &mut Rng) -> DVec3 {
 /// `a` and `b` agree to a relative `rel`.
 pub fn close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * a.abs().max(b.abs()).max(1e-300)
+}
+
+/// The largest absolute difference between corresponding components.
+pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// The distance between two hues in degrees, the short way round the circle.
+pub fn hue_diff(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
 }
