@@ -1,0 +1,85 @@
+//! The ray tracer's sampling strategies on lavapipe with validation on: each one's golden, their
+//! convergence towards a 1024-spp reference, and adaptive sampling from the command line.
+
+mod common;
+
+use ashlar::raytrace::gpu::TraceOptions;
+use ashlar::scene::Scene;
+use common::{assert_gap, assert_golden, rmse, scene, with_device};
+
+/// Edges everywhere: a fine checkerboard and a torus, for the sampling strategies.
+const EDGES: &str = include_str!("scenes/edges.toml");
+
+const STRATEGIES: [&str; 6] = ["centre", "grid", "random", "poisson", "jittered", "adaptive"];
+
+fn edge_render(d: &ashlar::vk::Device, s: &Scene, aa: &str, spp: u32, w: u32, h: u32) -> image::RgbaImage {
+    let opts = TraceOptions { aa: aa.parse().unwrap(), spp, seed: 7, threshold: 1e-5, ..TraceOptions::default() };
+    common::trace(d, s, w, h, &opts).unwrap()
+}
+
+#[test]
+fn each_sampling_strategy_matches_golden() {
+    let s = scene(EDGES);
+    let images: Vec<image::RgbaImage> =
+        with_device(|d| STRATEGIES.iter().map(|aa| edge_render(d, &s, aa, 16, 96, 72)).collect());
+    for (aa, img) in STRATEGIES.iter().zip(&images) {
+        assert_golden(&format!("rt-aa-{aa}"), img);
+    }
+    // Each strategy's golden tells it from every other strategy at the same spp.
+    for i in 0..STRATEGIES.len() {
+        for j in i + 1..STRATEGIES.len() {
+            let (a, b) = (format!("rt-aa-{}", STRATEGIES[i]), format!("rt-aa-{}", STRATEGIES[j]));
+            assert_gap(&format!("{a} vs {b}"), &images[i], &images[j], &[&a, &b]);
+        }
+    }
+}
+
+#[test]
+fn sampling_error_falls_with_more_samples_and_jittered_beats_random() {
+    let s = scene(EDGES);
+    let (w, h) = (48, 36);
+    let errors = with_device(|d| {
+        let reference = edge_render(d, &s, "jittered", 1024, w, h);
+        STRATEGIES
+            .iter()
+            .map(|aa| [4, 16, 64].map(|spp| rmse(&reference, &edge_render(d, &s, aa, spp, w, h))))
+            .collect::<Vec<_>>()
+    });
+    for (aa, e) in STRATEGIES.iter().zip(&errors) {
+        eprintln!("convergence {aa:>9}: RMSE vs 1024-spp jittered at 4/16/64 spp: {:.3} {:.3} {:.3}", e[0], e[1], e[2]);
+    }
+    for (aa, e) in STRATEGIES.iter().zip(&errors).skip(1) {
+        assert!(e[2] < e[0], "{aa}: 64 spp ({}) not better than 4 ({})", e[2], e[0]);
+        assert!(e[1] < e[0] * 1.05, "{aa}: 16 spp ({}) worse than 4 ({})", e[1], e[0]);
+    }
+    let (random16, jittered16) = (errors[2][1], errors[4][1]);
+    assert!(jittered16 < random16, "jittered {jittered16} vs random {random16} at 16 spp");
+}
+
+#[test]
+fn cli_renders_with_raytrace_and_reports_adaptive_rays() {
+    let out = std::env::temp_dir().join(format!("ashlar-rt-cli-{}.png", std::process::id()));
+    let o = common::ashlar(&[
+        "render",
+        "--method",
+        "raytrace",
+        "--aa",
+        "adaptive",
+        "--spp",
+        "16",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let err = common::stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("camera rays per pixel"), "{err}");
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 48));
+    let bad = common::ashlar(&["render", "--method", "raytrace", "--aa", "bogus"]);
+    assert_eq!(bad.status.code(), Some(1), "an unknown strategy is a usage error, status 1");
+    let _ = std::fs::remove_file(out);
+}
