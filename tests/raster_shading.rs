@@ -3,9 +3,9 @@
 
 mod common;
 
-use ashlar::geometry::tessellate::{sphere_segments, ViewBound};
 use ashlar::raster::depth::{DepthFormat, DepthMode};
 use ashlar::raster::pass::RasterOptions;
+use ashlar::raster::tessellate::{sphere_segments, ViewBound};
 use ashlar::scene::Scene;
 use ashlar::shading::ShadingModel;
 use common::render_at_error as render;

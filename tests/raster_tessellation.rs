@@ -3,7 +3,7 @@
 
 mod common;
 
-use ashlar::geometry::tessellate::{sphere_segments, ViewBound};
+use ashlar::raster::tessellate::{sphere_segments, ViewBound};
 use common::render_at_error as render;
 use common::{assert_gap, assert_golden, scene_file, silhouette_scene, small_render, stderr};
 use glam::{Mat4, Vec3};
@@ -119,7 +119,7 @@ fn render_verbose_reports_triangle_counts_per_object() {
 
 #[test]
 fn circle_segments_are_the_fewest_that_meet_the_sagitta_bound() {
-    use ashlar::geometry::tessellate::{circle_segments, sagitta};
+    use ashlar::raster::tessellate::{circle_segments, sagitta};
     for (r, tol) in [(1.0, 0.001), (1.0, 0.01), (2.5, 0.003), (0.3, 0.0005), (1.0, 0.2)] {
         let n = circle_segments(r, tol);
         assert!(sagitta(r, n) <= tol, "r {r}: {n} chords deviate {} > {tol}", sagitta(r, n));
@@ -136,7 +136,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     use glam::Vec2;
     let concave =
         [Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(4.0, 3.0), Vec2::new(2.0, 1.0), Vec2::new(0.0, 3.0)];
-    let tris = ashlar::geometry::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
+    let tris = ashlar::raster::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
     assert_eq!(tris.len(), 3 * (concave.len() - 2));
     let mut total = 0.0;
     for t in tris.chunks(3) {
@@ -146,7 +146,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     }
     assert!((total - area2(&concave)).abs() < 1e-4, "the triangles cover the polygon exactly once");
     let bow_tie = [Vec2::new(0.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 2.0)];
-    assert!(ashlar::geometry::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
+    assert!(ashlar::raster::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
     // Two collinear edges that do not meet (the bottom of a U) are fine.
     let u = [
         Vec2::new(0.0, 0.0),
@@ -158,7 +158,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
         Vec2::new(3.0, 3.0),
         Vec2::new(0.0, 3.0),
     ];
-    assert_eq!(ashlar::geometry::tessellate::ear_clip(&u).map(|t| t.len()), Some(18));
+    assert_eq!(ashlar::raster::tessellate::ear_clip(&u).map(|t| t.len()), Some(18));
 }
 
 #[test]

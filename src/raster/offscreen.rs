@@ -6,12 +6,12 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
-use crate::geometry::tessellate::ViewBound;
 use crate::gpu::frame::Frames;
 use crate::raster::output::Output;
 use crate::raster::pass::RasterOptions;
 use crate::raster::renderer::Renderer;
 use crate::raster::targets::Targets;
+use crate::raster::tessellate::ViewBound;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
@@ -49,12 +49,12 @@ pub fn render_frames(
     let extent = vk::Extent2D { width: width * k, height: height * k };
     // The error bound is in final pixels: tessellate for the final image, not the k× one.
     let view = ViewBound::new(&scene.camera, height, options.max_error_px);
+    // render_with waits for its frames, so the guards free the renderer and the frames after the
+    // GPU is done. One frame in flight: each headless frame is waited for before the next.
     let renderer =
         Guard::new(device, Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, &view, options)?);
-    // One frame in flight: each headless frame is waited for before the next.
     let mut in_flight = Guard::new(device, Frames::new(device, renderer.raster.frame_layout, 1, timings)?);
-    let result = render_with(device, &renderer, &mut in_flight, scene, extent, frames.max(1));
-    let (image, all) = result?;
+    let (image, all) = render_with(device, &renderer, &mut in_flight, scene, extent, frames.max(1))?;
     let image = if k > 1 { crate::colour::image::box_downsample(&image, k) } else { image };
     Ok((image, all))
 }

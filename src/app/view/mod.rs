@@ -27,15 +27,16 @@ use crate::app::session::{load_scene, Session};
 use crate::app::view::swapchain::{choose_format, choose_present_mode, Swapchain};
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
-use crate::geometry::tessellate::ViewBound;
 use crate::gpu::frame::{Frames, FRAMES_IN_FLIGHT};
 use crate::raster::output::Output;
 use crate::raster::pass::RasterOptions;
 use crate::raster::renderer::Renderer;
+use crate::raster::tessellate::ViewBound;
 use crate::raytrace::gpu::{Progressive, TraceOptions};
 use crate::scene::Scene;
 use crate::shading::ShadingModel;
 use crate::vk::convert::{is_bgra, present_mode_name, PresentMode};
+use crate::vk::guard::Destroy;
 use crate::vk::{Buffer, Check, Device, DeviceRequest};
 
 pub fn run(args: &ViewArgs, session: &mut Session) -> Result<()> {
@@ -210,7 +211,8 @@ impl ViewState {
     fn recreate(&mut self) -> Result<()> {
         self.device.wait_idle()?;
         for b in self.readbacks.drain(..) {
-            b.destroy(&self.device);
+            // SAFETY: the device is idle.
+            unsafe { b.destroy(&self.device) };
         }
         let old = self.swapchain.take();
         self.swapchain = Swapchain::new(
@@ -286,12 +288,16 @@ impl ViewState {
         let frames = match Frames::new(&self.device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true) {
             Ok(f) => f,
             Err(e) => {
-                renderer.destroy(&self.device);
+                // SAFETY: nothing was recorded with the new renderer.
+                unsafe { renderer.destroy(&self.device) };
                 return Err(e);
             }
         };
-        std::mem::replace(&mut self.frames, frames).destroy(&self.device);
-        std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
+        // SAFETY: the device is idle (waited for above), so no frame uses the old frames or renderer.
+        unsafe {
+            std::mem::replace(&mut self.frames, frames).destroy(&self.device);
+            std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
+        }
         self.shading = Some(next);
         // The framebuffers belong to the old render pass.
         self.needs_recreate = true;
@@ -438,19 +444,19 @@ impl ViewState {
             _ => Ok(()),
         };
         let d = &self.device;
-        if let Some(t) = self.tracer.take() {
-            t.destroy(d);
-        }
-        self.frames.destroy(d);
-        self.renderer.destroy(d);
-        for b in self.readbacks.drain(..) {
-            b.destroy(d);
-        }
-        if let Some(sc) = self.swapchain.take() {
-            sc.destroy(d);
-        }
-        for &s in &self.image_available {
-            unsafe { d.raw.destroy_semaphore(s, None) };
+        // SAFETY: the device was waited for (`idle`; if that failed the device is lost, and a
+        // lost device's objects may be freed), and nothing is used after the window closes.
+        unsafe {
+            self.tracer.take().destroy(d);
+            self.frames.destroy(d);
+            self.renderer.destroy(d);
+            for b in self.readbacks.drain(..) {
+                b.destroy(d);
+            }
+            self.swapchain.take().destroy(d);
+            for &s in &self.image_available {
+                d.raw.destroy_semaphore(s, None);
+            }
         }
         // The device's drop frees the surface too (the instance owns it).
         drop(self.device);
@@ -463,38 +469,11 @@ impl ViewState {
 /// Copies the frame's swapchain image into `buffer` after the render pass (for `--screenshot`),
 /// leaving the image ready to present.
 fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent: vk::Extent2D, buffer: &Buffer) {
-    use crate::vk::image::{transition, Transition};
+    use crate::vk::barrier::{self, Use};
     let range = crate::vk::image::COLOR_RANGE;
-    // ALL_COMMANDS as the first scope chains with the render pass's final layout transition.
-    transition(
-        d,
-        cmd,
-        image,
-        range,
-        Transition {
-            old: vk::ImageLayout::PRESENT_SRC_KHR,
-            new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-            src_access: vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_READ,
-        },
-    );
+    barrier::image(d, cmd, image, range, Use::PresentableColorAttachment, Use::TransferSrc);
     crate::vk::readback::record_readback(d, cmd, image, extent, buffer);
-    transition(
-        d,
-        cmd,
-        image,
-        range,
-        Transition {
-            old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            new: vk::ImageLayout::PRESENT_SRC_KHR,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-            dst_access: vk::AccessFlags::empty(),
-        },
-    );
+    barrier::image(d, cmd, image, range, Use::TransferSrc, Use::Present);
 }
 
 fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &std::path::Path) -> Result<()> {

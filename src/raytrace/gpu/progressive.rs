@@ -8,14 +8,16 @@ use crate::gpu::frame::FrameUniforms;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::image::{transition, ImageDesc, Transition};
+use crate::vk::barrier::{self, Use};
+use crate::vk::guard::{Destroy, Guard};
+use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
-use crate::vk::{commands, Buffer, Device, Image};
+use crate::vk::{commands, descriptors, Buffer, Device, Image};
 
 use super::abi::Push;
 use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT};
 use super::pack::SceneData;
-use super::scene::{storage_buffer, write_buffers, GpuTraceScene};
+use super::scene::{storage_buffer, GpuTraceScene};
 use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
 
 /// The ray tracer kept alive for the window: its scene and pipeline stay, and each frame traces
@@ -47,95 +49,72 @@ impl Progressive {
         } else {
             Vec::new()
         };
-        let gpu_scene = GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?;
-        let compute = match trace_compute(device, gpu_scene.layout) {
-            Ok(c) => c,
-            Err(e) => {
-                gpu_scene.destroy(device);
-                return Err(e);
-            }
-        };
-        let mut me = Self {
-            scene: gpu_scene,
-            compute,
-            buffers: Vec::new(),
+        let gpu_scene =
+            Guard::new(device, GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?);
+        let compute = Guard::new(device, trace_compute(device, gpu_scene.layout)?);
+        let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
+        let stats = Guard::new(
+            device,
+            Buffer::new(
+                device,
+                "progressive ray counters",
+                16,
+                vk::BufferUsageFlags::STORAGE_BUFFER,
+                MemoryLocation::GpuToCpu,
+            )?,
+        );
+        descriptors::Writes::new(compute.set1)
+            .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])
+            .submit(device);
+        Ok(Self {
+            buffers: vec![poisson.disarm(), stats.disarm()],
+            compute: compute.disarm(),
+            scene: gpu_scene.disarm(),
             images: None,
             extent: vk::Extent2D::default(),
             push,
             base_seed: opts.seed,
             frames: 0,
             camera: None,
-        };
-        let made = (|| -> Result<()> {
-            me.buffers.push(storage_buffer(device, "progressive poisson patterns", &poisson)?);
-            let stats = Buffer::new(
-                device,
-                "progressive ray counters",
-                16,
-                vk::BufferUsageFlags::STORAGE_BUFFER,
-                MemoryLocation::GpuToCpu,
-            )?;
-            me.buffers.push(stats);
-            write_buffers(
-                device,
-                me.compute.set1,
-                1,
-                vk::DescriptorType::STORAGE_BUFFER,
-                &[&me.buffers[0], &me.buffers[1]],
-            );
-            Ok(())
-        })();
-        if let Err(e) = made {
-            me.destroy(device);
-            return Err(e);
-        }
-        Ok(me)
+        })
     }
 
     /// Makes the images for `extent` (the device must be idle: the old ones may be in use).
     pub fn resize(&mut self, device: &Device, extent: vk::Extent2D) -> Result<()> {
-        if let Some((o, a)) = self.images.take() {
-            o.destroy(device);
-            a.destroy(device);
+        if let Some(images) = self.images.take() {
+            // SAFETY: the caller's promise: the device is idle.
+            unsafe { images.destroy(device) };
         }
         let storage = vk::ImageUsageFlags::STORAGE;
-        let output = Image::new(
+        let output = Guard::new(
             device,
-            &ImageDesc::new("progressive output", TRACE_FORMAT, extent, storage | vk::ImageUsageFlags::TRANSFER_SRC),
-        )?;
-        let accum = match Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage))
-        {
-            Ok(a) => a,
-            Err(e) => {
-                output.destroy(device);
-                return Err(e);
-            }
-        };
-        let layouts = commands::one_shot(device, |cmd| {
+            Image::new(
+                device,
+                &ImageDesc::new(
+                    "progressive output",
+                    TRACE_FORMAT,
+                    extent,
+                    storage | vk::ImageUsageFlags::TRANSFER_SRC,
+                ),
+            )?,
+        );
+        let accum = Guard::new(
+            device,
+            Image::new(device, &ImageDesc::new("progressive accumulation", ACCUM_FORMAT, extent, storage))?,
+        );
+        // one_shot waits, so on an error the guards free images the GPU is done with.
+        commands::one_shot(device, |cmd| {
             for image in [&output, &accum] {
-                transition(
-                    device,
-                    cmd,
-                    image.raw,
-                    image.full_range(),
-                    Transition {
-                        old: vk::ImageLayout::UNDEFINED,
-                        new: vk::ImageLayout::GENERAL,
-                        src_stage: vk::PipelineStageFlags::TOP_OF_PIPE,
-                        src_access: vk::AccessFlags::empty(),
-                        dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                        dst_access: vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
-                    },
-                );
+                barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeReadWrite);
             }
-        });
+        })?;
         bind_images(device, self.compute.set1, output.view, accum.view);
-        self.images = Some((output, accum));
+        self.images = Some((output.disarm(), accum.disarm()));
         self.extent = extent;
         self.push.width = extent.width;
         self.push.height = extent.height;
         self.frames = 0;
-        layouts
+        Ok(())
     }
 
     /// Records one frame: the camera (restarting the accumulation when it moved), the trace,
@@ -160,25 +139,16 @@ impl Progressive {
         }
         let aspect = self.extent.width as f64 / self.extent.height.max(1) as f64;
         let uniforms = FrameUniforms::new(scene, camera, aspect, true);
-        let memory = |src_stage, src_access, dst_stage, dst_access| unsafe {
-            let barrier = vk::MemoryBarrier::default().src_access_mask(src_access).dst_access_mask(dst_access);
-            d.cmd_pipeline_barrier(cmd, src_stage, dst_stage, vk::DependencyFlags::empty(), &[barrier], &[], &[]);
-        };
         // The previous frame's trace read the uniforms and wrote the images, and its copy read
         // the output: all of it before this frame writes them again.
-        memory(
-            vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::TRANSFER,
-            vk::AccessFlags::SHADER_WRITE,
-            vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::AccessFlags::TRANSFER_WRITE | vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE,
+        barrier::memory(
+            device,
+            cmd,
+            &[Use::ComputeUniformRead, Use::ComputeReadWrite, Use::TransferSrc],
+            &[Use::TransferDst, Use::ComputeReadWrite],
         );
         unsafe { d.cmd_update_buffer(cmd, self.scene.buffers[0].raw, 0, bytemuck::bytes_of(&uniforms)) };
-        memory(
-            vk::PipelineStageFlags::TRANSFER,
-            vk::AccessFlags::TRANSFER_WRITE,
-            vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::AccessFlags::UNIFORM_READ,
-        );
+        barrier::memory(device, cmd, &[Use::TransferDst], &[Use::ComputeUniformRead]);
 
         let mut push = self.push;
         push.seed = self.base_seed.wrapping_add(self.frames.wrapping_mul(0x9E37_79B9));
@@ -196,34 +166,8 @@ impl Progressive {
         }
         let range = crate::vk::image::COLOR_RANGE;
         // The trace's writes before the copy reads them, in the layout copies want.
-        transition(
-            device,
-            cmd,
-            output.raw,
-            range,
-            Transition {
-                old: vk::ImageLayout::GENERAL,
-                new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                src_access: vk::AccessFlags::SHADER_WRITE,
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_READ,
-            },
-        );
-        transition(
-            device,
-            cmd,
-            target,
-            range,
-            Transition {
-                old: vk::ImageLayout::UNDEFINED,
-                new: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::TRANSFER,
-                dst_access: vk::AccessFlags::TRANSFER_WRITE,
-            },
-        );
+        barrier::image(device, cmd, output.raw, range, Use::ComputeReadWrite, Use::TransferSrc);
+        barrier::image(device, cmd, target, range, Use::AcquiredForTransfer, Use::TransferDst);
         let layers = crate::vk::image::color_layers(0);
         let copy = vk::ImageCopy::default().src_subresource(layers).dst_subresource(layers).extent(vk::Extent3D {
             width: self.extent.width,
@@ -242,46 +186,23 @@ impl Progressive {
             )
         };
         // Back to GENERAL for the next frame's trace (its first barrier orders the copy first).
-        transition(
-            device,
-            cmd,
-            output.raw,
-            range,
-            Transition {
-                old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                new: vk::ImageLayout::GENERAL,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::empty(),
-                dst_stage: vk::PipelineStageFlags::COMPUTE_SHADER,
-                dst_access: vk::AccessFlags::SHADER_WRITE,
-            },
-        );
-        transition(
-            device,
-            cmd,
-            target,
-            range,
-            Transition {
-                old: vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                new: vk::ImageLayout::PRESENT_SRC_KHR,
-                src_stage: vk::PipelineStageFlags::TRANSFER,
-                src_access: vk::AccessFlags::TRANSFER_WRITE,
-                dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-                dst_access: vk::AccessFlags::empty(),
-            },
-        );
+        barrier::image(device, cmd, output.raw, range, Use::TransferSrc, Use::ComputeReadWrite);
+        barrier::image(device, cmd, target, range, Use::TransferDst, Use::Present);
         self.frames += 1;
     }
 
-    pub fn destroy(self, device: &Device) {
-        if let Some((o, a)) = self.images {
-            o.destroy(device);
-            a.destroy(device);
+    /// # Safety
+    /// No pending submission uses the ray tracer (the window waits for the device to be idle),
+    /// and nothing uses it afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract, for every object; freed in reverse order of creation.
+        unsafe {
+            self.images.destroy(device);
+            self.buffers.destroy(device);
+            self.compute.destroy(device);
+            self.scene.destroy(device);
         }
-        for b in self.buffers.into_iter().rev() {
-            b.destroy(device);
-        }
-        self.compute.destroy(device);
-        self.scene.destroy(device);
     }
 }
+
+crate::vk::guard::impl_destroy!(Progressive);

@@ -6,15 +6,17 @@ use ash::vk;
 use glam::Vec3;
 use gpu_allocator::MemoryLocation;
 
-use crate::gpu::abi::{HitOut, RayIn};
+use crate::abi::{HitOut, RayIn};
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
-use crate::vk::{commands, Buffer, Device};
+use crate::vk::barrier::{self, Use};
+use crate::vk::guard::Guard;
+use crate::vk::{commands, descriptors, Buffer, Device};
 
 use super::abi::{GpuHit, GpuRay, Push};
 use super::compute::Compute;
 use super::pack::SceneData;
-use super::scene::{storage, storage_buffer, write_buffers, GpuTraceScene};
+use super::scene::{storage, storage_buffer, GpuTraceScene};
 use super::{push_constants, TraceFlags, TraceOptions};
 
 /// The GPU's closest hits of `rays` in `scene` (its objects, in order), with the shape variants
@@ -24,22 +26,20 @@ pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceF
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let opts = TraceOptions { flags, ..TraceOptions::default() };
     let push = push_constants(scene, &data, &opts, [rays.len() as u32, 1])?;
-    let gpu_scene = GpuTraceScene::new(device, scene, &data, 1.0)?;
-    let result = (|| {
-        let compute = Compute::new(
+    // trace_batch waits for its work: the guards free the scene and pipeline after the GPU.
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, 1.0)?);
+    let compute = Guard::new(
+        device,
+        Compute::new(
             device,
             "raytrace/rays.comp",
             crate::shaders::RAYTRACE_RAYS_COMP,
             gpu_scene.layout,
             &[storage(0), storage(1)],
             &[vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 }],
-        )?;
-        let r = trace_batch(device, &gpu_scene, &compute, &push, rays);
-        compute.destroy(device);
-        r
-    })();
-    gpu_scene.destroy(device);
-    result
+        )?,
+    );
+    trace_batch(device, &gpu_scene, &compute, &push, rays)
 }
 
 pub(in crate::raytrace) fn trace_batch(
@@ -53,34 +53,23 @@ pub(in crate::raytrace) fn trace_batch(
         .iter()
         .map(|r| RayIn { origin: r.origin.extend(r.t_min).into(), dir: r.dir.extend(r.t_max).into() })
         .collect();
-    let input = storage_buffer(device, "rays", &packed)?;
+    // one_shot waits: the guards free the buffers after the GPU is done with them.
+    let input = Guard::new(device, storage_buffer(device, "rays", &packed)?);
     let size = (rays.len().max(1) * std::mem::size_of::<HitOut>()) as u64;
-    let output = match Buffer::new(device, "hits", size, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)
-    {
-        Ok(b) => b,
-        Err(e) => {
-            input.destroy(device);
-            return Err(e);
-        }
-    };
-    write_buffers(device, compute.set1, 0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output]);
-    let recorded = commands::one_shot(device, |cmd| {
+    let output = Guard::new(
+        device,
+        Buffer::new(device, "hits", size, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?,
+    );
+    descriptors::Writes::new(compute.set1)
+        .buffers(0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output])
+        .submit(device);
+    commands::one_shot(device, |cmd| {
         compute.record(device, cmd, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
-        crate::vk::buffer::host_read_barrier(
-            device,
-            cmd,
-            &output,
-            vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::AccessFlags::SHADER_WRITE,
-        );
-    });
-    let hits = recorded.map(|()| {
-        let out: &[HitOut] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * std::mem::size_of::<HitOut>()]);
-        out.iter()
-            .map(|h| GpuHit { t: h.normal_t[3], normal: Vec3::from_slice(&h.normal_t[..3]), object: h.id[0] })
-            .collect()
-    });
-    output.destroy(device);
-    input.destroy(device);
-    hits
+        barrier::buffer(device, cmd, output.raw, Use::ComputeWrite, Use::HostRead);
+    })?;
+    let out: &[HitOut] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * std::mem::size_of::<HitOut>()]);
+    Ok(out
+        .iter()
+        .map(|h| GpuHit { t: h.normal_t[3], normal: Vec3::from_slice(&h.normal_t[..3]), object: h.id[0] })
+        .collect())
 }

@@ -58,7 +58,11 @@ impl Tracer {
         trace_scene(device, &self.compute, scene, width, height, opts, timings, frames)
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         self.compute.destroy(device);
         unsafe { device.raw.destroy_descriptor_set_layout(self.layout, None) };
     }
@@ -76,8 +80,9 @@ pub fn render_frames(
     timings: bool,
     frames: u32,
 ) -> Result<(image::RgbaImage, Vec<FrameTiming>, TraceStats)> {
-    let tracer = Tracer::new(device)?;
-    let result = tracer.trace(device, scene, width, height, opts, timings, frames.max(1));
-    tracer.destroy(device);
-    result
+    // The trace waits for its work: the guard frees the pipeline after the GPU is done.
+    let tracer = Guard::new(device, Tracer::new(device)?);
+    tracer.trace(device, scene, width, height, opts, timings, frames.max(1))
 }
+
+crate::vk::guard::impl_destroy!(Tracer);
