@@ -110,6 +110,8 @@ pub struct RasterFlags {
     /// The luminance above which the bloom takes light.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = f32_arg)]
     pub bloom_threshold: f32,
+    #[command(flatten)]
+    pub shadow: crate::shadow::cli::ShadowFlags,
 }
 
 /// The choice of method and the ray tracer's sampling, shared by `render` and `view`.
@@ -203,6 +205,7 @@ impl RasterFlags {
             ("--exposure", self.exposure.is_some()),
             ("--bloom", self.bloom.is_some()),
             ("--show", self.show != crate::shading::Show::default()),
+            (self.shadow.given(), !self.shadow.given().is_empty()),
         ];
         match given.iter().find(|(_, on)| *on) {
             Some((flag, _)) => {
@@ -234,6 +237,7 @@ impl RasterFlags {
             ssaa,
             show: self.show,
             post: self.post_options()?,
+            shadow: self.shadow.options()?,
         })
     }
 

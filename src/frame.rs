@@ -35,6 +35,8 @@ pub struct FrameUniforms {
     pub ambient: [f32; 4],
     pub light_count: [u32; 4],
     pub lights: [LightUniform; MAX_LIGHTS],
+    /// The shadow maps (src/shadow/uniform.rs); none in [`FrameUniforms::new`].
+    pub shadows: crate::shadow::uniform::ShadowUniforms,
 }
 
 impl FrameUniforms {
@@ -59,6 +61,7 @@ impl FrameUniforms {
             ambient: scene.ambient.extend(0.0).into(),
             light_count: [scene.lights.len() as u32, 0, 0, 0],
             lights,
+            shadows: Default::default(),
         }
     }
 }
@@ -98,7 +101,14 @@ impl Frames {
                 device,
                 "frame descriptor pool",
                 count as u32,
-                &[vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 }],
+                &[
+                    vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
+                    // The shadow maps, compared and read (bindings 1 and 2, src/shadow/pass.rs).
+                    vk::DescriptorPoolSize {
+                        ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                        descriptor_count: 2 * count as u32,
+                    },
+                ],
             )?,
         );
         // Command buffers and sets are freed with their pools.
@@ -139,7 +149,7 @@ impl Frames {
                 .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
                 .buffer_info(&info);
             unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
-            let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 4)).transpose()?;
+            let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 5)).transpose()?;
             frames.push(Frame { cmd, fence: fence.disarm(), uniforms: uniforms.disarm(), set, timer });
         }
         Ok(Self { frames: frames.disarm(), pool: pool.disarm(), descriptor_pool: descriptor_pool.disarm(), current: 0 })

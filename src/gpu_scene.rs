@@ -281,6 +281,17 @@ impl SceneData {
         keys
     }
 
+    /// The world-space box of every draw's vertices (what a shadow map must see).
+    pub fn world_bounds(&self) -> crate::shadow::fit::Bounds {
+        let mut b = crate::shadow::fit::Bounds::EMPTY;
+        for d in &self.draws {
+            let model = Mat4::from_cols_array_2d(&d.push.model);
+            let points = self.meshes[d.mesh].1.vertices.iter().map(|v| Vec3::from(v.position));
+            crate::shadow::pass::add_points(&mut b, &model, points);
+        }
+        b
+    }
+
     /// Some draw reflects or refracts the environment cube map.
     pub fn uses_environment(&self) -> bool {
         self.draws.iter().any(|d| d.environment)

@@ -37,6 +37,7 @@ pub mod sampling;
 pub mod scene;
 pub mod session;
 pub mod shading;
+pub mod shadow;
 pub mod sky;
 pub mod swapchain;
 pub mod targets;

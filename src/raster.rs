@@ -31,6 +31,8 @@ pub struct RasterOptions {
     pub ssaa: u32,
     /// Render through the HDR image and the post chain (`--tonemap`, `--exposure`, `--bloom`).
     pub post: Option<crate::hdr::PostOptions>,
+    /// Shadow maps (`--shadows`, `--shadow-*`).
+    pub shadow: crate::shadow::ShadowOptions,
 }
 
 impl Default for RasterOptions {
@@ -43,6 +45,7 @@ impl Default for RasterOptions {
             ssaa: 1,
             show: Default::default(),
             post: None,
+            shadow: Default::default(),
         }
     }
 }
@@ -173,16 +176,21 @@ fn tessellation_stages(device: &Device) -> vk::ShaderStageFlags {
     }
 }
 
-/// Set 0, per frame: the camera and lights.
+/// Set 0, per frame: the camera and lights, and the shadow maps (compared, and read).
 fn frame_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Result<vk::DescriptorSetLayout> {
+    let shadow_stages = crate::shadow::pass::reading_stages(device);
     descriptors::layout(
         device,
         "frame set layout (set 0)",
-        &[descriptors::binding(
-            0,
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
-        )],
+        &[
+            descriptors::binding(
+                0,
+                vk::DescriptorType::UNIFORM_BUFFER,
+                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
+            ),
+            descriptors::binding(1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, shadow_stages),
+            descriptors::binding(2, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, shadow_stages),
+        ],
     )
 }
 

@@ -13,6 +13,7 @@ use crate::limits::Budget;
 use crate::pass::Output;
 use crate::raster::{Raster, RasterOptions};
 use crate::scene::Scene;
+use crate::shadow::ShadowPass;
 use crate::sky::{self, Environment, Sky};
 use crate::targets::Targets;
 use crate::tessellate::ViewBound;
@@ -31,6 +32,8 @@ pub struct Renderer {
     pub environment: Option<Environment>,
     /// The skybox, when the scene asks for the sky.
     pub sky: Option<Sky>,
+    /// The shadow maps of the lights that cast shadows (a 1×1 stand-in when none does).
+    pub shadow: ShadowPass,
 }
 
 impl Renderer {
@@ -54,6 +57,7 @@ impl Renderer {
             (scene.sky || reflecting).then(|| sky::environment_faces(scene, &mut budget.textures)).transpose()?;
         // Pipelines only for the variants the scene's objects use.
         let keys = data.pipeline_keys();
+        let bounds = data.world_bounds();
         // Each part goes into a guard as it is made: a part that fails (an unsupported option,
         // a device limit) frees the parts made before it, so that no Vulkan object is left.
         let cache = Guard::new(device, PipelineCache::new(device)?);
@@ -85,9 +89,12 @@ impl Renderer {
             device,
             options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?,
         );
+        let shadow = Guard::new(device, ShadowPass::new(device, cache.raw, scene, bounds, &options.shadow)?);
         let frames = Frames::new(device, raster.frame_layout, frames_in_flight, timings)?;
+        shadow.bind(device, frames.frames.iter().map(|f| f.set));
         Ok(Self {
             frames,
+            shadow: shadow.disarm(),
             post: post.disarm(),
             sky: sky.disarm(),
             gpu_scene: gpu_scene.disarm(),
@@ -129,7 +136,19 @@ impl Renderer {
         let aspect = extent.width as f64 / extent.height.max(1) as f64;
         let slot = self.frames.current_index();
         let frame = &mut self.frames.frames[slot];
-        frame.uniforms.write(0, &[FrameUniforms::new(scene, camera, aspect, self.raster.depth.reverse_z)]);
+        let mut uniforms = FrameUniforms::new(scene, camera, aspect, self.raster.depth.reverse_z);
+        uniforms.shadows = self.shadow.prepare(scene, camera, aspect);
+        frame.uniforms.write(0, &[uniforms]);
+        // The shadow maps first, outside the scene pass (their own render pass).
+        match &mut frame.timer {
+            Some(t) if self.shadow.active() => t.begin(device, cmd, "shadow"),
+            _ => device.begin_label(cmd, "shadow"),
+        }
+        self.shadow.record(device, cmd, &self.gpu_scene);
+        match &mut frame.timer {
+            Some(t) if self.shadow.active() => t.end(device, cmd),
+            _ => device.end_label(cmd),
+        }
         if let Some(t) = &mut frame.timer {
             t.begin(device, cmd, "raster");
         } else {
@@ -183,6 +202,7 @@ impl Renderer {
             s.destroy(device);
         }
         self.frames.destroy(device);
+        self.shadow.destroy(device);
         self.gpu_scene.destroy(device);
         self.raster.destroy(device);
         if let Some(e) = self.environment {
@@ -192,4 +212,4 @@ impl Renderer {
     }
 }
 
-crate::vk::guard::impl_destroy!(PipelineCache, Environment, Raster, GpuScene, Sky, PostPass);
+crate::vk::guard::impl_destroy!(PipelineCache, Environment, Raster, GpuScene, Sky, PostPass, ShadowPass);

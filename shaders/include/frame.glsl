@@ -16,6 +16,22 @@ struct Light {
     vec4 emitter;
 };
 
+// A light's shadow map (`ShadowLight` in src/shadow/uniform.rs; read by shadow.glsl).
+struct ShadowLight {
+    // x: its first layer in the shadow-map array (< 0: casts no shadow), y: its layers (1 per
+    // cascade of a directional light, 6 cube faces of a point light), z: SHADOW_HARD / _PCF /
+    // _PCSS, w: the PCF kernel's width n (n×n taps).
+    ivec4 info;
+    // x: normal offset in texels, y: the light's radius (PCSS), z: a texel's world size (a
+    // directional light: per cascade in `cascade_texel`; a point light: at unit distance along
+    // the face's axis), w: the near plane of a point light's faces.
+    vec4 params;
+    // A directional light's cascades: the camera distances where cascades 0..3 end.
+    vec4 cascade_end;
+    // A directional light's cascades: the world size of one texel of each.
+    vec4 cascade_texel;
+};
+
 layout(set = 0, binding = 0) uniform Frame {
     mat4 view;
     mat4 proj;
@@ -23,6 +39,9 @@ layout(set = 0, binding = 0) uniform Frame {
     vec4 ambient;       // rgb: I_a
     uvec4 light_count;  // x
     Light lights[MAX_LIGHTS];
+    // Shadow maps (src/shadow/): per light, and each layer's world → light clip matrix.
+    ShadowLight shadow_lights[MAX_LIGHTS];
+    mat4 shadow_matrices[MAX_SHADOW_VIEWS];
 } frame;
 
 // The notes' L (unit vector from the surface point towards the light) and I_i (the light's

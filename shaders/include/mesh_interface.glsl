@@ -5,6 +5,7 @@
 
 #include "frame.glsl"
 #include "phong.glsl"
+#include "shadow.glsl"
 
 // The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
 // SHADING_* and SHOW_* come from src/abi/constants.rs through frame.glsl's abi.glsl).
@@ -66,8 +67,10 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
         vec3 L, intensity, d, s;
         light_at(frame.lights[i], P, L, intensity);
         phong_terms(m, N, V, L, intensity, SHADING == SHADING_BLINN_PHONG, d, s);
-        diffuse += d;
-        specular += s;
+        // Shadow maps (shadow.glsl), only where the light would reach.
+        float v = any(greaterThan(d + s, vec3(0.0))) ? shadow_visibility(i, P, N, L) : 1.0;
+        diffuse += v * d;
+        specular += v * s;
     }
 }
 

@@ -58,4 +58,12 @@ abi_constants! {
     BVH_STACK: i32 = 32;
     /// The deepest ray tree the ray tracer walks.
     MAX_DEPTH: i32 = 16;
+
+    /// Shadow maps (src/shadow/, shaders/include/shadow.glsl): the most shadow-map layers one
+    /// frame carries (a directional light takes one per cascade, a point or area light six).
+    MAX_SHADOW_VIEWS: i32 = 32;
+    /// `ShadowLight.info.z`: how the shadow map is filtered (`--shadow-filter`).
+    SHADOW_HARD: i32 = 0;
+    SHADOW_PCF: i32 = 1;
+    SHADOW_PCSS: i32 = 2;
 }

@@ -145,6 +145,9 @@ pub(super) struct LightDef {
     pub(super) radius: Option<f32>,
     /// Area rectangle and disc: the way the emitter faces (default straight down).
     pub(super) normal: Option<[f32; 3]>,
+    /// The rasterizer: whether this light casts shadow-mapped shadows (default: when the scene
+    /// has more than one object).
+    pub(super) shadows: Option<bool>,
 }
 pub(super) fn one() -> f32 {
     1.0

@@ -63,6 +63,9 @@ pub struct Light {
     pub ty: LightType,
     /// Linear RGB colour × intensity: I_i for a directional light, I_i·d² for a point light.
     pub radiance: Vec3,
+    /// The rasterizer renders a shadow map for it (`shadows`; src/shadow/). The ray tracer
+    /// always casts shadow rays.
+    pub shadows: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -216,7 +216,9 @@ impl Scene {
                     format!("color × intensity overflows 32-bit floats (intensity {:e})", def.intensity),
                 ));
             }
-            lights.push(Light { ty, radiance });
+            // `shadows` defaults to on where something can shadow something else.
+            let shadows = def.shadows.unwrap_or(file.objects.len() > 1);
+            lights.push(Light { ty, radiance, shadows });
         }
 
         let mut materials: Vec<Material> = Vec::new();

@@ -17,6 +17,8 @@ pub struct ImageDesc<'a> {
     pub samples: vk::SampleCountFlags,
     /// Six layers viewed as a cube map (environment mapping) instead of one 2D layer.
     pub cube: bool,
+    /// Array layers (without `cube`); `view` shows layer 0, other views are the caller's.
+    pub layers: u32,
 }
 
 impl<'a> ImageDesc<'a> {
@@ -30,6 +32,7 @@ impl<'a> ImageDesc<'a> {
             mip_levels: 1,
             samples: vk::SampleCountFlags::TYPE_1,
             cube: false,
+            layers: 1,
         }
     }
 }
@@ -51,7 +54,7 @@ impl Image {
             .format(desc.format)
             .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
             .mip_levels(desc.mip_levels)
-            .array_layers(if desc.cube { 6 } else { 1 })
+            .array_layers(if desc.cube { 6 } else { desc.layers.max(1) })
             .flags(if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() })
             .samples(desc.samples)
             .tiling(vk::ImageTiling::OPTIMAL)

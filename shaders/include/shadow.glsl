@@ -1,0 +1,140 @@
+// Shadow maps (src/shadow/): how much of light i reaches P, from the light's depth map(s).
+// A shadow map stores, per texel, the depth of the surface nearest the light; P is lit when its
+// own depth from the light is no greater (Williams 1978, "Casting curved shadows on curved
+// surfaces"). Every light's maps are layers of one array: a directional light has one layer per
+// cascade (orthographic), a point or area light six cube faces (perspective, 90° and a margin).
+#ifndef SHADOW_GLSL
+#define SHADOW_GLSL
+
+#include "frame.glsl"
+
+// The depth comparison done by the sampler (LESS_OR_EQUAL: 1 where lit), bilinearly weighted
+// for PCF and PCSS (a NEAREST sampler for hard shadows).
+layout(set = 0, binding = 1) uniform sampler2DArrayShadow shadow_maps;
+// The same depths, read as numbers: PCSS's blocker search averages them.
+layout(set = 0, binding = 2) uniform sampler2DArray shadow_depths;
+
+// Lookups with explicit (zero) gradients: the single-level maps need no LOD, and so they work in
+// any stage (Gouraud lights per vertex) and in the non-uniform control flow of the light loop.
+float shadow_tap(vec2 uv, float layer, float ref) {
+    return textureGrad(shadow_maps, vec4(uv, layer, ref), vec2(0.0), vec2(0.0));
+}
+
+// Percentage-closer filtering (Reeves, Salesin & Cook 1987): the fraction of n×n comparisons,
+// spaced `step` texels apart around uv, that find P lit.
+float shadow_pcf(vec2 uv, float layer, float ref, int n, float step) {
+    vec2 texel = 1.0 / vec2(textureSize(shadow_maps, 0).xy);
+    float sum = 0.0;
+    for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+            vec2 o = (vec2(x, y) - 0.5 * float(n - 1)) * step * texel;
+            sum += shadow_tap(uv + o, layer, ref);
+        }
+    }
+    return sum / float(n * n);
+}
+
+// A point-light face's stored depth d (glam's perspective_rh: d = f/(f−n)·(1 − n/z)) back to the
+// distance z along the face's axis.
+float shadow_linear_depth(float d, float near, float far) {
+    return near * far / (far - d * (far - near));
+}
+
+// Percentage-closer soft shadows (Fernando 2005): search the map around uv for blockers
+// (depths nearer than the receiver's), average their distance z_b, and filter over the
+// penumbra the light's width w_L casts at the receiver's distance z_r: w_p = w_L (z_r − z_b) / z_b
+// (similar triangles), in texels of this face at z_r. `texel_at_1`: a texel's world size at unit
+// distance; `zr`: the receiver's distance along the face's axis.
+float shadow_pcss(vec2 uv, float layer, float ref, ShadowLight s, float zr) {
+    const int SEARCH = 5;
+    const float MAX_TEXELS = 24.0;
+    float near = s.params.w, far = s.cascade_end.x, width = 2.0 * s.params.y;
+    vec2 texel = 1.0 / vec2(textureSize(shadow_maps, 0).xy);
+    // Blockers lie in the cone from P to the light: at the near plane it spans
+    // w_L (z_r − near) / z_r of world, i.e. that over (texel_at_1 · near) texels.
+    float search = clamp(width * (zr - near) / (zr * s.params.z * near), 1.0, MAX_TEXELS);
+    float blockers = 0.0, zb = 0.0;
+    for (int y = 0; y < SEARCH; ++y) {
+        for (int x = 0; x < SEARCH; ++x) {
+            vec2 o = (vec2(x, y) - 0.5 * float(SEARCH - 1)) * (search / float(SEARCH - 1)) * 2.0 * texel;
+            float d = textureGrad(shadow_depths, vec3(uv + o, layer), vec2(0.0), vec2(0.0)).r;
+            if (d < ref) {
+                blockers += 1.0;
+                zb += shadow_linear_depth(d, near, far);
+            }
+        }
+    }
+    if (blockers == 0.0) {
+        return 1.0;
+    }
+    zb /= blockers;
+    float penumbra = width * (zr - zb) / zb / (s.params.z * zr);
+    float radius = clamp(0.5 * penumbra, 1.0, MAX_TEXELS);
+    int n = max(s.info.w, 3);
+    return shadow_pcf(uv, layer, ref, n, 2.0 * radius / float(n - 1));
+}
+
+// The fraction of light i that reaches P (1: lit, 0: shadowed). N: the unit normal on the side
+// the light is; L: the unit vector towards the light.
+float shadow_visibility(uint i, vec3 P, vec3 N, vec3 L) {
+    ShadowLight s = frame.shadow_lights[i];
+    if (s.info.x < 0) {
+        return 1.0;
+    }
+    int layer = s.info.x;
+    float texel, zr = 0.0;
+    if (frame.lights[i].position_or_direction.w == LIGHT_POINT) {
+        // The cube face P is on: the major axis of P − light, in the order +x −x +y −y +z −z.
+        vec3 d = P - frame.lights[i].position_or_direction.xyz;
+        vec3 a = abs(d);
+        int face;
+        if (a.x >= a.y && a.x >= a.z) {
+            face = d.x > 0.0 ? 0 : 1;
+            zr = a.x;
+        } else if (a.y >= a.z) {
+            face = d.y > 0.0 ? 2 : 3;
+            zr = a.y;
+        } else {
+            face = d.z > 0.0 ? 4 : 5;
+            zr = a.z;
+        }
+        layer += face;
+        texel = s.params.z * zr;
+    } else {
+        // The cascade whose slice of the view holds P (by its distance along the view axis).
+        float dist = (frame.view * vec4(P, 1.0)).z;
+        int c = 0;
+        while (c < s.info.y - 1 && dist > s.cascade_end[c]) {
+            ++c;
+        }
+        layer += c;
+        texel = s.cascade_texel[c];
+    }
+    // Normal offset (Holbein 2011, "Normal offset shadows"): look the map up from a point moved
+    // off the surface along N, by texels × sin θ (θ between N and L), so that the texels a
+    // sloped surface's depths were stored in do not shadow the surface itself. The filter reads
+    // texels as far as its reach (one for a hard lookup, (n − 1)/2 + 1 for n×n bilinear PCF), and
+    // the depth bias covers one texel's slope only: the offset grows with the reach.
+    float reach = s.info.z == SHADOW_HARD ? 1.0 : 0.5 * float(s.info.w - 1) + 1.0;
+    float cos_t = clamp(dot(N, L), 0.0, 1.0);
+    vec3 Po = P + N * (s.params.x * reach * texel * sqrt(1.0 - cos_t * cos_t));
+    vec4 clip = frame.shadow_matrices[layer] * vec4(Po, 1.0);
+    if (clip.w <= 0.0) {
+        return 1.0;
+    }
+    vec3 ndc = clip.xyz / clip.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    // Outside the map nothing was drawn that could shadow P.
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) {
+        return 1.0;
+    }
+    if (s.info.z == SHADOW_HARD) {
+        return shadow_tap(uv, float(layer), ndc.z);
+    }
+    if (s.info.z == SHADOW_PCSS && s.params.y > 0.0 && zr > 0.0) {
+        return shadow_pcss(uv, float(layer), ndc.z, s, zr);
+    }
+    return shadow_pcf(uv, float(layer), ndc.z, s.info.w, 1.0);
+}
+
+#endif

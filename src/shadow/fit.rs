@@ -1,0 +1,260 @@
+//! Where each shadow map looks from: the world → light clip matrices, fitted each frame to the
+//! scene and to what the camera sees. Plain CPU maths, tested without a device.
+
+use glam::{Mat4, Vec3, Vec4Swizzles};
+
+use crate::camera::Camera;
+
+/// An axis-aligned box in world space: what the scene's draws cover.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Bounds {
+    pub const EMPTY: Bounds = Bounds { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
+
+    pub fn add(&mut self, p: Vec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    pub fn is_empty(&self) -> bool {
+        !(self.min.cmple(self.max).all())
+    }
+
+    pub fn corners(&self) -> [Vec3; 8] {
+        let (a, b) = (self.min, self.max);
+        std::array::from_fn(|i| {
+            Vec3::new(
+                if i & 1 == 0 { a.x } else { b.x },
+                if i & 2 == 0 { a.y } else { b.y },
+                if i & 4 == 0 { a.z } else { b.z },
+            )
+        })
+    }
+
+    /// The largest distance from `p` to the box (to its farthest corner).
+    pub fn farthest_from(&self, p: Vec3) -> f32 {
+        self.corners().iter().map(|c| c.distance(p)).fold(0.0, f32::max)
+    }
+}
+
+/// One layer's view: its world → light clip matrix, and the world size of one texel.
+#[derive(Clone, Copy, Debug)]
+pub struct LayerView {
+    pub clip: Mat4,
+    pub texel: f32,
+}
+
+/// A cascade's slice of the view, as distances along the camera's viewing axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Slice {
+    pub near: f32,
+    pub far: f32,
+}
+
+/// The camera's basis: eye, unit forward, right and up (screen axes), and the tangents of half
+/// the field of view vertically and horizontally.
+struct Frustum {
+    eye: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    tan_y: f32,
+    tan_x: f32,
+}
+
+impl Frustum {
+    fn new(camera: &Camera, aspect: f64) -> Self {
+        let eye = camera.eye.as_vec3();
+        let forward = (camera.look - camera.eye).normalize().as_vec3();
+        let right = forward.cross(camera.up.as_vec3()).normalize();
+        let up = right.cross(forward);
+        let tan_y = (camera.fov_y.to_radians() * 0.5).tan() as f32;
+        Self { eye, forward, right, up, tan_y, tan_x: tan_y * aspect as f32 }
+    }
+
+    /// The eight corners of the slice of the view between two distances along `forward`.
+    fn corners(&self, s: Slice) -> [Vec3; 8] {
+        std::array::from_fn(|i| {
+            let d = if i & 4 == 0 { s.near } else { s.far };
+            let x = if i & 1 == 0 { -1.0 } else { 1.0 } * d * self.tan_x;
+            let y = if i & 2 == 0 { -1.0 } else { 1.0 } * d * self.tan_y;
+            self.eye + self.forward * d + self.right * x + self.up * y
+        })
+    }
+}
+
+/// Cascade `i` of `cascades`: its slice of the view, between the camera's near plane and the
+/// farthest point of the scene along the viewing axis. The "practical" split (Zhang et al. 2006,
+/// "Parallel-split shadow maps"): the mean of the logarithmic split n (f/n)^(i/N), which keeps a
+/// texel's size on screen constant, and the uniform split n + (f − n) i/N, which keeps the near
+/// cascades from being tiny.
+pub fn cascade_slice(camera: &Camera, bounds: &Bounds, i: u32, cascades: u32) -> Slice {
+    let frustum = Frustum::new(camera, 1.0);
+    let near = camera.near as f32;
+    let far = bounds.corners().iter().map(|c| (*c - frustum.eye).dot(frustum.forward)).fold(near * 2.0, f32::max);
+    let n = cascades.max(1);
+    let split = |i: u32| {
+        if i >= n {
+            return far;
+        }
+        let t = i as f32 / n as f32;
+        0.5 * (near * (far / near).powf(t)) + 0.5 * (near + (far - near) * t)
+    };
+    Slice { near: split(i), far: split(i + 1) }
+}
+
+/// A directional light's orthographic view of one slice: looking along `direction`, wide enough
+/// for the part of the scene inside the slice of the camera's view (the scene's box in light
+/// space, intersected with the slice's), and deep enough for every caster in the scene (a caster
+/// outside the view can still shadow what is in it).
+pub fn directional(
+    direction: Vec3,
+    bounds: &Bounds,
+    camera: &Camera,
+    aspect: f64,
+    slice: Slice,
+    resolution: u32,
+) -> LayerView {
+    let d = direction.normalize();
+    let centre = 0.5 * (bounds.min + bounds.max);
+    // Any up that is not along the light.
+    let up = if d.y.abs() < 0.99 { Vec3::Y } else { Vec3::X };
+    let view = Mat4::look_to_rh(centre, d, up);
+    let to_light = |p: &Vec3| (view * p.extend(1.0)).xyz();
+    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for c in bounds.corners().iter().map(to_light) {
+        lo = lo.min(c);
+        hi = hi.max(c);
+    }
+    let (mut vlo, mut vhi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for c in Frustum::new(camera, aspect).corners(slice).iter().map(to_light) {
+        vlo = vlo.min(c);
+        vhi = vhi.max(c);
+    }
+    // The sideways extent: the scene's where the view does not reach it (or misses it).
+    let (x0, x1) = (lo.x.max(vlo.x), hi.x.min(vhi.x));
+    let (y0, y1) = (lo.y.max(vlo.y), hi.y.min(vhi.y));
+    let (x0, x1) = if x1 > x0 { (x0, x1) } else { (lo.x, hi.x) };
+    let (y0, y1) = if y1 > y0 { (y0, y1) } else { (lo.y, hi.y) };
+    // A margin for the PCF kernel and the normal offset at the edges, and for a flat scene.
+    let extent = (x1 - x0).max(y1 - y0).max(1e-3);
+    let pad = extent * 0.02;
+    let depth_pad = (hi.z - lo.z).max(extent) * 0.01;
+    // look_to_rh looks down −z: the nearest point has the largest z.
+    let ortho = Mat4::orthographic_rh(x0 - pad, x1 + pad, y0 - pad, y1 + pad, -(hi.z + depth_pad), -(lo.z - depth_pad));
+    let texel = (x1 - x0 + 2.0 * pad).max(y1 - y0 + 2.0 * pad) / resolution as f32;
+    LayerView { clip: ortho * view, texel }
+}
+
+/// The directions of a point light's six faces, in the order shadow.glsl picks them by the
+/// major axis (+x −x +y −y +z −z), with an up for each.
+const FACES: [(Vec3, Vec3); 6] = [
+    (Vec3::X, Vec3::NEG_Y),
+    (Vec3::NEG_X, Vec3::NEG_Y),
+    (Vec3::Y, Vec3::Z),
+    (Vec3::NEG_Y, Vec3::NEG_Z),
+    (Vec3::Z, Vec3::NEG_Y),
+    (Vec3::NEG_Z, Vec3::NEG_Y),
+];
+
+/// A point light's cube faces: perspective views from `position` along each axis, a little
+/// wider than 90° so that a filter kernel of `margin_texels` near a face's edge still reads
+/// inside it. Returns the six views, the near and far planes, and a texel's world size at unit
+/// distance along the face's axis.
+pub fn point_faces(
+    position: Vec3,
+    bounds: &Bounds,
+    resolution: u32,
+    margin_texels: f32,
+) -> ([LayerView; 6], f32, f32, f32) {
+    let far = (bounds.farthest_from(position) * 1.01).max(1e-3);
+    // The near plane bounds the depth precision (standard Z): far/near stays at 2000 or below.
+    let near = (far / 2000.0).max(1e-4);
+    let half_tan = 1.0 + 2.0 * margin_texels / resolution as f32;
+    let proj = Mat4::perspective_rh(2.0 * half_tan.atan(), 1.0, near, far);
+    let texel_at_1 = 2.0 * half_tan / resolution as f32;
+    let views =
+        FACES.map(|(dir, up)| LayerView { clip: proj * Mat4::look_to_rh(position, dir, up), texel: texel_at_1 });
+    (views, near, far, texel_at_1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{DVec3, Vec4};
+
+    fn camera() -> Camera {
+        Camera {
+            eye: DVec3::new(0.0, 2.4, 6.5),
+            look: DVec3::new(0.0, 0.7, 0.0),
+            up: DVec3::Y,
+            fov_y: 40.0,
+            near: 0.1,
+            far: 100.0,
+        }
+    }
+
+    fn bounds() -> Bounds {
+        Bounds { min: Vec3::new(-4.0, 0.0, -4.0), max: Vec3::new(4.0, 2.0, 4.0) }
+    }
+
+    fn ndc(clip: Mat4, p: Vec3) -> Vec3 {
+        let c = clip * p.extend(1.0);
+        c.xyz() / c.w
+    }
+
+    #[test]
+    fn the_directional_view_holds_every_visible_point_of_the_scene() {
+        let b = bounds();
+        let cam = camera();
+        let v = directional(Vec3::new(-0.4, -1.0, -0.6), &b, &cam, 4.0 / 3.0, cascade_slice(&cam, &b, 0, 1), 1024);
+        // The box's corners are all in front of the camera here: all inside the map, depth in [0, 1].
+        for c in b.corners() {
+            let p = ndc(v.clip, c);
+            assert!(p.abs().max_element() <= 1.0 && p.z >= 0.0, "{c} → {p}");
+        }
+        // Nearer the light is smaller depth.
+        let top = ndc(v.clip, Vec3::new(0.0, 2.0, 0.0));
+        let bottom = ndc(v.clip, Vec3::new(0.0, 0.0, 0.0));
+        assert!(top.z < bottom.z);
+    }
+
+    #[test]
+    fn point_faces_cover_their_axes_and_agree_on_depth_order() {
+        let b = bounds();
+        let pos = Vec3::new(2.5, 2.5, 2.5);
+        let (faces, near, far, _) = point_faces(pos, &b, 512, 4.0);
+        assert!(near > 0.0 && far > near);
+        let dirs = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
+        for (face, dir) in faces.iter().zip(dirs) {
+            // A point one unit along the face's axis is at the centre of its map.
+            let p = ndc(face.clip, pos + dir);
+            assert!(p.xy().length() < 1e-5 && p.z > 0.0 && p.z < 1.0, "{dir}: {p}");
+            // The face's corner directions (major axis ties) are inside it.
+            let off = Vec4::new(0.999, 0.999, 0.999, 0.0).xyz();
+            let corner = pos + dir + (off - off * dir.abs());
+            assert!(ndc(face.clip, corner).xy().abs().max_element() < 1.0);
+            // Farther along the axis is larger depth.
+            assert!(ndc(face.clip, pos + 2.0 * dir).z > p.z);
+        }
+    }
+
+    #[test]
+    fn cascades_split_the_view_in_order_from_near_to_the_farthest_point() {
+        let s: Vec<Slice> = (0..4).map(|i| cascade_slice(&camera(), &bounds(), i, 4)).collect();
+        assert_eq!(s.len(), 4);
+        assert_eq!(s[0].near, 0.1);
+        for w in s.windows(2) {
+            assert_eq!(w[0].far, w[1].near);
+            assert!(w[0].far > w[0].near);
+        }
+        // The farthest corner of the box, (±4, 0, −4), along the viewing axis.
+        let fwd = (Vec3::new(0.0, 0.7, 0.0) - Vec3::new(0.0, 2.4, 6.5)).normalize();
+        let expect = (Vec3::new(4.0, 0.0, -4.0) - Vec3::new(0.0, 2.4, 6.5)).dot(fwd);
+        assert!((s[3].far - expect).abs() < 1e-4);
+    }
+}

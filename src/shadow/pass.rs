@@ -1,0 +1,479 @@
+//! The shadow pass on the GPU: one depth array (a layer per cascade or cube face of each light
+//! that casts shadows), a depth-only render pass and pipeline (shaders/raster/shadow.vert on the
+//! mesh vertex layout, depth bias as dynamic state), and the two samplers set 0 reads it through.
+//! Everything is made at load; a frame only fits the views and records the draws.
+
+use anyhow::Result;
+use ash::vk;
+use glam::{Mat4, Vec3};
+
+use super::fit::{self, Bounds, LayerView};
+use super::uniform::{ShadowLightUniform, ShadowUniforms};
+use super::{ShadowFilter, ShadowOptions};
+use crate::camera::Camera;
+use crate::error::UserError;
+use crate::gpu_scene::GpuScene;
+use crate::mesh::Vertex;
+use crate::scene::{AreaShape, LightType, Scene};
+use crate::vk::guard::Guard;
+use crate::vk::image::ImageDesc;
+use crate::vk::{pipeline, Check, Device, Image};
+
+const MAX_VIEWS: usize = crate::abi::MAX_SHADOW_VIEWS as usize;
+const FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+/// `ShadowPush` in shaders/raster/shadow.vert.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct ShadowPush {
+    model: [[f32; 4]; 4],
+    light_clip: [[f32; 4]; 4],
+}
+
+/// Which layers a light's maps are.
+#[derive(Clone, Copy, Debug)]
+struct LightMaps {
+    first: u32,
+    count: u32,
+}
+
+pub struct ShadowPass {
+    options: ShadowOptions,
+    /// Per scene light, its layers (None: it casts no shadow).
+    plan: Vec<Option<LightMaps>>,
+    /// The layers in use (0 when no light casts a shadow: the image is then a 1×1 stand-in that
+    /// set 0 can point at, cleared each frame, never read).
+    layers: u32,
+    bounds: Bounds,
+    /// This frame's views, fitted by [`ShadowPass::prepare`] (a fixed array: nothing allocated).
+    views: [LayerView; MAX_VIEWS],
+    render_pass: vk::RenderPass,
+    layout: vk::PipelineLayout,
+    pipeline: vk::Pipeline,
+    image: Image,
+    array_view: vk::ImageView,
+    layer_views: Vec<vk::ImageView>,
+    framebuffers: Vec<vk::Framebuffer>,
+    compare_sampler: vk::Sampler,
+    depth_sampler: vk::Sampler,
+}
+
+/// The shader stages that read the maps: lighting happens in the fragment stage, or per vertex
+/// (Gouraud) in the vertex or tessellation-evaluation stage.
+pub fn reading_stages(device: &Device) -> vk::ShaderStageFlags {
+    let tess = if device.features.tessellation_shader == vk::TRUE {
+        vk::ShaderStageFlags::TESSELLATION_EVALUATION
+    } else {
+        vk::ShaderStageFlags::empty()
+    };
+    vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess
+}
+
+fn reading_pipeline_stages(device: &Device) -> vk::PipelineStageFlags {
+    let tess = if device.features.tessellation_shader == vk::TRUE {
+        vk::PipelineStageFlags::TESSELLATION_EVALUATION_SHADER
+    } else {
+        vk::PipelineStageFlags::empty()
+    };
+    vk::PipelineStageFlags::VERTEX_SHADER | vk::PipelineStageFlags::FRAGMENT_SHADER | tess
+}
+
+/// A light's radius for PCSS: the radius of a disc of the emitter's face-on area (a sphere's
+/// silhouette is its own); 0 for lights without extent.
+fn light_radius(ty: &LightType) -> f32 {
+    match ty {
+        LightType::Area { shape: AreaShape::Disc { radius, .. } | AreaShape::Sphere { radius }, .. } => *radius,
+        LightType::Area { shape, .. } => (shape.area() / std::f32::consts::PI).sqrt(),
+        _ => 0.0,
+    }
+}
+
+fn render_pass(device: &Device) -> Result<vk::RenderPass> {
+    let attachment = [vk::AttachmentDescription::default()
+        .format(FORMAT)
+        .samples(vk::SampleCountFlags::TYPE_1)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .store_op(vk::AttachmentStoreOp::STORE)
+        .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
+        .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
+        .initial_layout(vk::ImageLayout::UNDEFINED)
+        .final_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)];
+    let depth_ref =
+        vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL };
+    let subpass = [vk::SubpassDescription::default()
+        .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
+        .depth_stencil_attachment(&depth_ref)];
+    let tests = vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
+    let readers = reading_pipeline_stages(device);
+    let dependencies = [
+        // The previous frame's lookups (the map is shared by the frames in flight) finish before
+        // this pass clears and writes it.
+        vk::SubpassDependency::default()
+            .src_subpass(vk::SUBPASS_EXTERNAL)
+            .dst_subpass(0)
+            .src_stage_mask(readers)
+            .src_access_mask(vk::AccessFlags::SHADER_READ)
+            .dst_stage_mask(tests)
+            .dst_access_mask(
+                vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            ),
+        // Its depth writes come before the scene pass reads them.
+        vk::SubpassDependency::default()
+            .src_subpass(0)
+            .dst_subpass(vk::SUBPASS_EXTERNAL)
+            .src_stage_mask(tests)
+            .src_access_mask(vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE)
+            .dst_stage_mask(readers)
+            .dst_access_mask(vk::AccessFlags::SHADER_READ),
+    ];
+    let info =
+        vk::RenderPassCreateInfo::default().attachments(&attachment).subpasses(&subpass).dependencies(&dependencies);
+    let pass = unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
+    device.name(pass, "shadow render pass");
+    Ok(pass)
+}
+
+/// The depth-only pipeline: positions only (the mesh vertex layout's first attribute), no
+/// fragment stage, no culling (the scene's one-sided planes cast shadows from both sides, as
+/// in the ray tracer), depth bias and viewport dynamic.
+fn depth_pipeline(
+    device: &Device,
+    cache: vk::PipelineCache,
+    render_pass: vk::RenderPass,
+    layout: vk::PipelineLayout,
+) -> Result<vk::Pipeline> {
+    let vert = Guard::new(device, pipeline::shader_module(device, "shadow.vert", crate::shaders::RASTER_SHADOW_VERT)?);
+    let stages =
+        [vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(*vert).name(c"main")];
+    let bindings = [vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: std::mem::size_of::<Vertex>() as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    }];
+    let attributes = [vk::VertexInputAttributeDescription {
+        location: 0,
+        binding: 0,
+        format: vk::Format::R32G32B32_SFLOAT,
+        offset: 0,
+    }];
+    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+        .vertex_binding_descriptions(&bindings)
+        .vertex_attribute_descriptions(&attributes);
+    let input_assembly =
+        vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+    let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+        .polygon_mode(vk::PolygonMode::FILL)
+        .cull_mode(vk::CullModeFlags::NONE)
+        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+        .depth_bias_enable(true)
+        .line_width(1.0);
+    let multisample =
+        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(true)
+        .depth_write_enable(true)
+        .depth_compare_op(vk::CompareOp::LESS_OR_EQUAL);
+    let blend = vk::PipelineColorBlendStateCreateInfo::default();
+    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR, vk::DynamicState::DEPTH_BIAS];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(&stages)
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&input_assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&rasterization)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(layout)
+        .render_pass(render_pass)
+        .subpass(0);
+    let made = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) }
+        .map_err(|(_, r)| crate::vk::VkError { call: "vkCreateGraphicsPipelines", result: r })?;
+    device.name(made[0], "shadow pipeline");
+    Ok(made[0])
+}
+
+/// The comparison sampler (1 where the reference depth ≤ the stored one: lit), bilinear for
+/// PCF and PCSS, nearest for hard shadows; or, with `compare` false, the depths themselves.
+/// Outside the map the border is depth 1: nothing there shadows.
+fn sampler(device: &Device, filter: vk::Filter, compare: bool) -> Result<vk::Sampler> {
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(filter)
+        .min_filter(filter)
+        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+        .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_BORDER)
+        .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_BORDER)
+        .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_BORDER)
+        .border_color(vk::BorderColor::FLOAT_OPAQUE_WHITE)
+        .compare_enable(compare)
+        .compare_op(vk::CompareOp::LESS_OR_EQUAL)
+        .min_lod(0.0)
+        .max_lod(0.0);
+    let s = unsafe { device.raw.create_sampler(&info, None) }.check("vkCreateSampler")?;
+    device.name(s, if compare { "shadow comparison sampler" } else { "shadow depth sampler" });
+    Ok(s)
+}
+
+fn layer_view(
+    device: &Device,
+    image: vk::Image,
+    first: u32,
+    count: u32,
+    ty: vk::ImageViewType,
+) -> Result<vk::ImageView> {
+    let info = vk::ImageViewCreateInfo::default().image(image).view_type(ty).format(FORMAT).subresource_range(
+        vk::ImageSubresourceRange {
+            aspect_mask: vk::ImageAspectFlags::DEPTH,
+            base_mip_level: 0,
+            level_count: 1,
+            base_array_layer: first,
+            layer_count: count,
+        },
+    );
+    Ok(unsafe { device.raw.create_image_view(&info, None) }.check("vkCreateImageView")?)
+}
+
+impl ShadowPass {
+    /// `bounds`: what the scene's draws cover in world space.
+    pub fn new(
+        device: &Device,
+        cache: vk::PipelineCache,
+        scene: &Scene,
+        bounds: Bounds,
+        options: &ShadowOptions,
+    ) -> Result<Self> {
+        let mut plan = Vec::new();
+        let mut layers = 0u32;
+        for light in &scene.lights {
+            let count = match light.ty {
+                _ if !(options.enabled && light.shadows) || bounds.is_empty() => 0,
+                LightType::Directional { .. } => options.cascades,
+                LightType::Point { .. } | LightType::Area { .. } => 6,
+            };
+            plan.push((count > 0).then_some(LightMaps { first: layers, count }));
+            layers += count;
+        }
+        if layers as usize > MAX_VIEWS {
+            return Err(UserError::Message(format!(
+                "{}: the lights with `shadows` on need {layers} shadow maps (a point or area light 6, a directional light one per cascade); at most {MAX_VIEWS} fit: set `shadows = false` on some",
+                scene.origin
+            ))
+            .into());
+        }
+        let max = device.properties.limits.max_image_dimension2_d;
+        if !(16..=max).contains(&options.resolution) {
+            return Err(UserError::Message(format!(
+                "--shadow-resolution must be 16..={max} on device {:?} (got {})",
+                device.name_string(),
+                options.resolution
+            ))
+            .into());
+        }
+        let size = if layers == 0 { 1 } else { options.resolution };
+        let extent = vk::Extent2D { width: size, height: size };
+        let image = Guard::new(
+            device,
+            Image::new(
+                device,
+                &ImageDesc {
+                    aspect: vk::ImageAspectFlags::DEPTH,
+                    layers: layers.max(1),
+                    ..ImageDesc::new(
+                        "shadow maps",
+                        FORMAT,
+                        extent,
+                        vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+                    )
+                },
+            )?,
+        );
+        let render_pass = Guard::new(device, render_pass(device)?);
+        let layout = Guard::new(
+            device,
+            pipeline::layout(
+                device,
+                "shadow pipeline layout",
+                &[],
+                &[vk::PushConstantRange {
+                    stage_flags: vk::ShaderStageFlags::VERTEX,
+                    offset: 0,
+                    size: std::mem::size_of::<ShadowPush>() as u32,
+                }],
+            )?,
+        );
+        let pipeline = Guard::new(device, depth_pipeline(device, cache, *render_pass, *layout)?);
+        let array_view =
+            Guard::new(device, layer_view(device, image.raw, 0, layers.max(1), vk::ImageViewType::TYPE_2D_ARRAY)?);
+        device.name(*array_view, "shadow maps array view");
+        let mut layer_views = Guard::new(device, Vec::new());
+        let mut framebuffers = Guard::new(device, Vec::new());
+        for i in 0..layers.max(1) {
+            let view = layer_view(device, image.raw, i, 1, vk::ImageViewType::TYPE_2D)?;
+            layer_views.push(view);
+            let fb = pipeline::framebuffer(device, *render_pass, &[view], extent)?;
+            device.name(fb, &format!("shadow map {i} framebuffer"));
+            framebuffers.push(fb);
+        }
+        // A format that cannot be filtered linearly still compares, one texel at a time.
+        let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, FORMAT) };
+        let linear = props.optimal_tiling_features.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR);
+        let filter =
+            if options.filter == ShadowFilter::Hard || !linear { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+        let compare_sampler = Guard::new(device, sampler(device, filter, true)?);
+        let depth_sampler = Guard::new(device, sampler(device, vk::Filter::NEAREST, false)?);
+        let identity = LayerView { clip: Mat4::IDENTITY, texel: 0.0 };
+        Ok(Self {
+            options: *options,
+            plan,
+            layers,
+            bounds,
+            views: [identity; MAX_VIEWS],
+            depth_sampler: depth_sampler.disarm(),
+            compare_sampler: compare_sampler.disarm(),
+            framebuffers: framebuffers.disarm(),
+            layer_views: layer_views.disarm(),
+            array_view: array_view.disarm(),
+            pipeline: pipeline.disarm(),
+            layout: layout.disarm(),
+            render_pass: render_pass.disarm(),
+            image: image.disarm(),
+        })
+    }
+
+    /// Some light casts a shadow.
+    pub fn active(&self) -> bool {
+        self.layers > 0
+    }
+
+    /// Points bindings 1 (comparison) and 2 (depths) of each frame's set 0 at the maps.
+    pub fn bind(&self, device: &Device, frame_sets: impl IntoIterator<Item = vk::DescriptorSet>) {
+        for set in frame_sets {
+            crate::vk::descriptors::write_image(device, set, 1, self.compare_sampler, self.array_view);
+            crate::vk::descriptors::write_image(device, set, 2, self.depth_sampler, self.array_view);
+        }
+    }
+
+    /// Fits this frame's views to the camera and returns what the shaders read about them.
+    pub fn prepare(&mut self, scene: &Scene, camera: &Camera, aspect: f64) -> ShadowUniforms {
+        let mut u = ShadowUniforms::default();
+        let o = self.options;
+        let filter = o.filter.abi();
+        for ((light, maps), out) in scene.lights.iter().zip(&self.plan).zip(u.lights.iter_mut()) {
+            let Some(maps) = maps else { continue };
+            let first = maps.first as usize;
+            let info = [maps.first as i32, maps.count as i32, filter, o.kernel as i32];
+            match light.ty {
+                LightType::Directional { direction } => {
+                    let mut end = [0.0; 4];
+                    let mut texel = [0.0; 4];
+                    for c in 0..maps.count {
+                        let slice = fit::cascade_slice(camera, &self.bounds, c, maps.count);
+                        let view = fit::directional(direction, &self.bounds, camera, aspect, slice, o.resolution);
+                        self.views[first + c as usize] = view;
+                        end[c as usize] = slice.far;
+                        texel[c as usize] = view.texel;
+                    }
+                    *out = ShadowLightUniform {
+                        info,
+                        params: [o.normal_offset, 0.0, 0.0, 0.0],
+                        cascade_end: end,
+                        cascade_texel: texel,
+                    };
+                }
+                LightType::Point { position } | LightType::Area { position, .. } => {
+                    let (views, near, far, texel_at_1) =
+                        fit::point_faces(position, &self.bounds, o.resolution, self.margin_texels());
+                    self.views[first..first + 6].copy_from_slice(&views);
+                    *out = ShadowLightUniform {
+                        info,
+                        params: [o.normal_offset, light_radius(&light.ty), texel_at_1, near],
+                        cascade_end: [far, 0.0, 0.0, 0.0],
+                        cascade_texel: [0.0; 4],
+                    };
+                }
+            }
+        }
+        for (m, v) in u.matrices.iter_mut().zip(&self.views[..self.layers as usize]) {
+            *m = v.clip.to_cols_array_2d();
+        }
+        u
+    }
+
+    /// How far past a cube face's edge its filter may read, in texels (shadow.glsl's PCF kernel,
+    /// or PCSS's widest), plus the normal offset.
+    fn margin_texels(&self) -> f32 {
+        let filter = match self.options.filter {
+            ShadowFilter::Hard => 1.0,
+            ShadowFilter::Pcf => 0.5 * self.options.kernel as f32 + 1.0,
+            ShadowFilter::Pcss => 25.0,
+        };
+        filter + self.options.normal_offset
+    }
+
+    /// Records every layer's depth pass (the views [`ShadowPass::prepare`] fitted); with no
+    /// light casting a shadow, only the clear of the stand-in.
+    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, scene: &GpuScene) {
+        let d = &device.raw;
+        let extent = self.image.extent;
+        let clear = [vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } }];
+        for (layer, fb) in self.framebuffers.iter().enumerate() {
+            let begin = vk::RenderPassBeginInfo::default()
+                .render_pass(self.render_pass)
+                .framebuffer(*fb)
+                .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+                .clear_values(&clear);
+            unsafe {
+                d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
+                if self.active() {
+                    pipeline::set_full_viewport(device, cmd, extent);
+                    d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+                    d.cmd_set_depth_bias(cmd, self.options.constant_bias, 0.0, self.options.slope_bias);
+                    let clip = self.views[layer].clip.to_cols_array_2d();
+                    for draw in &scene.draws {
+                        let mesh = &scene.meshes[draw.mesh];
+                        let push = ShadowPush { model: draw.push.model, light_clip: clip };
+                        d.cmd_push_constants(
+                            cmd,
+                            self.layout,
+                            vk::ShaderStageFlags::VERTEX,
+                            0,
+                            bytemuck::bytes_of(&push),
+                        );
+                        d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                        d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                        d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                    }
+                }
+                d.cmd_end_render_pass(cmd);
+            }
+        }
+    }
+
+    pub fn destroy(self, device: &Device) {
+        unsafe {
+            device.raw.destroy_sampler(self.depth_sampler, None);
+            device.raw.destroy_sampler(self.compare_sampler, None);
+            for fb in &self.framebuffers {
+                device.raw.destroy_framebuffer(*fb, None);
+            }
+            for v in &self.layer_views {
+                device.raw.destroy_image_view(*v, None);
+            }
+            device.raw.destroy_image_view(self.array_view, None);
+            device.raw.destroy_pipeline(self.pipeline, None);
+            device.raw.destroy_pipeline_layout(self.layout, None);
+            device.raw.destroy_render_pass(self.render_pass, None);
+        }
+        self.image.destroy(device);
+    }
+}
+
+/// The world-space box of `points` under `model`.
+pub fn add_points(bounds: &mut Bounds, model: &Mat4, points: impl Iterator<Item = Vec3>) {
+    for p in points {
+        bounds.add(model.transform_point3(p));
+    }
+}

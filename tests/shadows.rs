@@ -1,0 +1,229 @@
+//! Shadow maps in the rasterizer (issue 13), on lavapipe with validation on: the shadow falls
+//! where the ray tracer's shadow rays put it, a lit plane at grazing light has no acne, and an
+//! object resting on the ground has no gap between it and its shadow at the default bias.
+//!
+//! A pixel is "shadowed" when it is darker than the same scene rasterized with `--shadows off`
+//! (the unshadowed picture, which the ray tracer matches pixel for pixel where nothing is in
+//! shadow: the same Phong terms at the same pixel centres). Comparing masks this way needs no
+//! threshold on the shading itself.
+
+mod common;
+
+use ashlar::raster::RasterOptions;
+use ashlar::raytrace::gpu::{self, TraceOptions};
+use ashlar::scene::Scene;
+use ashlar::shadow::{ShadowFilter, ShadowOptions};
+use common::{scene, with_device};
+
+const W: u32 = 160;
+const H: u32 = 120;
+
+/// A grey ground (4 × 4) and a blue sphere of radius 0.5 above it, lit by `light` (TOML).
+fn sphere_over_plane(light: &str, sphere_y: f32) -> Scene {
+    scene(&format!(
+        r#"
+        [camera]
+        eye = [0.0, 3.0, 5.0]
+        look = [0.0, 0.4, 0.0]
+        fov_y = 45.0
+        [render]
+        ambient = [0.1, 0.1, 0.1]
+        {light}
+        [[material]]
+        name = "ground"
+        ambient = [1.0, 1.0, 1.0]
+        diffuse = [0.8, 0.8, 0.8]
+        specular = [0.0, 0.0, 0.0]
+        [[material]]
+        name = "blue"
+        ambient = [0.1, 0.1, 1.0]
+        diffuse = [0.1, 0.1, 0.8]
+        specular = [0.0, 0.0, 0.0]
+        [[object]]
+        shape = "plane"
+        material = "ground"
+        scale = [4.0, 1.0, 4.0]
+        [[object]]
+        shape = "sphere"
+        material = "blue"
+        translate = [0.0, {sphere_y}, 0.0]
+        scale = 0.5
+        "#
+    ))
+}
+
+const DIRECTIONAL: &str = r#"
+    [[light]]
+    kind = "directional"
+    direction = [-0.5, -1.0, -0.3]
+    intensity = 1.0
+"#;
+
+const POINT: &str = r#"
+    [[light]]
+    kind = "point"
+    position = [1.2, 3.0, 0.8]
+    intensity = 10.0
+"#;
+
+fn raster(d: &ashlar::vk::Device, s: &Scene, shadow: ShadowOptions) -> image::RgbaImage {
+    let options = RasterOptions { shadow, ..Default::default() };
+    ashlar::offscreen::render_with_options(d, s, W, H, false, &options).unwrap().image
+}
+
+fn traced(d: &ashlar::vk::Device, s: &Scene) -> image::RgbaImage {
+    gpu::render(d, s, W, H, &TraceOptions::default(), false).unwrap().image
+}
+
+/// Pixels darker than `unshadowed` by more than a few 8-bit steps in some channel.
+fn shadow_mask(img: &image::RgbaImage, unshadowed: &image::RgbaImage) -> Vec<bool> {
+    img.pixels().zip(unshadowed.pixels()).map(|(a, b)| (0..3).any(|c| a[c] as i32 + 6 < b[c] as i32)).collect()
+}
+
+/// Only the grey ground's pixels of `mask` (the unshadowed picture's grey ones), the rest false.
+/// The sphere is left out: near its terminator a tessellated sphere's facets that face away
+/// from the light while their interpolated normals still face it are shadowed by the facets
+/// in front (the "shadow terminator" problem of shadow maps on meshes), where the ray tracer's
+/// exact sphere is lit; that is a known failure of the method, not a misplaced shadow.
+fn on_ground(mask: Vec<bool>, unshadowed: &image::RgbaImage) -> Vec<bool> {
+    mask.into_iter().zip(unshadowed.pixels()).map(|(m, p)| m && (p[0] as i32 - p[2] as i32).abs() < 4).collect()
+}
+
+/// Pixels of `mask` with a neighbour (8-connected, within `r` pixels) of the other value: its
+/// boundary, where a shadow map's texels and the ray tracer's exact edge may disagree.
+fn near_edge(mask: &[bool], x: u32, y: u32, r: i32) -> bool {
+    let v = mask[(y * W + x) as usize];
+    (-r..=r).any(|dy| {
+        (-r..=r).any(|dx| {
+            let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+            nx >= 0 && ny >= 0 && nx < W as i32 && ny < H as i32 && mask[(ny as u32 * W + nx as u32) as usize] != v
+        })
+    })
+}
+
+/// How many pixels the two masks disagree on away from the reference's shadow edges (more than
+/// one pixel from them), and how many pixels the reference shadows.
+fn mask_mismatch(reference: &[bool], test: &[bool]) -> (usize, usize) {
+    let mut wrong = 0;
+    for y in 0..H {
+        for x in 0..W {
+            let i = (y * W + x) as usize;
+            if reference[i] != test[i] && !near_edge(reference, x, y, 1) {
+                wrong += 1;
+            }
+        }
+    }
+    (wrong, reference.iter().filter(|m| **m).count())
+}
+
+/// The shadow of a sphere over a plane, from a directional and from a point light (a cube map's
+/// faces), falls on the same pixels of the ground in the rasterizer as in the ray tracer, up to
+/// one pixel at its edges, with hard and PCF filtering. Without shadow maps (the rasterizer before them, and
+/// `--shadows off` now) it fails: no pixel is shadowed.
+#[test]
+fn a_shadow_falls_where_the_ray_tracer_puts_it() {
+    with_device(|d| {
+        for (name, light) in [("directional", DIRECTIONAL), ("point", POINT)] {
+            let s = sphere_over_plane(light, 1.0);
+            let off = raster(d, &s, ShadowOptions::off());
+            let reference = on_ground(shadow_mask(&traced(d, &s), &off), &off);
+            let shadowed = reference.iter().filter(|m| **m).count();
+            assert!(shadowed > 150, "{name}: the ray tracer's shadow covers {shadowed} pixels");
+            let (wrong, _) = mask_mismatch(&reference, &shadow_mask(&off, &off));
+            assert!(wrong > 150, "{name}: without shadow maps the masks must differ ({wrong})");
+            for filter in [ShadowFilter::Hard, ShadowFilter::Pcf] {
+                let img = raster(d, &s, ShadowOptions { filter, ..Default::default() });
+                let (wrong, of) = mask_mismatch(&reference, &on_ground(shadow_mask(&img, &off), &off));
+                eprintln!("{name} {filter:?}: {wrong} pixels off by more than one pixel (of {of} shadowed)");
+                assert_eq!(wrong, 0, "{name} {filter:?}: the shadow map's shadow is not where the ray tracer's is");
+            }
+        }
+    });
+}
+
+/// A plane lit at grazing incidence (10° above the horizon) by a directional light that casts
+/// shadows: no pixel of it is darker than without shadow maps, at shadow-map resolutions from
+/// 256 to 4096. The same light with every bias off (constant, slope-scaled, normal offset)
+/// shows acne on a large part of the plane, so the check can see it.
+#[test]
+fn no_acne_on_a_lit_plane_at_grazing_light() {
+    // The sphere is far off to the side (out of the picture) so that the scene has two objects;
+    // `shadows = true` says so anyway.
+    let s = scene(
+        r#"
+        [camera]
+        eye = [0.0, 2.0, 6.0]
+        look = [0.0, 0.0, 0.0]
+        [render]
+        ambient = [0.1, 0.1, 0.1]
+        [[light]]
+        kind = "directional"
+        direction = [-0.98, -0.1736, 0.1]
+        intensity = 3.0
+        shadows = true
+        [[material]]
+        name = "ground"
+        diffuse = [0.8, 0.8, 0.8]
+        specular = [0.0, 0.0, 0.0]
+        [[object]]
+        shape = "plane"
+        material = "ground"
+        scale = [4.0, 1.0, 4.0]
+        [[object]]
+        shape = "sphere"
+        material = "ground"
+        translate = [0.0, 0.5, -30.0]
+        scale = 0.5
+        "#,
+    );
+    with_device(|d| {
+        let off = raster(d, &s, ShadowOptions::off());
+        let lit = off.pixels().filter(|p| p[0] > 30).count();
+        assert!(lit > (W * H / 3) as usize, "the plane fills much of the picture ({lit} pixels)");
+        for resolution in [256, 1024, 4096] {
+            let img = raster(d, &s, ShadowOptions { resolution, ..Default::default() });
+            let acne = shadow_mask(&img, &off).iter().filter(|m| **m).count();
+            eprintln!("resolution {resolution}: {acne} acne pixels");
+            assert_eq!(acne, 0, "resolution {resolution}: the lit plane shadows itself");
+        }
+        let unbiased = ShadowOptions { constant_bias: 0.0, slope_bias: 0.0, normal_offset: 0.0, ..Default::default() };
+        let acne = shadow_mask(&raster(d, &s, unbiased), &off).iter().filter(|m| **m).count();
+        eprintln!("no bias: {acne} acne pixels");
+        assert!(acne > lit / 10, "without bias the plane should show acne ({acne} of {lit} pixels)");
+    });
+}
+
+/// A sphere resting on the ground (touching it at one point) casts a shadow that reaches the
+/// contact point: every pixel of the ground that the ray tracer shadows is shadowed by the
+/// rasterizer too, at the default bias, but for the edges (one pixel), from a directional and a
+/// point light. An exaggerated normal offset (8 texels at a 256-texel map) lifts the shadow off
+/// the contact ("peter-panning"), which the check sees.
+#[test]
+fn an_object_resting_on_the_ground_has_no_visible_gap() {
+    with_device(|d| {
+        for (name, light) in [("directional", DIRECTIONAL), ("point", POINT)] {
+            let s = sphere_over_plane(light, 0.5);
+            let off = raster(d, &s, ShadowOptions::off());
+            let reference = shadow_mask(&traced(d, &s), &off);
+            let img = raster(d, &s, ShadowOptions::default());
+            let mask = shadow_mask(&img, &off);
+            // Light leaks: pixels the ray tracer shadows and the rasterizer lights.
+            let leaks = |mask: &[bool]| {
+                (0..H)
+                    .flat_map(|y| (0..W).map(move |x| (x, y)))
+                    .filter(|&(x, y)| {
+                        let i = (y * W + x) as usize;
+                        reference[i] && !mask[i] && !near_edge(&reference, x, y, 1)
+                    })
+                    .count()
+            };
+            let leaked = leaks(&mask);
+            eprintln!("{name}: {leaked} leaking pixels at the default bias");
+            assert_eq!(leaked, 0, "{name}: light leaks between the sphere and its shadow");
+            let lifted = ShadowOptions { resolution: 256, normal_offset: 8.0, slope_bias: 50.0, ..Default::default() };
+            let leaked = leaks(&shadow_mask(&raster(d, &s, lifted), &off));
+            eprintln!("{name}: {leaked} leaking pixels with an exaggerated bias");
+            assert!(leaked > 5, "{name}: an exaggerated bias should show a gap ({leaked} pixels)");
+        }
+    });
+}
