@@ -4,13 +4,13 @@
 
 mod common;
 
-use ashlar::offscreen::{render_with_options, OFFSCREEN_FORMAT};
-use ashlar::pass::Output;
-use ashlar::raster::RasterOptions;
-use ashlar::renderer::Renderer;
+use ashlar::geometry::tessellate::ViewBound;
+use ashlar::raster::offscreen::OFFSCREEN_FORMAT;
+use ashlar::raster::output::Output;
+use ashlar::raster::pass::RasterOptions;
+use ashlar::raster::renderer::Renderer;
+use ashlar::raster::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
 use ashlar::scene::Scene;
-use ashlar::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
-use ashlar::tessellate::ViewBound;
 use common::{assert_gap, assert_golden, mean_flip, render_default, scratch_dir, with_device};
 use glam::Vec3;
 
@@ -203,9 +203,7 @@ fn bad_environment_files_are_errors_naming_them() {
             Ok(s) => s,
             Err(e) => return e.to_string(),
         };
-        with_device(|d| {
-            render_with_options(d, &s, 16, 16, false, &RasterOptions::default()).err().expect("an error").to_string()
-        })
+        with_device(|d| common::raster(d, &s, 16, 16, &RasterOptions::default()).expect_err("an error").to_string())
     };
     let missing = error("environment = \"nowhere.png\"");
     assert!(missing.contains("nowhere.png"), "{missing}");

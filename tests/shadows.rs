@@ -9,10 +9,10 @@
 
 mod common;
 
-use ashlar::raster::RasterOptions;
-use ashlar::raytrace::gpu::{self, TraceOptions};
+use ashlar::raster::pass::RasterOptions;
+use ashlar::raster::shadow::{ShadowFilter, ShadowOptions};
+use ashlar::raytrace::gpu::TraceOptions;
 use ashlar::scene::Scene;
-use ashlar::shadow::{ShadowFilter, ShadowOptions};
 use common::{scene, with_device};
 
 const W: u32 = 160;
@@ -68,11 +68,11 @@ const POINT: &str = r#"
 
 fn raster(d: &ashlar::vk::Device, s: &Scene, shadow: ShadowOptions) -> image::RgbaImage {
     let options = RasterOptions { shadow, ..Default::default() };
-    ashlar::offscreen::render_with_options(d, s, W, H, false, &options).unwrap().image
+    common::raster(d, s, W, H, &options).unwrap()
 }
 
 fn traced(d: &ashlar::vk::Device, s: &Scene) -> image::RgbaImage {
-    gpu::render(d, s, W, H, &TraceOptions::default(), false).unwrap().image
+    common::trace(d, s, W, H, &TraceOptions::default()).unwrap()
 }
 
 /// Pixels darker than `unshadowed` by more than a few 8-bit steps in some channel.

@@ -1,7 +1,7 @@
 //! What the shaders read about the shadow maps: `ShadowLight` and the layers' matrices, the
 //! tail of set 0's `Frame` (shaders/include/frame.glsl, std140).
 
-use crate::abi::MAX_SHADOW_VIEWS;
+use crate::gpu::abi::MAX_SHADOW_VIEWS;
 use crate::scene::MAX_LIGHTS;
 
 /// `ShadowLight` in shaders/include/frame.glsl.

@@ -1,8 +1,8 @@
 //! The shadow switches of `render` and `view` (part of the rasterizer's flags).
 
-use super::{ShadowFilter, ShadowOptions};
-use crate::cli::f32_arg;
+use crate::app::cli::f32_arg;
 use crate::error::UserError;
+use crate::raster::shadow::{ShadowFilter, ShadowOptions};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct ShadowFlags {

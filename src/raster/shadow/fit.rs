@@ -3,7 +3,7 @@
 
 use glam::{Mat4, Vec3, Vec4Swizzles};
 
-use crate::camera::Camera;
+use crate::geometry::camera::Camera;
 
 /// An axis-aligned box in world space: what the scene's draws cover.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -185,7 +185,7 @@ pub fn point_faces(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::{DVec3, Vec4};
+    use glam::{DVec3, Vec3Swizzles};
 
     fn camera() -> Camera {
         Camera {
@@ -212,11 +212,28 @@ mod tests {
         let b = bounds();
         let cam = camera();
         let v = directional(Vec3::new(-0.4, -1.0, -0.6), &b, &cam, 4.0 / 3.0, cascade_slice(&cam, &b, 0, 1), 1024);
-        // The box's corners are all in front of the camera here: all inside the map, depth in [0, 1].
-        for c in b.corners() {
-            let p = ndc(v.clip, c);
-            assert!(p.abs().max_element() <= 1.0 && p.z >= 0.0, "{c} → {p}");
+        // Every point of the box that the camera sees maps into the map, depth in [0, 1]; the
+        // fit is tighter than the whole box (the box's corners are partly out of view).
+        let view_proj = cam.projection_for(4.0 / 3.0, false) * cam.view();
+        let mut seen = 0;
+        for i in 0..=20 {
+            for j in 0..=10 {
+                for k in 0..=20 {
+                    let p =
+                        b.min + (b.max - b.min) * Vec3::new(i as f32, j as f32, k as f32) / Vec3::new(20.0, 10.0, 20.0);
+                    let c = view_proj * p.extend(1.0);
+                    if c.w <= 0.0 || (c.xy() / c.w).abs().max_element() > 1.0 {
+                        continue;
+                    }
+                    seen += 1;
+                    let q = ndc(v.clip, p);
+                    assert!(q.abs().max_element() <= 1.0 && q.z >= 0.0, "{p} → {q}");
+                }
+            }
         }
+        assert!(seen > 1000);
+        let outside = b.corners().iter().filter(|c| ndc(v.clip, **c).abs().max_element() > 1.0).count();
+        assert!(outside > 0, "the map is fitted to the view, not to the whole box");
         // Nearer the light is smaller depth.
         let top = ndc(v.clip, Vec3::new(0.0, 2.0, 0.0));
         let bottom = ndc(v.clip, Vec3::new(0.0, 0.0, 0.0));
@@ -235,7 +252,7 @@ mod tests {
             let p = ndc(face.clip, pos + dir);
             assert!(p.xy().length() < 1e-5 && p.z > 0.0 && p.z < 1.0, "{dir}: {p}");
             // The face's corner directions (major axis ties) are inside it.
-            let off = Vec4::new(0.999, 0.999, 0.999, 0.0).xyz();
+            let off = Vec3::splat(0.999);
             let corner = pos + dir + (off - off * dir.abs());
             assert!(ndc(face.clip, corner).xy().abs().max_element() < 1.0);
             // Farther along the axis is larger depth.

@@ -10,16 +10,16 @@ use glam::{Mat4, Vec3};
 use super::fit::{self, Bounds, LayerView};
 use super::uniform::{ShadowLightUniform, ShadowUniforms};
 use super::{ShadowFilter, ShadowOptions};
-use crate::camera::Camera;
 use crate::error::UserError;
-use crate::gpu_scene::GpuScene;
-use crate::mesh::Vertex;
+use crate::geometry::camera::Camera;
+use crate::geometry::mesh::Vertex;
+use crate::raster::scene::GpuScene;
 use crate::scene::{AreaShape, LightType, Scene};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{pipeline, Check, Device, Image};
 
-const MAX_VIEWS: usize = crate::abi::MAX_SHADOW_VIEWS as usize;
+const MAX_VIEWS: usize = crate::gpu::abi::MAX_SHADOW_VIEWS as usize;
 const FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 /// `ShadowPush` in shaders/raster/shadow.vert.

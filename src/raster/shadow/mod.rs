@@ -7,7 +7,6 @@
 //! - `uniform`: what the shaders read about each light's maps (part of set 0's `Frame`).
 //! - `pass`: the GPU side (render pass, pipeline, image, samplers) and the recording.
 
-pub mod cli;
 pub mod fit;
 pub mod pass;
 pub mod uniform;
@@ -30,9 +29,9 @@ pub enum ShadowFilter {
 impl ShadowFilter {
     pub fn abi(self) -> i32 {
         match self {
-            ShadowFilter::Hard => crate::abi::SHADOW_HARD,
-            ShadowFilter::Pcf => crate::abi::SHADOW_PCF,
-            ShadowFilter::Pcss => crate::abi::SHADOW_PCSS,
+            ShadowFilter::Hard => crate::gpu::abi::SHADOW_HARD,
+            ShadowFilter::Pcf => crate::gpu::abi::SHADOW_PCF,
+            ShadowFilter::Pcss => crate::gpu::abi::SHADOW_PCSS,
         }
     }
 }
