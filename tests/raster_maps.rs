@@ -92,9 +92,15 @@ fn normal_map_tilts_follow_the_tangent_frame() {
     for (name, n) in maps {
         image::RgbaImage::from_pixel(8, 8, texel(n)).save(dir.join(format!("{name}.png"))).unwrap();
     }
-    // A pixel of the plane in front of the sphere (bottom middle of the image).
+    // A pixel of the plane in front of the sphere (bottom middle of the image). Lit from −Z it
+    // lies in the sphere's shadow, so shadow maps are off: the check is the tangent frame's.
+    let no_shadows = ashlar::raster::pass::RasterOptions {
+        shadow: ashlar::raster::shadow::ShadowOptions::off(),
+        ..Default::default()
+    };
     let at = |map: &str, light: [f32; 3]| {
-        let img = render_default(&maps_scene(&dir, &format!("normal_map = \"{map}.png\""), light), 128, 96);
+        let s = maps_scene(&dir, &format!("normal_map = \"{map}.png\""), light);
+        let img = common::with_device(|d| common::raster(d, &s, 128, 96, &no_shadows).unwrap());
         let p = img.get_pixel(64, 78);
         p[0] as i32 + p[1] as i32 + p[2] as i32
     };

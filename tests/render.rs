@@ -56,13 +56,22 @@ const SUN_UP: &str = "[[light]]\nkind = \"directional\"\ndirection = [0.0, 1.0, 
 #[test]
 fn default_scene_matches_golden() {
     let s = ashlar::scene::Scene::builtin();
-    let img = with_device(|d| common::raster(d, &s, 256, 192, &Default::default()).unwrap());
+    // Without shadow maps (`--shadows off`): the notes' shading alone, the picture from before them.
+    let off = ashlar::raster::pass::RasterOptions {
+        shadow: ashlar::raster::shadow::ShadowOptions::off(),
+        ..Default::default()
+    };
+    let img = with_device(|d| common::raster(d, &s, 256, 192, &off).unwrap());
     assert_golden("default", &img);
     // The golden tells the scene's per-fragment shading from per-vertex (Gouraud) shading.
     let mut gouraud = s.clone();
     gouraud.materials.iter_mut().for_each(|m| m.shading = ashlar::shading::ShadingModel::Gouraud);
-    let other = with_device(|d| common::raster(d, &gouraud, 256, 192, &Default::default()).unwrap());
+    let other = with_device(|d| common::raster(d, &gouraud, 256, 192, &off).unwrap());
     assert_gap("Phong vs Gouraud", &img, &other, &["default"]);
+    // With them (the default: both lights cast shadows), and the two goldens apart.
+    let shadowed = with_device(|d| common::raster(d, &s, 256, 192, &Default::default()).unwrap());
+    assert_golden("default-shadows", &shadowed);
+    assert_gap("shadows vs none", &shadowed, &img, &["default", "default-shadows"]);
 }
 
 #[test]

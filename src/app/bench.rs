@@ -112,7 +112,7 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
     let total_frames = args.warmup + args.frames;
     let mut methods = Vec::new();
     if matches!(args.method, BenchMethod::Raster | BenchMethod::Both) {
-        methods.push(Method::Raster(RasterOptions::default()));
+        methods.push(Method::Raster(RasterOptions { shadow: args.shadow.options()?, ..Default::default() }));
     }
     if matches!(args.method, BenchMethod::Raytrace | BenchMethod::Both) {
         methods.push(Method::Raytrace(TraceOptions { aa: args.aa, spp: args.spp, ..Default::default() }));

@@ -309,6 +309,9 @@ pub struct BenchArgs {
     /// Also write the results as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// The rasterizer's shadow maps (`--shadow-resolution`, …), as for `render`.
+    #[command(flatten)]
+    pub shadow: crate::app::shadow_flags::ShadowFlags,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
