@@ -227,3 +227,41 @@ fn an_object_resting_on_the_ground_has_no_visible_gap() {
         }
     });
 }
+
+/// Bad shadow switches and keys are user errors (exit 1) that name what is wrong, never a
+/// panic: an even PCF kernel, a cascade count out of range, a shadow switch given to the ray
+/// tracer, a `shadows` key that is not a boolean (with its file and line), and more shadowed point lights
+/// than the shadow-map array holds (naming the scene file).
+#[test]
+fn bad_shadow_input_is_a_user_error() {
+    let refused = |args: &[&str], needle: &str| {
+        let o = common::ashlar(args);
+        let err = common::stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {needle:?} not in {err}");
+    };
+    let out = std::env::temp_dir().join(format!("ashlar-shadow-bad-{}.png", std::process::id()));
+    let out = out.to_str().unwrap();
+    refused(&["render", "-o", out, "--shadow-kernel", "4"], "--shadow-kernel must be odd");
+    refused(&["render", "-o", out, "--shadow-cascades", "5"], "--shadow-cascades must be 1..=4");
+    refused(
+        &["render", "-o", out, "--method", "raytrace", "--shadow-filter", "hard"],
+        "--shadow-filter applies to --method raster",
+    );
+    let dir = common::scratch_dir("shadow-bad");
+    let bad_key = dir.join("bad_key.toml");
+    std::fs::write(&bad_key, "[camera]\neye = [0, 1, 5]\nlook = [0, 0, 0]\n[[light]]\nkind = \"point\"\nposition = [0, 3, 0]\nshadows = \"yes\"\n").unwrap();
+    refused(&["render", bad_key.to_str().unwrap(), "-o", out], "bad_key.toml:7:");
+    let many = dir.join("many.toml");
+    let lights: String = (0..6).map(|i| format!("[[light]]\nkind = \"point\"\nposition = [{i}, 3, 0]\n")).collect();
+    std::fs::write(
+        &many,
+        format!("[camera]\neye = [0, 1, 5]\nlook = [0, 0, 0]\n{lights}[[material]]\nname = \"m\"\n[[object]]\nshape = \"plane\"\nmaterial = \"m\"\n[[object]]\nshape = \"sphere\"\nmaterial = \"m\"\n"),
+    )
+    .unwrap();
+    refused(
+        &["render", many.to_str().unwrap(), "-o", out],
+        "many.toml: the lights with `shadows` on need 36 shadow maps",
+    );
+    assert!(!std::path::Path::new(out).exists(), "a refused render writes nothing");
+}
