@@ -45,7 +45,7 @@ float shadow_linear_depth(float d, float near, float far) {
 // penumbra the light's width w_L casts at the receiver's distance z_r: w_p = w_L (z_r − z_b) / z_b
 // (similar triangles), in texels of this face at z_r. `texel_at_1`: a texel's world size at unit
 // distance; `zr`: the receiver's distance along the face's axis.
-float shadow_pcss(vec2 uv, float layer, float ref, ShadowLight s, float zr) {
+float shadow_pcss(vec2 uv, float layer, float ref, ShadowLightUniform s, float zr) {
     const int SEARCH = 5;
     const float MAX_TEXELS = 24.0;
     float near = s.params.w, far = s.cascade_end.x, width = 2.0 * s.params.y;
@@ -77,7 +77,7 @@ float shadow_pcss(vec2 uv, float layer, float ref, ShadowLight s, float zr) {
 // The fraction of light i that reaches P (1: lit, 0: shadowed). N: the unit normal on the side
 // the light is; L: the unit vector towards the light.
 float shadow_visibility(uint i, vec3 P, vec3 N, vec3 L) {
-    ShadowLight s = frame.shadow_lights[i];
+    ShadowLightUniform s = frame.shadow_lights[i];
     if (s.info.x < 0) {
         return 1.0;
     }

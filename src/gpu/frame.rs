@@ -15,29 +15,7 @@ use crate::vk::{descriptors, Buffer, Check, Device};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-/// `Light` in shaders/include/frame.glsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct LightUniform {
-    pub position_or_direction: [f32; 4],
-    pub radiance: [f32; 4],
-    /// An area light's stand-in lobe ([`crate::area_light::stand_in_lobe`]).
-    pub emitter: [f32; 4],
-}
-
-/// `Frame` in shaders/include/frame.glsl (std140).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct FrameUniforms {
-    pub view: [[f32; 4]; 4],
-    pub proj: [[f32; 4]; 4],
-    pub camera_position: [f32; 4],
-    pub ambient: [f32; 4],
-    pub light_count: [u32; 4],
-    pub lights: [LightUniform; MAX_LIGHTS],
-    /// The shadow maps (src/shadow/uniform.rs); none in [`FrameUniforms::new`].
-    pub shadows: crate::raster::shadow::uniform::ShadowUniforms,
-}
+pub use crate::gpu::abi::{FrameUniforms, LightUniform};
 
 impl FrameUniforms {
     pub fn new(scene: &Scene, camera: &Camera, aspect: f64, reverse_z: bool) -> Self {
@@ -61,7 +39,9 @@ impl FrameUniforms {
             ambient: scene.ambient.extend(0.0).into(),
             light_count: [scene.lights.len() as u32, 0, 0, 0],
             lights,
-            shadows: Default::default(),
+            // No light casts a shadow until the rasterizer's shadow pass says so (src/raster/shadow/).
+            shadow_lights: [crate::raster::shadow::uniform::NO_SHADOW; MAX_LIGHTS],
+            shadow_matrices: [[[0.0; 4]; 4]; crate::gpu::abi::MAX_SHADOW_VIEWS as usize],
         }
     }
 }
@@ -157,6 +137,11 @@ impl Frames {
 
     pub fn current_index(&self) -> usize {
         self.current
+    }
+
+    /// The frame being recorded (after [`Frames::begin`], until [`Frames::submit`]).
+    pub fn current(&mut self) -> &mut Frame {
+        &mut self.frames[self.current]
     }
 
     /// Waits until the GPU is done with the next frame slot (submitted FRAMES_IN_FLIGHT frames

@@ -9,6 +9,7 @@ use glam::{Mat4, Vec3};
 
 use super::fit::{self, Bounds, LayerView};
 use super::uniform::{ShadowLightUniform, ShadowUniforms};
+
 use super::{ShadowFilter, ShadowOptions};
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
@@ -45,8 +46,6 @@ pub struct ShadowPass {
     /// set 0 can point at, cleared each frame, never read).
     layers: u32,
     bounds: Bounds,
-    /// This frame's views, fitted by [`ShadowPass::prepare`] (a fixed array: nothing allocated).
-    views: [LayerView; MAX_VIEWS],
     render_pass: vk::RenderPass,
     layout: vk::PipelineLayout,
     pipeline: vk::Pipeline,
@@ -324,13 +323,11 @@ impl ShadowPass {
             if options.filter == ShadowFilter::Hard || !linear { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
         let compare_sampler = Guard::new(device, sampler(device, filter, true)?);
         let depth_sampler = Guard::new(device, sampler(device, vk::Filter::NEAREST, false)?);
-        let identity = LayerView { clip: Mat4::IDENTITY, texel: 0.0 };
         Ok(Self {
             options: *options,
             plan,
             layers,
             bounds,
-            views: [identity; MAX_VIEWS],
             depth_sampler: depth_sampler.disarm(),
             compare_sampler: compare_sampler.disarm(),
             framebuffers: framebuffers.disarm(),
@@ -356,8 +353,10 @@ impl ShadowPass {
         }
     }
 
-    /// Fits this frame's views to the camera and returns what the shaders read about them.
-    pub fn prepare(&mut self, scene: &Scene, camera: &Camera, aspect: f64) -> ShadowUniforms {
+    /// Fits this frame's views to the camera and returns what the shaders read about them (the
+    /// matrices are also what [`ShadowPass::record`] draws with; fixed arrays: nothing allocated).
+    pub fn prepare(&self, scene: &Scene, camera: &Camera, aspect: f64) -> ShadowUniforms {
+        let mut views = [LayerView { clip: Mat4::IDENTITY, texel: 0.0 }; MAX_VIEWS];
         let mut u = ShadowUniforms::default();
         let o = self.options;
         let filter = o.filter.abi();
@@ -372,7 +371,7 @@ impl ShadowPass {
                     for c in 0..maps.count {
                         let slice = fit::cascade_slice(camera, &self.bounds, c, maps.count);
                         let view = fit::directional(direction, &self.bounds, camera, aspect, slice, o.resolution);
-                        self.views[first + c as usize] = view;
+                        views[first + c as usize] = view;
                         end[c as usize] = slice.far;
                         texel[c as usize] = view.texel;
                     }
@@ -384,9 +383,9 @@ impl ShadowPass {
                     };
                 }
                 LightType::Point { position } | LightType::Area { position, .. } => {
-                    let (views, near, far, texel_at_1) =
+                    let (faces, near, far, texel_at_1) =
                         fit::point_faces(position, &self.bounds, o.resolution, self.margin_texels());
-                    self.views[first..first + 6].copy_from_slice(&views);
+                    views[first..first + 6].copy_from_slice(&faces);
                     *out = ShadowLightUniform {
                         info,
                         params: [o.normal_offset, light_radius(&light.ty), texel_at_1, near],
@@ -396,7 +395,7 @@ impl ShadowPass {
                 }
             }
         }
-        for (m, v) in u.matrices.iter_mut().zip(&self.views[..self.layers as usize]) {
+        for (m, v) in u.matrices.iter_mut().zip(&views[..self.layers as usize]) {
             *m = v.clip.to_cols_array_2d();
         }
         u
@@ -415,7 +414,7 @@ impl ShadowPass {
 
     /// Records every layer's depth pass (the views [`ShadowPass::prepare`] fitted); with no
     /// light casting a shadow, only the clear of the stand-in.
-    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, scene: &GpuScene) {
+    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, scene: &GpuScene, matrices: &[[[f32; 4]; 4]]) {
         let d = &device.raw;
         let extent = self.image.extent;
         let clear = [vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } }];
@@ -431,7 +430,7 @@ impl ShadowPass {
                     pipeline::set_full_viewport(device, cmd, extent);
                     d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
                     d.cmd_set_depth_bias(cmd, self.options.constant_bias, 0.0, self.options.slope_bias);
-                    let clip = self.views[layer].clip.to_cols_array_2d();
+                    let clip = matrices[layer];
                     for draw in &scene.draws {
                         let mesh = &scene.meshes[draw.mesh];
                         let push = ShadowPush { model: draw.push.model, light_clip: clip };
