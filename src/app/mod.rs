@@ -9,7 +9,6 @@ pub mod info;
 pub mod output;
 pub mod render;
 pub mod session;
-pub mod shadow_flags;
 pub mod view;
 
 use anyhow::Result;

@@ -15,18 +15,18 @@ use crate::vk::{descriptors, Buffer, Check, Device};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
-pub use crate::gpu::abi::{FrameUniforms, LightUniform};
+pub use crate::abi::{FrameUniforms, LightUniform};
 
 impl FrameUniforms {
     pub fn new(scene: &Scene, camera: &Camera, aspect: f64, reverse_z: bool) -> Self {
         let mut lights = [LightUniform::default(); MAX_LIGHTS];
         for (u, l) in lights.iter_mut().zip(&scene.lights) {
             u.position_or_direction = match l.ty {
-                LightType::Directional { direction } => direction.extend(crate::gpu::abi::LIGHT_DIRECTIONAL).into(),
-                LightType::Point { position } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
+                LightType::Directional { direction } => direction.extend(crate::abi::LIGHT_DIRECTIONAL).into(),
+                LightType::Point { position } => position.extend(crate::abi::LIGHT_POINT).into(),
                 // The rasterizer has no soft shadows: an area light is a point light at its centre,
                 // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
-                LightType::Area { position, .. } => position.extend(crate::gpu::abi::LIGHT_POINT).into(),
+                LightType::Area { position, .. } => position.extend(crate::abi::LIGHT_POINT).into(),
             };
             u.radiance = l.radiance.extend(0.0).into();
             u.emitter = crate::area_light::stand_in_lobe(l);
@@ -40,8 +40,8 @@ impl FrameUniforms {
             light_count: [scene.lights.len() as u32, 0, 0, 0],
             lights,
             // No light casts a shadow until the rasterizer's shadow pass says so (src/raster/shadow/).
-            shadow_lights: [crate::raster::shadow::uniform::NO_SHADOW; MAX_LIGHTS],
-            shadow_matrices: [[[0.0; 4]; 4]; crate::gpu::abi::MAX_SHADOW_VIEWS as usize],
+            shadow_lights: [crate::abi::NO_SHADOW; MAX_LIGHTS],
+            shadow_matrices: [[[0.0; 4]; 4]; crate::abi::MAX_SHADOW_VIEWS as usize],
         }
     }
 }
@@ -122,13 +122,7 @@ impl Frames {
                     MemoryLocation::CpuToGpu,
                 )?,
             );
-            let info = [vk::DescriptorBufferInfo { buffer: uniforms.raw, offset: 0, range: vk::WHOLE_SIZE }];
-            let write = vk::WriteDescriptorSet::default()
-                .dst_set(set)
-                .dst_binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .buffer_info(&info);
-            unsafe { device.raw.update_descriptor_sets(&[write], &[]) };
+            descriptors::Writes::new(set).buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &uniforms).submit(device);
             let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 5)).transpose()?;
             frames.push(Frame { cmd, fence: fence.disarm(), uniforms: uniforms.disarm(), set, timer });
         }
@@ -199,7 +193,11 @@ impl Frames {
         Ok(())
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         // SAFETY: the caller waited for the device (see the Renderer's destroy).
         unsafe { self.frames.destroy(device) };
         unsafe {

@@ -7,7 +7,6 @@ use anyhow::Result;
 use ash::vk;
 
 use crate::geometry::camera::Camera;
-use crate::geometry::tessellate::ViewBound;
 use crate::gpu::frame::{Frame, FrameUniforms};
 use crate::limits::Budget;
 use crate::raster::output::Output;
@@ -17,6 +16,7 @@ use crate::raster::scene::{GpuScene, SceneData};
 use crate::raster::shadow::ShadowPass;
 use crate::raster::sky::{self, Environment, Sky};
 use crate::raster::targets::Targets;
+use crate::raster::tessellate::ViewBound;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::pipeline_cache::PipelineCache;
@@ -188,7 +188,11 @@ impl Renderer {
         }
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         if let Some(p) = self.post {
             p.destroy(device);
         }

@@ -35,6 +35,13 @@ impl Bounds {
         })
     }
 
+    /// Adds `points` under `model` (object to world).
+    pub fn add_transformed(&mut self, model: &Mat4, points: impl Iterator<Item = Vec3>) {
+        for p in points {
+            self.add(model.transform_point3(p));
+        }
+    }
+
     /// The largest distance from `p` to the box (to its farthest corner).
     pub fn farthest_from(&self, p: Vec3) -> f32 {
         self.corners().iter().map(|c| c.distance(p)).fold(0.0, f32::max)

@@ -29,9 +29,9 @@ pub enum ShadowFilter {
 impl ShadowFilter {
     pub fn abi(self) -> i32 {
         match self {
-            ShadowFilter::Hard => crate::gpu::abi::SHADOW_HARD,
-            ShadowFilter::Pcf => crate::gpu::abi::SHADOW_PCF,
-            ShadowFilter::Pcss => crate::gpu::abi::SHADOW_PCSS,
+            ShadowFilter::Hard => crate::abi::SHADOW_HARD,
+            ShadowFilter::Pcf => crate::abi::SHADOW_PCF,
+            ShadowFilter::Pcss => crate::abi::SHADOW_PCSS,
         }
     }
 }

@@ -5,7 +5,7 @@
 
 use anyhow::Result;
 use ash::vk;
-use glam::{Mat4, Vec3};
+use glam::Mat4;
 
 use super::fit::{self, Bounds, LayerView};
 use super::uniform::{ShadowLightUniform, ShadowUniforms};
@@ -20,7 +20,7 @@ use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::{pipeline, Check, Device, Image};
 
-const MAX_VIEWS: usize = crate::gpu::abi::MAX_SHADOW_VIEWS as usize;
+const MAX_VIEWS: usize = crate::abi::MAX_SHADOW_VIEWS as usize;
 const FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 /// `ShadowPush` in shaders/raster/shadow.vert.
@@ -348,8 +348,10 @@ impl ShadowPass {
     /// Points bindings 1 (comparison) and 2 (depths) of each frame's set 0 at the maps.
     pub fn bind(&self, device: &Device, frame_sets: impl IntoIterator<Item = vk::DescriptorSet>) {
         for set in frame_sets {
-            crate::vk::descriptors::write_image(device, set, 1, self.compare_sampler, self.array_view);
-            crate::vk::descriptors::write_image(device, set, 2, self.depth_sampler, self.array_view);
+            crate::vk::descriptors::Writes::new(set)
+                .sampled(1, self.array_view, self.compare_sampler)
+                .sampled(2, self.array_view, self.depth_sampler)
+                .submit(device);
         }
     }
 
@@ -451,7 +453,11 @@ impl ShadowPass {
         }
     }
 
-    pub fn destroy(self, device: &Device) {
+    /// Frees its Vulkan objects.
+    ///
+    /// # Safety
+    /// No pending submission uses them, and nothing uses them afterwards.
+    pub unsafe fn destroy(self, device: &Device) {
         unsafe {
             device.raw.destroy_sampler(self.depth_sampler, None);
             device.raw.destroy_sampler(self.compare_sampler, None);
@@ -466,13 +472,7 @@ impl ShadowPass {
             device.raw.destroy_pipeline_layout(self.layout, None);
             device.raw.destroy_render_pass(self.render_pass, None);
         }
-        self.image.destroy(device);
-    }
-}
-
-/// The world-space box of `points` under `model`.
-pub fn add_points(bounds: &mut Bounds, model: &Mat4, points: impl Iterator<Item = Vec3>) {
-    for p in points {
-        bounds.add(model.transform_point3(p));
+        // SAFETY: the caller's contract.
+        unsafe { self.image.destroy(device) };
     }
 }

@@ -1,13 +1,9 @@
-//! What the shaders read about the shadow maps: `ShadowLightUniform` (src/gpu/abi/records.rs)
+//! What the shaders read about the shadow maps: `ShadowLightUniform` (src/abi/records.rs)
 //! per light and the layers' matrices, the tail of set 0's `FrameUniforms`.
 
-pub use crate::gpu::abi::ShadowLightUniform;
-use crate::gpu::abi::MAX_SHADOW_VIEWS;
+use crate::abi::MAX_SHADOW_VIEWS;
+pub use crate::abi::{ShadowLightUniform, NO_SHADOW};
 use crate::scene::MAX_LIGHTS;
-
-/// A light that casts no shadow.
-pub const NO_SHADOW: ShadowLightUniform =
-    ShadowLightUniform { info: [-1, 0, 0, 0], params: [0.0; 4], cascade_end: [0.0; 4], cascade_texel: [0.0; 4] };
 
 /// One frame's shadow part of `FrameUniforms`.
 #[derive(Clone, Copy, Debug)]

@@ -168,3 +168,7 @@ macro_rules! abi_records {
 }
 
 include!("records.rs");
+
+/// A light that casts no shadow (`FrameUniforms.shadow_lights`; src/raster/shadow/).
+pub const NO_SHADOW: ShadowLightUniform =
+    ShadowLightUniform { info: [-1, 0, 0, 0], params: [0.0; 4], cascade_end: [0.0; 4], cascade_texel: [0.0; 4] };
