@@ -5,6 +5,7 @@
 
 #include "frame.glsl"
 #include "phong.glsl"
+#include "shadow.glsl"
 
 // The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
 // SHADING_* and SHOW_* come from src/abi/constants.rs through frame.glsl's abi.glsl).
@@ -61,8 +62,10 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
         bool point = ((LIGHT_POINTS >> i) & 1u) != 0u, emitter = ((LIGHT_EMITTERS >> i) & 1u) != 0u;
         light_at_kind(frame.lights[i], point, emitter, P, L, intensity);
         phong_terms(m, N, V, L, intensity, SHADING == SHADING_BLINN_PHONG, d, s);
-        diffuse += d;
-        specular += s;
+        // Shadow maps (shadow.glsl), only where the light would reach.
+        float v = any(greaterThan(d + s, vec3(0.0))) ? shadow_visibility(i, P, N, L) : 1.0;
+        diffuse += v * d;
+        specular += v * s;
     }
     // Selected, not returned early (as in phong_terms: lavapipe runs both sides of a branch).
     diffuse = lit ? diffuse : vec3(0.0);

@@ -40,6 +40,9 @@ macro_rules! abi_ty {
     (uvec4) => {
         [u32; 4]
     };
+    (ivec4) => {
+        [i32; 4]
+    };
     (mat4) => {
         [[f32; 4]; 4]
     };
@@ -72,6 +75,9 @@ macro_rules! abi_align {
         16
     };
     (uvec4) => {
+        16
+    };
+    (ivec4) => {
         16
     };
     (mat4) => {
@@ -162,3 +168,7 @@ macro_rules! abi_records {
 }
 
 include!("records.rs");
+
+/// A light that casts no shadow (`FrameUniforms.shadow_lights`; src/raster/shadow/).
+pub const NO_SHADOW: ShadowLightUniform =
+    ShadowLightUniform { info: [-1, 0, 0, 0], params: [0.0; 4], cascade_end: [0.0; 4], cascade_texel: [0.0; 4] };

@@ -19,6 +19,21 @@ abi_records! {
         emitter: vec4,
     }
 
+    /// A light's shadow maps (`FrameUniforms.shadow_lights`; src/raster/shadow/, shadow.glsl).
+    std140 struct ShadowLightUniform {
+        /// x: its first layer in the shadow-map array (< 0: casts no shadow), y: its layers (one
+        /// per cascade of a directional light, six cube faces of a point light), z: SHADOW_HARD /
+        /// _PCF / _PCSS, w: the PCF kernel's width n (n×n taps).
+        info: ivec4,
+        /// x: normal offset in texels, y: the light's radius (PCSS), z: a point light's texel
+        /// world size at unit distance along a face's axis, w: its faces' near plane.
+        params: vec4,
+        /// Directional: the view distances where cascades 0..3 end. Point: x, the faces' far plane.
+        cascade_end: vec4,
+        /// Directional: the world size of one texel of each cascade.
+        cascade_texel: vec4,
+    }
+
     /// Per-frame data, set 0 binding 0 (frame.glsl): camera and lights, read by both techniques.
     std140 struct FrameUniforms {
         view: mat4,
@@ -29,6 +44,9 @@ abi_records! {
         /// x: lights in use.
         light_count: uvec4,
         lights: [LightUniform; MAX_LIGHTS],
+        /// The rasterizer's shadow maps: per light, and each layer's world → light clip matrix.
+        shadow_lights: [ShadowLightUniform; MAX_LIGHTS],
+        shadow_matrices: [mat4; MAX_SHADOW_VIEWS],
     }
 
     /// The rasterizer's per-object push constants: 128 bytes, the guaranteed minimum.

@@ -72,6 +72,9 @@ impl FrameUniforms {
             ambient: scene.ambient.extend(0.0).into(),
             light_count: [scene.lights.len() as u32, 0, 0, 0],
             lights,
+            // No light casts a shadow until the rasterizer's shadow pass says so (src/raster/shadow/).
+            shadow_lights: [crate::abi::NO_SHADOW; MAX_LIGHTS],
+            shadow_matrices: [[[0.0; 4]; 4]; crate::abi::MAX_SHADOW_VIEWS as usize],
         }
     }
 }
@@ -112,7 +115,14 @@ impl Frames {
                 device,
                 "frame descriptor pool",
                 count as u32,
-                &[vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 }],
+                &[
+                    vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
+                    // The shadow maps, compared and read (bindings 1 and 2, src/shadow/pass.rs).
+                    vk::DescriptorPoolSize {
+                        ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+                        descriptor_count: 2 * count as u32,
+                    },
+                ],
             )?,
         );
         // Command buffers and sets are freed with their pools.
@@ -149,7 +159,7 @@ impl Frames {
                 )?,
             );
             descriptors::Writes::new(set).buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &uniforms).submit(device);
-            let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 4)).transpose()?;
+            let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 5)).transpose()?;
             frames.push(Frame { cmd, fence: fence.disarm(), uniforms: uniforms.disarm(), set, timer });
         }
         Ok(Self { frames: frames.disarm(), pool: pool.disarm(), descriptor_pool: descriptor_pool.disarm(), current: 0 })

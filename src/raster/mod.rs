@@ -1,9 +1,9 @@
 //! The rasterizer, one file per concept: the render pass and pipelines ([`pass`]), where its
 //! output goes ([`output`]), the z-buffer ([`depth`]), the attachments of a frame ([`targets`]),
 //! the scene's GPU resources ([`scene`]), the sky cube map ([`sky`]), the HDR post chain
-//! ([`post`]), procedural shapes tessellated to a screen-space error bound ([`tessellate`]), the
-//! whole rasterizer as one object ([`renderer`]), headless rendering ([`offscreen`]) and the
-//! culling of closed meshes' hidden insides ([`cull`]).
+//! ([`post`]), procedural shapes tessellated to a screen-space error bound ([`tessellate`]), shadow
+//! maps ([`shadow`]), the culling of closed meshes' hidden insides ([`cull`]), the whole
+//! rasterizer as one object ([`renderer`]) and headless rendering ([`offscreen`]).
 
 pub mod cull;
 pub mod depth;
@@ -13,6 +13,7 @@ pub mod pass;
 pub mod post;
 pub mod renderer;
 pub mod scene;
+pub mod shadow;
 pub mod sky;
 pub mod targets;
 pub mod tessellate;

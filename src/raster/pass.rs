@@ -34,6 +34,8 @@ pub struct RasterOptions {
     pub ssaa: u32,
     /// Render through the HDR image and the post chain (`--tonemap`, `--exposure`, `--bloom`).
     pub post: Option<crate::raster::post::PostOptions>,
+    /// Shadow maps (`--shadows`, `--shadow-*`).
+    pub shadow: crate::raster::shadow::ShadowOptions,
 }
 
 impl Default for RasterOptions {
@@ -46,6 +48,7 @@ impl Default for RasterOptions {
             ssaa: 1,
             show: Default::default(),
             post: None,
+            shadow: Default::default(),
         }
     }
 }
@@ -167,16 +170,21 @@ fn tessellation_stages(device: &Device) -> vk::ShaderStageFlags {
     }
 }
 
-/// Set 0, per frame: the camera and lights.
+/// Set 0, per frame: the camera and lights, and the shadow maps (compared, and read).
 fn frame_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Result<vk::DescriptorSetLayout> {
+    let shadow_stages = crate::raster::shadow::pass::reading_stages(device);
     descriptors::layout(
         device,
         "frame set layout (set 0)",
-        &[descriptors::binding(
-            0,
-            vk::DescriptorType::UNIFORM_BUFFER,
-            vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
-        )],
+        &[
+            descriptors::binding(
+                0,
+                vk::DescriptorType::UNIFORM_BUFFER,
+                vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | tess_stages,
+            ),
+            descriptors::binding(1, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, shadow_stages),
+            descriptors::binding(2, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, shadow_stages),
+        ],
     )
 }
 

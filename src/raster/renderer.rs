@@ -14,6 +14,7 @@ use crate::raster::output::Output;
 use crate::raster::pass::{Raster, RasterOptions};
 use crate::raster::post::{PostPass, HDR_FORMAT};
 use crate::raster::scene::{GpuScene, SceneData};
+use crate::raster::shadow::ShadowPass;
 use crate::raster::sky::{self, Environment, Sky};
 use crate::raster::targets::Targets;
 use crate::raster::tessellate::ViewBound;
@@ -32,6 +33,8 @@ pub struct Renderer {
     pub environment: Option<Environment>,
     /// The skybox, when the scene asks for the sky.
     pub sky: Option<Sky>,
+    /// The shadow maps of the lights that cast shadows (a 1×1 stand-in when none does).
+    pub shadow: ShadowPass,
 }
 
 impl Renderer {
@@ -53,6 +56,7 @@ impl Renderer {
             (scene.sky || reflecting).then(|| sky::environment_faces(scene, &mut budget.textures)).transpose()?;
         // Pipelines only for the variants the scene's objects use.
         let keys = data.pipeline_keys();
+        let bounds = data.world_bounds();
         // Each part goes into a guard as it is made: a part that fails (an unsupported option,
         // a device limit) frees the parts made before it, so that no Vulkan object is left.
         let cache = Guard::new(device, PipelineCache::new(device)?);
@@ -87,7 +91,9 @@ impl Renderer {
             device,
             options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?,
         );
+        let shadow = Guard::new(device, ShadowPass::new(device, cache.raw, scene, bounds, &options.shadow)?);
         Ok(Self {
+            shadow: shadow.disarm(),
             post: post.disarm(),
             sky: sky.disarm(),
             gpu_scene: gpu_scene.disarm(),
@@ -129,7 +135,25 @@ impl Renderer {
     ) {
         let aspect = extent.width as f64 / extent.height.max(1) as f64;
         let cmd = frame.cmd;
-        frame.uniforms.write(0, &[FrameUniforms::new(scene, camera, aspect, self.raster.depth.reverse_z)]);
+        let mut uniforms = FrameUniforms::new(scene, camera, aspect, self.raster.depth.reverse_z);
+        let shadows = self.shadow.prepare(scene, camera, aspect);
+        uniforms.shadow_lights = shadows.lights;
+        uniforms.shadow_matrices = shadows.matrices;
+        frame.uniforms.write(0, &[uniforms]);
+        // Set 0's shadow-map bindings: written here, where this slot's fence has been waited, so
+        // that any set of the front end's frames (made before or after this renderer) points at
+        // this renderer's maps. Two descriptor writes; nothing is allocated.
+        self.shadow.bind(device, [frame.set]);
+        // The shadow maps first, outside the scene pass (their own render pass).
+        match &mut frame.timer {
+            Some(t) if self.shadow.active() => t.begin(device, cmd, "shadow"),
+            _ => device.begin_label(cmd, "shadow"),
+        }
+        self.shadow.record(device, cmd, &self.gpu_scene, &shadows.matrices);
+        match &mut frame.timer {
+            Some(t) if self.shadow.active() => t.end(device, cmd),
+            _ => device.end_label(cmd),
+        }
         if let Some(t) = &mut frame.timer {
             t.begin(device, cmd, "raster");
         } else {
@@ -179,6 +203,7 @@ impl Renderer {
         unsafe {
             self.post.destroy(device);
             self.sky.destroy(device);
+            self.shadow.destroy(device);
             self.gpu_scene.destroy(device);
             self.raster.destroy(device);
             self.environment.destroy(device);
@@ -194,6 +219,7 @@ crate::vk::guard::impl_destroy!(
     GpuScene,
     Sky,
     PostPass,
+    ShadowPass,
     Renderer,
     crate::gpu::frame::Frames
 );
