@@ -82,6 +82,31 @@ macro_rules! abi_constants {
 }
 include!("src/gpu/abi/constants.rs");
 
+/// `ASHLAR_GIT_COMMIT` for the reports (`git rev-parse HEAD`, or `unknown` without git), rebuilt
+/// when HEAD or the branch it names moves.
+fn git_commit() {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let commit = git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
+    println!("cargo:rustc-env=ASHLAR_GIT_COMMIT={commit}");
+    for path in ["HEAD", "refs/heads"] {
+        if let Some(p) = git(&["rev-parse", "--git-path", path]) {
+            println!("cargo:rerun-if-changed={p}");
+        }
+    }
+    if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
+        if let Some(p) = git(&["rev-parse", "--git-path", &branch]) {
+            println!("cargo:rerun-if-changed={p}");
+        }
+    }
+}
+
 fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap());
     let shader_dir = root.join("shaders");
@@ -92,6 +117,7 @@ fn main() {
     // Re-run only when a shader (or an include) changes: a directory watch catches new files.
     println!("cargo:rerun-if-changed=shaders");
     println!("cargo:rerun-if-changed=src/gpu/abi/constants.rs");
+    git_commit();
     let abi = abi_glsl();
     let mut files = Vec::new();
     collect(&shader_dir, &mut files);

@@ -11,6 +11,7 @@ pub mod blackbody;
 pub mod cct;
 pub mod chromaticity;
 pub mod cmf;
+pub mod compare;
 pub mod cvd;
 mod data;
 pub mod delta_e;
