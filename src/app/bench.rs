@@ -50,8 +50,14 @@ impl CaseResult {
     /// net, since lavapipe did exactly that (a 60 s trace read as 0.05 ms) until PassTimer put a
     /// barrier after its opening timestamp.
     pub fn timestamps_trusted(&self) -> bool {
-        !(self.wall_median_ms > 50.0 && self.total_median_ms < 0.25 * self.wall_median_ms)
+        timestamps_trusted(self.total_median_ms, self.wall_median_ms)
     }
+}
+
+/// Whether a GPU time of `gpu_ms` can be believed against a wall time of `wall_ms` (see
+/// [`CaseResult::timestamps_trusted`]).
+pub fn timestamps_trusted(gpu_ms: f64, wall_ms: f64) -> bool {
+    !(wall_ms > 50.0 && gpu_ms < 0.25 * wall_ms)
 }
 
 #[derive(Serialize, Debug)]

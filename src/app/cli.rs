@@ -39,6 +39,9 @@ pub enum Command {
     Color(crate::app::color::ColorArgs),
     /// Time scenes with GPU timestamps (raster and ray tracing), for comparing devices.
     Bench(BenchArgs),
+    /// Speed against accuracy: sweep one method family's parameter, time it and measure its
+    /// error against a reference; CSV, JSON and a chart per study (docs/studies.md).
+    Study(StudyArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -312,4 +315,22 @@ pub enum BenchMethod {
     Raster,
     Raytrace,
     Both,
+}
+
+/// `ashlar study`.
+#[derive(clap::Args, Debug)]
+pub struct StudyArgs {
+    /// Studies to run (all when none is named; `--list` names them), then optionally a scene
+    /// (a `.toml` file) for the studies that render one.
+    #[arg(value_name = "NAME|SCENE")]
+    pub words: Vec<String>,
+    /// Small images, few samples and frames: every study in a few minutes on lavapipe.
+    #[arg(long)]
+    pub quick: bool,
+    /// Where NAME.csv, NAME.json and NAME.png go (created if missing).
+    #[arg(long, default_value = "studies")]
+    pub out: PathBuf,
+    /// Name every study with one line each, and exit.
+    #[arg(long)]
+    pub list: bool,
 }

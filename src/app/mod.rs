@@ -1,5 +1,5 @@
 //! The commands: `ashlar`'s dispatch from the parsed [`Args`] to each command, one file per
-//! command (`render`, `view`, `info`, `bench`, `color`), over the command line ([`cli`]), what a
+//! command (`render`, `view`, `info`, `bench`, `color`, `study`), over the command line ([`cli`]), what a
 //! run shares ([`session`]) and the files it writes ([`output`]).
 
 pub mod bench;
@@ -8,7 +8,9 @@ pub mod color;
 pub mod info;
 pub mod output;
 pub mod render;
+pub mod report;
 pub mod session;
+pub mod study;
 pub mod view;
 
 use anyhow::Result;
@@ -28,5 +30,6 @@ pub fn run(args: &Args, session: &mut Session) -> Result<()> {
             UserError::Message(chain.join(": ")).into()
         }),
         Command::Bench(b) => crate::app::bench::run(b, session),
+        Command::Study(s) => crate::app::study::run(s, session),
     }
 }

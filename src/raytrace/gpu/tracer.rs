@@ -45,7 +45,7 @@ impl Tracer {
     /// `frames` traces of one frame: the last image, every frame's GPU times (with `timings`),
     /// and the last frame's ray counters.
     #[allow(clippy::too_many_arguments)]
-    pub(super) fn trace(
+    pub fn trace(
         &self,
         device: &Device,
         scene: &Scene,

@@ -1,0 +1,153 @@
+//! `ashlar study --quick` on lavapipe with validation on: every study writes its CSV (units in the
+//! header), its JSON (device, driver, build, reference) and its chart, and the measurements show
+//! the facts each study exists to show: error falls with spp, with a smaller `--max-error` and
+//! with more MSAA samples; the stable sphere stays below the textbook one beyond 10³ radii.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use common::{ashlar, stderr};
+use serde_json::Value;
+
+const STUDIES: [&str; 7] = ["sampling", "raster-aa", "tessellation", "sphere", "shadow-offset", "depth", "cct"];
+
+/// (method, parameter) → error, in the order written.
+fn rows(json: &Value) -> Vec<(String, f64, f64)> {
+    json["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (r["method"].as_str().unwrap().to_string(), r["param"].as_f64().unwrap(), r["error"].as_f64().unwrap())
+        })
+        .collect()
+}
+
+/// One method's errors by parameter.
+fn line(json: &Value, method: &str) -> BTreeMap<u64, f64> {
+    let line: BTreeMap<u64, f64> =
+        rows(json).into_iter().filter(|r| r.0 == method).map(|(_, p, e)| (p.to_bits(), e)).collect();
+    assert!(!line.is_empty(), "no rows for {method}");
+    line
+}
+
+fn error_at(json: &Value, method: &str, param: f64) -> f64 {
+    *line(json, method).get(&param.to_bits()).unwrap_or_else(|| panic!("{method} has no row at {param}"))
+}
+
+fn read(dir: &Path, name: &str) -> Value {
+    let path = dir.join(format!("{name}.json"));
+    serde_json::from_str(&std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+}
+
+#[test]
+fn quick_studies_write_their_files_and_show_the_expected_trades() {
+    let dir = std::env::temp_dir().join(format!("ashlar-study-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let started = std::time::Instant::now();
+    let out = ashlar(&["study", "--quick", "--out", dir.to_str().unwrap()]);
+    let seconds = started.elapsed().as_secs_f64();
+    eprintln!("ashlar study --quick: {seconds:.0} s\n{}", stderr(&out));
+    assert!(out.status.success(), "ashlar study --quick failed ({:?})", out.status);
+    assert!(stderr(&out).contains("study sampling: [1/"), "no progress line");
+
+    for name in STUDIES {
+        let csv = std::fs::read_to_string(dir.join(format!("{name}.csv"))).unwrap();
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header[0], "method", "{name}: {header:?}");
+        assert_eq!(header[2], "time [ms]", "{name}: {header:?}");
+        assert!(
+            header[1..header.len() - 1].iter().all(|h| h.ends_with(']')),
+            "{name}: a column without a unit: {header:?}"
+        );
+        let json = read(&dir, name);
+        assert_eq!(lines.count(), json["rows"].as_array().unwrap().len(), "{name}: CSV and JSON rows differ");
+        assert!(json["device"]["name"].as_str().is_some_and(|d| !d.is_empty()), "{name}: no device");
+        assert!(json["device"]["driver_name"].is_string() && json["device"]["api_version"].is_string(), "{name}");
+        assert_eq!(json["build"]["ashlar_version"], env!("CARGO_PKG_VERSION"), "{name}");
+        assert!(json["reference"].as_str().is_some_and(|r| !r.is_empty()), "{name}: no reference");
+        let png = image::open(dir.join(format!("{name}.png"))).unwrap_or_else(|e| panic!("{name}.png: {e}"));
+        assert_eq!((png.width(), png.height()), (1000, 640), "{name}.png");
+        // A chart is more than a blank page: lines in several colours.
+        let colours: std::collections::HashSet<[u8; 4]> = png.to_rgba8().pixels().map(|p| p.0).collect();
+        assert!(colours.len() > 20, "{name}.png has {} colours", colours.len());
+    }
+
+    // sampling: every strategy but centre gets better with more samples.
+    let sampling = read(&dir, "sampling");
+    for method in ["grid", "random", "poisson", "jittered", "adaptive"] {
+        let (e1, e4, e16) =
+            (error_at(&sampling, method, 1.0), error_at(&sampling, method, 4.0), error_at(&sampling, method, 16.0));
+        eprintln!("sampling {method}: mean FLIP {e1:.4} (1 spp) {e4:.4} (4) {e16:.4} (16)");
+        assert!(e1 > e4 && e4 > e16, "{method}: error does not fall with spp: {e1} {e4} {e16}");
+    }
+
+    // tessellation: a finer bound is closer to the analytic shapes, and costs triangles.
+    let tess = read(&dir, "tessellation");
+    let t: Vec<(f64, f64, f64)> = tess["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["param"].as_f64().unwrap(), r["error"].as_f64().unwrap(), r["extra"][0].as_f64().unwrap()))
+        .collect();
+    eprintln!("tessellation (max error px, mean FLIP, triangles): {t:?}");
+    for w in t.windows(2) {
+        assert!(w[0].0 > w[1].0, "bounds in decreasing order");
+        assert!(w[1].1 < w[0].1, "error does not fall with a smaller --max-error: {w:?}");
+        assert!(w[1].2 > w[0].2, "a finer bound should cost triangles: {w:?}");
+    }
+
+    // raster-aa: MSAA 4 beats no MSAA, and supersampling falls with every step.
+    let aa = read(&dir, "raster-aa");
+    let (m1, m4) = (error_at(&aa, "MSAA", 1.0), error_at(&aa, "MSAA", 4.0));
+    eprintln!("raster-aa: MSAA 1 {m1:.4}, MSAA 4 {m4:.4}; SSAA {:?}", line(&aa, "SSAA").values().collect::<Vec<_>>());
+    assert!(m4 < m1, "MSAA 4 ({m4}) is no better than 1 ({m1})");
+    let ssaa: Vec<f64> = [1.0, 4.0, 9.0, 16.0].iter().map(|&n| error_at(&aa, "SSAA", n)).collect();
+    assert!(ssaa.windows(2).all(|w| w[1] < w[0]), "SSAA error does not fall with k: {ssaa:?}");
+
+    // sphere: the stable form below the textbook one from 10³ to 10⁶ radii. (At 10⁷ radii an f32
+    // direction cannot aim within a unit sphere's radius, ε·10⁷ ≈ 1, and both fail.)
+    let sphere = read(&dir, "sphere");
+    for d in [1e3, 1e4, 1e5, 1e6] {
+        let (naive, stable) = (error_at(&sphere, "naive (notes' quadratic)", d), error_at(&sphere, "stable", d));
+        eprintln!("sphere at {d:e} radii: relative t error naive {naive:.3e}, stable {stable:.3e}");
+        assert!(stable < naive, "at {d:e} radii the stable sphere ({stable}) is not below the naive one ({naive})");
+        assert!(stable < 1e-5, "stable at {d:e} radii: {stable}");
+    }
+
+    // shadow-offset: the robust offset never makes acne; ε = 1e-4 does in a scene 10⁴ large.
+    let offset = read(&dir, "shadow-offset");
+    assert!(line(&offset, "robust offset").values().all(|&e| e == 0.0), "acne with the robust offset");
+    assert!(error_at(&offset, "fixed ε = 1e-4", 1e4) > 0.01, "the fixed offset should fail at scale 1e4");
+
+    // depth: planes 10% of the distance apart always resolve; 32-bit float reverse-Z resolves
+    // what standard 24-bit cannot.
+    let depth = read(&dir, "depth");
+    for (method, _, e) in rows(&depth).iter().filter(|r| r.1 == 0.1) {
+        assert_eq!(*e, 0.0, "{method}: planes 10% apart fight");
+    }
+    assert!(error_at(&depth, "D32F reverse-Z near 0.1", 1e-5) < error_at(&depth, "D24 standard near 0.1", 1e-5));
+
+    // cct: the search is exact to a millikelvin; McCamy's cubic is off by hundreds at 25000 K.
+    let cct = read(&dir, "cct");
+    assert!(line(&cct, "search on the locus").values().all(|&e| e < 1e-3), "the CCT search is off");
+    let mccamy = line(&cct, "McCamy 1992");
+    assert!(*mccamy.values().last().unwrap() > 100.0, "McCamy at 25000 K: {mccamy:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn study_names_are_listed_and_unknown_ones_refused() {
+    let out = ashlar(&["study", "--list"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for name in STUDIES {
+        assert!(text.lines().any(|l| l.starts_with(name)), "--list lacks {name}:\n{text}");
+    }
+    let out = ashlar(&["study", "samplng", "--quick"]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("unknown study 'samplng'"), "{}", stderr(&out));
+}
