@@ -11,7 +11,8 @@ use std::path::Path;
 use common::{ashlar, stderr};
 use serde_json::Value;
 
-const STUDIES: [&str; 7] = ["sampling", "raster-aa", "tessellation", "sphere", "shadow-offset", "depth", "cct"];
+const STUDIES: [&str; 8] =
+    ["sampling", "raster-aa", "methods", "tessellation", "sphere", "shadow-offset", "depth", "cct"];
 
 /// (method, parameter) → error, in the order written.
 fn rows(json: &Value) -> Vec<(String, f64, f64)> {

@@ -8,6 +8,7 @@
 mod cct;
 mod chart;
 mod depth;
+mod methods;
 mod raster_aa;
 mod sampling;
 mod shadow_offset;
@@ -45,6 +46,7 @@ pub struct Study {
 pub const STUDIES: &[Study] = &[
     sampling::STUDY,
     raster_aa::STUDY,
+    methods::STUDY,
     tessellation::STUDY,
     sphere::STUDY,
     shadow_offset::STUDY,
@@ -156,7 +158,7 @@ pub struct Ctx<'a> {
     started: Instant,
 }
 
-/// A frame slower than this (on the untimed warm-up) is timed once rather than several times.
+/// A warm frame slower than this is timed once rather than several times.
 const FRAME_BUDGET_MS: f64 = 1500.0;
 
 impl<'a> Ctx<'a> {
@@ -194,25 +196,28 @@ impl<'a> Ctx<'a> {
         );
     }
 
-    /// Timed frames per measurement: the median of these is the time reported.
-    fn timed_frames(&self, warmup_ms: f64) -> u32 {
-        let most = if self.quick { 3 } else { 5 };
-        if warmup_ms > FRAME_BUDGET_MS {
-            1
-        } else {
-            most
+    /// Times a render made by `frames(n)` (`n` GPU-timed frames with one setup): a first call
+    /// of two frames, whose second is warm (on lavapipe a new pipeline's first use compiles
+    /// it), estimates the cost; a slow frame is reported from it, else a second call of one
+    /// warm-up and a few timed frames gives the median. Returns the last image and the time.
+    fn timed(&self, frames: impl Fn(u32) -> Result<Rendered>) -> Result<(image::RgbaImage, f64)> {
+        let (image, first) = frames(2)?;
+        let estimate = first.last().map_or(0.0, |f| f.wall_ms);
+        if estimate > FRAME_BUDGET_MS {
+            return Ok((image, median_ms(&first[1..])));
         }
+        let n = if self.quick { 3 } else { 5 };
+        let (image, all) = frames(1 + n)?;
+        Ok((image, median_ms(&all[1..])))
     }
 
-    /// Renders `req` once untimed (pipelines compile, caches fill), then a few timed frames:
-    /// the last image and the median GPU time of a timed frame in ms (the CPU's wall time where
-    /// the timestamps missed the work, as `ashlar bench` decides).
+    /// The median GPU time of a warm frame of `req` in ms (the CPU's wall time where the
+    /// timestamps missed the work, as `ashlar bench` decides), and its image.
     pub fn time_render(&self, req: &Request) -> Result<(image::RgbaImage, f64)> {
-        let t = Instant::now();
-        headless::render(self.device, &req.clone().timed(false).frames(1))?;
-        let frames = self.timed_frames(t.elapsed().as_secs_f64() * 1e3);
-        let rendered = headless::render(self.device, &req.clone().timed(true).frames(frames))?;
-        Ok((rendered.image, median_ms(&rendered.frames)))
+        self.timed(|n| {
+            let r = headless::render(self.device, &req.clone().timed(true).frames(n))?;
+            Ok((r.image, r.frames))
+        })
     }
 
     /// [`Self::time_render`] for the ray tracer with one pipeline kept across many traces.
@@ -224,13 +229,15 @@ impl<'a> Ctx<'a> {
         opts: &TraceOptions,
     ) -> Result<(image::RgbaImage, f64)> {
         headless::check_size(self.device, size.0, size.1)?;
-        let t = Instant::now();
-        tracer.render(self.device, scene, size.0, size.1, opts)?;
-        let frames = self.timed_frames(t.elapsed().as_secs_f64() * 1e3);
-        let (image, timings, _) = tracer.trace(self.device, scene, size.0, size.1, opts, true, frames)?;
-        Ok((image, median_ms(&timings)))
+        self.timed(|n| {
+            let (image, frames, _) = tracer.trace(self.device, scene, size.0, size.1, opts, true, n)?;
+            Ok((image, frames))
+        })
     }
 }
+
+/// A render's last image and every frame's timing.
+type Rendered = (image::RgbaImage, Vec<crate::vk::query::FrameTiming>);
 
 fn median_ms(frames: &[crate::vk::query::FrameTiming]) -> f64 {
     let (_, total, wall) = summarise(frames);

@@ -25,7 +25,7 @@ const STRATEGIES: [(&str, AaMode); 6] = [
 ];
 
 /// The reference's seed, unlike any measured render's (0), so its noise is independent of theirs.
-const REFERENCE_SEED: u32 = 0x5eed;
+pub const REFERENCE_SEED: u32 = 0x5eed;
 
 fn run(ctx: &mut Ctx) -> Result<Results> {
     let (scene_name, scene) = ctx.scene_or_builtin();
