@@ -7,18 +7,29 @@
 //! percentile; comparisons are printed as ratios measured in the same run, since absolute times
 //! on a shared machine are noisy.
 
-use anyhow::Result;
-use serde::Serialize;
+use std::collections::BTreeMap;
 
-use crate::app::cli::{BenchArgs, BenchMethod};
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
+
+use crate::app::cli::{BenchArgs, BenchMethod, BenchSub};
+use crate::app::report::{BuildReport, DeviceReport};
 use crate::app::session::{load_scene, Session};
+use crate::error::UserError;
 use crate::headless::{self, Method, Request};
+use crate::limits::FileKind;
 use crate::raster::pass::RasterOptions;
 use crate::raytrace::gpu::TraceOptions;
+use crate::scene::Scene;
 use crate::vk::query::FrameTiming;
+use std::path::{Path, PathBuf};
+
+/// The `schema` field of every report this code writes (docs/bench.md "JSON schema"); a change
+/// that renames or removes a field, or changes a meaning, gets a new number.
+pub const SCHEMA: &str = "ashlar-bench/1";
 
 /// Summary statistics of one pass over the timed frames, in milliseconds.
-#[derive(Serialize, Debug, Clone)]
+#[derive(Serialize, Deserialize, Debug, Clone)]
 pub struct PassStats {
     pub pass: String,
     pub median_ms: f64,
@@ -26,14 +37,19 @@ pub struct PassStats {
     pub p90_ms: f64,
 }
 
-#[derive(Serialize, Debug, Clone)]
+#[derive(Serialize, Deserialize, Debug, Clone)]
 pub struct CaseResult {
     pub scene: String,
-    pub method: &'static str,
+    /// FNV-1a (64-bit, hex) of the scene's TOML text and every file it refers to, in order: two
+    /// reports timed the same work only if these agree.
+    pub scene_hash: String,
+    pub method: String,
     pub width: u32,
     pub height: u32,
     /// Ray tracing only.
     pub spp: Option<u32>,
+    /// The method's options that change the work, by name (values as text).
+    pub options: BTreeMap<String, String>,
     pub frames: u32,
     pub passes: Vec<PassStats>,
     /// Median of the per-frame sums of all passes.
@@ -60,10 +76,114 @@ pub fn timestamps_trusted(gpu_ms: f64, wall_ms: f64) -> bool {
     !(wall_ms > 50.0 && gpu_ms < 0.25 * wall_ms)
 }
 
-#[derive(Serialize, Debug)]
+#[derive(Serialize, Deserialize, Debug)]
 pub struct Report {
-    pub device: String,
+    pub schema: String,
+    pub device: DeviceReport,
+    pub build: BuildReport,
+    /// Untimed frames before the timed ones, per case.
+    pub warmup: u32,
     pub cases: Vec<CaseResult>,
+}
+
+/// FNV-1a, 64-bit: a content hash with no dependency (not cryptographic; it tells versions of
+/// a scene apart).
+fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
+    bytes.iter().fold(hash, |h, &b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// The hash of a scene's text and the files it refers to (read as the renderer reads them).
+pub fn scene_hash(text: &[u8], scene: &Scene) -> Result<String, UserError> {
+    let mut h = fnv1a(0xcbf2_9ce4_8422_2325, text);
+    for rel in scene.referenced_files() {
+        let kind = if rel.to_ascii_lowercase().ends_with(".obj") { FileKind::Mesh } else { FileKind::Image };
+        h = fnv1a(h, rel.as_bytes());
+        h = fnv1a(h, &scene.source.read(rel, kind)?);
+    }
+    Ok(format!("{h:016x}"))
+}
+
+/// What `method` does that changes the work, as text by name.
+fn options_of(method: &Method) -> BTreeMap<String, String> {
+    let mut o = BTreeMap::new();
+    match method {
+        Method::Raster(r) => {
+            o.insert("msaa".into(), r.msaa.to_string());
+            o.insert("ssaa".into(), r.ssaa.to_string());
+            o.insert("max_error_px".into(), r.max_error_px.to_string());
+            o.insert("depth".into(), format!("{:?} reverse_z={}", r.depth.format, r.depth.reverse_z));
+            o.insert("post".into(), format!("{:?}", r.post.is_some()));
+        }
+        Method::Raytrace(t) => {
+            o.insert("aa".into(), format!("{:?}", t.aa));
+            o.insert("spp".into(), t.spp.to_string());
+            o.insert("seed".into(), t.seed.to_string());
+            o.insert("threshold".into(), t.threshold.to_string());
+        }
+    }
+    o
+}
+
+/// One case of the suite (`assets/bench/suite.toml`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SuiteCase {
+    scene: String,
+    width: u32,
+    height: u32,
+    #[serde(default)]
+    method: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Suite {
+    case: Vec<SuiteCase>,
+}
+
+/// A scene to time: its name, text's hash, the scene, size, and which methods.
+struct Work {
+    name: String,
+    hash: String,
+    scene: Scene,
+    size: (u32, u32),
+    method: BenchMethod,
+}
+
+fn work_of(path: Option<&PathBuf>, size: (u32, u32), method: BenchMethod) -> Result<Work, UserError> {
+    let (name, text) = match path {
+        None => ("(built-in)".to_string(), crate::scene::DEFAULT_SCENE.as_bytes().to_vec()),
+        Some(p) => (p.display().to_string(), crate::limits::read_file(p, FileKind::Scene)?),
+    };
+    let scene = load_scene(path)?;
+    Ok(Work { hash: scene_hash(&text, &scene)?, name, scene, size, method })
+}
+
+/// The suite's cases; scene paths are relative to the suite file.
+fn suite(path: &Path, default: BenchMethod) -> Result<Vec<Work>, UserError> {
+    let bytes = crate::limits::read_file(path, FileKind::Scene)?;
+    let text = String::from_utf8(bytes).map_err(|e| UserError::file(path, format!("not UTF-8 text ({e})")))?;
+    let suite: Suite = toml::from_str(&text).map_err(|e| UserError::file(path, e.message()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    suite
+        .case
+        .iter()
+        .map(|c| {
+            let method = match c.method.as_deref() {
+                None => default,
+                Some("raster") => BenchMethod::Raster,
+                Some("raytrace") => BenchMethod::Raytrace,
+                Some("both") => BenchMethod::Both,
+                Some(m) => {
+                    return Err(UserError::file(
+                        path,
+                        format!("case {}: unknown method '{m}' (raster, raytrace, both)", c.scene),
+                    ))
+                }
+            };
+            work_of(Some(&dir.join(&c.scene)), (c.width, c.height), method)
+        })
+        .collect()
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -107,34 +227,43 @@ pub fn summarise(frames: &[FrameTiming]) -> (Vec<PassStats>, f64, f64) {
 }
 
 pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
-    let mut scenes = Vec::new();
-    if args.scenes.is_empty() {
-        scenes.push(("(built-in)".to_string(), load_scene(None)?));
+    if let Some(BenchSub::Compare(c)) = &args.command {
+        return crate::app::bench_compare::run(c);
+    }
+    let size = (args.width, args.height);
+    let mut work = Vec::new();
+    if let Some(path) = &args.suite {
+        work.extend(suite(path, args.method)?);
+    }
+    if args.scenes.is_empty() && args.suite.is_none() {
+        work.push(work_of(None, size, args.method)?);
     }
     for p in &args.scenes {
-        scenes.push((p.display().to_string(), load_scene(Some(p))?));
+        work.push(work_of(Some(p), size, args.method)?);
     }
     let device = session.headless_device()?;
     let total_frames = args.warmup + args.frames;
-    let mut methods = Vec::new();
-    if matches!(args.method, BenchMethod::Raster | BenchMethod::Both) {
-        methods.push(Method::Raster(RasterOptions::default()));
-    }
-    if matches!(args.method, BenchMethod::Raytrace | BenchMethod::Both) {
-        methods.push(Method::Raytrace(TraceOptions { aa: args.aa, spp: args.spp, ..Default::default() }));
-    }
     let mut cases = Vec::new();
-    for (name, scene) in &scenes {
+    for w in &work {
+        let mut methods = Vec::new();
+        if matches!(w.method, BenchMethod::Raster | BenchMethod::Both) {
+            methods.push(Method::Raster(RasterOptions::default()));
+        }
+        if matches!(w.method, BenchMethod::Raytrace | BenchMethod::Both) {
+            methods.push(Method::Raytrace(TraceOptions { aa: args.aa, spp: args.spp, ..Default::default() }));
+        }
         for method in &methods {
-            let request = Request::new(scene, args.width, args.height, method.clone()).timed(true).frames(total_frames);
+            let request = Request::new(&w.scene, w.size.0, w.size.1, method.clone()).timed(true).frames(total_frames);
             let rendered = headless::render(&device, &request)?;
             let (passes, total, wall) = summarise(&rendered.frames[args.warmup as usize..]);
             let mut case = CaseResult {
-                scene: name.clone(),
-                method: method.name(),
-                width: args.width,
-                height: args.height,
+                scene: w.name.clone(),
+                scene_hash: w.hash.clone(),
+                method: method.name().to_string(),
+                width: w.size.0,
+                height: w.size.1,
                 spp: matches!(method, Method::Raytrace(_)).then_some(args.spp),
+                options: options_of(method),
                 frames: args.frames,
                 passes,
                 total_median_ms: total,
@@ -149,7 +278,13 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
             cases.push(case);
         }
     }
-    let report = Report { device: device.name_string(), cases };
+    let report = Report {
+        schema: SCHEMA.into(),
+        device: DeviceReport::of(&device),
+        build: BuildReport::current(),
+        warmup: args.warmup,
+        cases,
+    };
     drop(device);
     print_report(&report);
     if let Some(path) = &args.json {
@@ -162,7 +297,7 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
 }
 
 fn print_report(r: &Report) {
-    println!("device: {}", r.device);
+    println!("device: {} ({}, {} {})", r.device.name, r.device.kind, r.device.driver_name, r.device.driver_info);
     println!(
         "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10} {:>10} {:>10} {:>10}",
         "scene", "method", "size", "spp", "pass", "median ms", "min ms", "p90 ms", "Mrays/s"

@@ -283,9 +283,16 @@ impl TraceArgs {
 
 /// `ashlar bench`.
 #[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct BenchArgs {
+    #[command(subcommand)]
+    pub command: Option<BenchSub>,
     /// Scenes to time (TOML); the built-in scene when none is given.
     pub scenes: Vec<PathBuf>,
+    /// Also time the suite of cases this file lists (each a scene, relative to the file, an
+    /// image size and optionally a method): assets/bench/suite.toml in a checkout.
+    #[arg(long, value_name = "SUITE.toml", num_args = 0..=1, default_missing_value = "assets/bench/suite.toml")]
+    pub suite: Option<PathBuf>,
     /// Which renderers to time.
     #[arg(long, value_enum, default_value = "both")]
     pub method: BenchMethod,
@@ -333,4 +340,22 @@ pub struct StudyArgs {
     /// Name every study with one line each, and exit.
     #[arg(long)]
     pub list: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum BenchSub {
+    /// Compare two `bench --json` reports case by case (B/A and A/B); unlike cases (another scene
+    /// hash, size, method or options) are refused.
+    Compare(BenchCompareArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct BenchCompareArgs {
+    /// The first report (A).
+    pub a: PathBuf,
+    /// The second report (B).
+    pub b: PathBuf,
+    /// Also draw both reports' times per case into this PNG.
+    #[arg(long, value_name = "FILE.png")]
+    pub chart: Option<PathBuf>,
 }

@@ -3,6 +3,7 @@
 //! run shares ([`session`]) and the files it writes ([`output`]).
 
 pub mod bench;
+pub mod bench_compare;
 pub mod cli;
 pub mod color;
 pub mod info;

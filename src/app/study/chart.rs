@@ -13,7 +13,7 @@ use crate::error::UserError;
 const FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 const SIZE: (u32, u32) = (1000, 640);
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The font is a fixed, valid file: failing to parse it is a bug.
@@ -23,7 +23,7 @@ fn register_font() {
     });
 }
 
-fn fail(e: impl std::fmt::Display) -> UserError {
+pub(crate) fn fail(e: impl std::fmt::Display) -> UserError {
     UserError::Message(format!("drawing the chart failed: {e}"))
 }
 

@@ -32,7 +32,7 @@ const MODELS: [(&str, ShadingModel); 4] = [
 fn run(ctx: &mut Ctx) -> Result<Results> {
     let (scene_name, scene) = ctx.scene_or_builtin();
     let (size, spps, reference_spp): ((u32, u32), &[u32], u32) =
-        if ctx.quick { ((80, 60), &[1, 4, 16], 256) } else { ((320, 240), &[1, 4, 16, 64, 256], 1024) };
+        if ctx.quick { ((80, 60), &[1, 4, 16], 256) } else { ((160, 120), &[1, 4, 16, 64, 256], 1024) };
     let limits = &ctx.device.properties.limits;
     let offered = sample_counts(limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts);
     let msaa: Vec<u32> = [1, 4].into_iter().filter(|n| offered.contains(n)).collect();

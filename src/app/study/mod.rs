@@ -6,7 +6,7 @@
 //! the progress line, the timed render, and the files.
 
 mod cct;
-mod chart;
+pub(crate) mod chart;
 mod depth;
 mod methods;
 mod raster_aa;

@@ -30,7 +30,7 @@ pub const REFERENCE_SEED: u32 = 0x5eed;
 fn run(ctx: &mut Ctx) -> Result<Results> {
     let (scene_name, scene) = ctx.scene_or_builtin();
     let (size, spps, reference_spp): ((u32, u32), &[u32], u32) =
-        if ctx.quick { ((80, 60), &[1, 4, 16], 256) } else { ((320, 240), &[1, 4, 16, 64, 256], 1024) };
+        if ctx.quick { ((80, 60), &[1, 4, 16], 256) } else { ((160, 120), &[1, 4, 16, 64, 256], 1024) };
     let mut r = Results::new(
         Axis::new("samples per pixel", "1/pixel"),
         Axis::new("mean FLIP", "0..1"),
