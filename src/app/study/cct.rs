@@ -12,7 +12,7 @@ use crate::colour::{blackbody_xy, cct, mccamy_cct};
 pub const STUDY: Study = Study {
     name: "cct",
     about: "colour: CCT of black bodies 1000…25000 K, McCamy against the locus search, error in K",
-    full_seconds: 20,
+    full_seconds: 10,
     run,
 };
 

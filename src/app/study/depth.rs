@@ -17,7 +17,7 @@ use crate::scene::Scene;
 pub const STUDY: Study = Study {
     name: "depth",
     about: "stability: depth format × reverse-Z × near plane × separation of two planes, fraction of wrong pixels",
-    full_seconds: 150,
+    full_seconds: 15,
     run,
 };
 

@@ -18,7 +18,7 @@ pub const STUDY: Study = Study {
     name: "methods",
     about:
         "raster (each shading model, ± MSAA) against ray tracing at several spp, mean FLIP against 1024 jittered spp",
-    full_seconds: 600,
+    full_seconds: 100,
     run,
 };
 

@@ -12,7 +12,7 @@ use crate::vk::convert::sample_counts;
 pub const STUDY: Study = Study {
     name: "raster-aa",
     about: "rasterizer: MSAA 1/4, SSAA 1…4 and both, mean FLIP against SSAA 8",
-    full_seconds: 120,
+    full_seconds: 70,
     run,
 };
 

@@ -13,7 +13,7 @@ use crate::raytrace::stability::{acne_scene, count_acne, Acne, Layout, Placement
 pub const STUDY: Study = Study {
     name: "shadow-offset",
     about: "stability: scene scale 1e-3…1e4, fixed ε = 1e-4 against the robust offset, acne fraction",
-    full_seconds: 120,
+    full_seconds: 200,
     run,
 };
 

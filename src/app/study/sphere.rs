@@ -14,7 +14,7 @@ use crate::scene::Scene;
 pub const STUDY: Study = Study {
     name: "sphere",
     about: "stability: ray/sphere from 1 to 1e7 radii, naive against stable quadratic (f32, GPU), relative error in t",
-    full_seconds: 30,
+    full_seconds: 20,
     run,
 };
 

@@ -22,7 +22,7 @@ use crate::scene::{Scene, Shape};
 pub const STUDY: Study = Study {
     name: "tessellation",
     about: "rasterizer: --max-error 4…0.05 px, mean FLIP against the ray-traced analytic shapes; triangles",
-    full_seconds: 90,
+    full_seconds: 400,
     run,
 };
 
