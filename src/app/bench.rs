@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use crate::app::cli::{BenchArgs, BenchMethod, BenchSub};
+use crate::app::cli::{BenchArgs, BenchMethod};
 use crate::app::report::{BuildReport, DeviceReport};
 use crate::app::session::{load_scene, Session};
 use crate::error::UserError;
@@ -227,9 +227,6 @@ pub fn summarise(frames: &[FrameTiming]) -> (Vec<PassStats>, f64, f64) {
 }
 
 pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
-    if let Some(BenchSub::Compare(c)) = &args.command {
-        return crate::app::bench_compare::run(c);
-    }
     let size = (args.width, args.height);
     let mut work = Vec::new();
     if let Some(path) = &args.suite {

@@ -30,7 +30,10 @@ pub fn run(args: &Args, session: &mut Session) -> Result<()> {
             let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
             UserError::Message(chain.join(": ")).into()
         }),
-        Command::Bench(b) => crate::app::bench::run(b, session),
+        Command::Bench(b) => match &b.command {
+            Some(crate::app::cli::BenchSub::Compare(c)) => crate::app::bench_compare::run(c),
+            None => crate::app::bench::run(b, session),
+        },
         Command::Study(s) => crate::app::study::run(s, session),
     }
 }

@@ -252,7 +252,9 @@ fn median_ms(frames: &[crate::vk::query::FrameTiming]) -> f64 {
 pub fn with_tracer<T>(device: &Device, f: impl FnOnce(&Tracer) -> Result<T>) -> Result<T> {
     let tracer = Tracer::new(device)?;
     let out = f(&tracer);
-    tracer.destroy(device);
+    // Safety: every trace `f` made waited for its submission (Tracer::trace is synchronous),
+    // and the tracer is not used again.
+    unsafe { tracer.destroy(device) };
     out
 }
 

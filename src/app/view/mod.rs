@@ -27,15 +27,16 @@ use crate::app::session::{load_scene, Session};
 use crate::app::view::swapchain::{choose_format, choose_present_mode, Swapchain};
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
-use crate::geometry::tessellate::ViewBound;
-use crate::gpu::frame::FRAMES_IN_FLIGHT;
+use crate::gpu::frame::{Frames, FRAMES_IN_FLIGHT};
 use crate::raster::output::Output;
 use crate::raster::pass::RasterOptions;
 use crate::raster::renderer::Renderer;
+use crate::raster::tessellate::ViewBound;
 use crate::raytrace::gpu::{Progressive, TraceOptions};
 use crate::scene::Scene;
 use crate::shading::ShadingModel;
 use crate::vk::convert::{is_bgra, present_mode_name, PresentMode};
+use crate::vk::guard::Destroy;
 use crate::vk::{Buffer, Check, Device, DeviceRequest};
 
 pub fn run(args: &ViewArgs, session: &mut Session) -> Result<()> {
@@ -83,9 +84,12 @@ struct App<'a> {
 }
 
 /// Everything that lives as long as the window. Declared so that `finish` can free it in
-/// reverse order of creation: renderer, swapchain, semaphores, surface, device, window.
+/// reverse order of creation: frames, renderer, swapchain, semaphores, surface, device, window.
 struct ViewState {
     renderer: Renderer,
+    /// The frames in flight, shared by both methods: one frame loop (`draw`) records either the
+    /// raster frame or the ray tracer's into the same command buffer, fence and timer.
+    frames: Frames,
     /// The ray tracer, made the first time ray tracing is chosen.
     tracer: Option<Progressive>,
     method: Method,
@@ -146,16 +150,8 @@ impl ViewState {
         // Procedural shapes are tessellated once, for the scene's camera and the window's initial
         // height: re-tessellating as the camera moves would allocate GPU buffers in the frame loop.
         let view = ViewBound::new(&app.scene.camera, app.scene.height, app.options.max_error_px);
-        let renderer = Renderer::new(
-            &device,
-            &app.scene,
-            format.format,
-            Output::Present,
-            FRAMES_IN_FLIGHT,
-            true,
-            &view,
-            &app.options,
-        )?;
+        let renderer = Renderer::new(&device, &app.scene, format.format, Output::Present, &view, &app.options)?;
+        let frames = Frames::new(&device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
         let mut image_available = Vec::new();
         for i in 0..FRAMES_IN_FLIGHT {
             let s = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
@@ -165,6 +161,7 @@ impl ViewState {
         }
         let mut state = Self {
             renderer,
+            frames,
             tracer: None,
             method: Method::Raster,
             trace: app.trace.clone(),
@@ -214,7 +211,8 @@ impl ViewState {
     fn recreate(&mut self) -> Result<()> {
         self.device.wait_idle()?;
         for b in self.readbacks.drain(..) {
-            b.destroy(&self.device);
+            // SAFETY: the device is idle.
+            unsafe { b.destroy(&self.device) };
         }
         let old = self.swapchain.take();
         self.swapchain = Swapchain::new(
@@ -285,17 +283,21 @@ impl ViewState {
         let mut scene = self.scene.clone();
         scene.materials.iter_mut().for_each(|m| m.shading = next);
         let view = ViewBound::new(&scene.camera, scene.height, self.options.max_error_px);
-        let renderer = Renderer::new(
-            &self.device,
-            &scene,
-            self.format.format,
-            Output::Present,
-            FRAMES_IN_FLIGHT,
-            true,
-            &view,
-            &self.options,
-        )?;
-        std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
+        let renderer = Renderer::new(&self.device, &scene, self.format.format, Output::Present, &view, &self.options)?;
+        // The frames' set-0 descriptor sets were allocated with the old renderer's layout.
+        let frames = match Frames::new(&self.device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true) {
+            Ok(f) => f,
+            Err(e) => {
+                // SAFETY: nothing was recorded with the new renderer.
+                unsafe { renderer.destroy(&self.device) };
+                return Err(e);
+            }
+        };
+        // SAFETY: the device is idle (waited for above), so no frame uses the old frames or renderer.
+        unsafe {
+            std::mem::replace(&mut self.frames, frames).destroy(&self.device);
+            std::mem::replace(&mut self.renderer, renderer).destroy(&self.device);
+        }
         self.shading = Some(next);
         // The framebuffers belong to the old render pass.
         self.needs_recreate = true;
@@ -336,8 +338,8 @@ impl ViewState {
         let loader = d.swapchain_loader.as_ref().unwrap();
 
         // The one CPU wait of the frame loop: for the frame FRAMES_IN_FLIGHT submissions ago.
-        let slot = self.renderer.frames.begin(d)?;
-        if let Some(t) = &self.renderer.frames.frames[slot].timer {
+        let slot = self.frames.begin(d)?;
+        if let Some(t) = &self.frames.frames[slot].timer {
             // Nothing was recorded in this slot before its first use.
             if let Ok(times) = t.read(d) {
                 if !times.is_empty() {
@@ -363,19 +365,20 @@ impl ViewState {
         };
 
         let sc = self.swapchain.as_ref().unwrap();
-        let cmd = self.renderer.frames.begin_commands(d)?;
+        let cmd = self.frames.begin_commands(d)?;
+        let frame = self.frames.current();
         // Where the first use of the acquired image is: the raster pass writes it as a colour
         // attachment, the ray tracer copies into it.
         let first_use = match (self.method, &mut self.tracer) {
             (Method::Raytrace, Some(tracer)) => {
-                let timer = self.renderer.frames.frames[slot].timer.as_mut();
+                let timer = frame.timer.as_mut();
                 tracer.record(d, cmd, &self.scene, &self.camera, sc.images[index as usize], is_bgra(sc.format), timer);
                 vk::PipelineStageFlags::TRANSFER
             }
             _ => {
                 self.renderer.record_frame(
                     d,
-                    cmd,
+                    frame,
                     &sc.targets,
                     sc.framebuffers[index as usize],
                     extent,
@@ -389,7 +392,7 @@ impl ViewState {
             record_copy_out(d, cmd, sc.images[index as usize], extent, buffer);
         }
         let render_finished = sc.render_finished[index as usize];
-        self.renderer.frames.submit(d, &[(self.image_available[slot], first_use)], &[render_finished])?;
+        self.frames.submit(d, &[(self.image_available[slot], first_use)], &[render_finished])?;
 
         let waits = [render_finished];
         let swapchains = [raw_swapchain];
@@ -441,18 +444,19 @@ impl ViewState {
             _ => Ok(()),
         };
         let d = &self.device;
-        if let Some(t) = self.tracer.take() {
-            t.destroy(d);
-        }
-        self.renderer.destroy(d);
-        for b in self.readbacks.drain(..) {
-            b.destroy(d);
-        }
-        if let Some(sc) = self.swapchain.take() {
-            sc.destroy(d);
-        }
-        for &s in &self.image_available {
-            unsafe { d.raw.destroy_semaphore(s, None) };
+        // SAFETY: the device was waited for (`idle`; if that failed the device is lost, and a
+        // lost device's objects may be freed), and nothing is used after the window closes.
+        unsafe {
+            self.tracer.take().destroy(d);
+            self.frames.destroy(d);
+            self.renderer.destroy(d);
+            for b in self.readbacks.drain(..) {
+                b.destroy(d);
+            }
+            self.swapchain.take().destroy(d);
+            for &s in &self.image_available {
+                d.raw.destroy_semaphore(s, None);
+            }
         }
         // The device's drop frees the surface too (the instance owns it).
         drop(self.device);
@@ -465,38 +469,11 @@ impl ViewState {
 /// Copies the frame's swapchain image into `buffer` after the render pass (for `--screenshot`),
 /// leaving the image ready to present.
 fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent: vk::Extent2D, buffer: &Buffer) {
-    use crate::vk::image::{transition, Transition};
+    use crate::vk::barrier::{self, Use};
     let range = crate::vk::image::COLOR_RANGE;
-    // ALL_COMMANDS as the first scope chains with the render pass's final layout transition.
-    transition(
-        d,
-        cmd,
-        image,
-        range,
-        Transition {
-            old: vk::ImageLayout::PRESENT_SRC_KHR,
-            new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            src_stage: vk::PipelineStageFlags::ALL_COMMANDS,
-            src_access: vk::AccessFlags::COLOR_ATTACHMENT_WRITE,
-            dst_stage: vk::PipelineStageFlags::TRANSFER,
-            dst_access: vk::AccessFlags::TRANSFER_READ,
-        },
-    );
+    barrier::image(d, cmd, image, range, Use::PresentableColorAttachment, Use::TransferSrc);
     crate::vk::readback::record_readback(d, cmd, image, extent, buffer);
-    transition(
-        d,
-        cmd,
-        image,
-        range,
-        Transition {
-            old: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            new: vk::ImageLayout::PRESENT_SRC_KHR,
-            src_stage: vk::PipelineStageFlags::TRANSFER,
-            src_access: vk::AccessFlags::empty(),
-            dst_stage: vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-            dst_access: vk::AccessFlags::empty(),
-        },
-    );
+    barrier::image(d, cmd, image, range, Use::TransferSrc, Use::Present);
 }
 
 fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &std::path::Path) -> Result<()> {
