@@ -40,6 +40,9 @@ pub enum Command {
     Color(crate::app::color::ColorArgs),
     /// Time scenes with GPU timestamps (raster and ray tracing), for comparing devices.
     Bench(BenchArgs),
+    /// Speed against accuracy: sweep one method family's parameter, time it and measure its
+    /// error against a reference; CSV, JSON and a chart per study (docs/studies.md).
+    Study(StudyArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -292,9 +295,16 @@ impl TraceArgs {
 
 /// `ashlar bench`.
 #[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct BenchArgs {
+    #[command(subcommand)]
+    pub command: Option<BenchSub>,
     /// Scenes to time (TOML); the built-in scene when none is given.
     pub scenes: Vec<PathBuf>,
+    /// Also time the suite of cases this file lists (each a scene, relative to the file, an
+    /// image size and optionally a method): assets/bench/suite.toml in a checkout.
+    #[arg(long, value_name = "SUITE.toml", num_args = 0..=1, default_missing_value = "assets/bench/suite.toml")]
+    pub suite: Option<PathBuf>,
     /// Which renderers to time.
     #[arg(long, value_enum, default_value = "both")]
     pub method: BenchMethod,
@@ -405,4 +415,40 @@ impl ShadowFlags {
             normal_offset: self.shadow_normal_offset,
         })
     }
+}
+
+/// `ashlar study`.
+#[derive(clap::Args, Debug)]
+pub struct StudyArgs {
+    /// Studies to run (all when none is named; `--list` names them), then optionally a scene
+    /// (a `.toml` file) for the studies that render one.
+    #[arg(value_name = "NAME|SCENE")]
+    pub words: Vec<String>,
+    /// Small images, few samples and frames: every study in a few minutes on lavapipe.
+    #[arg(long)]
+    pub quick: bool,
+    /// Where NAME.csv, NAME.json and NAME.png go (created if missing).
+    #[arg(long, default_value = "studies")]
+    pub out: PathBuf,
+    /// Name every study with one line each, and exit.
+    #[arg(long)]
+    pub list: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum BenchSub {
+    /// Compare two `bench --json` reports case by case (B/A and A/B); unlike cases (another scene
+    /// hash, size, method or options) are refused.
+    Compare(BenchCompareArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct BenchCompareArgs {
+    /// The first report (A).
+    pub a: PathBuf,
+    /// The second report (B).
+    pub b: PathBuf,
+    /// Also draw both reports' times per case into this PNG.
+    #[arg(long, value_name = "FILE.png")]
+    pub chart: Option<PathBuf>,
 }

@@ -1,15 +1,18 @@
 //! The commands: `ashlar`'s dispatch from the parsed [`Args`] to each command, one file per
-//! command (`render`, `view`, `info`, `bench`, `color`), over the command line ([`cli`]), what a
+//! command (`render`, `view`, `info`, `bench`, `color`, `study`), over the command line ([`cli`]), what a
 //! run shares ([`session`]) and the files it writes ([`output`]).
 
 pub mod bench;
+pub mod bench_compare;
 pub mod cli;
 pub mod color;
 pub mod info;
 pub mod output;
 pub mod progress;
 pub mod render;
+pub mod report;
 pub mod session;
+pub mod study;
 pub mod view;
 
 use anyhow::Result;
@@ -28,6 +31,10 @@ pub fn run(args: &Args, session: &mut Session) -> Result<()> {
             let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
             UserError::Message(chain.join(": ")).into()
         }),
-        Command::Bench(b) => crate::app::bench::run(b, session),
+        Command::Bench(b) => match &b.command {
+            Some(crate::app::cli::BenchSub::Compare(c)) => crate::app::bench_compare::run(c),
+            None => crate::app::bench::run(b, session),
+        },
+        Command::Study(s) => crate::app::study::run(s, session),
     }
 }

@@ -255,6 +255,17 @@ impl Device {
         device_name(&self.properties)
     }
 
+    /// The driver's name and version text (`VkPhysicalDeviceDriverProperties`, core in Vulkan
+    /// 1.2, which [`Device::new`] requires): e.g. `llvmpipe` and `Mesa 22.3.6 (LLVM 15.0.6)`.
+    pub fn driver_strings(&self) -> (String, String) {
+        let mut driver = vk::PhysicalDeviceDriverProperties::default();
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+        // SAFETY: a query on the live physical device into structures that outlive the call.
+        unsafe { self.instance.raw.get_physical_device_properties2(self.physical, &mut props2) };
+        let text = |c: Result<&std::ffi::CStr, _>| c.map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+        (text(driver.driver_name_as_c_str()), text(driver.driver_info_as_c_str()))
+    }
+
     pub fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
         // A poisoned lock means a panic elsewhere already; the allocator itself is still sound.
         self.allocator.lock().unwrap_or_else(|e| e.into_inner())
