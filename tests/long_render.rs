@@ -48,6 +48,33 @@ fn batches_give_the_single_dispatch_picture_bit_for_bit() {
     });
 }
 
+/// Past about 64 samples in one invocation's loop, lavapipe's compiled kernel returns other
+/// values for the later samples (batches::MAX_BATCH says what was measured), so no dispatch
+/// traces more than 64: at 130 spp on a scene with reflection and refraction (where the effect
+/// showed most), batches of one, of 7 and the planner's own (as many as fit in its time target,
+/// capped) make the same picture. Without the cap, one dispatch of 130 differed in 205 of these 1536
+/// pixels.
+#[test]
+fn long_renders_split_into_batches_of_at_most_64_agree_bit_for_bit() {
+    let scene = scene(include_str!("scenes/whitted.toml"));
+    with_device(|d| {
+        let tracer = Tracer::new(d).unwrap();
+        let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Random), spp: 130, seed: 3, ..Default::default() };
+        let render = |batch| {
+            let mut control = Control { batch, ..Default::default() };
+            tracer.render_controlled(d, &scene, 48, 32, &opts, &mut control).unwrap().0
+        };
+        let ones = render(Some(1));
+        for batch in [Some(7), None, Some(130)] {
+            let other = render(batch);
+            let differing = ones.pixels().zip(other.pixels()).filter(|(a, b)| a != b).count();
+            assert_eq!(differing, 0, "batches of {batch:?} against batches of one: {differing} pixels differ");
+        }
+        // SAFETY: every trace above waited for its work.
+        unsafe { tracer.destroy(d) };
+    });
+}
+
 /// The pixels of a PNG that ashlar wrote.
 fn pixels(path: &std::path::Path) -> image::RgbaImage {
     image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())).to_rgba8()

@@ -81,7 +81,10 @@ vec4 stratum(uint i, uint n) {
 // the order, exact integer sums of the samples drift the same way (so it is not the float sum),
 // and it stays with shadow rays off and with the ray counter removed. So the shaded values
 // themselves depend on the order the loop visits them in; the cause (a compiler or driver
-// effect?) is not found: treat it as an open issue, and re-check on another driver.
+// effect?) is not found: treat it as an open issue, and re-check on another driver. It is
+// likely the same effect as the one that caps a dispatch at MAX_BATCH samples
+// (src/raytrace/gpu/batches.rs): on lavapipe an invocation's samples past the first ~64 of
+// its loop come out different, and that measurement was made with unbatched renders.
 vec2 sample_position(uint i, uint n, uint pattern, uint poisson_pattern) {
     if (pattern == AA_GRID || pattern == AA_JITTERED) {
         i = (i * 7919u) % n;

@@ -3,8 +3,8 @@
 //! dispatch runs for long (a real GPU's watchdog resets a device after about 2 s), progress can
 //! be shown between them, and a render can stop early at a whole number of samples per pixel:
 //! at a time limit, or when interrupted (Ctrl-C). trace.comp carries each pixel's running sum and
-//! random state from one batch to the next, so the batches make bit for bit the picture of one
-//! dispatch, however the work is split.
+//! random state from one batch to the next, so the batches make bit for bit the same picture,
+//! however the work is split (each at most [`MAX_BATCH`] samples).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -12,6 +12,17 @@ use std::time::{Duration, Instant};
 /// What a submission's GPU time aims at: short enough to stay well inside a watchdog's 2 s and
 /// to update a progress bar twice a second, long enough that a submission's fixed cost is small.
 pub const BATCH_TARGET: Duration = Duration::from_millis(500);
+
+/// The most samples per pixel one dispatch traces, whatever the time allows. On lavapipe (Mesa
+/// 22.3.6, LLVM 15) an invocation whose sample loop runs longer than about 64–80 iterations
+/// returns other values for its later samples than the same samples traced in shorter loops
+/// (measured at 64×48: the built-in scene at 325 spp in one dispatch differs from batches of one
+/// in 1381 pixels, by up to 12 levels; whitted.toml at 256 spp in 484 pixels, up to 17; batches
+/// of 2 to 66 samples match batches of one bit for bit on every scene tried). The cause, in the
+/// driver's compiled loop, is not found. So no dispatch loops over more than 64 samples, and
+/// every split gives the picture of batches of one. (Adaptive sampling, which cannot be split,
+/// is the exception: its pixels may loop up to `--spp` times.)
+pub const MAX_BATCH: u32 = 64;
 
 /// How a long render may stop early and report its progress. The default runs to the end.
 #[derive(Default)]
@@ -24,8 +35,8 @@ pub struct Control<'a> {
     /// Called with the samples per pixel done and asked for: with 0 when sampling begins (the
     /// kernel compiled), then after each batch.
     pub progress: Option<&'a mut dyn FnMut(u32, u32)>,
-    /// Every batch this many samples per pixel instead of what [`BATCH_TARGET`] asks (tests:
-    /// force a split, or one dispatch for all).
+    /// Every batch this many samples per pixel (at most [`MAX_BATCH`]) instead of what
+    /// [`BATCH_TARGET`] asks (tests: force a split, or one dispatch for all).
     pub batch: Option<u32>,
 }
 
@@ -94,7 +105,7 @@ impl Planner {
                 return Err(Stop::TimeLimit);
             }
         }
-        Ok((self.done, (count.max(1.0) as u32).min(left)))
+        Ok((self.done, (count.max(1.0) as u32).min(MAX_BATCH).min(left)))
     }
 
     /// `count` samples were traced in `took`.
