@@ -94,6 +94,22 @@ fn samples_reached(err: &str, marker: &str) -> (u32, u32) {
 const LONG: [&str; 10] =
     ["render", "--method", "raytrace", "--aa", "random", "--spp", "4096", "--width", "64", "--height"];
 
+/// A LONG render stopped early said on stderr (after `marker`) that it reached N of its 4096
+/// samples, and wrote `image`: that image is, pixel for pixel, a plain N-sample render.
+fn assert_is_the_mean_of_its_samples(err: &str, marker: &str, image: &std::path::Path, dir: &std::path::Path) {
+    let (n, of) = samples_reached(err, marker);
+    assert_eq!(of, 4096);
+    assert!((1..4096).contains(&n), "{err}");
+    let exact = dir.join("exact.png");
+    let mut args = LONG.to_vec();
+    args.extend(["48", "-o", exact.to_str().unwrap()]);
+    let spp = n.to_string();
+    args[6] = &spp;
+    let run = ashlar(&args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(pixels(image), pixels(&exact), "the image of {marker:?} is not the mean of its {n} samples");
+}
+
 #[test]
 fn time_limit_stops_at_a_whole_sample_count_and_says_how_many() {
     let dir = scratch_dir("time-limit");
@@ -103,18 +119,7 @@ fn time_limit_stops_at_a_whole_sample_count_and_says_how_many() {
     let run = ashlar(&args);
     let err = stderr(&run);
     assert!(run.status.success(), "{err}");
-    let (n, of) = samples_reached(&err, "time limit 2 s reached at");
-    assert_eq!(of, 4096);
-    assert!((1..4096).contains(&n), "{err}");
-
-    let exact = dir.join("exact.png");
-    let mut args = LONG.to_vec();
-    args.extend(["48", "-o", exact.to_str().unwrap()]);
-    let spp = n.to_string();
-    args[6] = &spp;
-    let run = ashlar(&args);
-    assert!(run.status.success(), "{}", stderr(&run));
-    assert_eq!(pixels(&out), pixels(&exact), "the time-limited image is not the mean of its {n} samples");
+    assert_is_the_mean_of_its_samples(&err, "time limit 2 s reached at", &out, &dir);
 }
 
 #[test]
@@ -163,18 +168,7 @@ fn ctrl_c_writes_the_samples_so_far_and_exits_130() {
     }
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130), "{err}");
-    let (n, of) = samples_reached(&err, "interrupted: wrote");
-    assert_eq!(of, 4096);
-    assert!((1..4096).contains(&n), "{err}");
-
-    let exact = dir.join("exact.png");
-    let mut args = LONG.to_vec();
-    args.extend(["48", "-o", exact.to_str().unwrap()]);
-    let spp = n.to_string();
-    args[6] = &spp;
-    let run = ashlar(&args);
-    assert!(run.status.success(), "{}", stderr(&run));
-    assert_eq!(pixels(&out), pixels(&exact), "the interrupted image is not the mean of its {n} samples");
+    assert_is_the_mean_of_its_samples(&err, "interrupted: wrote", &out, &dir);
 }
 
 /// On a terminal the bar shows (its "N/M spp"); with -q it does not, and neither does it when
