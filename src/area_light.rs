@@ -13,8 +13,11 @@
 //! `light_at` in shaders/include/frame.glsl), so both give the emitter's power (πI one-sided, 4πI
 //! for a sphere) and agree far from it.
 
-use glam::Vec3;
+use std::f64::consts::PI;
 
+use glam::{DVec2, DVec3, Vec3};
+
+use crate::geometry::camera::Camera;
 use crate::scene::{basis, AreaShape, Light, LightType};
 
 impl AreaShape {
@@ -74,4 +77,55 @@ pub fn sampling_record(light: &Light) -> [[f32; 4]; 3] {
         }
         _ => [[crate::abi::AREA_NONE, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]],
     }
+}
+
+// ---- Closed forms, in f64 (the tests' and the `area-light` study's truth) ----
+
+/// Lambert's contour integral for the form factor from a differential area at p (unit normal n)
+/// to a planar polygon wholly above its horizon (Baum, Rushmeier & Winget, "Improving Radiosity
+/// Solutions Through the Use of Analytically Determined Form-Factors", SIGGRAPH 1989, eq. 4):
+/// F = (1/2π) |Σᵢ γᵢ n·(rᵢ × rᵢ₊₁)/|rᵢ × rᵢ₊₁||, rᵢ = vᵢ − p, γᵢ the angle between rᵢ and rᵢ₊₁.
+pub fn polygon_form_factor(p: DVec3, n: DVec3, verts: &[DVec3]) -> f64 {
+    let mut sum = 0.0;
+    for (i, v) in verts.iter().enumerate() {
+        let (a, b) = (*v - p, verts[(i + 1) % verts.len()] - p);
+        let c = a.cross(b);
+        sum += c.length().atan2(a.dot(b)) * n.dot(c) / c.length();
+    }
+    sum.abs() / (2.0 * PI)
+}
+
+/// The irradiance πL·F at ground point p (normal +y) of a Lambertian emitter of radiance `l`
+/// with corners `verts`, its front towards `front`; 0 where p is behind it.
+pub fn polygon_irradiance(l: f64, verts: &[DVec3], front: DVec3, p: DVec3) -> f64 {
+    if (p - verts[0]).dot(front) <= 0.0 {
+        return 0.0;
+    }
+    PI * l * polygon_form_factor(p, DVec3::Y, verts)
+}
+
+/// The corners of a rectangle light, counter-clockwise about its front, and its front: `None`
+/// for any other light.
+pub fn rectangle_corners(light: &Light) -> Option<([DVec3; 4], DVec3)> {
+    match light.ty {
+        LightType::Area { position, shape: AreaShape::Rectangle { u, v } } => {
+            let (c, u, v) = (position.as_dvec3(), u.as_dvec3(), v.as_dvec3());
+            Some(([c - u - v, c + u - v, c + u + v, c - u + v], u.cross(v).normalize()))
+        }
+        _ => None,
+    }
+}
+
+/// The mean of `f` over the points of the ground y = 0 that pixel (x, y) of `camera` covers
+/// (8 × 8 points, the camera's own rays): what a render averaging the pixel converges to where
+/// `f` curves within one.
+pub fn ground_pixel_mean(camera: &Camera, x: u32, y: u32, size: (u32, u32), f: &impl Fn(DVec3) -> f64) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..64 {
+        let sub =
+            DVec2::new(x as f64 + (i % 8) as f64 / 8.0 + 1.0 / 16.0, y as f64 + (i / 8) as f64 / 8.0 + 1.0 / 16.0);
+        let d = camera.primary_dir(sub, DVec2::new(size.0 as f64, size.1 as f64));
+        sum += f(camera.eye + (-camera.eye.y / d.y) * d);
+    }
+    sum / 64.0
 }

@@ -24,21 +24,7 @@ const KD: f64 = 0.5;
 const SIZE: u32 = 32;
 const SPP: u32 = 1024;
 
-// ---- Closed forms, in f64 ----
-
-/// Lambert's contour integral for the form factor from a differential area at p (unit normal n)
-/// to a planar polygon wholly above its horizon (Baum, Rushmeier & Winget, "Improving Radiosity
-/// Solutions Through the Use of Analytically Determined Form-Factors", SIGGRAPH 1989, eq. 4):
-/// F = (1/2π) |Σᵢ γᵢ n·(rᵢ × rᵢ₊₁)/|rᵢ × rᵢ₊₁||, rᵢ = vᵢ − p, γᵢ the angle between rᵢ and rᵢ₊₁.
-fn polygon_form_factor(p: DVec3, n: DVec3, verts: &[DVec3]) -> f64 {
-    let mut sum = 0.0;
-    for (i, v) in verts.iter().enumerate() {
-        let (a, b) = (*v - p, verts[(i + 1) % verts.len()] - p);
-        let c = a.cross(b);
-        sum += c.length().atan2(a.dot(b)) * n.dot(c) / c.length();
-    }
-    sum.abs() / (2.0 * PI)
-}
+// ---- Closed forms, in f64 (the contour integral is ashlar::area_light's) ----
 
 /// A point under a corner of a parallel a × b rectangle at distance c (Howell's catalogue of
 /// configuration factors, B-1 as a differential element).
@@ -59,12 +45,12 @@ fn perpendicular_corner(a: f64, b: f64, c: f64) -> f64 {
 #[test]
 fn contour_integral_matches_the_classic_form_factors() {
     let (a, b, c) = (0.7, 1.3, 0.9);
-    let par = polygon_form_factor(
+    let par = area_light::polygon_form_factor(
         DVec3::ZERO,
         DVec3::Z,
         &[DVec3::new(0.0, 0.0, c), DVec3::new(a, 0.0, c), DVec3::new(a, b, c), DVec3::new(0.0, b, c)],
     );
-    let perp = polygon_form_factor(
+    let perp = area_light::polygon_form_factor(
         DVec3::ZERO,
         DVec3::Z,
         &[DVec3::new(c, 0.0, 0.0), DVec3::new(c, b, 0.0), DVec3::new(c, b, a), DVec3::new(c, 0.0, a)],
@@ -79,7 +65,7 @@ fn contour_integral_matches_the_classic_form_factors() {
             DVec3::new(r * t.cos(), h, r * t.sin())
         })
         .collect();
-    let f = polygon_form_factor(DVec3::ZERO, DVec3::Y, &disc);
+    let f = area_light::polygon_form_factor(DVec3::ZERO, DVec3::Y, &disc);
     assert!((f / (r * r / (r * r + h * h)) - 1.0).abs() < 1e-6, "{f}");
 }
 
@@ -104,20 +90,6 @@ fn ground_point(s: &Scene, x: u32, y: u32, size: (u32, u32)) -> DVec3 {
     c.eye + (-c.eye.y / d.y) * d
 }
 
-/// The mean of `f` over the ground pixel (x, y) covers (8 × 8 points): the jittered samples
-/// average the pixel, and near an emitter E curves enough within one for its centre to be off.
-fn footprint_mean(s: &Scene, x: u32, y: u32, size: (u32, u32), f: &impl Fn(DVec3) -> f64) -> f64 {
-    let c = &s.camera;
-    let mut sum = 0.0;
-    for i in 0..64 {
-        let sub =
-            DVec2::new(x as f64 + (i % 8) as f64 / 8.0 + 1.0 / 16.0, y as f64 + (i / 8) as f64 / 8.0 + 1.0 / 16.0);
-        let d = c.primary_dir(sub, DVec2::new(size.0 as f64, size.1 as f64));
-        sum += f(c.eye + (-c.eye.y / d.y) * d);
-    }
-    sum / 64.0
-}
-
 fn linear(v: u8) -> f64 {
     srgb_decode(v as f64 / 255.0)
 }
@@ -137,7 +109,7 @@ fn errors(s: &Scene, img: &image::RgbaImage, irradiance: impl Fn(DVec3) -> f64) 
     let size = img.dimensions();
     let (mut sum, mut sq, mut n, mut dark_max) = (0.0, 0.0, 0usize, 0.0f64);
     for (x, y, p) in img.enumerate_pixels() {
-        let truth = KD * footprint_mean(s, x, y, size, &irradiance);
+        let truth = KD * area_light::ground_pixel_mean(&s.camera, x, y, size, &irradiance);
         let got = linear(p[1]);
         if truth >= 0.05 {
             let rel = got / truth - 1.0;
@@ -172,15 +144,6 @@ fn report(name: &str, e: &Errors) {
         "{name}: {SPP} spp, {} pixels: mean relative error {:+.4}, RMS {:.4}; dark pixels' largest absolute error {:.4}",
         e.pixels, e.mean, e.rms, e.dark_max
     );
-}
-
-/// The irradiance πL·F of a Lambertian emitter `verts` (its front towards `front`) at ground
-/// point p, 0 where p is behind it.
-fn emitter_irradiance(l: f64, verts: &[DVec3], front: DVec3, p: DVec3) -> f64 {
-    if (p - verts[0]).dot(front) <= 0.0 {
-        return 0.0;
-    }
-    PI * l * polygon_form_factor(p, DVec3::Y, verts)
 }
 
 fn assert_close(name: &str, e: &Errors) {
@@ -226,7 +189,7 @@ fn disc_light_matches_its_closed_form_irradiance() {
             DVec3::new(r * t.cos(), h, r * t.sin())
         })
         .collect();
-    assert_close("disc light", &errors(&s, img, |p| emitter_irradiance(l, &disc, -DVec3::Y, p)));
+    assert_close("disc light", &errors(&s, img, |p| area_light::polygon_irradiance(l, &disc, -DVec3::Y, p)));
 }
 
 /// Rectangles: 1 × 0.6 facing down from height 0.8 (parallel to the ground), and 1 × 0.8 on edge
@@ -246,21 +209,13 @@ fn rectangle_lights_match_the_point_to_rectangle_form_factor() {
         40.0,
     );
     let imgs = render_all(&[&parallel, &perpendicular], SPP);
-    // The corners from the scene's own half-edges (their orientation is the scene's business).
-    let corners = |s: &Scene| match s.lights[0].ty {
-        ashlar::scene::LightType::Area { position, shape: ashlar::scene::AreaShape::Rectangle { u, v } } => {
-            let (c, u, v) = (position.as_dvec3(), u.as_dvec3(), v.as_dvec3());
-            (vec![c - u - v, c + u - v, c + u + v, c - u + v], u.cross(v).normalize())
-        }
-        _ => unreachable!(),
-    };
     for (name, s, img) in
         [("parallel rectangle", &parallel, &imgs[0]), ("perpendicular rectangle", &perpendicular, &imgs[1])]
     {
-        let (verts, front) = corners(s);
+        let (verts, front) = area_light::rectangle_corners(&s.lights[0]).expect("a rectangle light");
         let l = radiance(s);
         assert!((l - 1.0 / (verts[1].distance(verts[0]) * verts[2].distance(verts[1]))).abs() < 1e-5, "L = I / (w·h)");
-        assert_close(name, &errors(s, img, |p| emitter_irradiance(l, &verts, front, p)));
+        assert_close(name, &errors(s, img, |p| area_light::polygon_irradiance(l, &verts, front, p)));
     }
     // The perpendicular one lights only its front: the left of the picture (x < 0) is black.
     let behind =

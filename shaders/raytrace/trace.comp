@@ -175,28 +175,37 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
     }
     uint skip = (pc.flags & FLAG_SHADOW_SKIP_SELF) != 0u ? object : 0xffffffffu;
     for (uint i = 0u; i < frame.light_count.x; ++i) {
-        LightUniform light = frame.lights[i];
-        if (area_lights[i].kind_radius.x != AREA_NONE) {
-            // The notes' distributed ray tracing: each camera sample sends its shadow ray to
-            // one point of the emitter, weighted as a point light there.
-            vec4 sample_point = area_sample(area_lights[i], light.position_or_direction.xyz, s.p);
-            light.position_or_direction.xyz = sample_point.xyz;
-            light.radiance.rgb *= sample_point.w;
-        }
-        vec3 L, intensity;
-        light_at(light, s.p, L, intensity);
-        if (dot(N, L) <= 0.0 || max(intensity.r, max(intensity.g, intensity.b)) <= 0.0) {
-            continue;
-        }
-        // Leave from the side of the geometric surface the light is on.
-        vec3 side = dot(Ng, L) >= 0.0 ? Ng : -Ng;
-        vec3 o = spawn_origin(s, side);
-        bool point = light.position_or_direction.w == LIGHT_POINT;
-        // A point light: the ray to it with t in (0, 1); a directional one: to infinity.
-        vec3 d = point ? light.position_or_direction.xyz - o : L;
-        float vis = transmittance(o, d, point ? 1.0 : 1e30, skip);
-        if (vis > 0.0) {
-            color += vis * phong_light(pm, N, V, L, intensity);
+        bool area = area_lights[i].kind_radius.x != AREA_NONE;
+        // An area light takes pc.light_samples shadow rays here, averaged (an unbiased estimate
+        // whatever the count, its variance over the count); any other light one.
+        uint samples = area ? pc.light_samples : 1u;
+        for (uint k = 0u; k < samples; ++k) {
+            LightUniform light = frame.lights[i];
+            if (area) {
+                // The notes' distributed ray tracing: each shadow ray goes to one point of the
+                // emitter, weighted as a point light there.
+                vec4 sample_point = area_sample(area_lights[i], light.position_or_direction.xyz, s.p);
+                light.position_or_direction.xyz = sample_point.xyz;
+                light.radiance.rgb *= sample_point.w;
+                if (samples > 1u) {
+                    light.radiance.rgb /= float(samples);
+                }
+            }
+            vec3 L, intensity;
+            light_at(light, s.p, L, intensity);
+            if (dot(N, L) <= 0.0 || max(intensity.r, max(intensity.g, intensity.b)) <= 0.0) {
+                continue;
+            }
+            // Leave from the side of the geometric surface the light is on.
+            vec3 side = dot(Ng, L) >= 0.0 ? Ng : -Ng;
+            vec3 o = spawn_origin(s, side);
+            bool point = light.position_or_direction.w == LIGHT_POINT;
+            // A point light: the ray to it with t in (0, 1); a directional one: to infinity.
+            vec3 d = point ? light.position_or_direction.xyz - o : L;
+            float vis = transmittance(o, d, point ? 1.0 : 1e30, skip);
+            if (vis > 0.0) {
+                color += vis * phong_light(pm, N, V, L, intensity);
+            }
         }
     }
     return color;

@@ -181,7 +181,8 @@ abi_records! {
         batch_first: uint,
         batch_count: uint,
         batch_flags: uint,
-        pad: uint,
+        /// Shadow samples per area light at each surface point (≥ 1), averaged.
+        light_samples: uint,
     }
 
     /// A ray of a test batch (rays.comp).

@@ -144,6 +144,10 @@ pub struct TraceArgs {
     /// Ray tracing, adaptive: stop once the variance of a pixel's mean luminance is at most this.
     #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true, value_parser = f32_arg)]
     pub threshold: f32,
+    /// Ray tracing: shadow rays to each area light per surface point, averaged (soft shadows
+    /// with less noise per camera sample).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=crate::raytrace::gpu::MAX_LIGHT_SAMPLES as i64))]
+    pub light_samples: u32,
 }
 
 /// A 32-bit float option, read as written: a number that an f32 cannot hold is refused as
@@ -288,6 +292,7 @@ impl TraceArgs {
             spp: self.spp,
             seed: self.seed,
             threshold: self.threshold,
+            light_samples: self.light_samples,
             ..Default::default()
         })
     }

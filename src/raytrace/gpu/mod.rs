@@ -46,6 +46,9 @@ pub const MAX_TEXTURES: usize = crate::abi::MAX_TEXTURES as usize;
 /// Poisson-disc patterns uploaded per render; each pixel picks one by a hash (trace.comp).
 pub const POISSON_PATTERNS: usize = crate::abi::POISSON_PATTERNS as usize;
 /// The BVH traversal stack in rt_scene.glsl (`BVH_STACK`).
+/// The most shadow samples per area light a trace takes ([`TraceOptions::light_samples`]).
+pub const MAX_LIGHT_SAMPLES: u32 = 256;
+
 const BVH_STACK: usize = crate::abi::BVH_STACK as usize;
 
 /// Variants for the tests: the comparison methods the stability tests show failing.
@@ -88,6 +91,9 @@ pub struct TraceOptions {
     pub flags: TraceFlags,
     /// The ε of [`TraceFlags::NAIVE_OFFSET`], in world units.
     pub naive_epsilon: f32,
+    /// Shadow rays to each area light per surface point (the `area-light` study's knob; a
+    /// point or directional light takes one whatever this says).
+    pub light_samples: u32,
 }
 
 impl Default for TraceOptions {
@@ -100,6 +106,7 @@ impl Default for TraceOptions {
             max_depth: None,
             flags: TraceFlags::default(),
             naive_epsilon: 1e-4,
+            light_samples: 1,
         }
     }
 }
@@ -130,6 +137,9 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
     if depth == 0 || depth > crate::scene::MAX_TRACE_DEPTH {
         return Err(UserError::Message(format!("max depth must be 1..={}", crate::scene::MAX_TRACE_DEPTH)));
     }
+    if !(1..=MAX_LIGHT_SAMPLES).contains(&opts.light_samples) {
+        return Err(UserError::Message(format!("light samples must be 1..={MAX_LIGHT_SAMPLES}")));
+    }
     Ok(Push {
         width: size[0],
         height: size[1],
@@ -152,7 +162,7 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
         batch_first: 0,
         batch_count: opts.spp.max(1),
         batch_flags: 0,
-        pad: 0,
+        light_samples: opts.light_samples,
     })
 }
 
