@@ -1,7 +1,9 @@
 //! `ashlar study --quick` on lavapipe with validation on: every study writes its CSV (units in the
 //! header), its JSON (device, driver, build, reference) and its chart, and the measurements show
 //! the facts each study exists to show: error falls with spp, with a smaller `--max-error` and
-//! with more MSAA samples; the stable sphere stays below the textbook one beyond 10³ radii.
+//! with more MSAA samples; the stable sphere stays below the textbook one beyond 10³ radii;
+//! mipmaps and anisotropy cut minification aliasing; more shadow rays per light cut the area
+//! light's noise; the GPU's torus solver holds where Ferrari's closed form fails.
 
 mod common;
 
@@ -11,8 +13,19 @@ use std::path::Path;
 use common::{ashlar, stderr};
 use serde_json::Value;
 
-const STUDIES: [&str; 8] =
-    ["sampling", "raster-aa", "methods", "tessellation", "sphere", "shadow-offset", "depth", "cct"];
+const STUDIES: [&str; 11] = [
+    "sampling",
+    "raster-aa",
+    "methods",
+    "tessellation",
+    "filtering",
+    "area-light",
+    "sphere",
+    "torus",
+    "shadow-offset",
+    "depth",
+    "cct",
+];
 
 /// (method, parameter) → error, in the order written.
 fn rows(json: &Value) -> Vec<(String, f64, f64)> {
@@ -137,6 +150,75 @@ fn quick_studies_write_their_files_and_show_the_expected_trades() {
     assert!(line(&cct, "search on the locus").values().all(|&e| e < 1e-3), "the CCT search is off");
     let mccamy = line(&cct, "McCamy 1992");
     assert!(*mccamy.values().last().unwrap() > 100.0, "McCamy at 25000 K: {mccamy:?}");
+    filtering_area_light_and_torus(&dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// One row's `extra[i]` (a band's error, a count).
+fn extra_at(json: &Value, method: &str, param: f64, i: usize) -> f64 {
+    let row =
+        json["rows"].as_array().unwrap().iter().find(|r| r["method"] == method && r["param"].as_f64() == Some(param));
+    row.unwrap_or_else(|| panic!("{method} has no row at {param}"))["extra"][i].as_f64().unwrap()
+}
+
+fn filtering_area_light_and_torus(dir: &Path) {
+    // filtering: without mipmaps, nearest and bilinear alias where the texture is minified
+    // (lavapipe, 96²: mean FLIP 0.082 and 0.061 against trilinear's 0.040; at 16–64 texels a
+    // pixel 0.246 against 0.174); anisotropic ×16 beats trilinear near the horizon (64+
+    // texels a pixel: 0.028 against 0.049).
+    let f = read(dir, "filtering");
+    let trilinear = error_at(&f, "trilinear", 1.0);
+    let band = |m: &str, p: f64, i: usize| extra_at(&f, m, p, i);
+    for m in ["nearest, no mipmaps", "bilinear, no mipmaps"] {
+        let (e, far) = (error_at(&f, m, 1.0), band(m, 1.0, 2));
+        eprintln!("filtering {m}: mean FLIP {e:.4} (trilinear {trilinear:.4}), at 16-64 texels/px {far:.4}");
+        assert!(e > 1.3 * trilinear, "{m} ({e}) should alias well above trilinear ({trilinear})");
+        assert!(far > 1.2 * band("trilinear", 1.0, 2), "{m} at 16-64 texels/px: {far}");
+    }
+    let (aniso, tri) = (band("anisotropic", 16.0, 3), band("trilinear", 1.0, 3));
+    eprintln!("filtering at 64+ texels/px: anisotropic ×16 {aniso:.4}, trilinear {tri:.4}");
+    assert!(aniso < 0.8 * tri, "anisotropic ×16 ({aniso}) should beat trilinear ({tri}) at grazing angles");
+
+    // area-light: the error falls with camera samples and with shadow samples per light.
+    let a = read(dir, "area-light");
+    let lines = ["1 shadow ray per light", "4 shadow rays per light", "16 shadow rays per light"];
+    for (i, l) in lines.iter().enumerate() {
+        let e: Vec<f64> = [1.0, 4.0, 16.0].iter().map(|&spp| error_at(&a, l, spp)).collect();
+        eprintln!("area-light {l}: relative RMSE at 1, 4, 16 spp {e:?}");
+        assert!(e.windows(2).all(|w| w[1] < 0.8 * w[0]), "{l}: error does not fall with spp: {e:?}");
+        if i > 0 {
+            let fewer = error_at(&a, lines[i - 1], 1.0);
+            assert!(e[0] < 0.8 * fewer, "{l} at 1 spp ({}) is no better than {} ({fewer})", e[0], lines[i - 1]);
+        }
+    }
+
+    // torus: the GPU's solver gets at most one of the 256 rays wrong (a silhouette ray) to 10⁴
+    // radii at every angle, down to grazing (lavapipe, quick: none to 10⁵, 5–7 % at 10⁶);
+    // Ferrari's closed form, in f64, gets more than 5 % wrong at 10⁴ radii (lavapipe: 66–76 %).
+    let t = read(dir, "torus");
+    for angle in ["60°", "10°", "1° (grazing)"] {
+        for d in [1.9952623149688795, 10.0, 100.0, 1000.0, 1e4] {
+            let gpu = error_at(&t, &format!("GPU robust f32, {angle}"), d);
+            assert!(gpu <= 1.0 / 256.0, "GPU at {angle}, {d} radii: {gpu} of the rays wrong");
+        }
+        let ferrari = error_at(&t, &format!("Ferrari f64, {angle}"), 1e4);
+        eprintln!("torus at 1e4 radii, {angle}: Ferrari wrong {ferrari:.3}");
+        assert!(ferrari > 0.05, "Ferrari at {angle}, 1e4 radii: {ferrari}");
+    }
+}
+
+/// The global `--device` picks the study's device, and the JSON names it; an unknown one is
+/// refused by name.
+#[test]
+fn study_runs_on_the_chosen_device_and_names_it() {
+    let dir = std::env::temp_dir().join(format!("ashlar-study-device-{}", std::process::id()));
+    let out = ashlar(&["--device", "llvmpipe", "study", "cct", "--quick", "--out", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let json = read(&dir, "cct");
+    assert!(json["device"]["name"].as_str().unwrap().contains("llvmpipe"), "{}", json["device"]);
+    let out = ashlar(&["study", "cct", "--quick", "--device", "no-such-gpu", "--out", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("no-such-gpu"), "{}", stderr(&out));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

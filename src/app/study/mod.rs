@@ -5,15 +5,18 @@
 //! `DIR/NAME.png` (a chart, [`chart`]). This file holds the registry and what every study shares:
 //! the progress line, the timed render, and the files.
 
+mod area_light;
 mod cct;
 pub(crate) mod chart;
 mod depth;
+mod filtering;
 mod methods;
 mod raster_aa;
 mod sampling;
 mod shadow_offset;
 mod sphere;
 mod tessellation;
+mod torus;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -48,7 +51,10 @@ pub const STUDIES: &[Study] = &[
     raster_aa::STUDY,
     methods::STUDY,
     tessellation::STUDY,
+    filtering::STUDY,
+    area_light::STUDY,
     sphere::STUDY,
+    torus::STUDY,
     shadow_offset::STUDY,
     depth::STUDY,
     cct::STUDY,
