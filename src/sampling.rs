@@ -6,6 +6,9 @@
 use std::fmt;
 use std::str::FromStr;
 
+pub mod cmj;
+pub mod sobol;
+
 /// PCG32 (O'Neill 2014, "PCG: A Family of Simple Fast Space-Efficient Statistically Good
 /// Algorithms for Random Number Generation", `pcg32_random_r`): 64-bit LCG state, 32-bit
 /// xorshift-rotate output. Small, seedable and the same on CPU and in a shader.
@@ -61,6 +64,10 @@ pub enum Pattern {
     Poisson,
     /// One uniform point in each of the `n` cells of [`strata`].
     Jittered,
+    /// Correlated multi-jittered ([`cmj`]): stratified in the `m × n` cells and in both axes.
+    Cmj,
+    /// Owen-scrambled Sobol' ([`sobol`]): every 2^k points a (0, k, 2)-net.
+    Sobol,
 }
 
 /// The `--aa` switch: a fixed pattern, or adaptive super-sampling.
@@ -87,8 +94,15 @@ impl fmt::Display for ParsePatternError {
 impl std::error::Error for ParsePatternError {}
 
 impl Pattern {
-    pub const ALL: [Pattern; 5] =
-        [Pattern::Centre, Pattern::Grid, Pattern::Random, Pattern::Poisson, Pattern::Jittered];
+    pub const ALL: [Pattern; 7] = [
+        Pattern::Centre,
+        Pattern::Grid,
+        Pattern::Random,
+        Pattern::Poisson,
+        Pattern::Jittered,
+        Pattern::Cmj,
+        Pattern::Sobol,
+    ];
 
     /// The `--aa` name.
     pub fn name(self) -> &'static str {
@@ -98,6 +112,8 @@ impl Pattern {
             Pattern::Random => "random",
             Pattern::Poisson => "poisson",
             Pattern::Jittered => "jittered",
+            Pattern::Cmj => "cmj",
+            Pattern::Sobol => "sobol",
         }
     }
 
@@ -107,7 +123,7 @@ impl Pattern {
         let lower = if lower == "center" { "centre".to_string() } else { lower };
         Self::ALL.into_iter().find(|p| p.name() == lower).ok_or_else(|| ParsePatternError {
             name: s.to_string(),
-            expected: "centre, grid, random, poisson, jittered",
+            expected: "centre, grid, random, poisson, jittered, cmj, sobol",
         })
     }
 
@@ -139,9 +155,10 @@ impl FromStr for AaMode {
         if s.trim().eq_ignore_ascii_case("adaptive") {
             return Ok(AaMode::Adaptive);
         }
-        Pattern::parse(s)
-            .map(AaMode::Fixed)
-            .map_err(|e| ParsePatternError { expected: "centre, grid, random, poisson, jittered, adaptive", ..e })
+        Pattern::parse(s).map(AaMode::Fixed).map_err(|e| ParsePatternError {
+            expected: "centre, grid, random, poisson, jittered, cmj, sobol, adaptive",
+            ..e
+        })
     }
 }
 
@@ -155,6 +172,8 @@ pub fn samples(pattern: Pattern, n: u32, rng: &mut Rng) -> Vec<[f32; 2]> {
         Pattern::Random => (0..n).map(|_| [rng.next_f32(), rng.next_f32()]).collect(),
         Pattern::Poisson => poisson_disc(n, rng).points,
         Pattern::Jittered => strata(n).iter().map(|c| c.jitter(rng)).collect(),
+        Pattern::Cmj => cmj::pattern(n, rng.next_u32()),
+        Pattern::Sobol => sobol::pattern(n, rng.next_u32()),
     }
 }
 

@@ -56,6 +56,42 @@ fn sampling_error_falls_with_more_samples_and_jittered_beats_random() {
     assert!(jittered16 < random16, "jittered {jittered16} vs random {random16} at 16 spp");
 }
 
+/// The samplers beyond the notes on the GPU: correlated multi-jittered and Owen-scrambled Sobol'
+/// converge faster than jittered. RMSE (8-bit levels) against a 4096-spp jittered reference of
+/// the edge scene, at 4 to 256 spp: each falls with more samples, and at 64 and 256 spp each is
+/// below jittered's (the shader computes the positions of src/sampling/cmj.rs and sobol.rs; the
+/// stratification itself is tested on the CPU in tests/sampling.rs). The slope of log RMSE
+/// against log spp is printed.
+#[test]
+fn cmj_and_sobol_converge_faster_than_jittered() {
+    let s = scene(EDGES);
+    let (w, h) = (48, 36);
+    let spps = [4u32, 16, 64, 256];
+    let strategies = ["jittered", "cmj", "sobol"];
+    let errors = with_device(|d| {
+        let opts = TraceOptions { aa: "jittered".parse().unwrap(), spp: 4096, seed: 0x5eed, ..Default::default() };
+        let reference = common::trace(d, &s, w, h, &opts).unwrap();
+        strategies
+            .iter()
+            .map(|aa| spps.map(|spp| rmse(&reference, &edge_render(d, &s, aa, spp, w, h))))
+            .collect::<Vec<_>>()
+    });
+    for (aa, e) in strategies.iter().zip(&errors) {
+        let slope = (e[3] / e[0]).ln() / (spps[3] as f64 / spps[0] as f64).ln();
+        eprintln!(
+            "convergence {aa:>9}: RMSE vs 4096-spp jittered at 4/16/64/256 spp: {:.3} {:.3} {:.3} {:.3}, slope {slope:.2}",
+            e[0], e[1], e[2], e[3]
+        );
+        assert!(e[1] < e[0] && e[2] < e[1] && e[3] < e[2], "{aa}: {e:?}");
+    }
+    let jittered = &errors[0];
+    for (aa, e) in strategies.iter().zip(&errors).skip(1) {
+        for k in [2, 3] {
+            assert!(e[k] < jittered[k], "{aa} at {} spp: {} not below jittered's {}", spps[k], e[k], jittered[k]);
+        }
+    }
+}
+
 #[test]
 fn cli_renders_with_raytrace_and_reports_adaptive_rays() {
     let out = std::env::temp_dir().join(format!("ashlar-rt-cli-{}.png", std::process::id()));

@@ -54,7 +54,7 @@ fn a_seed_reproduces_its_samples() {
         assert_eq!(a, b, "{pattern}");
         let c = samples(pattern, 16, &mut Rng::new(100, 5));
         let d = samples(pattern, 16, &mut Rng::new(99, 6));
-        let random = matches!(pattern, Pattern::Random | Pattern::Poisson | Pattern::Jittered);
+        let random = !matches!(pattern, Pattern::Centre | Pattern::Grid);
         assert_eq!(a != c, random, "{pattern}: another seed");
         assert_eq!(a != d, random, "{pattern}: another stream");
     }
@@ -153,12 +153,12 @@ fn names_parse_and_errors_say_what_is_expected() {
     assert_eq!(
         e,
         "unknown anti-aliasing pattern 'stratified': expected one of \
-         centre, grid, random, poisson, jittered"
+         centre, grid, random, poisson, jittered, cmj, sobol"
     );
     let e = "adaptive".parse::<Pattern>().unwrap_err().to_string();
     assert!(e.contains("'adaptive'"), "{e}");
     let e = "x".parse::<AaMode>().unwrap_err().to_string();
-    assert!(e.ends_with("jittered, adaptive"), "{e}");
+    assert!(e.ends_with("jittered, cmj, sobol, adaptive"), "{e}");
 }
 
 #[test]
@@ -241,4 +241,65 @@ fn coverage_error_falls_with_samples_and_jittered_beats_random() {
     // Random converges as 1/√n; stratification does better on edges (~n^-3/4).
     assert!(rms[&Pattern::Jittered][1] < rms[&Pattern::Random][1]);
     assert!(rms[&Pattern::Poisson][1] < rms[&Pattern::Random][1]);
+}
+
+/// Correlated multi-jittered sampling (Kensler 2013): for `n = m × k` points, exactly one point
+/// in each of the `m × k` coarse cells and one in each of the `n` columns and `n` rows of the
+/// fine grid (both 1-D projections stratified), for square and non-square `n` and many patterns.
+#[test]
+fn cmj_is_stratified_in_the_cells_and_in_both_projections() {
+    use ashlar::sampling::cmj;
+    for n in [1u32, 2, 3, 4, 6, 7, 12, 16, 30, 64, 100, 256] {
+        let (m, k) = cmj::grid(n);
+        assert_eq!(m * k, n, "n={n}");
+        assert!(m <= k, "n={n}: {m} × {k}");
+        for p in 0..50u32 {
+            let pts = cmj::pattern(n, p.wrapping_mul(0x9e37_79b9));
+            assert_eq!(pts.len(), n as usize);
+            let (mut cells, mut cols, mut rows) = (vec![0; n as usize], vec![0; n as usize], vec![0; n as usize]);
+            for q in &pts {
+                assert!(q.iter().all(|c| (0.0..1.0).contains(c)), "n={n} p={p}: {q:?}");
+                let (cx, cy) = ((q[0] * m as f32) as usize, (q[1] * k as f32) as usize);
+                cells[cy * m as usize + cx] += 1;
+                cols[(q[0] * n as f32) as usize] += 1;
+                rows[(q[1] * n as f32) as usize] += 1;
+            }
+            assert!(cells.iter().all(|&c| c == 1), "n={n} p={p}: coarse cells {cells:?}");
+            assert!(cols.iter().all(|&c| c == 1), "n={n} p={p}: x projection {cols:?}");
+            assert!(rows.iter().all(|&c| c == 1), "n={n} p={p}: y projection {rows:?}");
+        }
+    }
+    // Another pattern number, another pattern.
+    assert_ne!(cmj::pattern(16, 1), cmj::pattern(16, 2));
+}
+
+/// Owen-scrambled Sobol' (Burley 2020): for every seed tried, the first 2^k points are a
+/// (0, k, 2)-net: each elementary interval [a/2^i, (a+1)/2^i) × [b/2^j, (b+1)/2^j) with i + j = k
+/// (area 2^-k) holds exactly one point; the unscrambled sequence too, and scrambling moves it.
+#[test]
+fn sobol_first_power_of_two_points_are_a_0_2_net() {
+    use ashlar::sampling::sobol;
+    let check = |pts: &[[f32; 2]], k: u32, what: &str| {
+        for i in 0..=k {
+            let j = k - i;
+            let mut cells = vec![0u32; 1 << k];
+            for q in pts {
+                let a = (q[0] * (1u32 << i) as f32) as usize;
+                let b = (q[1] * (1u32 << j) as f32) as usize;
+                cells[(b << i) | a] += 1;
+            }
+            assert!(cells.iter().all(|&c| c == 1), "{what}: 2^{k} points, intervals 2^-{i} × 2^-{j}: {cells:?}");
+        }
+    };
+    for k in 0..=10u32 {
+        let raw: Vec<[f32; 2]> =
+            (0..1u32 << k).map(|i| sobol::sobol2(i).map(|u| (u >> 8) as f32 / (1u32 << 24) as f32)).collect();
+        check(&raw, k, "unscrambled");
+        for seed in [0u32, 1, 7, 0xdead_beef, 0x1234_5678, 99_991] {
+            check(&sobol::pattern(1 << k, seed), k, &format!("seed {seed:#x}"));
+        }
+    }
+    assert_ne!(sobol::pattern(16, 1), sobol::pattern(16, 2));
+    // Not a net for a count that is no power of two, but still inside the unit square.
+    assert!(sobol::pattern(12, 3).iter().all(|q| q.iter().all(|c| (0.0..1.0).contains(c))));
 }

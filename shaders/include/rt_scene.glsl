@@ -23,6 +23,40 @@ layout(std430, set = 0, binding = 7) readonly buffer AreaLights { AreaLightRecor
 
 layout(push_constant) uniform TracePushBlock { TracePush pc; };
 
+// The kernel's variant, chosen per scene and render by src/raytrace/gpu/variant.rs: "model no
+// more than a scene needs". On lavapipe a branch on a uniform value runs both sides under a mask,
+// so code a scene does not use costs time unless it is not compiled at all; with these constants
+// it is not. The defaults are the generic kernel (everything, counts from the push constants),
+// which rays.comp and the comparison runs use.
+// KINDS: bit OBJ_* set for each object kind the scene holds.
+layout(constant_id = 0) const uint KINDS = 0xffffffffu;
+// FEATURES: VARIANT_* bits.
+layout(constant_id = 1) const uint FEATURES = 0xffffffffu;
+// LIGHTS: the number of lights (a constant trip count), or VARIANT_DYNAMIC for frame.light_count.
+layout(constant_id = 2) const uint LIGHTS = VARIANT_DYNAMIC;
+// AREA_LIGHTS: bit i set if light i may be an area light.
+layout(constant_id = 3) const uint AREA_LIGHTS = 0xffffffffu;
+// AA: the sampling strategy (AA_*), or VARIANT_DYNAMIC for pc.aa.
+layout(constant_id = 4) const uint AA = VARIANT_DYNAMIC;
+// OBJECTS: the number of objects, or VARIANT_DYNAMIC for pc.object_count.
+layout(constant_id = 5) const uint OBJECTS = VARIANT_DYNAMIC;
+
+bool has_kind(uint kind) {
+    return (KINDS & (1u << kind)) != 0u;
+}
+bool has_feature(uint feature) {
+    return (FEATURES & feature) != 0u;
+}
+uint object_count() {
+    return OBJECTS == VARIANT_DYNAMIC ? pc.object_count : OBJECTS;
+}
+bool naive_sphere() {
+    return has_feature(VARIANT_NAIVE_SPHERE) && (pc.flags & FLAG_NAIVE_SPHERE) != 0u;
+}
+bool naive_offset() {
+    return has_feature(VARIANT_NAIVE_OFFSET) && (pc.flags & FLAG_NAIVE_OFFSET) != 0u;
+}
+
 // The shutter time of the camera ray being traced, shared by its whole ray tree: every object
 // is at its position at this time (Cook, Porter & Carpenter 1984, motion blur).
 float g_time = 0.0;
@@ -131,29 +165,35 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
     RtObject ob = objects[i];
     uint kind = ob.info.x;
     // An object moved by v·t is the ray moved by −v·t.
-    o -= ob.velocity.xyz * g_time;
-    if (kind == OBJ_SPHERE_WORLD) {
-        return (pc.flags & FLAG_NAIVE_SPHERE) != 0u
+    if (has_feature(VARIANT_MOTION)) {
+        o -= ob.velocity.xyz * g_time;
+    }
+    // Each kind is tested only in a variant that has it (has_kind folds to a constant).
+    if (has_kind(OBJ_SPHERE_WORLD) && kind == OBJ_SPHERE_WORLD) {
+        return naive_sphere()
             ? sphere_naive(o, d, ob.params.xyz, ob.params.w, t_min, t_max)
             : sphere_stable(o, d, ob.params.xyz, ob.params.w, t_min, t_max);
     }
     vec3 oo = obj_point(ob, o);
     vec3 od = obj_vector(ob, d);
-    switch (kind) {
-    case OBJ_SPHERE:
-        return (pc.flags & FLAG_NAIVE_SPHERE) != 0u
+    if (has_kind(OBJ_SPHERE) && kind == OBJ_SPHERE) {
+        return naive_sphere()
             ? sphere_naive(oo, od, vec3(0.0), 1.0, t_min, t_max)
             : sphere_stable(oo, od, vec3(0.0), 1.0, t_min, t_max);
-    case OBJ_PLANE:
+    }
+    if (has_kind(OBJ_PLANE) && kind == OBJ_PLANE) {
         return square_hit(oo, od, t_min, t_max);
-    case OBJ_DISC:
+    }
+    if (has_kind(OBJ_DISC) && kind == OBJ_DISC) {
         return disc_hit(oo, od, t_min, t_max);
-    case OBJ_CUBE:
+    }
+    if (has_kind(OBJ_CUBE) && kind == OBJ_CUBE) {
         return cube_hit(oo, od, t_min, t_max);
-    case OBJ_TORUS:
+    }
+    if (has_kind(OBJ_TORUS) && kind == OBJ_TORUS) {
         return torus_hit(oo, od, ob.params.x, ob.params.y, t_min, t_max);
-    case OBJ_CYLINDER:
-    case OBJ_CONE: {
+    }
+    if ((has_kind(OBJ_CYLINDER) && kind == OBJ_CYLINDER) || (has_kind(OBJ_CONE) && kind == OBJ_CONE)) {
         bool cone = kind == OBJ_CONE;
         // prim says which part was hit: 0 the side, 1 the bottom cap, 2 the top cap.
         float t = cone ? cone_side(oo, od, t_min, t_max) : cylinder_side(oo, od, t_min, t_max);
@@ -174,7 +214,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
         }
         return t;
     }
-    case OBJ_POLYGON: {
+    if (has_kind(OBJ_POLYGON) && kind == OBJ_POLYGON) {
         // The notes: the plane N·P + d = 0 of the polygon, then the inside test.
         vec3 n = ob.params.xyz;
         float denom = dot(n, od);
@@ -187,7 +227,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
         }
         return polygon_contains(ob, oo + t * od) ? t : NO_HIT;
     }
-    case OBJ_MESH:
+    if (has_kind(OBJ_MESH) && kind == OBJ_MESH) {
         return mesh_hit(ob, oo, od, t_min, t_max, any, prim, bary);
     }
     return NO_HIT;
@@ -197,7 +237,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
 Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max) {
     g_rays += 1u;
     Hit h = Hit(NO_HIT, 0xffffffffu, 0u, vec2(0.0));
-    for (uint i = 0u; i < pc.object_count; ++i) {
+    for (uint i = 0u; i < object_count(); ++i) {
         uint prim = 0u;
         vec2 bary = vec2(0.0);
         float t = object_hit(i, o, d, t_min, t_max, false, prim, bary);
@@ -216,13 +256,16 @@ Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max) {
 float transmittance(vec3 o, vec3 d, float t_max, uint skip) {
     g_rays += 1u;
     float through = 1.0;
-    for (uint i = 0u; i < pc.object_count; ++i) {
-        if (i == skip) {
+    for (uint i = 0u; i < object_count(); ++i) {
+        if (has_feature(VARIANT_SKIP_SELF) && i == skip) {
             continue;
         }
         uint prim = 0u;
         vec2 bary = vec2(0.0);
         if (object_hit(i, o, d, 0.0, t_max, true, prim, bary) != NO_HIT) {
+            if (!has_feature(VARIANT_TRANSPARENT)) {
+                return 0.0;
+            }
             through *= materials[objects[i].info.y].rti.y;
             if (through == 0.0) {
                 return 0.0;
@@ -280,18 +323,18 @@ float object_point_error(RtObject ob, mat3 nm, vec3 p, vec3 n, vec3 p_w, vec3 sh
 // (s.err, for spawn_origin), not from the distance the ray travelled.
 Surface surface_at(Hit h, vec3 o, vec3 d) {
     RtObject ob = objects[h.object];
-    vec3 shift = ob.velocity.xyz * g_time;
+    vec3 shift = has_feature(VARIANT_MOTION) ? ob.velocity.xyz * g_time : vec3(0.0);
     o -= shift;
     Surface s;
     s.err = 0.0;
     s.material = ob.info.y;
     uint kind = ob.info.x;
     mat3 nm = mat3(ob.normal_cols[0].xyz, ob.normal_cols[1].xyz, ob.normal_cols[2].xyz);
-    if (kind == OBJ_SPHERE_WORLD) {
+    if (has_kind(OBJ_SPHERE_WORLD) && kind == OBJ_SPHERE_WORLD) {
         vec3 c = ob.params.xyz;
         vec3 dir = normalize(o + h.t * d - c);
         // Re-projected onto the sphere: p from the surface, not o + t·d (Wächter & Binder §6.2.2).
-        s.p = (pc.flags & FLAG_NAIVE_OFFSET) != 0u ? o + h.t * d : c + ob.params.w * dir;
+        s.p = naive_offset() ? o + h.t * d : c + ob.params.w * dir;
         // c + R·d̂: the sum's rounding, γ(|c| + |p|), and radially a few roundings of R: d̂'s length,
         // R·d̂, and object_hit's f = o − c and its compensated f·f − R².
         s.err = dot(abs(dir), gamma_n(4.0) * (abs(c) + abs(s.p) + abs(shift))) + gamma_n(SHAPE_ROUNDINGS) * ob.params.w;
@@ -309,28 +352,22 @@ Surface surface_at(Hit h, vec3 o, vec3 d) {
     vec3 n = vec3(0.0, 1.0, 0.0);
     vec3 shading = n;
     vec2 uv = vec2(0.0);
-    switch (kind) {
-    case OBJ_SPHERE:
+    // Only the kinds of the variant (has_kind): a switch on the object's kind would run every case.
+    if (has_kind(OBJ_SPHERE) && kind == OBJ_SPHERE) {
         p = normalize(p);
         n = p;
         uv = vec2(fract(atan(-p.z, p.x) / TAU), acos(clamp(p.y, -1.0, 1.0)) / PI);
-        break;
-    case OBJ_PLANE:
-    case OBJ_DISC:
+    } else if ((has_kind(OBJ_PLANE) && kind == OBJ_PLANE) || (has_kind(OBJ_DISC) && kind == OBJ_DISC)) {
         p.y = 0.0;
         uv = vec2(0.5 * (p.x + 1.0), 0.5 * (p.z + 1.0));
-        break;
-    case OBJ_CUBE: {
+    } else if (has_kind(OBJ_CUBE) && kind == OBJ_CUBE) {
         vec3 a = abs(p);
         int k = max_axis(a);
         n = vec3(0.0);
         n[k] = sign(p[k]);
         p[k] = n[k]; // re-projected onto the face
         uv = 0.5 * (drop_axis(p, k) + 1.0);
-        break;
-    }
-    case OBJ_CYLINDER:
-    case OBJ_CONE:
+    } else if ((has_kind(OBJ_CYLINDER) && kind == OBJ_CYLINDER) || (has_kind(OBJ_CONE) && kind == OBJ_CONE)) {
         if (h.prim != 0u) {
             p.y = h.prim == 1u ? -1.0 : 1.0;
             n = vec3(0.0, p.y, 0.0);
@@ -349,22 +386,18 @@ Surface surface_at(Hit h, vec3 o, vec3 d) {
             n = normalize(n);
             uv = vec2(fract(atan(-p.z, p.x) / TAU), 0.5 * (1.0 - p.y));
         }
-        break;
-    case OBJ_TORUS: {
+    } else if (has_kind(OBJ_TORUS) && kind == OBJ_TORUS) {
         n = torus_normal(p, ob.params.x);
         // Re-projected onto the tube: the nearest point of its centre circle plus r·n.
         float l = length(p.xz);
         vec3 ring = l > 0.0 ? vec3(p.x / l, 0.0, p.z / l) * ob.params.x : vec3(0.0);
         p = ring + ob.params.y * n;
         uv = vec2(fract(atan(-p.z, p.x) / TAU), fract(atan(p.y, length(p.xz) - ob.params.x) / TAU));
-        break;
-    }
-    case OBJ_POLYGON:
+    } else if (has_kind(OBJ_POLYGON) && kind == OBJ_POLYGON) {
         n = normalize(ob.params.xyz);
         p -= (dot(ob.params.xyz, p) + ob.params.w) * ob.params.xyz; // onto the plane (unit normal)
         uv = drop_axis(p, max_axis(abs(n)));
-        break;
-    case OBJ_MESH: {
+    } else if (has_kind(OBJ_MESH) && kind == OBJ_MESH) {
         RtTriangle tri = triangles[h.prim];
         float b0 = 1.0 - h.bary.x - h.bary.y;
         // p from the barycentrics, not o + t·d (Wächter & Binder §6.2.2).
@@ -373,15 +406,13 @@ Surface surface_at(Hit h, vec3 o, vec3 d) {
         vec3 sn = b0 * tri.n[0].xyz + h.bary.x * tri.n[1].xyz + h.bary.y * tri.n[2].xyz;
         shading = dot(sn, sn) > 0.0 ? normalize(sn) : n;
         uv = b0 * vec2(tri.p[0].w, tri.n[0].w) + h.bary.x * vec2(tri.p[1].w, tri.n[1].w) + h.bary.y * vec2(tri.p[2].w, tri.n[2].w);
-        break;
-    }
     }
     if (kind != OBJ_MESH) {
         shading = n;
     }
     s.p = (ob.object_to_world * vec4(p, 1.0)).xyz;
     s.err = object_point_error(ob, nm, p, n, s.p, shift);
-    if ((pc.flags & FLAG_NAIVE_OFFSET) != 0u) {
+    if (naive_offset()) {
         // The textbook pairing the ε-offset comparison stands for: p = o + t·d, not re-projected.
         s.p = o + h.t * d;
     }
@@ -410,7 +441,7 @@ vec3 albedo(RtMaterial m, vec2 uv) {
 // The secondary-ray origin off surface s on the side of `n_side` (±s.ng): moved past the bound on
 // its point's error, or (FLAG_NAIVE_OFFSET, the comparison) p + ε·n with one world-space ε.
 vec3 spawn_origin(Surface s, vec3 n_side) {
-    return (pc.flags & FLAG_NAIVE_OFFSET) != 0u ? s.p + pc.naive_epsilon * n_side : offset_by_error(s.p, n_side, s.err);
+    return naive_offset() ? s.p + pc.naive_epsilon * n_side : offset_by_error(s.p, n_side, s.err);
 }
 
 #endif

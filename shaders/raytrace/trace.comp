@@ -70,6 +70,109 @@ vec4 stratum(uint i, uint n) {
     return vec4(float(col) / float(cols), float(done) / float(n), float(col + 1u) / float(cols), float(done + cols) / float(n));
 }
 
+// ---- Correlated multi-jittered sampling (src/sampling/cmj.rs, Kensler 2013): the same hashes.
+uint cmj_permute(uint i, uint l, uint p) {
+    uint w = l - 1u;
+    w |= w >> 1u;
+    w |= w >> 2u;
+    w |= w >> 4u;
+    w |= w >> 8u;
+    w |= w >> 16u;
+    do {
+        i ^= p;
+        i *= 0xe170893du;
+        i ^= p >> 16u;
+        i ^= (i & w) >> 4u;
+        i ^= p >> 8u;
+        i *= 0x0929eb3fu;
+        i ^= p >> 23u;
+        i ^= (i & w) >> 1u;
+        i *= 1u | p >> 27u;
+        i *= 0x6935fa69u;
+        i ^= (i & w) >> 11u;
+        i *= 0x74dcb303u;
+        i ^= (i & w) >> 2u;
+        i *= 0x9e501cc3u;
+        i ^= (i & w) >> 2u;
+        i *= 0xc860a3dfu;
+        i &= w;
+        i ^= i >> 5u;
+    } while (i >= l);
+    return (i + p) % l;
+}
+
+float cmj_randfloat(uint i, uint p) {
+    i ^= p;
+    i ^= i >> 17u;
+    i ^= i >> 10u;
+    i *= 0xb36534e5u;
+    i ^= i >> 12u;
+    i ^= i >> 21u;
+    i *= 0x93fc4795u;
+    i ^= 0xdf6e307fu;
+    i ^= i >> 17u;
+    i *= 1u | p >> 18u;
+    return float(i >> 8u) * (1.0 / 16777216.0);
+}
+
+// cmj::grid's m for n samples: the largest divisor of n not above √n.
+uint cmj_columns(uint n) {
+    uint m = max(uint(sqrt(float(n))), 1u);
+    while (m > 1u && n % m != 0u) {
+        m -= 1u;
+    }
+    return m;
+}
+
+// cmj::sample: sample s of pattern p of m × n points.
+vec2 cmj_sample(uint s, uint m, uint n, uint p) {
+    uint col = s % m;
+    uint row = s / m;
+    uint sx = cmj_permute(col, m, p * 0xa511e9b3u);
+    uint sy = cmj_permute(row, n, p * 0x63d83595u);
+    float jx = cmj_randfloat(s, p * 0xa399d265u);
+    float jy = cmj_randfloat(s, p * 0x711ad6a5u);
+    vec2 q = vec2((float(col) + (float(sy) + jx) / float(n)) / float(m), (float(row) + (float(sx) + jy) / float(m)) / float(n));
+    return min(q, vec2(1.0 - 5.9604645e-8));
+}
+
+// ---- Owen-scrambled Sobol' (src/sampling/sobol.rs, Burley 2020): the same hashes.
+uint laine_karras(uint x, uint seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+uint nested_uniform_scramble(uint x, uint seed) {
+    return bitfieldReverse(laine_karras(bitfieldReverse(x), seed));
+}
+
+uint hash_combine(uint seed, uint v) {
+    return seed ^ (v + (seed << 6u) + (seed >> 2u));
+}
+
+vec2 sobol_sample(uint index, uint seed) {
+    uint i = nested_uniform_scramble(index, seed);
+    uint y = 0u;
+    uint v = 1u << 31u;
+    for (uint k = i; k != 0u; k >>= 1u) {
+        if ((k & 1u) != 0u) {
+            y ^= v;
+        }
+        v ^= v >> 1u;
+    }
+    uint x = nested_uniform_scramble(bitfieldReverse(i), hash_combine(seed, 0u));
+    y = nested_uniform_scramble(y, hash_combine(seed, 1u));
+    return vec2(float(x >> 8u), float(y >> 8u)) * (1.0 / 16777216.0);
+}
+
+// The pixel's own CMJ pattern or Sobol' seed, and CMJ's m (set in main).
+uint g_scramble;
+uint g_cmj_m;
+
 // The sub-pixel position of sample i of n, in [0, 1)².
 //
 // Grid and jittered visit their n strata in the order i·7919 mod n (7919 is prime, so this is a
@@ -100,6 +203,10 @@ vec2 sample_position(uint i, uint n, uint pattern, uint poisson_pattern) {
         vec4 c = stratum(i, n);
         return min(mix(c.xy, c.zw, vec2(rnd(), rnd())), c.zw - 1e-7);
     }
+    case AA_CMJ:
+        return cmj_sample(i, g_cmj_m, n / g_cmj_m, g_scramble);
+    case AA_SOBOL:
+        return sobol_sample(i, g_scramble);
     }
     return vec2(0.5);
 }
@@ -174,9 +281,11 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
         Ng = -Ng;
     }
     uint skip = (pc.flags & FLAG_SHADOW_SKIP_SELF) != 0u ? object : 0xffffffffu;
-    for (uint i = 0u; i < frame.light_count.x; ++i) {
+    // A constant trip count in a specialised kernel, so each light's kind (below) is known.
+    uint lights = LIGHTS == VARIANT_DYNAMIC ? frame.light_count.x : LIGHTS;
+    for (uint i = 0u; i < lights; ++i) {
         LightUniform light = frame.lights[i];
-        if (area_lights[i].kind_radius.x != AREA_NONE) {
+        if ((AREA_LIGHTS & (1u << i)) != 0u && area_lights[i].kind_radius.x != AREA_NONE) {
             // The notes' distributed ray tracing: each camera sample sends its shadow ray to
             // one point of the emitter, weighted as a point light there.
             vec4 sample_point = area_sample(area_lights[i], light.position_or_direction.xyz, s.p);
@@ -232,7 +341,7 @@ vec3 radiance(vec3 o, vec3 d) {
         }
         Surface s = surface_at(h, r.o, r.d);
         RtMaterial m = materials[s.material];
-        vec3 texel = m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
+        vec3 texel = has_feature(VARIANT_TEXTURES) && m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
         vec3 dn = normalize(r.d);
         vec3 V = -dn;
         float kr = m.rti.x;
@@ -240,7 +349,7 @@ vec3 radiance(vec3 o, vec3 d) {
         if (kt < 1.0) {
             color += r.weight * (1.0 - kt) * shade_local(s, h.object, V, m, texel);
         }
-        if (r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
+        if (!has_feature(VARIANT_SECONDARY) || r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
             continue;
         }
         // Which side the ray arrives from: outside (against the outward normal) or inside.
@@ -289,12 +398,12 @@ vec3 camera_dir(vec2 pixel, vec2 size) {
 vec3 camera_sample(vec2 pixel, vec2 size) {
     vec3 eye = frame.camera_position.xyz;
     vec3 dir = camera_dir(pixel, size);
-    if (pc.shutter_close > pc.shutter_open) {
+    if (has_feature(VARIANT_MOTION) && pc.shutter_close > pc.shutter_open) {
         g_time = mix(pc.shutter_open, pc.shutter_close, rnd());
     } else {
         g_time = pc.shutter_open;
     }
-    if (pc.lens_radius > 0.0) {
+    if (has_feature(VARIANT_LENS) && pc.lens_radius > 0.0) {
         float r = pc.lens_radius * sqrt(rnd());
         float a = TAU * rnd();
         vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
@@ -324,9 +433,11 @@ void main() {
     }
     uint pixel = px.y * size.x + px.x;
     g_rng = pcg_hash(pixel ^ pcg_hash(pc.seed));
-    uint pattern = pc.aa;
+    uint pattern = AA == VARIANT_DYNAMIC ? pc.aa : AA;
     uint spp = pattern == AA_CENTRE ? 1u : max(pc.spp, 1u);
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
+    g_scramble = pcg_hash(g_rng ^ 0x85ebca6bu);
+    g_cmj_m = pattern == AA_CMJ ? cmj_columns(spp) : 1u;
     // This submission traces samples [n, end) of the pixel's spp; a later one goes on where the
     // last stopped, with the same random stream and the same running sum (bit for bit the
     // single dispatch's: the sum is carried, not a sum of per-batch sums).

@@ -48,6 +48,28 @@ abi_constants! {
     AA_POISSON: u32 = 3;
     AA_JITTERED: u32 = 4;
     AA_ADAPTIVE: u32 = 5;
+    /// Correlated multi-jittered (Kensler 2013) and Owen-scrambled Sobol' (Burley 2020).
+    AA_CMJ: u32 = 6;
+    AA_SOBOL: u32 = 7;
+
+    /// The trace kernel's variant (specialization constants of rt_scene.glsl, chosen per scene
+    /// by src/raytrace/gpu/variant.rs): `FEATURES` bits for code a scene may not need. A scene
+    /// without the feature neither compiles nor runs its code.
+    VARIANT_TEXTURES: u32 = 1;
+    /// Reflected and refracted rays (some material has k_r or k_t above 0).
+    VARIANT_SECONDARY: u32 = 2;
+    /// Shadow rays through transparent objects (some material has k_t above 0).
+    VARIANT_TRANSPARENT: u32 = 4;
+    VARIANT_LENS: u32 = 8;
+    /// Moving objects and a shutter interval.
+    VARIANT_MOTION: u32 = 16;
+    /// The test comparisons of `FLAG_*`, each only where the render asks for it.
+    VARIANT_NAIVE_SPHERE: u32 = 32;
+    VARIANT_NAIVE_OFFSET: u32 = 64;
+    VARIANT_SKIP_SELF: u32 = 128;
+    /// A `LIGHTS`, `OBJECTS` or `AA` specialization constant left to the push constants and
+    /// frame uniforms (the generic kernel; rays.comp).
+    VARIANT_DYNAMIC: u32 = 0xffffffff;
 
     /// A headless render in several submissions (`Push.batch.z` bits): this one continues the
     /// pixel's sum and random stream from the last (carry in) and leaves them for the next

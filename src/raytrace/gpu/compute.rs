@@ -9,6 +9,7 @@ use crate::vk::{descriptors, pipeline, Device};
 
 use super::abi::Push;
 use super::scene::storage;
+use super::variant::Variant;
 
 /// A compute pipeline over set 0 (the scene) and `set1`, with the 64-byte push constants.
 pub(in crate::raytrace) struct Compute {
@@ -27,6 +28,7 @@ impl Compute {
         scene_layout: vk::DescriptorSetLayout,
         set1: &[vk::DescriptorSetLayoutBinding],
         pool_sizes: &[vk::DescriptorPoolSize],
+        variant: &Variant,
     ) -> Result<Self> {
         let set1_layout = Guard::new(device, descriptors::layout(device, &format!("{name} set layout (set 1)"), set1)?);
         let push = [vk::PushConstantRange {
@@ -38,10 +40,13 @@ impl Compute {
         let layout = Guard::new(device, pipeline::layout(device, &format!("{name} pipeline layout"), &layouts, &push)?);
         // Scoped: the module is freed once the pipeline exists.
         let module = Guard::new(device, pipeline::shader_module(device, name, spirv)?);
+        let (entries, data) = variant.specialization();
+        let spec = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(*module)
-            .name(c"main");
+            .name(c"main")
+            .specialization_info(&spec);
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(*layout);
         // SAFETY: the layout and module are alive; `info` points at locals that outlive the call.
         let created = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
@@ -103,9 +108,13 @@ pub const ACCUM_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 /// The random state a long headless render carries between submissions, one texel per pixel.
 pub(in crate::raytrace) const RNG_FORMAT: vk::Format = vk::Format::R32_UINT;
 
-/// The trace pipeline: set 0 the scene, set 1 the output image (0), the Poisson table (1), the
-/// ray counters (2), the accumulation image (3) and the random state (4).
-pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::DescriptorSetLayout) -> Result<Compute> {
+/// The trace pipeline in `variant`: set 0 the scene, set 1 the output image (0), the Poisson
+/// table (1), the ray counters (2), the accumulation image (3) and the random state (4).
+pub(in crate::raytrace) fn trace_compute(
+    device: &Device,
+    scene_layout: vk::DescriptorSetLayout,
+    variant: &Variant,
+) -> Result<Compute> {
     let image = |i| descriptors::binding(i, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE);
     Compute::new(
         device,
@@ -117,6 +126,7 @@ pub(in crate::raytrace) fn trace_compute(device: &Device, scene_layout: vk::Desc
             vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 3 },
             vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 },
         ],
+        variant,
     )
 }
 

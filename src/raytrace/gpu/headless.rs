@@ -21,6 +21,7 @@ use super::batches::{is_set, Control, Planner, Reached, Stop};
 use super::compute::{bind_images, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
+use super::variant::Variant;
 use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
@@ -37,11 +38,12 @@ pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {
     Ok(())
 }
 
-/// Traces `scene` with `compute`, a trace pipeline made on a [`scene_layout`].
+/// Traces `scene` with the trace pipeline `kernel` gives for the scene's variant, made on a
+/// [`super::scene::scene_layout`].
 #[allow(clippy::too_many_arguments)]
-pub(in crate::raytrace) fn trace_scene(
+pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     device: &Device,
-    compute: &Compute,
+    kernel: impl FnOnce(&Variant) -> Result<K>,
     scene: &Scene,
     width: u32,
     height: u32,
@@ -52,12 +54,13 @@ pub(in crate::raytrace) fn trace_scene(
 ) -> Result<Traced> {
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
+    let compute = kernel(&Variant::choose(&data, &push))?;
     let poisson =
         if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
     // trace_image waits for its work, so the guard frees the scene after the GPU is done.
     let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?);
-    let job = Job { scene: &gpu_scene, compute, push: &push, extent: vk::Extent2D { width, height } };
+    let job = Job { scene: &gpu_scene, compute: &compute, push: &push, extent: vk::Extent2D { width, height } };
     trace_image(device, &job, &poisson, timings, frames, control)
 }
 

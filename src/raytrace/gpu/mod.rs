@@ -21,6 +21,7 @@ mod progressive;
 mod rays;
 mod scene;
 mod tracer;
+mod variant;
 
 pub use abi::{GpuHit, GpuRay, ObjectKind};
 pub use batches::{Control, Reached, Stop};
@@ -121,6 +122,8 @@ fn aa_code(aa: AaMode) -> u32 {
         AaMode::Fixed(Pattern::Random) => crate::abi::AA_RANDOM,
         AaMode::Fixed(Pattern::Poisson) => crate::abi::AA_POISSON,
         AaMode::Fixed(Pattern::Jittered) => crate::abi::AA_JITTERED,
+        AaMode::Fixed(Pattern::Cmj) => crate::abi::AA_CMJ,
+        AaMode::Fixed(Pattern::Sobol) => crate::abi::AA_SOBOL,
         AaMode::Adaptive => crate::abi::AA_ADAPTIVE,
     }
 }

@@ -18,6 +18,7 @@ use super::abi::Push;
 use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
+use super::variant::Variant;
 use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
 
 /// The ray tracer kept alive for the window: its scene and pipeline stay, and each frame traces
@@ -52,7 +53,7 @@ impl Progressive {
         };
         let gpu_scene =
             Guard::new(device, GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?);
-        let compute = Guard::new(device, trace_compute(device, gpu_scene.layout)?);
+        let compute = Guard::new(device, trace_compute(device, gpu_scene.layout, &Variant::choose(&data, &push))?);
         let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
         let stats = Guard::new(
             device,

@@ -17,6 +17,7 @@ use super::abi::{GpuHit, GpuRay, Push};
 use super::compute::Compute;
 use super::pack::SceneData;
 use super::scene::{storage, storage_buffer, GpuTraceScene};
+use super::variant::Variant;
 use super::{push_constants, TraceFlags, TraceOptions};
 
 /// The GPU's closest hits of `rays` in `scene` (its objects, in order), with the shape variants
@@ -37,6 +38,8 @@ pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceF
             gpu_scene.layout,
             &[storage(0), storage(1)],
             &[vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 }],
+            // Every shape's intersection, as the generic trace kernel has it.
+            &Variant::GENERIC,
         )?,
     );
     trace_batch(device, &gpu_scene, &compute, &push, rays)

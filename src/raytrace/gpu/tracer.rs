@@ -1,7 +1,10 @@
-//! The trace pipeline kept across renders. Compiling `trace.comp` is most of a small render's
+//! The trace pipelines kept across renders. Compiling `trace.comp` is most of a small render's
 //! time on lavapipe (about a second, against milliseconds for a 64×48 frame), so a study that
 //! traces many small scenes ([`crate::raytrace::stability`]) makes one [`Tracer`] and renders
-//! every scene with it. [`render_frames`] is a tracer used once.
+//! every scene with it: it compiles each kernel variant ([`super::variant`]) once, when a scene
+//! first needs it. [`render_frames`] is a tracer used once.
+
+use std::cell::{Ref, RefCell};
 
 use anyhow::Result;
 use ash::vk;
@@ -10,26 +13,37 @@ use super::batches::{Control, Reached};
 use super::compute::{trace_compute, Compute};
 use super::headless::{check_trace_format, trace_scene, Traced};
 use super::scene::scene_layout;
+use super::variant::Variant;
 use super::{TraceOptions, TraceStats};
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::Device;
 
-/// The trace pipeline and the set-0 layout it was made with; any scene's set is compatible
-/// with it (every scene's layout is defined the same way).
+/// The trace pipelines made so far, one per kernel variant, and the set-0 layout they were made
+/// with; any scene's set is compatible with it (every scene's layout is defined the same way).
 pub struct Tracer {
     layout: vk::DescriptorSetLayout,
-    compute: Compute,
+    kernels: RefCell<Vec<(Variant, Compute)>>,
 }
 
 impl Tracer {
     pub fn new(device: &Device) -> Result<Self> {
         check_trace_format(device)?;
-        let layout = Guard::new(device, scene_layout(device)?);
-        let start = std::time::Instant::now();
-        let compute = trace_compute(device, *layout)?;
-        crate::verbose!("trace: pipeline created in {:.2} s", start.elapsed().as_secs_f64());
-        Ok(Self { layout: layout.disarm(), compute })
+        let layout = scene_layout(device)?;
+        Ok(Self { layout, kernels: RefCell::new(Vec::new()) })
+    }
+
+    /// The pipeline of `variant`, compiled on first use.
+    fn kernel(&self, device: &Device, variant: &Variant) -> Result<Ref<'_, Compute>> {
+        let position = |kernels: &[(Variant, Compute)]| kernels.iter().position(|(v, _)| v == variant);
+        if position(&self.kernels.borrow()).is_none() {
+            let start = std::time::Instant::now();
+            let compute = trace_compute(device, self.layout, variant)?;
+            crate::verbose!("trace: pipeline {variant:?} created in {:.2} s", start.elapsed().as_secs_f64());
+            self.kernels.borrow_mut().push((*variant, compute));
+        }
+        let i = position(&self.kernels.borrow()).expect("just made");
+        Ok(Ref::map(self.kernels.borrow(), |k| &k[i].1))
     }
 
     /// One untimed frame with this pipeline: the image and the ray counters.
@@ -74,7 +88,7 @@ impl Tracer {
         frames: u32,
         control: &mut Control,
     ) -> Result<Traced> {
-        trace_scene(device, &self.compute, scene, width, height, opts, timings, frames, control)
+        trace_scene(device, |v| self.kernel(device, v), scene, width, height, opts, timings, frames, control)
     }
 
     /// Frees its Vulkan objects.
@@ -82,9 +96,12 @@ impl Tracer {
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
     pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract; the pipeline goes before the set layout it was made with.
+        // SAFETY: the caller's contract; the pipelines go (newest first) before the set layout
+        // they were made with.
         unsafe {
-            self.compute.destroy(device);
+            for (_, compute) in self.kernels.into_inner().into_iter().rev() {
+                compute.destroy(device);
+            }
             device.raw.destroy_descriptor_set_layout(self.layout, None);
         }
     }

@@ -1,0 +1,117 @@
+//! Which trace kernel a scene and render get: the one place that maps them to the
+//! specialization constants of rt_scene.glsl (constant_id 0–5), as src/raster/pass.rs does for
+//! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
+//! kernel that carries every object kind, material feature and camera model pays for all of them
+//! on every ray; a specialised one neither compiles nor runs what the scene does not use.
+//!
+//! A specialised kernel draws the same random numbers as the generic one (a feature is left out
+//! only when it would draw none: the lens without an aperture, the shutter without an interval),
+//! so both render the same picture; `ASHLAR_RT_KERNEL=generic` picks the generic kernel, for
+//! measuring what specialisation buys (docs/bench.md).
+
+use ash::vk;
+
+use crate::abi::{
+    AREA_NONE, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET, VARIANT_NAIVE_SPHERE,
+    VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
+};
+
+use super::abi::Push;
+use super::pack::SceneData;
+
+/// The specialization constants' values, in constant_id order (rt_scene.glsl).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(in crate::raytrace) struct Variant {
+    /// Bit `OBJ_*` for each object kind present.
+    pub(in crate::raytrace) kinds: u32,
+    /// `VARIANT_*` bits.
+    pub(in crate::raytrace) features: u32,
+    /// The light count, or `VARIANT_DYNAMIC`.
+    pub(in crate::raytrace) lights: u32,
+    /// Bit i: light i is an area light.
+    pub(in crate::raytrace) area_lights: u32,
+    /// `AA_*`, or `VARIANT_DYNAMIC`.
+    pub(in crate::raytrace) aa: u32,
+    /// The object count, or `VARIANT_DYNAMIC`.
+    pub(in crate::raytrace) objects: u32,
+}
+
+/// How many specialization constants the trace kernel has.
+const CONSTANTS: usize = 6;
+
+impl Variant {
+    /// Everything compiled, counts and strategy read at run time: the kernel as it was before
+    /// specialisation, and the default values of the constants.
+    pub(in crate::raytrace) const GENERIC: Self = Self {
+        kinds: u32::MAX,
+        features: u32::MAX,
+        lights: VARIANT_DYNAMIC,
+        area_lights: u32::MAX,
+        aa: VARIANT_DYNAMIC,
+        objects: VARIANT_DYNAMIC,
+    };
+
+    /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
+    /// the generic kernel under `ASHLAR_RT_KERNEL=generic`, or generic in the named parts only
+    /// (`ASHLAR_RT_KERNEL=kinds,features,lights,aa,objects`, any of them), to measure what each
+    /// part of the specialisation buys.
+    pub(in crate::raytrace) fn choose(data: &SceneData, push: &Push) -> Self {
+        let mut v = Self::for_scene(data, push);
+        let Ok(generic) = std::env::var("ASHLAR_RT_KERNEL") else { return v };
+        for part in generic.split(',').map(str::trim) {
+            let g = Self::GENERIC;
+            match part {
+                "generic" => v = g,
+                "kinds" => v.kinds = g.kinds,
+                "features" => v.features = g.features,
+                "lights" => (v.lights, v.area_lights) = (g.lights, g.area_lights),
+                "aa" => v.aa = g.aa,
+                "objects" => v.objects = g.objects,
+                _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
+            }
+        }
+        v
+    }
+
+    /// [`Variant::choose`] without the override.
+    pub(in crate::raytrace) fn for_scene(data: &SceneData, push: &Push) -> Self {
+        // One record per light of the frame uniforms.
+        let lights = data.area_lights.len();
+        let kinds = data.objects.iter().fold(0, |k, o| k | 1u32 << o.info[0]);
+        let used: Vec<_> = {
+            let mut m: Vec<u32> = data.objects.iter().map(|o| o.info[1]).collect();
+            m.sort_unstable();
+            m.dedup();
+            m.into_iter().filter_map(|i| data.materials.get(i as usize)).collect()
+        };
+        let flag = |on: bool, bit: u32| if on { bit } else { 0 };
+        let moving = data.objects.iter().any(|o| o.velocity[..3].iter().any(|&v| v != 0.0));
+        let features = flag(used.iter().any(|m| m.rti[3] >= 0.0), VARIANT_TEXTURES)
+            | flag(used.iter().any(|m| m.rti[0] > 0.0 || m.rti[1] > 0.0) && push.max_depth > 1, VARIANT_SECONDARY)
+            | flag(used.iter().any(|m| m.rti[1] > 0.0), VARIANT_TRANSPARENT)
+            | flag(push.lens_radius > 0.0, VARIANT_LENS)
+            | flag(moving || push.shutter_close > push.shutter_open, VARIANT_MOTION)
+            | flag(push.flags & crate::abi::FLAG_NAIVE_SPHERE != 0, VARIANT_NAIVE_SPHERE)
+            | flag(push.flags & crate::abi::FLAG_NAIVE_OFFSET != 0, VARIANT_NAIVE_OFFSET)
+            | flag(push.flags & crate::abi::FLAG_SHADOW_SKIP_SELF != 0, VARIANT_SKIP_SELF);
+        let area_lights =
+            data.area_lights
+                .iter()
+                .enumerate()
+                .fold(0, |m, (i, a)| if a.kind_radius[0] != AREA_NONE { m | 1 << i } else { m });
+        Self { kinds, features, lights: lights as u32, area_lights, aa: push.aa, objects: data.objects.len() as u32 }
+    }
+
+    fn values(&self) -> [u32; CONSTANTS] {
+        [self.kinds, self.features, self.lights, self.area_lights, self.aa, self.objects]
+    }
+
+    /// The constants as `SpecializationInfo` needs them: the map (constant_id i at byte 4·i) and
+    /// the data.
+    pub(in crate::raytrace) fn specialization(&self) -> (Vec<vk::SpecializationMapEntry>, Vec<u8>) {
+        let entries = (0..CONSTANTS as u32)
+            .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 })
+            .collect();
+        (entries, bytemuck::cast_slice(&self.values()).to_vec())
+    }
+}

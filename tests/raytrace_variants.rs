@@ -1,0 +1,49 @@
+//! The trace kernel's variants (src/raytrace/gpu/variant.rs): a kernel specialised to a scene
+//! (only its object kinds, material features, camera model, light count and sampling strategy
+//! compiled) renders exactly the picture of the generic kernel, bit for bit, on scenes that
+//! between them use every part: meshes and textures, reflection and refraction, every analytic
+//! shape, area lights, a thin lens, motion blur. All validated (tests/common).
+//!
+//! One test in its own binary: it switches kernels with `ASHLAR_RT_KERNEL`, read at each render.
+
+mod common;
+
+use ashlar::raytrace::gpu::{TraceOptions, Tracer};
+use ashlar::scene::Scene;
+use common::{scene, with_device};
+
+#[test]
+fn specialised_kernels_render_the_generic_kernels_picture() {
+    // The generic kernel is compiled once (the tracer keeps it); each scene compiles its own.
+    let scenes: [(&str, Scene, &str); 6] = [
+        ("built-in", Scene::builtin(), "jittered"),
+        ("whitted", scene(include_str!("scenes/whitted.toml")), "grid"),
+        ("soft", scene(include_str!("scenes/soft.toml")), "sobol"),
+        ("dof", scene(include_str!("scenes/dof.toml")), "random"),
+        ("motion", scene(include_str!("scenes/motion.toml")), "poisson"),
+        ("shapes", scene(include_str!("scenes/procedural_shapes.toml")), "cmj"),
+    ];
+    with_device(|d| {
+        let tracer = Tracer::new(d).unwrap();
+        for (name, s, aa) in &scenes {
+            let opts = TraceOptions { aa: aa.parse().unwrap(), spp: 4, seed: 3, ..Default::default() };
+            let render = |generic: bool| {
+                if generic {
+                    std::env::set_var("ASHLAR_RT_KERNEL", "generic");
+                } else {
+                    std::env::remove_var("ASHLAR_RT_KERNEL");
+                }
+                let (img, stats) = tracer.render(d, s, 48, 36, &opts).unwrap();
+                std::env::remove_var("ASHLAR_RT_KERNEL");
+                (img, stats)
+            };
+            let (special, special_stats) = render(false);
+            let (generic, generic_stats) = render(true);
+            assert_eq!(special_stats, generic_stats, "{name}: ray counts");
+            let differing = special.pixels().zip(generic.pixels()).filter(|(a, b)| a != b).count();
+            assert_eq!(differing, 0, "{name} ({aa}): {differing} pixels differ from the generic kernel's");
+        }
+        // SAFETY: every trace above waited for its work.
+        unsafe { tracer.destroy(d) };
+    });
+}
