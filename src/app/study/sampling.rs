@@ -15,14 +15,11 @@ pub const STUDY: Study = Study {
     run,
 };
 
-const STRATEGIES: [(&str, AaMode); 6] = [
-    ("centre", AaMode::Fixed(Pattern::Centre)),
-    ("grid", AaMode::Fixed(Pattern::Grid)),
-    ("random", AaMode::Fixed(Pattern::Random)),
-    ("poisson", AaMode::Fixed(Pattern::Poisson)),
-    ("jittered", AaMode::Fixed(Pattern::Jittered)),
-    ("adaptive", AaMode::Adaptive),
-];
+/// Every `--aa` strategy: each pattern (the notes' and those beyond them, CMJ and Sobol'), then
+/// adaptive.
+fn strategies() -> impl Iterator<Item = (&'static str, AaMode)> {
+    Pattern::ALL.into_iter().map(|p| (p.name(), AaMode::Fixed(p))).chain([("adaptive", AaMode::Adaptive)])
+}
 
 /// The reference's seed, unlike any measured render's (0), so its noise is independent of theirs.
 pub const REFERENCE_SEED: u32 = 0x5eed;
@@ -40,9 +37,8 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
     r.scene = scene_name;
     r.size = Some([size.0, size.1]);
     // Centre sampling ignores the count: one measurement.
-    let cases: Vec<(&str, AaMode, u32)> = STRATEGIES
-        .iter()
-        .flat_map(|&(name, aa)| {
+    let cases: Vec<(&str, AaMode, u32)> = strategies()
+        .flat_map(|(name, aa)| {
             let counts: &[u32] = if name == "centre" { &[1] } else { spps };
             counts.iter().map(move |&spp| (name, aa, spp))
         })

@@ -1,0 +1,107 @@
+// Sample patterns beyond the notes, stateless (each sample from its index and a per-pixel seed,
+// so batches and any order give the same points): correlated multi-jittered (Kensler 2013) and
+// Owen-scrambled Sobol' (Burley 2020). Each is the CPU reference's arithmetic
+// (src/sampling/cmj.rs, src/sampling/sobol.rs), which documents it.
+#ifndef SAMPLERS_GLSL
+#define SAMPLERS_GLSL
+
+// ---- Correlated multi-jittered sampling (src/sampling/cmj.rs, Kensler 2013): the same hashes.
+uint cmj_permute(uint i, uint l, uint p) {
+    uint w = l - 1u;
+    w |= w >> 1u;
+    w |= w >> 2u;
+    w |= w >> 4u;
+    w |= w >> 8u;
+    w |= w >> 16u;
+    do {
+        i ^= p;
+        i *= 0xe170893du;
+        i ^= p >> 16u;
+        i ^= (i & w) >> 4u;
+        i ^= p >> 8u;
+        i *= 0x0929eb3fu;
+        i ^= p >> 23u;
+        i ^= (i & w) >> 1u;
+        i *= 1u | p >> 27u;
+        i *= 0x6935fa69u;
+        i ^= (i & w) >> 11u;
+        i *= 0x74dcb303u;
+        i ^= (i & w) >> 2u;
+        i *= 0x9e501cc3u;
+        i ^= (i & w) >> 2u;
+        i *= 0xc860a3dfu;
+        i &= w;
+        i ^= i >> 5u;
+    } while (i >= l);
+    return (i + p) % l;
+}
+
+float cmj_randfloat(uint i, uint p) {
+    i ^= p;
+    i ^= i >> 17u;
+    i ^= i >> 10u;
+    i *= 0xb36534e5u;
+    i ^= i >> 12u;
+    i ^= i >> 21u;
+    i *= 0x93fc4795u;
+    i ^= 0xdf6e307fu;
+    i ^= i >> 17u;
+    i *= 1u | p >> 18u;
+    return float(i >> 8u) * (1.0 / 16777216.0);
+}
+
+// cmj::grid's m for n samples: the largest divisor of n not above √n.
+uint cmj_columns(uint n) {
+    uint m = max(uint(sqrt(float(n))), 1u);
+    while (m > 1u && n % m != 0u) {
+        m -= 1u;
+    }
+    return m;
+}
+
+// cmj::sample: sample s of pattern p of m × n points.
+vec2 cmj_sample(uint s, uint m, uint n, uint p) {
+    uint col = s % m;
+    uint row = s / m;
+    uint sx = cmj_permute(col, m, p * 0xa511e9b3u);
+    uint sy = cmj_permute(row, n, p * 0x63d83595u);
+    float jx = cmj_randfloat(s, p * 0xa399d265u);
+    float jy = cmj_randfloat(s, p * 0x711ad6a5u);
+    vec2 q = vec2((float(col) + (float(sy) + jx) / float(n)) / float(m), (float(row) + (float(sx) + jy) / float(m)) / float(n));
+    return min(q, vec2(1.0 - 5.9604645e-8));
+}
+
+// ---- Owen-scrambled Sobol' (src/sampling/sobol.rs, Burley 2020): the same hashes.
+uint laine_karras(uint x, uint seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+uint nested_uniform_scramble(uint x, uint seed) {
+    return bitfieldReverse(laine_karras(bitfieldReverse(x), seed));
+}
+
+uint hash_combine(uint seed, uint v) {
+    return seed ^ (v + (seed << 6u) + (seed >> 2u));
+}
+
+vec2 sobol_sample(uint index, uint seed) {
+    uint i = nested_uniform_scramble(index, seed);
+    uint y = 0u;
+    uint v = 1u << 31u;
+    for (uint k = i; k != 0u; k >>= 1u) {
+        if ((k & 1u) != 0u) {
+            y ^= v;
+        }
+        v ^= v >> 1u;
+    }
+    uint x = nested_uniform_scramble(bitfieldReverse(i), hash_combine(seed, 0u));
+    y = nested_uniform_scramble(y, hash_combine(seed, 1u));
+    return vec2(float(x >> 8u), float(y >> 8u)) * (1.0 / 16777216.0);
+}
+
+#endif
