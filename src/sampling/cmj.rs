@@ -62,7 +62,7 @@ pub fn randfloat(mut i: u32, p: u32) -> f32 {
 /// each of the `n` fine rows and columns).
 pub fn grid(n: u32) -> (u32, u32) {
     let n = n.max(1);
-    let m = (1..=(n as f64).sqrt() as u32).rev().find(|m| n % m == 0).unwrap_or(1);
+    let m = (1..=(n as f64).sqrt() as u32).rev().find(|m| n.is_multiple_of(*m)).unwrap_or(1);
     (m, n / m)
 }
 
