@@ -6,6 +6,7 @@
 #include "rt_scene.glsl"
 #include "phong.glsl"
 #include "fresnel.glsl"
+#include "samplers.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -70,6 +71,10 @@ vec4 stratum(uint i, uint n) {
     return vec4(float(col) / float(cols), float(done) / float(n), float(col + 1u) / float(cols), float(done + cols) / float(n));
 }
 
+// The pixel's own CMJ pattern or Sobol' seed, and CMJ's m (set in main).
+uint g_scramble;
+uint g_cmj_m;
+
 // The sub-pixel position of sample i of n, in [0, 1)².
 //
 // Grid and jittered visit their n strata in the order i·7919 mod n (7919 is prime, so this is a
@@ -103,6 +108,10 @@ vec2 sample_position(uint i, uint n, uint pattern, uint poisson_pattern) {
         vec4 c = stratum(i, n);
         return min(mix(c.xy, c.zw, vec2(rnd(), rnd())), c.zw - 1e-7);
     }
+    case AA_CMJ:
+        return cmj_sample(i, g_cmj_m, n / g_cmj_m, g_scramble);
+    case AA_SOBOL:
+        return sobol_sample(i, g_scramble);
     }
     return vec2(0.5);
 }
@@ -177,8 +186,10 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
         Ng = -Ng;
     }
     uint skip = (pc.flags & FLAG_SHADOW_SKIP_SELF) != 0u ? object : 0xffffffffu;
-    for (uint i = 0u; i < frame.light_count.x; ++i) {
-        bool area = area_lights[i].kind_radius.x != AREA_NONE;
+    // A constant trip count in a specialised kernel, so each light's kind (below) is known.
+    uint lights = LIGHTS == VARIANT_DYNAMIC ? frame.light_count.x : LIGHTS;
+    for (uint i = 0u; i < lights; ++i) {
+        bool area = (AREA_LIGHTS & (1u << i)) != 0u && area_lights[i].kind_radius.x != AREA_NONE;
         // An area light takes pc.light_samples shadow rays here, averaged (an unbiased estimate
         // whatever the count, its variance over the count); any other light one.
         uint samples = area ? pc.light_samples : 1u;
@@ -244,7 +255,7 @@ vec3 radiance(vec3 o, vec3 d) {
         }
         Surface s = surface_at(h, r.o, r.d);
         RtMaterial m = materials[s.material];
-        vec3 texel = m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
+        vec3 texel = has_feature(VARIANT_TEXTURES) && m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
         vec3 dn = normalize(r.d);
         vec3 V = -dn;
         float kr = m.rti.x;
@@ -252,7 +263,7 @@ vec3 radiance(vec3 o, vec3 d) {
         if (kt < 1.0) {
             color += r.weight * (1.0 - kt) * shade_local(s, h.object, V, m, texel);
         }
-        if (r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
+        if (!has_feature(VARIANT_SECONDARY) || r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
             continue;
         }
         // Which side the ray arrives from: outside (against the outward normal) or inside.
@@ -301,12 +312,12 @@ vec3 camera_dir(vec2 pixel, vec2 size) {
 vec3 camera_sample(vec2 pixel, vec2 size) {
     vec3 eye = frame.camera_position.xyz;
     vec3 dir = camera_dir(pixel, size);
-    if (pc.shutter_close > pc.shutter_open) {
+    if (has_feature(VARIANT_MOTION) && pc.shutter_close > pc.shutter_open) {
         g_time = mix(pc.shutter_open, pc.shutter_close, rnd());
     } else {
         g_time = pc.shutter_open;
     }
-    if (pc.lens_radius > 0.0) {
+    if (has_feature(VARIANT_LENS) && pc.lens_radius > 0.0) {
         float r = pc.lens_radius * sqrt(rnd());
         float a = TAU * rnd();
         vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
@@ -336,9 +347,11 @@ void main() {
     }
     uint pixel = px.y * size.x + px.x;
     g_rng = pcg_hash(pixel ^ pcg_hash(pc.seed));
-    uint pattern = pc.aa;
+    uint pattern = AA == VARIANT_DYNAMIC ? pc.aa : AA;
     uint spp = pattern == AA_CENTRE ? 1u : max(pc.spp, 1u);
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
+    g_scramble = pcg_hash(g_rng ^ 0x85ebca6bu);
+    g_cmj_m = pattern == AA_CMJ ? cmj_columns(spp) : 1u;
     // This submission traces samples [n, end) of the pixel's spp; a later one goes on where the
     // last stopped, with the same random stream and the same running sum (bit for bit the
     // single dispatch's: the sum is carried, not a sum of per-batch sums).
