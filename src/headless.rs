@@ -107,16 +107,15 @@ pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Res
             Ok(Rendered { image, frames: all, rays: None, reached: None })
         }
         Method::Raytrace(opts) => {
-            let (image, all, stats, reached) = crate::raytrace::gpu::render_frames(
-                device,
-                req.scene,
-                req.width,
-                req.height,
+            let request = crate::raytrace::gpu::TraceRequest {
+                scene: req.scene,
+                width: req.width,
+                height: req.height,
                 opts,
-                req.timings,
+                timings: req.timings,
                 frames,
-                control,
-            )?;
+            };
+            let (image, all, stats, reached) = crate::raytrace::gpu::render_frames(device, &request, control)?;
             Ok(Rendered { image, frames: all, rays: Some(stats), reached: Some(reached) })
         }
     }

@@ -30,7 +30,7 @@ use crate::app::report::{BuildReport, DeviceReport};
 use crate::app::session::{load_scene, Session};
 use crate::error::UserError;
 use crate::headless::{self, Request};
-use crate::raytrace::gpu::{Control, TraceOptions, Tracer};
+use crate::raytrace::gpu::{Control, TraceOptions, TraceRequest, Tracer};
 use crate::scene::Scene;
 use crate::vk::Device;
 
@@ -236,8 +236,8 @@ impl<'a> Ctx<'a> {
     ) -> Result<(image::RgbaImage, f64)> {
         headless::check_size(self.device, size.0, size.1)?;
         self.timed(|n| {
-            let (image, frames, ..) =
-                tracer.trace(self.device, scene, size.0, size.1, opts, true, n, &mut Control::default())?;
+            let request = TraceRequest { scene, width: size.0, height: size.1, opts, timings: true, frames: n };
+            let (image, frames, ..) = tracer.trace(self.device, &request, &mut Control::default())?;
             Ok((image, frames))
         })
     }

@@ -38,20 +38,27 @@ pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {
     Ok(())
 }
 
-/// Traces `scene` with the trace pipeline `kernel` gives for the scene's variant, made on a
-/// [`super::scene::scene_layout`].
-#[allow(clippy::too_many_arguments)]
+/// What a headless trace renders: the scene at a size under its options, `frames` times, with
+/// GPU timestamps or without.
+#[derive(Clone, Copy)]
+pub struct TraceRequest<'a> {
+    pub scene: &'a Scene,
+    pub width: u32,
+    pub height: u32,
+    pub opts: &'a TraceOptions,
+    pub timings: bool,
+    pub frames: u32,
+}
+
+/// Traces the request's scene with the trace pipeline `kernel` gives for the scene's variant,
+/// made on a [`super::scene::scene_layout`].
 pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     device: &Device,
     kernel: impl FnOnce(&Variant) -> Result<K>,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    timings: bool,
-    frames: u32,
+    request: &TraceRequest,
     control: &mut Control,
 ) -> Result<Traced> {
+    let TraceRequest { scene, width, height, opts, timings, frames } = *request;
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let compute = kernel(&Variant::choose(&data, &push))?;

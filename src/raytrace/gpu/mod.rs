@@ -26,6 +26,7 @@ mod variant;
 pub use abi::{GpuHit, GpuRay, ObjectKind};
 pub use batches::{Control, Reached, Stop};
 pub use compute::ACCUM_FORMAT;
+pub use headless::TraceRequest;
 pub use progressive::Progressive;
 pub use rays::trace_rays;
 pub use tracer::{render_frames, Tracer};

@@ -11,7 +11,7 @@ use ash::vk;
 
 use super::batches::{Control, Reached};
 use super::compute::{trace_compute, Compute};
-use super::headless::{check_trace_format, trace_scene, Traced};
+use super::headless::{check_trace_format, trace_scene, TraceRequest, Traced};
 use super::scene::scene_layout;
 use super::variant::Variant;
 use super::{TraceOptions, TraceStats};
@@ -70,25 +70,14 @@ impl Tracer {
         opts: &TraceOptions,
         control: &mut Control,
     ) -> Result<(image::RgbaImage, TraceStats, Reached)> {
-        self.trace(device, scene, width, height, opts, false, 1, control)
-            .map(|(r, _, stats, reached)| (r, stats, reached))
+        let request = TraceRequest { scene, width, height, opts, timings: false, frames: 1 };
+        self.trace(device, &request, control).map(|(r, _, stats, reached)| (r, stats, reached))
     }
 
-    /// `frames` traces of one frame: the last image, every frame's GPU times (with `timings`),
-    /// and the last frame's ray counters.
-    #[allow(clippy::too_many_arguments)]
-    pub fn trace(
-        &self,
-        device: &Device,
-        scene: &Scene,
-        width: u32,
-        height: u32,
-        opts: &TraceOptions,
-        timings: bool,
-        frames: u32,
-        control: &mut Control,
-    ) -> Result<Traced> {
-        trace_scene(device, |v| self.kernel(device, v), scene, width, height, opts, timings, frames, control)
+    /// The request's frames: the last image, every frame's GPU times (with `timings`), the last
+    /// frame's ray counters and how far its samples got under `control`.
+    pub fn trace(&self, device: &Device, request: &TraceRequest, control: &mut Control) -> Result<Traced> {
+        trace_scene(device, |v| self.kernel(device, v), request, control)
     }
 
     /// Frees its Vulkan objects.
@@ -107,23 +96,12 @@ impl Tracer {
     }
 }
 
-/// `frames` traces of one frame with a tracer used once, under `control`: the last image, every
-/// frame's GPU times (passes empty without `timings`), the last frame's ray counters and how far
-/// its samples got. Callers go through [`crate::headless::render_with`].
-#[allow(clippy::too_many_arguments)]
-pub fn render_frames(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    opts: &TraceOptions,
-    timings: bool,
-    frames: u32,
-    control: &mut Control,
-) -> Result<Traced> {
+/// [`Tracer::trace`] with a tracer used once. Callers go through
+/// [`crate::headless::render_with`].
+pub fn render_frames(device: &Device, request: &TraceRequest, control: &mut Control) -> Result<Traced> {
     // The trace waits for its work: the guard frees the pipeline after the GPU is done.
     let tracer = Guard::new(device, Tracer::new(device)?);
-    tracer.trace(device, scene, width, height, opts, timings, frames.max(1), control)
+    tracer.trace(device, &TraceRequest { frames: request.frames.max(1), ..*request }, control)
 }
 
 crate::vk::guard::impl_destroy!(Tracer);
