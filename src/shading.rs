@@ -29,6 +29,10 @@ pub enum Show {
     Depth,
     /// The shading normal's x, y, z as red, green, blue.
     Normals,
+    /// The first shadowed light's depth map in place of the scene: linear depth from the light,
+    /// white near it, black where nothing was drawn; a directional light's cascades or a point
+    /// or area light's six cube faces as square tiles side by side (src/raster/shadow/show.rs).
+    ShadowMap,
 }
 
 impl Show {
@@ -38,6 +42,8 @@ impl Show {
             Self::Shaded => crate::abi::SHOW_SHADED,
             Self::Depth => crate::abi::SHOW_DEPTH,
             Self::Normals => crate::abi::SHOW_NORMALS,
+            // The mesh pipelines are not drawn: the map's own pipeline draws the picture.
+            Self::ShadowMap => crate::abi::SHOW_SHADED,
         }
     }
 }

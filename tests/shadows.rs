@@ -3,13 +3,12 @@
 //! object resting on the ground has no gap between it and its shadow at the default bias.
 //!
 //! A pixel is "shadowed" when it is darker than the same scene rasterized with `--shadows off`
-//! (the unshadowed picture, which the ray tracer matches pixel for pixel where nothing is in
-//! shadow: the same Phong terms at the same pixel centres). Comparing masks this way needs no
-//! threshold on the shading itself.
+//! (src/raster/shadow/measure.rs says why that needs no threshold on the shading).
 
 mod common;
 
 use ashlar::raster::pass::RasterOptions;
+use ashlar::raster::shadow::measure::Mask;
 use ashlar::raster::shadow::{ShadowFilter, ShadowOptions};
 use ashlar::raytrace::gpu::TraceOptions;
 use ashlar::scene::Scene;
@@ -20,7 +19,12 @@ const H: u32 = 120;
 
 /// A grey ground (4 × 4) and a blue sphere of radius 0.5 above it, lit by `light` (TOML).
 fn sphere_over_plane(light: &str, sphere_y: f32) -> Scene {
-    scene(&format!(
+    scene(&sphere_over_plane_text(light).replace("SPHERE_Y", &sphere_y.to_string()))
+}
+
+/// [`sphere_over_plane`]'s TOML, with the sphere's height left as `SPHERE_Y`.
+fn sphere_over_plane_text(light: &str) -> String {
+    format!(
         r#"
         [camera]
         eye = [0.0, 3.0, 5.0]
@@ -46,10 +50,10 @@ fn sphere_over_plane(light: &str, sphere_y: f32) -> Scene {
         [[object]]
         shape = "sphere"
         material = "blue"
-        translate = [0.0, {sphere_y}, 0.0]
+        translate = [0.0, SPHERE_Y, 0.0]
         scale = 0.5
         "#
-    ))
+    )
 }
 
 const DIRECTIONAL: &str = r#"
@@ -75,9 +79,9 @@ fn traced(d: &ashlar::vk::Device, s: &Scene) -> image::RgbaImage {
     common::trace(d, s, W, H, &TraceOptions::default()).unwrap()
 }
 
-/// Pixels darker than `unshadowed` by more than a few 8-bit steps in some channel.
-fn shadow_mask(img: &image::RgbaImage, unshadowed: &image::RgbaImage) -> Vec<bool> {
-    img.pixels().zip(unshadowed.pixels()).map(|(a, b)| (0..3).any(|c| a[c] as i32 + 6 < b[c] as i32)).collect()
+/// The shadowed pixels of `img` (ashlar::raster::shadow::measure: darker than `unshadowed`).
+fn shadow_mask(img: &image::RgbaImage, unshadowed: &image::RgbaImage) -> Mask {
+    Mask::shadowed(img, unshadowed)
 }
 
 /// Only the grey ground's pixels of `mask` (the unshadowed picture's grey ones), the rest false.
@@ -85,35 +89,14 @@ fn shadow_mask(img: &image::RgbaImage, unshadowed: &image::RgbaImage) -> Vec<boo
 /// from the light while their interpolated normals still face it are shadowed by the facets
 /// in front (the "shadow terminator" problem of shadow maps on meshes), where the ray tracer's
 /// exact sphere is lit; that is a known failure of the method, not a misplaced shadow.
-fn on_ground(mask: Vec<bool>, unshadowed: &image::RgbaImage) -> Vec<bool> {
-    mask.into_iter().zip(unshadowed.pixels()).map(|(m, p)| m && (p[0] as i32 - p[2] as i32).abs() < 4).collect()
-}
-
-/// Pixels of `mask` with a neighbour (8-connected, within `r` pixels) of the other value: its
-/// boundary, where a shadow map's texels and the ray tracer's exact edge may disagree.
-fn near_edge(mask: &[bool], x: u32, y: u32, r: i32) -> bool {
-    let v = mask[(y * W + x) as usize];
-    (-r..=r).any(|dy| {
-        (-r..=r).any(|dx| {
-            let (nx, ny) = (x as i32 + dx, y as i32 + dy);
-            nx >= 0 && ny >= 0 && nx < W as i32 && ny < H as i32 && mask[(ny as u32 * W + nx as u32) as usize] != v
-        })
-    })
+fn on_ground(mask: Mask, unshadowed: &image::RgbaImage) -> Mask {
+    mask.only(unshadowed, |p| (p[0] as i32 - p[2] as i32).abs() < 4)
 }
 
 /// How many pixels the two masks disagree on away from the reference's shadow edges (more than
 /// one pixel from them), and how many pixels the reference shadows.
-fn mask_mismatch(reference: &[bool], test: &[bool]) -> (usize, usize) {
-    let mut wrong = 0;
-    for y in 0..H {
-        for x in 0..W {
-            let i = (y * W + x) as usize;
-            if reference[i] != test[i] && !near_edge(reference, x, y, 1) {
-                wrong += 1;
-            }
-        }
-    }
-    (wrong, reference.iter().filter(|m| **m).count())
+fn mask_mismatch(reference: &Mask, test: &Mask) -> (usize, usize) {
+    (reference.mismatch(test), reference.count())
 }
 
 /// The shadow of a sphere over a plane, from a directional and from a point light (a cube map's
@@ -127,7 +110,7 @@ fn a_shadow_falls_where_the_ray_tracer_puts_it() {
             let s = sphere_over_plane(light, 1.0);
             let off = raster(d, &s, ShadowOptions::off());
             let reference = on_ground(shadow_mask(&traced(d, &s), &off), &off);
-            let shadowed = reference.iter().filter(|m| **m).count();
+            let shadowed = reference.count();
             assert!(shadowed > 150, "{name}: the ray tracer's shadow covers {shadowed} pixels");
             let (wrong, _) = mask_mismatch(&reference, &shadow_mask(&off, &off));
             assert!(wrong > 150, "{name}: without shadow maps the masks must differ ({wrong})");
@@ -182,12 +165,12 @@ fn no_acne_on_a_lit_plane_at_grazing_light() {
         assert!(lit > (W * H / 3) as usize, "the plane fills much of the picture ({lit} pixels)");
         for resolution in [256, 1024, 4096] {
             let img = raster(d, &s, ShadowOptions { resolution, ..Default::default() });
-            let acne = shadow_mask(&img, &off).iter().filter(|m| **m).count();
+            let acne = shadow_mask(&img, &off).count();
             eprintln!("resolution {resolution}: {acne} acne pixels");
             assert_eq!(acne, 0, "resolution {resolution}: the lit plane shadows itself");
         }
         let unbiased = ShadowOptions { constant_bias: 0.0, slope_bias: 0.0, normal_offset: 0.0, ..Default::default() };
-        let acne = shadow_mask(&raster(d, &s, unbiased), &off).iter().filter(|m| **m).count();
+        let acne = shadow_mask(&raster(d, &s, unbiased), &off).count();
         eprintln!("no bias: {acne} acne pixels");
         assert!(acne > lit / 10, "without bias the plane should show acne ({acne} of {lit} pixels)");
     });
@@ -208,15 +191,7 @@ fn an_object_resting_on_the_ground_has_no_visible_gap() {
             let img = raster(d, &s, ShadowOptions::default());
             let mask = shadow_mask(&img, &off);
             // Light leaks: pixels the ray tracer shadows and the rasterizer lights.
-            let leaks = |mask: &[bool]| {
-                (0..H)
-                    .flat_map(|y| (0..W).map(move |x| (x, y)))
-                    .filter(|&(x, y)| {
-                        let i = (y * W + x) as usize;
-                        reference[i] && !mask[i] && !near_edge(&reference, x, y, 1)
-                    })
-                    .count()
-            };
+            let leaks = |mask: &Mask| reference.leaks(mask);
             let leaked = leaks(&mask);
             eprintln!("{name}: {leaked} leaking pixels at the default bias");
             assert_eq!(leaked, 0, "{name}: light leaks between the sphere and its shadow");
@@ -264,4 +239,56 @@ fn bad_shadow_input_is_a_user_error() {
         "many.toml: the lights with `shadows` on need 36 shadow maps",
     );
     assert!(!std::path::Path::new(out).exists(), "a refused render writes nothing");
+}
+
+/// `--show shadow-map` draws the first shadowed light's depth maps, validation-clean: from a
+/// directional light (one cascade, then four) and from a point light (six cube faces), the
+/// picture is not uniform, and the sphere's footprint is in it: moving the sphere 1 sideways
+/// (within the ground's bounding box, so the maps' fit is the same) changes many of its pixels.
+#[test]
+fn show_shadow_map_draws_the_map() {
+    use ashlar::shading::Show;
+    with_device(|d| {
+        for (name, light, cascades) in
+            [("directional", DIRECTIONAL, 1), ("directional", DIRECTIONAL, 4), ("point", POINT, 1)]
+        {
+            let shadow = ShadowOptions { cascades, ..Default::default() };
+            let options = RasterOptions { show: Show::ShadowMap, shadow, ..Default::default() };
+            let map = common::raster(d, &sphere_over_plane(light, 1.0), W, H, &options).unwrap();
+            let greys: std::collections::BTreeSet<u8> = map.pixels().map(|p| p[0]).collect();
+            let (lo, hi) = (*greys.first().unwrap(), *greys.last().unwrap());
+            eprintln!("{name}, {cascades} cascade(s): {} grey levels, {lo}..{hi}", greys.len());
+            assert!(
+                greys.len() > 20 && hi - lo > 100,
+                "{name}: the map is nearly uniform ({} levels, {lo}..{hi})",
+                greys.len()
+            );
+            let moved = sphere_over_plane_text(light).replace("[0.0, SPHERE_Y, 0.0]", "[1.0, 1.0, 0.0]");
+            let moved = common::raster(d, &scene(&moved), W, H, &options).unwrap();
+            let differ = map.pixels().zip(moved.pixels()).filter(|(a, b)| a[0].abs_diff(b[0]) > 8).count();
+            eprintln!("{name}, {cascades} cascade(s): the sphere changes {differ} pixels of the map");
+            assert!(differ > 100, "{name}: the sphere's footprint is not in the map ({differ} pixels)");
+        }
+    });
+}
+
+/// `--show shadow-map` on a scene where no light casts a shadow (one object: `shadows` defaults
+/// off; or `--shadows off`) is a user error that says so, not a black picture.
+#[test]
+fn show_shadow_map_without_a_shadowed_light_is_a_user_error() {
+    let dir = common::scratch_dir("shadow-show");
+    let one = dir.join("one_object.toml");
+    std::fs::write(&one, "[camera]\neye = [0, 1, 5]\nlook = [0, 0, 0]\n[[light]]\nkind = \"point\"\nposition = [0, 3, 0]\n[[material]]\nname = \"m\"\n[[object]]\nshape = \"sphere\"\nmaterial = \"m\"\n").unwrap();
+    let out = dir.join("out.png");
+    let out = out.to_str().unwrap();
+    for args in [
+        vec!["render", one.to_str().unwrap(), "--show", "shadow-map", "-o", out],
+        vec!["render", "--shadows", "off", "--show", "shadow-map", "-o", out],
+    ] {
+        let o = common::ashlar(&args);
+        let err = common::stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("--show shadow-map: no light of"), "{args:?}: {err}");
+        assert!(!std::path::Path::new(out).exists(), "a refused render writes nothing");
+    }
 }

@@ -37,7 +37,7 @@ impl SamplerDesc {
         // max_lod = 0 keeps sampling in level 0: the texture still has its mip chain, but the
         // sampler ignores it, which is what "no mipmaps" means for the picture.
         let max_lod = if self.mipmaps { vk::LOD_CLAMP_NONE } else { 0.0 };
-        Ok(SamplerKey { filter, mipmap_mode, address_mode, max_anisotropy, max_lod })
+        Ok(SamplerKey::texture(filter, mipmap_mode, address_mode, max_anisotropy, max_lod))
     }
 
     /// The device's sampler for this description (shared, freed with the device).

@@ -56,6 +56,7 @@ pub fn render_frames(
     let renderer =
         Guard::new(device, Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, &view, options)?);
     let mut in_flight = Guard::new(device, Frames::new(device, renderer.raster.frame_layout, 1, timings)?);
+    renderer.bind_frames(device, &in_flight);
     let (image, all) = render_with(device, &renderer, &mut in_flight, scene, extent, frames.max(1))?;
     let image = if k > 1 { crate::colour::image::box_downsample(&image, k) } else { image };
     Ok((image, all))

@@ -489,23 +489,9 @@ impl Raster {
         sky: Option<&crate::raster::sky::Sky>,
     ) {
         let d = &device.raw;
-        let bg = scene.background;
-        let clears = [
-            vk::ClearValue { color: vk::ClearColorValue { float32: [bg.x, bg.y, bg.z, 1.0] } },
-            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: self.depth.clear(), stencil: 0 } },
-            // The resolve target (MSAA only) is not cleared; its value here is unused.
-            vk::ClearValue::default(),
-        ];
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let begin = vk::RenderPassBeginInfo::default()
-            .render_pass(self.render_pass)
-            .framebuffer(framebuffer)
-            .render_area(area)
-            .clear_values(&clears);
-        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
+        self.begin(device, cmd, framebuffer, extent, scene.background);
+        // SAFETY: `cmd` is recording (the caller's) inside the pass just begun; every handle recorded stays alive until the submission's fence signals.
         unsafe {
-            d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
-            pipeline::set_full_viewport(device, cmd, extent);
             d.cmd_bind_descriptor_sets(
                 cmd,
                 vk::PipelineBindPoint::GRAPHICS,
@@ -556,6 +542,35 @@ impl Raster {
                 sky.record(device, cmd, frame_set, env);
             }
             d.cmd_end_render_pass(cmd);
+        }
+    }
+
+    /// Begins the scene pass on `framebuffer` (colour cleared to `background`, depth to the far
+    /// value) with a full viewport; the caller records its draws and ends the pass.
+    pub fn begin(
+        &self,
+        device: &Device,
+        cmd: vk::CommandBuffer,
+        framebuffer: vk::Framebuffer,
+        extent: vk::Extent2D,
+        bg: glam::Vec3,
+    ) {
+        let clears = [
+            vk::ClearValue { color: vk::ClearColorValue { float32: [bg.x, bg.y, bg.z, 1.0] } },
+            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: self.depth.clear(), stencil: 0 } },
+            // The resolve target (MSAA only) is not cleared; its value here is unused.
+            vk::ClearValue::default(),
+        ];
+        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+        let begin = vk::RenderPassBeginInfo::default()
+            .render_pass(self.render_pass)
+            .framebuffer(framebuffer)
+            .render_area(area)
+            .clear_values(&clears);
+        // SAFETY: `cmd` is recording (the caller's), outside a render pass; the pass and framebuffer stay alive until the submission's fence signals.
+        unsafe {
+            device.raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
+            pipeline::set_full_viewport(device, cmd, extent);
         }
     }
 

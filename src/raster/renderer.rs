@@ -6,14 +6,16 @@
 use anyhow::Result;
 use ash::vk;
 
+use crate::error::UserError;
 use crate::geometry::camera::Camera;
-use crate::gpu::frame::{Frame, FrameUniforms, LightLayout};
+use crate::gpu::frame::{Frame, FrameUniforms, Frames, LightLayout};
 use crate::limits::Budget;
 use crate::raster::cull::CullView;
 use crate::raster::output::Output;
 use crate::raster::pass::{Raster, RasterOptions};
 use crate::raster::post::{PostPass, HDR_FORMAT};
 use crate::raster::scene::{GpuScene, SceneData};
+use crate::raster::shadow::show::ShadowMapView;
 use crate::raster::shadow::ShadowPass;
 use crate::raster::sky::{self, Environment, Sky};
 use crate::raster::targets::Targets;
@@ -35,6 +37,8 @@ pub struct Renderer {
     pub sky: Option<Sky>,
     /// The shadow maps of the lights that cast shadows (a 1×1 stand-in when none does).
     pub shadow: ShadowPass,
+    /// `--show shadow-map`: the picture is the first shadowed light's maps.
+    pub shadow_view: Option<ShadowMapView>,
 }
 
 impl Renderer {
@@ -92,7 +96,28 @@ impl Renderer {
             options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?,
         );
         let shadow = Guard::new(device, ShadowPass::new(device, cache.raw, scene, bounds, &options.shadow)?);
+        let shadow_view = match options.show {
+            crate::shading::Show::ShadowMap => {
+                let view = ShadowMapView::new(
+                    device,
+                    cache.raw,
+                    raster.render_pass,
+                    raster.frame_layout,
+                    raster.samples,
+                    &shadow,
+                )?;
+                Some(view.ok_or_else(|| {
+                    UserError::Message(format!(
+                        "--show shadow-map: no light of {} casts a shadow (`shadows` is off on every light, `--shadows off` was given, or the scene has one object)",
+                        scene.origin
+                    ))
+                })?)
+            }
+            _ => None,
+        };
+        let shadow_view = Guard::new(device, shadow_view);
         Ok(Self {
+            shadow_view: shadow_view.disarm(),
             shadow: shadow.disarm(),
             post: post.disarm(),
             sky: sky.disarm(),
@@ -101,6 +126,13 @@ impl Renderer {
             environment: environment.disarm(),
             cache: cache.disarm(),
         })
+    }
+
+    /// Points the set 0 of each of the front end's frames at this renderer's shadow maps: once,
+    /// after the frames are made (they are made for a renderer, with its set-0 layout), not per
+    /// frame.
+    pub fn bind_frames(&self, device: &Device, frames: &Frames) {
+        self.shadow.bind(device, frames.frames.iter().map(|f| f.set));
     }
 
     /// Records one whole raster frame into `output` (an output framebuffer of `targets`): the
@@ -140,10 +172,6 @@ impl Renderer {
         uniforms.shadow_lights = shadows.lights;
         uniforms.shadow_matrices = shadows.matrices;
         frame.uniforms.write(0, &[uniforms]);
-        // Set 0's shadow-map bindings: written here, where this slot's fence has been waited, so
-        // that any set of the front end's frames (made before or after this renderer) points at
-        // this renderer's maps. Two descriptor writes; nothing is allocated.
-        self.shadow.bind(device, [frame.set]);
         // The shadow maps first, outside the scene pass (their own render pass).
         match &mut frame.timer {
             Some(t) if self.shadow.active() => t.begin(device, cmd, "shadow"),
@@ -159,18 +187,26 @@ impl Renderer {
         } else {
             device.begin_label(cmd, "raster");
         }
-        let view = CullView::new(camera, aspect, self.raster.depth.reverse_z);
-        self.raster.record(
-            device,
-            cmd,
-            framebuffer,
-            extent,
-            frame.set,
-            &view,
-            &self.gpu_scene,
-            self.environment.as_ref(),
-            self.sky.as_ref(),
-        );
+        if let Some(shown) = &self.shadow_view {
+            // `--show shadow-map`: the maps in place of the scene's draws.
+            self.raster.begin(device, cmd, framebuffer, extent, self.gpu_scene.background);
+            shown.record(device, cmd, frame.set, extent);
+            // SAFETY: `cmd` is recording inside the scene pass begun above.
+            unsafe { device.raw.cmd_end_render_pass(cmd) };
+        } else {
+            let view = CullView::new(camera, aspect, self.raster.depth.reverse_z);
+            self.raster.record(
+                device,
+                cmd,
+                framebuffer,
+                extent,
+                frame.set,
+                &view,
+                &self.gpu_scene,
+                self.environment.as_ref(),
+                self.sky.as_ref(),
+            );
+        }
         if let Some(t) = &mut frame.timer {
             t.end(device, cmd);
         } else {
@@ -203,6 +239,7 @@ impl Renderer {
         unsafe {
             self.post.destroy(device);
             self.sky.destroy(device);
+            self.shadow_view.destroy(device);
             self.shadow.destroy(device);
             self.gpu_scene.destroy(device);
             self.raster.destroy(device);
@@ -220,6 +257,7 @@ crate::vk::guard::impl_destroy!(
     Sky,
     PostPass,
     ShadowPass,
+    ShadowMapView,
     Renderer,
     crate::gpu::frame::Frames
 );

@@ -12,7 +12,7 @@ use ash::vk;
 use super::{Check, Device};
 
 /// What a sampler is: the fields of `VkSamplerCreateInfo` the renderer varies (the rest are
-/// Vulkan's defaults: no compare, min_lod 0, opaque black border).
+/// Vulkan's defaults: min_lod 0, unnormalized coordinates off).
 #[derive(Clone, Copy, Debug)]
 pub struct SamplerKey {
     /// Magnification and minification alike.
@@ -24,18 +24,37 @@ pub struct SamplerKey {
     pub max_anisotropy: Option<f32>,
     /// `vk::LOD_CLAMP_NONE` for the whole mip chain, 0 for level 0 only.
     pub max_lod: f32,
+    /// `Some(op)`: a depth-comparison sampler (shadow maps), returning op(reference, texel).
+    pub compare: Option<vk::CompareOp>,
+    /// What `CLAMP_TO_BORDER` reads outside the image.
+    pub border: vk::BorderColor,
+}
+
+impl SamplerKey {
+    /// A texture sampler: no comparison, Vulkan's default border.
+    pub fn texture(
+        filter: vk::Filter,
+        mipmap_mode: vk::SamplerMipmapMode,
+        address_mode: vk::SamplerAddressMode,
+        max_anisotropy: Option<f32>,
+        max_lod: f32,
+    ) -> Self {
+        Self { filter, mipmap_mode, address_mode, max_anisotropy, max_lod, compare: None, border: Default::default() }
+    }
 }
 
 impl SamplerKey {
     /// The key as bits: equal keys make the same sampler, and the f32 fields compare and hash
     /// by their bits (no NaN surprises).
-    fn bits(&self) -> (i32, i32, i32, Option<u32>, u32) {
+    fn bits(&self) -> (i32, i32, i32, Option<u32>, u32, Option<i32>, i32) {
         (
             self.filter.as_raw(),
             self.mipmap_mode.as_raw(),
             self.address_mode.as_raw(),
             self.max_anisotropy.map(f32::to_bits),
             self.max_lod.to_bits(),
+            self.compare.map(|c| c.as_raw()),
+            self.border.as_raw(),
         )
     }
 }
@@ -101,6 +120,9 @@ impl Device {
             .address_mode_w(key.address_mode)
             .anisotropy_enable(anisotropy.is_some())
             .max_anisotropy(anisotropy.unwrap_or(1.0))
+            .compare_enable(key.compare.is_some())
+            .compare_op(key.compare.unwrap_or(vk::CompareOp::NEVER))
+            .border_color(key.border)
             .min_lod(0.0)
             .max_lod(key.max_lod);
         // SAFETY: `self.raw` is a live device and `info` a valid create info (anisotropy only

@@ -11,6 +11,8 @@ mod depth;
 mod methods;
 mod raster_aa;
 mod sampling;
+mod shadow_bias;
+mod shadow_map;
 mod shadow_offset;
 mod sphere;
 mod tessellation;
@@ -41,8 +43,7 @@ pub struct Study {
     pub run: fn(&mut Ctx) -> Result<Results>,
 }
 
-/// Every study, the cheap and telling ones first. A `shadow-map` study (map resolution × bias
-/// against the ray tracer's exact shadows) belongs after `shadow-offset` once shadow maps exist.
+/// Every study, the cheap and telling ones first.
 pub const STUDIES: &[Study] = &[
     sampling::STUDY,
     raster_aa::STUDY,
@@ -50,6 +51,8 @@ pub const STUDIES: &[Study] = &[
     tessellation::STUDY,
     sphere::STUDY,
     shadow_offset::STUDY,
+    shadow_map::STUDY,
+    shadow_bias::STUDY,
     depth::STUDY,
     cct::STUDY,
 ];

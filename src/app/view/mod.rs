@@ -152,6 +152,7 @@ impl ViewState {
         let view = ViewBound::new(&app.scene.camera, app.scene.height, app.options.max_error_px);
         let renderer = Renderer::new(&device, &app.scene, format.format, Output::Present, &view, &app.options)?;
         let frames = Frames::new(&device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
+        renderer.bind_frames(&device, &frames);
         let mut image_available = Vec::new();
         for i in 0..FRAMES_IN_FLIGHT {
             // SAFETY: a default create info on a live device.
@@ -290,6 +291,7 @@ impl ViewState {
         );
         // The frames' set-0 descriptor sets were allocated with the old renderer's layout.
         let frames = Frames::new(&self.device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
+        renderer.bind_frames(&self.device, &frames);
         // SAFETY: the device is idle (waited for above), so no frame uses the old frames or renderer.
         unsafe {
             std::mem::replace(&mut self.frames, frames).destroy(&self.device);

@@ -6,9 +6,13 @@
 //!   camera's view, split into cascades; point and area lights: six perspective cube faces).
 //! - `uniform`: what the shaders read about each light's maps (part of set 0's `Frame`).
 //! - `pass`: the GPU side (render pass, pipeline, image, samplers) and the recording.
+//! - `show`: `--show shadow-map`, the maps drawn as the picture.
+//! - `measure`: acne and light leaks against the ray tracer's shadows (tests and the study).
 
 pub mod fit;
+pub mod measure;
 pub mod pass;
+pub mod show;
 pub mod uniform;
 
 pub use pass::ShadowPass;

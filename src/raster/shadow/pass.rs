@@ -18,6 +18,7 @@ use crate::raster::scene::GpuScene;
 use crate::scene::{AreaShape, LightType, Scene};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
+use crate::vk::samplers::SamplerKey;
 use crate::vk::{pipeline, Check, Device, Image};
 
 const MAX_VIEWS: usize = crate::abi::MAX_SHADOW_VIEWS as usize;
@@ -53,6 +54,7 @@ pub struct ShadowPass {
     array_view: vk::ImageView,
     layer_views: Vec<vk::ImageView>,
     framebuffers: Vec<vk::Framebuffer>,
+    /// The device's (its sampler cache owns them).
     compare_sampler: vk::Sampler,
     depth_sampler: vk::Sampler,
 }
@@ -197,26 +199,21 @@ fn depth_pipeline(
     Ok(made[0])
 }
 
-/// The comparison sampler (1 where the reference depth ≤ the stored one: lit), bilinear for
-/// PCF and PCSS, nearest for hard shadows; or, with `compare` false, the depths themselves.
-/// Outside the map the border is depth 1: nothing there shadows.
-fn sampler(device: &Device, filter: vk::Filter, compare: bool) -> Result<vk::Sampler> {
-    let info = vk::SamplerCreateInfo::default()
-        .mag_filter(filter)
-        .min_filter(filter)
-        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
-        .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_BORDER)
-        .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_BORDER)
-        .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_BORDER)
-        .border_color(vk::BorderColor::FLOAT_OPAQUE_WHITE)
-        .compare_enable(compare)
-        .compare_op(vk::CompareOp::LESS_OR_EQUAL)
-        .min_lod(0.0)
-        .max_lod(0.0);
-    // SAFETY: a plain create call on a live device.
-    let s = unsafe { device.raw.create_sampler(&info, None) }.check("vkCreateSampler")?;
-    device.name(s, if compare { "shadow comparison sampler" } else { "shadow depth sampler" });
-    Ok(s)
+/// The comparison sampler's key (1 where the reference depth ≤ the stored one: lit), bilinear
+/// for PCF and PCSS, nearest for hard shadows; or, with `compare` false, the depths themselves.
+/// Outside the map the border is depth 1: nothing there shadows. The device's cache makes it.
+fn sampler_key(filter: vk::Filter, compare: bool) -> SamplerKey {
+    SamplerKey {
+        compare: compare.then_some(vk::CompareOp::LESS_OR_EQUAL),
+        border: vk::BorderColor::FLOAT_OPAQUE_WHITE,
+        ..SamplerKey::texture(
+            filter,
+            vk::SamplerMipmapMode::NEAREST,
+            vk::SamplerAddressMode::CLAMP_TO_BORDER,
+            None,
+            0.0,
+        )
+    }
 }
 
 fn layer_view(
@@ -326,15 +323,16 @@ impl ShadowPass {
         let linear = props.optimal_tiling_features.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR);
         let filter =
             if options.filter == ShadowFilter::Hard || !linear { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
-        let compare_sampler = Guard::new(device, sampler(device, filter, true)?);
-        let depth_sampler = Guard::new(device, sampler(device, vk::Filter::NEAREST, false)?);
+        // Shared with the device (and freed with it): never destroyed here.
+        let compare_sampler = device.sampler(&sampler_key(filter, true))?;
+        let depth_sampler = device.sampler(&sampler_key(vk::Filter::NEAREST, false))?;
         Ok(Self {
             options: *options,
             plan,
             layers,
             bounds,
-            depth_sampler: depth_sampler.disarm(),
-            compare_sampler: compare_sampler.disarm(),
+            depth_sampler,
+            compare_sampler,
             framebuffers: framebuffers.disarm(),
             layer_views: layer_views.disarm(),
             array_view: array_view.disarm(),
@@ -350,7 +348,13 @@ impl ShadowPass {
         self.layers > 0
     }
 
-    /// Points bindings 1 (comparison) and 2 (depths) of each frame's set 0 at the maps.
+    /// The first light that casts a shadow (its index in the scene) and its layers.
+    pub fn first_shadowed(&self) -> Option<(usize, u32)> {
+        self.plan.iter().enumerate().find_map(|(i, m)| m.map(|m| (i, m.count)))
+    }
+
+    /// Points bindings 1 (comparison) and 2 (depths) of each frame's set 0 at the maps: once,
+    /// when the front end has made its frames (the maps' image and views never change after).
     pub fn bind(&self, device: &Device, frame_sets: impl IntoIterator<Item = vk::DescriptorSet>) {
         for set in frame_sets {
             crate::vk::descriptors::Writes::new(set)
@@ -466,8 +470,6 @@ impl ShadowPass {
     pub unsafe fn destroy(self, device: &Device) {
         // SAFETY: the caller's contract covers every object; freed in reverse order of creation.
         unsafe {
-            device.raw.destroy_sampler(self.depth_sampler, None);
-            device.raw.destroy_sampler(self.compare_sampler, None);
             for fb in &self.framebuffers {
                 device.raw.destroy_framebuffer(*fb, None);
             }
