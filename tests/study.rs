@@ -11,8 +11,18 @@ use std::path::Path;
 use common::{ashlar, stderr};
 use serde_json::Value;
 
-const STUDIES: [&str; 8] =
-    ["sampling", "raster-aa", "methods", "tessellation", "sphere", "shadow-offset", "depth", "cct"];
+const STUDIES: [&str; 10] = [
+    "sampling",
+    "raster-aa",
+    "methods",
+    "tessellation",
+    "sphere",
+    "shadow-offset",
+    "depth",
+    "cct",
+    "shadow-map",
+    "shadow-bias",
+];
 
 /// (method, parameter) → error, in the order written.
 fn rows(json: &Value) -> Vec<(String, f64, f64)> {
@@ -123,6 +133,32 @@ fn quick_studies_write_their_files_and_show_the_expected_trades() {
     let offset = read(&dir, "shadow-offset");
     assert!(line(&offset, "robust offset").values().all(|&e| e == 0.0), "acne with the robust offset");
     assert!(error_at(&offset, "fixed ε = 1e-4", 1e4) > 0.01, "the fixed offset should fail at scale 1e4");
+
+    // shadow-map: every filter's error against the ray tracer falls from 256 to 1024 texels
+    // (quick), and every shadowed setting is closer to it than no shadows at all.
+    let shadow = read(&dir, "shadow-map");
+    let off = error_at(&shadow, "shadows off", 256.0);
+    for method in ["hard", "PCF 3x3", "PCSS", "PCF 3x3, 2 cascades", "PCF 3x3, 4 cascades"] {
+        let (e256, e1024) = (error_at(&shadow, method, 256.0), error_at(&shadow, method, 1024.0));
+        eprintln!("shadow-map {method}: mean FLIP {e256:.4} (256) {e1024:.4} (1024), shadows off {off:.4}");
+        assert!(e1024 < e256, "{method}: error grows with resolution: {e256} {e1024}");
+        assert!(e256 < off, "{method}: no closer than no shadows ({e256} against {off})");
+    }
+    // shadow-bias: a constant bias of 16 leaves acne over the grazing plane at every scale, where
+    // slope-scaled bias with normal offset has none; a constant bias large enough lifts the
+    // resting sphere's shadow off its contact.
+    let bias = read(&dir, "shadow-bias");
+    for scale in ["1e-2", "1e2"] {
+        let acne = |m: &str| error_at(&bias, &format!("{m}: acne, scale {scale}"), 16.0);
+        let (constant, slope) = (acne("constant only"), acne("slope + normal offset"));
+        eprintln!("shadow-bias scale {scale}, bias 16: acne pixels constant {constant}, slope + normal {slope}");
+        assert!(
+            constant > 1000.0 && slope == 0.0,
+            "scale {scale}: acne {constant} (constant), {slope} (slope + normal)"
+        );
+        let gap = error_at(&bias, &format!("constant only: gap, scale {scale}"), 4194304.0);
+        assert!(gap > 10.0, "scale {scale}: a constant bias of 4e6 should lift the shadow ({gap} pixels)");
+    }
 
     // depth: planes 10% of the distance apart always resolve; 32-bit float reverse-Z resolves
     // what standard 24-bit cannot.

@@ -17,18 +17,20 @@ use crate::scene::Scene;
 
 pub const STUDY: Study = Study {
     name: "shadow-bias",
-    about: "stability: shadow-map bias 0.25…262144 at scene scales 1e-2/1/1e2, constant vs slope + normal offset: acne and contact gap",
+    about: "stability: shadow-map bias 0.25…4e6 at scene scales 1e-2/1/1e2, constant vs slope + normal offset: acne and contact gap",
     full_seconds: 150,
     run,
 };
 
 /// The two scenes, every length × `k`: a plane lit at grazing incidence (with a far-off sphere,
-/// so that the light casts shadows), or a sphere resting on it lit from above at an angle.
+/// so that the light casts shadows), or a sphere resting on it in low light.
 fn scene(grazing: bool, k: f64) -> Result<Scene> {
     let (light, sphere_at, eye, look) = if grazing {
         ("[-0.98, -0.1736, 0.1]", [0.0, 0.5, -30.0], [0.0, 2.0, 6.0], [0.0, 0.0, 0.0])
     } else {
-        ("[-0.5, -1.0, -0.3]", [0.0, 0.5, 0.0], [0.0, 3.0, 5.0], [0.0, 0.4, 0.0])
+        // Low (about 24° up), as evening light: a constant bias large enough for the grazing
+        // plane lifts this shadow off the contact by bias / sin(elevation).
+        ("[-0.9, -0.4, 0.15]", [0.0, 0.5, 0.0], [0.0, 3.0, 5.0], [0.0, 0.4, 0.0])
     };
     let v = |p: [f64; 3]| format!("[{}, {}, {}]", p[0] * k, p[1] * k, p[2] * k);
     let text = format!(
@@ -88,9 +90,9 @@ fn methods(b: f32) -> [(&'static str, ShadowOptions); 2] {
 
 fn run(ctx: &mut Ctx) -> Result<Results> {
     let (size, scales, biases): ((u32, u32), Vec<f64>, Vec<f32>) = if ctx.quick {
-        ((96, 72), vec![1e-2, 1e2], vec![0.25, 16.0, 1024.0, 65536.0])
+        ((128, 96), vec![1e-2, 1e2], vec![0.25, 16.0, 1024.0, 65536.0, 4194304.0])
     } else {
-        ((160, 120), vec![1e-2, 1.0, 1e2], (0..10).map(|i| 0.25 * 4f32.powi(i)).collect())
+        ((160, 120), vec![1e-2, 1.0, 1e2], (0..=12).map(|i| 0.25 * 4f32.powi(i)).collect())
     };
     let mut r = Results::new(
         Axis::new("bias b (constant factor; slope 0.75 b, normal offset 0.5 b)", "depth units"),
