@@ -18,7 +18,7 @@ use crate::scene::Scene;
 pub const STUDY: Study = Study {
     name: "shadow-bias",
     about: "stability: shadow-map bias 0.25…4e6 at scene scales 1e-2/1/1e2, constant vs slope + normal offset: acne and contact gap",
-    full_seconds: 150,
+    full_seconds: 60,
     run,
 };
 

@@ -21,7 +21,7 @@ pub const STUDY: Study = Study {
     name: "shadow-map",
     about:
         "rasterizer shadow maps: resolution 256…4096 × hard/PCF/PCSS, cascades 1…4, mean FLIP against the ray tracer",
-    full_seconds: 400,
+    full_seconds: 90,
     run,
 };
 
