@@ -8,7 +8,7 @@
 mod common;
 
 use ashlar::raster::pass::RasterOptions;
-use ashlar::raster::shadow::measure::Mask;
+use ashlar::raster::shadow::measure::{bias_scene, Mask};
 use ashlar::raster::shadow::{ShadowFilter, ShadowOptions};
 use ashlar::raytrace::gpu::TraceOptions;
 use ashlar::scene::Scene;
@@ -130,35 +130,9 @@ fn a_shadow_falls_where_the_ray_tracer_puts_it() {
 /// shows acne on a large part of the plane, so the check can see it.
 #[test]
 fn no_acne_on_a_lit_plane_at_grazing_light() {
-    // The sphere is far off to the side (out of the picture) so that the scene has two objects;
-    // `shadows = true` says so anyway.
-    let s = scene(
-        r#"
-        [camera]
-        eye = [0.0, 2.0, 6.0]
-        look = [0.0, 0.0, 0.0]
-        [render]
-        ambient = [0.1, 0.1, 0.1]
-        [[light]]
-        kind = "directional"
-        direction = [-0.98, -0.1736, 0.1]
-        intensity = 3.0
-        shadows = true
-        [[material]]
-        name = "ground"
-        diffuse = [0.8, 0.8, 0.8]
-        specular = [0.0, 0.0, 0.0]
-        [[object]]
-        shape = "plane"
-        material = "ground"
-        scale = [4.0, 1.0, 4.0]
-        [[object]]
-        shape = "sphere"
-        material = "ground"
-        translate = [0.0, 0.5, -30.0]
-        scale = 0.5
-        "#,
-    );
+    // The `shadow-bias` study's grazing scene at scale 1: the sphere is far off to the side (out
+    // of the picture) so that the scene has two objects; `shadows = true` says so anyway.
+    let s = bias_scene(true, 1.0).unwrap();
     with_device(|d| {
         let off = raster(d, &s, ShadowOptions::off());
         let lit = off.pixels().filter(|p| p[0] > 30).count();

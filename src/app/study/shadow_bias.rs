@@ -10,7 +10,7 @@ use anyhow::Result;
 use super::{Axis, ChartKind, Ctx, Results, Study};
 use crate::headless::{self, Method, Request};
 use crate::raster::pass::RasterOptions;
-use crate::raster::shadow::measure::Mask;
+use crate::raster::shadow::measure::{bias_scene, Mask};
 use crate::raster::shadow::ShadowOptions;
 use crate::raytrace::gpu::TraceOptions;
 use crate::scene::Scene;
@@ -21,60 +21,6 @@ pub const STUDY: Study = Study {
     full_seconds: 60,
     run,
 };
-
-/// The two scenes, every length × `k`: a plane lit at grazing incidence (with a far-off sphere,
-/// so that the light casts shadows), or a sphere resting on it in low light.
-fn scene(grazing: bool, k: f64) -> Result<Scene> {
-    let (light, sphere_at, eye, look) = if grazing {
-        ("[-0.98, -0.1736, 0.1]", [0.0, 0.5, -30.0], [0.0, 2.0, 6.0], [0.0, 0.0, 0.0])
-    } else {
-        // Low (about 24° up), as evening light: a constant bias large enough for the grazing
-        // plane lifts this shadow off the contact by bias / sin(elevation).
-        ("[-0.9, -0.4, 0.15]", [0.0, 0.5, 0.0], [0.0, 3.0, 5.0], [0.0, 0.4, 0.0])
-    };
-    let v = |p: [f64; 3]| format!("[{}, {}, {}]", p[0] * k, p[1] * k, p[2] * k);
-    let text = format!(
-        r#"
-        [camera]
-        eye = {eye}
-        look = {look}
-        fov_y = 45.0
-        near = {near}
-        [render]
-        ambient = [0.1, 0.1, 0.1]
-        [[light]]
-        kind = "directional"
-        direction = {light}
-        intensity = 1.0
-        shadows = true
-        [[material]]
-        name = "ground"
-        diffuse = [0.8, 0.8, 0.8]
-        specular = [0.0, 0.0, 0.0]
-        [[material]]
-        name = "blue"
-        ambient = [0.1, 0.1, 1.0]
-        diffuse = [0.1, 0.1, 0.8]
-        specular = [0.0, 0.0, 0.0]
-        [[object]]
-        shape = "plane"
-        material = "ground"
-        scale = [{g}, 1.0, {g}]
-        [[object]]
-        shape = "sphere"
-        material = "blue"
-        translate = {sphere}
-        scale = {r}
-        "#,
-        eye = v(eye),
-        look = v(look),
-        near = 0.1 * k,
-        g = 4.0 * k,
-        sphere = v(sphere_at),
-        r = 0.5 * k,
-    );
-    Ok(Scene::parse(&text, "(shadow-bias scene)", crate::assets::Source::Embedded)?)
-}
 
 /// The two ways to bias, at bias value `b`: the constant factor alone, or the default constant
 /// with slope-scaled bias and normal offset growing with b (b = 2 is the default).
@@ -109,7 +55,7 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
         Ok(headless::render(ctx.device, &Request::new(s, size.0, size.1, Method::Raster(options)))?.image)
     };
     for &k in &scales {
-        let (grazing, resting) = (scene(true, k)?, scene(false, k)?);
+        let (grazing, resting) = (bias_scene(true, k)?, bias_scene(false, k)?);
         let grazing_off = raster(&grazing, ShadowOptions::off())?;
         let lit = grazing_off.pixels().filter(|p| p[0] > 30).count();
         let resting_off = raster(&resting, ShadowOptions::off())?;

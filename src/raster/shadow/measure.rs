@@ -6,6 +6,64 @@
 //! shadow: the same Phong terms at the same pixel centres). Comparing masks this way needs no
 //! threshold on the shading itself.
 
+use crate::error::UserError;
+use crate::scene::Scene;
+
+/// The bias measurements' two scenes (the `shadow-bias` study, tests/shadows.rs), every length
+/// × `k`: a plane lit at grazing incidence (with a far-off sphere,
+/// so that the light casts shadows), or a sphere resting on it in low light.
+pub fn bias_scene(grazing: bool, k: f64) -> Result<Scene, UserError> {
+    let (light, sphere_at, eye, look) = if grazing {
+        ("[-0.98, -0.1736, 0.1]", [0.0, 0.5, -30.0], [0.0, 2.0, 6.0], [0.0, 0.0, 0.0])
+    } else {
+        // Low (about 24° up), as evening light: a constant bias large enough for the grazing
+        // plane lifts this shadow off the contact by bias / sin(elevation).
+        ("[-0.9, -0.4, 0.15]", [0.0, 0.5, 0.0], [0.0, 3.0, 5.0], [0.0, 0.4, 0.0])
+    };
+    let v = |p: [f64; 3]| format!("[{}, {}, {}]", p[0] * k, p[1] * k, p[2] * k);
+    let text = format!(
+        r#"
+        [camera]
+        eye = {eye}
+        look = {look}
+        fov_y = 45.0
+        near = {near}
+        [render]
+        ambient = [0.1, 0.1, 0.1]
+        [[light]]
+        kind = "directional"
+        direction = {light}
+        intensity = 1.0
+        shadows = true
+        [[material]]
+        name = "ground"
+        diffuse = [0.8, 0.8, 0.8]
+        specular = [0.0, 0.0, 0.0]
+        [[material]]
+        name = "blue"
+        ambient = [0.1, 0.1, 1.0]
+        diffuse = [0.1, 0.1, 0.8]
+        specular = [0.0, 0.0, 0.0]
+        [[object]]
+        shape = "plane"
+        material = "ground"
+        scale = [{g}, 1.0, {g}]
+        [[object]]
+        shape = "sphere"
+        material = "blue"
+        translate = {sphere}
+        scale = {r}
+        "#,
+        eye = v(eye),
+        look = v(look),
+        near = 0.1 * k,
+        g = 4.0 * k,
+        sphere = v(sphere_at),
+        r = 0.5 * k,
+    );
+    Scene::parse(&text, "(shadow-bias scene)", crate::assets::Source::Embedded)
+}
+
 /// Which pixels of a picture are shadowed (row major).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mask {
