@@ -8,63 +8,33 @@
 mod common;
 
 use ashlar::raster::pass::RasterOptions;
-use ashlar::raster::shadow::measure::{bias_scene, Mask};
+use ashlar::raster::shadow::measure::{bias_scene, ground_and_sphere, Mask};
 use ashlar::raster::shadow::{ShadowFilter, ShadowOptions};
 use ashlar::raytrace::gpu::TraceOptions;
 use ashlar::scene::Scene;
-use common::{scene, with_device};
+use common::with_device;
 
 const W: u32 = 160;
 const H: u32 = 120;
 
-/// A grey ground (4 × 4) and a blue sphere of radius 0.5 above it, lit by `light` (TOML).
-fn sphere_over_plane(light: &str, sphere_y: f32) -> Scene {
-    scene(&sphere_over_plane_text(light).replace("SPHERE_Y", &sphere_y.to_string()))
+/// A grey ground (4 × 4) and a blue sphere of radius 0.5 at `sphere`, lit by `light` (a
+/// `[[light]]` table's keys): ashlar::raster::shadow::measure's scene at scale 1.
+fn sphere_at(light: &str, sphere: [f64; 3]) -> Scene {
+    ground_and_sphere(light, sphere, [0.0, 3.0, 5.0], [0.0, 0.4, 0.0], 1.0).unwrap()
 }
 
-/// [`sphere_over_plane`]'s TOML, with the sphere's height left as `SPHERE_Y`.
-fn sphere_over_plane_text(light: &str) -> String {
-    format!(
-        r#"
-        [camera]
-        eye = [0.0, 3.0, 5.0]
-        look = [0.0, 0.4, 0.0]
-        fov_y = 45.0
-        [render]
-        ambient = [0.1, 0.1, 0.1]
-        {light}
-        [[material]]
-        name = "ground"
-        ambient = [1.0, 1.0, 1.0]
-        diffuse = [0.8, 0.8, 0.8]
-        specular = [0.0, 0.0, 0.0]
-        [[material]]
-        name = "blue"
-        ambient = [0.1, 0.1, 1.0]
-        diffuse = [0.1, 0.1, 0.8]
-        specular = [0.0, 0.0, 0.0]
-        [[object]]
-        shape = "plane"
-        material = "ground"
-        scale = [4.0, 1.0, 4.0]
-        [[object]]
-        shape = "sphere"
-        material = "blue"
-        translate = [0.0, SPHERE_Y, 0.0]
-        scale = 0.5
-        "#
-    )
+/// The sphere above the ground's centre at height `sphere_y`.
+fn sphere_over_plane(light: &str, sphere_y: f64) -> Scene {
+    sphere_at(light, [0.0, sphere_y, 0.0])
 }
 
 const DIRECTIONAL: &str = r#"
-    [[light]]
     kind = "directional"
     direction = [-0.5, -1.0, -0.3]
     intensity = 1.0
 "#;
 
 const POINT: &str = r#"
-    [[light]]
     kind = "point"
     position = [1.2, 3.0, 0.8]
     intensity = 10.0
@@ -237,8 +207,7 @@ fn show_shadow_map_draws_the_map() {
                 "{name}: the map is nearly uniform ({} levels, {lo}..{hi})",
                 greys.len()
             );
-            let moved = sphere_over_plane_text(light).replace("[0.0, SPHERE_Y, 0.0]", "[1.0, 1.0, 0.0]");
-            let moved = common::raster(d, &scene(&moved), W, H, &options).unwrap();
+            let moved = common::raster(d, &sphere_at(light, [1.0, 1.0, 0.0]), W, H, &options).unwrap();
             let differ = map.pixels().zip(moved.pixels()).filter(|(a, b)| a[0].abs_diff(b[0]) > 8).count();
             eprintln!("{name}, {cascades} cascade(s): the sphere changes {differ} pixels of the map");
             assert!(differ > 100, "{name}: the sphere's footprint is not in the map ({differ} pixels)");

@@ -9,17 +9,16 @@
 use crate::error::UserError;
 use crate::scene::Scene;
 
-/// The bias measurements' two scenes (the `shadow-bias` study, tests/shadows.rs), every length
-/// × `k`: a plane lit at grazing incidence (with a far-off sphere,
-/// so that the light casts shadows), or a sphere resting on it in low light.
-pub fn bias_scene(grazing: bool, k: f64) -> Result<Scene, UserError> {
-    let (light, sphere_at, eye, look) = if grazing {
-        ("[-0.98, -0.1736, 0.1]", [0.0, 0.5, -30.0], [0.0, 2.0, 6.0], [0.0, 0.0, 0.0])
-    } else {
-        // Low (about 24° up), as evening light: a constant bias large enough for the grazing
-        // plane lifts this shadow off the contact by bias / sin(elevation).
-        ("[-0.9, -0.4, 0.15]", [0.0, 0.5, 0.0], [0.0, 3.0, 5.0], [0.0, 0.4, 0.0])
-    };
+/// A grey 4 × 4 ground and a blue sphere of radius 0.5 at `sphere`, seen from `eye` towards
+/// `look`, lit by `light` (a `[[light]]` table's keys), every length × `k` but the light's:
+/// the shadow measurements' scene (tests/shadows.rs, the `shadow-bias` study).
+pub fn ground_and_sphere(
+    light: &str,
+    sphere: [f64; 3],
+    eye: [f64; 3],
+    look: [f64; 3],
+    k: f64,
+) -> Result<Scene, UserError> {
     let v = |p: [f64; 3]| format!("[{}, {}, {}]", p[0] * k, p[1] * k, p[2] * k);
     let text = format!(
         r#"
@@ -31,12 +30,10 @@ pub fn bias_scene(grazing: bool, k: f64) -> Result<Scene, UserError> {
         [render]
         ambient = [0.1, 0.1, 0.1]
         [[light]]
-        kind = "directional"
-        direction = {light}
-        intensity = 1.0
-        shadows = true
+        {light}
         [[material]]
         name = "ground"
+        ambient = [1.0, 1.0, 1.0]
         diffuse = [0.8, 0.8, 0.8]
         specular = [0.0, 0.0, 0.0]
         [[material]]
@@ -58,10 +55,24 @@ pub fn bias_scene(grazing: bool, k: f64) -> Result<Scene, UserError> {
         look = v(look),
         near = 0.1 * k,
         g = 4.0 * k,
-        sphere = v(sphere_at),
+        sphere = v(sphere),
         r = 0.5 * k,
     );
-    Scene::parse(&text, "(shadow-bias scene)", crate::assets::Source::Embedded)
+    Scene::parse(&text, "(shadow measurement scene)", crate::assets::Source::Embedded)
+}
+
+/// The bias measurements' two scenes (the `shadow-bias` study, tests/shadows.rs), every length
+/// × `k`: a plane lit by a directional light at grazing incidence (10°; a far-off sphere, out
+/// of the picture, makes two objects), or a sphere resting on it in low light.
+pub fn bias_scene(grazing: bool, k: f64) -> Result<Scene, UserError> {
+    let light = |d: &str| format!("kind = \"directional\"\ndirection = {d}\nintensity = 1.0\nshadows = true");
+    if grazing {
+        ground_and_sphere(&light("[-0.98, -0.1736, 0.1]"), [0.0, 0.5, -30.0], [0.0, 2.0, 6.0], [0.0; 3], k)
+    } else {
+        // Low (about 24° up), as evening light: a constant bias large enough for the grazing
+        // plane lifts this shadow off the contact by bias / sin(elevation).
+        ground_and_sphere(&light("[-0.9, -0.4, 0.15]"), [0.0, 0.5, 0.0], [0.0, 3.0, 5.0], [0.0, 0.4, 0.0], k)
+    }
 }
 
 /// Which pixels of a picture are shadowed (row major).
