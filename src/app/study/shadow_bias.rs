@@ -41,7 +41,7 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
         ((160, 120), vec![1e-2, 1.0, 1e2], (0..=12).map(|i| 0.25 * 4f32.powi(i)).collect())
     };
     let mut r = Results::new(
-        Axis::new("bias b (constant factor; slope 0.75 b, normal offset 0.5 b)", "depth units"),
+        Axis::new("bias b (constant alone; or slope 0.75 b + normal offset 0.5 b)", "depth units"),
         Axis::new("failing pixels", "count"),
         "acne: the plane's pixels darker than with shadows off (nothing shadows it); gap: pixels the ray tracer's shadow rays shadow and the map lights, away from the edges",
         ChartKind::Sweep { log_y: true },
