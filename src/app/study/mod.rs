@@ -13,6 +13,8 @@ mod filtering;
 mod methods;
 mod raster_aa;
 mod sampling;
+mod shadow_bias;
+mod shadow_map;
 mod shadow_offset;
 mod sphere;
 mod tessellation;
@@ -44,8 +46,7 @@ pub struct Study {
     pub run: fn(&mut Ctx) -> Result<Results>,
 }
 
-/// Every study, the cheap and telling ones first. A `shadow-map` study (map resolution × bias
-/// against the ray tracer's exact shadows) belongs after `shadow-offset` once shadow maps exist.
+/// Every study, the cheap and telling ones first.
 pub const STUDIES: &[Study] = &[
     sampling::STUDY,
     raster_aa::STUDY,
@@ -56,6 +57,8 @@ pub const STUDIES: &[Study] = &[
     sphere::STUDY,
     torus::STUDY,
     shadow_offset::STUDY,
+    shadow_map::STUDY,
+    shadow_bias::STUDY,
     depth::STUDY,
     cct::STUDY,
 ];
