@@ -63,13 +63,7 @@ fn writes_fill_buffers_arrays_and_images_of_one_set() {
             descriptors::binding(4, vk::DescriptorType::STORAGE_IMAGE, c),
         ];
         let layout = descriptors::layout(device, "test layout", &bindings).unwrap();
-        let sizes = [
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
-            vk::DescriptorPoolSize { ty: s, descriptor_count: 2 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 2 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 1 },
-        ];
-        let pool = descriptors::pool(device, "test pool", 1, &sizes).unwrap();
+        let pool = descriptors::pool_for(device, "test pool", 1, &bindings).unwrap();
         let set = descriptors::allocate(device, pool, &[layout]).unwrap()[0];
         let buffer = |usage| Buffer::new(device, "test buffer", 256, usage, MemoryLocation::CpuToGpu).unwrap();
         let uniform = buffer(vk::BufferUsageFlags::UNIFORM_BUFFER);

@@ -115,14 +115,9 @@ impl Frames {
                 device,
                 "frame descriptor pool",
                 count as u32,
-                &[
-                    vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
-                    // The shadow maps, compared and read (bindings 1 and 2, src/shadow/pass.rs).
-                    vk::DescriptorPoolSize {
-                        ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                        descriptor_count: 2 * count as u32,
-                    },
-                ],
+                // The uniforms, and the shadow maps compared and read (bindings 1 and 2,
+                // src/raster/shadow/pass.rs).
+                &[(vk::DescriptorType::UNIFORM_BUFFER, 1), (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2)],
             )?,
         );
         // Command buffers and sets are freed with their pools.

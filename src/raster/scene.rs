@@ -426,13 +426,8 @@ impl GpuScene {
                 device,
                 "material descriptor pool",
                 count as u32,
-                &[
-                    vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: count as u32 },
-                    vk::DescriptorPoolSize {
-                        ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-                        descriptor_count: 2 * count as u32,
-                    },
-                ],
+                // Constants, albedo and height map (set 1, src/raster/pass.rs).
+                &[(vk::DescriptorType::UNIFORM_BUFFER, 1), (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2)],
             )?,
         );
         // An empty scene has no materials, and zero sets may not be allocated.

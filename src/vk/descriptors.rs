@@ -28,13 +28,34 @@ pub fn binding(
     vk::DescriptorSetLayoutBinding::default().binding(index).descriptor_type(ty).descriptor_count(1).stage_flags(stages)
 }
 
-/// A pool with room for `sets` sets and the given descriptor counts.
-pub fn pool(device: &Device, name: &str, sets: u32, sizes: &[vk::DescriptorPoolSize]) -> Result<vk::DescriptorPool> {
-    let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets.max(1)).pool_sizes(sizes);
-    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
+/// A pool with room for `sets` sets of `per_set` descriptors each (type, count).
+pub fn pool(
+    device: &Device,
+    name: &str,
+    sets: u32,
+    per_set: &[(vk::DescriptorType, u32)],
+) -> Result<vk::DescriptorPool> {
+    let sizes: Vec<vk::DescriptorPoolSize> = per_set
+        .iter()
+        .map(|&(ty, count)| vk::DescriptorPoolSize { ty, descriptor_count: count * sets.max(1) })
+        .collect();
+    let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets.max(1)).pool_sizes(&sizes);
+    // SAFETY: a valid create info on a live device; what it points at outlives the call.
     let pool = unsafe { device.raw.create_descriptor_pool(&info, None) }.check("vkCreateDescriptorPool")?;
     device.name(pool, name);
     Ok(pool)
+}
+
+/// A pool with room for `sets` sets of the layout made from `bindings`.
+pub fn pool_for(
+    device: &Device,
+    name: &str,
+    sets: u32,
+    bindings: &[vk::DescriptorSetLayoutBinding],
+) -> Result<vk::DescriptorPool> {
+    let per_set: Vec<(vk::DescriptorType, u32)> =
+        bindings.iter().map(|b| (b.descriptor_type, b.descriptor_count)).collect();
+    pool(device, name, sets, &per_set)
 }
 
 pub fn allocate(
@@ -64,12 +85,7 @@ pub fn single_image_set(
     );
     let pool = Guard::new(
         device,
-        pool(
-            device,
-            &format!("{name} descriptor pool"),
-            1,
-            &[vk::DescriptorPoolSize { ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER, descriptor_count: 1 }],
-        )?,
+        pool(device, &format!("{name} descriptor pool"), 1, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 1)])?,
     );
     let set = allocate(device, *pool, &[*layout])?[0];
     Ok((layout.disarm(), pool.disarm(), set))

@@ -27,7 +27,6 @@ impl Compute {
         spirv: &[u8],
         scene_layout: vk::DescriptorSetLayout,
         set1: &[vk::DescriptorSetLayoutBinding],
-        pool_sizes: &[vk::DescriptorPoolSize],
         variant: &Variant,
     ) -> Result<Self> {
         let set1_layout = Guard::new(device, descriptors::layout(device, &format!("{name} set layout (set 1)"), set1)?);
@@ -53,7 +52,7 @@ impl Compute {
         let pipeline = created.map_err(|(_, r)| crate::vk::VkError { call: "vkCreateComputePipelines", result: r })?[0];
         let pipeline = Guard::new(device, pipeline);
         device.name(*pipeline, name);
-        let pool = Guard::new(device, descriptors::pool(device, &format!("{name} descriptor pool"), 1, pool_sizes)?);
+        let pool = Guard::new(device, descriptors::pool_for(device, &format!("{name} descriptor pool"), 1, set1)?);
         let set1 = descriptors::allocate(device, *pool, &[*set1_layout])?[0];
         Ok(Self {
             set1_layout: set1_layout.disarm(),
@@ -122,10 +121,6 @@ pub(in crate::raytrace) fn trace_compute(
         crate::shaders::RAYTRACE_TRACE_COMP,
         scene_layout,
         &[image(0), storage(1), storage(2), image(3), image(4)],
-        &[
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_IMAGE, descriptor_count: 3 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 },
-        ],
         variant,
     )
 }

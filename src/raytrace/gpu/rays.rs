@@ -37,7 +37,6 @@ pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceF
             crate::shaders::RAYTRACE_RAYS_COMP,
             gpu_scene.layout,
             &[storage(0), storage(1)],
-            &[vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 }],
             // Every shape's intersection, as the generic trace kernel has it.
             &Variant::GENERIC,
         )?,
