@@ -160,7 +160,6 @@ impl PipelineCache {
 
     /// Writes the cache to disk (best effort: a read-only home must not fail a render) and
     /// destroys it.
-    /// Frees its Vulkan objects.
     ///
     /// # Safety
     /// No pending submission uses them, and nothing uses them afterwards.
