@@ -381,16 +381,7 @@ fn mesh_pipelines(
             }
         })
         .collect();
-    // SAFETY: `infos` and every state struct they point at outlive the call; the layout, render pass and cache are alive.
-    let created = unsafe { device.raw.create_graphics_pipelines(target.cache, &infos, None) };
-    let pipelines = created.map_err(|(made, r)| {
-        // Those that were made (the rest are null) go with the error.
-        for p in made.into_iter().filter(|p| *p != vk::Pipeline::null()) {
-            // SAFETY: pipelines the failed call made; nothing has used them.
-            unsafe { device.raw.destroy_pipeline(p, None) };
-        }
-        crate::vk::VkError { call: "vkCreateGraphicsPipelines", result: r }
-    })?;
+    let pipelines = pipeline::graphics(device, target.cache, &infos)?;
     for (key, p) in keys.iter().zip(&pipelines) {
         let displaced = if key.displaced { ", displaced" } else { "" };
         let environment = if key.environment { ", environment" } else { "" };

@@ -94,11 +94,28 @@ pub fn fullscreen(
     if let Some(d) = depth {
         info = info.depth_stencil_state(d);
     }
-    // SAFETY: `info` and the state structs it points at outlive the call; the layout, render pass and cache are alive.
-    let created = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) };
-    let pipeline = created.map_err(|(_, r)| super::VkError { call: "vkCreateGraphicsPipelines", result: r })?[0];
+    let pipeline = graphics(device, cache, &[info])?[0];
     device.name(pipeline, name);
     Ok(pipeline)
+}
+
+/// `vkCreateGraphicsPipelines` for `infos`, in order. On failure the pipelines the call did make
+/// are destroyed before the error returns, so nothing leaks.
+pub fn graphics(
+    device: &Device,
+    cache: vk::PipelineCache,
+    infos: &[vk::GraphicsPipelineCreateInfo],
+) -> Result<Vec<vk::Pipeline>> {
+    // SAFETY: the callers' infos and every state struct they point at outlive the call; the
+    // layouts, render passes and cache they name are alive.
+    let created = unsafe { device.raw.create_graphics_pipelines(cache, infos, None) };
+    Ok(created.map_err(|(made, r)| {
+        for p in made.into_iter().filter(|p| *p != vk::Pipeline::null()) {
+            // SAFETY: pipelines the failed call made; nothing has used them.
+            unsafe { device.raw.destroy_pipeline(p, None) };
+        }
+        super::VkError { call: "vkCreateGraphicsPipelines", result: r }
+    })?)
 }
 
 pub fn layout(

@@ -192,11 +192,9 @@ fn depth_pipeline(
         .layout(layout)
         .render_pass(render_pass)
         .subpass(0);
-    // SAFETY: the create info, its stages and states live through the call; the layout and render pass are alive.
-    let made = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) }
-        .map_err(|(_, r)| crate::vk::VkError { call: "vkCreateGraphicsPipelines", result: r })?;
-    device.name(made[0], "shadow pipeline");
-    Ok(made[0])
+    let made = pipeline::graphics(device, cache, &[info])?[0];
+    device.name(made, "shadow pipeline");
+    Ok(made)
 }
 
 /// The comparison sampler's key (1 where the reference depth ≤ the stored one: lit), bilinear
