@@ -4,14 +4,14 @@
 use anyhow::Result;
 use ash::vk;
 
-use crate::error::UserError;
 use crate::filtering::{Filter, SamplerDesc, Wrap};
 use crate::vk::samplers::SamplerKey;
 use crate::vk::Device;
 
 impl SamplerDesc {
-    /// The device's sampler key for this description (a user error where the device cannot
-    /// filter anisotropically).
+    /// The device's sampler key for this description. Where the device cannot filter
+    /// anisotropically it filters trilinearly: the same mip chain, blurrier at grazing angles, an
+    /// honest stand-in for a quality setting (the scene's loader says so once, naming the feature).
     pub fn key(&self, device: &Device) -> Result<SamplerKey> {
         let (filter, mipmap_mode) = match self.filter {
             Filter::Nearest => (vk::Filter::NEAREST, vk::SamplerMipmapMode::NEAREST),
@@ -23,14 +23,7 @@ impl SamplerDesc {
             Wrap::MirroredRepeat => vk::SamplerAddressMode::MIRRORED_REPEAT,
             Wrap::Clamp => vk::SamplerAddressMode::CLAMP_TO_EDGE,
         };
-        let anisotropic = self.filter == Filter::Anisotropic;
-        if anisotropic && device.features.sampler_anisotropy == vk::FALSE {
-            return Err(UserError::Message(format!(
-                "device {:?} lacks the samplerAnisotropy feature needed for filter = \"anisotropic\"",
-                device.name_string()
-            ))
-            .into());
-        }
+        let anisotropic = self.filter == Filter::Anisotropic && device.features.sampler_anisotropy == vk::TRUE;
         // Clamped here, not only at creation, so that two asks above the device's limit share one.
         let max_anisotropy =
             anisotropic.then(|| self.anisotropy.clamp(1.0, device.properties.limits.max_sampler_anisotropy));

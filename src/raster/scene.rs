@@ -357,13 +357,13 @@ impl GpuScene {
         let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white } = data;
         if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::filtering::Filter::Anisotropic) {
             if device.features.sampler_anisotropy == vk::FALSE {
-                return Err(UserError::Message(format!(
-                    "{}: material {:?} asks for filter = \"anisotropic\", but device {:?} lacks samplerAnisotropy",
+                eprintln!(
+                    "ashlar: warning: {}: material {:?} asks for filter = \"anisotropic\", but device {:?} lacks \
+                     samplerAnisotropy; filtering trilinearly instead",
                     scene.origin,
                     m.name,
                     device.name_string()
-                ))
-                .into());
+                );
             }
         }
 
