@@ -36,10 +36,11 @@ fn frames_of_both_techniques_make_no_sampler_of_their_own() {
         let options = ashlar::raster::pass::RasterOptions { post: Some(post), ..Default::default() };
         let raster = || common::raster(device, &scene, 64, 48, &options).unwrap();
         raster();
-        // The scene's trilinear sampler, the post chain's bilinear clamped one, and the shadow
-        // maps' comparison and plain depth samplers (the built-in scene's lights cast shadows).
+        // The textured materials' anisotropic sampler, the default trilinear one (the untextured
+        // sphere's white texel), the post chain's bilinear clamped one, and the shadow maps'
+        // comparison and plain depth samplers (the built-in scene's lights cast shadows).
         let after_raster = device.sampler_count();
-        assert_eq!(after_raster, 4);
+        assert_eq!(after_raster, 5);
         // A second frame and the ray tracer (whose texture array uses the default trilinear
         // sampler) reuse them: samplers with one owner per pass would grow the count each time.
         raster();
