@@ -61,21 +61,38 @@ fn series(r: &Results, x: impl Fn(&super::Row) -> Option<f64>, floor: f64) -> Ve
     out
 }
 
-/// A log axis's tick label. Over more than 1.2 decades only 1, 2 and 5 times a power of ten are
-/// labelled (nine labels a decade collide); over fewer, every tick, to two digits.
-fn log_label(v: f64, decades: f64) -> String {
-    let e = v.log10().floor();
-    let m = (v / 10f64.powf(e) * 100.0).round() / 100.0;
-    if decades > 1.2 && ![1.0, 2.0, 5.0].contains(&m) {
-        return String::new();
+/// A log axis's ticks over [lo, hi]: every m × 10^k (m = 1..9) inside it for the light grid, and
+/// the labelled ones: all of them over up to 1.2 decades, m = 1, 2, 5 up to 4 decades, powers of
+/// ten beyond (more labels collide). plotters' own log key points begin at the first power of ten
+/// inside the range, so an axis from 150 to 4000 would be labelled only at 1000 and 2000.
+fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let decades = (hi / lo).log10();
+    let labelled = |m: u32| decades <= 1.2 || m == 1 || (decades <= 4.0 && (m == 2 || m == 5));
+    let (mut bold, mut light) = (Vec::new(), Vec::new());
+    let mut e = lo.log10().floor() as i32;
+    while 10f64.powi(e) <= hi {
+        for m in 1..=9u32 {
+            let v = m as f64 * 10f64.powi(e);
+            if (lo..=hi).contains(&v) {
+                light.push(v);
+                if labelled(m) {
+                    bold.push(v);
+                }
+            }
+        }
+        e += 1;
     }
+    (bold, light)
+}
+
+/// A log axis's tick label (the ticks are m × 10^k, m = 1..9).
+fn log_label(v: f64) -> String {
+    let e = v.log10().floor();
+    let m = (v / 10f64.powf(e)).round();
     if (-3.0..=4.0).contains(&e) {
-        let digits = (-e).max(0.0) as usize + if m.fract() == 0.0 { 0 } else { 1 };
-        format!("{:.*}", digits, m * 10f64.powf(e))
-    } else if m.fract() == 0.0 {
-        format!("{m}e{e}")
+        format!("{:.*}", (-e).max(0.0) as usize, m * 10f64.powf(e))
     } else {
-        format!("{m:.1}e{e}")
+        format!("{m}e{e}")
     }
 }
 
@@ -87,6 +104,7 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
     let x_of = |row: &super::Row| if time_chart { row.time_ms } else { Some(row.param) };
     let x_axis = if time_chart { TIME } else { r.param };
     let (x0, x1, _) = log_range(r.rows.iter().filter_map(x_of));
+    let (x_bold, x_light) = log_ticks(x0, x1);
     let (y0, y1, floor) = if log_y {
         log_range(r.rows.iter().map(|row| row.error))
     } else {
@@ -118,7 +136,10 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
                     .margin(16)
                     .x_label_area_size(48)
                     .y_label_area_size(84)
-                    .build_cartesian_2d((x0..x1).log_scale(), $y)
+                    .build_cartesian_2d(
+                        (x0..x1).log_scale().with_key_points(x_bold.clone()).with_light_points(x_light.clone()),
+                        $y,
+                    )
                     .map_err(fail)?;
                 chart
                     .configure_mesh()
@@ -127,9 +148,8 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
                     .y_desc(y_desc.clone())
                     .label_style(("sans-serif", 15))
                     .axis_desc_style(("sans-serif", 17))
-                    .x_labels(30)
                     .y_labels(30)
-                    .x_label_formatter(&|v| log_label(*v, (x1 / x0).log10()))
+                    .x_label_formatter(&|v| log_label(*v))
                     .y_label_formatter(&$y_label)
                     .draw()
                     .map_err(fail)?;
@@ -175,7 +195,8 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
             }};
         }
         if log_y {
-            plot_on!((y0..y1).log_scale(), |v: &f64| log_label(*v, (y1 / y0).log10()));
+            let (y_bold, y_light) = log_ticks(y0, y1);
+            plot_on!((y0..y1).log_scale().with_key_points(y_bold).with_light_points(y_light), |v: &f64| log_label(*v));
         } else {
             plot_on!(y0..y1, |v: &f64| format!("{v:.2}"));
         }
@@ -193,4 +214,25 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
     }
     let rgb = image::RgbImage::from_raw(SIZE.0, SIZE.1, buffer).ok_or_else(|| fail("buffer size"))?;
     Ok(image::DynamicImage::ImageRgb8(rgb).to_rgba8())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{log_label, log_ticks};
+
+    #[test]
+    fn log_axes_are_labelled_below_their_first_power_of_ten() {
+        // plotters' own key points would label this axis at 1000 and 2000 only.
+        let (bold, light) = log_ticks(100.8, 4800.0);
+        assert_eq!(bold, [200.0, 500.0, 1000.0, 2000.0]);
+        assert_eq!(light.first(), Some(&200.0));
+        assert_eq!(light.len(), 8 + 4);
+        // Under 1.2 decades every tick is labelled; beyond 4 only the powers of ten.
+        assert_eq!(log_ticks(0.012, 0.05).0, [0.02, 0.03, 0.04, 0.05]);
+        assert_eq!(log_ticks(3e-6, 0.2).0, [1e-5, 1e-4, 1e-3, 1e-2, 0.1]);
+        assert_eq!(
+            [0.02, 0.5, 200.0, 3e-5, 1e6].map(log_label),
+            ["0.02".to_string(), "0.5".into(), "200".into(), "3e-5".into(), "1e6".into()]
+        );
+    }
 }
