@@ -1,7 +1,7 @@
 //! The compute pipelines over set 0 (the scene) and a per-use set 1, with the 64-byte push
 //! constants; the trace kernel's set 1 (output and accumulation images).
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use ash::vk;
 
 use crate::vk::guard::Guard;
@@ -115,10 +115,18 @@ pub(in crate::raytrace) fn trace_compute(
     variant: &Variant,
 ) -> Result<Compute> {
     let image = |i| descriptors::binding(i, vk::DescriptorType::STORAGE_IMAGE, vk::ShaderStageFlags::COMPUTE);
+    // ASHLAR_RT_SPIRV=FILE: the kernel's SPIR-V from FILE, for profiling the kernel taken apart
+    // one variant per file without a build each (docs/bench.md).
+    let custom = match std::env::var_os("ASHLAR_RT_SPIRV") {
+        Some(path) => {
+            Some(std::fs::read(&path).with_context(|| format!("ASHLAR_RT_SPIRV {}", path.to_string_lossy()))?)
+        }
+        None => None,
+    };
     Compute::new(
         device,
         "raytrace/trace.comp",
-        crate::shaders::RAYTRACE_TRACE_COMP,
+        custom.as_deref().unwrap_or(crate::shaders::RAYTRACE_TRACE_COMP),
         scene_layout,
         &[image(0), storage(1), storage(2), image(3), image(4)],
         variant,
