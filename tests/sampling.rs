@@ -303,3 +303,53 @@ fn sobol_first_power_of_two_points_are_a_0_2_net() {
     // Not a net for a count that is no power of two, but still inside the unit square.
     assert!(sobol::pattern(12, 3).iter().all(|q| q.iter().all(|c| (0.0..1.0).contains(c))));
 }
+
+/// The further dimension pairs (lens, lights): each pair of CMJ and of Sobol' is stratified as
+/// the first is, and not correlated with it: a sample's cell in pair 0 does not give its cell in
+/// pair d (unshuffled CMJ would put every sample in the same coarse cell in every pair).
+#[test]
+fn further_dimension_pairs_are_stratified_and_decorrelated() {
+    use ashlar::sampling::{cmj, sobol};
+    // Which of the n cells (a k × n/k grid) each point is in.
+    let cells = |pts: &[[f32; 2]], k: u32, n: u32| -> Vec<usize> {
+        pts.iter().map(|q| (q[1] * (n / k) as f32) as usize * k as usize + (q[0] * k as f32) as usize).collect()
+    };
+    let mut same_cell = [0usize; 2];
+    let mut total = [0usize; 2];
+    for n in [4u32, 12, 16, 64] {
+        let (m, k) = cmj::grid(n);
+        for p in 0..20u32 {
+            let p = p.wrapping_mul(0x9e37_79b9);
+            let first = cmj::pattern(n, p);
+            for d in [1u32, 2, 7] {
+                let pts: Vec<_> = (0..n).map(|s| cmj::pair(s, m, k, p, d)).collect();
+                let (mut seen, mut cols, mut rows) = (cells(&pts, m, n), vec![0; n as usize], vec![0; n as usize]);
+                for q in &pts {
+                    assert!(q.iter().all(|c| (0.0..1.0).contains(c)), "cmj n={n} d={d}: {q:?}");
+                    cols[(q[0] * n as f32) as usize] += 1;
+                    rows[(q[1] * n as f32) as usize] += 1;
+                }
+                let c0 = cells(&first, m, n);
+                same_cell[0] += c0.iter().zip(&seen).filter(|(a, b)| a == b).count();
+                seen.sort_unstable();
+                assert_eq!(seen, (0..n as usize).collect::<Vec<_>>(), "cmj n={n} p={p} d={d}: coarse cells");
+                assert!(cols.iter().chain(&rows).all(|&c| c == 1), "cmj n={n} p={p} d={d}: projections");
+                // Sobol', 2^k points (12 is none): the 2 × n/2 intervals hold one point each.
+                if n.is_power_of_two() {
+                    let s0 = sobol::pattern(n, p);
+                    let sd: Vec<_> = (0..n).map(|i| sobol::pair(i, p, d)).collect();
+                    let mut seen = cells(&sd, 2, n);
+                    same_cell[1] += cells(&s0, 2, n).iter().zip(&seen).filter(|(a, b)| a == b).count();
+                    seen.sort_unstable();
+                    assert_eq!(seen, (0..n as usize).collect::<Vec<_>>(), "sobol n={n} d={d}: intervals");
+                    total[1] += n as usize;
+                }
+                total[0] += n as usize;
+            }
+        }
+    }
+    // Independent cells would coincide for 1/n of the samples (n ≥ 4: at most a quarter).
+    for ((what, same), total) in ["cmj", "sobol"].iter().zip(same_cell).zip(total) {
+        assert!(same * 4 < total, "{what}: {same} of {total} samples in the same cell in pair 0 and pair d");
+    }
+}

@@ -3,6 +3,9 @@
 #ifndef RT_SCENE_GLSL
 #define RT_SCENE_GLSL
 
+// [[unroll]] on the object loops (see OBJECT_KINDS_LO).
+#extension GL_EXT_control_flow_attributes : require
+
 #include "frame.glsl"
 #include "intersect.glsl"
 
@@ -40,6 +43,12 @@ layout(constant_id = 3) const uint AREA_LIGHTS = 0xffffffffu;
 layout(constant_id = 4) const uint AA = VARIANT_DYNAMIC;
 // OBJECTS: the number of objects, or VARIANT_DYNAMIC for pc.object_count.
 layout(constant_id = 5) const uint OBJECTS = VARIANT_DYNAMIC;
+// OBJECT_KINDS_LO / _HI: with a constant OBJECTS ≤ KNOWN_KINDS, object i's kind (OBJ_*) in bits
+// 4i..4i+3 of objects 0–7 / 8–15. The object loops are unrolled, so each copy of object_hit tests
+// one known kind: on lavapipe an `if` on a run-time kind runs every kind's test under a mask.
+layout(constant_id = 6) const uint OBJECT_KINDS_LO = 0u;
+layout(constant_id = 7) const uint OBJECT_KINDS_HI = 0u;
+#define KNOWN_KINDS 16u
 
 bool has_kind(uint kind) {
     return (KINDS & (1u << kind)) != 0u;
@@ -49,6 +58,17 @@ bool has_feature(uint feature) {
 }
 uint object_count() {
     return OBJECTS == VARIANT_DYNAMIC ? pc.object_count : OBJECTS;
+}
+bool kinds_known() {
+    return OBJECTS != VARIANT_DYNAMIC && OBJECTS <= KNOWN_KINDS;
+}
+// Object i's kind: a constant where kinds_known() and i is (an unrolled loop's index).
+uint object_kind(uint i, RtObject ob) {
+    if (!kinds_known()) {
+        return ob.info.x;
+    }
+    uint table = i < 8u ? OBJECT_KINDS_LO : OBJECT_KINDS_HI;
+    return (table >> (4u * (i % 8u))) & 15u;
 }
 bool naive_sphere() {
     return has_feature(VARIANT_NAIVE_SPHERE) && (pc.flags & FLAG_NAIVE_SPHERE) != 0u;
@@ -163,7 +183,7 @@ bool polygon_contains(RtObject ob, vec3 p) {
 // parameter in both frames.
 float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, inout uint prim, inout vec2 bary) {
     RtObject ob = objects[i];
-    uint kind = ob.info.x;
+    uint kind = object_kind(i, ob);
     // An object moved by v·t is the ray moved by −v·t.
     if (has_feature(VARIANT_MOTION)) {
         o -= ob.velocity.xyz * g_time;
@@ -237,7 +257,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, ino
 Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max) {
     g_rays += 1u;
     Hit h = Hit(NO_HIT, 0xffffffffu, 0u, vec2(0.0));
-    for (uint i = 0u; i < object_count(); ++i) {
+    [[unroll]] for (uint i = 0u; i < object_count(); ++i) {
         uint prim = 0u;
         vec2 bary = vec2(0.0);
         float t = object_hit(i, o, d, t_min, t_max, false, prim, bary);
@@ -256,7 +276,7 @@ Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max) {
 float transmittance(vec3 o, vec3 d, float t_max, uint skip) {
     g_rays += 1u;
     float through = 1.0;
-    for (uint i = 0u; i < object_count(); ++i) {
+    [[unroll]] for (uint i = 0u; i < object_count(); ++i) {
         if (has_feature(VARIANT_SKIP_SELF) && i == skip) {
             continue;
         }

@@ -104,4 +104,23 @@ vec2 sobol_sample(uint index, uint seed) {
     return vec2(float(x >> 8u), float(y >> 8u)) * (1.0 / 16777216.0);
 }
 
+// ---- Further dimension pairs (the lens, each area light) of the same sample: pair d ≥ 1 of
+// sample s. The pattern of another scramble, so that each pair is stratified like the pixel's,
+// and the sample's index shuffled per pair, so that pairs are not correlated with each other (a
+// CMJ sample's coarse cell is its index: unshuffled, the lens point would follow the pixel
+// position). Kensler 2013 §4 (CMJ's permuted index), Burley 2020 §4 (Sobol' shuffled per pair).
+// src/sampling/cmj.rs and sobol.rs `pair` are the CPU reference.
+uint pair_scramble(uint p, uint d) {
+    return hash_combine(p, d * 0x9e3779b9u);
+}
+
+vec2 cmj_pair(uint s, uint m, uint n, uint p, uint d) {
+    uint q = pair_scramble(p, d);
+    return cmj_sample(cmj_permute(s, m * n, q * 0x51633e2du), m, n, q);
+}
+
+vec2 sobol_pair(uint index, uint seed, uint d) {
+    return sobol_sample(index, pair_scramble(seed, d));
+}
+
 #endif

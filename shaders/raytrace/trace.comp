@@ -74,6 +74,29 @@ vec4 stratum(uint i, uint n) {
 // The pixel's own CMJ pattern or Sobol' seed, and CMJ's m (set in main).
 uint g_scramble;
 uint g_cmj_m;
+// The strategy, the camera sample being traced, of how many, and CMJ's m for the shadow samples
+// of an area light (spp × light_samples of them): set in main, for sample_pair.
+uint g_pattern;
+uint g_sample;
+uint g_spp;
+uint g_cmj_m_light;
+
+// Two numbers in [0, 1)² for pair d ≥ 1 of the camera sample's dimensions (the lens: 1; area
+// light i's shadow sample k: 2 + i, of spp × light_samples): CMJ and Sobol' stratify it as they
+// do the pixel position; the other strategies draw two random numbers.
+vec2 sample_pair(uint d, uint k, uint per_sample) {
+    uint i = g_sample * per_sample + k;
+    uint n = g_spp * per_sample;
+    if (g_pattern == AA_CMJ) {
+        uint m = per_sample == 1u ? g_cmj_m : g_cmj_m_light;
+        return cmj_pair(i, m, n / m, g_scramble, d);
+    }
+    if (g_pattern == AA_SOBOL) {
+        return sobol_pair(i, g_scramble, d);
+    }
+    float a = rnd();
+    return vec2(a, rnd());
+}
 
 // The sub-pixel position of sample i of n, in [0, 1)².
 //
@@ -138,9 +161,9 @@ void basis(vec3 n, out vec3 b1, out vec3 b2) {
 //   sample is L·Ω per unit of cos θ_s: a point light at distance r with w = Ω r² / (πR²). Unlike
 //   uniform points of the surface, a small or distant sphere gets the same value from every
 //   sample. p inside the sphere sees none of it (w = 0).
-vec4 area_sample(AreaLightRecord a, vec3 c, vec3 p) {
-    float s = rnd();
-    float t = rnd();
+vec4 area_sample(AreaLightRecord a, vec3 c, vec3 p, vec2 st) {
+    float s = st.x;
+    float t = st.y;
     if (a.kind_radius.x == AREA_RECTANGLE) {
         return vec4(c + (2.0 * s - 1.0) * a.u.xyz + (2.0 * t - 1.0) * a.v.xyz, 1.0);
     }
@@ -198,7 +221,8 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
             if (area) {
                 // The notes' distributed ray tracing: each shadow ray goes to one point of the
                 // emitter, weighted as a point light there.
-                vec4 sample_point = area_sample(area_lights[i], light.position_or_direction.xyz, s.p);
+                vec2 st = sample_pair(2u + i, k, samples);
+                vec4 sample_point = area_sample(area_lights[i], light.position_or_direction.xyz, s.p, st);
                 light.position_or_direction.xyz = sample_point.xyz;
                 light.radiance.rgb *= sample_point.w;
                 if (samples > 1u) {
@@ -237,11 +261,30 @@ struct Pending {
 // and pops one, so MAX_DEPTH (src/abi/constants.rs) + 2 entries suffice.
 #define STACK (MAX_DEPTH + 2)
 
+// The light that hit h's surface sends back along d itself, (1 − k_t)·local; s and m its surface
+// and material.
+vec3 surface_light(Hit h, vec3 o, vec3 d, out Surface s, out RtMaterial m) {
+    s = surface_at(h, o, d);
+    m = materials[s.material];
+    vec3 texel = has_feature(VARIANT_TEXTURES) && m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
+    float kt = m.rti.y;
+    return kt < 1.0 ? (1.0 - kt) * shade_local(s, h.object, -normalize(d), m, texel) : vec3(0.0);
+}
+
 // The colour seen along a camera ray: the Whitted tree walked depth-first with an explicit stack.
 //   I = (1 − k_t)·local + (k_r + k_t F)·I_reflected + k_t (1 − F)·I_refracted
 // k_r the reflectivity, k_t the transparency, F the Fresnel reflectance (1 under total internal
 // reflection). Branches whose weight falls below 1/1024 are cut.
 vec3 radiance(vec3 o, vec3 d) {
+    if (!has_feature(VARIANT_SECONDARY) && has_feature(VARIANT_ROOT_ONLY)) {
+        // The tree is its root alone: no stack. On lavapipe a local array indexed at run time
+        // lives in memory, each lane's entry loaded and stored apart, even if only one is used:
+        // this traces about 2× faster, but compiles seconds slower (VARIANT_ROOT_ONLY).
+        Hit h = closest_hit(o, d, 0.0, 1e30);
+        Surface s;
+        RtMaterial m;
+        return h.t == NO_HIT ? pc.background : surface_light(h, o, d, s, m);
+    }
     Pending stack[STACK];
     int sp = 0;
     stack[sp++] = Pending(o, d, vec3(1.0), 0u);
@@ -253,16 +296,13 @@ vec3 radiance(vec3 o, vec3 d) {
             color += r.weight * pc.background;
             continue;
         }
-        Surface s = surface_at(h, r.o, r.d);
-        RtMaterial m = materials[s.material];
-        vec3 texel = has_feature(VARIANT_TEXTURES) && m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
+        Surface s;
+        RtMaterial m;
+        color += r.weight * surface_light(h, r.o, r.d, s, m);
         vec3 dn = normalize(r.d);
         vec3 V = -dn;
         float kr = m.rti.x;
         float kt = m.rti.y;
-        if (kt < 1.0) {
-            color += r.weight * (1.0 - kt) * shade_local(s, h.object, V, m, texel);
-        }
         if (!has_feature(VARIANT_SECONDARY) || r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
             continue;
         }
@@ -318,8 +358,9 @@ vec3 camera_sample(vec2 pixel, vec2 size) {
         g_time = pc.shutter_open;
     }
     if (has_feature(VARIANT_LENS) && pc.lens_radius > 0.0) {
-        float r = pc.lens_radius * sqrt(rnd());
-        float a = TAU * rnd();
+        vec2 uv = sample_pair(1u, 0u, 1u);
+        float r = pc.lens_radius * sqrt(uv.x);
+        float a = TAU * uv.y;
         vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
         vec3 up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
         vec3 origin = eye + r * cos(a) * right + r * sin(a) * up;
@@ -352,6 +393,9 @@ void main() {
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
     g_scramble = pcg_hash(g_rng ^ 0x85ebca6bu);
     g_cmj_m = pattern == AA_CMJ ? cmj_columns(spp) : 1u;
+    g_cmj_m_light = pattern == AA_CMJ && pc.light_samples > 1u ? cmj_columns(spp * pc.light_samples) : g_cmj_m;
+    g_pattern = pattern;
+    g_spp = spp;
     // This submission traces samples [n, end) of the pixel's spp; a later one goes on where the
     // last stopped, with the same random stream and the same running sum (bit for bit the
     // single dispatch's: the sum is carried, not a sum of per-batch sums).
@@ -370,6 +414,7 @@ void main() {
         float mean = 0.0;
         float m2 = 0.0;
         while (n < spp) {
+            g_sample = n;
             vec2 sp = sample_position(n, spp, pattern, 0u);
             vec3 c = camera_sample(vec2(px) + sp, vec2(size));
             sum += c;
@@ -384,6 +429,7 @@ void main() {
         }
     } else {
         for (; n < end; ++n) {
+            g_sample = n;
             vec2 sp = sample_position(n, spp, pattern, poisson_pattern);
             sum += camera_sample(vec2(px) + sp, vec2(size));
         }

@@ -88,3 +88,13 @@ pub fn pattern(n: u32, p: u32) -> Vec<[f32; 2]> {
     let (m, rows) = grid(n);
     (0..m * rows).map(|s| sample(s, m, rows, p)).collect()
 }
+
+/// Pair `d ≥ 1` of sample `s` of `m × n` points of pattern `p` (a further dimension pair: the
+/// lens, a light; the shader's `cmj_pair`): pattern `pair_scramble(p, d)`, so that the pair is
+/// stratified like the first, at the sample's index shuffled by a permutation of its own (the
+/// memo's permuted index), so that a sample's coarse cell in one pair says nothing of its cell in
+/// another.
+pub fn pair(s: u32, m: u32, n: u32, p: u32, d: u32) -> [f32; 2] {
+    let q = super::sobol::hash_combine(p, d.wrapping_mul(0x9e37_79b9));
+    sample(permute(s, m * n, q.wrapping_mul(0x5163_3e2d)), m, n, q)
+}

@@ -59,3 +59,10 @@ pub fn sample(index: u32, seed: u32) -> [f32; 2] {
 pub fn pattern(n: u32, seed: u32) -> Vec<[f32; 2]> {
     (0..n.max(1)).map(|i| sample(i, seed)).collect()
 }
+
+/// Pair `d ≥ 1` of point `index` (a further dimension pair; the shader's `sobol_pair`): the
+/// sequence of another seed, whose own index shuffle (`sample`'s first scramble) decorrelates
+/// the pairs (Burley 2020 §4).
+pub fn pair(index: u32, seed: u32, d: u32) -> [f32; 2] {
+    sample(index, hash_combine(seed, d.wrapping_mul(0x9e37_79b9)))
+}

@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of rt_scene.glsl (constant_id 0–5), as src/raster/pass.rs does for
+//! specialization constants of rt_scene.glsl (constant_id 0–7), as src/raster/pass.rs does for
 //! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
 //! kernel that carries every object kind, material feature and camera model pays for all of them
 //! on every ray; a specialised one neither compiles nor runs what the scene does not use.
@@ -13,7 +13,7 @@ use ash::vk;
 
 use crate::abi::{
     AREA_NONE, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET, VARIANT_NAIVE_SPHERE,
-    VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
+    VARIANT_ROOT_ONLY, VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
 };
 
 use super::abi::Push;
@@ -34,10 +34,25 @@ pub(in crate::raytrace) struct Variant {
     pub(in crate::raytrace) aa: u32,
     /// The object count, or `VARIANT_DYNAMIC`.
     pub(in crate::raytrace) objects: u32,
+    /// Object i's kind (`OBJ_*`) in bits 4i..4i+3, objects 0–15; read only with a constant
+    /// object count of at most [`KNOWN_KINDS`].
+    pub(in crate::raytrace) object_kinds: u64,
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 6;
+const CONSTANTS: usize = 8;
+
+/// Up to this many objects, a specialised kernel knows each one's kind (rt_scene.glsl's
+/// KNOWN_KINDS): its object loops unroll into one test of one kind per object.
+const KNOWN_KINDS: usize = 16;
+
+/// From this many samples in all (pixels × spp) a render gets `VARIANT_ROOT_ONLY`: its kernel
+/// compiled several seconds longer on lavapipe and traced 0.2–0.3 µs less per sample (docs/bench.md,
+/// "The kernel taken apart"), so it pays from about this much work on.
+const ROOT_ONLY_WORK: u64 = 16_000_000;
+
+/// Every `OBJ_*` fits the table's 4 bits.
+const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
 
 impl Variant {
     /// Everything compiled, counts and strategy read at run time: the kernel as it was before
@@ -49,12 +64,14 @@ impl Variant {
         area_lights: u32::MAX,
         aa: VARIANT_DYNAMIC,
         objects: VARIANT_DYNAMIC,
+        object_kinds: 0,
     };
 
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
     /// the generic kernel under `ASHLAR_RT_KERNEL=generic`, or generic in the named parts only
     /// (`ASHLAR_RT_KERNEL=kinds,features,lights,aa,objects`, any of them), to measure what each
-    /// part of the specialisation buys.
+    /// part of the specialisation buys; `root` gives the kernel `VARIANT_ROOT_ONLY` whatever the
+    /// work (where the scene has no secondary rays).
     pub(in crate::raytrace) fn choose(data: &SceneData, push: &Push) -> Self {
         let mut v = Self::for_scene(data, push);
         let Ok(generic) = std::env::var("ASHLAR_RT_KERNEL") else { return v };
@@ -66,7 +83,9 @@ impl Variant {
                 "features" => v.features = g.features,
                 "lights" => (v.lights, v.area_lights) = (g.lights, g.area_lights),
                 "aa" => v.aa = g.aa,
-                "objects" => v.objects = g.objects,
+                "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
+                "root" if v.features & VARIANT_SECONDARY == 0 => v.features |= VARIANT_ROOT_ONLY,
+                "root" => {}
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
         }
@@ -86,8 +105,12 @@ impl Variant {
         };
         let flag = |on: bool, bit: u32| if on { bit } else { 0 };
         let moving = data.objects.iter().any(|o| o.velocity[..3].iter().any(|&v| v != 0.0));
+        let secondary = used.iter().any(|m| m.rti[0] > 0.0 || m.rti[1] > 0.0) && push.max_depth > 1;
+        let work = u64::from(push.width) * u64::from(push.height) * u64::from(push.spp.max(1));
+        let long = push.accumulate != 0 || work >= ROOT_ONLY_WORK;
         let features = flag(used.iter().any(|m| m.rti[3] >= 0.0), VARIANT_TEXTURES)
-            | flag(used.iter().any(|m| m.rti[0] > 0.0 || m.rti[1] > 0.0) && push.max_depth > 1, VARIANT_SECONDARY)
+            | flag(secondary, VARIANT_SECONDARY)
+            | flag(!secondary && long, VARIANT_ROOT_ONLY)
             | flag(used.iter().any(|m| m.rti[1] > 0.0), VARIANT_TRANSPARENT)
             | flag(push.lens_radius > 0.0, VARIANT_LENS)
             | flag(moving || push.shutter_close > push.shutter_open, VARIANT_MOTION)
@@ -99,11 +122,26 @@ impl Variant {
                 .iter()
                 .enumerate()
                 .fold(0, |m, (i, a)| if a.kind_radius[0] != AREA_NONE { m | 1 << i } else { m });
-        Self { kinds, features, lights: lights as u32, area_lights, aa: push.aa, objects: data.objects.len() as u32 }
+        // OBJ_* fit 4 bits (_KIND_BITS_FIT).
+        let object_kinds = if data.objects.len() <= KNOWN_KINDS {
+            data.objects.iter().enumerate().fold(0u64, |t, (i, o)| t | u64::from(o.info[0]) << (4 * i))
+        } else {
+            0
+        };
+        Self {
+            kinds,
+            features,
+            lights: lights as u32,
+            area_lights,
+            aa: push.aa,
+            objects: data.objects.len() as u32,
+            object_kinds,
+        }
     }
 
     fn values(&self) -> [u32; CONSTANTS] {
-        [self.kinds, self.features, self.lights, self.area_lights, self.aa, self.objects]
+        let (lo, hi) = (self.object_kinds as u32, (self.object_kinds >> 32) as u32);
+        [self.kinds, self.features, self.lights, self.area_lights, self.aa, self.objects, lo, hi]
     }
 
     /// The constants as `SpecializationInfo` needs them: the map (constant_id i at byte 4·i) and
