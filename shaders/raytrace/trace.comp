@@ -276,10 +276,10 @@ vec3 surface_light(Hit h, vec3 o, vec3 d, out Surface s, out RtMaterial m) {
 // k_r the reflectivity, k_t the transparency, F the Fresnel reflectance (1 under total internal
 // reflection). Branches whose weight falls below 1/1024 are cut.
 vec3 radiance(vec3 o, vec3 d) {
-    if (!has_feature(VARIANT_SECONDARY) && has_feature(VARIANT_ROOT_ONLY)) {
+    if (!has_feature(VARIANT_SECONDARY)) {
         // The tree is its root alone: no stack. On lavapipe a local array indexed at run time
-        // lives in memory, each lane's entry loaded and stored apart, even if only one is used:
-        // this traces about 2× faster, but compiles seconds slower (VARIANT_ROOT_ONLY).
+        // lives in memory, each lane's entry loaded and stored apart, even if only one is used
+        // (docs/bench.md: with the known object kinds, 2.65× faster per sample).
         Hit h = closest_hit(o, d, 0.0, 1e30);
         Surface s;
         RtMaterial m;

@@ -67,9 +67,6 @@ abi_constants! {
     VARIANT_NAIVE_SPHERE: u32 = 32;
     VARIANT_NAIVE_OFFSET: u32 = 64;
     VARIANT_SKIP_SELF: u32 = 128;
-    /// Without secondary rays, the ray tree as its root alone, without the stack: it traces
-    /// about 2× faster on lavapipe but compiles slower, so only a long render gets it.
-    VARIANT_ROOT_ONLY: u32 = 256;
     /// A `LIGHTS`, `OBJECTS` or `AA` specialization constant left to the push constants and
     /// frame uniforms (the generic kernel; rays.comp).
     VARIANT_DYNAMIC: u32 = 0xffffffff;

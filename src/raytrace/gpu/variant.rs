@@ -13,7 +13,7 @@ use ash::vk;
 
 use crate::abi::{
     AREA_NONE, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET, VARIANT_NAIVE_SPHERE,
-    VARIANT_ROOT_ONLY, VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
+    VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
 };
 
 use super::abi::Push;
@@ -46,11 +46,6 @@ const CONSTANTS: usize = 8;
 /// KNOWN_KINDS): its object loops unroll into one test of one kind per object.
 const KNOWN_KINDS: usize = 16;
 
-/// From this many samples in all (pixels × spp) a render gets `VARIANT_ROOT_ONLY`: its kernel
-/// compiled several seconds longer on lavapipe and traced 0.2–0.3 µs less per sample (docs/bench.md,
-/// "The kernel taken apart"), so it pays from about this much work on.
-const ROOT_ONLY_WORK: u64 = 16_000_000;
-
 /// Every `OBJ_*` fits the table's 4 bits.
 const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
 
@@ -70,8 +65,7 @@ impl Variant {
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
     /// the generic kernel under `ASHLAR_RT_KERNEL=generic`, or generic in the named parts only
     /// (`ASHLAR_RT_KERNEL=kinds,features,lights,aa,objects`, any of them), to measure what each
-    /// part of the specialisation buys; `root` gives the kernel `VARIANT_ROOT_ONLY` whatever the
-    /// work (where the scene has no secondary rays).
+    /// part of the specialisation buys.
     pub(in crate::raytrace) fn choose(data: &SceneData, push: &Push) -> Self {
         let mut v = Self::for_scene(data, push);
         let Ok(generic) = std::env::var("ASHLAR_RT_KERNEL") else { return v };
@@ -84,8 +78,6 @@ impl Variant {
                 "lights" => (v.lights, v.area_lights) = (g.lights, g.area_lights),
                 "aa" => v.aa = g.aa,
                 "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
-                "root" if v.features & VARIANT_SECONDARY == 0 => v.features |= VARIANT_ROOT_ONLY,
-                "root" => {}
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
         }
@@ -105,12 +97,8 @@ impl Variant {
         };
         let flag = |on: bool, bit: u32| if on { bit } else { 0 };
         let moving = data.objects.iter().any(|o| o.velocity[..3].iter().any(|&v| v != 0.0));
-        let secondary = used.iter().any(|m| m.rti[0] > 0.0 || m.rti[1] > 0.0) && push.max_depth > 1;
-        let work = u64::from(push.width) * u64::from(push.height) * u64::from(push.spp.max(1));
-        let long = push.accumulate != 0 || work >= ROOT_ONLY_WORK;
         let features = flag(used.iter().any(|m| m.rti[3] >= 0.0), VARIANT_TEXTURES)
-            | flag(secondary, VARIANT_SECONDARY)
-            | flag(!secondary && long, VARIANT_ROOT_ONLY)
+            | flag(used.iter().any(|m| m.rti[0] > 0.0 || m.rti[1] > 0.0) && push.max_depth > 1, VARIANT_SECONDARY)
             | flag(used.iter().any(|m| m.rti[1] > 0.0), VARIANT_TRANSPARENT)
             | flag(push.lens_radius > 0.0, VARIANT_LENS)
             | flag(moving || push.shutter_close > push.shutter_open, VARIANT_MOTION)
