@@ -122,7 +122,9 @@ impl Variant {
             lights: lights as u32,
             area_lights,
             aa: push.aa,
-            objects: data.objects.len() as u32,
+            // Past KNOWN_KINDS a run-time count: the kernel's [[unroll]] would otherwise copy every
+            // kind's test once per object.
+            objects: if data.objects.len() <= KNOWN_KINDS { data.objects.len() as u32 } else { VARIANT_DYNAMIC },
             object_kinds,
         }
     }
