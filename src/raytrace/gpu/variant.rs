@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of rt_scene.glsl (constant_id 0–5), as src/raster/pass.rs does for
+//! specialization constants of rt_scene.glsl (constant_id 0–7), as src/raster/pass.rs does for
 //! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
 //! kernel that carries every object kind, material feature and camera model pays for all of them
 //! on every ray; a specialised one neither compiles nor runs what the scene does not use.
@@ -34,10 +34,20 @@ pub(in crate::raytrace) struct Variant {
     pub(in crate::raytrace) aa: u32,
     /// The object count, or `VARIANT_DYNAMIC`.
     pub(in crate::raytrace) objects: u32,
+    /// Object i's kind (`OBJ_*`) in bits 4i..4i+3, objects 0–15; read only with a constant
+    /// object count of at most [`KNOWN_KINDS`].
+    pub(in crate::raytrace) object_kinds: u64,
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 6;
+const CONSTANTS: usize = 8;
+
+/// Up to this many objects, a specialised kernel knows each one's kind (rt_scene.glsl's
+/// KNOWN_KINDS): its object loops unroll into one test of one kind per object.
+const KNOWN_KINDS: usize = 16;
+
+/// Every `OBJ_*` fits the table's 4 bits.
+const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
 
 impl Variant {
     /// Everything compiled, counts and strategy read at run time: the kernel as it was before
@@ -49,6 +59,7 @@ impl Variant {
         area_lights: u32::MAX,
         aa: VARIANT_DYNAMIC,
         objects: VARIANT_DYNAMIC,
+        object_kinds: 0,
     };
 
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
@@ -66,7 +77,7 @@ impl Variant {
                 "features" => v.features = g.features,
                 "lights" => (v.lights, v.area_lights) = (g.lights, g.area_lights),
                 "aa" => v.aa = g.aa,
-                "objects" => v.objects = g.objects,
+                "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
         }
@@ -99,11 +110,28 @@ impl Variant {
                 .iter()
                 .enumerate()
                 .fold(0, |m, (i, a)| if a.kind_radius[0] != AREA_NONE { m | 1 << i } else { m });
-        Self { kinds, features, lights: lights as u32, area_lights, aa: push.aa, objects: data.objects.len() as u32 }
+        // OBJ_* fit 4 bits (_KIND_BITS_FIT).
+        let object_kinds = if data.objects.len() <= KNOWN_KINDS {
+            data.objects.iter().enumerate().fold(0u64, |t, (i, o)| t | u64::from(o.info[0]) << (4 * i))
+        } else {
+            0
+        };
+        Self {
+            kinds,
+            features,
+            lights: lights as u32,
+            area_lights,
+            aa: push.aa,
+            // Past KNOWN_KINDS a run-time count: the kernel's [[unroll]] would otherwise copy every
+            // kind's test once per object.
+            objects: if data.objects.len() <= KNOWN_KINDS { data.objects.len() as u32 } else { VARIANT_DYNAMIC },
+            object_kinds,
+        }
     }
 
     fn values(&self) -> [u32; CONSTANTS] {
-        [self.kinds, self.features, self.lights, self.area_lights, self.aa, self.objects]
+        let (lo, hi) = (self.object_kinds as u32, (self.object_kinds >> 32) as u32);
+        [self.kinds, self.features, self.lights, self.area_lights, self.aa, self.objects, lo, hi]
     }
 
     /// The constants as `SpecializationInfo` needs them: the map (constant_id i at byte 4·i) and
