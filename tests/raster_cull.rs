@@ -142,8 +142,9 @@ fn pipelines_are_made_for_what_the_draws_use() {
             (true, Surface::Interpolated, Cull::None)
         ]
     );
-    // The lights: light 0 a point light, light 1 directional, no emitter.
-    assert_eq!(LightLayout::of(&s), LightLayout { count: 2, points: 0b01, emitters: 0 });
+    // The lights: light 0 a point light, light 1 directional, no emitter; the shadow plan's
+    // mask is kept to the scene's lights.
+    assert_eq!(LightLayout::of(&s, 0b1111), LightLayout { count: 2, points: 0b01, emitters: 0, shadowed: 0b11 });
 }
 
 /// A render of `s` at 320×180 with standard Z (so that the far plane can be moved).

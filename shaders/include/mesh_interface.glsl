@@ -27,6 +27,9 @@ layout(constant_id = 5) const uint SURFACE = SURFACE_INTERPOLATED;
 layout(constant_id = 6) const uint LIGHT_COUNT = 0u;
 layout(constant_id = 7) const uint LIGHT_POINTS = 0u;
 layout(constant_id = 8) const uint LIGHT_EMITTERS = 0u;
+// Bit i set when light i has shadow maps. shadow_visibility answers 1 for the others anyway, but
+// lavapipe ran its whole lookup (cube face, matrices, comparisons) under a mask for every light.
+layout(constant_id = 9) const uint LIGHT_SHADOWED = 0u;
 
 // ObjectPush and MaterialUniform: src/abi/records.rs.
 layout(push_constant) uniform ObjectBlock { ObjectPush object; };
@@ -60,10 +63,11 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
     for (uint i = 0u; i < LIGHT_COUNT; ++i) {
         vec3 L, intensity, d, s;
         bool point = ((LIGHT_POINTS >> i) & 1u) != 0u, emitter = ((LIGHT_EMITTERS >> i) & 1u) != 0u;
+        bool shadowed = ((LIGHT_SHADOWED >> i) & 1u) != 0u;
         light_at_kind(frame.lights[i], point, emitter, P, L, intensity);
         phong_terms(m, N, V, L, intensity, SHADING == SHADING_BLINN_PHONG, d, s);
         // Shadow maps (shadow.glsl), only where the light would reach.
-        float v = any(greaterThan(d + s, vec3(0.0))) ? shadow_visibility(i, P, N, L) : 1.0;
+        float v = shadowed && any(greaterThan(d + s, vec3(0.0))) ? shadow_visibility(i, P, N, L) : 1.0;
         diffuse += v * d;
         specular += v * s;
     }

@@ -35,19 +35,22 @@ fn light_uniforms(scene: &Scene) -> [LightUniform; MAX_LIGHTS] {
 }
 
 /// What the mesh pipelines are specialised for about the lights (`LIGHT_COUNT`, `LIGHT_POINTS`,
-/// `LIGHT_EMITTERS` in shaders/include/mesh_interface.glsl): their number and, bit i, whether
-/// light i is a point light and a one-sided emitter, read from the very uniforms each frame
-/// writes (the same tests light_at makes), so the two cannot disagree. A scene's lights are fixed
-/// for the life of its renderer.
+/// `LIGHT_EMITTERS`, `LIGHT_SHADOWED` in shaders/include/mesh_interface.glsl): their number and,
+/// bit i, whether light i is a point light and a one-sided emitter, read from the very uniforms
+/// each frame writes (the same tests light_at makes), so the two cannot disagree, and whether it
+/// has shadow maps (the rasterizer's shadow plan, `raster::shadow::pass::shadowed_lights`). A
+/// scene's lights are fixed for the life of its renderer.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LightLayout {
     pub count: u32,
     pub points: u32,
     pub emitters: u32,
+    pub shadowed: u32,
 }
 
 impl LightLayout {
-    pub fn of(scene: &Scene) -> Self {
+    /// `shadowed`: bit i set when light i has shadow maps.
+    pub fn of(scene: &Scene, shadowed: u32) -> Self {
         let lights = light_uniforms(scene);
         let count = scene.lights.len().min(MAX_LIGHTS);
         let mask = |f: &dyn Fn(&LightUniform) -> bool| {
@@ -57,6 +60,7 @@ impl LightLayout {
             count: count as u32,
             points: mask(&|l| l.position_or_direction[3] == crate::abi::LIGHT_POINT),
             emitters: mask(&|l| l.emitter[3] > 0.5),
+            shadowed: shadowed & ((1u32 << count) - 1),
         }
     }
 }

@@ -15,6 +15,7 @@ use crate::raster::output::Output;
 use crate::raster::pass::{Raster, RasterOptions};
 use crate::raster::post::{PostPass, HDR_FORMAT};
 use crate::raster::scene::{GpuScene, SceneData};
+use crate::raster::shadow::pass::shadowed_lights;
 use crate::raster::shadow::show::ShadowMapView;
 use crate::raster::shadow::ShadowPass;
 use crate::raster::sky::{self, Environment, Sky};
@@ -72,7 +73,8 @@ impl Renderer {
             None => (color_format, output),
         };
         let env_layout = environment.as_ref().filter(|_| reflecting).map(|e| e.set_layout);
-        let lights = LightLayout::of(scene);
+        // Only the lights with shadow maps get the shadow lookup compiled in.
+        let lights = LightLayout::of(scene, shadowed_lights(scene, &bounds, &options.shadow));
         let raster = Guard::new(
             device,
             Raster::new(device, cache.raw, scene_format, scene_output, &keys, lights, options, env_layout)?,

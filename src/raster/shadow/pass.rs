@@ -234,6 +234,30 @@ fn layer_view(
     Ok(unsafe { device.raw.create_image_view(&info, None) }.check("vkCreateImageView")?)
 }
 
+/// Per scene light, its layers (None: it casts no shadow), and the layers in all.
+fn plan(scene: &Scene, bounds: &Bounds, options: &ShadowOptions) -> (Vec<Option<LightMaps>>, u32) {
+    let mut plan = Vec::new();
+    let mut layers = 0u32;
+    for light in &scene.lights {
+        let count = match light.ty {
+            _ if !(options.enabled && light.shadows) || bounds.is_empty() => 0,
+            LightType::Directional { .. } => options.cascades,
+            LightType::Point { .. } | LightType::Area { .. } => 6,
+        };
+        plan.push((count > 0).then_some(LightMaps { first: layers, count }));
+        layers += count;
+    }
+    (plan, layers)
+}
+
+/// Bit i set when scene light i will have shadow maps (the mesh pipelines' `LIGHT_SHADOWED`):
+/// the same plan [`ShadowPass::new`] makes, so the two cannot disagree. Known before the pass is
+/// made, so that the pipelines can be specialised first.
+pub fn shadowed_lights(scene: &Scene, bounds: &Bounds, options: &ShadowOptions) -> u32 {
+    let (plan, _) = plan(scene, bounds, options);
+    plan.iter().enumerate().filter(|(_, m)| m.is_some()).fold(0, |mask, (i, _)| mask | 1 << i)
+}
+
 impl ShadowPass {
     /// `bounds`: what the scene's draws cover in world space.
     pub fn new(
@@ -243,17 +267,7 @@ impl ShadowPass {
         bounds: Bounds,
         options: &ShadowOptions,
     ) -> Result<Self> {
-        let mut plan = Vec::new();
-        let mut layers = 0u32;
-        for light in &scene.lights {
-            let count = match light.ty {
-                _ if !(options.enabled && light.shadows) || bounds.is_empty() => 0,
-                LightType::Directional { .. } => options.cascades,
-                LightType::Point { .. } | LightType::Area { .. } => 6,
-            };
-            plan.push((count > 0).then_some(LightMaps { first: layers, count }));
-            layers += count;
-        }
+        let (plan, layers) = plan(scene, &bounds, options);
         if layers as usize > MAX_VIEWS {
             return Err(UserError::Message(format!(
                 "{}: the lights with `shadows` on need {layers} shadow maps (a point or area light 6, a directional light one per cascade); at most {MAX_VIEWS} fit: set `shadows = false` on some",
