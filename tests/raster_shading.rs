@@ -113,3 +113,27 @@ fn show_normals_and_depth() {
         assert!((a[0] as i32 - b[0] as i32).abs() <= 3, "{a:?} vs {b:?}");
     }
 }
+
+/// (R·V)^n for a whole n is repeated squaring in the pipeline (`POWER`), pow for any other n:
+/// the highlight scene with n = 200 and with the next f32 above 200 (pow's path) must match to
+/// a level, and a wrong exponent (a bit dropped: n = 136) must not.
+#[test]
+fn whole_shininess_by_squaring_matches_pow() {
+    use ashlar::shading::integer_power;
+    let nudged = f32::from_bits(200f32.to_bits() + 1);
+    assert_eq!((integer_power(200.0), integer_power(nudged), integer_power(0.0)), (200, 0, 0));
+    assert_eq!((integer_power(1023.0), integer_power(1024.0), integer_power(2.5)), (1023, 0, 0));
+    let with_shininess = |n: f32| {
+        let mut s = highlight_scene();
+        s.materials.iter_mut().for_each(|m| m.shininess = n);
+        render(&s, 128, 128, 3.0)
+    };
+    let (squared, powed, wrong) = (with_shininess(200.0), with_shininess(nudged), with_shininess(136.0));
+    let max_diff = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels().zip(b.pixels()).flat_map(|(p, q)| (0..3).map(move |c| (p[c] as i32 - q[c] as i32).abs())).max()
+    };
+    let (same, other) = (max_diff(&squared, &powed), max_diff(&squared, &wrong));
+    eprintln!("max level difference: squaring vs pow {same:?}, n = 200 vs 136 {other:?}");
+    assert!(same <= Some(1), "c^200 by squaring differs from pow by {same:?} levels");
+    assert!(other >= Some(8), "n = 136 should visibly widen the highlight: {other:?}");
+}

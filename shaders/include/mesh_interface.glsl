@@ -30,6 +30,9 @@ layout(constant_id = 8) const uint LIGHT_EMITTERS = 0u;
 // Bit i set when light i has shadow maps. shadow_visibility answers 1 for the others anyway, but
 // lavapipe ran its whole lookup (cube face, matrices, comparisons) under a mask for every light.
 layout(constant_id = 9) const uint LIGHT_SHADOWED = 0u;
+// The material's shininess n when it is a whole number in 1..=1023, else 0 (integer_power in
+// src/shading.rs): (R·V)^n by repeated squaring instead of pow (phong_terms).
+layout(constant_id = 10) const uint POWER = 0u;
 
 // ObjectPush and MaterialUniform: src/abi/records.rs.
 layout(push_constant) uniform ObjectBlock { ObjectPush object; };
@@ -65,7 +68,7 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
         bool point = ((LIGHT_POINTS >> i) & 1u) != 0u, emitter = ((LIGHT_EMITTERS >> i) & 1u) != 0u;
         bool shadowed = ((LIGHT_SHADOWED >> i) & 1u) != 0u;
         light_at_kind(frame.lights[i], point, emitter, P, L, intensity);
-        phong_terms(m, N, V, L, intensity, SHADING == SHADING_BLINN_PHONG, d, s);
+        phong_terms(m, N, V, L, intensity, SHADING == SHADING_BLINN_PHONG, POWER, d, s);
         // Shadow maps (shadow.glsl), only where the light would reach.
         float v = shadowed && any(greaterThan(d + s, vec3(0.0))) ? shadow_visibility(i, P, N, L) : 1.0;
         diffuse += v * d;

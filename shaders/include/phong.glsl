@@ -22,7 +22,11 @@ vec3 phong_ambient(PhongMaterial m, vec3 ia) {
 // shading can interpolate each. If L·N < 0 the light is behind the surface and contributes
 // nothing (the notes' cos θ < 0 case); the specular term is also gated on it, since (R·V) can be
 // positive for a light below the horizon.
-void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool blinn,
+// `power`: the shininess as a whole number in 1..=1023 when the caller knows it at compile time
+// (the rasterizer's POWER), so that c^n is repeated squaring, unrolled and folded to
+// ⌊log2 n⌋ + popcount(n) − 1 multiplies (lavapipe's pow is exp2(n log2 c), two polynomials);
+// 0: pow.
+void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool blinn, uint power,
                  out vec3 diffuse, out vec3 specular) {
     float ndotl = dot(N, L);
     float c;
@@ -33,7 +37,18 @@ void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool b
         c = max(dot(R, V), 0.0);
     }
     // pow(0, 0) is undefined in GLSL; a shininess of 0 means a constant specular term.
-    float spec = m.shininess > 0.0 ? pow(c, m.shininess) : 1.0;
+    float spec;
+    if (power != 0u) {
+        // c^n = Π over the set bits b of n of c^(2^b).
+        spec = 1.0;
+        float sq = c;
+        for (uint b = 0u; b < 10u; ++b) {
+            spec = ((power >> b) & 1u) != 0u ? spec * sq : spec;
+            sq *= sq;
+        }
+    } else {
+        spec = m.shininess > 0.0 ? pow(c, m.shininess) : 1.0;
+    }
     // Selected, not branched on: lavapipe runs a branch's both sides under a mask anyway, and
     // the early return cost it more than the select (docs/bench.md).
     bool above = ndotl > 0.0;
@@ -44,7 +59,7 @@ void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool b
 // One light's diffuse and specular terms together (the notes' Phong model).
 vec3 phong_light(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity) {
     vec3 diffuse, specular;
-    phong_terms(m, N, V, L, intensity, false, diffuse, specular);
+    phong_terms(m, N, V, L, intensity, false, 0u, diffuse, specular);
     return diffuse + specular;
 }
 
@@ -53,7 +68,7 @@ vec3 phong_light(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity) {
 // same n it is wider, since the angle between N and H is about half that between R and V.
 vec3 blinn_phong_light(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity) {
     vec3 diffuse, specular;
-    phong_terms(m, N, V, L, intensity, true, diffuse, specular);
+    phong_terms(m, N, V, L, intensity, true, 0u, diffuse, specular);
     return diffuse + specular;
 }
 

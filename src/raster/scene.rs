@@ -34,6 +34,8 @@ pub struct PipelineKey {
     pub textured: bool,
     /// Where the shading normal comes from (`SURFACE`).
     pub surface: Surface,
+    /// The material's shininess as a whole exponent, or 0 (`POWER`, `shading::integer_power`).
+    pub power: u32,
     /// The faces it culls (src/raster/cull.rs): chosen per frame for a closed mesh.
     pub cull: Cull,
 }
@@ -84,6 +86,7 @@ pub struct Draw {
     pub environment: bool,
     pub textured: bool,
     pub surface: Surface,
+    pub power: u32,
     /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
     /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
     pub closed_bounds: Option<Bounds>,
@@ -103,6 +106,7 @@ impl Draw {
             environment: self.environment,
             textured: self.textured,
             surface: self.surface,
+            power: self.power,
             cull: Cull::None,
         }
     }
@@ -284,6 +288,7 @@ impl SceneData {
                     environment: m.uses_environment(),
                     textured: m.texture.is_some(),
                     surface: surface_of(m),
+                    power: crate::shading::integer_power(m.shininess),
                     closed_bounds: closed.then(|| Bounds::of(&cpu_meshes[mesh].1, &model)).flatten(),
                     push: ObjectPush::new(model),
                 });
