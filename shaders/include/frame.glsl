@@ -21,12 +21,16 @@ void light_at_kind(LightUniform light, bool point, bool emitter, vec3 p, out vec
         vec3 to_light = light.position_or_direction.xyz - p;
         float d2 = max(dot(to_light, to_light), 1e-12);
         L = to_light * inversesqrt(d2);
-        intensity = light.radiance.rgb / d2;
+        // One reciprocal, not three divisions.
+        float attenuation = 1.0 / d2;
         if (emitter) {
-            intensity *= max(0.0, dot(light.emitter.xyz, -L));
+            attenuation *= max(0.0, dot(light.emitter.xyz, -L));
         }
+        intensity = light.radiance.rgb * attenuation;
     } else {
-        L = -normalize(light.position_or_direction.xyz);
+        // The direction is a unit vector already (light_uniforms in src/gpu/frame.rs), so no
+        // fragment normalises it again.
+        L = -light.position_or_direction.xyz;
         intensity = light.radiance.rgb;
     }
 }

@@ -22,7 +22,8 @@ fn light_uniforms(scene: &Scene) -> [LightUniform; MAX_LIGHTS] {
     let mut lights = [LightUniform::default(); MAX_LIGHTS];
     for (u, l) in lights.iter_mut().zip(&scene.lights) {
         u.position_or_direction = match l.ty {
-            LightType::Directional { direction } => direction.extend(crate::abi::LIGHT_DIRECTIONAL).into(),
+            // A unit vector, so that the shaders need not normalise it per fragment (light_at).
+            LightType::Directional { direction } => direction.normalize().extend(crate::abi::LIGHT_DIRECTIONAL).into(),
             LightType::Point { position } => position.extend(crate::abi::LIGHT_POINT).into(),
             // The rasterizer has no soft shadows: an area light is a point light at its centre,
             // with the emitter's far-field intensity (I cos θ one-sided, I for a sphere).
