@@ -186,7 +186,8 @@ fn suite(path: &Path, default: BenchMethod) -> Result<Vec<Work>, UserError> {
         .collect()
 }
 
-fn percentile(sorted: &[f64], p: f64) -> f64 {
+/// The `p` quantile of `sorted` (the nearest of its values by rank).
+pub(crate) fn percentile(sorted: &[f64], p: f64) -> f64 {
     if sorted.is_empty() {
         return 0.0;
     }

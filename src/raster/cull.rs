@@ -55,6 +55,11 @@ impl Bounds {
     /// The world box of `mesh` under `model` (the box of its object box's eight corners).
     pub fn of(mesh: &MeshData, model: &Mat4) -> Option<Self> {
         let (lo, hi) = object_box(mesh)?;
+        Some(Self::of_box(lo, hi, model))
+    }
+
+    /// The world box of the object box (`lo`, `hi`) under `model`.
+    pub fn of_box(lo: Vec3, hi: Vec3, model: &Mat4) -> Self {
         let corner = |i: u32| {
             Vec3::new(
                 [lo.x, hi.x][i as usize & 1],
@@ -64,12 +69,12 @@ impl Bounds {
         };
         let world = (0..8).map(|i| model.transform_point3(corner(i)));
         let (min, max) = world.fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), p| (a.min(p), b.max(p)));
-        Some(Self { min, max })
+        Self { min, max }
     }
 }
 
 /// The corners (min, max) of `mesh`'s box in its own space; None for no vertices.
-fn object_box(mesh: &MeshData) -> Option<(Vec3, Vec3)> {
+pub fn object_box(mesh: &MeshData) -> Option<(Vec3, Vec3)> {
     let first = Vec3::from(mesh.vertices.first()?.position);
     Some(
         mesh.vertices.iter().fold((first, first), |(lo, hi), v| (lo.min(v.position.into()), hi.max(v.position.into()))),

@@ -1,12 +1,14 @@
 //! The rasterizer, one file per concept: the render pass and pipelines ([`pass`]), where its
 //! output goes ([`output`]), the z-buffer ([`depth`]), the attachments of a frame ([`targets`]),
 //! the scene's GPU resources ([`scene`]), the sky cube map ([`sky`]), the HDR post chain
-//! ([`post`]), procedural shapes tessellated to a screen-space error bound ([`tessellate`]), shadow
+//! ([`post`]), procedural shapes tessellated to a screen-space error bound ([`tessellate`]) with levels of
+//! detail chosen per frame ([`lod`]), shadow
 //! maps ([`shadow`]), the culling of closed meshes' hidden insides ([`cull`]), the whole
 //! rasterizer as one object ([`renderer`]) and headless rendering ([`offscreen`]).
 
 pub mod cull;
 pub mod depth;
+pub mod lod;
 pub mod offscreen;
 pub mod output;
 pub mod pass;

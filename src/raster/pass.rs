@@ -526,7 +526,9 @@ impl Raster {
                 d.cmd_push_constants(cmd, self.pipeline_layout, self.push_stages, 0, bytemuck::bytes_of(&push));
                 d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                 d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                d.cmd_draw_indexed(cmd, mesh.index_count, 1, 0, 0, 0);
+                // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
+                let level = scene.level(draw);
+                d.cmd_draw_indexed(cmd, level.index_count, 1, level.first_index, level.vertex_offset, 0);
             }
             // Last, so that the depth test leaves it only where no surface is.
             if let (Some(sky), Some(env)) = (sky, environment) {

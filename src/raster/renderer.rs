@@ -39,6 +39,8 @@ pub struct Renderer {
     pub shadow: ShadowPass,
     /// `--show shadow-map`: the picture is the first shadowed light's maps.
     pub shadow_view: Option<ShadowMapView>,
+    /// The supersampling factor the frame's extent carries: the error bound is in final pixels.
+    ssaa: u32,
 }
 
 impl Renderer {
@@ -125,6 +127,7 @@ impl Renderer {
             raster: raster.disarm(),
             environment: environment.disarm(),
             cache: cache.disarm(),
+            ssaa: options.ssaa.max(1),
         })
     }
 
@@ -167,6 +170,10 @@ impl Renderer {
     ) {
         let aspect = extent.width as f64 / extent.height.max(1) as f64;
         let cmd = frame.cmd;
+        // Each procedural shape at the coarsest level of detail this camera allows (for the
+        // first camera, the cut it was tessellated with at load).
+        let height = extent.height / self.ssaa;
+        self.gpu_scene.select_levels(&ViewBound::new(camera, height, self.gpu_scene.max_error_px));
         let mut uniforms = FrameUniforms::new(scene, camera, aspect, self.raster.depth.reverse_z);
         let shadows = self.shadow.prepare(scene, camera, aspect);
         uniforms.shadow_lights = shadows.lights;

@@ -2,6 +2,7 @@
 //! pair per distinct mesh, one texture per distinct image file, one uniform slice and descriptor
 //! set per material, and a 1×1 white texture only if some material has none.
 
+use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
 
 use anyhow::Result;
@@ -15,8 +16,9 @@ use crate::geometry::mesh::{self, MeshData};
 use crate::geometry::transform::{model_matrix, normal_matrix};
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
-use crate::raster::cull::{closed_outward, Bounds, Cull, CullView};
-use crate::raster::tessellate::{self, ViewBound};
+use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
+use crate::raster::lod::{self, Chain, Level};
+use crate::raster::tessellate::{self, Plan, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::{ShadingModel, Surface};
 use crate::vk::guard::{Destroy, Guard};
@@ -60,7 +62,9 @@ impl ObjectPush {
 pub struct GpuMesh {
     pub vertices: Buffer,
     pub indices: Buffer,
-    pub index_count: u32,
+    /// What a draw may draw of the buffers, coarsest first: a procedural shape's chain of
+    /// levels of detail (src/raster/lod.rs), or the whole mesh as its one level.
+    pub levels: Vec<Level>,
     pub label: String,
 }
 
@@ -88,6 +92,10 @@ pub struct Draw {
     /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
     pub closed_bounds: Option<Bounds>,
     pub push: ObjectPush,
+    /// The procedural shape whose level of detail is chosen per frame; None for a mesh of one level.
+    pub lod: Option<Shape>,
+    /// The index into its mesh's `levels` this frame draws ([`GpuScene::select_levels`]).
+    pub level: Cell<usize>,
 }
 
 impl Draw {
@@ -120,6 +128,8 @@ impl Draw {
 pub struct GpuScene {
     pub meshes: Vec<GpuMesh>,
     pub draws: Vec<Draw>,
+    /// The error bound, in pixels, the draws' levels are chosen by each frame.
+    pub max_error_px: f32,
     pub material_sets: Vec<vk::DescriptorSet>,
     pub background: Vec3,
     material_buffer: Buffer,
@@ -206,10 +216,42 @@ fn mtl_material(m: &tobj::Material, fallback: &Material, obj: &str) -> Result<Ma
     Ok(material)
 }
 
+/// A mesh on the CPU: its label, its vertices and indices, and the levels a draw chooses from.
+struct CpuMesh {
+    label: String,
+    data: MeshData,
+    levels: Vec<Level>,
+}
+
+impl CpuMesh {
+    /// A mesh drawn whole, as its one level.
+    fn whole(label: String, data: MeshData) -> Self {
+        let level = Level {
+            plan: Plan::Fixed,
+            first_index: 0,
+            index_count: data.indices.len() as u32,
+            vertex_offset: 0,
+            vertex_count: data.vertices.len() as u32,
+        };
+        Self { label, data, levels: vec![level] }
+    }
+}
+
+/// For each draw with a level of detail, the coarsest of its mesh's levels that keeps the
+/// shape within `view`'s bound (one `plan` per draw: no allocation, called per frame).
+fn select<'a>(draws: &[Draw], levels_of: impl Fn(usize) -> &'a [Level], view: &ViewBound) {
+    for d in draws {
+        if let Some(shape) = &d.lod {
+            let model = Mat4::from_cols_array_2d(&d.push.model);
+            d.level.set(lod::level_for(levels_of(d.mesh), shape, &model, view));
+        }
+    }
+}
+
 /// Everything a scene needs from its files, read and checked on the CPU before any GPU object
 /// exists, so that bad input leaves nothing to clean up.
 pub struct SceneData {
-    meshes: Vec<(String, MeshData)>,
+    meshes: Vec<CpuMesh>,
     draws: Vec<Draw>,
     /// The scene's materials, then those of the MTL files its meshes use.
     materials: Vec<Material>,
@@ -217,6 +259,9 @@ pub struct SceneData {
     texture_keys: Vec<(String, vk::Format)>,
     images: Vec<image::RgbaImage>,
     needs_white: bool,
+    /// The error bound the levels are chosen by: `--max-error`, or the coarser one the
+    /// triangle budget forced at load.
+    max_error_px: f32,
 }
 
 impl SceneData {
@@ -245,37 +290,66 @@ impl SceneData {
         // The whole frame's triangles are counted before any shape is tessellated.
         let view = &tessellate::fit_budget(&shapes, mesh_triangles, view, budget.triangles)
             .map_err(|e| UserError::Message(format!("{}: {e}", scene.origin)))?;
+        // The levels of detail are memory made here, so they too stay within the budget.
+        let chained: Vec<&Shape> = shapes.iter().map(|(s, _)| *s).collect();
+        let finest = lod::finest_within(&chained, budget.triangles);
 
         let mut mesh_index: HashMap<String, usize> = HashMap::new();
-        let mut cpu_meshes: Vec<(String, MeshData)> = Vec::new();
+        let mut cpu_meshes: Vec<CpuMesh> = Vec::new();
+        let mut chains: HashMap<usize, Chain> = HashMap::new();
         let mut draws = Vec::new();
         let mut materials: Vec<Material> = scene.materials.clone();
         let mut mtl_base: HashMap<String, usize> = HashMap::new();
-        let mut closed: HashMap<usize, bool> = HashMap::new();
         for (index, object) in scene.objects.iter().enumerate() {
             let model = model_matrix(object.translate, object.rotate, object.scale);
-            for (label, data, material) in
-                object_meshes(scene, index, object, &model, view, &objs, &mut materials, &mut mtl_base)?
-            {
-                let mesh = match mesh_index.get(&label) {
-                    Some(&i) => i,
-                    None => {
-                        cpu_meshes.push((label.clone(), data));
-                        mesh_index.insert(label, cpu_meshes.len() - 1);
+            let parts = match lod::chain_label(&object.shape) {
+                // A chained shape adds the first camera's exact cut to its shape's chain; its
+                // vertices go to the mesh once every object has added its own.
+                Some(label) => {
+                    let mesh = *mesh_index.entry(label.clone()).or_insert_with(|| {
+                        cpu_meshes.push(CpuMesh { label, data: MeshData::default(), levels: Vec::new() });
                         cpu_meshes.len() - 1
+                    });
+                    let chain = chains.entry(mesh).or_insert_with(|| Chain::new(&object.shape, finest));
+                    let plan = tessellate::plan(&object.shape, &model, view);
+                    chain.add(&object.shape, plan);
+                    crate::verbose!(
+                        "object {}: {} {:?}: {} triangles (of {} levels)",
+                        index + 1,
+                        cpu_meshes[mesh].label,
+                        plan,
+                        plan.triangles(&object.shape),
+                        chain.levels.len()
+                    );
+                    vec![(mesh, object.material)]
+                }
+                None => {
+                    let mut parts = Vec::new();
+                    for (label, data, material) in
+                        object_meshes(scene, index, object, &model, view, &objs, &mut materials, &mut mtl_base)?
+                    {
+                        let mesh = match mesh_index.get(&label) {
+                            Some(&i) => i,
+                            None => {
+                                cpu_meshes.push(CpuMesh::whole(label.clone(), data));
+                                mesh_index.insert(label, cpu_meshes.len() - 1);
+                                cpu_meshes.len() - 1
+                            }
+                        };
+                        crate::verbose!(
+                            "object {}: {}: {} triangles",
+                            index + 1,
+                            cpu_meshes[mesh].label,
+                            cpu_meshes[mesh].data.triangle_count()
+                        );
+                        parts.push((mesh, material));
                     }
-                };
-                crate::verbose!(
-                    "object {}: {}: {} triangles",
-                    index + 1,
-                    cpu_meshes[mesh].0,
-                    cpu_meshes[mesh].1.triangle_count()
-                );
+                    parts
+                }
+            };
+            for (mesh, material) in parts {
                 let m = &materials[material];
                 let displaced = m.displacement.is_some();
-                // Displacement moves the surface in the tessellator, where a closed mesh with
-                // split normals can open: those are never culled.
-                let closed = !displaced && *closed.entry(mesh).or_insert_with(|| closed_outward(&cpu_meshes[mesh].1));
                 draws.push(Draw {
                     mesh,
                     material,
@@ -284,15 +358,32 @@ impl SceneData {
                     environment: m.uses_environment(),
                     textured: m.texture.is_some(),
                     surface: surface_of(m),
-                    closed_bounds: closed.then(|| Bounds::of(&cpu_meshes[mesh].1, &model)).flatten(),
+                    closed_bounds: None,
                     push: ObjectPush::new(model),
+                    lod: lod::chain_label(&object.shape).map(|_| object.shape.clone()),
+                    level: Cell::new(0),
                 });
             }
+        }
+        for (mesh, chain) in chains {
+            cpu_meshes[mesh].data = chain.mesh;
+            cpu_meshes[mesh].levels = chain.levels;
+        }
+        // Each draw starts at the level the first camera needs: for a chained shape its exact cut.
+        select(&draws, |m| &cpu_meshes[m].levels, view);
+        // Displacement moves the surface in the tessellator, where a closed mesh with split
+        // normals can open: those are never culled. A chain is closed when its levels are (the
+        // signed edge counts and volumes of closed meshes add up), and its box holds them all.
+        let mut closed: HashMap<usize, Option<(Vec3, Vec3)>> = HashMap::new();
+        for d in draws.iter_mut().filter(|d| !d.displaced) {
+            let mesh = &cpu_meshes[d.mesh].data;
+            let object = *closed.entry(d.mesh).or_insert_with(|| closed_outward(mesh).then(|| object_box(mesh)).flatten());
+            d.closed_bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &Mat4::from_cols_array_2d(&d.push.model)));
         }
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.
         for d in &draws {
             if materials[d.material].normal_map.is_some() {
-                let (label, mesh) = &mut cpu_meshes[d.mesh];
+                let CpuMesh { label, data: mesh, .. } = &mut cpu_meshes[d.mesh];
                 if mesh.vertices.iter().all(|v| v.tangent == [0.0; 4]) && !mesh.generate_tangents() {
                     return Err(UserError::Message(format!(
                         "{label}: cannot generate tangents for material {:?}'s normal map (no faces of three distinct corners, or no texture coordinates)",
@@ -318,7 +409,15 @@ impl SceneData {
             }
         }
         let needs_white = materials.iter().any(|m| m.texture.is_none() || m.height_map().is_none());
-        Ok(Self { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white })
+        Ok(Self {
+            meshes: cpu_meshes,
+            draws,
+            materials,
+            texture_keys,
+            images,
+            needs_white,
+            max_error_px: view.max_error_px,
+        })
     }
 
     /// The pipeline variants the draws use, each once.
@@ -329,13 +428,17 @@ impl SceneData {
         keys
     }
 
-    /// The world-space box of every draw's vertices (what a shadow map must see).
+    /// The world-space box of every draw's vertices at its first level (what a shadow map
+    /// must see).
     pub fn world_bounds(&self) -> crate::raster::shadow::fit::Bounds {
         let mut b = crate::raster::shadow::fit::Bounds::EMPTY;
         for d in &self.draws {
             let model = Mat4::from_cols_array_2d(&d.push.model);
-            let points = self.meshes[d.mesh].1.vertices.iter().map(|v| Vec3::from(v.position));
-            b.add_transformed(&model, points);
+            let mesh = &self.meshes[d.mesh];
+            let level = &mesh.levels[d.level.get()];
+            let start = level.vertex_offset as usize;
+            let vertices = &mesh.data.vertices[start..start + level.vertex_count as usize];
+            b.add_transformed(&model, vertices.iter().map(|v| Vec3::from(v.position)));
         }
         b
     }
@@ -354,7 +457,7 @@ impl GpuScene {
         data: SceneData,
         material_layout: vk::DescriptorSetLayout,
     ) -> Result<Self> {
-        let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white } = data;
+        let SceneData { meshes: cpu_meshes, draws, materials, texture_keys, images, needs_white, max_error_px } = data;
         if let Some(m) = materials.iter().find(|m| m.sampler.filter == crate::filtering::Filter::Anisotropic) {
             if device.features.sampler_anisotropy == vk::FALSE {
                 eprintln!(
@@ -369,7 +472,7 @@ impl GpuScene {
 
         // Each object goes into a guard as it is made: an error midway frees what exists.
         let mut meshes = Guard::new(device, Vec::new());
-        for (label, data) in &cpu_meshes {
+        for CpuMesh { label, data, levels } in cpu_meshes {
             let vertices = Guard::new(
                 device,
                 Buffer::device_local_with(
@@ -385,12 +488,7 @@ impl GpuScene {
                 vk::BufferUsageFlags::INDEX_BUFFER,
                 &data.indices,
             )?;
-            meshes.push(GpuMesh {
-                vertices: vertices.disarm(),
-                indices,
-                index_count: data.indices.len() as u32,
-                label: label.clone(),
-            });
+            meshes.push(GpuMesh { vertices: vertices.disarm(), indices, levels, label });
         }
         let mut textures = Guard::new(device, Vec::new());
         for ((path, format), img) in texture_keys.iter().zip(&images) {
@@ -480,6 +578,7 @@ impl GpuScene {
         Ok(Self {
             meshes: meshes.disarm(),
             draws,
+            max_error_px,
             material_sets,
             background: scene.background,
             material_buffer: material_buffer.disarm(),
@@ -488,8 +587,20 @@ impl GpuScene {
         })
     }
 
+    /// The triangles this frame's levels draw.
     pub fn triangle_count(&self) -> u64 {
-        self.draws.iter().map(|d| self.meshes[d.mesh].index_count as u64 / 3).sum()
+        self.draws.iter().map(|d| self.level(d).index_count as u64 / 3).sum()
+    }
+
+    /// The level `draw` draws this frame: its index range and vertex offset in its mesh.
+    pub fn level(&self, draw: &Draw) -> &Level {
+        &self.meshes[draw.mesh].levels[draw.level.get()]
+    }
+
+    /// Chooses each procedural draw's level for `view` (this frame's camera and image height):
+    /// the coarsest within the bound. Called per frame; allocates nothing.
+    pub fn select_levels(&self, view: &ViewBound) {
+        select(&self.draws, |m| &self.meshes[m].levels, view);
     }
 
     /// # Safety

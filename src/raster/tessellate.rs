@@ -20,7 +20,7 @@ pub const DEFAULT_MAX_ERROR_PX: f32 = 0.5;
 /// No circle gets more chords than this (a camera inside an object would otherwise ask for an
 /// unbounded number).
 pub const MAX_SEGMENTS: u32 = 512;
-const MIN_SEGMENTS: u32 = 3;
+pub const MIN_SEGMENTS: u32 = 3;
 
 /// What the error bound is measured against.
 #[derive(Clone, Copy, Debug)]
@@ -98,7 +98,7 @@ fn bounding_radius(shape: &Shape) -> f32 {
 
 /// How finely a procedural shape is cut: the chord counts its mesh is built with.
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum Plan {
+pub enum Plan {
     Sphere(u32),
     Disc(u32),
     Cylinder(u32),
@@ -107,7 +107,57 @@ enum Plan {
     Fixed,
 }
 
-fn plan(shape: &Shape, model: &Mat4, view: &ViewBound) -> Plan {
+impl Plan {
+    /// The chord counts, around first (the torus's tube second; 0 for the one-count shapes).
+    pub fn counts(&self) -> (u32, u32) {
+        match *self {
+            Self::Sphere(n) | Self::Disc(n) | Self::Cylinder(n) | Self::Cone(n) => (n, 0),
+            Self::Torus { around, tube } => (around, tube),
+            Self::Fixed => (0, 0),
+        }
+    }
+
+    /// Cut at least as finely as `other` in every count (so no coarser anywhere: the deviation
+    /// bounds below never grow with a count). False across kinds.
+    pub fn covers(&self, other: &Plan) -> bool {
+        let ((a, b), (c, d)) = (self.counts(), other.counts());
+        std::mem::discriminant(self) == std::mem::discriminant(other) && a >= c && b >= d
+    }
+
+    /// The largest object-space distance between the shape and its mesh cut by this plan,
+    /// the bound [`plan`] holds under the tolerance: the sagitta of each circle (for the
+    /// sphere, of the √2-longer diagonal; for the torus, the sum of its two circles').
+    pub fn error(&self, shape: &Shape) -> f64 {
+        match (*self, shape) {
+            (Self::Sphere(n), _) => 1.0 - (std::f64::consts::SQRT_2 * std::f64::consts::PI / n as f64).min(std::f64::consts::PI).cos(),
+            (Self::Disc(n) | Self::Cylinder(n) | Self::Cone(n), _) => sagitta(1.0, n),
+            (Self::Torus { around, tube }, Shape::Torus { major, minor }) => {
+                sagitta((major + minor) as f64, around) + sagitta(*minor as f64, tube)
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// The triangles its mesh of `shape` has (0 for an OBJ mesh).
+    pub fn triangles(&self, shape: &Shape) -> u64 {
+        let n = |k: u32| k as u64;
+        match (*self, shape) {
+            (Plan::Sphere(s), _) => 2 * n(s) * n(s.div_ceil(2)),
+            (Plan::Disc(s), _) => n(s),
+            (Plan::Cylinder(s), Shape::Cylinder { caps }) => 2 * n(s) + if *caps { 2 * n(s) } else { 0 },
+            (Plan::Cone(s), Shape::Cone { caps }) => n(s) + if *caps { n(s) } else { 0 },
+            (Plan::Torus { around, tube }, _) => 2 * n(around) * n(tube),
+            (_, Shape::Plane) => 2,
+            (_, Shape::Cube) => 12,
+            (_, Shape::Polygon { vertices }) => vertices.len().saturating_sub(2) as u64,
+            _ => 0,
+        }
+    }
+}
+
+/// The coarsest cut of `shape`, placed by `model`, that keeps its silhouette within `view`'s
+/// bound (`Fixed` for the shapes that are not tessellated).
+pub fn plan(shape: &Shape, model: &Mat4, view: &ViewBound) -> Plan {
     let tol = view.object_tolerance(model, bounding_radius(shape));
     match shape {
         Shape::Sphere => Plan::Sphere(sphere_segments(1.0, tol)),
@@ -125,18 +175,7 @@ fn plan(shape: &Shape, model: &Mat4, view: &ViewBound) -> Plan {
 
 /// The triangles [`shape_mesh`] makes for this object, without making them (0 for an OBJ mesh).
 pub fn triangle_count(shape: &Shape, model: &Mat4, view: &ViewBound) -> u64 {
-    let n = |k: u32| k as u64;
-    match (plan(shape, model, view), shape) {
-        (Plan::Sphere(s), _) => 2 * n(s) * n(s.div_ceil(2)),
-        (Plan::Disc(s), _) => n(s),
-        (Plan::Cylinder(s), Shape::Cylinder { caps }) => 2 * n(s) + if *caps { 2 * n(s) } else { 0 },
-        (Plan::Cone(s), Shape::Cone { caps }) => n(s) + if *caps { n(s) } else { 0 },
-        (Plan::Torus { around, tube }, _) => 2 * n(around) * n(tube),
-        (_, Shape::Plane) => 2,
-        (_, Shape::Cube) => 12,
-        (_, Shape::Polygon { vertices }) => vertices.len().saturating_sub(2) as u64,
-        _ => 0,
-    }
+    plan(shape, model, view).triangles(shape)
 }
 
 /// The view to tessellate `shapes` (procedural shapes and their model matrices) for so that
@@ -208,7 +247,12 @@ fn number(x: f32) -> String {
 /// `None` for shapes that are not procedural (OBJ meshes). The label names the tessellation
 /// (objects with the same label share one mesh).
 pub fn shape_mesh(shape: &Shape, model: &Mat4, view: &ViewBound) -> Result<Option<(String, MeshData)>, UserError> {
-    Ok(Some(match (plan(shape, model, view), shape) {
+    plan_mesh(&plan(shape, model, view), shape)
+}
+
+/// The mesh of `shape` cut by `plan`, labelled with its counts; `None` for an OBJ mesh.
+pub fn plan_mesh(plan: &Plan, shape: &Shape) -> Result<Option<(String, MeshData)>, UserError> {
+    Ok(Some(match (*plan, shape) {
         (_, Shape::Mesh { .. }) => return Ok(None),
         (Plan::Sphere(n), _) => {
             (format!("sphere {n}×{}", n.div_ceil(2)), crate::geometry::mesh::sphere(n, n.div_ceil(2)))

@@ -45,11 +45,16 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64, f64) {
 type Line = (String, Vec<(f64, f64)>, Vec<bool>);
 
 /// The series' points in (x, y), one list per method in order of first appearance.
-fn series(r: &Results, x: impl Fn(&super::Row) -> Option<f64>, floor: f64) -> Vec<Line> {
+fn series(
+    r: &Results,
+    x: impl Fn(&super::Row) -> Option<f64>,
+    y: impl Fn(&super::Row) -> f64,
+    floor: f64,
+) -> Vec<Line> {
     let mut out: Vec<Line> = Vec::new();
     for row in &r.rows {
         let Some(xv) = x(row) else { continue };
-        let y = if row.error > 0.0 { row.error } else { floor };
+        let y = if y(row) > 0.0 { y(row) } else { floor };
         match out.iter_mut().find(|s| s.0 == row.method) {
             Some(s) => {
                 s.1.push((xv, y));
@@ -111,7 +116,7 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
         let top = r.rows.iter().map(|row| row.error).fold(0.0, f64::max);
         (0.0, if top > 0.0 { top * 1.08 } else { 1.0 }, 0.0)
     };
-    let lines = series(r, x_of, floor);
+    let lines = series(r, x_of, |row| row.error, floor);
     let zero_note = if log_y && r.rows.iter().any(|row| row.error <= 0.0) {
         format!("  (0 drawn at {floor:.1e})")
     } else {
@@ -128,11 +133,23 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
         let entries = n + time_chart as usize;
         let rows = entries.div_ceil(3) as u32;
         let (plot, legend) = root.split_vertically(SIZE.1 - 12 - 24 * rows);
+        // With the first extra quantity beside it (`Sweep2`), the error takes the left half.
+        let twin = matches!(r.chart, ChartKind::Sweep2) && !r.extra.is_empty();
+        let (plot, beside) = if twin {
+            let (a, b) = plot.split_horizontally(SIZE.0 / 2);
+            (a, Some(b))
+        } else {
+            (plot.clone(), None)
+        };
         // The same drawing on either y axis (plotters types them apart).
         macro_rules! plot_on {
-            ($y:expr, $y_label:expr) => {{
-                let mut chart = ChartBuilder::on(&plot)
-                    .caption(title, ("sans-serif", 22))
+            ($y:expr, $y_label:expr) => {
+                plot_on!(&plot, title, &lines, y_desc.clone(), $y, $y_label)
+            };
+            ($area:expr, $caption:expr, $lines:expr, $y_desc:expr, $y:expr, $y_label:expr) => {{
+                let lines: &Vec<Line> = $lines;
+                let mut chart = ChartBuilder::on($area)
+                    .caption($caption, ("sans-serif", if twin { 16 } else { 22 }))
                     .margin(16)
                     .x_label_area_size(48)
                     .y_label_area_size(84)
@@ -145,7 +162,7 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
                     .configure_mesh()
                     .light_line_style(RGBColor(238, 238, 238))
                     .x_desc(x_axis.label() + " (log)")
-                    .y_desc(y_desc.clone())
+                    .y_desc($y_desc)
                     .label_style(("sans-serif", 15))
                     .axis_desc_style(("sans-serif", 17))
                     .y_labels(30)
@@ -199,6 +216,16 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
             plot_on!((y0..y1).log_scale().with_key_points(y_bold).with_light_points(y_light), |v: &f64| log_label(*v));
         } else {
             plot_on!(y0..y1, |v: &f64| format!("{v:.2}"));
+        }
+        if let Some(area) = &beside {
+            // The first extra quantity against the same parameter, on a log axis.
+            let (e0, e1, efloor) = log_range(r.rows.iter().filter_map(|row| row.extra.first().copied()));
+            let extra = series(r, x_of, |row| row.extra.first().copied().unwrap_or(0.0), efloor);
+            let caption = format!("{} against {}", r.extra[0].name, r.param.name);
+            plot_on!(area, caption, &extra, r.extra[0].label() + " (log)", (e0..e1).log_scale(), |v: &f64| log_label(
+                *v,
+                (e1 / e0).log10()
+            ));
         }
         let mut keys: Vec<(String, ShapeStyle)> = Vec::new();
         if time_chart {

@@ -10,6 +10,7 @@ mod cct;
 pub(crate) mod chart;
 mod depth;
 mod filtering;
+mod lod;
 mod methods;
 mod raster_aa;
 mod sampling;
@@ -52,6 +53,7 @@ pub const STUDIES: &[Study] = &[
     raster_aa::STUDY,
     methods::STUDY,
     tessellation::STUDY,
+    lod::STUDY,
     filtering::STUDY,
     area_light::STUDY,
     sphere::STUDY,
@@ -90,6 +92,9 @@ pub enum ChartKind {
     /// Error against the parameter (log), one line per method: where each method fails. A
     /// fraction that is often 0 reads better on a linear axis (`log_y: false`).
     Sweep { log_y: bool },
+    /// [`ChartKind::Sweep`] (log) beside the first extra quantity against the same parameter
+    /// (log): what the error costs.
+    Sweep2,
 }
 
 /// One measurement.

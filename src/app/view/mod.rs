@@ -6,6 +6,7 @@
 //! moves), S cycles the shading model, Esc or Q quits. The title shows the method, the present
 //! mode, the swapchain's image count and the frame time.
 
+pub mod overhead;
 pub mod swapchain;
 
 use std::path::PathBuf;
@@ -24,6 +25,7 @@ use winit::window::{Window, WindowId};
 
 use crate::app::cli::{Method, ViewArgs};
 use crate::app::session::{load_scene, Session};
+use crate::app::view::overhead::{Clock, Overhead};
 use crate::app::view::swapchain::{choose_format, choose_present_mode, Swapchain};
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
@@ -125,6 +127,8 @@ struct ViewState {
     /// For the summary at exit: when the first frame was presented, and the GPU times read.
     first_present: Option<Instant>,
     gpu_samples: Vec<f64>,
+    /// The CPU time of each frame's acquire, record, submit and present, per present mode.
+    overhead: Overhead,
 }
 
 fn extent_of(size: PhysicalSize<u32>) -> vk::Extent2D {
@@ -147,8 +151,9 @@ impl ViewState {
             Device::new(instance, &DeviceRequest { selector: app.session.device.as_deref(), surface: Some(surface) })?;
         let format = choose_format(&device, surface)?;
         let present_mode = choose_present_mode(&device, surface, app.wanted_mode)?;
-        // Procedural shapes are tessellated once, for the scene's camera and the window's initial
-        // height: re-tessellating as the camera moves would allocate GPU buffers in the frame loop.
+        // Procedural shapes get their chains of levels of detail here, once: each frame picks
+        // the level the moved camera and the window's height need (src/raster/lod.rs), so the
+        // frame loop allocates nothing.
         let view = ViewBound::new(&app.scene.camera, app.scene.height, app.options.max_error_px);
         let renderer = Renderer::new(&device, &app.scene, format.format, Output::Present, &view, &app.options)?;
         let frames = Frames::new(&device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
@@ -191,6 +196,7 @@ impl ViewState {
             gpu_ms: 0.0,
             first_present: None,
             gpu_samples: Vec::new(),
+            overhead: Overhead::new(&PresentMode::ALL.map(PresentMode::to_vk), app.max_frames),
         };
         state.want_screenshots(app.screenshot.is_some());
         if app.method == Method::Raytrace {
@@ -337,7 +343,9 @@ impl ViewState {
         let loader = d.swapchain_loader.as_ref().unwrap();
 
         // The one CPU wait of the frame loop: for the frame FRAMES_IN_FLIGHT submissions ago.
+        let mut clock = Clock::start();
         let slot = self.frames.begin(d)?;
+        clock.fence();
         if let Some(t) = &self.frames.frames[slot].timer {
             // Nothing was recorded in this slot before its first use.
             if let Ok(times) = t.read(d) {
@@ -347,6 +355,7 @@ impl ViewState {
                 }
             }
         }
+        clock.part(1); // reading the last frame's timestamps is part of recording this one
         // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
         let acquired = unsafe {
             loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null())
@@ -363,6 +372,7 @@ impl ViewState {
             }
             Err(e) => return Err(crate::vk::VkError { call: "vkAcquireNextImageKHR", result: e }.into()),
         };
+        clock.part(0);
 
         let sc = self.swapchain.as_ref().unwrap();
         let cmd = self.frames.begin_commands(d)?;
@@ -392,7 +402,9 @@ impl ViewState {
             record_copy_out(d, cmd, sc.images[index as usize], extent, buffer);
         }
         let render_finished = sc.render_finished[index as usize];
+        clock.part(1);
         self.frames.submit(d, &[(self.image_available[slot], first_use)], &[render_finished])?;
+        clock.part(2);
 
         let waits = [render_finished];
         let swapchains = [raw_swapchain];
@@ -405,6 +417,8 @@ impl ViewState {
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.needs_recreate = true,
             Err(e) => return Err(crate::vk::VkError { call: "vkQueuePresentKHR", result: e }.into()),
         }
+        clock.part(3);
+        self.overhead.record(self.present_mode, clock.sample);
         self.presented += 1;
         self.first_present.get_or_insert_with(Instant::now);
         self.last_slot = Some(slot);
@@ -436,6 +450,12 @@ impl ViewState {
                 t0.elapsed().as_secs_f64() * 1e3 / (self.presented - 1) as f64,
                 gpu.get(gpu.len() / 2).copied().unwrap_or(0.0)
             );
+        }
+        if self.presented > 0 {
+            // Printed, not asserted anywhere: speed is measured (docs/bench.md).
+            for line in self.overhead.summary().lines() {
+                eprintln!("ashlar: {line}");
+            }
         }
         let saved = match (screenshot, self.last_slot, &self.swapchain) {
             (Some(path), Some(slot), Some(sc)) if idle.is_ok() => save_screenshot(&self.readbacks[slot], sc, path),
