@@ -10,9 +10,9 @@
 
 use ashlar::geometry::camera::Camera;
 use ashlar::geometry::transform::model_matrix;
+use ashlar::geometry::transform::Rotation;
 use ashlar::raster::lod::{self, Chain};
 use ashlar::raster::tessellate::{max_scale, plan, Plan, ViewBound, MAX_SEGMENTS};
-use ashlar::geometry::transform::Rotation;
 use ashlar::scene::Shape;
 use glam::{DVec3, Mat4, Vec3};
 
@@ -29,14 +29,7 @@ fn shapes() -> [(&'static str, Shape, f32); 3] {
 
 /// The scene's camera of the tests: 6 units from the look point, 40° field of view.
 fn camera() -> Camera {
-    Camera {
-        eye: DVec3::new(0.0, 1.0, 6.0),
-        look: DVec3::ZERO,
-        up: DVec3::Y,
-        fov_y: 40.0,
-        near: 0.05,
-        far: 100.0,
-    }
+    Camera { eye: DVec3::new(0.0, 1.0, 6.0), look: DVec3::ZERO, up: DVec3::Y, fov_y: 40.0, near: 0.05, far: 100.0 }
 }
 
 /// The object's screen-space silhouette error at this camera: its cut's object-space
@@ -60,7 +53,11 @@ fn within_spacing(chosen: &Plan, exact: &Plan) -> bool {
 #[test]
 fn driven_camera_keeps_the_bound_with_fewer_triangles_further_away() {
     for (name, shape, bound) in shapes() {
-        let model = model_matrix(Vec3::new(1.5, 0.0, 0.0), Rotation::Euler { degrees: Vec3::new(0.0, 30.0, 0.0) }, Vec3::splat(0.8));
+        let model = model_matrix(
+            Vec3::new(1.5, 0.0, 0.0),
+            Rotation::Euler { degrees: Vec3::new(0.0, 30.0, 0.0) },
+            Vec3::splat(0.8),
+        );
         let mut cam = camera();
         let first = ViewBound::new(&cam, HEIGHT, BOUND_PX);
         let mut chain = Chain::new(&shape, MAX_SEGMENTS);

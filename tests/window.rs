@@ -85,6 +85,25 @@ fn assert_not_blank(path: &str) -> image::RgbaImage {
     img
 }
 
+/// The `view --frames N` summary of present mode `mode` from its stderr: each part's (median,
+/// p90) in ms. Panics when the block is missing or says another frame count than 120.
+fn overhead_summary(stderr: &str, mode: &str) -> std::collections::HashMap<String, (f64, f64)> {
+    let header = format!("frame CPU time outside the GPU's, {mode}, 120 frames");
+    let mut lines = stderr.lines().skip_while(|l| !l.contains(&header));
+    assert!(lines.next().is_some(), "no summary for {mode} (120 frames) in\n{stderr}");
+    lines
+        .map_while(|l| l.strip_prefix("ashlar:   "))
+        .map(|l| {
+            l.rsplit_once(' ')
+                .and_then(|(a, p90)| {
+                    let (name, median) = a.strip_suffix(" /")?.rsplit_once(' ')?;
+                    Some((name.to_string(), (median.parse().ok()?, p90.parse().ok()?)))
+                })
+                .unwrap_or_else(|| panic!("unparsable summary line {l:?}"))
+        })
+        .collect()
+}
+
 #[test]
 fn every_present_mode_and_a_resize_run_clean() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
@@ -95,6 +114,17 @@ fn every_present_mode_and_a_resize_run_clean() {
         assert!(o.status.success(), "{mode}: status {:?}\n{}", o.status, common::stderr(&o));
         let img = assert_not_blank(&shot);
         assert_eq!(img.dimensions(), (640, 480), "{mode}");
+        // The frame loop's CPU time at exit, for the mode used (one the surface lacks falls
+        // back to FIFO): every part with its median and p90. Measured, not asserted: no time
+        // limit here.
+        let err = common::stderr(&o);
+        let used = if err.contains("does not offer present mode") { "fifo" } else { mode };
+        let summary = overhead_summary(&err, used);
+        for part in ["acquire", "record", "submit", "present", "total", "fence wait (not overhead)"] {
+            let (median, p90) = summary.get(part).copied().unwrap_or_else(|| panic!("{mode}: no {part:?} in\n{err}"));
+            assert!(median >= 0.0 && median <= p90 && p90.is_finite(), "{mode}: {part} {median} / {p90}");
+        }
+        eprintln!("{mode}: {summary:?}");
     }
 
     // A resize in the middle of a run: the swapchain is re-created and the last frame has the

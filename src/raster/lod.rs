@@ -18,7 +18,9 @@
 //! alone). Measured in tests/raster_lod.rs; the numbers are in docs/raster.md.
 
 use crate::geometry::mesh::MeshData;
-use crate::raster::tessellate::{circle_segments, plan, plan_mesh, sagitta, Plan, ViewBound, MAX_SEGMENTS, MIN_SEGMENTS};
+use crate::raster::tessellate::{
+    circle_segments, plan, plan_mesh, sagitta, Plan, ViewBound, MAX_SEGMENTS, MIN_SEGMENTS,
+};
 use crate::scene::Shape;
 
 /// One level: its cut and where its triangles lie in the chain's buffers.

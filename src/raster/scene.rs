@@ -377,7 +377,8 @@ impl SceneData {
         let mut closed: HashMap<usize, Option<(Vec3, Vec3)>> = HashMap::new();
         for d in draws.iter_mut().filter(|d| !d.displaced) {
             let mesh = &cpu_meshes[d.mesh].data;
-            let object = *closed.entry(d.mesh).or_insert_with(|| closed_outward(mesh).then(|| object_box(mesh)).flatten());
+            let object =
+                *closed.entry(d.mesh).or_insert_with(|| closed_outward(mesh).then(|| object_box(mesh)).flatten());
             d.closed_bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &Mat4::from_cols_array_2d(&d.push.model)));
         }
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.

@@ -129,7 +129,9 @@ impl Plan {
     /// sphere, of the √2-longer diagonal; for the torus, the sum of its two circles').
     pub fn error(&self, shape: &Shape) -> f64 {
         match (*self, shape) {
-            (Self::Sphere(n), _) => 1.0 - (std::f64::consts::SQRT_2 * std::f64::consts::PI / n as f64).min(std::f64::consts::PI).cos(),
+            (Self::Sphere(n), _) => {
+                1.0 - (std::f64::consts::SQRT_2 * std::f64::consts::PI / n as f64).min(std::f64::consts::PI).cos()
+            }
             (Self::Disc(n) | Self::Cylinder(n) | Self::Cone(n), _) => sagitta(1.0, n),
             (Self::Torus { around, tube }, Shape::Torus { major, minor }) => {
                 sagitta((major + minor) as f64, around) + sagitta(*minor as f64, tube)

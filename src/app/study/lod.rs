@@ -14,7 +14,8 @@ use crate::scene::Shape;
 
 pub const STUDY: Study = Study {
     name: "lod",
-    about: "rasterizer: levels of detail against distance, silhouette error (px) and triangles, sphere / torus / cylinder",
+    about:
+        "rasterizer: levels of detail against distance, silhouette error (px) and triangles, sphere / torus / cylinder",
     full_seconds: 5,
     run,
 };
@@ -34,7 +35,9 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
     let mut r = Results::new(
         Axis::new("distance to the centre", "units"),
         Axis::new("silhouette error", "px"),
-        format!("the analytic shape: each cut's sagitta in pixels at its nearest point, bound {DEFAULT_MAX_ERROR_PX} px"),
+        format!(
+            "the analytic shape: each cut's sagitta in pixels at its nearest point, bound {DEFAULT_MAX_ERROR_PX} px"
+        ),
         ChartKind::Sweep2,
     );
     r.extra.push(Axis::new("triangles", "count"));

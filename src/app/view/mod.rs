@@ -356,7 +356,7 @@ impl ViewState {
             }
         }
         clock.part(1); // reading the last frame's timestamps is part of recording this one
-        // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
+                       // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
         let acquired = unsafe {
             loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null())
         };

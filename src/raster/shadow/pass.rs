@@ -454,8 +454,8 @@ impl ShadowPass {
                         d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
                         d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
                         // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
-                let level = scene.level(draw);
-                d.cmd_draw_indexed(cmd, level.index_count, 1, level.first_index, level.vertex_offset, 0);
+                        let level = scene.level(draw);
+                        d.cmd_draw_indexed(cmd, level.index_count, 1, level.first_index, level.vertex_offset, 0);
                     }
                 }
                 d.cmd_end_render_pass(cmd);
