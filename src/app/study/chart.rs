@@ -222,10 +222,9 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
             let (e0, e1, efloor) = log_range(r.rows.iter().filter_map(|row| row.extra.first().copied()));
             let extra = series(r, x_of, |row| row.extra.first().copied().unwrap_or(0.0), efloor);
             let caption = format!("{} against {}", r.extra[0].name, r.param.name);
-            plot_on!(area, caption, &extra, r.extra[0].label() + " (log)", (e0..e1).log_scale(), |v: &f64| log_label(
-                *v,
-                (e1 / e0).log10()
-            ));
+            let (e_bold, e_light) = log_ticks(e0, e1);
+            let y = (e0..e1).log_scale().with_key_points(e_bold).with_light_points(e_light);
+            plot_on!(area, caption, &extra, r.extra[0].label() + " (log)", y, |v: &f64| log_label(*v));
         }
         let mut keys: Vec<(String, ShapeStyle)> = Vec::new();
         if time_chart {
