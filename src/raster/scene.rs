@@ -248,6 +248,26 @@ fn select<'a>(draws: &[Draw], levels_of: impl Fn(usize) -> &'a [Level], view: &V
     }
 }
 
+/// MikkTSpace tangents for each level on its own: over the whole chain it would weld the
+/// levels' shared corners and average their tangents, so a level's would differ from the same
+/// cut made alone. False when some level cannot have them.
+fn level_tangents(mesh: &mut MeshData, levels: &[Level]) -> bool {
+    if levels.len() == 1 && levels[0].vertex_count as usize == mesh.vertices.len() {
+        return mesh.generate_tangents();
+    }
+    levels.iter().all(|l| {
+        let (v0, i0) = (l.vertex_offset as usize, l.first_index as usize);
+        let vertices = v0..v0 + l.vertex_count as usize;
+        let mut part = MeshData {
+            vertices: mesh.vertices[vertices.clone()].to_vec(),
+            indices: mesh.indices[i0..i0 + l.index_count as usize].to_vec(),
+        };
+        let ok = part.generate_tangents();
+        mesh.vertices[vertices].copy_from_slice(&part.vertices);
+        ok
+    })
+}
+
 /// Everything a scene needs from its files, read and checked on the CPU before any GPU object
 /// exists, so that bad input leaves nothing to clean up.
 pub struct SceneData {
@@ -384,8 +404,8 @@ impl SceneData {
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.
         for d in &draws {
             if materials[d.material].normal_map.is_some() {
-                let CpuMesh { label, data: mesh, .. } = &mut cpu_meshes[d.mesh];
-                if mesh.vertices.iter().all(|v| v.tangent == [0.0; 4]) && !mesh.generate_tangents() {
+                let CpuMesh { label, data: mesh, levels } = &mut cpu_meshes[d.mesh];
+                if mesh.vertices.iter().all(|v| v.tangent == [0.0; 4]) && !level_tangents(mesh, levels) {
                     return Err(UserError::Message(format!(
                         "{label}: cannot generate tangents for material {:?}'s normal map (no faces of three distinct corners, or no texture coordinates)",
                         materials[d.material].name
