@@ -256,16 +256,30 @@ fn level_tangents(mesh: &mut MeshData, levels: &[Level]) -> bool {
         return mesh.generate_tangents();
     }
     levels.iter().all(|l| {
-        let (v0, i0) = (l.vertex_offset as usize, l.first_index as usize);
-        let vertices = v0..v0 + l.vertex_count as usize;
-        let mut part = MeshData {
-            vertices: mesh.vertices[vertices.clone()].to_vec(),
-            indices: mesh.indices[i0..i0 + l.index_count as usize].to_vec(),
-        };
+        let mut part = level_part(mesh, l);
         let ok = part.generate_tangents();
-        mesh.vertices[vertices].copy_from_slice(&part.vertices);
+        let v0 = l.vertex_offset as usize;
+        mesh.vertices[v0..v0 + l.vertex_count as usize].copy_from_slice(&part.vertices);
         ok
     })
+}
+
+/// One level of `mesh` as a mesh of its own.
+fn level_part(mesh: &MeshData, l: &Level) -> MeshData {
+    let (v0, i0) = (l.vertex_offset as usize, l.first_index as usize);
+    MeshData {
+        vertices: mesh.vertices[v0..v0 + l.vertex_count as usize].to_vec(),
+        indices: mesh.indices[i0..i0 + l.index_count as usize].to_vec(),
+    }
+}
+
+/// Whether every level of `mesh` is closed and outward ([`closed_outward`] level by level:
+/// welding across levels would join corners that are close but not equal inconsistently).
+fn levels_closed(mesh: &MeshData, levels: &[Level]) -> bool {
+    if levels.len() == 1 && levels[0].vertex_count as usize == mesh.vertices.len() {
+        return closed_outward(mesh);
+    }
+    levels.iter().all(|l| closed_outward(&level_part(mesh, l)))
 }
 
 /// Everything a scene needs from its files, read and checked on the CPU before any GPU object
@@ -392,13 +406,14 @@ impl SceneData {
         // Each draw starts at the level the first camera needs: for a chained shape its exact cut.
         select(&draws, |m| &cpu_meshes[m].levels, view);
         // Displacement moves the surface in the tessellator, where a closed mesh with split
-        // normals can open: those are never culled. A chain is closed when its levels are (the
-        // signed edge counts and volumes of closed meshes add up), and its box holds them all.
+        // normals can open: those are never culled. A chain is closed when each of its levels is, and
+        // its box holds them all.
         let mut closed: HashMap<usize, Option<(Vec3, Vec3)>> = HashMap::new();
         for d in draws.iter_mut().filter(|d| !d.displaced) {
-            let mesh = &cpu_meshes[d.mesh].data;
-            let object =
-                *closed.entry(d.mesh).or_insert_with(|| closed_outward(mesh).then(|| object_box(mesh)).flatten());
+            let CpuMesh { data: mesh, levels, .. } = &cpu_meshes[d.mesh];
+            let object = *closed
+                .entry(d.mesh)
+                .or_insert_with(|| levels_closed(mesh, levels).then(|| object_box(mesh)).flatten());
             d.closed_bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &Mat4::from_cols_array_2d(&d.push.model)));
         }
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.
