@@ -8,6 +8,14 @@
 
 #include "frame.glsl"
 
+// The filter (SHADOW_HARD / _PCF / _PCSS) and PCF's n, one for every light of a render
+// (`--shadow-filter`, `--shadow-kernel`): specialization constants (src/raster/pass.rs), so that
+// only the chosen filter is compiled and PCF's n×n loop unrolls. As uniforms they cost lavapipe
+// every filter's code under a mask and a loop of unknown length on every fragment (the built-in
+// scene's scene pass at 640×480: about 7× the time it takes without shadow maps).
+layout(constant_id = 11) const int SHADOW_FILTER = SHADOW_PCF;
+layout(constant_id = 12) const int SHADOW_KERNEL = 3;
+
 // The depth comparison done by the sampler (LESS_OR_EQUAL: 1 where lit), bilinearly weighted
 // for PCF and PCSS (a NEAREST sampler for hard shadows).
 layout(set = 0, binding = 1) uniform sampler2DArrayShadow shadow_maps;
@@ -70,7 +78,7 @@ float shadow_pcss(vec2 uv, float layer, float ref, ShadowLightUniform s, float z
     zb /= blockers;
     float penumbra = width * (zr - zb) / zb / (s.params.z * zr);
     float radius = clamp(0.5 * penumbra, 1.0, MAX_TEXELS);
-    int n = max(s.info.w, 3);
+    int n = max(SHADOW_KERNEL, 3);
     return shadow_pcf(uv, layer, ref, n, 2.0 * radius / float(n - 1));
 }
 
@@ -115,7 +123,7 @@ float shadow_visibility(uint i, vec3 P, vec3 N, vec3 L) {
     // sloped surface's depths were stored in do not shadow the surface itself. The filter reads
     // texels as far as its reach (one for a hard lookup, (n − 1)/2 + 1 for n×n bilinear PCF), and
     // the depth bias covers one texel's slope only: the offset grows with the reach.
-    float reach = s.info.z == SHADOW_HARD ? 1.0 : 0.5 * float(s.info.w - 1) + 1.0;
+    float reach = SHADOW_FILTER == SHADOW_HARD ? 1.0 : 0.5 * float(SHADOW_KERNEL - 1) + 1.0;
     float cos_t = clamp(dot(N, L), 0.0, 1.0);
     vec3 Po = P + N * (s.params.x * reach * texel * sqrt(1.0 - cos_t * cos_t));
     vec4 clip = frame.shadow_matrices[layer] * vec4(Po, 1.0);
@@ -128,13 +136,13 @@ float shadow_visibility(uint i, vec3 P, vec3 N, vec3 L) {
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) {
         return 1.0;
     }
-    if (s.info.z == SHADOW_HARD) {
+    if (SHADOW_FILTER == SHADOW_HARD) {
         return shadow_tap(uv, float(layer), ndc.z);
     }
-    if (s.info.z == SHADOW_PCSS && s.params.y > 0.0 && zr > 0.0) {
+    if (SHADOW_FILTER == SHADOW_PCSS && s.params.y > 0.0 && zr > 0.0) {
         return shadow_pcss(uv, float(layer), ndc.z, s, zr);
     }
-    return shadow_pcf(uv, float(layer), ndc.z, s.info.w, 1.0);
+    return shadow_pcf(uv, float(layer), ndc.z, SHADOW_KERNEL, 1.0);
 }
 
 #endif

@@ -308,12 +308,13 @@ fn mesh_pipelines(
     // `SHADING` (constant_id 0, one value per pipeline), `SHOW` (1) in mesh_interface.glsl;
     // `TESS_EDGE_PX` (2) and `TESS_MAX_LEVEL` (3) in mesh.tesc; the material's `TEXTURED` (4) and
     // `SURFACE` (5), the scene's `LIGHT_COUNT`, `LIGHT_POINTS`, `LIGHT_EMITTERS`,
-    // `LIGHT_SHADOWED` (6–9), and the material's `POWER` (10) in mesh_interface.glsl.
+    // `LIGHT_SHADOWED` (6–9), and the material's `POWER` (10) in mesh_interface.glsl; the
+    // shadow filter `SHADOW_FILTER` and PCF's `SHADOW_KERNEL` (11, 12) in shadow.glsl.
     let spec_entries: Vec<_> =
-        (0..11).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
+        (0..13).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
     let lights = target.lights;
     let max_level = device.properties.limits.max_tessellation_generation_level.max(1) as f32;
-    let spec_values: Vec<[u32; 11]> = keys
+    let spec_values: Vec<[u32; 13]> = keys
         .iter()
         .map(|k| {
             [
@@ -328,6 +329,8 @@ fn mesh_pipelines(
                 lights.emitters,
                 lights.shadowed,
                 k.power,
+                options.shadow.filter.abi() as u32,
+                options.shadow.kernel,
             ]
         })
         .collect();
