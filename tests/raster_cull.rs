@@ -130,7 +130,7 @@ fn pipelines_are_made_for_what_the_draws_use() {
          [[object]]\nshape = \"sphere\"\nmaterial = \"m\"\n[[object]]\nshape = \"plane\"\nmaterial = \"t\"\ntranslate = [0.0, -1.5, 0.0]\n"
     ));
     let view = ViewBound::new(&s.camera, 480, 0.5);
-    let data = with_device(|d| SceneData::load(&s, &view, &mut Budget::for_device(d)).unwrap());
+    let data = with_device(|d| SceneData::load(&s, &view, false, &mut Budget::for_device(d)).unwrap());
     let keys = data.pipeline_keys();
     let summary: Vec<_> = keys.iter().map(|k| (k.textured, k.surface, k.cull)).collect();
     // The sphere: plain, closed (both cull variants); the plane: textured, open.

@@ -253,6 +253,8 @@ impl RasterFlags {
             show: self.show,
             post: self.post_options()?,
             shadow: self.shadow.options()?,
+            // One camera; the window turns them on.
+            levels_of_detail: false,
         })
     }
 

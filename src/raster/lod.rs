@@ -85,6 +85,7 @@ pub fn power_plans(shape: &Shape, finest: u32) -> Vec<Plan> {
 }
 
 /// A shape's levels in one mesh, coarsest (fewest triangles) first.
+#[derive(Default)]
 pub struct Chain {
     pub mesh: MeshData,
     pub levels: Vec<Level>,

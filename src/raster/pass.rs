@@ -36,6 +36,10 @@ pub struct RasterOptions {
     pub post: Option<crate::raster::post::PostOptions>,
     /// Shadow maps (`--shadows`, `--shadow-*`).
     pub shadow: crate::raster::shadow::ShadowOptions,
+    /// Make each procedural shape's chain of levels of detail (src/raster/lod.rs), for a camera
+    /// that moves (the window). Off, a shape holds only the cuts its objects need for the first
+    /// camera: a headless render draws one camera and needs no other level.
+    pub levels_of_detail: bool,
 }
 
 impl Default for RasterOptions {
@@ -49,6 +53,7 @@ impl Default for RasterOptions {
             show: Default::default(),
             post: None,
             shadow: Default::default(),
+            levels_of_detail: false,
         }
     }
 }

@@ -56,7 +56,7 @@ impl Renderer {
     ) -> Result<Self> {
         // The user's files first: an error there leaves no GPU object behind.
         let mut budget = Budget::for_device(device);
-        let data = SceneData::load(scene, view, &mut budget)?;
+        let data = SceneData::load(scene, view, options.levels_of_detail, &mut budget)?;
         // The environment cube map only if the skybox or some material samples it.
         let reflecting = data.uses_environment();
         let environment_faces =

@@ -306,7 +306,14 @@ impl SceneData {
     /// `view`: the camera and image the procedural shapes are tessellated for, within
     /// `budget.triangles` (a finer bound is coarsened to fit, with a warning); the textures are
     /// charged to `budget.textures`.
-    pub fn load(scene: &Scene, view: &ViewBound, budget: &mut Budget) -> Result<Self, UserError> {
+    /// `levels_of_detail`: make each procedural shape's chain of levels (the window); without,
+    /// only the cuts the first camera needs.
+    pub fn load(
+        scene: &Scene,
+        view: &ViewBound,
+        levels_of_detail: bool,
+        budget: &mut Budget,
+    ) -> Result<Self, UserError> {
         // Each OBJ file once (with or without its MTL materials), however many objects draw it.
         let mut objs: HashMap<(&str, bool), mesh::ObjFile> = HashMap::new();
         let mut mesh_triangles = 0u64;
@@ -348,7 +355,13 @@ impl SceneData {
                         cpu_meshes.push(CpuMesh { label, data: MeshData::default(), levels: Vec::new() });
                         cpu_meshes.len() - 1
                     });
-                    let chain = chains.entry(mesh).or_insert_with(|| Chain::new(&object.shape, finest));
+                    let chain = chains.entry(mesh).or_insert_with(|| {
+                        if levels_of_detail {
+                            Chain::new(&object.shape, finest)
+                        } else {
+                            Chain::default()
+                        }
+                    });
                     let plan = tessellate::plan(&object.shape, &model, view);
                     chain.add(&object.shape, plan);
                     crate::verbose!(

@@ -48,7 +48,8 @@ pub fn run(args: &ViewArgs, session: &mut Session) -> Result<()> {
     })?;
     let mut scene = scene;
     args.raster.apply(&mut scene);
-    let options = args.raster.options(1)?;
+    // The camera moves: each shape gets its chain of levels of detail.
+    let options = RasterOptions { levels_of_detail: true, ..args.raster.options(1)? };
     let mut app = App {
         session,
         scene,
