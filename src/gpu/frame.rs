@@ -211,17 +211,19 @@ impl Frames {
     pub fn submit(
         &mut self,
         device: &Device,
-        wait: &[(vk::Semaphore, vk::PipelineStageFlags)],
+        wait: Option<(vk::Semaphore, vk::PipelineStageFlags)>,
         signal: &[vk::Semaphore],
     ) -> Result<()> {
         let frame = &self.frames[self.current];
         // SAFETY: `frame.cmd` is recording (begun in `begin_commands`).
         unsafe { device.raw.end_command_buffer(frame.cmd) }.check("vkEndCommandBuffer")?;
-        let (wait_sems, wait_stages): (Vec<_>, Vec<_>) = wait.iter().copied().unzip();
+        // At most one wait (the window's acquired image): slices of an Option, nothing allocated.
+        let (wait_sem, wait_stage) = (wait.map(|w| w.0), wait.map(|w| w.1));
+        let (wait_sems, wait_stages) = (wait_sem.as_slice(), wait_stage.as_slice());
         let cmds = [frame.cmd];
         let submit = vk::SubmitInfo::default()
-            .wait_semaphores(&wait_sems)
-            .wait_dst_stage_mask(&wait_stages)
+            .wait_semaphores(wait_sems)
+            .wait_dst_stage_mask(wait_stages)
             .command_buffers(&cmds)
             .signal_semaphores(signal);
         // SAFETY: the fence was waited in `begin` (so reset is allowed); the submit's arrays outlive the call, the command buffer is executable.

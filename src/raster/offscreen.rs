@@ -124,7 +124,7 @@ fn draw_and_read(
             t.end(device, cmd);
         }
     }
-    in_flight.submit(device, &[], &[])?;
+    in_flight.submit(device, None, &[])?;
 
     // A headless render is one frame: waiting for it here is the point, not a stall.
     let fence = in_flight.frames[slot].fence;

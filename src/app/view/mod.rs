@@ -25,7 +25,7 @@ use winit::window::{Window, WindowId};
 
 use crate::app::cli::{Method, ViewArgs};
 use crate::app::session::{load_scene, Session};
-use crate::app::view::overhead::{Clock, Overhead};
+use crate::app::view::overhead::{Clock, Overhead, ACQUIRE, PRESENT, RECORD, SUBMIT};
 use crate::app::view::swapchain::{choose_format, choose_present_mode, Swapchain};
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
@@ -196,7 +196,9 @@ impl ViewState {
             title_frames: 0,
             gpu_ms: 0.0,
             first_present: None,
-            gpu_samples: Vec::new(),
+            // Reserved for a `--frames N` run (up to the overhead rings' size), so that its frames
+            // do not grow it.
+            gpu_samples: Vec::with_capacity(app.max_frames.map_or(0, |n| n.min(16_384) as usize)),
             overhead: Overhead::new(&PresentMode::ALL.map(PresentMode::to_vk), app.max_frames),
         };
         state.want_screenshots(app.screenshot.is_some());
@@ -356,8 +358,9 @@ impl ViewState {
                 }
             }
         }
-        clock.part(1); // reading the last frame's timestamps is part of recording this one
-                       // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
+        // Reading the last frame's timestamps counts as recording this one.
+        clock.part(RECORD);
+        // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
         let acquired = unsafe {
             loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null())
         };
@@ -373,7 +376,7 @@ impl ViewState {
             }
             Err(e) => return Err(crate::vk::VkError { call: "vkAcquireNextImageKHR", result: e }.into()),
         };
-        clock.part(0);
+        clock.part(ACQUIRE);
 
         let sc = self.swapchain.as_ref().unwrap();
         let cmd = self.frames.begin_commands(d)?;
@@ -403,9 +406,9 @@ impl ViewState {
             record_copy_out(d, cmd, sc.images[index as usize], extent, buffer);
         }
         let render_finished = sc.render_finished[index as usize];
-        clock.part(1);
-        self.frames.submit(d, &[(self.image_available[slot], first_use)], &[render_finished])?;
-        clock.part(2);
+        clock.part(RECORD);
+        self.frames.submit(d, Some((self.image_available[slot], first_use)), &[render_finished])?;
+        clock.part(SUBMIT);
 
         let waits = [render_finished];
         let swapchains = [raw_swapchain];
@@ -418,7 +421,7 @@ impl ViewState {
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.needs_recreate = true,
             Err(e) => return Err(crate::vk::VkError { call: "vkQueuePresentKHR", result: e }.into()),
         }
-        clock.part(3);
+        clock.part(PRESENT);
         self.overhead.record(self.present_mode, clock.sample);
         self.presented += 1;
         self.first_present.get_or_insert_with(Instant::now);

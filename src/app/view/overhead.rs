@@ -11,8 +11,12 @@ use ash::vk;
 use crate::app::bench::percentile;
 use crate::vk::convert::present_mode_name;
 
-/// The parts of a frame, in the order the frame loop does them.
+/// The parts of a frame, in the order the frame loop does them ([`Clock::part`]'s indices).
 pub const PARTS: [&str; 4] = ["acquire", "record", "submit", "present"];
+pub const ACQUIRE: usize = 0;
+pub const RECORD: usize = 1;
+pub const SUBMIT: usize = 2;
+pub const PRESENT: usize = 3;
 
 /// The frames a ring keeps per present mode: the last ones (a long interactive run keeps its
 /// latest frames, `--frames N` up to this many).
