@@ -95,7 +95,8 @@ abi_constants! {
     /// Shadow maps (src/shadow/, shaders/include/shadow.glsl): the most shadow-map layers one
     /// frame carries (a directional light takes one per cascade, a point or area light six).
     MAX_SHADOW_VIEWS: i32 = 32;
-    /// `ShadowLight.info.z`: how the shadow map is filtered (`--shadow-filter`).
+    /// How the shadow maps are filtered (`--shadow-filter`): the specialization constant
+    /// `SHADOW_FILTER` (shadow.glsl).
     SHADOW_HARD: i32 = 0;
     SHADOW_PCF: i32 = 1;
     SHADOW_PCSS: i32 = 2;

@@ -22,10 +22,9 @@ abi_records! {
     /// A light's shadow maps (`FrameUniforms.shadow_lights`; src/raster/shadow/, shadow.glsl).
     std140 struct ShadowLightUniform {
         /// x: its first layer in the shadow-map array (< 0: casts no shadow), y: its layers (one
-        /// per cascade of a directional light, six cube faces of a point light), z: SHADOW_HARD /
-        /// _PCF / _PCSS, w: the PCF kernel's width n (n×n taps). z and w are the same for every
-        /// light of a render, and the shaders read them as the specialization constants
-        /// SHADOW_FILTER and SHADOW_KERNEL (shadow.glsl); they stay here for a debugger's view.
+        /// per cascade of a directional light, six cube faces of a point light); z, w: unused
+        /// (the filter and PCF's n are the same for every light of a render: the specialization
+        /// constants SHADOW_FILTER and SHADOW_KERNEL of shadow.glsl).
         info: ivec4,
         /// x: normal offset in texels, y: the light's radius (PCSS), z: a point light's texel
         /// world size at unit distance along a face's axis, w: its faces' near plane.

@@ -382,11 +382,10 @@ impl ShadowPass {
         let mut views = [LayerView { clip: Mat4::IDENTITY, texel: 0.0 }; MAX_VIEWS];
         let mut u = ShadowUniforms::default();
         let o = self.options;
-        let filter = o.filter.abi();
         for ((light, maps), out) in scene.lights.iter().zip(&self.plan).zip(u.lights.iter_mut()) {
             let Some(maps) = maps else { continue };
             let first = maps.first as usize;
-            let info = [maps.first as i32, maps.count as i32, filter, o.kernel as i32];
+            let info = [maps.first as i32, maps.count as i32, 0, 0];
             match light.ty {
                 LightType::Directional { direction } => {
                     let mut end = [0.0; 4];
