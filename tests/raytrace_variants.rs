@@ -1,6 +1,6 @@
 //! The trace kernel's variants (src/raytrace/gpu/variant.rs): a kernel specialised to a scene
-//! (only its object kinds, material features, camera model, light count and sampling strategy
-//! compiled) renders exactly the picture of the generic kernel, bit for bit, on scenes that
+//! (only its object kinds, material features, camera model, light count, area-light shapes,
+//! shadow-sample count and sampling strategy compiled) renders exactly the picture of the generic kernel, bit for bit, on scenes that
 //! between them use every part: meshes and textures, reflection and refraction, every analytic
 //! shape, area lights, a thin lens, motion blur. All validated (tests/common).
 //!
@@ -15,18 +15,27 @@ use common::{scene, with_device};
 #[test]
 fn specialised_kernels_render_the_generic_kernels_picture() {
     // The generic kernel is compiled once (the tracer keeps it); each scene compiles its own.
-    let scenes: [(&str, Scene, &str); 6] = [
-        ("built-in", Scene::builtin(), "jittered"),
-        ("whitted", scene(include_str!("scenes/whitted.toml")), "grid"),
-        ("soft", scene(include_str!("scenes/soft.toml")), "sobol"),
-        ("dof", scene(include_str!("scenes/dof.toml")), "random"),
-        ("motion", scene(include_str!("scenes/motion.toml")), "poisson"),
-        ("shapes", scene(include_str!("scenes/procedural_shapes.toml")), "cmj"),
+    // (name, scene, --aa, shadow samples per area light: more than one keeps the per-light
+    // sample loop that LIGHT_SAMPLES = 1 takes out).
+    let scenes: [(&str, Scene, &str, u32); 7] = [
+        ("built-in", Scene::builtin(), "jittered", 1),
+        ("whitted", scene(include_str!("scenes/whitted.toml")), "grid", 1),
+        ("soft", scene(include_str!("scenes/soft.toml")), "sobol", 1),
+        ("soft, 3 light samples", scene(include_str!("scenes/soft.toml")), "cmj", 3),
+        ("dof", scene(include_str!("scenes/dof.toml")), "random", 1),
+        ("motion", scene(include_str!("scenes/motion.toml")), "poisson", 1),
+        ("shapes", scene(include_str!("scenes/procedural_shapes.toml")), "cmj", 1),
     ];
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
-        for (name, s, aa) in &scenes {
-            let opts = TraceOptions { aa: aa.parse().unwrap(), spp: 4, seed: 3, ..Default::default() };
+        for (name, s, aa, light_samples) in &scenes {
+            let opts = TraceOptions {
+                aa: aa.parse().unwrap(),
+                spp: 4,
+                seed: 3,
+                light_samples: *light_samples,
+                ..Default::default()
+            };
             let render = |generic: bool| {
                 if generic {
                     std::env::set_var("ASHLAR_RT_KERNEL", "generic");

@@ -49,6 +49,13 @@ layout(constant_id = 5) const uint OBJECTS = VARIANT_DYNAMIC;
 layout(constant_id = 6) const uint OBJECT_KINDS_LO = 0u;
 layout(constant_id = 7) const uint OBJECT_KINDS_HI = 0u;
 #define KNOWN_KINDS 16u
+// AREA_SHAPES: area light i's shape (AREA_RECTANGLE, _DISC, _SPHERE as 1–3) in bits 2i..2i+1 of
+// lights 0–15, 0 to read it at run time: area_sample's other shapes (the sphere's cone: a square
+// root, a basis and two sines) are then not compiled, where a run-time shape ran all three.
+layout(constant_id = 8) const uint AREA_SHAPES = 0u;
+// LIGHT_SAMPLES: the shadow samples per area light (pc.light_samples), or VARIANT_DYNAMIC: a
+// constant 1 takes the per-light sample loop out.
+layout(constant_id = 9) const uint LIGHT_SAMPLES = VARIANT_DYNAMIC;
 
 bool has_kind(uint kind) {
     return (KINDS & (1u << kind)) != 0u;
@@ -69,6 +76,15 @@ uint object_kind(uint i, RtObject ob) {
     }
     uint table = i < 8u ? OBJECT_KINDS_LO : OBJECT_KINDS_HI;
     return (table >> (4u * (i % 8u))) & 15u;
+}
+uint light_samples() {
+    return LIGHT_SAMPLES == VARIANT_DYNAMIC ? pc.light_samples : LIGHT_SAMPLES;
+}
+// Area light i's shape (AREA_*): a constant where AREA_SHAPES knows it and i is (an unrolled
+// light loop's index).
+float area_shape(uint i, AreaLightRecord a) {
+    uint code = i < 16u ? (AREA_SHAPES >> (2u * i)) & 3u : 0u;
+    return code == 0u ? a.kind_radius.x : float(code);
 }
 bool naive_sphere() {
     return has_feature(VARIANT_NAIVE_SPHERE) && (pc.flags & FLAG_NAIVE_SPHERE) != 0u;

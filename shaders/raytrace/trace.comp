@@ -161,13 +161,15 @@ void basis(vec3 n, out vec3 b1, out vec3 b2) {
 //   sample is L·Ω per unit of cos θ_s: a point light at distance r with w = Ω r² / (πR²). Unlike
 //   uniform points of the surface, a small or distant sphere gets the same value from every
 //   sample. p inside the sphere sees none of it (w = 0).
-vec4 area_sample(AreaLightRecord a, vec3 c, vec3 p, vec2 st) {
+// `shape` is area_shape's: a constant in a specialised kernel, so only that shape's code is
+// compiled.
+vec4 area_sample(AreaLightRecord a, float shape, vec3 c, vec3 p, vec2 st) {
     float s = st.x;
     float t = st.y;
-    if (a.kind_radius.x == AREA_RECTANGLE) {
+    if (shape == AREA_RECTANGLE) {
         return vec4(c + (2.0 * s - 1.0) * a.u.xyz + (2.0 * t - 1.0) * a.v.xyz, 1.0);
     }
-    if (a.kind_radius.x == AREA_DISC) {
+    if (shape == AREA_DISC) {
         float r = sqrt(s);
         float phi = TAU * t;
         return vec4(c + r * (cos(phi) * a.u.xyz + sin(phi) * a.v.xyz), 1.0);
@@ -209,20 +211,22 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
         Ng = -Ng;
     }
     uint skip = (pc.flags & FLAG_SHADOW_SKIP_SELF) != 0u ? object : 0xffffffffu;
-    // A constant trip count in a specialised kernel, so each light's kind (below) is known.
+    // A constant trip count in a specialised kernel, unrolled, so each light's index is a
+    // constant and with it its area shape (below).
     uint lights = LIGHTS == VARIANT_DYNAMIC ? frame.light_count.x : LIGHTS;
-    for (uint i = 0u; i < lights; ++i) {
-        bool area = (AREA_LIGHTS & (1u << i)) != 0u && area_lights[i].kind_radius.x != AREA_NONE;
-        // An area light takes pc.light_samples shadow rays here, averaged (an unbiased estimate
+    [[unroll]] for (uint i = 0u; i < lights; ++i) {
+        float shape = (AREA_LIGHTS & (1u << i)) != 0u ? area_shape(i, area_lights[i]) : AREA_NONE;
+        bool area = shape != AREA_NONE;
+        // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
         // whatever the count, its variance over the count); any other light one.
-        uint samples = area ? pc.light_samples : 1u;
+        uint samples = area ? light_samples() : 1u;
         for (uint k = 0u; k < samples; ++k) {
             LightUniform light = frame.lights[i];
             if (area) {
                 // The notes' distributed ray tracing: each shadow ray goes to one point of the
                 // emitter, weighted as a point light there.
                 vec2 st = sample_pair(2u + i, k, samples);
-                vec4 sample_point = area_sample(area_lights[i], light.position_or_direction.xyz, s.p, st);
+                vec4 sample_point = area_sample(area_lights[i], shape, light.position_or_direction.xyz, s.p, st);
                 light.position_or_direction.xyz = sample_point.xyz;
                 light.radiance.rgb *= sample_point.w;
                 if (samples > 1u) {
@@ -393,7 +397,7 @@ void main() {
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
     g_scramble = pcg_hash(g_rng ^ 0x85ebca6bu);
     g_cmj_m = pattern == AA_CMJ ? cmj_columns(spp) : 1u;
-    g_cmj_m_light = pattern == AA_CMJ && pc.light_samples > 1u ? cmj_columns(spp * pc.light_samples) : g_cmj_m;
+    g_cmj_m_light = pattern == AA_CMJ && light_samples() > 1u ? cmj_columns(spp * light_samples()) : g_cmj_m;
     g_pattern = pattern;
     g_spp = spp;
     // This submission traces samples [n, end) of the pixel's spp; a later one goes on where the

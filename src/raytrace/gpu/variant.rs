@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of rt_scene.glsl (constant_id 0–7), as src/raster/pass.rs does for
+//! specialization constants of rt_scene.glsl (constant_id 0–9), as src/raster/pass.rs does for
 //! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
 //! kernel that carries every object kind, material feature and camera model pays for all of them
 //! on every ray; a specialised one neither compiles nor runs what the scene does not use.
@@ -37,10 +37,14 @@ pub(in crate::raytrace) struct Variant {
     /// Object i's kind (`OBJ_*`) in bits 4i..4i+3, objects 0–15; read only with a constant
     /// object count of at most [`KNOWN_KINDS`].
     pub(in crate::raytrace) object_kinds: u64,
+    /// Area light i's shape (`AREA_*` as 1–3) in bits 2i..2i+1, lights 0–15; 0: at run time.
+    pub(in crate::raytrace) area_shapes: u32,
+    /// Shadow samples per area light, or `VARIANT_DYNAMIC`.
+    pub(in crate::raytrace) light_samples: u32,
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 8;
+const CONSTANTS: usize = 10;
 
 /// Up to this many objects, a specialised kernel knows each one's kind (rt_scene.glsl's
 /// KNOWN_KINDS): its object loops unroll into one test of one kind per object.
@@ -48,6 +52,9 @@ const KNOWN_KINDS: usize = 16;
 
 /// Every `OBJ_*` fits the table's 4 bits.
 const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
+
+/// Every `AREA_*` shape code fits AREA_SHAPES' 2 bits.
+const _AREA_BITS_FIT: () = assert!(crate::abi::AREA_SPHERE as u32 <= 3 && crate::abi::AREA_NONE as u32 == 0);
 
 impl Variant {
     /// Everything compiled, counts and strategy read at run time: the kernel as it was before
@@ -60,6 +67,8 @@ impl Variant {
         aa: VARIANT_DYNAMIC,
         objects: VARIANT_DYNAMIC,
         object_kinds: 0,
+        area_shapes: 0,
+        light_samples: VARIANT_DYNAMIC,
     };
 
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
@@ -75,7 +84,10 @@ impl Variant {
                 "generic" => v = g,
                 "kinds" => v.kinds = g.kinds,
                 "features" => v.features = g.features,
-                "lights" => (v.lights, v.area_lights) = (g.lights, g.area_lights),
+                "lights" => {
+                    (v.lights, v.area_lights, v.area_shapes, v.light_samples) =
+                        (g.lights, g.area_lights, g.area_shapes, g.light_samples)
+                }
                 "aa" => v.aa = g.aa,
                 "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
@@ -110,6 +122,9 @@ impl Variant {
                 .iter()
                 .enumerate()
                 .fold(0, |m, (i, a)| if a.kind_radius[0] != AREA_NONE { m | 1 << i } else { m });
+        // AREA_* codes 1–3 fit 2 bits (_AREA_BITS_FIT); past light 15 the kernel reads the shape.
+        let area_shapes =
+            data.area_lights.iter().take(16).enumerate().fold(0, |m, (i, a)| m | (a.kind_radius[0] as u32) << (2 * i));
         // OBJ_* fit 4 bits (_KIND_BITS_FIT).
         let object_kinds = if data.objects.len() <= KNOWN_KINDS {
             data.objects.iter().enumerate().fold(0u64, |t, (i, o)| t | u64::from(o.info[0]) << (4 * i))
@@ -126,12 +141,25 @@ impl Variant {
             // kind's test once per object.
             objects: if data.objects.len() <= KNOWN_KINDS { data.objects.len() as u32 } else { VARIANT_DYNAMIC },
             object_kinds,
+            area_shapes,
+            light_samples: push.light_samples,
         }
     }
 
     fn values(&self) -> [u32; CONSTANTS] {
         let (lo, hi) = (self.object_kinds as u32, (self.object_kinds >> 32) as u32);
-        [self.kinds, self.features, self.lights, self.area_lights, self.aa, self.objects, lo, hi]
+        [
+            self.kinds,
+            self.features,
+            self.lights,
+            self.area_lights,
+            self.aa,
+            self.objects,
+            lo,
+            hi,
+            self.area_shapes,
+            self.light_samples,
+        ]
     }
 
     /// The constants as `SpecializationInfo` needs them: the map (constant_id i at byte 4·i) and
