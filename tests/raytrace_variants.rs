@@ -1,7 +1,8 @@
 //! The trace kernel's variants (src/raytrace/gpu/variant.rs): a kernel specialised to a scene
 //! (only its object kinds, material features, camera model, light count, area-light shapes,
-//! shadow-sample count and sampling strategy compiled) renders exactly the picture of the generic kernel, bit for bit, on scenes that
-//! between them use every part: meshes and textures, reflection and refraction, every analytic
+//! shadow-sample count, specular term and sampling strategy compiled) renders exactly the
+//! picture of the generic kernel, bit for bit, on scenes that between them use every part:
+//! meshes and textures, reflection and refraction, every analytic
 //! shape, area lights, a thin lens, motion blur. All validated (tests/common).
 //!
 //! One test in its own binary: it switches kernels with `ASHLAR_RT_KERNEL`, read at each render.
@@ -17,7 +18,7 @@ fn specialised_kernels_render_the_generic_kernels_picture() {
     // The generic kernel is compiled once (the tracer keeps it); each scene compiles its own.
     // (name, scene, --aa, shadow samples per area light: more than one keeps the per-light
     // sample loop that LIGHT_SAMPLES = 1 takes out).
-    let scenes: [(&str, Scene, &str, u32); 7] = [
+    let scenes: [(&str, Scene, &str, u32); 8] = [
         ("built-in", Scene::builtin(), "jittered", 1),
         ("whitted", scene(include_str!("scenes/whitted.toml")), "grid", 1),
         ("soft", scene(include_str!("scenes/soft.toml")), "sobol", 1),
@@ -25,6 +26,8 @@ fn specialised_kernels_render_the_generic_kernels_picture() {
         ("dof", scene(include_str!("scenes/dof.toml")), "random", 1),
         ("motion", scene(include_str!("scenes/motion.toml")), "poisson", 1),
         ("shapes", scene(include_str!("scenes/procedural_shapes.toml")), "cmj", 1),
+        // Lambertian only (no k_s: the kernel without VARIANT_SPECULAR), under a rectangle light.
+        ("area twin", scene(include_str!("../assets/bench/twins/area.toml")), "cmj", 1),
     ];
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();

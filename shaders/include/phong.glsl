@@ -18,8 +18,10 @@ vec3 phong_ambient(PhongMaterial m, vec3 ia) {
 }
 
 // One light's diffuse term I_i k_d (L·N) and specular term I_i k_s (R·V)^n (or Blinn's (N·H)^n
-// when `blinn`), kept apart so that a texture can modulate the diffuse part only and Gouraud
-// shading can interpolate each. If L·N < 0 the light is behind the surface and contributes
+// when `blinn`: Blinn 1977, with the half-vector H = (L + V)/|L + V|; cheaper, no reflection,
+// the highlight stays round at grazing angles, and for the same n it is wider, since the angle
+// between N and H is about half that between R and V), kept apart so that a texture can
+// modulate the diffuse part only and Gouraud shading can interpolate each. If L·N < 0 the light is behind the surface and contributes
 // nothing (the notes' cos θ < 0 case); the specular term is also gated on it, since (R·V) can be
 // positive for a light below the horizon.
 // `power`: the shininess as a whole number in 1..=1023 when the caller knows it at compile time
@@ -54,22 +56,6 @@ void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool b
     bool above = ndotl > 0.0;
     diffuse = above ? intensity * m.kd * ndotl : vec3(0.0);
     specular = above ? intensity * m.ks * spec : vec3(0.0);
-}
-
-// One light's diffuse and specular terms together (the notes' Phong model).
-vec3 phong_light(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity) {
-    vec3 diffuse, specular;
-    phong_terms(m, N, V, L, intensity, false, 0u, diffuse, specular);
-    return diffuse + specular;
-}
-
-// Blinn's variant (Blinn 1977): (N·H)^n with the half-vector H = (L + V)/|L + V| in place of
-// (R·V)^n. Cheaper (no reflection), and the highlight stays round at grazing angles; for the
-// same n it is wider, since the angle between N and H is about half that between R and V.
-vec3 blinn_phong_light(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity) {
-    vec3 diffuse, specular;
-    phong_terms(m, N, V, L, intensity, true, 0u, diffuse, specular);
-    return diffuse + specular;
 }
 
 // Which way the shading normal faces, as the notes define one- and two-sided surfaces.

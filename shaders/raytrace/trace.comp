@@ -246,7 +246,10 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
             vec3 d = point ? light.position_or_direction.xyz - o : L;
             float vis = transmittance(o, d, point ? 1.0 : 1e30, skip);
             if (vis > 0.0) {
-                color += vis * phong_light(pm, N, V, L, intensity);
+                vec3 diffuse, specular;
+                phong_terms(pm, N, V, L, intensity, false, 0u, diffuse, specular);
+                // Without VARIANT_SPECULAR every k_s is 0: the term is +0 and is not compiled.
+                color += vis * (has_feature(VARIANT_SPECULAR) ? diffuse + specular : diffuse);
             }
         }
     }

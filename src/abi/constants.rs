@@ -67,6 +67,9 @@ abi_constants! {
     VARIANT_NAIVE_SPHERE: u32 = 32;
     VARIANT_NAIVE_OFFSET: u32 = 64;
     VARIANT_SKIP_SELF: u32 = 128;
+    /// Phong's specular term (some material has k_s above 0): a Lambertian scene pays for no
+    /// reflection vector and no c^n.
+    VARIANT_SPECULAR: u32 = 256;
     /// A `LIGHTS`, `OBJECTS` or `AA` specialization constant left to the push constants and
     /// frame uniforms (the generic kernel; rays.comp).
     VARIANT_DYNAMIC: u32 = 0xffffffff;

@@ -13,7 +13,7 @@ use ash::vk;
 
 use crate::abi::{
     AREA_NONE, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET, VARIANT_NAIVE_SPHERE,
-    VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
+    VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
 };
 
 use super::abi::Push;
@@ -112,6 +112,7 @@ impl Variant {
         let features = flag(used.iter().any(|m| m.rti[3] >= 0.0), VARIANT_TEXTURES)
             | flag(used.iter().any(|m| m.rti[0] > 0.0 || m.rti[1] > 0.0) && push.max_depth > 1, VARIANT_SECONDARY)
             | flag(used.iter().any(|m| m.rti[1] > 0.0), VARIANT_TRANSPARENT)
+            | flag(used.iter().any(|m| m.ks_n[..3].iter().any(|&k| k != 0.0)), VARIANT_SPECULAR)
             | flag(push.lens_radius > 0.0, VARIANT_LENS)
             | flag(moving || push.shutter_close > push.shutter_open, VARIANT_MOTION)
             | flag(push.flags & crate::abi::FLAG_NAIVE_SPHERE != 0, VARIANT_NAIVE_SPHERE)
