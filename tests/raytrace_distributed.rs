@@ -1,11 +1,12 @@
 //! Distributed ray tracing (Cook, Porter & Carpenter 1984) on lavapipe with validation on: a thin
-//! lens, a shutter interval and area lights, each against its golden and its limiting case.
+//! lens, a shutter interval and area lights, each against its golden and its limiting case; and
+//! one light per sample against the sum over all lights.
 
 mod common;
 
-use ashlar::raytrace::gpu::TraceOptions;
+use ashlar::raytrace::gpu::{LightSelection, TraceOptions, TraceStats, Tracer};
 use ashlar::sampling::{AaMode, Pattern};
-use common::{assert_gap, assert_golden, differing, scene, with_device};
+use common::{assert_gap, assert_golden, differing, rmse, scene, with_device};
 
 /// Distributed ray tracing (Cook, Porter & Carpenter 1984): a thin lens and a shutter interval.
 #[test]
@@ -77,4 +78,45 @@ fn tiny_area_light_is_a_point_light() {
     let diff = differing(&a, &b);
     eprintln!("tiny area light vs point light: {diff} pixels differ by more than 8 levels");
     assert!(diff <= 2, "{diff}");
+}
+
+/// `--light-selection one` (Mitsuba's `direct`): one light per camera sample, chosen uniformly
+/// and weighted by the light count, is an unbiased estimate of the sum over the lights with one
+/// shadow ray instead of one per light. On the direct twin (a directional and a point light):
+/// its distance from the all-lights render is its own noise (two seeds of it differ by about
+/// √2 times that), where a missing or wrong weight would darken or brighten every lit pixel.
+#[test]
+fn one_light_per_sample_estimates_the_sum_over_all_lights() {
+    let twin = scene(include_str!("../assets/bench/twins/direct.toml"));
+    let opts = |light_selection, seed| TraceOptions {
+        aa: AaMode::Fixed(Pattern::Cmj),
+        spp: 16,
+        seed,
+        light_selection,
+        ..TraceOptions::default()
+    };
+    let ((all, all_stats), (one, one_stats), (other, _)) = with_device(|d| {
+        let tracer = Tracer::new(d).unwrap();
+        let out = (
+            tracer.render(d, &twin, 96, 72, &opts(LightSelection::All, 1)).unwrap(),
+            tracer.render(d, &twin, 96, 72, &opts(LightSelection::One, 1)).unwrap(),
+            tracer.render(d, &twin, 96, 72, &opts(LightSelection::One, 2)).unwrap(),
+        );
+        // SAFETY: every render above waited for its work.
+        unsafe { tracer.destroy(d) };
+        out
+    });
+    let sum = |img: &image::RgbaImage| img.pixels().map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64).sum::<f64>();
+    let (bias, noise, seeds) = (sum(&one) / sum(&all) - 1.0, rmse(&one, &all), rmse(&one, &other));
+    eprintln!("one light: mean {bias:+.4} of all's, RMSE {noise:.3} from all, {seeds:.3} between seeds");
+    assert!(bias.abs() < 0.01, "one light's mean is {bias:+.4} off the sum over all lights");
+    assert!(
+        noise > 0.0 && noise <= seeds,
+        "one light is {noise:.3} from all lights, more than its own noise ({seeds:.3})"
+    );
+    // At most one shadow ray per camera ray (no secondary rays here), where all lights take two.
+    let shadow = |s: &TraceStats| s.all_rays - s.camera_rays;
+    assert_eq!(all_stats.camera_rays, one_stats.camera_rays);
+    assert!(shadow(&one_stats) <= one_stats.camera_rays, "one light: {one_stats:?}");
+    assert!(shadow(&all_stats) > all_stats.camera_rays, "all lights: {all_stats:?}");
 }

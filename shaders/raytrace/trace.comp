@@ -196,8 +196,60 @@ vec4 area_sample(AreaLightRecord a, float shape, vec3 c, vec3 p, vec2 st) {
     return vec4(p + r * dir, TAU * one_minus_cos_max * r * r / (PI * R * R));
 }
 
+// Light i's shadow sample k of `samples` at s (an area light's point from sample_pair and
+// area_sample; any other light its one sample): the direction L to it and the intensity that
+// arrives (light_at), and the shadow ray o + t·d, t in (0, t_max), that decides whether it does.
+// False where the light cannot reach s's lit side.
+bool light_sample(uint i, float shape, uint k, uint samples, Surface s, vec3 N, vec3 Ng, out vec3 L,
+                  out vec3 intensity, out vec3 o, out vec3 d, out float t_max) {
+    LightUniform light = frame.lights[i];
+    if (shape != AREA_NONE) {
+        // The notes' distributed ray tracing: each shadow ray goes to one point of the
+        // emitter, weighted as a point light there.
+        vec2 st = sample_pair(2u + i, k, samples);
+        vec4 sample_point = area_sample(area_lights[i], shape, light.position_or_direction.xyz, s.p, st);
+        light.position_or_direction.xyz = sample_point.xyz;
+        light.radiance.rgb *= sample_point.w;
+        if (samples > 1u) {
+            light.radiance.rgb /= float(samples);
+        }
+    }
+    light_at(light, s.p, L, intensity);
+    if (dot(N, L) <= 0.0 || max(intensity.r, max(intensity.g, intensity.b)) <= 0.0) {
+        return false;
+    }
+    // Leave from the side of the geometric surface the light is on.
+    vec3 side = dot(Ng, L) >= 0.0 ? Ng : -Ng;
+    o = spawn_origin(s, side);
+    bool point = light.position_or_direction.w == LIGHT_POINT;
+    // A point light: the ray to it with t in (0, 1); a directional one: to infinity.
+    d = point ? light.position_or_direction.xyz - o : L;
+    t_max = point ? 1.0 : 1e30;
+    return true;
+}
+
+// Light i's shape (AREA_*; AREA_NONE for a point or directional light).
+float light_shape(uint i) {
+    return (AREA_LIGHTS & (1u << i)) != 0u ? area_shape(i, area_lights[i]) : AREA_NONE;
+}
+
+// Phong's diffuse and specular terms of one light; without VARIANT_SPECULAR every k_s is 0, so
+// the specular term is +0 and is not compiled.
+vec3 lit(PhongMaterial pm, vec3 N, vec3 V, vec3 L, vec3 intensity) {
+    vec3 diffuse, specular;
+    phong_terms(pm, N, V, L, intensity, false, 0u, diffuse, specular);
+    return has_feature(VARIANT_SPECULAR) ? diffuse + specular : diffuse;
+}
+
+// One light per camera sample (--light-selection one) where the scene has more than one.
+bool one_light(uint lights) {
+    return has_feature(VARIANT_ONE_LIGHT) && (pc.flags & FLAG_ONE_LIGHT) != 0u && lights > 1u;
+}
+
 // Direct light at a surface: the notes' I_a k_a + Σ visible lights (diffuse + specular), from
-// phong.glsl, with a shadow ray to each light.
+// phong.glsl, with a shadow ray to each light; or, with one_light, the sum estimated from one
+// light chosen uniformly per camera sample (pdf 1/N, so its term × N: an unbiased estimate of
+// the sum, as Mitsuba's `direct` integrator does), one shadow ray instead of N.
 vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
     PhongMaterial pm = PhongMaterial(m.ka.rgb * texel, m.kd.rgb * texel, m.ks_n.rgb, m.ks_n.a);
     vec3 color = phong_ambient(pm, frame.ambient.rgb);
@@ -214,42 +266,54 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
     // A constant trip count in a specialised kernel, unrolled, so each light's index is a
     // constant and with it its area shape (below).
     uint lights = LIGHTS == VARIANT_DYNAMIC ? frame.light_count.x : LIGHTS;
-    [[unroll]] for (uint i = 0u; i < lights; ++i) {
-        float shape = (AREA_LIGHTS & (1u << i)) != 0u ? area_shape(i, area_lights[i]) : AREA_NONE;
-        bool area = shape != AREA_NONE;
-        // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
-        // whatever the count, its variance over the count); any other light one.
-        uint samples = area ? light_samples() : 1u;
+    if (one_light(lights)) {
+        // The choice from its own stratified dimension pair (after the area lights' 2 + i).
+        uint chosen = min(uint(sample_pair(2u + lights, 0u, 1u).x * float(lights)), lights - 1u);
+        uint samples = AREA_LIGHTS != 0u ? light_samples() : 1u;
         for (uint k = 0u; k < samples; ++k) {
-            LightUniform light = frame.lights[i];
-            if (area) {
-                // The notes' distributed ray tracing: each shadow ray goes to one point of the
-                // emitter, weighted as a point light there.
-                vec2 st = sample_pair(2u + i, k, samples);
-                vec4 sample_point = area_sample(area_lights[i], shape, light.position_or_direction.xyz, s.p, st);
-                light.position_or_direction.xyz = sample_point.xyz;
-                light.radiance.rgb *= sample_point.w;
-                if (samples > 1u) {
-                    light.radiance.rgb /= float(samples);
+            // Every light's sample is made (each a few operations) and the chosen one kept, so
+            // that one shadow ray is traced: on lavapipe a per-lane choice of which light to
+            // trace would run all of them under a mask.
+            bool found = false;
+            vec3 L, intensity, o, d;
+            float t_max;
+            [[unroll]] for (uint i = 0u; i < lights; ++i) {
+                float shape = light_shape(i);
+                uint n = shape != AREA_NONE ? samples : 1u;
+                vec3 Li, Ii, oi, di;
+                float ti;
+                if (i == chosen && k < n && light_sample(i, shape, k, n, s, N, Ng, Li, Ii, oi, di, ti)) {
+                    found = true;
+                    L = Li;
+                    intensity = Ii;
+                    o = oi;
+                    d = di;
+                    t_max = ti;
                 }
             }
-            vec3 L, intensity;
-            light_at(light, s.p, L, intensity);
-            if (dot(N, L) <= 0.0 || max(intensity.r, max(intensity.g, intensity.b)) <= 0.0) {
+            if (found) {
+                float vis = transmittance(o, d, t_max, skip);
+                if (vis > 0.0) {
+                    color += float(lights) * vis * lit(pm, N, V, L, intensity);
+                }
+            }
+        }
+        return color;
+    }
+    [[unroll]] for (uint i = 0u; i < lights; ++i) {
+        float shape = light_shape(i);
+        // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
+        // whatever the count, its variance over the count); any other light one.
+        uint samples = shape != AREA_NONE ? light_samples() : 1u;
+        for (uint k = 0u; k < samples; ++k) {
+            vec3 L, intensity, o, d;
+            float t_max;
+            if (!light_sample(i, shape, k, samples, s, N, Ng, L, intensity, o, d, t_max)) {
                 continue;
             }
-            // Leave from the side of the geometric surface the light is on.
-            vec3 side = dot(Ng, L) >= 0.0 ? Ng : -Ng;
-            vec3 o = spawn_origin(s, side);
-            bool point = light.position_or_direction.w == LIGHT_POINT;
-            // A point light: the ray to it with t in (0, 1); a directional one: to infinity.
-            vec3 d = point ? light.position_or_direction.xyz - o : L;
-            float vis = transmittance(o, d, point ? 1.0 : 1e30, skip);
+            float vis = transmittance(o, d, t_max, skip);
             if (vis > 0.0) {
-                vec3 diffuse, specular;
-                phong_terms(pm, N, V, L, intensity, false, 0u, diffuse, specular);
-                // Without VARIANT_SPECULAR every k_s is 0: the term is +0 and is not compiled.
-                color += vis * (has_feature(VARIANT_SPECULAR) ? diffuse + specular : diffuse);
+                color += vis * lit(pm, N, V, L, intensity);
             }
         }
     }

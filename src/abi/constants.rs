@@ -40,6 +40,8 @@ abi_constants! {
     FLAG_NAIVE_SPHERE: u32 = 1;
     FLAG_NAIVE_OFFSET: u32 = 2;
     FLAG_SHADOW_SKIP_SELF: u32 = 4;
+    /// One light per camera sample, chosen uniformly (`--light-selection one`), instead of all.
+    FLAG_ONE_LIGHT: u32 = 8;
 
     /// The sampling strategies (`Push.mode.x`).
     AA_CENTRE: u32 = 0;
@@ -70,6 +72,8 @@ abi_constants! {
     /// Phong's specular term (some material has k_s above 0): a Lambertian scene pays for no
     /// reflection vector and no c^n.
     VARIANT_SPECULAR: u32 = 256;
+    /// FLAG_ONE_LIGHT's path (asked for, and more than one light).
+    VARIANT_ONE_LIGHT: u32 = 512;
     /// A `LIGHTS`, `OBJECTS` or `AA` specialization constant left to the push constants and
     /// frame uniforms (the generic kernel; rays.comp).
     VARIANT_DYNAMIC: u32 = 0xffffffff;

@@ -148,6 +148,11 @@ pub struct TraceArgs {
     /// with less noise per camera sample).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=crate::raytrace::gpu::MAX_LIGHT_SAMPLES as i64))]
     pub light_samples: u32,
+    /// Ray tracing: direct light from every light (all), or from one per camera sample chosen
+    /// uniformly and weighted by the light count (one: one shadow ray instead of one per light,
+    /// noisier per sample).
+    #[arg(long, default_value = "all", value_name = "all|one")]
+    pub light_selection: crate::raytrace::gpu::LightSelection,
 }
 
 /// A 32-bit float option, read as written: a number that an f32 cannot hold is refused as
@@ -295,6 +300,7 @@ impl TraceArgs {
             seed: self.seed,
             threshold: self.threshold,
             light_samples: self.light_samples,
+            light_selection: self.light_selection,
             ..Default::default()
         })
     }

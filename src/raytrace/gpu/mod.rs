@@ -79,6 +79,29 @@ impl std::ops::BitOr for TraceFlags {
     }
 }
 
+/// Which lights a surface point's direct light is gathered from (`--light-selection`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LightSelection {
+    /// Every light, one shadow ray each (the notes' Σ over the lights).
+    #[default]
+    All,
+    /// One light per camera sample, chosen uniformly (its own stratified sample dimension),
+    /// its term × the light count: an unbiased estimate of the sum with one shadow ray instead
+    /// of one per light, noisier per sample (Mitsuba's `direct` integrator does this).
+    One,
+}
+
+impl std::str::FromStr for LightSelection {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "all" => Ok(Self::All),
+            "one" => Ok(Self::One),
+            _ => Err(format!("{s:?} is not a light selection (expected all or one)")),
+        }
+    }
+}
+
 /// How to sample and trace.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TraceOptions {
@@ -96,6 +119,7 @@ pub struct TraceOptions {
     /// Shadow rays to each area light per surface point (the `area-light` study's knob; a
     /// point or directional light takes one whatever this says).
     pub light_samples: u32,
+    pub light_selection: LightSelection,
 }
 
 impl Default for TraceOptions {
@@ -109,6 +133,7 @@ impl Default for TraceOptions {
             flags: TraceFlags::default(),
             naive_epsilon: 1e-4,
             light_samples: 1,
+            light_selection: LightSelection::All,
         }
     }
 }
@@ -151,7 +176,7 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
         seed: opts.seed,
         aa: aa_code(opts.aa),
         max_depth: depth,
-        flags: opts.flags.0,
+        flags: opts.flags.0 | if opts.light_selection == LightSelection::One { crate::abi::FLAG_ONE_LIGHT } else { 0 },
         object_count: data.objects.len() as u32,
         background: scene.background.into(),
         threshold: opts.threshold,

@@ -13,7 +13,7 @@ use ash::vk;
 
 use crate::abi::{
     AREA_NONE, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET, VARIANT_NAIVE_SPHERE,
-    VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
+    VARIANT_ONE_LIGHT, VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
 };
 
 use super::abi::Push;
@@ -117,7 +117,9 @@ impl Variant {
             | flag(moving || push.shutter_close > push.shutter_open, VARIANT_MOTION)
             | flag(push.flags & crate::abi::FLAG_NAIVE_SPHERE != 0, VARIANT_NAIVE_SPHERE)
             | flag(push.flags & crate::abi::FLAG_NAIVE_OFFSET != 0, VARIANT_NAIVE_OFFSET)
-            | flag(push.flags & crate::abi::FLAG_SHADOW_SKIP_SELF != 0, VARIANT_SKIP_SELF);
+            | flag(push.flags & crate::abi::FLAG_SHADOW_SKIP_SELF != 0, VARIANT_SKIP_SELF)
+            // With one light, one_light() is false: the same path as all.
+            | flag(push.flags & crate::abi::FLAG_ONE_LIGHT != 0 && lights > 1, VARIANT_ONE_LIGHT);
         let area_lights =
             data.area_lights
                 .iter()
