@@ -56,6 +56,14 @@ layout(constant_id = 8) const uint AREA_SHAPES = 0u;
 // LIGHT_SAMPLES: the shadow samples per area light (pc.light_samples), or VARIANT_DYNAMIC: a
 // constant 1 takes the per-light sample loop out.
 layout(constant_id = 9) const uint LIGHT_SAMPLES = VARIANT_DYNAMIC;
+// SPP: the samples per pixel (pc.spp), or VARIANT_DYNAMIC; CMJ_M / CMJ_M_LIGHT: cmj_columns of
+// spp and of spp × light_samples. Known, CMJ's and the strata's divisions and remainders by them
+// compile to multiplies and shifts (and to masks for powers of two), and a permutation of a
+// power of two ends its loop in one round; at run time x86 has no vector integer division, so
+// each is eight scalar ones.
+layout(constant_id = 10) const uint SPP = VARIANT_DYNAMIC;
+layout(constant_id = 11) const uint CMJ_M = VARIANT_DYNAMIC;
+layout(constant_id = 12) const uint CMJ_M_LIGHT = VARIANT_DYNAMIC;
 
 bool has_kind(uint kind) {
     return (KINDS & (1u << kind)) != 0u;

@@ -460,11 +460,12 @@ void main() {
     uint pixel = px.y * size.x + px.x;
     g_rng = pcg_hash(pixel ^ pcg_hash(pc.seed));
     uint pattern = AA == VARIANT_DYNAMIC ? pc.aa : AA;
-    uint spp = pattern == AA_CENTRE ? 1u : max(pc.spp, 1u);
+    uint spp = pattern == AA_CENTRE ? 1u : SPP != VARIANT_DYNAMIC ? SPP : max(pc.spp, 1u);
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
     g_scramble = pcg_hash(g_rng ^ 0x85ebca6bu);
-    g_cmj_m = pattern == AA_CMJ ? cmj_columns(spp) : 1u;
-    g_cmj_m_light = pattern == AA_CMJ && light_samples() > 1u ? cmj_columns(spp * light_samples()) : g_cmj_m;
+    g_cmj_m = pattern != AA_CMJ ? 1u : CMJ_M != VARIANT_DYNAMIC ? CMJ_M : cmj_columns(spp);
+    g_cmj_m_light = pattern != AA_CMJ || light_samples() == 1u ? g_cmj_m
+                    : CMJ_M_LIGHT != VARIANT_DYNAMIC ? CMJ_M_LIGHT : cmj_columns(spp * light_samples());
     g_pattern = pattern;
     g_spp = spp;
     // This submission traces samples [n, end) of the pixel's spp; a later one goes on where the

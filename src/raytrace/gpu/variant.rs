@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of rt_scene.glsl (constant_id 0–9), as src/raster/pass.rs does for
+//! specialization constants of rt_scene.glsl (constant_id 0–12), as src/raster/pass.rs does for
 //! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
 //! kernel that carries every object kind, material feature and camera model pays for all of them
 //! on every ray; a specialised one neither compiles nor runs what the scene does not use.
@@ -41,10 +41,15 @@ pub(in crate::raytrace) struct Variant {
     pub(in crate::raytrace) area_shapes: u32,
     /// Shadow samples per area light, or `VARIANT_DYNAMIC`.
     pub(in crate::raytrace) light_samples: u32,
+    /// Samples per pixel, and CMJ's columns for it and for spp × light samples (`cmj::grid`),
+    /// or `VARIANT_DYNAMIC`.
+    pub(in crate::raytrace) spp: u32,
+    pub(in crate::raytrace) cmj_m: u32,
+    pub(in crate::raytrace) cmj_m_light: u32,
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 10;
+const CONSTANTS: usize = 13;
 
 /// Up to this many objects, a specialised kernel knows each one's kind (rt_scene.glsl's
 /// KNOWN_KINDS): its object loops unroll into one test of one kind per object.
@@ -69,6 +74,9 @@ impl Variant {
         object_kinds: 0,
         area_shapes: 0,
         light_samples: VARIANT_DYNAMIC,
+        spp: VARIANT_DYNAMIC,
+        cmj_m: VARIANT_DYNAMIC,
+        cmj_m_light: VARIANT_DYNAMIC,
     };
 
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
@@ -88,7 +96,7 @@ impl Variant {
                     (v.lights, v.area_lights, v.area_shapes, v.light_samples) =
                         (g.lights, g.area_lights, g.area_shapes, g.light_samples)
                 }
-                "aa" => v.aa = g.aa,
+                "aa" => (v.aa, v.spp, v.cmj_m, v.cmj_m_light) = (g.aa, g.spp, g.cmj_m, g.cmj_m_light),
                 "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
@@ -146,6 +154,9 @@ impl Variant {
             object_kinds,
             area_shapes,
             light_samples: push.light_samples,
+            spp: push.spp.max(1),
+            cmj_m: crate::sampling::cmj::grid(push.spp.max(1)).0,
+            cmj_m_light: crate::sampling::cmj::grid(push.spp.max(1) * push.light_samples.max(1)).0,
         }
     }
 
@@ -162,6 +173,9 @@ impl Variant {
             hi,
             self.area_shapes,
             self.light_samples,
+            self.spp,
+            self.cmj_m,
+            self.cmj_m_light,
         ]
     }
 
