@@ -6,6 +6,8 @@
 use anyhow::Result;
 
 use crate::error::UserError;
+use crate::geometry::camera::Camera;
+use crate::raster::offscreen::Drawn;
 use crate::raster::pass::RasterOptions;
 use crate::raytrace::gpu::{Control, Reached, TraceOptions, TraceStats};
 use crate::scene::Scene;
@@ -119,6 +121,22 @@ pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Res
             Ok(Rendered { image, frames: all, rays: Some(stats), reached: Some(reached) })
         }
     }
+}
+
+/// The window's raster path, headless: `scene` loaded once for its own camera (with `options`;
+/// `levels_of_detail` makes the chains the window makes), then one frame at each of `cameras`
+/// with the same renderer, each read back with the triangles its levels drew. For tests that
+/// drive the camera as the window does (tests/raster_lod_gpu.rs).
+pub fn render_cameras(
+    device: &Device,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    options: &RasterOptions,
+    cameras: &[Camera],
+) -> Result<Vec<Drawn>> {
+    check_size(device, width, height)?;
+    crate::raster::offscreen::render_cameras(device, scene, width, height, options, cameras)
 }
 
 /// The bound every image ashlar renders must meet on `device`.

@@ -258,7 +258,12 @@ pub fn small_render(global: &[&str], args: &[&str]) -> Output {
 
 /// A white sphere (ambient only) at the centre of a black picture, the camera at distance `d`.
 pub fn silhouette_scene(d: f32) -> ashlar::scene::Scene {
-    scene_file_with("silhouette.toml", &[("distance", &d.to_string())])
+    silhouette_shape_scene("sphere", d)
+}
+
+/// [`silhouette_scene`] with another shape (`shape = "..."` in the scene file).
+pub fn silhouette_shape_scene(shape: &str, d: f32) -> ashlar::scene::Scene {
+    scene_file_with("silhouette.toml", &[("distance", &d.to_string()), ("shape", shape)])
 }
 
 /// Root-mean-square difference of two images in 8-bit sRGB levels (alpha left out).
