@@ -7,7 +7,7 @@ use anyhow::Result;
 
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
-use crate::raster::offscreen::Drawn;
+use crate::raster::offscreen::{self, Drawn};
 use crate::raster::pass::RasterOptions;
 use crate::raytrace::gpu::{Control, Reached, TraceOptions, TraceStats};
 use crate::scene::Scene;
@@ -97,16 +97,17 @@ pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Res
     let frames = req.frames.max(1);
     match &req.method {
         Method::Raster(options) => {
-            let (image, all) = crate::raster::offscreen::render_frames(
-                device,
-                req.scene,
-                req.width,
-                req.height,
-                req.timings,
-                options,
-                frames,
-            )?;
-            Ok(Rendered { image, frames: all, rays: None, reached: None })
+            // Only the last frame is read back.
+            let shots = (0..frames).map(|i| (&req.scene.camera, i + 1 == frames));
+            let drawn =
+                offscreen::render_frames(device, req.scene, req.width, req.height, req.timings, options, shots)?;
+            let mut all = Vec::new();
+            let mut last = None;
+            for d in drawn {
+                all.push(FrameTiming { passes: d.passes, wall_ms: d.wall_ms });
+                last = Some(d.image);
+            }
+            Ok(Rendered { image: last.expect("at least one frame"), frames: all, rays: None, reached: None })
         }
         Method::Raytrace(opts) => {
             let request = crate::raytrace::gpu::TraceRequest {
@@ -136,7 +137,7 @@ pub fn render_cameras(
     cameras: &[Camera],
 ) -> Result<Vec<Drawn>> {
     check_size(device, width, height)?;
-    crate::raster::offscreen::render_cameras(device, scene, width, height, options, cameras)
+    offscreen::render_frames(device, scene, width, height, false, options, cameras.iter().map(|c| (c, true)))
 }
 
 /// The bound every image ashlar renders must meet on `device`.

@@ -16,7 +16,7 @@ use crate::raster::tessellate::ViewBound;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
-use crate::vk::query::{FrameTiming, PassTime};
+use crate::vk::query::PassTime;
 use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{Buffer, Check, Device, Image};
 
@@ -24,60 +24,23 @@ use crate::vk::{Buffer, Check, Device, Image};
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
 /// One headless frame: its image (empty when it was not read back), its GPU times (empty
-/// without timings), and the triangles its levels of detail drew.
+/// without timings), its wall time in ms, and the triangles its levels of detail drew.
 pub struct Drawn {
     pub image: image::RgbaImage,
     pub passes: Vec<PassTime>,
+    pub wall_ms: f64,
     pub triangles: u64,
 }
 
-/// Renders the same frame `frames` times with one renderer and one target, and returns the last
-/// image with the GPU times of every frame (passes empty without `timings`). Callers go through
-/// [`crate::headless::render`]. The benchmark uses it: the
-/// first frames pay one-time costs (on lavapipe the first draw of a pipeline is many times
-/// slower than the next), so it reports warm frames only. Only the last frame is read back: the
-/// others' pixels would be thrown away, and their copy to the host (8 MB at 1080p) is not part
-/// of drawing a frame.
-pub fn render_frames(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    timings: bool,
-    options: &RasterOptions,
-    frames: u32,
-) -> Result<(image::RgbaImage, Vec<FrameTiming>)> {
-    let frames = frames.max(1);
-    let shots = (0..frames).map(|i| (&scene.camera, i + 1 == frames));
-    let drawn = render_shots(device, scene, width, height, timings, options, shots)?;
-    let mut all = Vec::new();
-    let mut last = None;
-    for (d, wall_ms) in drawn {
-        all.push(FrameTiming { passes: d.passes, wall_ms });
-        last = Some(d.image);
-    }
-    Ok((last.expect("at least one frame"), all))
-}
-
-/// Loads `scene` once, for its own camera, then draws one frame at each of `cameras` with the
-/// same renderer, frame and target, as the window's frame loop does (each frame's levels of
-/// detail chosen for its camera), and reads every frame back. Callers go through
-/// [`crate::headless::render_cameras`].
-pub fn render_cameras(
-    device: &Device,
-    scene: &Scene,
-    width: u32,
-    height: u32,
-    options: &RasterOptions,
-    cameras: &[Camera],
-) -> Result<Vec<Drawn>> {
-    let shots = cameras.iter().map(|c| (c, true));
-    Ok(render_shots(device, scene, width, height, false, options, shots)?.into_iter().map(|(d, _)| d).collect())
-}
-
-/// The one headless frame loop: a renderer, its frame and its target made once, then a frame per
-/// shot (the camera, and whether to read the image back), each with its wall time in ms.
-fn render_shots<'c>(
+/// The one headless raster frame loop: a renderer loaded for the scene's camera, its frame and
+/// its target made once, then a frame per shot (its camera, and whether to read it back), each
+/// waited for. Callers go through [`crate::headless`]: `render` draws the scene's camera again
+/// and again and reads back the last frame only (the benchmark: the first frames pay one-time
+/// costs, on lavapipe the first draw of a pipeline is many times slower than the next, and the
+/// others' copy to the host, 8 MB at 1080p, is not part of drawing a frame); `render_cameras`
+/// draws other cameras as the window does (each frame's levels of detail chosen for its
+/// camera) and reads every frame back.
+pub fn render_frames<'c>(
     device: &Device,
     scene: &Scene,
     width: u32,
@@ -85,7 +48,7 @@ fn render_shots<'c>(
     timings: bool,
     options: &RasterOptions,
     shots: impl Iterator<Item = (&'c Camera, bool)>,
-) -> Result<Vec<(Drawn, f64)>> {
+) -> Result<Vec<Drawn>> {
     let k = options.ssaa.max(1);
     let max = device.properties.limits.max_image_dimension2_d;
     if width.checked_mul(k).is_none_or(|w| w > max) || height.checked_mul(k).is_none_or(|h| h > max) {
@@ -128,7 +91,7 @@ fn render_shots<'c>(
             draw_and_read(device, &renderer, &mut in_flight, scene, camera, extent, &targets, *fb, read)?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
         let image = if k > 1 && read.is_some() { crate::colour::image::box_downsample(&image, k) } else { image };
-        all.push((Drawn { image, passes, triangles: renderer.gpu_scene.triangle_count() }, wall_ms));
+        all.push(Drawn { image, passes, wall_ms, triangles: renderer.gpu_scene.triangle_count() });
     }
     // Each frame waited for its fence, so the guards free what the GPU is done with.
     Ok(all)
@@ -172,7 +135,7 @@ fn draw_and_read(
         Some(t) => t.read(device)?,
         None => Vec::new(),
     };
-    // A frame that is not read back returns an empty image (render_frames keeps the last only).
+    // A frame that is not read back returns an empty image.
     let image = read.map_or_else(|| image::RgbaImage::new(0, 0), |(_, readback)| read_pixels(readback, extent));
     Ok((image, timings))
 }
