@@ -1,12 +1,17 @@
 //! Levels of detail on the GPU (lavapipe, validation on): the window's raster path, headless
 //! (`headless::render_cameras`: one load for the scene's camera, then a frame per camera with
-//! the same renderer and the same per-frame `select_levels`). A unit sphere, flat white (ambient
-//! only, no lights, no AA, no post) on black, is seen from cameras driven with the window's own
-//! `Camera::zoom` and `Camera::orbit`, from close (where the load-time cut breaks the bound) to
-//! far. For each frame every pixel centre's coverage is computed analytically (its ray, through
-//! the camera's exact projection in f64, against the true sphere) and compared with the drawn
-//! one: every pixel that differs lies within E px of the analytic outline. And the triangles
-//! drawn fall with distance.
+//! the same renderer and the same per-frame `select_levels`). A unit sphere and a cylinder seen
+//! side-on, flat white (ambient only, no lights, no AA, no post) on black, are seen from cameras
+//! driven with the window's own `Camera::zoom` and `Camera::orbit`, from close (where the
+//! load-time cut breaks the bound) to far. For each frame every pixel centre's coverage is
+//! computed analytically (its ray, through the camera's exact projection in f64, against the
+//! true solid) and compared with the drawn one: every pixel that differs lies within E px of the
+//! analytic outline. And the triangles drawn fall with distance.
+//!
+//! Why the silhouette keeps the bound: it is taken at the nearest point's distance d − r, while
+//! the outline lies further off. For the sphere, a mesh within s of it lies outside the sphere
+//! of radius r − s, whose outline is inside by K d² / (d² − r²)^(3/2) · s, under K s / (d − r)
+//! (the bound) for every d ≥ 1.2 r; the closest camera here is at 3.15 r.
 
 mod common;
 
