@@ -6,6 +6,8 @@
 use anyhow::Result;
 
 use crate::error::UserError;
+use crate::geometry::camera::Camera;
+use crate::raster::offscreen::{self, Drawn};
 use crate::raster::pass::RasterOptions;
 use crate::raytrace::gpu::{Control, Reached, TraceOptions, TraceStats};
 use crate::scene::Scene;
@@ -95,16 +97,17 @@ pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Res
     let frames = req.frames.max(1);
     match &req.method {
         Method::Raster(options) => {
-            let (image, all) = crate::raster::offscreen::render_frames(
-                device,
-                req.scene,
-                req.width,
-                req.height,
-                req.timings,
-                options,
-                frames,
-            )?;
-            Ok(Rendered { image, frames: all, rays: None, reached: None })
+            // Only the last frame is read back.
+            let shots = (0..frames).map(|i| (&req.scene.camera, i + 1 == frames));
+            let drawn =
+                offscreen::render_frames(device, req.scene, req.width, req.height, req.timings, options, shots)?;
+            let mut all = Vec::new();
+            let mut last = None;
+            for d in drawn {
+                all.push(FrameTiming { passes: d.passes, wall_ms: d.wall_ms });
+                last = Some(d.image);
+            }
+            Ok(Rendered { image: last.expect("at least one frame"), frames: all, rays: None, reached: None })
         }
         Method::Raytrace(opts) => {
             let request = crate::raytrace::gpu::TraceRequest {
@@ -119,6 +122,22 @@ pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Res
             Ok(Rendered { image, frames: all, rays: Some(stats), reached: Some(reached) })
         }
     }
+}
+
+/// The window's raster path, headless: `scene` loaded once for its own camera (with `options`;
+/// `levels_of_detail` makes the chains the window makes), then one frame at each of `cameras`
+/// with the same renderer, each read back with the triangles its levels drew. For tests that
+/// drive the camera as the window does (tests/raster_lod_gpu.rs).
+pub fn render_cameras(
+    device: &Device,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    options: &RasterOptions,
+    cameras: &[Camera],
+) -> Result<Vec<Drawn>> {
+    check_size(device, width, height)?;
+    offscreen::render_frames(device, scene, width, height, false, options, cameras.iter().map(|c| (c, true)))
 }
 
 /// The bound every image ashlar renders must meet on `device`.

@@ -6,6 +6,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
+use crate::geometry::camera::Camera;
 use crate::gpu::frame::Frames;
 use crate::raster::output::Output;
 use crate::raster::pass::RasterOptions;
@@ -15,29 +16,39 @@ use crate::raster::tessellate::ViewBound;
 use crate::scene::Scene;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
-use crate::vk::query::{FrameTiming, PassTime};
+use crate::vk::query::PassTime;
 use crate::vk::readback::{read_pixels, record_readback};
 use crate::vk::{Buffer, Check, Device, Image};
 
 /// The headless colour target: 8-bit sRGB, so lighting stays linear and the hardware encodes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
-/// Renders the same frame `frames` times with one renderer and one target, and returns the last
-/// image with the GPU times of every frame (passes empty without `timings`). Callers go through
-/// [`crate::headless::render`]. The benchmark uses it: the
-/// first frames pay one-time costs (on lavapipe the first draw of a pipeline is many times
-/// slower than the next), so it reports warm frames only. Only the last frame is read back: the
-/// others' pixels would be thrown away, and their copy to the host (8 MB at 1080p) is not part
-/// of drawing a frame.
-pub fn render_frames(
+/// One headless frame: its image (empty when it was not read back), its GPU times (empty
+/// without timings), its wall time in ms, and the triangles its levels of detail drew.
+pub struct Drawn {
+    pub image: image::RgbaImage,
+    pub passes: Vec<PassTime>,
+    pub wall_ms: f64,
+    pub triangles: u64,
+}
+
+/// The one headless raster frame loop: a renderer loaded for the scene's camera, its frame and
+/// its target made once, then a frame per shot (its camera, and whether to read it back), each
+/// waited for. Callers go through [`crate::headless`]: `render` draws the scene's camera again
+/// and again and reads back the last frame only (the benchmark: the first frames pay one-time
+/// costs, on lavapipe the first draw of a pipeline is many times slower than the next, and the
+/// others' copy to the host, 8 MB at 1080p, is not part of drawing a frame); `render_cameras`
+/// draws other cameras as the window does (each frame's levels of detail chosen for its
+/// camera) and reads every frame back.
+pub fn render_frames<'c>(
     device: &Device,
     scene: &Scene,
     width: u32,
     height: u32,
     timings: bool,
     options: &RasterOptions,
-    frames: u32,
-) -> Result<(image::RgbaImage, Vec<FrameTiming>)> {
+    shots: impl Iterator<Item = (&'c Camera, bool)>,
+) -> Result<Vec<Drawn>> {
     let k = options.ssaa.max(1);
     let max = device.properties.limits.max_image_dimension2_d;
     if width.checked_mul(k).is_none_or(|w| w > max) || height.checked_mul(k).is_none_or(|h| h > max) {
@@ -51,25 +62,12 @@ pub fn render_frames(
     let extent = vk::Extent2D { width: width * k, height: height * k };
     // The error bound is in final pixels: tessellate for the final image, not the k× one.
     let view = ViewBound::new(&scene.camera, height, options.max_error_px);
-    // render_with waits for its frames, so the guards free the renderer and the frames after the
-    // GPU is done. One frame in flight: each headless frame is waited for before the next.
+    // Every frame is waited for, so the guards free the renderer and the frames after the GPU is
+    // done. One frame in flight: each headless frame is waited for before the next.
     let renderer =
         Guard::new(device, Renderer::new(device, scene, OFFSCREEN_FORMAT, Output::Readback, &view, options)?);
     let mut in_flight = Guard::new(device, Frames::new(device, renderer.raster.frame_layout, 1, timings)?);
     renderer.bind_frames(device, &in_flight);
-    let (image, all) = render_with(device, &renderer, &mut in_flight, scene, extent, frames.max(1))?;
-    let image = if k > 1 { crate::colour::image::box_downsample(&image, k) } else { image };
-    Ok((image, all))
-}
-
-fn render_with(
-    device: &Device,
-    renderer: &Renderer,
-    in_flight: &mut Frames,
-    scene: &Scene,
-    extent: vk::Extent2D,
-    frames: u32,
-) -> Result<(image::RgbaImage, Vec<FrameTiming>)> {
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
     let color =
         Guard::new(device, Image::new(device, &ImageDesc::new("offscreen colour", OFFSCREEN_FORMAT, extent, usage))?);
@@ -86,16 +84,17 @@ fn render_with(
     );
     device.name(*fb, "offscreen framebuffer");
     let mut all = Vec::new();
-    let mut last = None;
-    for i in 0..frames {
+    for (camera, read) in shots {
         let start = std::time::Instant::now();
-        let read = (i + 1 == frames).then_some((&*color, &*readback));
-        let (image, passes) = draw_and_read(device, renderer, in_flight, scene, extent, &targets, *fb, read)?;
-        all.push(FrameTiming { passes, wall_ms: start.elapsed().as_secs_f64() * 1e3 });
-        last = Some(image);
+        let read = read.then_some((&*color, &*readback));
+        let (image, passes) =
+            draw_and_read(device, &renderer, &mut in_flight, scene, camera, extent, &targets, *fb, read)?;
+        let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+        let image = if k > 1 && read.is_some() { crate::colour::image::box_downsample(&image, k) } else { image };
+        all.push(Drawn { image, passes, wall_ms, triangles: renderer.gpu_scene.triangle_count() });
     }
     // Each frame waited for its fence, so the guards free what the GPU is done with.
-    Ok((last.expect("at least one frame"), all))
+    Ok(all)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -104,6 +103,7 @@ fn draw_and_read(
     renderer: &Renderer,
     in_flight: &mut Frames,
     scene: &Scene,
+    camera: &Camera,
     extent: vk::Extent2D,
     targets: &Targets,
     framebuffer: vk::Framebuffer,
@@ -112,7 +112,7 @@ fn draw_and_read(
     let slot = in_flight.begin(device)?;
     let cmd = in_flight.begin_commands(device)?;
     let frame = in_flight.current();
-    renderer.record_frame(device, frame, targets, framebuffer, extent, scene, &scene.camera);
+    renderer.record_frame(device, frame, targets, framebuffer, extent, scene, camera);
     if let Some((color, readback)) = read {
         if let Some(t) = &mut frame.timer {
             t.begin(device, cmd, "readback");
@@ -135,7 +135,7 @@ fn draw_and_read(
         Some(t) => t.read(device)?,
         None => Vec::new(),
     };
-    // A frame that is not read back returns an empty image (render_with keeps the last only).
+    // A frame that is not read back returns an empty image.
     let image = read.map_or_else(|| image::RgbaImage::new(0, 0), |(_, readback)| read_pixels(readback, extent));
     Ok((image, timings))
 }
