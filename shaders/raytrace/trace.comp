@@ -241,9 +241,12 @@ vec3 lit(PhongMaterial pm, vec3 N, vec3 V, vec3 L, vec3 intensity) {
     return has_feature(VARIANT_SPECULAR) ? diffuse + specular : diffuse;
 }
 
-// One light per camera sample (--light-selection one) where the scene has more than one.
+// One light per camera sample (--light-selection one) where the scene has more than one. A
+// specialised kernel has VARIANT_ONE_LIGHT only when asked, so it does not read the flag: a
+// test of it would run the all-lights path too, under a mask (only the generic kernel must).
 bool one_light(uint lights) {
-    return has_feature(VARIANT_ONE_LIGHT) && (pc.flags & FLAG_ONE_LIGHT) != 0u && lights > 1u;
+    bool asked = FEATURES != 0xffffffffu || (pc.flags & FLAG_ONE_LIGHT) != 0u;
+    return has_feature(VARIANT_ONE_LIGHT) && asked && lights > 1u;
 }
 
 // Direct light at a surface: the notes' I_a k_a + Σ visible lights (diffuse + specular), from
@@ -428,16 +431,20 @@ vec3 camera_sample(vec2 pixel, vec2 size) {
     } else {
         g_time = pc.shutter_open;
     }
+    // One radiance call for both cameras: on lavapipe a branch on the uniform lens radius runs
+    // both sides, so a call in each traced every camera ray twice (docs/bench.md).
+    vec3 o = eye;
+    vec3 d = dir;
     if (has_feature(VARIANT_LENS) && pc.lens_radius > 0.0) {
         vec2 uv = sample_pair(1u, 0u, 1u);
         float r = pc.lens_radius * sqrt(uv.x);
         float a = TAU * uv.y;
         vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
         vec3 up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
-        vec3 origin = eye + r * cos(a) * right + r * sin(a) * up;
-        return radiance(origin, eye + pc.focus_distance * dir - origin);
+        o = eye + r * cos(a) * right + r * sin(a) * up;
+        d = eye + pc.focus_distance * dir - o;
     }
-    return radiance(eye, dir);
+    return radiance(o, d);
 }
 
 float luminance(vec3 c) {
