@@ -346,63 +346,63 @@ vec3 surface_light(Hit h, vec3 o, vec3 d, out Surface s, out RtMaterial m) {
 //   I = (1 − k_t)·local + (k_r + k_t F)·I_reflected + k_t (1 − F)·I_refracted
 // k_r the reflectivity, k_t the transparency, F the Fresnel reflectance (1 under total internal
 // reflection). Branches whose weight falls below 1/1024 are cut.
+//
+// One copy of the hit and the shading for the root and the secondary rays alike: lavapipe inlines
+// every call site before it folds the specialization constants, so a second copy compiles as
+// slowly as a live one even where it is dead (docs/bench.md, start-up). The ray being traced is
+// held apart from the stack, which only secondary rays touch: without VARIANT_SECONDARY the stack
+// is never indexed and the loop runs once (on lavapipe a local array indexed at run time lives
+// in memory, each lane's entry loaded and stored apart).
 vec3 radiance(vec3 o, vec3 d) {
-    if (!has_feature(VARIANT_SECONDARY)) {
-        // The tree is its root alone: no stack. On lavapipe a local array indexed at run time
-        // lives in memory, each lane's entry loaded and stored apart, even if only one is used
-        // (docs/bench.md: with the known object kinds, 2.65× faster per sample).
-        Hit h = closest_hit(o, d, 0.0, 1e30);
-        Surface s;
-        RtMaterial m;
-        return h.t == NO_HIT ? pc.background : surface_light(h, o, d, s, m);
-    }
     Pending stack[STACK];
     int sp = 0;
-    stack[sp++] = Pending(o, d, vec3(1.0), 0u);
+    Pending r = Pending(o, d, vec3(1.0), 0u);
     vec3 color = vec3(0.0);
-    while (sp > 0) {
-        Pending r = stack[--sp];
+    do {
         Hit h = closest_hit(r.o, r.d, 0.0, 1e30);
         if (h.t == NO_HIT) {
             color += r.weight * pc.background;
-            continue;
+        } else {
+            Surface s;
+            RtMaterial m;
+            color += r.weight * surface_light(h, r.o, r.d, s, m);
+            vec3 dn = normalize(r.d);
+            vec3 V = -dn;
+            float kr = m.rti.x;
+            float kt = m.rti.y;
+            if (has_feature(VARIANT_SECONDARY) && r.depth + 1u < pc.max_depth && (kr > 0.0 || kt > 0.0)) {
+                // Which side the ray arrives from: outside (against the outward normal) or inside.
+                bool entering = dot(dn, s.ng) < 0.0;
+                vec3 ng = entering ? s.ng : -s.ng;  // geometric normal on the incident side
+                vec3 n = entering ? s.n : -s.n;
+                if (dot(n, V) <= 0.0) {
+                    n = ng; // an interpolated normal facing away: fall back to the geometric one
+                }
+                float cos_i = dot(n, V);
+                float F = 0.0;
+                float cos_t = 0.0;
+                float eta = entering ? 1.0 / m.rti.z : m.rti.z;
+                if (kt > 0.0) {
+                    F = fresnel_dielectric(cos_i, eta, cos_t);
+                }
+                vec3 w_reflect = r.weight * (kr + kt * F);
+                vec3 w_refract = r.weight * kt * (1.0 - F);
+                // Mirror direction R = D − 2(D·N)N; Snell: T = ηD + (η cos θᵢ − cos θₜ)N.
+                if (max(w_refract.r, max(w_refract.g, w_refract.b)) > 1.0 / 1024.0 && sp < STACK) {
+                    vec3 t = eta * dn + (eta * cos_i - cos_t) * n;
+                    stack[sp++] = Pending(spawn_origin(s, -ng), t, w_refract, r.depth + 1u);
+                }
+                if (max(w_reflect.r, max(w_reflect.g, w_reflect.b)) > 1.0 / 1024.0 && sp < STACK) {
+                    vec3 refl = dn - 2.0 * dot(dn, n) * n;
+                    stack[sp++] = Pending(spawn_origin(s, ng), refl, w_reflect, r.depth + 1u);
+                }
+            }
         }
-        Surface s;
-        RtMaterial m;
-        color += r.weight * surface_light(h, r.o, r.d, s, m);
-        vec3 dn = normalize(r.d);
-        vec3 V = -dn;
-        float kr = m.rti.x;
-        float kt = m.rti.y;
-        if (!has_feature(VARIANT_SECONDARY) || r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
-            continue;
+        if (!has_feature(VARIANT_SECONDARY) || sp == 0) {
+            break;
         }
-        // Which side the ray arrives from: outside (against the outward normal) or inside.
-        bool entering = dot(dn, s.ng) < 0.0;
-        vec3 ng = entering ? s.ng : -s.ng;  // geometric normal on the incident side
-        vec3 n = entering ? s.n : -s.n;
-        if (dot(n, V) <= 0.0) {
-            n = ng; // an interpolated normal facing away: fall back to the geometric one
-        }
-        float cos_i = dot(n, V);
-        float F = 0.0;
-        float cos_t = 0.0;
-        float eta = entering ? 1.0 / m.rti.z : m.rti.z;
-        if (kt > 0.0) {
-            F = fresnel_dielectric(cos_i, eta, cos_t);
-        }
-        vec3 w_reflect = r.weight * (kr + kt * F);
-        vec3 w_refract = r.weight * kt * (1.0 - F);
-        // Mirror direction R = D − 2(D·N)N; Snell: T = ηD + (η cos θᵢ − cos θₜ)N.
-        if (max(w_refract.r, max(w_refract.g, w_refract.b)) > 1.0 / 1024.0 && sp < STACK) {
-            vec3 t = eta * dn + (eta * cos_i - cos_t) * n;
-            stack[sp++] = Pending(spawn_origin(s, -ng), t, w_refract, r.depth + 1u);
-        }
-        if (max(w_reflect.r, max(w_reflect.g, w_reflect.b)) > 1.0 / 1024.0 && sp < STACK) {
-            vec3 refl = dn - 2.0 * dot(dn, n) * n;
-            stack[sp++] = Pending(spawn_origin(s, ng), refl, w_reflect, r.depth + 1u);
-        }
-    }
+        r = stack[--sp];
+    } while (true);
     return color;
 }
 
@@ -435,8 +435,10 @@ vec3 camera_sample(vec2 pixel, vec2 size) {
         vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
         vec3 up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
         vec3 origin = eye + r * cos(a) * right + r * sin(a) * up;
-        return radiance(origin, eye + pc.focus_distance * dir - origin);
+        dir = eye + pc.focus_distance * dir - origin;
+        eye = origin;
     }
+    // One call site of radiance (see there).
     return radiance(eye, dir);
 }
 
@@ -477,32 +479,29 @@ void main() {
     if (carry_in) {
         g_rng = imageLoad(rng_state, ivec2(px)).r;
     }
-    if (pattern == AA_ADAPTIVE) {
-        // Adaptive super-sampling (the notes): a few rays, then more while the variance of the
-        // pixel's estimate, s²/n (sampling::needs_more), exceeds the threshold. Welford's running
-        // mean and sum of squares of the luminance.
-        uint first = min(4u, spp);
-        float mean = 0.0;
-        float m2 = 0.0;
-        while (n < spp) {
-            g_sample = n;
-            vec2 sp = sample_position(n, spp, pattern, 0u);
-            vec3 c = camera_sample(vec2(px) + sp, vec2(size));
-            sum += c;
-            n += 1u;
+    // Adaptive super-sampling (the notes): a few rays, then more while the variance of the
+    // pixel's estimate, s²/n (sampling::needs_more), exceeds the threshold; its samples are not
+    // split into batches. Welford's running mean and sum of squares of the luminance. One loop
+    // and one call site of camera_sample for every strategy (see radiance).
+    bool adaptive = pattern == AA_ADAPTIVE;
+    uint first = min(4u, spp);
+    float y_mean = 0.0;
+    float m2 = 0.0;
+    uint stop = adaptive ? spp : end;
+    while (n < stop) {
+        g_sample = n;
+        vec2 sp = sample_position(n, spp, pattern, poisson_pattern);
+        vec3 c = camera_sample(vec2(px) + sp, vec2(size));
+        sum += c;
+        n += 1u;
+        if (adaptive) {
             float y = luminance(c);
-            float delta = y - mean;
-            mean += delta / float(n);
-            m2 += delta * (y - mean);
+            float delta = y - y_mean;
+            y_mean += delta / float(n);
+            m2 += delta * (y - y_mean);
             if (n >= first && n >= 2u && (m2 / float(n - 1u)) / float(n) <= pc.threshold) {
                 break;
             }
-        }
-    } else {
-        for (; n < end; ++n) {
-            g_sample = n;
-            vec2 sp = sample_position(n, spp, pattern, poisson_pattern);
-            sum += camera_sample(vec2(px) + sp, vec2(size));
         }
     }
     atomicAdd(stats.camera_rays, n - min(pc.batch_first, spp));
