@@ -1,0 +1,98 @@
+//! The trace kernel's start-up guard (docs/bench.md, "Start-up"): lavapipe inlines every call of
+//! the kernel before it folds the specialization constants, so each call site of the hit and
+//! shading code is compiled whether or not the scene's kernel can reach it. A second, dead copy
+//! of the ray tree once doubled `vkCreateComputePipelines` (direct twin: 1.0 → 1.8 s). This counts,
+//! in the SPIR-V that build.rs embeds, how many copies of each function full inlining makes from
+//! the entry point, and holds the expensive ones to one copy per live use.
+
+use std::collections::HashMap;
+
+/// SPIR-V opcodes read here (SPIR-V 1.6 specification, §3.52).
+const OP_NAME: u32 = 5;
+const OP_ENTRY_POINT: u32 = 15;
+const OP_FUNCTION: u32 = 54;
+const OP_FUNCTION_END: u32 = 56;
+const OP_FUNCTION_CALL: u32 = 57;
+
+/// Function name (up to its '(') → how many times full inlining copies it into the entry point.
+fn inlined_copies(spirv: &[u8]) -> HashMap<String, u64> {
+    let words: Vec<u32> = spirv.chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
+    assert_eq!(words[0], 0x0723_0203, "not SPIR-V");
+    let mut names = HashMap::new();
+    let mut calls: HashMap<u32, Vec<u32>> = HashMap::new();
+    let (mut entry, mut current) = (None, None);
+    let mut i = 5; // past the header
+    while i < words.len() {
+        let (count, op) = ((words[i] >> 16) as usize, words[i] & 0xffff);
+        assert!(count > 0 && i + count <= words.len(), "bad SPIR-V instruction at word {i}");
+        let args = &words[i + 1..i + count];
+        match op {
+            OP_NAME => {
+                let bytes: Vec<u8> = args[1..].iter().flat_map(|w| w.to_le_bytes()).take_while(|&b| b != 0).collect();
+                let name = String::from_utf8_lossy(&bytes);
+                names.insert(args[0], name.split('(').next().unwrap().to_string());
+            }
+            OP_ENTRY_POINT => entry = Some(args[1]),
+            OP_FUNCTION => current = Some(args[1]),
+            OP_FUNCTION_END => current = None,
+            OP_FUNCTION_CALL => calls.entry(current.expect("a call outside a function")).or_default().push(args[2]),
+            _ => {}
+        }
+        i += count;
+    }
+    // The call graph is acyclic (GLSL has no recursion): walk it, multiplying call counts.
+    fn walk(f: u32, calls: &HashMap<u32, Vec<u32>>, copies: &mut HashMap<u32, u64>) {
+        *copies.entry(f).or_default() += 1;
+        for &g in calls.get(&f).map(Vec::as_slice).unwrap_or_default() {
+            walk(g, calls, copies);
+        }
+    }
+    let mut copies = HashMap::new();
+    walk(entry.expect("no entry point"), &calls, &mut copies);
+    copies.into_iter().map(|(id, n)| (names.get(&id).cloned().unwrap_or_else(|| format!("%{id}")), n)).collect()
+}
+
+#[test]
+fn the_trace_kernel_inlines_one_copy_of_each_stage_of_a_ray() {
+    let copies = inlined_copies(ashlar::shaders::RAYTRACE_TRACE_COMP);
+    // object_hit twice: the closest hit and the shadow rays' transmittance; the rest once.
+    for (name, most) in [
+        ("camera_sample", 1),
+        ("radiance", 1),
+        ("closest_hit", 1),
+        ("surface_light", 1),
+        ("shade_local", 1),
+        ("transmittance", 1),
+        ("object_hit", 2),
+    ] {
+        let n = copies.get(name).copied().unwrap_or(0);
+        assert!(n >= 1, "{name} is not called from the trace kernel (renamed? update this test)");
+        assert!(n <= most, "{name} is inlined {n} times into the trace kernel (at most {most}): {copies:?}");
+    }
+}
+
+#[test]
+fn the_counter_sees_a_second_call_site() {
+    // The counter itself, on a module built by hand whose entry point calls one function twice
+    // (as main's two sample loops once called camera_sample).
+    let mut w: Vec<u32> = vec![0x0723_0203, 0x0001_0000, 0, 100, 0];
+    let op = |count: u32, code: u32| (count << 16) | code;
+    let name = |id: u32, s: &str| {
+        let mut bytes = s.as_bytes().to_vec();
+        bytes.resize((bytes.len() / 4 + 1) * 4, 0);
+        let mut v = vec![op(2 + bytes.len() as u32 / 4, OP_NAME), id];
+        v.extend(bytes.chunks(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())));
+        v
+    };
+    w.extend([op(4, OP_ENTRY_POINT), 5, 1, 0]); // GLCompute %1, an empty name
+    w.extend(name(1, "main("));
+    w.extend(name(2, "radiance(vf3;vf3;"));
+    w.extend([op(5, OP_FUNCTION), 9, 2, 0, 8, op(1, OP_FUNCTION_END)]);
+    w.extend([op(5, OP_FUNCTION), 9, 1, 0, 8]);
+    w.extend([op(4, OP_FUNCTION_CALL), 9, 3, 2, op(4, OP_FUNCTION_CALL), 9, 4, 2]);
+    w.push(op(1, OP_FUNCTION_END));
+    let bytes: Vec<u8> = w.iter().flat_map(|x| x.to_le_bytes()).collect();
+    let copies = inlined_copies(&bytes);
+    assert_eq!(copies.get("radiance"), Some(&2));
+    assert_eq!(copies.get("main"), Some(&1));
+}
