@@ -55,15 +55,16 @@ fn inlined_copies(spirv: &[u8]) -> HashMap<String, u64> {
 #[test]
 fn the_trace_kernel_inlines_one_copy_of_each_stage_of_a_ray() {
     let copies = inlined_copies(ashlar::shaders::RAYTRACE_TRACE_COMP);
-    // object_hit twice: the closest hit and the shadow rays' transmittance; the rest once.
+    // transmittance twice: shade_local's every-light loop and its one-light path
+    // (`--light-selection one`); object_hit once in closest_hit and once in each transmittance.
     for (name, most) in [
         ("camera_sample", 1),
         ("radiance", 1),
         ("closest_hit", 1),
         ("surface_light", 1),
         ("shade_local", 1),
-        ("transmittance", 1),
-        ("object_hit", 2),
+        ("transmittance", 2),
+        ("object_hit", 3),
     ] {
         let n = copies.get(name).copied().unwrap_or(0);
         assert!(n >= 1, "{name} is not called from the trace kernel (renamed? update this test)");
