@@ -269,54 +269,48 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
     // A constant trip count in a specialised kernel, unrolled, so each light's index is a
     // constant and with it its area shape (below).
     uint lights = LIGHTS == VARIANT_DYNAMIC ? frame.light_count.x : LIGHTS;
-    if (one_light(lights)) {
-        // The choice from its own stratified dimension pair (after the area lights' 2 + i).
-        uint chosen = min(uint(sample_pair(2u + lights, 0u, 1u).x * float(lights)), lights - 1u);
-        uint samples = AREA_LIGHTS != 0u ? light_samples() : 1u;
+    // Every light in turn, or with one_light one round for the chosen one (from its own
+    // stratified dimension pair, after the area lights' 2 + i), weighted by the light count.
+    // One shadow-ray call site for both (lavapipe compiles each call site's copy, dead or not).
+    bool one = one_light(lights);
+    uint chosen = one ? min(uint(sample_pair(2u + lights, 0u, 1u).x * float(lights)), lights - 1u) : 0u;
+    uint rounds = one ? 1u : lights;
+    float weight = one ? float(lights) : 1.0;
+    [[unroll]] for (uint j = 0u; j < rounds; ++j) {
+        // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
+        // whatever the count, its variance over the count); any other light one.
+        uint samples = (one ? AREA_LIGHTS != 0u : light_shape(j) != AREA_NONE) ? light_samples() : 1u;
         for (uint k = 0u; k < samples; ++k) {
-            // Every light's sample is made (each a few operations) and the chosen one kept, so
-            // that one shadow ray is traced: on lavapipe a per-lane choice of which light to
-            // trace would run all of them under a mask.
             bool found = false;
             vec3 L, intensity, o, d;
             float t_max;
-            [[unroll]] for (uint i = 0u; i < lights; ++i) {
-                float shape = light_shape(i);
-                uint n = shape != AREA_NONE ? samples : 1u;
-                vec3 Li, Ii, oi, di;
-                float ti;
-                if (i == chosen && k < n && light_sample(i, shape, k, n, s, N, Ng, Li, Ii, oi, di, ti)) {
-                    found = true;
-                    L = Li;
-                    intensity = Ii;
-                    o = oi;
-                    d = di;
-                    t_max = ti;
+            if (one) {
+                // Every light's sample is made (each a few operations) and the chosen one kept,
+                // so that one shadow ray is traced: on lavapipe a per-lane choice of which light
+                // to trace would run all of them under a mask.
+                [[unroll]] for (uint i = 0u; i < lights; ++i) {
+                    float shape = light_shape(i);
+                    uint n = shape != AREA_NONE ? samples : 1u;
+                    vec3 Li, Ii, oi, di;
+                    float ti;
+                    if (i == chosen && k < n && light_sample(i, shape, k, n, s, N, Ng, Li, Ii, oi, di, ti)) {
+                        found = true;
+                        L = Li;
+                        intensity = Ii;
+                        o = oi;
+                        d = di;
+                        t_max = ti;
+                    }
                 }
+            } else {
+                found = light_sample(j, light_shape(j), k, samples, s, N, Ng, L, intensity, o, d, t_max);
             }
-            if (found) {
-                float vis = transmittance(o, d, t_max, skip);
-                if (vis > 0.0) {
-                    color += float(lights) * vis * lit(pm, N, V, L, intensity);
-                }
-            }
-        }
-        return color;
-    }
-    [[unroll]] for (uint i = 0u; i < lights; ++i) {
-        float shape = light_shape(i);
-        // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
-        // whatever the count, its variance over the count); any other light one.
-        uint samples = shape != AREA_NONE ? light_samples() : 1u;
-        for (uint k = 0u; k < samples; ++k) {
-            vec3 L, intensity, o, d;
-            float t_max;
-            if (!light_sample(i, shape, k, samples, s, N, Ng, L, intensity, o, d, t_max)) {
+            if (!found) {
                 continue;
             }
             float vis = transmittance(o, d, t_max, skip);
             if (vis > 0.0) {
-                color += vis * lit(pm, N, V, L, intensity);
+                color += weight * vis * lit(pm, N, V, L, intensity);
             }
         }
     }
@@ -349,63 +343,63 @@ vec3 surface_light(Hit h, vec3 o, vec3 d, out Surface s, out RtMaterial m) {
 //   I = (1 − k_t)·local + (k_r + k_t F)·I_reflected + k_t (1 − F)·I_refracted
 // k_r the reflectivity, k_t the transparency, F the Fresnel reflectance (1 under total internal
 // reflection). Branches whose weight falls below 1/1024 are cut.
+//
+// One copy of the hit and the shading for the root and the secondary rays alike: lavapipe inlines
+// every call site before it folds the specialization constants, so a second copy compiles as
+// slowly as a live one even where it is dead (docs/bench.md, start-up). The ray being traced is
+// held apart from the stack, which only secondary rays touch: without VARIANT_SECONDARY the stack
+// is never indexed and the loop runs once (on lavapipe a local array indexed at run time lives
+// in memory, each lane's entry loaded and stored apart).
 vec3 radiance(vec3 o, vec3 d) {
-    if (!has_feature(VARIANT_SECONDARY)) {
-        // The tree is its root alone: no stack. On lavapipe a local array indexed at run time
-        // lives in memory, each lane's entry loaded and stored apart, even if only one is used
-        // (docs/bench.md: with the known object kinds, 2.65× faster per sample).
-        Hit h = closest_hit(o, d, 0.0, 1e30);
-        Surface s;
-        RtMaterial m;
-        return h.t == NO_HIT ? pc.background : surface_light(h, o, d, s, m);
-    }
     Pending stack[STACK];
     int sp = 0;
-    stack[sp++] = Pending(o, d, vec3(1.0), 0u);
+    Pending r = Pending(o, d, vec3(1.0), 0u);
     vec3 color = vec3(0.0);
-    while (sp > 0) {
-        Pending r = stack[--sp];
+    do {
         Hit h = closest_hit(r.o, r.d, 0.0, 1e30);
         if (h.t == NO_HIT) {
             color += r.weight * pc.background;
-            continue;
+        } else {
+            Surface s;
+            RtMaterial m;
+            color += r.weight * surface_light(h, r.o, r.d, s, m);
+            vec3 dn = normalize(r.d);
+            vec3 V = -dn;
+            float kr = m.rti.x;
+            float kt = m.rti.y;
+            if (has_feature(VARIANT_SECONDARY) && r.depth + 1u < pc.max_depth && (kr > 0.0 || kt > 0.0)) {
+                // Which side the ray arrives from: outside (against the outward normal) or inside.
+                bool entering = dot(dn, s.ng) < 0.0;
+                vec3 ng = entering ? s.ng : -s.ng;  // geometric normal on the incident side
+                vec3 n = entering ? s.n : -s.n;
+                if (dot(n, V) <= 0.0) {
+                    n = ng; // an interpolated normal facing away: fall back to the geometric one
+                }
+                float cos_i = dot(n, V);
+                float F = 0.0;
+                float cos_t = 0.0;
+                float eta = entering ? 1.0 / m.rti.z : m.rti.z;
+                if (kt > 0.0) {
+                    F = fresnel_dielectric(cos_i, eta, cos_t);
+                }
+                vec3 w_reflect = r.weight * (kr + kt * F);
+                vec3 w_refract = r.weight * kt * (1.0 - F);
+                // Mirror direction R = D − 2(D·N)N; Snell: T = ηD + (η cos θᵢ − cos θₜ)N.
+                if (max(w_refract.r, max(w_refract.g, w_refract.b)) > 1.0 / 1024.0 && sp < STACK) {
+                    vec3 t = eta * dn + (eta * cos_i - cos_t) * n;
+                    stack[sp++] = Pending(spawn_origin(s, -ng), t, w_refract, r.depth + 1u);
+                }
+                if (max(w_reflect.r, max(w_reflect.g, w_reflect.b)) > 1.0 / 1024.0 && sp < STACK) {
+                    vec3 refl = dn - 2.0 * dot(dn, n) * n;
+                    stack[sp++] = Pending(spawn_origin(s, ng), refl, w_reflect, r.depth + 1u);
+                }
+            }
         }
-        Surface s;
-        RtMaterial m;
-        color += r.weight * surface_light(h, r.o, r.d, s, m);
-        vec3 dn = normalize(r.d);
-        vec3 V = -dn;
-        float kr = m.rti.x;
-        float kt = m.rti.y;
-        if (!has_feature(VARIANT_SECONDARY) || r.depth + 1u >= pc.max_depth || (kr <= 0.0 && kt <= 0.0)) {
-            continue;
+        if (!has_feature(VARIANT_SECONDARY) || sp == 0) {
+            break;
         }
-        // Which side the ray arrives from: outside (against the outward normal) or inside.
-        bool entering = dot(dn, s.ng) < 0.0;
-        vec3 ng = entering ? s.ng : -s.ng;  // geometric normal on the incident side
-        vec3 n = entering ? s.n : -s.n;
-        if (dot(n, V) <= 0.0) {
-            n = ng; // an interpolated normal facing away: fall back to the geometric one
-        }
-        float cos_i = dot(n, V);
-        float F = 0.0;
-        float cos_t = 0.0;
-        float eta = entering ? 1.0 / m.rti.z : m.rti.z;
-        if (kt > 0.0) {
-            F = fresnel_dielectric(cos_i, eta, cos_t);
-        }
-        vec3 w_reflect = r.weight * (kr + kt * F);
-        vec3 w_refract = r.weight * kt * (1.0 - F);
-        // Mirror direction R = D − 2(D·N)N; Snell: T = ηD + (η cos θᵢ − cos θₜ)N.
-        if (max(w_refract.r, max(w_refract.g, w_refract.b)) > 1.0 / 1024.0 && sp < STACK) {
-            vec3 t = eta * dn + (eta * cos_i - cos_t) * n;
-            stack[sp++] = Pending(spawn_origin(s, -ng), t, w_refract, r.depth + 1u);
-        }
-        if (max(w_reflect.r, max(w_reflect.g, w_reflect.b)) > 1.0 / 1024.0 && sp < STACK) {
-            vec3 refl = dn - 2.0 * dot(dn, n) * n;
-            stack[sp++] = Pending(spawn_origin(s, ng), refl, w_reflect, r.depth + 1u);
-        }
-    }
+        r = stack[--sp];
+    } while (true);
     return color;
 }
 
@@ -485,32 +479,29 @@ void main() {
     if (carry_in) {
         g_rng = imageLoad(rng_state, ivec2(px)).r;
     }
-    if (pattern == AA_ADAPTIVE) {
-        // Adaptive super-sampling (the notes): a few rays, then more while the variance of the
-        // pixel's estimate, s²/n (sampling::needs_more), exceeds the threshold. Welford's running
-        // mean and sum of squares of the luminance.
-        uint first = min(4u, spp);
-        float mean = 0.0;
-        float m2 = 0.0;
-        while (n < spp) {
-            g_sample = n;
-            vec2 sp = sample_position(n, spp, pattern, 0u);
-            vec3 c = camera_sample(vec2(px) + sp, vec2(size));
-            sum += c;
-            n += 1u;
+    // Adaptive super-sampling (the notes): a few rays, then more while the variance of the
+    // pixel's estimate, s²/n (sampling::needs_more), exceeds the threshold; its samples are not
+    // split into batches. Welford's running mean and sum of squares of the luminance. One loop
+    // and one call site of camera_sample for every strategy (see radiance).
+    bool adaptive = pattern == AA_ADAPTIVE;
+    uint first = min(4u, spp);
+    float y_mean = 0.0;
+    float m2 = 0.0;
+    uint stop = adaptive ? spp : end;
+    while (n < stop) {
+        g_sample = n;
+        vec2 sp = sample_position(n, spp, pattern, poisson_pattern);
+        vec3 c = camera_sample(vec2(px) + sp, vec2(size));
+        sum += c;
+        n += 1u;
+        if (adaptive) {
             float y = luminance(c);
-            float delta = y - mean;
-            mean += delta / float(n);
-            m2 += delta * (y - mean);
+            float delta = y - y_mean;
+            y_mean += delta / float(n);
+            m2 += delta * (y - y_mean);
             if (n >= first && n >= 2u && (m2 / float(n - 1u)) / float(n) <= pc.threshold) {
                 break;
             }
-        }
-    } else {
-        for (; n < end; ++n) {
-            g_sample = n;
-            vec2 sp = sample_position(n, spp, pattern, poisson_pattern);
-            sum += camera_sample(vec2(px) + sp, vec2(size));
         }
     }
     atomicAdd(stats.camera_rays, n - min(pc.batch_first, spp));
