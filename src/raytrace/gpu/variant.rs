@@ -41,11 +41,9 @@ pub(in crate::raytrace) struct Variant {
     pub(in crate::raytrace) area_shapes: u32,
     /// Shadow samples per area light, or `VARIANT_DYNAMIC`.
     pub(in crate::raytrace) light_samples: u32,
-    /// Samples per pixel, and CMJ's columns for it and for spp × light samples (`cmj::grid`),
-    /// or `VARIANT_DYNAMIC`.
+    /// Samples per pixel, or `VARIANT_DYNAMIC` (CMJ's columns for it, and for it × the light
+    /// samples, follow: [`Variant::values`]).
     pub(in crate::raytrace) spp: u32,
-    pub(in crate::raytrace) cmj_m: u32,
-    pub(in crate::raytrace) cmj_m_light: u32,
 }
 
 /// How many specialization constants the trace kernel has.
@@ -75,8 +73,6 @@ impl Variant {
         area_shapes: 0,
         light_samples: VARIANT_DYNAMIC,
         spp: VARIANT_DYNAMIC,
-        cmj_m: VARIANT_DYNAMIC,
-        cmj_m_light: VARIANT_DYNAMIC,
     };
 
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
@@ -96,7 +92,7 @@ impl Variant {
                     (v.lights, v.area_lights, v.area_shapes, v.light_samples) =
                         (g.lights, g.area_lights, g.area_shapes, g.light_samples)
                 }
-                "aa" => (v.aa, v.spp, v.cmj_m, v.cmj_m_light) = (g.aa, g.spp, g.cmj_m, g.cmj_m_light),
+                "aa" => (v.aa, v.spp) = (g.aa, g.spp),
                 "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
@@ -155,13 +151,19 @@ impl Variant {
             area_shapes,
             light_samples: push.light_samples,
             spp: push.spp.max(1),
-            cmj_m: crate::sampling::cmj::grid(push.spp.max(1)).0,
-            cmj_m_light: crate::sampling::cmj::grid(push.spp.max(1) * push.light_samples.max(1)).0,
         }
     }
 
     fn values(&self) -> [u32; CONSTANTS] {
         let (lo, hi) = (self.object_kinds as u32, (self.object_kinds >> 32) as u32);
+        // CMJ_M and CMJ_M_LIGHT: `cmj::grid`'s columns of counts known here, else at run time.
+        let columns = |n: &[u32]| {
+            if n.contains(&VARIANT_DYNAMIC) {
+                VARIANT_DYNAMIC
+            } else {
+                crate::sampling::cmj::grid(n.iter().product()).0
+            }
+        };
         [
             self.kinds,
             self.features,
@@ -174,8 +176,8 @@ impl Variant {
             self.area_shapes,
             self.light_samples,
             self.spp,
-            self.cmj_m,
-            self.cmj_m_light,
+            columns(&[self.spp]),
+            columns(&[self.spp, self.light_samples]),
         ]
     }
 
