@@ -4,55 +4,65 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// An Xvfb server on a free display, killed when dropped.
+/// An Xvfb server on a display it chose itself, stopped when dropped.
 struct Xvfb {
     child: Child,
     display: String,
 }
 
-/// The window tests run one at a time: each owns its X server, and two starting together could
-/// pick the same display number (and one test's server would die under the other).
+/// The window tests run one at a time: each owns its X server, and the frame loop's timings are
+/// less noisy without a second window test beside it.
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 impl Xvfb {
+    /// `-displayfd 1`: Xvfb picks the first free display itself (it removes a lock file whose
+    /// owner is dead, which a search by lock files here cannot know) and writes its number on
+    /// stdout once it accepts connections. A search over a fixed range of numbers failed on a
+    /// machine whose /tmp held the locks of servers killed before it.
     fn start() -> Self {
-        // Start the search at a per-process offset, so parallel test binaries rarely collide.
-        let first = 90 + std::process::id() % 50;
-        for n in (first..first + 50).chain(90..first) {
-            if Path::new(&format!("/tmp/.X{n}-lock")).exists() || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
-                continue;
+        let log = std::env::temp_dir().join(format!("ashlar-xvfb-{}.log", std::process::id()));
+        let mut child = Command::new("Xvfb")
+            .args(["-displayfd", "1", "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
+            .stdout(Stdio::piped())
+            .stderr(std::fs::File::create(&log).expect("a log file for Xvfb"))
+            .spawn()
+            .expect("Xvfb is needed for the window tests (Debian: xvfb)");
+        let stdout = child.stdout.take().unwrap();
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut line = String::new();
+            let _ = std::io::BufRead::read_line(&mut std::io::BufReader::new(stdout), &mut line);
+            let _ = tx.send(line);
+        });
+        let line = rx.recv_timeout(Duration::from_secs(30)).unwrap_or_default();
+        match line.trim().parse::<u32>() {
+            Ok(n) => Self { child, display: format!(":{n}") },
+            Err(_) => {
+                let _ = child.kill();
+                let _ = child.wait();
+                let said = std::fs::read_to_string(&log).unwrap_or_default();
+                panic!("Xvfb did not start (it wrote {line:?} as its display); its log:\n{said}");
             }
-            let child = Command::new("Xvfb")
-                .args([&format!(":{n}"), "-screen", "0", "1024x768x24", "-nolisten", "tcp"])
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .expect("Xvfb is needed for the window tests (Debian: xvfb)");
-            let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
-            let mut child = child;
-            let start = Instant::now();
-            while !socket.exists() && start.elapsed() < Duration::from_secs(10) {
-                if child.try_wait().ok().flatten().is_some() {
-                    break; // it exited: the display was taken after all; try the next one
-                }
-                std::thread::sleep(Duration::from_millis(50));
-            }
-            if child.try_wait().ok().flatten().is_some() {
-                continue;
-            }
-            assert!(socket.exists(), "Xvfb :{n} did not start");
-            return Self { child, display: format!(":{n}") };
         }
-        panic!("no free X display number");
     }
 }
 
 impl Drop for Xvfb {
+    /// SIGTERM, so that Xvfb removes its lock file and socket (SIGKILL, `Child::kill`, leaves
+    /// both behind); SIGKILL only if it has not gone within five seconds.
     fn drop(&mut self) {
+        // SAFETY: kill(2) on our own child's pid, which `wait` below has not yet reaped.
+        unsafe { libc::kill(self.child.id() as libc::pid_t, libc::SIGTERM) };
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(5) {
+            if self.child.try_wait().ok().flatten().is_some() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
