@@ -474,7 +474,9 @@ void main() {
     // single dispatch's: the sum is carried, not a sum of per-batch sums).
     uint n = min(pc.batch_first, spp);
     uint end = min(n + pc.batch_count, spp);
-    bool carry_in = (pc.batch_flags & BATCH_CARRY_IN) != 0u;
+    // The carried state and the window's accumulation only in kernels that use them: lavapipe
+    // runs an image access under a branch on a push constant whichever way it goes.
+    bool carry_in = has_feature(VARIANT_BATCHES) && (pc.batch_flags & BATCH_CARRY_IN) != 0u;
     vec3 sum = carry_in ? imageLoad(accum, ivec2(px)).rgb : vec3(0.0);
     if (carry_in) {
         g_rng = imageLoad(rng_state, ivec2(px)).r;
@@ -507,11 +509,11 @@ void main() {
     atomicAdd(stats.camera_rays, n - min(pc.batch_first, spp));
     atomicAdd(stats.all_rays, g_rays);
     vec3 mean = sum / float(n);
-    if ((pc.batch_flags & BATCH_CARRY_OUT) != 0u) {
+    if (has_feature(VARIANT_BATCHES) && (pc.batch_flags & BATCH_CARRY_OUT) != 0u) {
         imageStore(accum, ivec2(px), vec4(sum, float(n)));
         imageStore(rng_state, ivec2(px), uvec4(g_rng));
     }
-    if (pc.accumulate != 0u) {
+    if (has_feature(VARIANT_PROGRESSIVE) && pc.accumulate != 0u) {
         // Progressive: add this frame's samples to those of the frames before (misc.y of them;
         // 0 starts afresh, after a camera move) and show the mean of all.
         vec4 acc = pc.accumulated > 0u ? imageLoad(accum, ivec2(px)) : vec4(0.0);

@@ -74,6 +74,11 @@ abi_constants! {
     VARIANT_SPECULAR: u32 = 256;
     /// FLAG_ONE_LIGHT's path (asked for, and more than one light).
     VARIANT_ONE_LIGHT: u32 = 512;
+    /// A headless render split into batches: the running sums and random states are carried
+    /// from one submission to the next (`BATCH_*`).
+    VARIANT_BATCHES: u32 = 1024;
+    /// The window's progressive accumulation (`Push.accumulate`).
+    VARIANT_PROGRESSIVE: u32 = 2048;
     /// A `LIGHTS`, `OBJECTS` or `AA` specialization constant left to the push constants and
     /// frame uniforms (the generic kernel; rays.comp).
     VARIANT_DYNAMIC: u32 = 0xffffffff;

@@ -4,6 +4,7 @@
 use anyhow::{Context, Result};
 use ash::vk;
 
+use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;
 use crate::vk::{descriptors, pipeline, Device};
 
@@ -146,6 +147,30 @@ pub(in crate::raytrace) fn bind_images(
         .storage_image(3, accum)
         .storage_image(4, rng)
         .submit(device);
+}
+
+/// Zeroes the trace's images (made with TRANSFER_DST) and leaves them in GENERAL for the
+/// trace. The zeroes matter less than the writing: lavapipe's first write to a fresh page of
+/// device memory costs a page fault, about 5 ms for the twins' 256×192 sums and random states
+/// on this project's machines, more than a sample, so the first batch paid it inside the
+/// timed trace. Here it is paid once, with the allocation, as a renderer reusing its memory
+/// (the window; Mitsuba's warm render) pays it never.
+pub(in crate::raytrace) fn clear_to_general(device: &Device, cmd: vk::CommandBuffer, images: &[vk::Image]) {
+    let range = crate::vk::image::COLOR_RANGE;
+    for &image in images {
+        barrier::image(device, cmd, image, range, Use::Nothing, Use::TransferDst);
+        // SAFETY: `cmd` is recording; the image is alive, has TRANSFER_DST usage and is in TRANSFER_DST_OPTIMAL (the barrier above).
+        unsafe {
+            device.raw.cmd_clear_color_image(
+                cmd,
+                image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &vk::ClearColorValue::default(),
+                &[range],
+            )
+        };
+        barrier::image(device, cmd, image, range, Use::TransferDst, Use::ComputeReadWrite);
+    }
 }
 
 crate::vk::guard::impl_destroy!(Compute);

@@ -18,10 +18,10 @@ use std::time::Instant;
 
 use super::abi::Push;
 use super::batches::{is_set, Control, Planner, Reached, Stop};
-use super::compute::{bind_images, Compute, ACCUM_FORMAT, RNG_FORMAT};
+use super::compute::{bind_images, clear_to_general, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
-use super::variant::Variant;
+use super::variant::{Carry, Variant};
 use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
@@ -61,13 +61,14 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     let TraceRequest { scene, width, height, opts, timings, frames } = *request;
     let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
-    let compute = kernel(&Variant::choose(&data, &push))?;
+    let extent = vk::Extent2D { width, height };
+    let compute = kernel(&Variant::choose(&data, &push, carry(&push, extent)))?;
     let poisson =
         if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
     // trace_image waits for its work, so the guard frees the scene after the GPU is done.
     let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?);
-    let job = Job { scene: &gpu_scene, compute: &compute, push: &push, extent: vk::Extent2D { width, height } };
+    let job = Job { scene: &gpu_scene, compute: &compute, push: &push, extent };
     trace_image(device, &job, &poisson, timings, frames, control)
 }
 
@@ -88,6 +89,27 @@ pub(in crate::raytrace) struct Job<'a> {
 /// and 4 of random state per pixel: 1.25 GiB here); a larger one is traced in one submission.
 const MAX_CARRIED_PIXELS: u64 = 8192 * 8192;
 
+/// The samples per pixel a render traces.
+fn samples(push: &Push) -> u32 {
+    if push.aa == crate::abi::AA_CENTRE {
+        1
+    } else {
+        push.spp.max(1)
+    }
+}
+
+/// Whether a render at `extent` is split into batches, carrying each pixel's state between
+/// them: not with one sample, nor adaptive sampling (its stopping rule needs every sample of a
+/// pixel in one invocation), nor past [`MAX_CARRIED_PIXELS`].
+fn carry(push: &Push, extent: vk::Extent2D) -> Carry {
+    let pixels = extent.width as u64 * extent.height as u64;
+    if push.aa != crate::abi::AA_ADAPTIVE && samples(push) > 1 && pixels <= MAX_CARRIED_PIXELS {
+        Carry::Batches
+    } else {
+        Carry::Nothing
+    }
+}
+
 /// `frames` traces of the job, each in batches of samples ([`super::batches`]), then the
 /// readback of the last.
 pub(in crate::raytrace) fn trace_image(
@@ -99,24 +121,23 @@ pub(in crate::raytrace) fn trace_image(
     control: &mut Control,
 ) -> Result<Traced> {
     let extent = job.extent;
-    let spp = if job.push.aa == crate::abi::AA_CENTRE { 1 } else { job.push.spp.max(1) };
-    let pixels = extent.width as u64 * extent.height as u64;
-    let splittable = job.push.aa != crate::abi::AA_ADAPTIVE && spp > 1 && pixels <= MAX_CARRIED_PIXELS;
-    let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_SRC;
+    let spp = samples(job.push);
+    let splittable = carry(job.push, extent) == Carry::Batches;
+    let cleared = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST;
+    let usage = cleared | vk::ImageUsageFlags::TRANSFER_SRC;
     // Every object is guarded: each submission's one_shot waits for its fence, so whenever the
     // guards drop (at the end or on an error) the GPU is done with them.
     let target =
         Guard::new(device, Image::new(device, &ImageDesc::new("ray-trace target", TRACE_FORMAT, extent, usage))?);
     // The running sums and random states are only read when a render is split; one texel else.
     let carried = if splittable { extent } else { vk::Extent2D { width: 1, height: 1 } };
-    let storage = vk::ImageUsageFlags::STORAGE;
     let accum = Guard::new(
         device,
-        Image::new(device, &ImageDesc::new("ray-trace running sums", ACCUM_FORMAT, carried, storage))?,
+        Image::new(device, &ImageDesc::new("ray-trace running sums", ACCUM_FORMAT, carried, cleared))?,
     );
     let rng = Guard::new(
         device,
-        Image::new(device, &ImageDesc::new("ray-trace random state", RNG_FORMAT, carried, storage))?,
+        Image::new(device, &ImageDesc::new("ray-trace random state", RNG_FORMAT, carried, cleared))?,
     );
     let poisson = Guard::new(device, storage_buffer(device, "poisson patterns", poisson)?);
     let mut stats = Guard::new(
@@ -128,7 +149,7 @@ pub(in crate::raytrace) fn trace_image(
         Buffer::new(
             device,
             "ray-trace readback",
-            pixels * 4,
+            extent.width as u64 * extent.height as u64 * 4,
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?,
@@ -151,7 +172,7 @@ pub(in crate::raytrace) fn trace_image(
     (warm.batch_first, warm.batch_count, warm.batch_flags) = (0, 0, 0);
     let warm_start = Instant::now();
     commands::one_shot(device, |cmd| {
-        to_general(device, cmd, &images);
+        clear_to_general(device, cmd, &images);
         job.compute.record(device, cmd, job.scene.set, &warm, [1, 1]);
     })?;
     crate::verbose!("trace: first dispatch (one workgroup, no samples) {:.2} s", warm_start.elapsed().as_secs_f64());
@@ -177,7 +198,8 @@ pub(in crate::raytrace) fn trace_image(
             };
             let mut push = *job.push;
             let carry_in = if first > 0 { crate::abi::BATCH_CARRY_IN } else { 0 };
-            let carry_out = if splittable { crate::abi::BATCH_CARRY_OUT } else { 0 };
+            // The last batch leaves nothing for a next one.
+            let carry_out = if splittable && first + count < spp { crate::abi::BATCH_CARRY_OUT } else { 0 };
             (push.batch_first, push.batch_count, push.batch_flags) = (first, count, carry_in | carry_out);
             stats.write(0, &[0u32; 4]);
             let batch_start = Instant::now();
@@ -216,13 +238,6 @@ pub(in crate::raytrace) fn trace_image(
         record_readback(device, cmd, target.raw, extent, &readback);
     })?;
     Ok((read_pixels(&readback, extent), all_times, counters, reached))
-}
-
-/// The images from whatever they held to GENERAL, for the trace to read and write.
-fn to_general(device: &Device, cmd: vk::CommandBuffer, images: &[vk::Image]) {
-    for &image in images {
-        barrier::image(device, cmd, image, crate::vk::image::COLOR_RANGE, Use::Nothing, Use::ComputeReadWrite);
-    }
 }
 
 /// One batch's writes (images and counters) before the next batch reads or writes them again.

@@ -15,10 +15,10 @@ use crate::vk::query::PassTimer;
 use crate::vk::{commands, descriptors, Buffer, Device, Image};
 
 use super::abi::Push;
-use super::compute::{bind_images, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
+use super::compute::{bind_images, clear_to_general, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
-use super::variant::Variant;
+use super::variant::{Carry, Variant};
 use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
 
 /// The ray tracer kept alive for the window: its scene and pipeline stay, and each frame traces
@@ -53,7 +53,10 @@ impl Progressive {
         };
         let gpu_scene =
             Guard::new(device, GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?);
-        let compute = Guard::new(device, trace_compute(device, gpu_scene.layout, &Variant::choose(&data, &push))?);
+        let compute = Guard::new(
+            device,
+            trace_compute(device, gpu_scene.layout, &Variant::choose(&data, &push, Carry::Progressive))?,
+        );
         let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
         let stats = Guard::new(
             device,
@@ -87,7 +90,7 @@ impl Progressive {
             // SAFETY: the caller's promise: the device is idle.
             unsafe { images.destroy(device) };
         }
-        let storage = vk::ImageUsageFlags::STORAGE;
+        let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST;
         let output = Guard::new(
             device,
             Image::new(
@@ -111,11 +114,7 @@ impl Progressive {
             Image::new(device, &ImageDesc::new("progressive random state (unused)", RNG_FORMAT, one, storage))?,
         );
         // one_shot waits, so on an error the guards free images the GPU is done with.
-        commands::one_shot(device, |cmd| {
-            for image in [&output, &accum, &rng] {
-                barrier::image(device, cmd, image.raw, image.full_range(), Use::Nothing, Use::ComputeReadWrite);
-            }
-        })?;
+        commands::one_shot(device, |cmd| clear_to_general(device, cmd, &[output.raw, accum.raw, rng.raw]))?;
         bind_images(device, self.compute.set1, output.view, accum.view, rng.view);
         self.images = Some((output.disarm(), accum.disarm(), rng.disarm()));
         self.extent = extent;

@@ -12,12 +12,26 @@
 use ash::vk;
 
 use crate::abi::{
-    AREA_NONE, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET, VARIANT_NAIVE_SPHERE,
-    VARIANT_ONE_LIGHT, VARIANT_SECONDARY, VARIANT_SKIP_SELF, VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
+    AREA_NONE, VARIANT_BATCHES, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET,
+    VARIANT_NAIVE_SPHERE, VARIANT_ONE_LIGHT, VARIANT_PROGRESSIVE, VARIANT_SECONDARY, VARIANT_SKIP_SELF,
+    VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
 };
 
 use super::abi::Push;
 use super::pack::SceneData;
+
+/// What the kernel keeps per pixel from one of its dispatches to the next.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(in crate::raytrace) enum Carry {
+    /// Nothing: the render is one dispatch (one sample, adaptive sampling, or an image too
+    /// large to carry).
+    Nothing,
+    /// A headless render's running sums and random states, from batch to batch
+    /// ([`super::batches`]).
+    Batches,
+    /// The window's accumulation, from frame to frame.
+    Progressive,
+}
 
 /// The specialization constants' values, in constant_id order (rt_scene.glsl).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -79,8 +93,8 @@ impl Variant {
     /// the generic kernel under `ASHLAR_RT_KERNEL=generic`, or generic in the named parts only
     /// (`ASHLAR_RT_KERNEL=kinds,features,lights,aa,objects`, any of them), to measure what each
     /// part of the specialisation buys.
-    pub(in crate::raytrace) fn choose(data: &SceneData, push: &Push) -> Self {
-        let mut v = Self::for_scene(data, push);
+    pub(in crate::raytrace) fn choose(data: &SceneData, push: &Push, carry: Carry) -> Self {
+        let mut v = Self::for_scene(data, push, carry);
         let Ok(generic) = std::env::var("ASHLAR_RT_KERNEL") else { return v };
         for part in generic.split(',').map(str::trim) {
             let g = Self::GENERIC;
@@ -101,7 +115,7 @@ impl Variant {
     }
 
     /// [`Variant::choose`] without the override.
-    pub(in crate::raytrace) fn for_scene(data: &SceneData, push: &Push) -> Self {
+    pub(in crate::raytrace) fn for_scene(data: &SceneData, push: &Push, carry: Carry) -> Self {
         // One record per light of the frame uniforms.
         let lights = data.area_lights.len();
         let kinds = data.objects.iter().fold(0, |k, o| k | 1u32 << o.info[0]);
@@ -123,7 +137,9 @@ impl Variant {
             | flag(push.flags & crate::abi::FLAG_NAIVE_OFFSET != 0, VARIANT_NAIVE_OFFSET)
             | flag(push.flags & crate::abi::FLAG_SHADOW_SKIP_SELF != 0, VARIANT_SKIP_SELF)
             // With one light, one_light() is false: the same path as all.
-            | flag(push.flags & crate::abi::FLAG_ONE_LIGHT != 0 && lights > 1, VARIANT_ONE_LIGHT);
+            | flag(push.flags & crate::abi::FLAG_ONE_LIGHT != 0 && lights > 1, VARIANT_ONE_LIGHT)
+            | flag(carry == Carry::Batches, VARIANT_BATCHES)
+            | flag(carry == Carry::Progressive, VARIANT_PROGRESSIVE);
         let area_lights =
             data.area_lights
                 .iter()
