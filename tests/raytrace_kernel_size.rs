@@ -54,7 +54,14 @@ fn inlined_copies(spirv: &[u8]) -> HashMap<String, u64> {
 
 #[test]
 fn the_trace_kernel_inlines_one_copy_of_each_stage_of_a_ray() {
-    let copies = inlined_copies(ashlar::shaders::RAYTRACE_TRACE_COMP);
+    // Both builds: the usual one and the one for devices without subgroup arithmetic.
+    for spirv in [ashlar::shaders::RAYTRACE_TRACE_COMP, ashlar::shaders::RAYTRACE_TRACE_COMP_NO_SUBGROUP_ARITHMETIC] {
+        one_copy_of_each_stage(spirv);
+    }
+}
+
+fn one_copy_of_each_stage(spirv: &[u8]) {
+    let copies = inlined_copies(spirv);
     // object_hit once in closest_hit and once in transmittance, which shade_local's every-light
     // loop and its one-light path (`--light-selection one`) share.
     for (name, most) in [

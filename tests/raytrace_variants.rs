@@ -3,7 +3,8 @@
 //! shadow-sample count, specular term, light selection and sampling strategy compiled) renders
 //! exactly the picture of the generic kernel, bit for bit, on scenes that between them use
 //! every part: meshes and textures, reflection and refraction, every analytic shape, area
-//! lights, a thin lens, motion blur. All validated (tests/common).
+//! lights, a thin lens, motion blur; and so does the build for devices without subgroup
+//! arithmetic (its ray counters added per invocation). All validated (tests/common).
 //!
 //! One test in its own binary: it switches kernels with `ASHLAR_RT_KERNEL`, read at each render.
 
@@ -42,21 +43,24 @@ fn specialised_kernels_render_the_generic_kernels_picture() {
                 light_selection: *light_selection,
                 ..Default::default()
             };
-            let render = |generic: bool| {
-                if generic {
-                    std::env::set_var("ASHLAR_RT_KERNEL", "generic");
-                } else {
-                    std::env::remove_var("ASHLAR_RT_KERNEL");
+            let render = |kernel: Option<&str>| {
+                match kernel {
+                    Some(k) => std::env::set_var("ASHLAR_RT_KERNEL", k),
+                    None => std::env::remove_var("ASHLAR_RT_KERNEL"),
                 }
                 let (img, stats) = tracer.render(d, s, 48, 36, &opts).unwrap();
                 std::env::remove_var("ASHLAR_RT_KERNEL");
                 (img, stats)
             };
-            let (special, special_stats) = render(false);
-            let (generic, generic_stats) = render(true);
-            assert_eq!(special_stats, generic_stats, "{name}: ray counts");
-            let differing = special.pixels().zip(generic.pixels()).filter(|(a, b)| a != b).count();
-            assert_eq!(differing, 0, "{name} ({aa}): {differing} pixels differ from the generic kernel's");
+            let (special, special_stats) = render(None);
+            // The generic kernel, and the build for devices without subgroup arithmetic (its
+            // ray counters added per invocation, not per subgroup).
+            for kernel in ["generic", "counters"] {
+                let (other, other_stats) = render(Some(kernel));
+                assert_eq!(special_stats, other_stats, "{name}: ray counts of the {kernel} kernel");
+                let differing = special.pixels().zip(other.pixels()).filter(|(a, b)| a != b).count();
+                assert_eq!(differing, 0, "{name} ({aa}): {differing} pixels differ from the {kernel} kernel's");
+            }
         }
         // SAFETY: every trace above waited for its work.
         unsafe { tracer.destroy(d) };

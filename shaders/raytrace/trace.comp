@@ -3,6 +3,9 @@
 // 23(6)), one invocation per pixel, 8×8 workgroups: Phong at the nearest hit from the shared
 // include, shadow rays to every light, mirror reflection and refraction to `max_depth`, and the
 // notes' sampling strategies over the pixel. Writes sRGB-encoded 8-bit colour to a storage image.
+#ifndef NO_SUBGROUP_ARITHMETIC
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#endif
 #include "rt_scene.glsl"
 #include "phong.glsl"
 #include "fresnel.glsl"
@@ -506,8 +509,22 @@ void main() {
             }
         }
     }
-    atomicAdd(stats.camera_rays, n - min(pc.batch_first, spp));
+    // The ray counters: one atomic add per subgroup, not per invocation. On lavapipe every
+    // invocation's add to the same two words cost 0.6-0.9 ms per dispatch of the 256×192 twins
+    // (measured: 5.3 → 4.7 ms at 1 spp). build.rs also builds this kernel with
+    // NO_SUBGROUP_ARITHMETIC, for a device that lacks subgroupAdd in compute shaders.
+    uint camera_rays = n - min(pc.batch_first, spp);
+#ifdef NO_SUBGROUP_ARITHMETIC
+    atomicAdd(stats.camera_rays, camera_rays);
     atomicAdd(stats.all_rays, g_rays);
+#else
+    camera_rays = subgroupAdd(camera_rays);
+    uint all_rays = subgroupAdd(g_rays);
+    if (subgroupElect()) {
+        atomicAdd(stats.camera_rays, camera_rays);
+        atomicAdd(stats.all_rays, all_rays);
+    }
+#endif
     vec3 mean = sum / float(n);
     if (has_feature(VARIANT_BATCHES) && (pc.batch_flags & BATCH_CARRY_OUT) != 0u) {
         imageStore(accum, ivec2(px), vec4(sum, float(n)));

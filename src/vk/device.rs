@@ -266,6 +266,17 @@ impl Device {
         (text(driver.driver_name_as_c_str()), text(driver.driver_info_as_c_str()))
     }
 
+    /// Whether compute shaders have subgroup arithmetic (`subgroupAdd`; Vulkan 1.1's
+    /// `VkPhysicalDeviceSubgroupProperties`, which guarantees only the basic operations).
+    pub fn subgroup_arithmetic_in_compute(&self) -> bool {
+        let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup);
+        // SAFETY: a query on the live physical device into structures that outlive the call.
+        unsafe { self.instance.raw.get_physical_device_properties2(self.physical, &mut props2) };
+        subgroup.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
+            && subgroup.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC)
+    }
+
     pub fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
         // A poisoned lock means a panic elsewhere already; the allocator itself is still sound.
         self.allocator.lock().unwrap_or_else(|e| e.into_inner())

@@ -127,7 +127,12 @@ pub(in crate::raytrace) fn trace_compute(
     Compute::new(
         device,
         "raytrace/trace.comp",
-        custom.as_deref().unwrap_or(crate::shaders::RAYTRACE_TRACE_COMP),
+        custom.as_deref().unwrap_or(if variant.per_invocation_counters || !device.subgroup_arithmetic_in_compute() {
+            crate::verbose!("trace: ray counters added per invocation (no subgroup arithmetic)");
+            crate::shaders::RAYTRACE_TRACE_COMP_NO_SUBGROUP_ARITHMETIC
+        } else {
+            crate::shaders::RAYTRACE_TRACE_COMP
+        }),
         scene_layout,
         &[image(0), storage(1), storage(2), image(3), image(4)],
         variant,

@@ -58,6 +58,9 @@ pub(in crate::raytrace) struct Variant {
     /// Samples per pixel, or `VARIANT_DYNAMIC` (CMJ's columns for it, and for it × the light
     /// samples, follow: [`Variant::values`]).
     pub(in crate::raytrace) spp: u32,
+    /// Not a constant but which build of trace.comp: the one that adds its ray counters per
+    /// invocation (NO_SUBGROUP_ARITHMETIC), as a device without subgroup arithmetic gets.
+    pub(in crate::raytrace) per_invocation_counters: bool,
 }
 
 /// How many specialization constants the trace kernel has.
@@ -87,12 +90,13 @@ impl Variant {
         area_shapes: 0,
         light_samples: VARIANT_DYNAMIC,
         spp: VARIANT_DYNAMIC,
+        per_invocation_counters: false,
     };
 
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
     /// the generic kernel under `ASHLAR_RT_KERNEL=generic`, or generic in the named parts only
     /// (`ASHLAR_RT_KERNEL=kinds,features,lights,aa,objects`, any of them), to measure what each
-    /// part of the specialisation buys.
+    /// part of the specialisation buys; `counters` picks the per-invocation counters' build.
     pub(in crate::raytrace) fn choose(data: &SceneData, push: &Push, carry: Carry) -> Self {
         let mut v = Self::for_scene(data, push, carry);
         let Ok(generic) = std::env::var("ASHLAR_RT_KERNEL") else { return v };
@@ -108,6 +112,7 @@ impl Variant {
                 }
                 "aa" => (v.aa, v.spp) = (g.aa, g.spp),
                 "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
+                "counters" => v.per_invocation_counters = true,
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
         }
@@ -167,6 +172,7 @@ impl Variant {
             area_shapes,
             light_samples: push.light_samples,
             spp: push.spp.max(1),
+            per_invocation_counters: false,
         }
     }
 
