@@ -136,6 +136,12 @@ float slab(GpuNode n, vec3 o, vec3 inv, float t_min, float t_max) {
 }
 
 
+// Loops whose first test always passes test at the bottom (do … while). lavapipe runs a loop's
+// exit test as a mask, not a branch: the pass in which every lane leaves runs the whole body
+// under an empty mask before the loop ends, so a test at the top costs one more pass than the
+// loop makes (the sample loop of trace.comp: one more sample per dispatch, measured; here one
+// more node and one more triangle per leaf).
+
 // Closest triangle of a mesh's BVH in (t_min, t_max); `any` stops at the first hit (shadows).
 // The stack holds 32 entries: an SAH tree over n triangles with leaves of ≤ 8 is far shallower
 // for any mesh a scene loads (gpu.rs checks the depth on upload).
@@ -147,13 +153,16 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
     int sp = 0;
     stack[sp++] = 0u;
     float best = NO_HIT;
-    while (sp > 0) {
+    // Both loops test at the bottom (the note above): the stack starts with the root, and a
+    // leaf has at least one triangle.
+    do {
         GpuNode n = nodes[node_base + stack[--sp]];
         if (slab(n, o, inv, t_min, t_max) == NO_HIT) {
             continue;
         }
         if (n.count > 0u) {
-            for (uint i = 0u; i < n.count; ++i) {
+            uint i = 0u;
+            do {
                 uint ti = tri_base + n.left_or_first + i;
                 RtTriangle tri = triangles[ti];
                 vec3 h = triangle_hit(o, d, tri.p[0].xyz, tri.p[1].xyz, tri.p[2].xyz, t_min, t_max);
@@ -166,7 +175,8 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
                         return best;
                     }
                 }
-            }
+                ++i;
+            } while (i < n.count);
             continue;
         }
         uint l = n.left_or_first;
@@ -178,7 +188,7 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
             stack[sp++] = left_first ? l + 1u : l;
             stack[sp++] = left_first ? l : l + 1u;
         }
-    }
+    } while (sp > 0);
     return best;
 }
 
@@ -189,7 +199,9 @@ bool polygon_contains(RtObject ob, vec3 p) {
     uint first = ob.info.z;
     uint count = ob.info.w;
     bool inside = false;
-    for (uint i = 0u; i < count; ++i) {
+    // A polygon has at least three vertices: the test at the bottom (the note above mesh_hit).
+    uint i = 0u;
+    do {
         vec2 a = drop_axis(polygon_vertices[first + i].xyz, drop);
         vec2 b = drop_axis(polygon_vertices[first + (i + 1u) % count].xyz, drop);
         if ((a.y > q.y) != (b.y > q.y)) {
@@ -198,7 +210,8 @@ bool polygon_contains(RtObject ob, vec3 p) {
                 inside = !inside;
             }
         }
-    }
+        ++i;
+    } while (i < count);
     return inside;
 }
 

@@ -283,7 +283,9 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
         // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
         // whatever the count, its variance over the count); any other light one.
         uint samples = (one ? AREA_LIGHTS != 0u : light_shape(j) != AREA_NONE) ? light_samples() : 1u;
-        for (uint k = 0u; k < samples; ++k) {
+        // At least one: the test at the bottom (the note on loops in rt_scene.glsl).
+        uint k = 0u;
+        do {
             bool found = false;
             vec3 L, intensity, o, d;
             float t_max;
@@ -308,14 +310,14 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
             } else {
                 found = light_sample(j, light_shape(j), k, samples, s, N, Ng, L, intensity, o, d, t_max);
             }
-            if (!found) {
-                continue;
+            if (found) {
+                float vis = transmittance(o, d, t_max, skip);
+                if (vis > 0.0) {
+                    color += weight * vis * lit(pm, N, V, L, intensity);
+                }
             }
-            float vis = transmittance(o, d, t_max, skip);
-            if (vis > 0.0) {
-                color += weight * vis * lit(pm, N, V, L, intensity);
-            }
-        }
+            ++k;
+        } while (k < samples);
     }
     return color;
 }
@@ -493,7 +495,9 @@ void main() {
     float y_mean = 0.0;
     float m2 = 0.0;
     uint stop = adaptive ? spp : end;
-    while (n < stop) {
+    // The test at the bottom (the note on loops in rt_scene.glsl): at the top, the pass in which
+    // every lane leaves would trace one more sample under a mask.
+    if (n < stop) do {
         g_sample = n;
         vec2 sp = sample_position(n, spp, pattern, poisson_pattern);
         vec3 c = camera_sample(vec2(px) + sp, vec2(size));
@@ -508,7 +512,7 @@ void main() {
                 break;
             }
         }
-    }
+    } while (n < stop);
     // The ray counters: one atomic add per subgroup, not per invocation. On lavapipe every
     // invocation's add to the same two words cost 0.6-0.9 ms per dispatch of the 256×192 twins
     // (measured: 5.3 → 4.7 ms at 1 spp). build.rs also builds this kernel with
