@@ -22,7 +22,17 @@ layout(std430, set = 0, binding = 3) readonly buffer PolygonVertices { vec4 poly
 layout(std430, set = 0, binding = 4) readonly buffer Nodes { GpuNode nodes[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Triangles { RtTriangle triangles[]; };
 layout(set = 0, binding = 6) uniform sampler2D textures[MAX_TEXTURES];
-layout(std430, set = 0, binding = 7) readonly buffer AreaLights { AreaLightRecord area_lights[]; };
+// The small records every ray reads, in a uniform buffer (src/raytrace/gpu/scene.rs): the first
+// KNOWN_KINDS objects, which a kernel that knows their kinds reads here (object_record), and every
+// light's area-sampling record. On lavapipe a storage-buffer load is made lane by lane under the
+// mask; a uniform buffer's is cheaper, at a constant index (each object's test) and even more at
+// a per-lane one (the surface at each lane's hit): 4-7% and 17-18% of a sample on the twins
+// (docs/bench.md).
+layout(std140, set = 0, binding = 7) uniform SceneRecords {
+    RtObject known_objects[KNOWN_KINDS];
+    AreaLightRecord area_lights[MAX_LIGHTS];
+    RtMaterial known_materials[KNOWN_MATERIALS];
+};
 
 layout(push_constant) uniform TracePushBlock { TracePush pc; };
 
@@ -48,7 +58,6 @@ layout(constant_id = 5) const uint OBJECTS = VARIANT_DYNAMIC;
 // one known kind: on lavapipe an `if` on a run-time kind runs every kind's test under a mask.
 layout(constant_id = 6) const uint OBJECT_KINDS_LO = 0u;
 layout(constant_id = 7) const uint OBJECT_KINDS_HI = 0u;
-#define KNOWN_KINDS 16u
 // AREA_SHAPES: area light i's shape (AREA_RECTANGLE, _DISC, _SPHERE as 1–3) in bits 2i..2i+1 of
 // lights 0–15, 0 to read it at run time: area_sample's other shapes (the sphere's cone: a square
 // root, a basis and two sines) are then not compiled, where a run-time shape ran all three.
@@ -64,6 +73,9 @@ layout(constant_id = 9) const uint LIGHT_SAMPLES = VARIANT_DYNAMIC;
 layout(constant_id = 10) const uint SPP = VARIANT_DYNAMIC;
 layout(constant_id = 11) const uint CMJ_M = VARIANT_DYNAMIC;
 layout(constant_id = 12) const uint CMJ_M_LIGHT = VARIANT_DYNAMIC;
+// MATERIALS: KNOWN_MATERIALS where the scene has at most that many materials, read from the
+// uniform buffer (material_record); VARIANT_DYNAMIC: from the storage buffer.
+layout(constant_id = 13) const uint MATERIALS = VARIANT_DYNAMIC;
 
 bool has_kind(uint kind) {
     return (KINDS & (1u << kind)) != 0u;
@@ -76,6 +88,23 @@ uint object_count() {
 }
 bool kinds_known() {
     return OBJECTS != VARIANT_DYNAMIC && OBJECTS <= KNOWN_KINDS;
+}
+// Object i's record: from the uniform buffer where kinds_known() (i < KNOWN_KINDS), else from
+// the storage buffer.
+RtObject object_record(uint i) {
+    // Not a ?: between the two blocks' records: their types differ in layout decorations, and
+    // glslang's select of them fails spirv-val.
+    if (kinds_known()) {
+        return known_objects[i];
+    }
+    return objects[i];
+}
+// Material i's record, from the uniform buffer where the kernel knows there are few enough.
+RtMaterial material_record(uint i) {
+    if (MATERIALS != VARIANT_DYNAMIC) {
+        return known_materials[i];
+    }
+    return materials[i];
 }
 // Object i's kind: a constant where kinds_known() and i is (an unrolled loop's index).
 uint object_kind(uint i, RtObject ob) {
@@ -219,7 +248,7 @@ bool polygon_contains(RtObject ob, vec3 p) {
 // get the ray transformed by the inverse model matrix with d left unnormalised, so t is the same
 // parameter in both frames.
 float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, inout uint prim, inout vec2 bary) {
-    RtObject ob = objects[i];
+    RtObject ob = object_record(i);
     uint kind = object_kind(i, ob);
     // An object moved by v·t is the ray moved by −v·t.
     if (has_feature(VARIANT_MOTION)) {
@@ -323,7 +352,7 @@ float transmittance(vec3 o, vec3 d, float t_max, uint skip) {
             if (!has_feature(VARIANT_TRANSPARENT)) {
                 return 0.0;
             }
-            through *= materials[objects[i].info.y].rti.y;
+            through *= material_record(object_record(i).info.y).rti.y;
             if (through == 0.0) {
                 return 0.0;
             }
@@ -379,7 +408,7 @@ float object_point_error(RtObject ob, mat3 nm, vec3 p, vec3 n, vec3 p_w, vec3 sh
 // from the barycentrics), so that its error follows from the object's centre, size and transform
 // (s.err, for spawn_origin), not from the distance the ray travelled.
 Surface surface_at(Hit h, vec3 o, vec3 d) {
-    RtObject ob = objects[h.object];
+    RtObject ob = object_record(h.object);
     vec3 shift = has_feature(VARIANT_MOTION) ? ob.velocity.xyz * g_time : vec3(0.0);
     o -= shift;
     Surface s;

@@ -338,7 +338,7 @@ struct Pending {
 // and material.
 vec3 surface_light(Hit h, vec3 o, vec3 d, out Surface s, out RtMaterial m) {
     s = surface_at(h, o, d);
-    m = materials[s.material];
+    m = material_record(s.material);
     vec3 texel = has_feature(VARIANT_TEXTURES) && m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
     float kt = m.rti.y;
     return kt < 1.0 ? (1.0 - kt) * shade_local(s, h.object, -normalize(d), m, texel) : vec3(0.0);

@@ -97,6 +97,12 @@ abi_constants! {
 
     /// Distinct albedo textures one ray-traced scene may use.
     MAX_TEXTURES: i32 = 4;
+    /// Up to this many objects a specialised trace kernel knows each one's kind (rt_scene.glsl's
+    /// OBJECT_KINDS_LO / _HI) and reads their records from the scene's uniform buffer.
+    KNOWN_KINDS: u32 = 16;
+    /// Up to this many materials a specialised trace kernel reads them from the scene's uniform
+    /// buffer (rt_scene.glsl's MATERIALS).
+    KNOWN_MATERIALS: u32 = 32;
     /// Poisson-disc patterns uploaded per render; each pixel picks one by a hash.
     POISSON_PATTERNS: u32 = 64;
     /// The BVH traversal stack of rt_scene.glsl: a deeper BVH is refused.

@@ -12,6 +12,7 @@ use crate::vk::{descriptors, Buffer, Device};
 
 use super::pack::SceneData;
 use super::MAX_TEXTURES;
+use crate::abi::{AreaLightRecord, RtMaterial, RtObject};
 
 /// Set 0 of both ray-tracing shaders, and everything it points to.
 pub(in crate::raytrace) struct GpuTraceScene {
@@ -38,6 +39,35 @@ pub(in crate::raytrace) fn storage_buffer<T: bytemuck::Pod + Default>(
     Buffer::device_local_with(device, name, vk::BufferUsageFlags::STORAGE_BUFFER, data)
 }
 
+/// Binding 7, rt_scene.glsl's `SceneRecords` (std140, which for these records of vec4s and
+/// matrices is their std430 layout): the first KNOWN_KINDS objects, every light's area-sampling
+/// record and the first KNOWN_MATERIALS materials: a uniform buffer is cheaper to read than a
+/// storage buffer on lavapipe, which loads the latter lane by lane.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct SceneRecords {
+    known_objects: [RtObject; crate::abi::KNOWN_KINDS as usize],
+    area_lights: [AreaLightRecord; crate::abi::MAX_LIGHTS as usize],
+    known_materials: [RtMaterial; crate::abi::KNOWN_MATERIALS as usize],
+}
+
+impl SceneRecords {
+    fn new(data: &SceneData) -> Self {
+        let mut r: Self = bytemuck::Zeroable::zeroed();
+        for (slot, o) in r.known_objects.iter_mut().zip(&data.objects) {
+            *slot = *o;
+        }
+        // The frame carries at most MAX_LIGHTS lights (scene files are refused past it).
+        for (slot, a) in r.area_lights.iter_mut().zip(&data.area_lights) {
+            *slot = *a;
+        }
+        for (slot, m) in r.known_materials.iter_mut().zip(&data.materials) {
+            *slot = *m;
+        }
+        r
+    }
+}
+
 /// Set 0's layout. Every scene's is defined the same, so a pipeline made with one takes the sets
 /// of any ([`super::Tracer`] keeps one pipeline across scenes).
 pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::DescriptorSetLayout> {
@@ -50,7 +80,7 @@ pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::Descripto
         storage(5),
         descriptors::binding(6, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::COMPUTE)
             .descriptor_count(MAX_TEXTURES as u32),
-        storage(7),
+        descriptors::binding(7, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     ];
     descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)
 }
@@ -76,7 +106,12 @@ impl GpuTraceScene {
         buffers.push(storage_buffer(device, "ray-trace polygon vertices", &data.polygon_vertices)?);
         buffers.push(storage_buffer(device, "ray-trace BVH nodes", &data.nodes)?);
         buffers.push(storage_buffer(device, "ray-trace triangles", &data.triangles)?);
-        buffers.push(storage_buffer(device, "ray-trace area lights", &data.area_lights)?);
+        buffers.push(Buffer::device_local_with(
+            device,
+            "ray-trace scene records",
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            &[SceneRecords::new(data)],
+        )?);
         for (i, img) in data.images.iter().enumerate() {
             textures.push(Texture::from_rgba(device, &format!("ray-trace texture {i}"), img)?);
         }
@@ -95,8 +130,8 @@ impl GpuTraceScene {
                 "ray-trace scene descriptor pool",
                 1,
                 &[
-                    (vk::DescriptorType::UNIFORM_BUFFER, 1),
-                    (vk::DescriptorType::STORAGE_BUFFER, 6),
+                    (vk::DescriptorType::UNIFORM_BUFFER, 2),
+                    (vk::DescriptorType::STORAGE_BUFFER, 5),
                     (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, MAX_TEXTURES as u32),
                 ],
             )?,
@@ -110,7 +145,7 @@ impl GpuTraceScene {
             .buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &b[0])
             .buffers(1, storage, &[&b[1], &b[2], &b[3], &b[4], &b[5]])
             .images(6, sampled, &views, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, sampler)
-            .buffer(7, storage, &b[6])
+            .buffer(7, vk::DescriptorType::UNIFORM_BUFFER, &b[6])
             .submit(device);
         Ok(Self {
             layout: layout.disarm(),

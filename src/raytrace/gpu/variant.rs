@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of rt_scene.glsl (constant_id 0–12), as src/raster/pass.rs does for
+//! specialization constants of rt_scene.glsl (constant_id 0–13), as src/raster/pass.rs does for
 //! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
 //! kernel that carries every object kind, material feature and camera model pays for all of them
 //! on every ray; a specialised one neither compiles nor runs what the scene does not use.
@@ -58,17 +58,21 @@ pub(in crate::raytrace) struct Variant {
     /// Samples per pixel, or `VARIANT_DYNAMIC` (CMJ's columns for it, and for it × the light
     /// samples, follow: [`Variant::values`]).
     pub(in crate::raytrace) spp: u32,
+    /// `KNOWN_MATERIALS` where the scene has at most that many materials (read from the
+    /// uniform buffer), else `VARIANT_DYNAMIC` (one value for all such scenes, so that they share
+    /// a kernel).
+    pub(in crate::raytrace) materials: u32,
     /// Not a constant but which build of trace.comp: the one that adds its ray counters per
     /// invocation (NO_SUBGROUP_ARITHMETIC), as a device without subgroup arithmetic gets.
     pub(in crate::raytrace) per_invocation_counters: bool,
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 13;
+const CONSTANTS: usize = 14;
 
-/// Up to this many objects, a specialised kernel knows each one's kind (rt_scene.glsl's
-/// KNOWN_KINDS): its object loops unroll into one test of one kind per object.
-const KNOWN_KINDS: usize = 16;
+/// Up to this many objects, a specialised kernel knows each one's kind: its object loops unroll
+/// into one test of one kind per object.
+const KNOWN_KINDS: usize = crate::abi::KNOWN_KINDS as usize;
 
 /// Every `OBJ_*` fits the table's 4 bits.
 const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
@@ -90,6 +94,7 @@ impl Variant {
         area_shapes: 0,
         light_samples: VARIANT_DYNAMIC,
         spp: VARIANT_DYNAMIC,
+        materials: VARIANT_DYNAMIC,
         per_invocation_counters: false,
     };
 
@@ -111,7 +116,7 @@ impl Variant {
                         (g.lights, g.area_lights, g.area_shapes, g.light_samples)
                 }
                 "aa" => (v.aa, v.spp) = (g.aa, g.spp),
-                "objects" => (v.objects, v.object_kinds) = (g.objects, g.object_kinds),
+                "objects" => (v.objects, v.object_kinds, v.materials) = (g.objects, g.object_kinds, g.materials),
                 "counters" => v.per_invocation_counters = true,
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
@@ -172,6 +177,11 @@ impl Variant {
             area_shapes,
             light_samples: push.light_samples,
             spp: push.spp.max(1),
+            materials: if data.materials.len() <= crate::abi::KNOWN_MATERIALS as usize {
+                crate::abi::KNOWN_MATERIALS
+            } else {
+                VARIANT_DYNAMIC
+            },
             per_invocation_counters: false,
         }
     }
@@ -200,6 +210,7 @@ impl Variant {
             self.spp,
             columns(&[self.spp]),
             columns(&[self.spp, self.light_samples]),
+            self.materials,
         ]
     }
 
