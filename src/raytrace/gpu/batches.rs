@@ -59,10 +59,20 @@ pub struct Reached {
     pub stop: Stop,
 }
 
-/// Chooses each batch: one sample first (its time is the first estimate), then as many samples
-/// as the last batch's time per sample says fit in [`BATCH_TARGET`] and in the time left.
+/// The first batch's work in pixels × samples: its time is the estimate for the rest. One sample
+/// of a small image is mostly a submission's fixed cost (a GPU's launch latency, lavapipe's
+/// per-dispatch work), so it estimates badly and costs a submission more (the 256×192 twins at
+/// 4 spp in one batch instead of 1 + 3: docs/bench.md); this many pixel-samples is 5 samples at
+/// 256×192 and one from 512×512 up, milliseconds on lavapipe for the twins.
+pub const FIRST_BATCH_PIXEL_SAMPLES: u64 = 1 << 18;
+
+/// Chooses each batch: [`FIRST_BATCH_PIXEL_SAMPLES`]' worth first (at least one sample; its time
+/// is the first estimate), then as many samples as the last batch's time per sample says fit in
+/// [`BATCH_TARGET`] and in the time left.
 pub(super) struct Planner {
     spp: u32,
+    /// The first batch's samples.
+    first: u32,
     done: u32,
     /// Seconds per sample per pixel, from the last batch.
     per_sample: Option<f64>,
@@ -75,8 +85,16 @@ pub(super) struct Planner {
 }
 
 impl Planner {
-    pub(super) fn new(spp: u32, splittable: bool, time_limit: Option<Duration>, fixed: Option<u32>) -> Self {
-        Self { spp, done: 0, per_sample: None, started: None, time_limit, fixed, splittable }
+    /// A render of `spp` samples per pixel over `pixels` pixels.
+    pub(super) fn new(
+        spp: u32,
+        pixels: u64,
+        splittable: bool,
+        time_limit: Option<Duration>,
+        fixed: Option<u32>,
+    ) -> Self {
+        let first = (FIRST_BATCH_PIXEL_SAMPLES / pixels.max(1)).clamp(1, MAX_BATCH as u64) as u32;
+        Self { spp, first, done: 0, per_sample: None, started: None, time_limit, fixed, splittable }
     }
 
     /// The next batch as (first sample, count), or why to stop. The first batch always runs:
@@ -95,7 +113,7 @@ impl Planner {
         let left = self.spp - self.done;
         let mut count = match (self.fixed, self.per_sample) {
             (Some(n), _) => n as f64,
-            (None, None) => 1.0,
+            (None, None) => self.first as f64,
             (None, Some(per_sample)) => (BATCH_TARGET.as_secs_f64() / per_sample).floor(),
         };
         if let (Some(limit), Some(per_sample)) = (self.time_limit, self.per_sample) {
@@ -122,4 +140,40 @@ impl Planner {
 /// Whether `flag` is set (absent: never).
 pub(super) fn is_set(flag: Option<&AtomicBool>) -> bool {
     flag.is_some_and(|f| f.load(Ordering::Relaxed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The batches a planner makes when every sample takes `per_sample`.
+    fn plan(spp: u32, pixels: u64, per_sample: Duration) -> Vec<u32> {
+        let mut p = Planner::new(spp, pixels, true, None, None);
+        let mut batches = Vec::new();
+        while let Ok((first, count)) = p.next(false) {
+            assert_eq!(first, batches.iter().sum::<u32>(), "batches follow on");
+            p.record(count, per_sample * count);
+            batches.push(count);
+        }
+        batches
+    }
+
+    #[test]
+    fn the_first_batch_is_sized_by_pixel_samples() {
+        let ms = Duration::from_millis(3);
+        // 256×192: 5 samples first, so 4 spp is one submission.
+        assert_eq!(plan(4, 256 * 192, ms), vec![4]);
+        assert_eq!(plan(64, 256 * 192, ms), vec![5, 59]);
+        // From 512×512 up one sample, as before.
+        assert_eq!(plan(16, 512 * 512, ms), vec![1, 15]);
+        assert_eq!(plan(16, 1920 * 1080, ms), vec![1, 15]);
+        // A tiny image: at most MAX_BATCH.
+        assert_eq!(plan(200, 8 * 8, Duration::from_micros(10)), vec![64, 64, 64, 8]);
+    }
+
+    #[test]
+    fn later_batches_fill_the_target_time() {
+        // 100 ms a sample: 5 per 500 ms batch after the first one.
+        assert_eq!(plan(12, 1920 * 1080, Duration::from_millis(100)), vec![1, 5, 5, 1]);
+    }
 }

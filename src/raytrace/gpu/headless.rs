@@ -182,7 +182,8 @@ pub(in crate::raytrace) fn trace_image(
     let mut reached = Reached { spp: 0, of: spp, stop: Stop::Done };
     for _ in 0..frames {
         let frame_start = Instant::now();
-        let mut planner = Planner::new(spp, splittable, control.time_limit, control.batch);
+        let pixels = extent.width as u64 * extent.height as u64;
+        let mut planner = Planner::new(spp, pixels, splittable, control.time_limit, control.batch);
         if let Some(progress) = control.progress.as_deref_mut() {
             progress(0, spp);
         }
