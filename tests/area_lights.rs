@@ -11,8 +11,8 @@ mod common;
 
 use ashlar::area_light;
 use ashlar::colour::transfer::{srgb_decode, srgb_encode};
-use ashlar::raytrace::gpu::Tracer;
 use ashlar::raytrace::gpu::{self, GpuRay, TraceOptions};
+use ashlar::raytrace::gpu::{AreaSampling, Tracer};
 use ashlar::sampling::{AaMode, Pattern};
 use ashlar::scene::Scene;
 use common::{scene, with_device};
@@ -124,7 +124,12 @@ fn errors(s: &Scene, img: &image::RgbaImage, irradiance: impl Fn(DVec3) -> f64) 
 }
 
 fn render_all(scenes: &[&Scene], spp: u32) -> Vec<image::RgbaImage> {
-    let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp, seed: 11, ..TraceOptions::default() };
+    render_sampled(scenes, spp, AreaSampling::default())
+}
+
+fn render_sampled(scenes: &[&Scene], spp: u32, area_sampling: AreaSampling) -> Vec<image::RgbaImage> {
+    let opts =
+        TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp, seed: 11, area_sampling, ..TraceOptions::default() };
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
         let out = scenes.iter().map(|s| tracer.render(d, s, SIZE, SIZE, &opts).unwrap().0).collect();
@@ -193,7 +198,8 @@ fn disc_light_matches_its_closed_form_irradiance() {
 }
 
 /// Rectangles: 1 × 0.6 facing down from height 0.8 (parallel to the ground), and 1 × 0.8 on edge
-/// (perpendicular), facing +x from y = 0.25 to 1.05: the ground behind it gets nothing.
+/// (perpendicular), facing +x from y = 0.25 to 1.05: the ground behind it gets nothing. Sampled
+/// by solid angle (the default) and by area, both unbiased; by solid angle with less noise.
 #[test]
 fn rectangle_lights_match_the_point_to_rectangle_form_factor() {
     let parallel = ground_scene(
@@ -208,20 +214,34 @@ fn rectangle_lights_match_the_point_to_rectangle_form_factor() {
         [1.0, 0.0, 0.0],
         40.0,
     );
-    let imgs = render_all(&[&parallel, &perpendicular], SPP);
-    for (name, s, img) in
-        [("parallel rectangle", &parallel, &imgs[0]), ("perpendicular rectangle", &perpendicular, &imgs[1])]
-    {
+    let truth = |s: &Scene| {
         let (verts, front) = area_light::rectangle_corners(&s.lights[0]).expect("a rectangle light");
         let l = radiance(s);
         assert!((l - 1.0 / (verts[1].distance(verts[0]) * verts[2].distance(verts[1]))).abs() < 1e-5, "L = I / (w·h)");
-        assert_close(name, &errors(s, img, |p| area_light::polygon_irradiance(l, &verts, front, p)));
+        move |p: DVec3| area_light::polygon_irradiance(l, &verts, front, p)
+    };
+    for sampling in [AreaSampling::SolidAngle, AreaSampling::Area] {
+        let imgs = render_sampled(&[&parallel, &perpendicular], SPP, sampling);
+        for (name, s, img) in
+            [("parallel rectangle", &parallel, &imgs[0]), ("perpendicular rectangle", &perpendicular, &imgs[1])]
+        {
+            assert_close(&format!("{name} ({sampling:?})"), &errors(s, img, truth(s)));
+        }
+        // The perpendicular one lights only its front: the left of the picture (x < 0) is black.
+        let behind =
+            imgs[1].enumerate_pixels().filter(|(x, y, _)| ground_point(&perpendicular, *x, *y, (SIZE, SIZE)).x < -0.02);
+        let (n, lit) = behind.fold((0, 0), |(n, lit), (_, _, p)| (n + 1, lit + (p[1] > 0) as usize));
+        assert!(n > 50 && lit == 0, "{sampling:?}: {lit} of {n} pixels behind the emitter are lit");
     }
-    // The perpendicular one lights only its front: the left of the picture (x < 0) is black.
-    let behind =
-        imgs[1].enumerate_pixels().filter(|(x, y, _)| ground_point(&perpendicular, *x, *y, (SIZE, SIZE)).x < -0.02);
-    let (n, lit) = behind.fold((0, 0), |(n, lit), (_, _, p)| (n + 1, lit + (p[1] > 0) as usize));
-    assert!(n > 50 && lit == 0, "{lit} of {n} pixels behind the emitter are lit");
+    // At 16 samples the noise shows: by solid angle the estimate has no 1/r² or emitter cosine
+    // where the light is unoccluded.
+    let rms = |sampling| {
+        let img = &render_sampled(&[&parallel], 16, sampling)[0];
+        errors(&parallel, img, truth(&parallel)).rms
+    };
+    let (solid, area) = (rms(AreaSampling::SolidAngle), rms(AreaSampling::Area));
+    eprintln!("parallel rectangle, 16 spp: RMS relative error {solid:.4} by solid angle, {area:.4} by area");
+    assert!(solid < 0.7 * area, "solid-angle sampling should be less noisy: {solid:.4} against {area:.4}");
 }
 
 /// A sphere light wholly above the receiver's horizon lights it exactly as a point light of the

@@ -42,6 +42,8 @@ abi_constants! {
     FLAG_SHADOW_SKIP_SELF: u32 = 4;
     /// One light per camera sample, chosen uniformly (`--light-selection one`), instead of all.
     FLAG_ONE_LIGHT: u32 = 8;
+    /// Rectangle lights sampled by area (`--area-sampling area`), not by solid angle.
+    FLAG_AREA_BY_AREA: u32 = 16;
 
     /// The sampling strategies (`Push.mode.x`).
     AA_CENTRE: u32 = 0;
@@ -79,6 +81,9 @@ abi_constants! {
     VARIANT_BATCHES: u32 = 1024;
     /// The window's progressive accumulation (`Push.accumulate`).
     VARIANT_PROGRESSIVE: u32 = 2048;
+    /// A rectangle light sampled by solid angle (some light is a rectangle, and
+    /// FLAG_AREA_BY_AREA is not asked).
+    VARIANT_SOLID_ANGLE: u32 = 4096;
     /// A `LIGHTS`, `OBJECTS` or `AA` specialization constant left to the push constants and
     /// frame uniforms (the generic kernel; rays.comp).
     VARIANT_DYNAMIC: u32 = 0xffffffff;

@@ -153,6 +153,10 @@ pub struct TraceArgs {
     /// noisier per sample).
     #[arg(long, default_value = "all", value_name = "all|one")]
     pub light_selection: crate::raytrace::gpu::LightSelection,
+    /// Ray tracing: a rectangle light's shadow-ray points uniform over the directions it fills
+    /// (solid-angle: less noise where it is unoccluded) or over its area (area, the notes').
+    #[arg(long, default_value = "solid-angle", value_name = "solid-angle|area")]
+    pub area_sampling: crate::raytrace::gpu::AreaSampling,
 }
 
 /// A 32-bit float option, read as written: a number that an f32 cannot hold is refused as
@@ -301,6 +305,7 @@ impl TraceArgs {
             threshold: self.threshold,
             light_samples: self.light_samples,
             light_selection: self.light_selection,
+            area_sampling: self.area_sampling,
             ..Default::default()
         })
     }

@@ -102,6 +102,30 @@ impl std::str::FromStr for LightSelection {
     }
 }
 
+/// How a rectangle light's shadow rays choose their points (`--area-sampling`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AreaSampling {
+    /// Uniform over the directions it fills seen from the shaded point (Ureña et al. 2013):
+    /// where it is unoccluded the estimate has no 1/r² or emitter cosine in it, only the
+    /// receiver's cosine.
+    #[default]
+    SolidAngle,
+    /// Uniform over its area (the notes' distributed ray tracing): each sample carries
+    /// cos θ_e / r², noisier wherever the light is large or near.
+    Area,
+}
+
+impl std::str::FromStr for AreaSampling {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "solid-angle" => Ok(Self::SolidAngle),
+            "area" => Ok(Self::Area),
+            _ => Err(format!("{s:?} is not an area sampling (expected solid-angle or area)")),
+        }
+    }
+}
+
 /// How to sample and trace.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TraceOptions {
@@ -120,6 +144,7 @@ pub struct TraceOptions {
     /// point or directional light takes one whatever this says).
     pub light_samples: u32,
     pub light_selection: LightSelection,
+    pub area_sampling: AreaSampling,
 }
 
 impl Default for TraceOptions {
@@ -134,6 +159,7 @@ impl Default for TraceOptions {
             naive_epsilon: 1e-4,
             light_samples: 1,
             light_selection: LightSelection::All,
+            area_sampling: AreaSampling::SolidAngle,
         }
     }
 }
@@ -176,7 +202,9 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
         seed: opts.seed,
         aa: aa_code(opts.aa),
         max_depth: depth,
-        flags: opts.flags.0 | if opts.light_selection == LightSelection::One { crate::abi::FLAG_ONE_LIGHT } else { 0 },
+        flags: opts.flags.0
+            | if opts.light_selection == LightSelection::One { crate::abi::FLAG_ONE_LIGHT } else { 0 }
+            | if opts.area_sampling == AreaSampling::Area { crate::abi::FLAG_AREA_BY_AREA } else { 0 },
         object_count: data.objects.len() as u32,
         background: scene.background.into(),
         threshold: opts.threshold,

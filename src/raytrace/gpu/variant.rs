@@ -14,7 +14,7 @@ use ash::vk;
 use crate::abi::{
     AREA_NONE, VARIANT_BATCHES, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET,
     VARIANT_NAIVE_SPHERE, VARIANT_ONE_LIGHT, VARIANT_PROGRESSIVE, VARIANT_SECONDARY, VARIANT_SKIP_SELF,
-    VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
+    VARIANT_SOLID_ANGLE, VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
 };
 
 use super::abi::Push;
@@ -148,6 +148,11 @@ impl Variant {
             | flag(push.flags & crate::abi::FLAG_SHADOW_SKIP_SELF != 0, VARIANT_SKIP_SELF)
             // With one light, one_light() is false: the same path as all.
             | flag(push.flags & crate::abi::FLAG_ONE_LIGHT != 0 && lights > 1, VARIANT_ONE_LIGHT)
+            | flag(
+                push.flags & crate::abi::FLAG_AREA_BY_AREA == 0
+                    && data.area_lights.iter().any(|a| a.kind_radius[0] == crate::abi::AREA_RECTANGLE),
+                VARIANT_SOLID_ANGLE,
+            )
             | flag(carry == Carry::Batches, VARIANT_BATCHES)
             | flag(carry == Carry::Progressive, VARIANT_PROGRESSIVE);
         let area_lights =
