@@ -151,11 +151,11 @@ pub struct TraceArgs {
     /// Ray tracing: direct light from every light (all), or from one per camera sample chosen
     /// uniformly and weighted by the light count (one: one shadow ray instead of one per light,
     /// noisier per sample).
-    #[arg(long, default_value = "all", value_name = "all|one")]
+    #[arg(long, value_enum, default_value_t)]
     pub light_selection: crate::raytrace::gpu::LightSelection,
     /// Ray tracing: a rectangle light's shadow-ray points uniform over the directions it fills
     /// (solid-angle: less noise where it is unoccluded) or over its area (area, the notes').
-    #[arg(long, default_value = "solid-angle", value_name = "solid-angle|area")]
+    #[arg(long, value_enum, default_value_t)]
     pub area_sampling: crate::raytrace::gpu::AreaSampling,
 }
 

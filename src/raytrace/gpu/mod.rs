@@ -80,7 +80,7 @@ impl std::ops::BitOr for TraceFlags {
 }
 
 /// Which lights a surface point's direct light is gathered from (`--light-selection`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum LightSelection {
     /// Every light, one shadow ray each (the notes' Σ over the lights).
     #[default]
@@ -91,19 +91,8 @@ pub enum LightSelection {
     One,
 }
 
-impl std::str::FromStr for LightSelection {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "all" => Ok(Self::All),
-            "one" => Ok(Self::One),
-            _ => Err(format!("{s:?} is not a light selection (expected all or one)")),
-        }
-    }
-}
-
 /// How a rectangle light's shadow rays choose their points (`--area-sampling`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum AreaSampling {
     /// Uniform over the directions it fills seen from the shaded point (Ureña et al. 2013):
     /// where it is unoccluded the estimate has no 1/r² or emitter cosine in it, only the
@@ -113,17 +102,6 @@ pub enum AreaSampling {
     /// Uniform over its area (the notes' distributed ray tracing): each sample carries
     /// cos θ_e / r², noisier wherever the light is large or near.
     Area,
-}
-
-impl std::str::FromStr for AreaSampling {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "solid-angle" => Ok(Self::SolidAngle),
-            "area" => Ok(Self::Area),
-            _ => Err(format!("{s:?} is not an area sampling (expected solid-angle or area)")),
-        }
-    }
 }
 
 /// How to sample and trace.
