@@ -23,11 +23,11 @@ layout(std430, set = 0, binding = 4) readonly buffer Nodes { GpuNode nodes[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Triangles { RtTriangle triangles[]; };
 layout(set = 0, binding = 6) uniform sampler2D textures[MAX_TEXTURES];
 // The small records every ray reads, in a uniform buffer (src/raytrace/gpu/scene.rs): the first
-// KNOWN_KINDS objects, which a kernel that knows their kinds reads here (object_record), and every
-// light's area-sampling record. On lavapipe a storage-buffer load is made lane by lane under the
-// mask; a uniform buffer's is cheaper, at a constant index (each object's test) and even more at
-// a per-lane one (the surface at each lane's hit): 4-7% and 17-18% of a sample on the twins
-// (docs/bench.md).
+// KNOWN_KINDS objects, which a kernel that knows their kinds reads here (object_record), every
+// light's area-sampling record, and the first KNOWN_MATERIALS materials (material_record). On
+// lavapipe a storage-buffer load is made lane by lane under the mask; a uniform buffer's is
+// cheaper, at a constant index (each object's test) and even more at a per-lane one (the surface
+// at each lane's hit): 4-7% and 17-18% of a sample on the twins (docs/bench.md).
 layout(std140, set = 0, binding = 7) uniform SceneRecords {
     RtObject known_objects[KNOWN_KINDS];
     AreaLightRecord area_lights[MAX_LIGHTS];

@@ -51,6 +51,9 @@ struct SceneRecords {
     known_materials: [RtMaterial; crate::abi::KNOWN_MATERIALS as usize],
 }
 
+// Within the 16 KiB of uniform buffer every Vulkan device offers (maxUniformBufferRange).
+const _: () = assert!(std::mem::size_of::<SceneRecords>() <= 16384);
+
 impl SceneRecords {
     fn new(data: &SceneData) -> Self {
         let mut r: Self = bytemuck::Zeroable::zeroed();
