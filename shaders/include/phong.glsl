@@ -21,9 +21,9 @@ vec3 phong_ambient(PhongMaterial m, vec3 ia) {
 // when `blinn`: Blinn 1977, with the half-vector H = (L + V)/|L + V|; cheaper, no reflection,
 // the highlight stays round at grazing angles, and for the same n it is wider, since the angle
 // between N and H is about half that between R and V), kept apart so that a texture can
-// modulate the diffuse part only and Gouraud shading can interpolate each. If L·N < 0 the light is behind the surface and contributes
-// nothing (the notes' cos θ < 0 case); the specular term is also gated on it, since (R·V) can be
-// positive for a light below the horizon.
+// modulate the diffuse part only and Gouraud shading can interpolate each. If L·N < 0 the light
+// is behind the surface and contributes nothing (the notes' cos θ < 0 case); the specular term is
+// also gated on it, since (R·V) can be positive for a light below the horizon.
 // `power`: the shininess as a whole number in 1..=1023 when the caller knows it at compile time
 // (the rasterizer's POWER), so that c^n is repeated squaring, unrolled and folded to
 // ⌊log2 n⌋ + popcount(n) − 1 multiplies (lavapipe's pow is exp2(n log2 c), two polynomials);

@@ -165,9 +165,9 @@ bool solid_angle() {
 // §3–4, the paper's SphQuadInit and SphQuadSample): pdf 1/S in solid angle, S the rectangle's
 // solid angle, so a sample is L·S per unit of cos θ_s, and as a point light at distance r
 // (light_at applies the emitter's cos θ_e = |z0|/r and 1/r²) its factor on I = L·A is
-// w = S r² / (A cos θ_e) = S r³ / (A |z0|). Area-preserving, so st's stratification carries over. Where S is tiny
-// or p nearly in the light's plane the angles lose their digits; there `by_area` (PBRT-v4
-// falls back the same way).
+// w = S r² / (A cos θ_e) = S r³ / (A |z0|). Area-preserving, so st's stratification carries
+// over. Where S is tiny or p nearly in the light's plane the angles lose their digits; there
+// `by_area` (PBRT-v4 falls back the same way).
 vec4 rectangle_by_solid_angle(AreaLightRecord a, vec3 c, vec3 p, vec2 st, vec4 by_area) {
     vec3 ex = 2.0 * a.u.xyz;
     vec3 ey = 2.0 * a.v.xyz;

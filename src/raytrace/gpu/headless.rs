@@ -121,6 +121,7 @@ pub(in crate::raytrace) fn trace_image(
     control: &mut Control,
 ) -> Result<Traced> {
     let extent = job.extent;
+    let pixels = extent.width as u64 * extent.height as u64;
     let spp = samples(job.push);
     let splittable = carry(job.push, extent) == Carry::Batches;
     let cleared = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::TRANSFER_DST;
@@ -149,7 +150,7 @@ pub(in crate::raytrace) fn trace_image(
         Buffer::new(
             device,
             "ray-trace readback",
-            extent.width as u64 * extent.height as u64 * 4,
+            pixels * 4,
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?,
@@ -182,7 +183,6 @@ pub(in crate::raytrace) fn trace_image(
     let mut reached = Reached { spp: 0, of: spp, stop: Stop::Done };
     for _ in 0..frames {
         let frame_start = Instant::now();
-        let pixels = extent.width as u64 * extent.height as u64;
         let mut planner = Planner::new(spp, pixels, splittable, control.time_limit, control.batch);
         if let Some(progress) = control.progress.as_deref_mut() {
             progress(0, spp);
