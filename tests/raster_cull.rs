@@ -144,7 +144,16 @@ fn pipelines_are_made_for_what_the_draws_use() {
     );
     // The lights: light 0 a point light, light 1 directional, no emitter; the shadow plan's
     // mask is kept to the scene's lights.
-    assert_eq!(LightLayout::of(&s, 0b1111), LightLayout { count: 2, points: 0b01, emitters: 0, shadowed: 0b11 });
+    let lights = LightLayout::of(&s, 0b1111);
+    assert_eq!((lights.count, lights.points, lights.emitters, lights.shadowed), (2, 0b01, 0, 0b11));
+    // Their values as the pipelines compile them in: the point light's position and intensity,
+    // the directional light's unit direction, white light; nothing for the lights it lacks.
+    let r = 0.5 / 3f32.sqrt();
+    assert_eq!(lights.values[0], [2.0, 3.0, 3.0, 22.0, 22.0, 22.0, 0.0, 0.0, 0.0]);
+    let d = lights.values[1];
+    assert!((d[0] - 2.0 * r).abs() < 1e-6 && (d[1] + 2.0 * r).abs() < 1e-6 && (d[2] + 2.0 * r).abs() < 1e-6, "{d:?}");
+    assert_eq!(d[3..6], [0.5; 3]);
+    assert!(lights.values[2..].iter().all(|v| v == &[0.0; 9]));
 }
 
 /// A render of `s` at 320×180 with standard Z (so that the far plane can be moved).

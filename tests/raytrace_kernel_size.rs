@@ -7,38 +7,26 @@
 
 use std::collections::HashMap;
 
-/// SPIR-V opcodes read here (SPIR-V 1.6 specification, §3.52).
-const OP_NAME: u32 = 5;
-const OP_ENTRY_POINT: u32 = 15;
-const OP_FUNCTION: u32 = 54;
-const OP_FUNCTION_END: u32 = 56;
-const OP_FUNCTION_CALL: u32 = 57;
+mod common;
+use common::spirv::{self, OP_ENTRY_POINT, OP_FUNCTION, OP_FUNCTION_CALL, OP_FUNCTION_END, OP_NAME};
 
 /// Function name (up to its '(') → how many times full inlining copies it into the entry point.
 fn inlined_copies(spirv: &[u8]) -> HashMap<String, u64> {
-    let words: Vec<u32> = spirv.chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
-    assert_eq!(words[0], 0x0723_0203, "not SPIR-V");
-    let mut names = HashMap::new();
+    let instructions = spirv::instructions(spirv);
+    let names: HashMap<u32, String> = spirv::names(&instructions)
+        .into_iter()
+        .map(|(id, name)| (id, name.split('(').next().unwrap().to_string()))
+        .collect();
     let mut calls: HashMap<u32, Vec<u32>> = HashMap::new();
     let (mut entry, mut current) = (None, None);
-    let mut i = 5; // past the header
-    while i < words.len() {
-        let (count, op) = ((words[i] >> 16) as usize, words[i] & 0xffff);
-        assert!(count > 0 && i + count <= words.len(), "bad SPIR-V instruction at word {i}");
-        let args = &words[i + 1..i + count];
-        match op {
-            OP_NAME => {
-                let bytes: Vec<u8> = args[1..].iter().flat_map(|w| w.to_le_bytes()).take_while(|&b| b != 0).collect();
-                let name = String::from_utf8_lossy(&bytes);
-                names.insert(args[0], name.split('(').next().unwrap().to_string());
-            }
+    for (op, args) in &instructions {
+        match *op {
             OP_ENTRY_POINT => entry = Some(args[1]),
             OP_FUNCTION => current = Some(args[1]),
             OP_FUNCTION_END => current = None,
             OP_FUNCTION_CALL => calls.entry(current.expect("a call outside a function")).or_default().push(args[2]),
             _ => {}
         }
-        i += count;
     }
     // The call graph is acyclic (GLSL has no recursion): walk it, multiplying call counts.
     fn walk(f: u32, calls: &HashMap<u32, Vec<u32>>, copies: &mut HashMap<u32, u64>) {

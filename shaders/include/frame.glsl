@@ -15,28 +15,31 @@ layout(set = 0, binding = 0) uniform FrameBlock { FrameUniforms frame; };
 // L·A·cos θ (Lambert's cosine law), and L·A = colour × intensity.
 // `point` and `emitter` say what the light is (its w fields); the rasterizer passes them as
 // specialization constants (LIGHT_POINTS, LIGHT_EMITTERS in mesh_interface.glsl), so that only
-// the branch a light needs is compiled.
-void light_at_kind(LightUniform light, bool point, bool emitter, vec3 p, out vec3 L, out vec3 intensity) {
+// the branch a light needs is compiled. light_at_kind gives I_i as the scalar attenuation a,
+// I_i = (colour × intensity) a, so that a sum over lights can weigh the colours by scalars
+// (light_sum in mesh_interface.glsl); light_at gives I_i itself.
+void light_at_kind(LightUniform light, bool point, bool emitter, vec3 p, out vec3 L, out float attenuation) {
     if (point) {
         vec3 to_light = light.position_or_direction.xyz - p;
         float d2 = max(dot(to_light, to_light), 1e-12);
         L = to_light * inversesqrt(d2);
         // One reciprocal, not three divisions.
-        float attenuation = 1.0 / d2;
+        attenuation = 1.0 / d2;
         if (emitter) {
             attenuation *= max(0.0, dot(light.emitter.xyz, -L));
         }
-        intensity = light.radiance.rgb * attenuation;
     } else {
         // The direction is a unit vector already (light_uniforms in src/gpu/frame.rs), so no
         // fragment normalises it again.
         L = -light.position_or_direction.xyz;
-        intensity = light.radiance.rgb;
+        attenuation = 1.0;
     }
 }
 
 void light_at(LightUniform light, vec3 p, out vec3 L, out vec3 intensity) {
-    light_at_kind(light, light.position_or_direction.w == LIGHT_POINT, light.emitter.w > 0.5, p, L, intensity);
+    float attenuation;
+    light_at_kind(light, light.position_or_direction.w == LIGHT_POINT, light.emitter.w > 0.5, p, L, attenuation);
+    intensity = light.radiance.rgb * attenuation;
 }
 
 #endif

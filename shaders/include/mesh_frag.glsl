@@ -13,6 +13,7 @@ layout(set = 1, binding = 1) uniform sampler2D albedo;
 
 layout(location = 0) in vec3 in_world;
 layout(location = 1) in vec3 in_normal;
+// In the material's texture already (material_uv in mesh.vert).
 layout(location = 2) in vec2 in_uv;
 layout(location = 3) in vec3 in_front_diffuse;
 layout(location = 4) in vec3 in_front_specular;
@@ -29,7 +30,7 @@ layout(location = 0) out vec4 out_color;
 // on any mesh with texture coordinates.
 vec3 bump(vec3 N) {
     vec3 dpdx = dFdx(in_world), dpdy = dFdy(in_world);
-    float h = material.displacement.y * texture(height_map, material_uv(in_uv)).r;
+    float h = material.displacement.y * texture(height_map, in_uv).r;
     vec3 r1 = cross(dpdy, N), r2 = cross(N, dpdx);
     float det = dot(dpdx, r1);
     vec3 grad = sign(det) * (dFdx(h) * r1 + dFdy(h) * r2);
@@ -69,7 +70,7 @@ vec3 environment_mix(vec3 local, vec3 N, vec3 V, bool front) {
 // image (the OpenGL convention most bakers use), and v grows downwards here, so it weighs −B.
 // T is re-orthogonalised against the interpolated N (Gram-Schmidt) as MikkTSpace expects.
 vec3 normal_mapped(vec3 N) {
-    vec3 t = texture(height_map, material_uv(in_uv)).rgb * 2.0 - 1.0;
+    vec3 t = texture(height_map, in_uv).rgb * 2.0 - 1.0;
     vec3 T = in_tangent.xyz - N * dot(N, in_tangent.xyz);
     if (dot(T, T) < 1e-12) {
         return N;
@@ -80,9 +81,9 @@ vec3 normal_mapped(vec3 N) {
 }
 
 void main() {
-    vec3 texel = TEXTURED ? texture(albedo, material_uv(in_uv)).rgb : vec3(1.0);
-    PhongMaterial m = untextured_material();
-    bool front = gl_FrontFacing != (object.mirrored != 0u);
+    vec3 texel = TEXTURED ? texture(albedo, in_uv).rgb : vec3(1.0);
+    PhongMaterial m = scene_material();
+    bool front = gl_FrontFacing != MIRRORED;
 
     vec3 diffuse, specular;
     // The shading normal, before it is turned to the viewer (Gouraud: the interpolated one).
@@ -107,10 +108,10 @@ void main() {
             N = normal_mapped(N);
         }
         vec3 Nlit = N;
-        bool lit = phong_orient(Nlit, front, material_two_sided());
+        bool lit = phong_orient(Nlit, front, MATERIAL_TWO_SIDED);
         light_sum(m, in_world, Nlit, V, lit, diffuse, specular);
     }
-    vec3 local = texel * (phong_ambient(m, frame.ambient.rgb) + diffuse) + specular;
+    vec3 local = texel * (phong_ambient(m, SCENE_AMBIENT) + diffuse) + specular;
 #ifdef ENVIRONMENT
     local = environment_mix(local, N, V, front);
 #endif

@@ -5,6 +5,7 @@
 
 #include "frame.glsl"
 #include "phong.glsl"
+#include "scene_constants.glsl"
 #include "shadow.glsl"
 
 // The shading model, one pipeline per value a scene uses (ShadingModel in src/shading.rs;
@@ -31,8 +32,11 @@ layout(constant_id = 8) const uint LIGHT_EMITTERS = 0u;
 // lavapipe ran its whole lookup (cube face, matrices, comparisons) under a mask for every light.
 layout(constant_id = 9) const uint LIGHT_SHADOWED = 0u;
 // The material's shininess n when it is a whole number in 1..=1023, else 0 (integer_power in
-// src/shading.rs): (R·V)^n by repeated squaring instead of pow (phong_terms).
+// src/shading.rs): (R·V)^n by repeated squaring instead of pow (phong_weights).
 layout(constant_id = 10) const uint POWER = 0u;
+// The draw's model matrix mirrors (a negative determinant), which flips its winding; one
+// pipeline per value a scene's draws use (constant_id 11 and 12 are shadow.glsl's).
+layout(constant_id = 13) const bool MIRRORED = false;
 
 // ObjectPush and MaterialUniform: src/abi/records.rs.
 layout(push_constant) uniform ObjectBlock { ObjectPush object; };
@@ -44,51 +48,48 @@ layout(set = 1, binding = 0) uniform MaterialBlock { MaterialUniform material; }
 
 // The texture coordinate of mesh coordinate `uv` in the material's textures: scaled by
 // `uv_scale`, then mapped into the atlas sub-rectangle `uv_rect` (the whole image by default).
+// An affine map, so mesh.vert applies it and the interpolated result is exact.
 vec2 material_uv(vec2 uv) {
-    return material.uv_rect.xy + uv * material.uv_scale_flags.xy * (material.uv_rect.zw - material.uv_rect.xy);
+    return material.uv_rect.xy + uv * material.uv_scale.xy * (material.uv_rect.zw - material.uv_rect.xy);
 }
 
-PhongMaterial untextured_material() {
-    return PhongMaterial(material.ka.rgb, material.kd.rgb, material.ks_shininess.rgb, material.ks_shininess.a);
-}
-
-bool material_two_sided() {
-    return material.uv_scale_flags.z > 0.5;
-}
-
-// Σ_i over the frame's lights of the diffuse and specular terms at P (normal N, towards the
+// Σ_i over the scene's lights of the diffuse and specular terms at P (normal N, towards the
 // viewer V), with Blinn's half-vector for SHADING_BLINN_PHONG. N is already oriented; a surface
-// seen from its unlit back passes `lit = false` and gets neither term.
+// seen from its unlit back passes `lit = false` and gets neither term. The sums are of the
+// lights' colours times scalar weights (phong_weights), and k_d and k_s multiply them once:
+// Σ I_i k_d w_i = k_d Σ I_i w_i.
 void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffuse, out vec3 specular) {
-    diffuse = vec3(0.0);
-    specular = vec3(0.0);
+    vec3 d = vec3(0.0), s = vec3(0.0);
     // A constant trip count: the loop unrolls, and each light's kind is known.
     for (uint i = 0u; i < LIGHT_COUNT; ++i) {
-        vec3 L, intensity, d, s;
+        vec3 L;
+        float attenuation, wd, ws;
         bool point = ((LIGHT_POINTS >> i) & 1u) != 0u, emitter = ((LIGHT_EMITTERS >> i) & 1u) != 0u;
         bool shadowed = ((LIGHT_SHADOWED >> i) & 1u) != 0u;
-        light_at_kind(frame.lights[i], point, emitter, P, L, intensity);
-        phong_terms(m, N, V, L, intensity, SHADING == SHADING_BLINN_PHONG, POWER, d, s);
-        // Shadow maps (shadow.glsl), only where the light would reach.
-        float v = shadowed && any(greaterThan(d + s, vec3(0.0))) ? shadow_visibility(i, P, N, L) : 1.0;
-        diffuse += v * d;
-        specular += v * s;
+        LightUniform light = scene_light(i);
+        light_at_kind(light, point, emitter, P, L, attenuation);
+        phong_weights(N, V, L, m.shininess, SHADING == SHADING_BLINN_PHONG, POWER, wd, ws);
+        // Shadow maps (shadow.glsl), only where the light would reach. Selected, not returned
+        // early (as in phong_weights: lavapipe runs both sides of a branch).
+        float v = shadowed && attenuation * (wd + ws) > 0.0 ? shadow_visibility(i, P, N, L) : 1.0;
+        v = lit ? v * attenuation : 0.0;
+        d += light.radiance.rgb * (v * wd);
+        s += light.radiance.rgb * (v * ws);
     }
-    // Selected, not returned early (as in phong_terms: lavapipe runs both sides of a branch).
-    diffuse = lit ? diffuse : vec3(0.0);
-    specular = lit ? specular : vec3(0.0);
+    diffuse = m.kd * d;
+    specular = m.ks * s;
 }
 
 // Gouraud shading's per-vertex work: the diffuse and specular sums for the front (fd, fs) and
 // the back (bd, bs) of the surface at `world`. A vertex cannot know which side its triangle
 // will show, so it lights both and the fragment stage picks by gl_FrontFacing.
 void gouraud_vertex(vec3 world, vec3 normal, out vec3 fd, out vec3 fs, out vec3 bd, out vec3 bs) {
-    PhongMaterial m = untextured_material();
+    PhongMaterial m = scene_material();
     vec3 V = normalize(frame.camera_position.xyz - world);
     vec3 front = normalize(normal);
     vec3 back = front;
-    light_sum(m, world, front, V, phong_orient(front, true, material_two_sided()), fd, fs);
-    light_sum(m, world, back, V, phong_orient(back, false, material_two_sided()), bd, bs);
+    light_sum(m, world, front, V, phong_orient(front, true, MATERIAL_TWO_SIDED), fd, fs);
+    light_sum(m, world, back, V, phong_orient(back, false, MATERIAL_TWO_SIDED), bd, bs);
 }
 
 #endif

@@ -17,19 +17,20 @@ vec3 phong_ambient(PhongMaterial m, vec3 ia) {
     return ia * m.ka;
 }
 
-// One light's diffuse term I_i k_d (L·N) and specular term I_i k_s (R·V)^n (or Blinn's (N·H)^n
-// when `blinn`: Blinn 1977, with the half-vector H = (L + V)/|L + V|; cheaper, no reflection,
-// the highlight stays round at grazing angles, and for the same n it is wider, since the angle
-// between N and H is about half that between R and V), kept apart so that a texture can
-// modulate the diffuse part only and Gouraud shading can interpolate each. If L·N < 0 the light
-// is behind the surface and contributes nothing (the notes' cos θ < 0 case); the specular term is
-// also gated on it, since (R·V) can be positive for a light below the horizon.
-// `power`: the shininess as a whole number in 1..=1023 when the caller knows it at compile time
+// One light's weights in the notes' terms, I_i k_d (L·N) = k_d (I_i w_d) and
+// I_i k_s (R·V)^n = k_s (I_i w_s): w_d = L·N and w_s = (R·V)^n (or Blinn's (N·H)^n when `blinn`:
+// Blinn 1977, with the half-vector H = (L + V)/|L + V|; cheaper, no reflection, the highlight
+// stays round at grazing angles, and for the same n it is wider, since the angle between N and H
+// is about half that between R and V). Scalars, so that the colours k_d, k_s and I_i multiply a
+// sum over the lights once instead of every term (light_sum): on lavapipe each vec3 operation is
+// three SIMD ones. If L·N < 0 the light is behind the surface and both weights are 0 (the notes'
+// cos θ < 0 case); the specular term is also gated on it, since (R·V) can be positive for a light
+// below the horizon.
+// `power`: the shininess n as a whole number in 1..=1023 when the caller knows it at compile time
 // (the rasterizer's POWER), so that c^n is repeated squaring, unrolled and folded to
 // ⌊log2 n⌋ + popcount(n) − 1 multiplies (lavapipe's pow is exp2(n log2 c), two polynomials);
-// 0: pow.
-void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool blinn, uint power,
-                 out vec3 diffuse, out vec3 specular) {
+// 0: pow(c, shininess).
+void phong_weights(vec3 N, vec3 V, vec3 L, float shininess, bool blinn, uint power, out float wd, out float ws) {
     float ndotl = dot(N, L);
     float c;
     if (blinn) {
@@ -49,13 +50,24 @@ void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool b
             sq *= sq;
         }
     } else {
-        spec = m.shininess > 0.0 ? pow(c, m.shininess) : 1.0;
+        spec = shininess > 0.0 ? pow(c, shininess) : 1.0;
     }
     // Selected, not branched on: lavapipe runs a branch's both sides under a mask anyway, and
     // the early return cost it more than the select (docs/bench.md).
     bool above = ndotl > 0.0;
-    diffuse = above ? intensity * m.kd * ndotl : vec3(0.0);
-    specular = above ? intensity * m.ks * spec : vec3(0.0);
+    wd = above ? ndotl : 0.0;
+    ws = above ? spec : 0.0;
+}
+
+// One light's diffuse term I_i k_d (L·N) and specular term I_i k_s (R·V)^n (phong_weights), kept
+// apart so that a texture can modulate the diffuse part only and Gouraud shading can interpolate
+// each.
+void phong_terms(PhongMaterial m, vec3 N, vec3 V, vec3 L, vec3 intensity, bool blinn, uint power,
+                 out vec3 diffuse, out vec3 specular) {
+    float wd, ws;
+    phong_weights(N, V, L, m.shininess, blinn, power, wd, ws);
+    diffuse = intensity * m.kd * wd;
+    specular = intensity * m.ks * ws;
 }
 
 // Which way the shading normal faces, as the notes define one- and two-sided surfaces.

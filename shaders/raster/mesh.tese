@@ -31,7 +31,8 @@ vec2 uv_at(vec3 b) {
 
 float height_at(vec3 b) {
     // No derivatives here to choose a mip level: level 0.
-    return textureLod(height_map, material_uv(uv_at(b)), 0.0).r;
+    // mesh.vert's texture coordinates are the material's already (material_uv).
+    return textureLod(height_map, uv_at(b), 0.0).r;
 }
 
 void main() {

@@ -25,7 +25,8 @@ void main() {
     mat3 normal_matrix = mat3(object.normal_cols[0].xyz, object.normal_cols[1].xyz, object.normal_cols[2].xyz);
     out_world = world.xyz;
     out_normal = normal_matrix * in_normal;
-    out_uv = in_uv;
+    // In the material's texture (an affine map, so interpolating the result is exact).
+    out_uv = material_uv(in_uv);
     // A tangent is a direction along the surface: it transforms with the model matrix itself
     // (not its inverse transpose); a mirroring model flips the bitangent's handedness.
     out_tangent = vec4(mat3(object.model) * in_tangent.xyz, object.mirrored != 0u ? -in_tangent.w : in_tangent.w);

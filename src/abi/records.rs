@@ -63,14 +63,11 @@ abi_records! {
         pad: uint,
     }
 
-    /// The rasterizer's material, set 1 binding 0.
+    /// The rasterizer's material, set 1 binding 0: what its texture lookups need. Its colours,
+    /// shininess and sidedness are compiled into its pipelines instead (src/raster/specialize.rs).
     std140 struct MaterialUniform {
-        ka: vec4,
-        kd: vec4,
-        /// rgb: k_s, a: n.
-        ks_shininess: vec4,
-        /// xy: texture-coordinate scale, z: two-sided, w: textured.
-        uv_scale_flags: vec4,
+        /// xy: texture-coordinate scale (zw unused).
+        uv_scale: vec4,
         /// x: world units the surface moves along its normal at height 1; y: the same for bump
         /// mapping (the normal bends, the surface stays); z: 1 when binding 2 is a tangent-space
         /// normal map instead.

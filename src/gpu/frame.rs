@@ -40,13 +40,19 @@ fn light_uniforms(scene: &Scene) -> [LightUniform; MAX_LIGHTS] {
 /// bit i, whether light i is a point light and a one-sided emitter, read from the very uniforms
 /// each frame writes (the same tests light_at makes), so the two cannot disagree, and whether it
 /// has shadow maps (the rasterizer's shadow plan, `raster::shadow::pass::shadowed_lights`). A
-/// scene's lights are fixed for the life of its renderer.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// scene's lights are fixed for the life of its renderer, so their values are compiled in too
+/// (`values` and `ambient`, src/raster/specialize.rs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LightLayout {
     pub count: u32,
     pub points: u32,
     pub emitters: u32,
     pub shadowed: u32,
+    /// Per light, scene_lights.glsl's constants in their order: `position_or_direction.xyz`,
+    /// `radiance.rgb`, `emitter.xyz` of its uniform.
+    pub values: [[f32; 9]; MAX_LIGHTS],
+    /// The ambient light I_a.
+    pub ambient: [f32; 3],
 }
 
 impl LightLayout {
@@ -62,6 +68,11 @@ impl LightLayout {
             points: mask(&|l| l.position_or_direction[3] == crate::abi::LIGHT_POINT),
             emitters: mask(&|l| l.emitter[3] > 0.5),
             shadowed: shadowed & ((1u32 << count) - 1),
+            values: lights.map(|l| {
+                let (p, r, e) = (l.position_or_direction, l.radiance, l.emitter);
+                [p[0], p[1], p[2], r[0], r[1], r[2], e[0], e[1], e[2]]
+            }),
+            ambient: scene.ambient.to_array(),
         }
     }
 }

@@ -11,7 +11,8 @@ use crate::gpu::frame::LightLayout;
 use crate::raster::cull::{Cull, CullView};
 use crate::raster::depth::DepthMode;
 use crate::raster::output::Output;
-use crate::raster::scene::{GpuScene, ObjectPush, PipelineKey};
+use crate::raster::scene::{GpuScene, ObjectPush};
+use crate::raster::specialize::{self, PipelineKey, RenderConstants};
 use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
@@ -310,35 +311,16 @@ fn mesh_pipelines(
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-    // `SHADING` (constant_id 0, one value per pipeline), `SHOW` (1) in mesh_interface.glsl;
-    // `TESS_EDGE_PX` (2) and `TESS_MAX_LEVEL` (3) in mesh.tesc; the material's `TEXTURED` (4) and
-    // `SURFACE` (5), the scene's `LIGHT_COUNT`, `LIGHT_POINTS`, `LIGHT_EMITTERS`,
-    // `LIGHT_SHADOWED` (6–9), and the material's `POWER` (10) in mesh_interface.glsl; the
-    // shadow filter `SHADOW_FILTER` and PCF's `SHADOW_KERNEL` (11, 12) in shadow.glsl.
-    let spec_entries: Vec<_> =
-        (0..13).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect();
-    let lights = target.lights;
-    let max_level = device.properties.limits.max_tessellation_generation_level.max(1) as f32;
-    let spec_values: Vec<[u32; 13]> = keys
-        .iter()
-        .map(|k| {
-            [
-                k.shading.spec_constant(),
-                options.show.spec_constant(),
-                options.tess_edge_px.to_bits(),
-                max_level.to_bits(),
-                k.textured as u32,
-                k.surface.spec_constant(),
-                lights.count,
-                lights.points,
-                lights.emitters,
-                lights.shadowed,
-                k.power,
-                options.shadow.filter.abi() as u32,
-                options.shadow.kernel,
-            ]
-        })
-        .collect();
+    // The specialization constants (src/raster/specialize.rs), one set per key.
+    let render = RenderConstants {
+        show: options.show.spec_constant(),
+        tess_edge_px: options.tess_edge_px,
+        max_level: device.properties.limits.max_tessellation_generation_level.max(1) as f32,
+        shadow_filter: options.shadow.filter.abi() as u32,
+        shadow_kernel: options.shadow.kernel,
+    };
+    let spec_values: Vec<Vec<u32>> = keys.iter().map(|k| specialize::data(k, &target.lights, &render)).collect();
+    let spec_entries = specialize::entries(spec_values.first().map_or(0, Vec::len));
     let spec_infos: Vec<vk::SpecializationInfo> = spec_values
         .iter()
         .map(|v| vk::SpecializationInfo::default().map_entries(&spec_entries).data(bytemuck::cast_slice(v)))

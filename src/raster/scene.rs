@@ -18,29 +18,12 @@ use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
 use crate::raster::lod::{self, Chain, Level};
+use crate::raster::specialize::{MaterialConstants, PipelineKey};
 use crate::raster::tessellate::{self, Plan, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::{ShadingModel, Surface};
 use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{descriptors, Buffer, Device};
-
-/// What distinguishes the mesh pipelines from each other.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub struct PipelineKey {
-    pub shading: ShadingModel,
-    /// Through the tessellation stages, displaced by a height map.
-    pub displaced: bool,
-    /// Reflects or refracts the environment cube map (mesh_env.frag, set 2).
-    pub environment: bool,
-    /// Samples an albedo texture (`TEXTURED`).
-    pub textured: bool,
-    /// Where the shading normal comes from (`SURFACE`).
-    pub surface: Surface,
-    /// The material's shininess as a whole exponent, or 0 (`POWER`, `shading::integer_power`).
-    pub power: u32,
-    /// The faces it culls (src/raster/cull.rs): chosen per frame for a closed mesh.
-    pub cull: Cull,
-}
 
 use crate::abi::MaterialUniform;
 pub use crate::abi::ObjectPush;
@@ -91,6 +74,7 @@ pub struct Draw {
     pub textured: bool,
     pub surface: Surface,
     pub power: u32,
+    pub constants: MaterialConstants,
     /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
     /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
     pub closed_bounds: Option<Bounds>,
@@ -116,6 +100,8 @@ impl Draw {
             surface: self.surface,
             power: self.power,
             cull: Cull::None,
+            mirrored: self.push.mirrored != 0,
+            material: self.constants,
         }
     }
 
@@ -410,6 +396,7 @@ impl SceneData {
                     textured: m.texture.is_some(),
                     surface: surface_of(m),
                     power: crate::shading::integer_power(m.shininess),
+                    constants: MaterialConstants::new(m),
                     closed_bounds: None,
                     push: ObjectPush::new(model),
                     lod: lod::chain_label(&object.shape).map(|_| object.shape.clone()),
@@ -598,15 +585,7 @@ impl GpuScene {
             let texture = index(m.texture.as_deref().map(|p| (p, texture::COLOR_TEXTURE_FORMAT)));
             let height = index(m.height_map().map(|p| (p, texture::DATA_TEXTURE_FORMAT)));
             let uniform = MaterialUniform {
-                ka: m.ka.extend(0.0).into(),
-                kd: m.kd.extend(0.0).into(),
-                ks_shininess: m.ks.extend(m.shininess).into(),
-                uv_scale_flags: [
-                    m.uv_scale[0],
-                    m.uv_scale[1],
-                    m.two_sided as u32 as f32,
-                    m.texture.is_some() as u32 as f32,
-                ],
+                uv_scale: [m.uv_scale[0], m.uv_scale[1], 0.0, 0.0],
                 displacement: [
                     m.displacement.as_ref().map_or(0.0, |d| d.1),
                     m.bump.as_ref().map_or(0.0, |b| b.1),

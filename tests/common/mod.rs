@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod cpu;
+pub mod spirv;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,0 +1,110 @@
+//! What the mesh pipelines compile in: the specialization constants of
+//! shaders/include/mesh_interface.glsl, shadow.glsl and scene_constants.glsl, one `u32` per
+//! constant_id. Per pipeline key: the shading model, what the material samples, its colours and
+//! whether the draw mirrors; per scene: the lights' kinds and values and the ambient light; per
+//! renderer: the options.
+//!
+//! Values, not only kinds, because lavapipe loads each uniform word a fragment shader reads with
+//! a per-lane gather and a bounds test (it cannot assume that lane 0 is live there). In the
+//! profile of the wgpu workload (docs/bench.md) the 29 words the fragment stage read (camera,
+//! lights, material) cost 5.7 of the 7.4 ms its shading took at 1080p. Flat inputs written by
+//! the vertex stage were tried first: as cheap per fragment, but llvmpipe's triangle setup copies
+//! each one per triangle, and at 400k triangles the frame got 26% slower. A scene's lights and
+//! materials are fixed for the life of its renderer; the camera, which moves, stays a uniform.
+
+use ash::vk;
+
+use crate::gpu::frame::LightLayout;
+use crate::raster::cull::Cull;
+use crate::scene::{Material, MAX_LIGHTS};
+use crate::shading::{ShadingModel, Surface};
+
+/// The first constant_id of the lights' values, 9 per light (scene_constants.glsl).
+const LIGHT_VALUES: usize = 16;
+/// The scene's ambient light I_a, after the lights.
+const AMBIENT: usize = LIGHT_VALUES + 9 * MAX_LIGHTS;
+/// The material's constants ([`MaterialConstants`]), after the ambient light.
+const MATERIAL_VALUES: usize = AMBIENT + 3;
+
+/// What distinguishes the mesh pipelines from each other.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct PipelineKey {
+    pub shading: ShadingModel,
+    /// Through the tessellation stages, displaced by a height map.
+    pub displaced: bool,
+    /// Reflects or refracts the environment cube map (mesh_env.frag, set 2).
+    pub environment: bool,
+    /// Samples an albedo texture (`TEXTURED`).
+    pub textured: bool,
+    /// Where the shading normal comes from (`SURFACE`).
+    pub surface: Surface,
+    /// The material's shininess as a whole exponent, or 0 (`POWER`, `shading::integer_power`).
+    pub power: u32,
+    /// The faces it culls (src/raster/cull.rs): chosen per frame for a closed mesh.
+    pub cull: Cull,
+    /// The draw's model matrix mirrors (`MIRRORED`).
+    pub mirrored: bool,
+    /// The material's colours (src/raster/specialize.rs): one pipeline per material.
+    pub material: MaterialConstants,
+}
+
+/// What every pipeline of a renderer compiles in of its options (`RasterOptions`) and device.
+pub struct RenderConstants {
+    pub show: u32,
+    pub tess_edge_px: f32,
+    /// The device's largest tessellation level.
+    pub max_level: f32,
+    pub shadow_filter: u32,
+    pub shadow_kernel: u32,
+}
+
+/// What a pipeline compiles in of its material (MATERIAL_* in scene_constants.glsl): k_a, k_d,
+/// k_s, the shininess n (as f32 bits) and whether it is two-sided. Materials alike share it, and
+/// with it their pipelines.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
+pub struct MaterialConstants([u32; 11]);
+
+impl MaterialConstants {
+    pub fn new(m: &Material) -> Self {
+        let mut c = [0; 11];
+        for (c, v) in c.iter_mut().zip(m.ka.to_array().into_iter().chain(m.kd.to_array()).chain(m.ks.to_array())) {
+            *c = v.to_bits();
+        }
+        c[9] = m.shininess.to_bits();
+        c[10] = m.two_sided as u32;
+        Self(c)
+    }
+}
+
+/// The specialization data of `key`'s pipeline for a scene with `lights`, indexed by
+/// constant_id.
+pub fn data(key: &PipelineKey, lights: &LightLayout, render: &RenderConstants) -> Vec<u32> {
+    let mut v = vec![
+        key.shading.spec_constant(),
+        render.show,
+        render.tess_edge_px.to_bits(),
+        render.max_level.to_bits(),
+        key.textured as u32,
+        key.surface.spec_constant(),
+        lights.count,
+        lights.points,
+        lights.emitters,
+        lights.shadowed,
+        key.power,
+        render.shadow_filter,
+        render.shadow_kernel,
+        key.mirrored as u32,
+    ];
+    // constant_id 14 and 15 are unused: an entry that no stage declares is ignored.
+    v.resize(LIGHT_VALUES, 0);
+    v.extend(lights.values.as_flattened().iter().map(|x| x.to_bits()));
+    v.extend(lights.ambient.map(f32::to_bits));
+    debug_assert_eq!(v.len(), MATERIAL_VALUES);
+    v.extend(key.material.0);
+    v
+}
+
+/// The map entries of [`data`]: constant_id i at byte 4 i.
+pub fn entries(len: usize) -> Vec<vk::SpecializationMapEntry> {
+    (0..len as u32).map(|i| vk::SpecializationMapEntry { constant_id: i, offset: 4 * i, size: 4 }).collect()
+}
