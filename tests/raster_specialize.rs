@@ -76,6 +76,7 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
         ("MIRRORED", 1),
         ("MATERIAL_SHININESS", 32f32.to_bits()),
         ("MATERIAL_TWO_SIDED", 1),
+        ("MATERIAL_COMPILED", 1),
     ]
     .into_iter()
     .map(|(n, v)| (n.to_string(), v))
@@ -120,4 +121,67 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
     // The fragment stage reads every light, the ambient light and the material.
     let missing: Vec<_> = expected.keys().filter(|n| !declared.contains_key(*n)).collect();
     assert!(missing.is_empty(), "no mesh stage declares {missing:?}");
+}
+
+/// Nine spheres in a row under a point and a directional light, sphere k of material `m{k}`
+/// (a distinct colour each), but the last of material `last`.
+fn row_of_spheres(last: &str) -> String {
+    let mut s = String::from(
+        "[camera]\neye = [0.0, 0.0, 6.0]\nlook = [0.0, 0.0, 0.0]\nfov_y = 40.0\n[render]\nambient = [0.1, 0.1, 0.1]\n\
+         [[light]]\nkind = \"point\"\nposition = [2.0, 3.0, 6.0]\nintensity = 60.0\n\
+         [[light]]\nkind = \"directional\"\ndirection = [1.0, -1.0, -1.0]\nintensity = 0.4\n",
+    );
+    for k in 0..9 {
+        let c = k as f32 / 9.0;
+        s += &format!(
+            "[[material]]\nname = \"m{k}\"\nambient = [{c}, 0.2, 0.5]\ndiffuse = [{c}, 0.5, 0.3]\n\
+             specular = [0.3, {c}, 0.2]\nshininess = {}\n",
+            8 + 4 * k
+        );
+    }
+    for k in 0..9 {
+        let material = if k == 8 { last.to_string() } else { format!("m{k}") };
+        s += &format!(
+            "[[object]]\nshape = \"sphere\"\nmaterial = \"{material}\"\ntranslate = [{}, 0.0, 0.0]\nscale = 0.4\n",
+            k as f32 - 4.0
+        );
+    }
+    s
+}
+
+#[test]
+fn a_scene_of_many_materials_reads_their_colours_and_draws_the_same() {
+    // Eight distinct colour sets are compiled in; the ninth sends every draw to the uniform
+    // buffer. The keys say which.
+    let view = |s: &ashlar::scene::Scene| ashlar::raster::tessellate::ViewBound::new(&s.camera, 360, 0.5);
+    let keys = |toml: &str| {
+        let s = common::scene(toml);
+        common::with_device(|d| {
+            ashlar::raster::scene::SceneData::load(&s, &view(&s), false, &mut ashlar::limits::Budget::for_device(d))
+                .unwrap()
+                .pipeline_keys()
+        })
+    };
+    let (eight, nine) = (row_of_spheres("m0"), row_of_spheres("m8"));
+    assert!(keys(&eight).iter().all(|k| k.material.colours.is_some()));
+    assert!(keys(&nine).iter().all(|k| k.material.colours.is_none()));
+    // Both ways give the same picture of the first eight spheres (the ninth differs by design).
+    let render = |toml: &str| {
+        let s = common::scene(toml);
+        common::with_device(|d| common::raster(d, &s, 640, 120, &Default::default()).unwrap())
+    };
+    let (a, b) = (render(&eight), render(&nine));
+    // Left of the ninth sphere (x from 3.6 at z = 0): x = 3.5 seen from 6 away, fov_y 40°.
+    let half_width = 6.0 * 20f64.to_radians().tan() * 640.0 / 120.0;
+    let ninth = (320.0 * (1.0 + 3.5 / half_width)) as u32;
+    let (mut worst, mut lit) = (0u8, 0);
+    for y in 0..a.height() {
+        for x in 0..ninth {
+            let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
+            worst = worst.max(p.0.iter().zip(q.0).map(|(u, v)| u.abs_diff(v)).max().unwrap());
+            lit += (p.0[0] as u32 + p.0[1] as u32 + p.0[2] as u32 > 60) as u32;
+        }
+    }
+    assert!(lit > 1000, "the spheres are in view: {lit} lit pixels");
+    assert!(worst <= 1, "compiled and uniform colours differ by {worst}/255");
 }

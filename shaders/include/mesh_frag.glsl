@@ -82,7 +82,7 @@ vec3 normal_mapped(vec3 N) {
 
 void main() {
     vec3 texel = TEXTURED ? texture(albedo, in_uv).rgb : vec3(1.0);
-    PhongMaterial m = scene_material();
+    PhongMaterial m = draw_material();
     bool front = gl_FrontFacing != MIRRORED;
 
     vec3 diffuse, specular;

@@ -53,6 +53,15 @@ vec2 material_uv(vec2 uv) {
     return material.uv_rect.xy + uv * material.uv_scale.xy * (material.uv_rect.zw - material.uv_rect.xy);
 }
 
+// The draw's material: compiled in (scene_constants.glsl; with SCENE_AMBIENT, k_a I_a folds to
+// one constant in phong_ambient), or in a scene of many materials from its uniform buffer.
+PhongMaterial draw_material() {
+    if (MATERIAL_COMPILED) {
+        return PhongMaterial(MATERIAL_KA, MATERIAL_KD, MATERIAL_KS, MATERIAL_SHININESS);
+    }
+    return PhongMaterial(material.ka.rgb, material.kd.rgb, material.ks_shininess.rgb, material.ks_shininess.a);
+}
+
 // Σ_i over the scene's lights of the diffuse and specular terms at P (normal N, towards the
 // viewer V), with Blinn's half-vector for SHADING_BLINN_PHONG. N is already oriented; a surface
 // seen from its unlit back passes `lit = false` and gets neither term. The sums are of the
@@ -84,7 +93,7 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
 // the back (bd, bs) of the surface at `world`. A vertex cannot know which side its triangle
 // will show, so it lights both and the fragment stage picks by gl_FrontFacing.
 void gouraud_vertex(vec3 world, vec3 normal, out vec3 fd, out vec3 fs, out vec3 bd, out vec3 bs) {
-    PhongMaterial m = scene_material();
+    PhongMaterial m = draw_material();
     vec3 V = normalize(frame.camera_position.xyz - world);
     vec3 front = normalize(normal);
     vec3 back = front;

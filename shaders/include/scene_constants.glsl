@@ -1,6 +1,7 @@
 // What the rasterizer's pipelines compile in of the scene (specialization constants; the data
 // is made by src/raster/specialize.rs): each light's values, the ambient light, and the draw's
-// material. A scene's lights and materials are fixed for the life of its renderer, and its
+// material (its colours only in a scene of few materials: MAX_COMPILED_MATERIALS in
+// src/raster/specialize.rs). A scene's lights and materials are fixed for the life of its renderer, and its
 // pipelines are specialised for their kinds already (LIGHT_COUNT, POWER, ... in
 // mesh_interface.glsl).
 // Why not read them from the uniform buffers: lavapipe loads every uniform word a fragment shader
@@ -10,12 +11,12 @@
 //   constant_id 16 + 9 i to 24 + 9 i: light i's position_or_direction.xyz, radiance.rgb and
 //     emitter.xyz (LightUniform, src/abi/records.rs), i < MAX_LIGHTS;
 //   88 to 90: the ambient light I_a;
-//   91 to 101: the material's k_a, k_d, k_s, shininess n and two-sidedness.
+//   91 to 102: the material's k_a, k_d, k_s, shininess n, two-sidedness, and whether the
+//     colours are here (else draw_material reads them from the material's uniform buffer).
 #ifndef SCENE_CONSTANTS_GLSL
 #define SCENE_CONSTANTS_GLSL
 
 #include "frame.glsl"
-#include "phong.glsl"
 
 #define SPEC_VEC3(name, id)                                                                     \
     layout(constant_id = id) const float name##_X = 0.0;                                        \
@@ -46,6 +47,7 @@ SPEC_VEC3(MATERIAL_KD, 94)
 SPEC_VEC3(MATERIAL_KS, 97)
 layout(constant_id = 100) const float MATERIAL_SHININESS = 0.0;
 layout(constant_id = 101) const bool MATERIAL_TWO_SIDED = false;
+layout(constant_id = 102) const bool MATERIAL_COMPILED = false;
 
 #define SCENE_LIGHT_CASE(i)                                                                     \
     case i:                                                                                     \
@@ -66,11 +68,6 @@ LightUniform scene_light(uint i) {
         default:
             return LightUniform(vec4(LIGHT7_P, 0.0), vec4(LIGHT7_R, 0.0), vec4(LIGHT7_E, 0.0));
     }
-}
-
-// The draw's material (k_a I_a folds to one constant in phong_ambient).
-PhongMaterial scene_material() {
-    return PhongMaterial(MATERIAL_KA, MATERIAL_KD, MATERIAL_KS, MATERIAL_SHININESS);
 }
 
 #endif

@@ -63,9 +63,13 @@ abi_records! {
         pad: uint,
     }
 
-    /// The rasterizer's material, set 1 binding 0: what its texture lookups need. Its colours,
-    /// shininess and sidedness are compiled into its pipelines instead (src/raster/specialize.rs).
+    /// The rasterizer's material, set 1 binding 0. Its sidedness, and in a scene of few
+    /// materials its colours, are compiled into its pipelines instead (src/raster/specialize.rs).
     std140 struct MaterialUniform {
+        ka: vec4,
+        kd: vec4,
+        /// rgb: k_s, a: n.
+        ks_shininess: vec4,
         /// xy: texture-coordinate scale (zw unused).
         uv_scale: vec4,
         /// x: world units the surface moves along its normal at height 1; y: the same for bump

@@ -410,6 +410,9 @@ impl SceneData {
         }
         // Each draw starts at the level the first camera needs: for a chained shape its exact cut.
         select(&draws, |m| &cpu_meshes[m].levels, view);
+        let mut constants: Vec<_> = draws.iter().map(|d| d.constants).collect();
+        MaterialConstants::limit(&mut constants);
+        draws.iter_mut().zip(constants).for_each(|(d, c)| d.constants = c);
         // Displacement moves the surface in the tessellator, where a closed mesh with split
         // normals can open: those are never culled. A chain is closed when each of its levels is, and
         // its box holds them all.
@@ -585,6 +588,9 @@ impl GpuScene {
             let texture = index(m.texture.as_deref().map(|p| (p, texture::COLOR_TEXTURE_FORMAT)));
             let height = index(m.height_map().map(|p| (p, texture::DATA_TEXTURE_FORMAT)));
             let uniform = MaterialUniform {
+                ka: m.ka.extend(0.0).into(),
+                kd: m.kd.extend(0.0).into(),
+                ks_shininess: m.ks.extend(m.shininess).into(),
                 uv_scale: [m.uv_scale[0], m.uv_scale[1], 0.0, 0.0],
                 displacement: [
                     m.displacement.as_ref().map_or(0.0, |d| d.1),

@@ -58,21 +58,38 @@ pub struct RenderConstants {
     pub shadow_kernel: u32,
 }
 
-/// What a pipeline compiles in of its material (MATERIAL_* in scene_constants.glsl): k_a, k_d,
-/// k_s, the shininess n (as f32 bits) and whether it is two-sided. Materials alike share it, and
-/// with it their pipelines.
+/// The most distinct material colour sets a scene's pipelines compile in. Each costs a pipeline
+/// (two for a closed mesh): 40 ms to make on lavapipe cold, 10 ms warm. A scene with more reads
+/// every material's colours from its uniform buffer, as one pipeline serves them all.
+pub const MAX_COMPILED_MATERIALS: usize = 8;
+
+/// What a pipeline compiles in of its material (MATERIAL_* in scene_constants.glsl): whether it
+/// is two-sided, and k_a, k_d, k_s and the shininess n (as f32 bits) unless the scene has more
+/// than [`MAX_COMPILED_MATERIALS`] of them (`colours` None: the uniform buffer's). Materials alike
+/// share it, and with it their pipelines.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord)]
-pub struct MaterialConstants([u32; 11]);
+pub struct MaterialConstants {
+    pub colours: Option<[u32; 10]>,
+    pub two_sided: bool,
+}
 
 impl MaterialConstants {
     pub fn new(m: &Material) -> Self {
-        let mut c = [0; 11];
-        for (c, v) in c.iter_mut().zip(m.ka.to_array().into_iter().chain(m.kd.to_array()).chain(m.ks.to_array())) {
+        let mut c = [0; 10];
+        let values = m.ka.to_array().into_iter().chain(m.kd.to_array()).chain(m.ks.to_array()).chain([m.shininess]);
+        for (c, v) in c.iter_mut().zip(values) {
             *c = v.to_bits();
         }
-        c[9] = m.shininess.to_bits();
-        c[10] = m.two_sided as u32;
-        Self(c)
+        Self { colours: Some(c), two_sided: m.two_sided }
+    }
+
+    /// Keeps the colours out of every pipeline when there are more than
+    /// [`MAX_COMPILED_MATERIALS`] distinct ones.
+    pub fn limit(all: &mut [MaterialConstants]) {
+        let distinct: std::collections::BTreeSet<_> = all.iter().map(|m| m.colours).collect();
+        if distinct.len() > MAX_COMPILED_MATERIALS {
+            all.iter_mut().for_each(|m| m.colours = None);
+        }
     }
 }
 
@@ -100,7 +117,9 @@ pub fn data(key: &PipelineKey, lights: &LightLayout, render: &RenderConstants) -
     v.extend(lights.values.as_flattened().iter().map(|x| x.to_bits()));
     v.extend(lights.ambient.map(f32::to_bits));
     debug_assert_eq!(v.len(), MATERIAL_VALUES);
-    v.extend(key.material.0);
+    v.extend(key.material.colours.unwrap_or_default());
+    v.push(key.material.two_sided as u32);
+    v.push(key.material.colours.is_some() as u32);
     v
 }
 
