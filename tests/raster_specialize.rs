@@ -8,7 +8,7 @@ use std::collections::HashMap;
 
 use ashlar::gpu::frame::LightLayout;
 use ashlar::raster::cull::Cull;
-use ashlar::raster::specialize::{data, MaterialConstants, PipelineKey, RenderConstants};
+use ashlar::raster::specialize::{data, MaterialConstants, PipelineKey, RenderConstants, MAX_COMPILED_MATERIALS};
 use ashlar::shading::{ShadingModel, Surface};
 
 mod common;
@@ -123,8 +123,8 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
     assert!(missing.is_empty(), "no mesh stage declares {missing:?}");
 }
 
-/// Nine spheres in a row under a point and a directional light, sphere k of material `m{k}`
-/// (a distinct colour each), but the last of material `last`.
+/// Nine spheres in a row under a point and a directional light, of materials m0 … m8 (a distinct
+/// colour each): sphere k of `m{k mod MAX_COMPILED_MATERIALS}`, but the last of material `last`.
 fn row_of_spheres(last: &str) -> String {
     let mut s = String::from(
         "[camera]\neye = [0.0, 0.0, 6.0]\nlook = [0.0, 0.0, 0.0]\nfov_y = 40.0\n[render]\nambient = [0.1, 0.1, 0.1]\n\
@@ -140,7 +140,7 @@ fn row_of_spheres(last: &str) -> String {
         );
     }
     for k in 0..9 {
-        let material = if k == 8 { last.to_string() } else { format!("m{k}") };
+        let material = if k == 8 { last.to_string() } else { format!("m{}", k % MAX_COMPILED_MATERIALS) };
         s += &format!(
             "[[object]]\nshape = \"sphere\"\nmaterial = \"{material}\"\ntranslate = [{}, 0.0, 0.0]\nscale = 0.4\n",
             k as f32 - 4.0
@@ -151,8 +151,8 @@ fn row_of_spheres(last: &str) -> String {
 
 #[test]
 fn a_scene_of_many_materials_reads_their_colours_and_draws_the_same() {
-    // Eight distinct colour sets are compiled in; the ninth sends every draw to the uniform
-    // buffer. The keys say which.
+    // As many distinct colour sets as MAX_COMPILED_MATERIALS are compiled in; one more sends
+    // every draw to the uniform buffer. The keys say which.
     let view = |s: &ashlar::scene::Scene| ashlar::raster::tessellate::ViewBound::new(&s.camera, 360, 0.5);
     let keys = |toml: &str| {
         let s = common::scene(toml);
@@ -162,15 +162,15 @@ fn a_scene_of_many_materials_reads_their_colours_and_draws_the_same() {
                 .pipeline_keys()
         })
     };
-    let (eight, nine) = (row_of_spheres("m0"), row_of_spheres("m8"));
-    assert!(keys(&eight).iter().all(|k| k.material.colours.is_some()));
-    assert!(keys(&nine).iter().all(|k| k.material.colours.is_none()));
+    let (few, many) = (row_of_spheres("m0"), row_of_spheres(&format!("m{MAX_COMPILED_MATERIALS}")));
+    assert!(keys(&few).iter().all(|k| k.material.colours.is_some()));
+    assert!(keys(&many).iter().all(|k| k.material.colours.is_none()));
     // Both ways give the same picture of the first eight spheres (the ninth differs by design).
     let render = |toml: &str| {
         let s = common::scene(toml);
         common::with_device(|d| common::raster(d, &s, 640, 120, &Default::default()).unwrap())
     };
-    let (a, b) = (render(&eight), render(&nine));
+    let (a, b) = (render(&few), render(&many));
     // Left of the ninth sphere (x from 3.6 at z = 0): x = 3.5 seen from 6 away, fov_y 40°.
     let half_width = 6.0 * 20f64.to_radians().tan() * 640.0 / 120.0;
     let ninth = (320.0 * (1.0 + 3.5 / half_width)) as u32;

@@ -58,10 +58,13 @@ pub struct RenderConstants {
     pub shadow_kernel: u32,
 }
 
-/// The most distinct material colour sets a scene's pipelines compile in. Each costs a pipeline
-/// (two for a closed mesh): 40 ms to make on lavapipe cold, 10 ms warm. A scene with more reads
-/// every material's colours from its uniform buffer, as one pipeline serves them all.
-pub const MAX_COMPILED_MATERIALS: usize = 8;
+/// The most distinct material colour sets a scene's pipelines compile in. Each is a fragment
+/// shader lavapipe compiles on its own at start-up, about 70 ms cold and 10 ms warm (the direct
+/// twin, three of them: 0.33 → 0.53 s cold, 0.20 → 0.22 s warm; pipelines that differ only in
+/// their cull mode share one compile through Mesa's shader cache). A scene with more reads every
+/// material's colours from its uniform buffer, one shader for them all: 12 uniform words per
+/// fragment instead of 3, about 2 ms of the wgpu workload's 1080p frame (docs/bench.md).
+pub const MAX_COMPILED_MATERIALS: usize = 4;
 
 /// What a pipeline compiles in of its material (MATERIAL_* in scene_constants.glsl): whether it
 /// is two-sided, and k_a, k_d, k_s and the shininess n (as f32 bits) unless the scene has more
