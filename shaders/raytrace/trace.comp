@@ -84,6 +84,52 @@ uint g_sample;
 uint g_spp;
 uint g_cmj_m_light;
 
+// The lights, their area records, the ambient light and the camera, read once at the top of main
+// (read_uniforms), before any branch. lavapipe loads a uniform word with one scalar load only
+// where it knows lane 0 is live, outside all control flow. Inside a loop or a branch, and after
+// main's early return, each word is a per-lane gather with a bounds test, and the sample loop
+// read these again for every sample and shadow ray. Read once: direct twin at 16 spp 36.1 →
+// 28.4 ms (docs/bench.md). The generic kernel, whose light count is no constant, reads
+// frame.lights itself rather than index a private array with it.
+LightUniform g_lights[MAX_LIGHTS];
+AreaLightRecord g_area_lights[MAX_LIGHTS];
+vec3 g_ambient;
+vec3 g_eye, g_right, g_up, g_forward;
+// proj[0][0] = f/aspect and −proj[1][1] = f (camera_dir).
+vec2 g_focal;
+
+void read_uniforms() {
+    if (LIGHTS != VARIANT_DYNAMIC) {
+        // A constant trip count: unrolled, so no loop is around the loads.
+        for (uint i = 0u; i < LIGHTS; ++i) {
+            g_lights[i] = frame.lights[i];
+            g_area_lights[i] = area_lights[i];
+        }
+    }
+    g_ambient = frame.ambient.rgb;
+    g_eye = frame.camera_position.xyz;
+    // The view's rows are the world-space right, up and forward axes (camera_dir).
+    g_right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
+    g_up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
+    g_forward = vec3(frame.view[0][2], frame.view[1][2], frame.view[2][2]);
+    g_focal = vec2(frame.proj[0][0], -frame.proj[1][1]);
+}
+
+// Light i and its area record (if/else: glslang's ?: on structs fails spirv-val).
+LightUniform light_record(uint i) {
+    if (LIGHTS == VARIANT_DYNAMIC) {
+        return frame.lights[i];
+    }
+    return g_lights[i];
+}
+
+AreaLightRecord area_record(uint i) {
+    if (LIGHTS == VARIANT_DYNAMIC) {
+        return area_lights[i];
+    }
+    return g_area_lights[i];
+}
+
 // Two numbers in [0, 1)² for pair d ≥ 1 of the camera sample's dimensions (the lens: 1; area
 // light i's shadow sample k: 2 + i, of spp × light_samples): CMJ and Sobol' stratify it as they
 // do the pixel position; the other strategies draw two random numbers.
@@ -274,12 +320,12 @@ vec4 area_sample(AreaLightRecord a, float shape, vec3 c, vec3 p, vec2 st) {
 // False where the light cannot reach s's lit side.
 bool light_sample(uint i, float shape, uint k, uint samples, Surface s, vec3 N, vec3 Ng, out vec3 L,
                   out vec3 intensity, out vec3 o, out vec3 d, out float t_max) {
-    LightUniform light = frame.lights[i];
+    LightUniform light = light_record(i);
     if (shape != AREA_NONE) {
         // The notes' distributed ray tracing: each shadow ray goes to one point of the
         // emitter, weighted as a point light there.
         vec2 st = sample_pair(2u + i, k, samples);
-        vec4 sample_point = area_sample(area_lights[i], shape, light.position_or_direction.xyz, s.p, st);
+        vec4 sample_point = area_sample(area_record(i), shape, light.position_or_direction.xyz, s.p, st);
         light.position_or_direction.xyz = sample_point.xyz;
         light.radiance.rgb *= sample_point.w;
         if (samples > 1u) {
@@ -302,7 +348,7 @@ bool light_sample(uint i, float shape, uint k, uint samples, Surface s, vec3 N, 
 
 // Light i's shape (AREA_*; AREA_NONE for a point or directional light).
 float light_shape(uint i) {
-    return (AREA_LIGHTS & (1u << i)) != 0u ? area_shape(i, area_lights[i]) : AREA_NONE;
+    return (AREA_LIGHTS & (1u << i)) != 0u ? area_shape(i, area_record(i)) : AREA_NONE;
 }
 
 // Phong's diffuse and specular terms of one light; without VARIANT_SPECULAR every k_s is 0, so
@@ -327,7 +373,7 @@ bool one_light(uint lights) {
 // the sum, as Mitsuba's `direct` integrator does), one shadow ray instead of N.
 vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel) {
     PhongMaterial pm = PhongMaterial(m.ka.rgb * texel, m.kd.rgb * texel, m.ks_n.rgb, m.ks_n.a);
-    vec3 color = phong_ambient(pm, frame.ambient.rgb);
+    vec3 color = phong_ambient(pm, g_ambient);
     vec3 N = s.n;
     vec3 Ng = s.ng;
     bool front = dot(Ng, V) > 0.0;
@@ -478,21 +524,19 @@ vec3 radiance(vec3 o, vec3 d) {
 }
 
 // The camera ray through sub-pixel position (x, y) in pixels, from the raster path's own view
-// and projection (frame.glsl): view rows are the world-space right, up and forward axes, and
-// proj[0][0] = f/aspect, proj[1][1] = −f with f = cot(fov_y/2), so both methods see one frustum.
+// and projection (frame.glsl, read_uniforms): view rows are the world-space right, up and
+// forward axes, and proj[0][0] = f/aspect, proj[1][1] = −f with f = cot(fov_y/2), so both
+// methods see one frustum.
 vec3 camera_dir(vec2 pixel, vec2 size) {
     vec2 ndc = vec2(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
-    vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
-    vec3 up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
-    vec3 forward = vec3(frame.view[0][2], frame.view[1][2], frame.view[2][2]);
-    return forward + ndc.x / frame.proj[0][0] * right + ndc.y / -frame.proj[1][1] * up;
+    return g_forward + ndc.x / g_focal.x * g_right + ndc.y / g_focal.y * g_up;
 }
 
 // One camera sample: a shutter time, and for a thin lens (Cook et al. 1984) a point of the lens
 // disc (uniform: radius R√u, angle 2πv) aimed at where the pinhole ray meets the plane of focus.
 // camera_dir's forward component is 1, so eye + focus·dir lies on that plane.
 vec3 camera_sample(vec2 pixel, vec2 size) {
-    vec3 eye = frame.camera_position.xyz;
+    vec3 eye = g_eye;
     vec3 dir = camera_dir(pixel, size);
     if (has_feature(VARIANT_MOTION) && pc.shutter_close > pc.shutter_open) {
         g_time = mix(pc.shutter_open, pc.shutter_close, rnd());
@@ -507,9 +551,7 @@ vec3 camera_sample(vec2 pixel, vec2 size) {
         vec2 uv = sample_pair(1u, 0u, 1u);
         float r = pc.lens_radius * sqrt(uv.x);
         float a = TAU * uv.y;
-        vec3 right = vec3(frame.view[0][0], frame.view[1][0], frame.view[2][0]);
-        vec3 up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
-        o = eye + r * cos(a) * right + r * sin(a) * up;
+        o = eye + r * cos(a) * g_right + r * sin(a) * g_up;
         d = eye + pc.focus_distance * dir - o;
     }
     return radiance(o, d);
@@ -527,6 +569,8 @@ vec3 srgb_encode(vec3 c) {
 }
 
 void main() {
+    // First, before the early return below puts everything after it under a mask.
+    read_uniforms();
     uvec2 size = uvec2(pc.width, pc.height);
     uvec2 px = gl_GlobalInvocationID.xy;
     if (px.x >= size.x || px.y >= size.y) {
