@@ -15,28 +15,29 @@ mod common;
 
 const SCENE: &str = r#"
 [camera]
-eye = [0.0, 0.0, 2.6]
+eye = [0.0, 0.5, 3.0]
 look = [0.0, 0.0, 0.0]
 [render]
 ambient = [0.05, 0.07, 0.11]
 [[light]]
 kind = "point"
-position = [2.0, 3.0, 3.0]
+intensity = 12.0
 color = [1.0, 0.5, 0.25]
-intensity = 22.0
+position = [-1.5, 2.5, 4.0]
 [[light]]
 kind = "directional"
-direction = [1.0, -1.0, -1.0]
-intensity = 0.5
+intensity = 0.25
+direction = [-1.0, -2.0, 2.0]
 [[material]]
 name = "m"
-ambient = [0.8, 0.3, 0.2]
-diffuse = [0.64, 0.24, 0.16]
-specular = [0.4, 0.15, 0.1]
-shininess = 32.0
 two_sided = true
+shininess = 16.0
+ambient = [0.3, 0.2, 0.1]
+diffuse = [0.5, 0.4, 0.3]
+specular = [0.2, 0.3, 0.4]
 [[object]]
 shape = "sphere"
+scale = 0.9
 material = "m"
 "#;
 
@@ -51,7 +52,7 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
         environment: false,
         textured: true,
         surface: Surface::Bump,
-        power: 32,
+        power: 16,
         cull: Cull::Back,
         mirrored: true,
         material: MaterialConstants::new(m),
@@ -70,11 +71,11 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
         ("LIGHT_POINTS", 0b01),
         ("LIGHT_EMITTERS", 0),
         ("LIGHT_SHADOWED", 0b10),
-        ("POWER", 32),
+        ("POWER", 16),
         ("SHADOW_FILTER", 1),
         ("SHADOW_KERNEL", 5),
         ("MIRRORED", 1),
-        ("MATERIAL_SHININESS", 32f32.to_bits()),
+        ("MATERIAL_SHININESS", 16f32.to_bits()),
         ("MATERIAL_TWO_SIDED", 1),
         ("MATERIAL_COMPILED", 1),
     ]
@@ -98,8 +99,8 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
     }
     // The values themselves, so that the test is not comparing zeros: the point light's colour
     // times intensity and the directional light's unit direction.
-    assert_eq!(expected["LIGHT0_R_Y"], 11f32.to_bits());
-    assert!((f32::from_bits(expected["LIGHT1_P_X"]) - 3f32.sqrt().recip()).abs() < 1e-6);
+    assert_eq!(expected["LIGHT0_R_Y"], 6f32.to_bits());
+    assert!((f32::from_bits(expected["LIGHT1_P_X"]) + 1.0 / 3.0).abs() < 1e-6);
 
     let stages = [
         ("mesh.vert", ashlar::shaders::RASTER_MESH_VERT),

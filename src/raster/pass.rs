@@ -485,7 +485,7 @@ impl Raster {
             );
             // The environment (set 2) once, when some draw reflects it; binding set 1 per draw
             // leaves it bound (the sets' layouts are the pipeline layout's).
-            if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.environment)) {
+            if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.pipeline.environment)) {
                 d.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,

@@ -21,7 +21,7 @@ use crate::raster::lod::{self, Chain, Level};
 use crate::raster::specialize::{MaterialConstants, PipelineKey};
 use crate::raster::tessellate::{self, Plan, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
-use crate::shading::{ShadingModel, Surface};
+use crate::shading::Surface;
 use crate::vk::guard::{Destroy, Guard};
 use crate::vk::{descriptors, Buffer, Device};
 
@@ -66,15 +66,8 @@ impl Destroy for GpuMesh {
 pub struct Draw {
     pub mesh: usize,
     pub material: usize,
-    pub shading: ShadingModel,
-    /// Drawn as patches through the displacement tessellation stages.
-    pub displaced: bool,
-    /// Samples the environment cube map (reflects or refracts).
-    pub environment: bool,
-    pub textured: bool,
-    pub surface: Surface,
-    pub power: u32,
-    pub constants: MaterialConstants,
+    /// Its pipeline variant unculled (`cull` is `Cull::None`; [`Draw::key`] chooses it per frame).
+    pub pipeline: PipelineKey,
     /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
     /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
     pub closed_bounds: Option<Bounds>,
@@ -88,30 +81,16 @@ pub struct Draw {
 impl Draw {
     /// The pipeline variant for this frame's `view` (which decides the culling).
     pub fn key(&self, view: &CullView) -> PipelineKey {
-        PipelineKey { cull: view.cull(self.closed_bounds.as_ref(), self.push.mirrored != 0), ..self.unculled_key() }
-    }
-
-    fn unculled_key(&self) -> PipelineKey {
-        PipelineKey {
-            shading: self.shading,
-            displaced: self.displaced,
-            environment: self.environment,
-            textured: self.textured,
-            surface: self.surface,
-            power: self.power,
-            cull: Cull::None,
-            mirrored: self.push.mirrored != 0,
-            material: self.constants,
-        }
+        PipelineKey { cull: view.cull(self.closed_bounds.as_ref(), self.push.mirrored != 0), ..self.pipeline }
     }
 
     /// Every variant a frame may use: unculled, and for a closed mesh its culled one too.
     fn keys(&self) -> impl Iterator<Item = PipelineKey> {
         let culled = self.closed_bounds.map(|_| PipelineKey {
             cull: if self.push.mirrored != 0 { Cull::Front } else { Cull::Back },
-            ..self.unculled_key()
+            ..self.pipeline
         });
-        std::iter::once(self.unculled_key()).chain(culled)
+        std::iter::once(self.pipeline).chain(culled)
     }
 }
 
@@ -386,19 +365,24 @@ impl SceneData {
             };
             for (mesh, material) in parts {
                 let m = &materials[material];
-                let displaced = m.displacement.is_some();
-                draws.push(Draw {
-                    mesh,
-                    material,
+                let push = ObjectPush::new(model);
+                let pipeline = PipelineKey {
                     shading: m.shading,
-                    displaced,
+                    displaced: m.displacement.is_some(),
                     environment: m.uses_environment(),
                     textured: m.texture.is_some(),
                     surface: surface_of(m),
                     power: crate::shading::integer_power(m.shininess),
-                    constants: MaterialConstants::new(m),
+                    cull: Cull::None,
+                    mirrored: push.mirrored != 0,
+                    material: MaterialConstants::new(m),
+                };
+                draws.push(Draw {
+                    mesh,
+                    material,
+                    pipeline,
                     closed_bounds: None,
-                    push: ObjectPush::new(model),
+                    push,
                     lod: lod::chain_label(&object.shape).map(|_| object.shape.clone()),
                     level: Cell::new(0),
                 });
@@ -410,14 +394,14 @@ impl SceneData {
         }
         // Each draw starts at the level the first camera needs: for a chained shape its exact cut.
         select(&draws, |m| &cpu_meshes[m].levels, view);
-        let mut constants: Vec<_> = draws.iter().map(|d| d.constants).collect();
+        let mut constants: Vec<_> = draws.iter().map(|d| d.pipeline.material).collect();
         MaterialConstants::limit(&mut constants);
-        draws.iter_mut().zip(constants).for_each(|(d, c)| d.constants = c);
+        draws.iter_mut().zip(constants).for_each(|(d, c)| d.pipeline.material = c);
         // Displacement moves the surface in the tessellator, where a closed mesh with split
         // normals can open: those are never culled. A chain is closed when each of its levels is, and
         // its box holds them all.
         let mut closed: HashMap<usize, Option<(Vec3, Vec3)>> = HashMap::new();
-        for d in draws.iter_mut().filter(|d| !d.displaced) {
+        for d in draws.iter_mut().filter(|d| !d.pipeline.displaced) {
             let CpuMesh { data: mesh, levels, .. } = &cpu_meshes[d.mesh];
             let object = *closed
                 .entry(d.mesh)
@@ -489,7 +473,7 @@ impl SceneData {
 
     /// Some draw reflects or refracts the environment cube map.
     pub fn uses_environment(&self) -> bool {
-        self.draws.iter().any(|d| d.environment)
+        self.draws.iter().any(|d| d.pipeline.environment)
     }
 }
 
