@@ -1,9 +1,9 @@
 // What the rasterizer's pipelines compile in of the scene (specialization constants; the data
 // is made by src/raster/specialize.rs): each light's values, the ambient light, and the draw's
 // material (its colours only in a scene of few materials: MAX_COMPILED_MATERIALS in
-// src/raster/specialize.rs). A scene's lights and materials are fixed for the life of its renderer, and its
-// pipelines are specialised for their kinds already (LIGHT_COUNT, POWER, ... in
-// mesh_interface.glsl).
+// src/raster/specialize.rs). A scene's lights and materials are fixed for the life of its
+// renderer, and its pipelines are specialised for their kinds already (LIGHT_COUNT, POWER, ...
+// in mesh_interface.glsl).
 // Why not read them from the uniform buffers: lavapipe loads every uniform word a fragment shader
 // reads with a per-lane gather and a bounds test (it cannot assume lane 0 is live there). In the
 // profile of the wgpu workload the 29 words its fragment stage read cost 5.7 of the 7.4 ms its

@@ -1,8 +1,8 @@
 //! What the mesh pipelines compile in: the specialization constants of
 //! shaders/include/mesh_interface.glsl, shadow.glsl and scene_constants.glsl, one `u32` per
-//! constant_id. Per pipeline key: the shading model, what the material samples, its colours and
-//! whether the draw mirrors; per scene: the lights' kinds and values and the ambient light; per
-//! renderer: the options.
+//! constant_id. Per pipeline key: the shading model, what the material samples, its sidedness
+//! and (in a scene of few materials) its colours, and whether the draw mirrors; per scene: the
+//! lights' kinds and values and the ambient light; per renderer: the options.
 //!
 //! Values, not only kinds, because lavapipe loads each uniform word a fragment shader reads with
 //! a per-lane gather and a bounds test (it cannot assume that lane 0 is live there). In the
