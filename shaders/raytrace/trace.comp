@@ -88,8 +88,8 @@ uint g_cmj_m_light;
 // (read_uniforms), before any branch. lavapipe loads a uniform word with one scalar load only
 // where it knows lane 0 is live, outside all control flow. Inside a loop or a branch, and after
 // main's early return, each word is a per-lane gather with a bounds test, and the sample loop
-// read these again for every sample and shadow ray. Read once: direct twin at 16 spp 36.1 →
-// 28.4 ms (docs/bench.md). The generic kernel, whose light count is no constant, reads
+// read these again for every sample and shadow ray. Read once: direct twin at 16 spp 37.6 →
+// 28.8 ms (docs/bench.md). The generic kernel, whose light count is no constant, reads
 // frame.lights itself rather than index a private array with it.
 LightUniform g_lights[MAX_LIGHTS];
 AreaLightRecord g_area_lights[MAX_LIGHTS];

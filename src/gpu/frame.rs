@@ -48,7 +48,7 @@ pub struct LightLayout {
     pub points: u32,
     pub emitters: u32,
     pub shadowed: u32,
-    /// Per light, scene_lights.glsl's constants in their order: `position_or_direction.xyz`,
+    /// Per light, scene_constants.glsl's constants in their order: `position_or_direction.xyz`,
     /// `radiance.rgb`, `emitter.xyz` of its uniform.
     pub values: [[f32; 9]; MAX_LIGHTS],
     /// The ambient light I_a.

@@ -1,9 +1,9 @@
 //! The rasterizer, one file per concept: the render pass and pipelines ([`pass`]), where its
 //! output goes ([`output`]), the z-buffer ([`depth`]), the attachments of a frame ([`targets`]),
-//! the scene's GPU resources ([`scene`]), what its pipelines compile in ([`specialize`]), the sky cube map ([`sky`]), the HDR post chain
-//! ([`post`]), procedural shapes tessellated to a screen-space error bound ([`tessellate`]) with levels of
-//! detail chosen per frame ([`lod`]), shadow
-//! maps ([`shadow`]), the culling of closed meshes' hidden insides ([`cull`]), the whole
+//! the scene's GPU resources ([`scene`]), what its pipelines compile in ([`specialize`]), the sky
+//! cube map ([`sky`]), the HDR post chain ([`post`]), procedural shapes tessellated to a
+//! screen-space error bound ([`tessellate`]) with levels of detail chosen per frame ([`lod`]),
+//! shadow maps ([`shadow`]), the culling of closed meshes' hidden insides ([`cull`]), the whole
 //! rasterizer as one object ([`renderer`]) and headless rendering ([`offscreen`]).
 
 pub mod cull;

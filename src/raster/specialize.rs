@@ -44,7 +44,7 @@ pub struct PipelineKey {
     pub cull: Cull,
     /// The draw's model matrix mirrors (`MIRRORED`).
     pub mirrored: bool,
-    /// The material's colours (src/raster/specialize.rs): one pipeline per material.
+    /// What it compiles in of its material ([`MaterialConstants`]).
     pub material: MaterialConstants,
 }
 
@@ -59,8 +59,8 @@ pub struct RenderConstants {
 }
 
 /// The most distinct material colour sets a scene's pipelines compile in. Each is a fragment
-/// shader lavapipe compiles on its own at start-up, about 70 ms cold and 10 ms warm (the direct
-/// twin, three of them: 0.33 → 0.53 s cold, 0.20 → 0.22 s warm; pipelines that differ only in
+/// shader lavapipe compiles on its own at start-up, about 60 ms cold and 15 ms warm (the direct
+/// twin, three of them: 0.29 → 0.47 s cold, 0.15 → 0.20 s warm; pipelines that differ only in
 /// their cull mode share one compile through Mesa's shader cache). A scene with more reads every
 /// material's colours from its uniform buffer, one shader for them all: 12 uniform words per
 /// fragment instead of 3, about 2 ms of the wgpu workload's 1080p frame (docs/bench.md).
