@@ -8,6 +8,7 @@ use std::str::FromStr;
 
 pub mod cmj;
 pub mod sobol;
+pub mod zsobol;
 
 /// PCG32 (O'Neill 2014, "PCG: A Family of Simple Fast Space-Efficient Statistically Good
 /// Algorithms for Random Number Generation", `pcg32_random_r`): 64-bit LCG state, 32-bit
@@ -68,6 +69,9 @@ pub enum Pattern {
     Cmj,
     /// Owen-scrambled Sobol' ([`sobol`]): every 2^k points a (0, k, 2)-net.
     Sobol,
+    /// Sobol' shared by the image in Z order ([`zsobol`]): each pixel's points as Sobol''s, and
+    /// every 2^k × 2^k block of pixels stratified together, so the error is blue noise.
+    ZSobol,
 }
 
 /// The `--aa` switch: a fixed pattern, or adaptive super-sampling.
@@ -94,7 +98,7 @@ impl fmt::Display for ParsePatternError {
 impl std::error::Error for ParsePatternError {}
 
 impl Pattern {
-    pub const ALL: [Pattern; 7] = [
+    pub const ALL: [Pattern; 8] = [
         Pattern::Centre,
         Pattern::Grid,
         Pattern::Random,
@@ -102,6 +106,7 @@ impl Pattern {
         Pattern::Jittered,
         Pattern::Cmj,
         Pattern::Sobol,
+        Pattern::ZSobol,
     ];
 
     /// The `--aa` name.
@@ -114,6 +119,7 @@ impl Pattern {
             Pattern::Jittered => "jittered",
             Pattern::Cmj => "cmj",
             Pattern::Sobol => "sobol",
+            Pattern::ZSobol => "zsobol",
         }
     }
 
@@ -123,7 +129,7 @@ impl Pattern {
         let lower = if lower == "center" { "centre".to_string() } else { lower };
         Self::ALL.into_iter().find(|p| p.name() == lower).ok_or_else(|| ParsePatternError {
             name: s.to_string(),
-            expected: "centre, grid, random, poisson, jittered, cmj, sobol",
+            expected: "centre, grid, random, poisson, jittered, cmj, sobol, zsobol",
         })
     }
 
@@ -156,7 +162,7 @@ impl FromStr for AaMode {
             return Ok(AaMode::Adaptive);
         }
         Pattern::parse(s).map(AaMode::Fixed).map_err(|e| ParsePatternError {
-            expected: "centre, grid, random, poisson, jittered, cmj, sobol, adaptive",
+            expected: "centre, grid, random, poisson, jittered, cmj, sobol, zsobol, adaptive",
             ..e
         })
     }
@@ -174,6 +180,8 @@ pub fn samples(pattern: Pattern, n: u32, rng: &mut Rng) -> Vec<[f32; 2]> {
         Pattern::Jittered => strata(n).iter().map(|c| c.jitter(rng)).collect(),
         Pattern::Cmj => cmj::pattern(n, rng.next_u32()),
         Pattern::Sobol => sobol::pattern(n, rng.next_u32()),
+        // One pixel's points, of an image of a random seed.
+        Pattern::ZSobol => zsobol::pattern(0, 0, n, rng.next_u32()),
     }
 }
 

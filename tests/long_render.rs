@@ -13,7 +13,7 @@ use ashlar::sampling::{AaMode, Pattern};
 use common::{ashlar, ashlar_command, ashlar_in_terminal, scene, scratch_dir, stderr, with_device};
 
 /// Every strategy that draws random numbers per sample (jittered, random, Poisson) or orders
-/// its strata by the sample count (grid), or hashes the sample index (CMJ, Sobol'), on scenes whose samples draw more of them (area lights:
+/// its strata by the sample count (grid), or hashes the sample index (CMJ, both Sobol's), on scenes whose samples draw more of them (area lights:
 /// a point of the emitter; a thin lens: a point of the lens): split into batches of 1 and of 3
 /// samples (3 does not divide 8, so the last batch is short), the picture and the ray counts
 /// are those of one dispatch of all 8 samples. Without the random state carried between
@@ -21,8 +21,15 @@ use common::{ashlar, ashlar_command, ashlar_in_terminal, scene, scratch_dir, std
 #[test]
 fn batches_give_the_single_dispatch_picture_bit_for_bit() {
     let scenes = [scene(include_str!("scenes/soft.toml")), scene(include_str!("scenes/dof.toml"))];
-    let strategies =
-        [Pattern::Jittered, Pattern::Random, Pattern::Poisson, Pattern::Grid, Pattern::Cmj, Pattern::Sobol];
+    let strategies = [
+        Pattern::Jittered,
+        Pattern::Random,
+        Pattern::Poisson,
+        Pattern::Grid,
+        Pattern::Cmj,
+        Pattern::Sobol,
+        Pattern::ZSobol,
+    ];
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
         for (scene, name) in scenes.iter().zip(["soft", "dof"]) {

@@ -21,11 +21,12 @@ fn specialised_kernels_render_the_generic_kernels_picture() {
     // sample loop that LIGHT_SAMPLES = 1 takes out, light selection, rectangles' sampling).
     let all = LightSelection::All;
     let (solid, by_area) = (AreaSampling::SolidAngle, AreaSampling::Area);
-    let scenes: [(&str, Scene, &str, u32, LightSelection, AreaSampling); 10] = [
+    let scenes: [(&str, Scene, &str, u32, LightSelection, AreaSampling); 11] = [
         ("built-in", Scene::builtin(), "jittered", 1, all, solid),
         ("whitted", scene(include_str!("scenes/whitted.toml")), "grid", 1, all, solid),
         ("soft", scene(include_str!("scenes/soft.toml")), "sobol", 1, all, solid),
         ("soft, 3 light samples", scene(include_str!("scenes/soft.toml")), "cmj", 3, all, solid),
+        ("soft, zsobol, 2 light samples", scene(include_str!("scenes/soft.toml")), "zsobol", 2, all, solid),
         ("soft, one light", scene(include_str!("scenes/soft.toml")), "random", 2, LightSelection::One, solid),
         ("soft, by area", scene(include_str!("scenes/soft.toml")), "cmj", 1, all, by_area),
         ("dof", scene(include_str!("scenes/dof.toml")), "random", 1, all, solid),

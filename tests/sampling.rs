@@ -153,12 +153,12 @@ fn names_parse_and_errors_say_what_is_expected() {
     assert_eq!(
         e,
         "unknown anti-aliasing pattern 'stratified': expected one of \
-         centre, grid, random, poisson, jittered, cmj, sobol"
+         centre, grid, random, poisson, jittered, cmj, sobol, zsobol"
     );
     let e = "adaptive".parse::<Pattern>().unwrap_err().to_string();
     assert!(e.contains("'adaptive'"), "{e}");
     let e = "x".parse::<AaMode>().unwrap_err().to_string();
-    assert!(e.ends_with("jittered, cmj, sobol, adaptive"), "{e}");
+    assert!(e.ends_with("jittered, cmj, sobol, zsobol, adaptive"), "{e}");
 }
 
 #[test]
@@ -352,4 +352,128 @@ fn further_dimension_pairs_are_stratified_and_decorrelated() {
     for ((what, same), total) in ["cmj", "sobol"].iter().zip(same_cell).zip(total) {
         assert!(same * 4 < total, "{what}: {same} of {total} samples in the same cell in pair 0 and pair d");
     }
+}
+
+/// Sobol' dimension 1 computed as a superset transform of the index's bits (sobol::sobol2, no
+/// loop) is the direction-number recurrence v_k = v_{k−1} ⊕ v_{k−1} >> 1, v_0 = 2^31, written
+/// out here, for every 16-bit index and a spread of 32-bit ones.
+#[test]
+fn sobol_dimension_one_is_the_direction_number_recurrence() {
+    use ashlar::sampling::sobol;
+    let recurrence = |mut i: u32| {
+        let (mut y, mut v) = (0u32, 1u32 << 31);
+        while i != 0 {
+            if i & 1 != 0 {
+                y ^= v;
+            }
+            i >>= 1;
+            v ^= v >> 1;
+        }
+        y
+    };
+    let mut rng = Rng::new(11, 0);
+    let wide = (0..100_000).map(|_| rng.next_u32());
+    for i in (0..1u32 << 16).chain(wide).chain([u32::MAX, 1 << 31]) {
+        assert_eq!(sobol::sobol2(i)[1], recurrence(i), "index {i:#x}");
+        assert_eq!(sobol::sobol2(i)[0], i.reverse_bits(), "index {i:#x}");
+    }
+}
+
+/// Whether `pts` is a (0, k, 2)-net for k = log2 of their count: every elementary interval of
+/// area 2^-k holds one point.
+fn is_net(pts: &[[f32; 2]]) -> bool {
+    let k = pts.len().trailing_zeros();
+    assert!(pts.len().is_power_of_two());
+    (0..=k).all(|i| {
+        let mut cells = vec![0u32; pts.len()];
+        for q in pts {
+            let a = (q[0] * (1u32 << i) as f32) as usize;
+            let b = (q[1] * (1u32 << (k - i)) as f32) as usize;
+            cells[(b << i) | a] += 1;
+        }
+        cells.iter().all(|&c| c == 1)
+    })
+}
+
+/// zsobol (Ahmed & Wonka 2020): one sequence over the image in Z order. At a power-of-two spp
+/// every aligned 2^k × 2^k block of pixels (inside a tile) holds a (0, 2k + log2 spp, 2)-net in
+/// each dimension pair, and each pixel's own points are a net; so is what plain Sobol' gives a
+/// pixel, but its blocks of pixels are not (the control: the property is the pattern's, not any
+/// stratified sampler's).
+#[test]
+fn zsobol_blocks_of_pixels_are_stratified_together() {
+    use ashlar::sampling::{sobol, zsobol};
+    for spp in [1u32, 2, 4, 16] {
+        for seed in [0u32, 7, 0xdead_beef] {
+            for k in 0..=3u32 {
+                let side = 1u32 << k;
+                // Blocks at a few aligned places, the last at the tile's far corner.
+                let tile = 1u32 << zsobol::TILE_BITS;
+                for (bx, by) in [(0, 0), (side, 0), (3 * side, 5 * side), (tile - side, tile - side)] {
+                    for d in [0u32, 1, 3] {
+                        let pts: Vec<[f32; 2]> = (0..side * side)
+                            .flat_map(|p| {
+                                let (x, y) = (bx + p % side, by + p / side);
+                                (0..spp).map(move |s| {
+                                    if d == 0 {
+                                        zsobol::sample(x, y, s, spp, seed)
+                                    } else {
+                                        zsobol::pair(x, y, s, spp, seed, d)
+                                    }
+                                })
+                            })
+                            .collect();
+                        assert!(pts.iter().flatten().all(|c| (0.0..1.0).contains(c)));
+                        assert!(is_net(&pts), "spp {spp} seed {seed:#x} block {side}² at ({bx}, {by}) pair {d}");
+                    }
+                }
+            }
+            for (x, y) in [(0, 0), (5, 9), (300, 2), (16383, 16383)] {
+                assert!(is_net(&zsobol::pattern(x, y, spp, seed)), "spp {spp}: pixel ({x}, {y})");
+            }
+        }
+    }
+    // Plain Sobol', one seed per pixel: each pixel a net, a 4 × 4 block of 1-spp pixels not.
+    let mut rng = Rng::new(3, 0);
+    let block: Vec<[f32; 2]> = (0..16).map(|_| sobol::sample(0, rng.next_u32())).collect();
+    assert!(!is_net(&block));
+}
+
+/// zsobol across tiles, at any spp and far from the origin: pixels at the same place in
+/// different tiles get different points (each tile its own seed), other seeds other points, a
+/// pixel's points at a spp that is no power of two stay inside the square and apart, and the
+/// further pairs are not correlated with the pixel position (the per-pair index shuffle): a
+/// sample's cell in pair 0 is its cell in pair d about 1/n of the time.
+#[test]
+fn zsobol_tiles_seeds_and_pairs() {
+    use ashlar::sampling::zsobol;
+    let tile = 1u32 << zsobol::TILE_BITS;
+    assert_ne!(zsobol::pattern(3, 4, 4, 1), zsobol::pattern(3 + tile, 4, 4, 1));
+    assert_ne!(zsobol::pattern(3, 4, 4, 1), zsobol::pattern(3, 4 + tile, 4, 1));
+    assert_ne!(zsobol::pattern(3, 4, 4, 1), zsobol::pattern(3, 4, 4, 2));
+    for spp in [3u32, 5, 12, 100, (1 << 16) + 3] {
+        let pts = zsobol::pattern(16383, 9000, spp.min(4096), 5);
+        assert!(pts.iter().flatten().all(|c| (0.0..1.0).contains(c)), "spp {spp}");
+        let mut sorted = pts.clone();
+        sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        sorted.dedup();
+        assert_eq!(sorted.len(), pts.len(), "spp {spp}: repeated points");
+        // The index arithmetic at counts past the tile's 16 bits: no overflow, a point in range.
+        let q = zsobol::sample(16383, 16383, spp - 1, spp, 5);
+        assert!(q.iter().all(|c| (0.0..1.0).contains(c)), "spp {spp}: {q:?}");
+    }
+    let n = 16u32;
+    let (mut same, mut total) = (0usize, 0usize);
+    for p in 0..64u32 {
+        let (x, y) = (p % 8, p / 8);
+        for d in [1u32, 2, 5] {
+            for s in 0..n {
+                let (a, b) = (zsobol::sample(x, y, s, n, 9), zsobol::pair(x, y, s, n, 9, d));
+                let cell = |q: [f32; 2]| ((q[1] * 4.0) as u32, (q[0] * 4.0) as u32);
+                same += (cell(a) == cell(b)) as usize;
+                total += 1;
+            }
+        }
+    }
+    assert!(same * 4 < total, "{same} of {total} samples in the same cell in pair 0 and pair d");
 }

@@ -23,7 +23,7 @@ layout(std430, set = 0, binding = 4) readonly buffer Nodes { GpuNode nodes[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Triangles { RtTriangle triangles[]; };
 layout(set = 0, binding = 6) uniform sampler2D textures[MAX_TEXTURES];
 // The small records every ray reads, in a uniform buffer (src/raytrace/gpu/scene.rs): the first
-// KNOWN_KINDS objects, which a kernel that knows their kinds reads here (object_record), every
+// KNOWN_KINDS objects, which a kernel that knows their kinds copies from here (read_objects), every
 // light's area-sampling record, and the first KNOWN_MATERIALS materials (material_record). On
 // lavapipe a storage-buffer load is made lane by lane under the mask; a uniform buffer's is
 // cheaper, at a constant index (each object's test) and even more at a per-lane one (the surface
@@ -99,6 +99,50 @@ RtObject object_record(uint i) {
     }
     return objects[i];
 }
+// The records of a kernel that knows its objects (kinds_known()), copied by read_objects at the top
+// of main, before any branch: lavapipe loads a uniform word with one scalar load only where it
+// knows lane 0 is live, and gathers it lane by lane, with a bounds test, inside any loop or
+// branch, which every ray's object tests are (the note on read_uniforms in trace.comp). Only
+// the fields the kernel uses stay alive. Indexed only at constants (the unrolled object loops)
+// or through hit_object's selects, so the array stays in registers: a private array indexed
+// per lane would go to scratch memory, which made an earlier copy slower (docs/bench.md).
+RtObject g_objects[KNOWN_KINDS];
+
+void read_objects() {
+    if (kinds_known()) {
+        [[unroll]] for (uint i = 0u; i < OBJECTS; ++i) {
+            g_objects[i] = known_objects[i];
+        }
+    }
+}
+
+// Object i's record at a constant i (each object's test).
+RtObject tested_object(uint i) {
+    if (kinds_known()) {
+        return g_objects[i];
+    }
+    return objects[i];
+}
+
+// The most objects whose record at a per-lane index (the surface at each lane's hit) is chosen by
+// selects over the copies, one per object and field, rather than gathered from the uniform
+// buffer. Measured, 4 spp, against the gather: 6 objects 11% faster, 8 5%, 16 16% slower.
+#define SELECT_OBJECTS 8u
+
+// Object i's record at a per-lane i.
+RtObject hit_object(uint i) {
+    if (kinds_known() && OBJECTS <= SELECT_OBJECTS) {
+        RtObject ob = g_objects[0];
+        [[unroll]] for (uint k = 1u; k < OBJECTS; ++k) {
+            if (i == k) {
+                ob = g_objects[k];
+            }
+        }
+        return ob;
+    }
+    return object_record(i);
+}
+
 // Material i's record, from the uniform buffer where the kernel knows there are few enough.
 RtMaterial material_record(uint i) {
     if (MATERIALS != VARIANT_DYNAMIC) {
@@ -248,7 +292,7 @@ bool polygon_contains(RtObject ob, vec3 p) {
 // get the ray transformed by the inverse model matrix with d left unnormalised, so t is the same
 // parameter in both frames.
 float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, bool any, inout uint prim, inout vec2 bary) {
-    RtObject ob = object_record(i);
+    RtObject ob = tested_object(i);
     uint kind = object_kind(i, ob);
     // An object moved by v·t is the ray moved by −v·t.
     if (has_feature(VARIANT_MOTION)) {
@@ -352,7 +396,7 @@ float transmittance(vec3 o, vec3 d, float t_max, uint skip) {
             if (!has_feature(VARIANT_TRANSPARENT)) {
                 return 0.0;
             }
-            through *= material_record(object_record(i).info.y).rti.y;
+            through *= material_record(tested_object(i).info.y).rti.y;
             if (through == 0.0) {
                 return 0.0;
             }
@@ -408,7 +452,7 @@ float object_point_error(RtObject ob, mat3 nm, vec3 p, vec3 n, vec3 p_w, vec3 sh
 // from the barycentrics), so that its error follows from the object's centre, size and transform
 // (s.err, for spawn_origin), not from the distance the ray travelled.
 Surface surface_at(Hit h, vec3 o, vec3 d) {
-    RtObject ob = object_record(h.object);
+    RtObject ob = hit_object(h.object);
     vec3 shift = has_feature(VARIANT_MOTION) ? ob.velocity.xyz * g_time : vec3(0.0);
     o -= shift;
     Surface s;

@@ -1,7 +1,8 @@
 // Sample patterns beyond the notes, stateless (each sample from its index and a per-pixel seed,
-// so batches and any order give the same points): correlated multi-jittered (Kensler 2013) and
-// Owen-scrambled Sobol' (Burley 2020). Each is the CPU reference's arithmetic
-// (src/sampling/cmj.rs, src/sampling/sobol.rs), which documents it.
+// so batches and any order give the same points): correlated multi-jittered (Kensler 2013),
+// Owen-scrambled Sobol' (Burley 2020), and Sobol' shared by the pixels in Z order (Ahmed & Wonka
+// 2020). Each is the CPU reference's arithmetic (src/sampling/cmj.rs, sobol.rs, zsobol.rs),
+// which documents it.
 #ifndef SAMPLERS_GLSL
 #define SAMPLERS_GLSL
 
@@ -91,14 +92,14 @@ uint hash_combine(uint seed, uint v) {
 
 vec2 sobol_sample(uint index, uint seed) {
     uint i = nested_uniform_scramble(index, seed);
-    uint y = 0u;
-    uint v = 1u << 31u;
-    for (uint k = i; k != 0u; k >>= 1u) {
-        if ((k & 1u) != 0u) {
-            y ^= v;
-        }
-        v ^= v >> 1u;
-    }
+    // Dimension 1 as sobol::sobol2 computes it (a superset transform, no loop).
+    uint y = i;
+    y ^= (y >> 1u) & 0x55555555u;
+    y ^= (y >> 2u) & 0x33333333u;
+    y ^= (y >> 4u) & 0x0f0f0f0fu;
+    y ^= (y >> 8u) & 0x00ff00ffu;
+    y ^= (y >> 16u) & 0x0000ffffu;
+    y = bitfieldReverse(y);
     uint x = nested_uniform_scramble(bitfieldReverse(i), hash_combine(seed, 0u));
     y = nested_uniform_scramble(y, hash_combine(seed, 1u));
     return vec2(float(x >> 8u), float(y >> 8u)) * (1.0 / 16777216.0);
@@ -121,6 +122,36 @@ vec2 cmj_pair(uint s, uint m, uint n, uint p, uint d) {
 
 vec2 sobol_pair(uint index, uint seed, uint d) {
     return sobol_sample(index, pair_scramble(seed, d));
+}
+
+// ---- Sobol' shared by the image's pixels in Z order (src/sampling/zsobol.rs, Ahmed & Wonka
+// 2020), which documents it: the same arithmetic. z is the pixel's Morton code.
+uint zsobol_morton(uvec2 p) {
+    uvec2 v = p & 0xffffu;
+    v = (v | (v << 8u)) & 0x00ff00ffu;
+    v = (v | (v << 4u)) & 0x0f0f0f0fu;
+    v = (v | (v << 2u)) & 0x33333333u;
+    v = (v | (v << 1u)) & 0x55555555u;
+    return v.x | (v.y << 1u);
+}
+
+// zsobol::locate: sample s of n of pixel z's index in the shared sequence, and its tile's seed.
+uvec2 zsobol_locate(uint z, uint s, uint n, uint seed) {
+    uint l = n <= 1u ? 0u : uint(findMSB(n - 1u)) + 1u;
+    uint rank_bits = 2u * min(ZSOBOL_TILE_BITS, (32u - l) / 2u);
+    uint rank = z & ((1u << rank_bits) - 1u);
+    uint index = (l >= 32u ? 0u : rank << l) + s;
+    return uvec2(index, hash_combine(seed, z >> rank_bits));
+}
+
+vec2 zsobol_sample(uint z, uint s, uint n, uint seed) {
+    uvec2 at = zsobol_locate(z, s, n, seed);
+    return sobol_sample(at.x, at.y);
+}
+
+vec2 zsobol_pair(uint z, uint s, uint n, uint seed, uint d) {
+    uvec2 at = zsobol_locate(z, s, n, seed);
+    return sobol_pair(at.x, at.y, d);
 }
 
 #endif

@@ -10,6 +10,8 @@ layout(std430, set = 1, binding = 0) readonly buffer Rays { RayIn rays[]; };
 layout(std430, set = 1, binding = 1) writeonly buffer Hits { HitOut hits[]; };
 
 void main() {
+    // The objects' copies (a no-op in this generic kernel, whose object kinds are not known).
+    read_objects();
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.width) {
         return;

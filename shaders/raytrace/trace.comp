@@ -16,8 +16,9 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 1, binding = 0, rgba8) uniform writeonly image2D out_image;
 // Precomputed Poisson-disc patterns (sampling::poisson_disc): POISSON_PATTERNS × spp points.
 layout(std430, set = 1, binding = 1) readonly buffer Poisson { vec2 poisson[]; };
-// x: camera rays shot (for adaptive's average), y: all rays traced.
-layout(std430, set = 1, binding = 2) buffer Stats { uint camera_rays; uint all_rays; } stats;
+// The ray counters, STATS_SLOTS slots of STATS_SLOT_WORDS words: in each, the camera rays shot
+// (for adaptive's average) and all rays traced, summed by the host.
+layout(std430, set = 1, binding = 2) buffer Stats { uint words[]; } stats;
 // Progressive accumulation (the window): rgb the sum of every sample so far, a their count.
 layout(set = 1, binding = 3, rgba32f) uniform image2D accum;
 // A headless render in several submissions (src/raytrace/gpu/batches.rs): each pixel's random
@@ -77,6 +78,9 @@ vec4 stratum(uint i, uint n) {
 // The pixel's own CMJ pattern or Sobol' seed, and CMJ's m (set in main).
 uint g_scramble;
 uint g_cmj_m;
+// zsobol's pixel (its Morton code) and the image's seed.
+uint g_morton;
+uint g_zseed;
 // The strategy, the camera sample being traced, of how many, and CMJ's m for the shadow samples
 // of an area light (spp × light_samples of them): set in main, for sample_pair.
 uint g_pattern;
@@ -84,8 +88,8 @@ uint g_sample;
 uint g_spp;
 uint g_cmj_m_light;
 
-// The lights, their area records, the ambient light and the camera, read once at the top of main
-// (read_uniforms), before any branch. lavapipe loads a uniform word with one scalar load only
+// The lights, their area records, the ambient light, the camera and the objects (read_objects),
+// read once at the top of main (read_uniforms), before any branch. lavapipe loads a uniform word with one scalar load only
 // where it knows lane 0 is live, outside all control flow. Inside a loop or a branch, and after
 // main's early return, each word is a per-lane gather with a bounds test, and the sample loop
 // read these again for every sample and shadow ray. Read once: direct twin at 16 spp 37.6 →
@@ -113,6 +117,7 @@ void read_uniforms() {
     g_up = vec3(frame.view[0][1], frame.view[1][1], frame.view[2][1]);
     g_forward = vec3(frame.view[0][2], frame.view[1][2], frame.view[2][2]);
     g_focal = vec2(frame.proj[0][0], -frame.proj[1][1]);
+    read_objects();
 }
 
 // Light i and its area record (if/else: glslang's ?: on structs fails spirv-val).
@@ -131,7 +136,7 @@ AreaLightRecord area_record(uint i) {
 }
 
 // Two numbers in [0, 1)² for pair d ≥ 1 of the camera sample's dimensions (the lens: 1; area
-// light i's shadow sample k: 2 + i, of spp × light_samples): CMJ and Sobol' stratify it as they
+// light i's shadow sample k: 2 + i, of spp × light_samples): CMJ and both Sobol's stratify it as they
 // do the pixel position; the other strategies draw two random numbers.
 vec2 sample_pair(uint d, uint k, uint per_sample) {
     uint i = g_sample * per_sample + k;
@@ -142,6 +147,9 @@ vec2 sample_pair(uint d, uint k, uint per_sample) {
     }
     if (g_pattern == AA_SOBOL) {
         return sobol_pair(i, g_scramble, d);
+    }
+    if (g_pattern == AA_ZSOBOL) {
+        return zsobol_pair(g_morton, i, n, g_zseed, d);
     }
     float a = rnd();
     return vec2(a, rnd());
@@ -184,6 +192,8 @@ vec2 sample_position(uint i, uint n, uint pattern, uint poisson_pattern) {
         return cmj_sample(i, g_cmj_m, n / g_cmj_m, g_scramble);
     case AA_SOBOL:
         return sobol_sample(i, g_scramble);
+    case AA_ZSOBOL:
+        return zsobol_sample(g_morton, i, n, g_zseed);
     }
     return vec2(0.5);
 }
@@ -582,6 +592,8 @@ void main() {
     uint spp = pattern == AA_CENTRE ? 1u : SPP != VARIANT_DYNAMIC ? SPP : max(pc.spp, 1u);
     uint poisson_pattern = pcg_hash(g_rng + 0x9e3779b9u) % POISSON_PATTERNS;
     g_scramble = pcg_hash(g_rng ^ 0x85ebca6bu);
+    g_morton = zsobol_morton(px);
+    g_zseed = pcg_hash(pc.seed ^ 0x85ebca6bu);
     g_cmj_m = pattern != AA_CMJ ? 1u : CMJ_M != VARIANT_DYNAMIC ? CMJ_M : cmj_columns(spp);
     g_cmj_m_light = pattern != AA_CMJ || light_samples() == 1u ? g_cmj_m
                     : CMJ_M_LIGHT != VARIANT_DYNAMIC ? CMJ_M_LIGHT : cmj_columns(spp * light_samples());
@@ -626,20 +638,24 @@ void main() {
             }
         }
     } while (n < stop);
-    // The ray counters: one atomic add per subgroup, not per invocation. On lavapipe every
-    // invocation's add to the same two words cost 0.6-0.9 ms per dispatch of the 256×192 twins
-    // (measured: 5.3 → 4.7 ms at 1 spp). build.rs also builds this kernel with
+    // The ray counters: one atomic add per subgroup, not per invocation, and to the slot (its
+    // own cache line) of the workgroup, not to one pair of words for the whole dispatch. On
+    // lavapipe every invocation's add to the same two words cost 0.6-0.9 ms per dispatch of the
+    // 256×192 twins (measured: 5.3 → 4.7 ms at 1 spp); then each subgroup's add to them still
+    // 6% of a 1-spp trace's samples (perf), the line passed between the cores at every add (the
+    // slots: direct twin, 1 spp, docs/bench.md). build.rs also builds this kernel with
     // NO_SUBGROUP_ARITHMETIC, for a device that lacks subgroupAdd in compute shaders.
     uint camera_rays = n - min(pc.batch_first, spp);
+    uint slot = ((gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) % STATS_SLOTS) * STATS_SLOT_WORDS;
 #ifdef NO_SUBGROUP_ARITHMETIC
-    atomicAdd(stats.camera_rays, camera_rays);
-    atomicAdd(stats.all_rays, g_rays);
+    atomicAdd(stats.words[slot], camera_rays);
+    atomicAdd(stats.words[slot + 1u], g_rays);
 #else
     camera_rays = subgroupAdd(camera_rays);
     uint all_rays = subgroupAdd(g_rays);
     if (subgroupElect()) {
-        atomicAdd(stats.camera_rays, camera_rays);
-        atomicAdd(stats.all_rays, all_rays);
+        atomicAdd(stats.words[slot], camera_rays);
+        atomicAdd(stats.words[slot + 1u], all_rays);
     }
 #endif
     vec3 mean = sum / float(n);

@@ -55,6 +55,16 @@ abi_constants! {
     /// Correlated multi-jittered (Kensler 2013) and Owen-scrambled Sobol' (Burley 2020).
     AA_CMJ: u32 = 6;
     AA_SOBOL: u32 = 7;
+    /// Sobol' shared by the image's pixels in Z order (Ahmed & Wonka 2020), and the side of its
+    /// tiles in bits (src/sampling/zsobol.rs).
+    AA_ZSOBOL: u32 = 8;
+    ZSOBOL_TILE_BITS: u32 = 8;
+
+    /// The trace kernel's ray counters: `STATS_SLOTS` pairs (camera rays, all rays), one per
+    /// 64-byte line of `STATS_SLOT_WORDS` words, a workgroup adding to slot `id % STATS_SLOTS`
+    /// (trace.comp's note on them); the host sums the slots.
+    STATS_SLOTS: u32 = 64;
+    STATS_SLOT_WORDS: u32 = 16;
 
     /// The trace kernel's variant (specialization constants of rt_scene.glsl, chosen per scene
     /// by src/raytrace/gpu/variant.rs): `FEATURES` bits for code a scene may not need. A scene

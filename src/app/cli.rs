@@ -132,7 +132,7 @@ pub struct TraceArgs {
     #[arg(long, value_enum, default_value = "raster")]
     pub method: Method,
     /// Ray tracing: the sub-pixel sampling strategy (centre, grid, random, poisson, jittered,
-    /// cmj, sobol, adaptive).
+    /// cmj, sobol, zsobol, adaptive).
     #[arg(long, default_value = "centre", value_name = "STRATEGY")]
     pub aa: crate::sampling::AaMode,
     /// Ray tracing: samples per pixel (adaptive: the most it may use).

@@ -25,18 +25,20 @@ pub fn nested_uniform_scramble(x: u32, seed: u32) -> u32 {
 
 /// Sobol' dimension 0 (van der Corput) and 1 (direction numbers v_k = v_{k−1} ⊕ v_{k−1} >> 1 from
 /// v_0 = 2^31, the primitive polynomial x + 1), as 32-bit fractions.
+///
+/// Dimension 1 without the loop over the index's bits: v_k has bit 31 − j set iff C(k, j) is odd,
+/// which by Lucas's theorem is iff j's bits are a subset of k's. So bit 31 − j of the point is the
+/// XOR of the index's bits k ⊇ j, a superset transform over the 5-bit positions: five
+/// shift-mask-XOR steps and one reversal, against up to 32 masked passes of a loop on the GPU
+/// (`tests/sampling.rs` checks it against the recurrence).
 pub fn sobol2(index: u32) -> [u32; 2] {
-    let mut y = 0u32;
-    let mut v = 1u32 << 31;
-    let mut i = index;
-    while i != 0 {
-        if i & 1 != 0 {
-            y ^= v;
-        }
-        i >>= 1;
-        v ^= v >> 1;
-    }
-    [index.reverse_bits(), y]
+    let mut w = index;
+    w ^= (w >> 1) & 0x5555_5555;
+    w ^= (w >> 2) & 0x3333_3333;
+    w ^= (w >> 4) & 0x0f0f_0f0f;
+    w ^= (w >> 8) & 0x00ff_00ff;
+    w ^= (w >> 16) & 0x0000_ffff;
+    [index.reverse_bits(), w.reverse_bits()]
 }
 
 /// Burley's `hash_combine` (boost's), for one seed per dimension.

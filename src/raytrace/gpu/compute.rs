@@ -4,13 +4,17 @@
 use anyhow::{Context, Result};
 use ash::vk;
 
+use gpu_allocator::MemoryLocation;
+
 use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;
+use crate::vk::Buffer;
 use crate::vk::{descriptors, pipeline, Device};
 
 use super::abi::Push;
 use super::scene::storage;
 use super::variant::Variant;
+use super::TraceStats;
 
 /// A compute pipeline over set 0 (the scene) and `set1`, with the 64-byte push constants.
 pub(in crate::raytrace) struct Compute {
@@ -100,6 +104,28 @@ impl Compute {
             device.raw.destroy_descriptor_set_layout(self.set1_layout, None);
         }
     }
+}
+
+/// The trace kernel's ray counters (set 1, binding 2): `STATS_SLOTS` slots of two counts, each
+/// slot on its own cache line, so that workgroups on different cores do not add to one line
+/// (trace.comp's note on them).
+pub(in crate::raytrace) fn stats_buffer(device: &Device, name: &str) -> Result<Buffer> {
+    let bytes = (crate::abi::STATS_SLOTS * crate::abi::STATS_SLOT_WORDS * 4) as u64;
+    Buffer::new(device, name, bytes, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)
+}
+
+/// Zeroes the counters before a submission.
+pub(in crate::raytrace) fn reset_stats(stats: &mut Buffer) {
+    stats.mapped().fill(0);
+}
+
+/// The counters' sums over the slots, after the submission's fence.
+pub(in crate::raytrace) fn read_stats(stats: &Buffer) -> TraceStats {
+    let words: &[u32] = bytemuck::cast_slice(stats.mapped_ref());
+    words.chunks_exact(crate::abi::STATS_SLOT_WORDS as usize).take(crate::abi::STATS_SLOTS as usize).fold(
+        TraceStats::default(),
+        |t, slot| TraceStats { camera_rays: t.camera_rays + slot[0] as u64, all_rays: t.all_rays + slot[1] as u64 },
+    )
 }
 
 /// The running sums of progressive accumulation: rgb the sum of the samples, a their count.

@@ -18,7 +18,9 @@ use std::time::Instant;
 
 use super::abi::Push;
 use super::batches::{is_set, Control, Planner, Reached, Stop};
-use super::compute::{bind_images, clear_to_general, Compute, ACCUM_FORMAT, RNG_FORMAT};
+use super::compute::{
+    bind_images, clear_to_general, read_stats, reset_stats, stats_buffer, Compute, ACCUM_FORMAT, RNG_FORMAT,
+};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
 use super::variant::{Carry, Variant};
@@ -141,10 +143,7 @@ pub(in crate::raytrace) fn trace_image(
         Image::new(device, &ImageDesc::new("ray-trace random state", RNG_FORMAT, carried, cleared))?,
     );
     let poisson = Guard::new(device, storage_buffer(device, "poisson patterns", poisson)?);
-    let mut stats = Guard::new(
-        device,
-        Buffer::new(device, "ray-trace stats", 16, vk::BufferUsageFlags::STORAGE_BUFFER, MemoryLocation::GpuToCpu)?,
-    );
+    let mut stats = Guard::new(device, stats_buffer(device, "ray-trace stats")?);
     let readback = Guard::new(
         device,
         Buffer::new(
@@ -202,7 +201,7 @@ pub(in crate::raytrace) fn trace_image(
             // The last batch leaves nothing for a next one.
             let carry_out = if splittable && first + count < spp { crate::abi::BATCH_CARRY_OUT } else { 0 };
             (push.batch_first, push.batch_count, push.batch_flags) = (first, count, carry_in | carry_out);
-            stats.write(0, &[0u32; 4]);
+            reset_stats(&mut stats);
             let batch_start = Instant::now();
             commands::one_shot(device, |cmd| {
                 // The last batch's (or the warm-up's) writes of all three images come first.
@@ -221,9 +220,9 @@ pub(in crate::raytrace) fn trace_image(
             if let Some(t) = timer.as_deref() {
                 gpu_ms += t.read(device)?.iter().map(|p| p.ms).sum::<f64>();
             }
-            let c: [u32; 4] = *bytemuck::from_bytes(&stats.mapped_ref()[..16]);
-            counters.camera_rays += c[0] as u64;
-            counters.all_rays += c[1] as u64;
+            let c = read_stats(&stats);
+            counters.camera_rays += c.camera_rays;
+            counters.all_rays += c.all_rays;
             if let Some(progress) = control.progress.as_deref_mut() {
                 progress(planner.done(), spp);
             }

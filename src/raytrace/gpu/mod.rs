@@ -161,6 +161,7 @@ fn aa_code(aa: AaMode) -> u32 {
         AaMode::Fixed(Pattern::Jittered) => crate::abi::AA_JITTERED,
         AaMode::Fixed(Pattern::Cmj) => crate::abi::AA_CMJ,
         AaMode::Fixed(Pattern::Sobol) => crate::abi::AA_SOBOL,
+        AaMode::Fixed(Pattern::ZSobol) => crate::abi::AA_ZSOBOL,
         AaMode::Adaptive => crate::abi::AA_ADAPTIVE,
     }
 }

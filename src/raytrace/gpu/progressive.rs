@@ -2,7 +2,6 @@
 
 use anyhow::Result;
 use ash::vk;
-use gpu_allocator::MemoryLocation;
 
 use crate::gpu::frame::FrameUniforms;
 use crate::limits::TextureBudget;
@@ -15,7 +14,7 @@ use crate::vk::query::PassTimer;
 use crate::vk::{commands, descriptors, Buffer, Device, Image};
 
 use super::abi::Push;
-use super::compute::{bind_images, clear_to_general, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
+use super::compute::{bind_images, clear_to_general, stats_buffer, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene::{storage_buffer, GpuTraceScene};
 use super::variant::{Carry, Variant};
@@ -58,16 +57,7 @@ impl Progressive {
             trace_compute(device, gpu_scene.layout, &Variant::choose(&data, &push, Carry::Progressive))?,
         );
         let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
-        let stats = Guard::new(
-            device,
-            Buffer::new(
-                device,
-                "progressive ray counters",
-                16,
-                vk::BufferUsageFlags::STORAGE_BUFFER,
-                MemoryLocation::GpuToCpu,
-            )?,
-        );
+        let stats = Guard::new(device, stats_buffer(device, "progressive ray counters")?);
         descriptors::Writes::new(compute.set1)
             .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])
             .submit(device);
