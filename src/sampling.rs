@@ -69,7 +69,7 @@ pub enum Pattern {
     Cmj,
     /// Owen-scrambled Sobol' ([`sobol`]): every 2^k points a (0, k, 2)-net.
     Sobol,
-    /// Sobol' shared by the image in Z order ([`zsobol`]): each pixel's points as Sobol''s, and
+    /// Sobol' shared by the image in Z order ([`zsobol`]): each pixel's points as with `Sobol`, and
     /// every 2^k × 2^k block of pixels stratified together, so the error is blue noise.
     ZSobol,
 }

@@ -13,7 +13,7 @@ use ashlar::sampling::{AaMode, Pattern};
 use common::{ashlar, ashlar_command, ashlar_in_terminal, scene, scratch_dir, stderr, with_device};
 
 /// Every strategy that draws random numbers per sample (jittered, random, Poisson) or orders
-/// its strata by the sample count (grid), or hashes the sample index (CMJ, both Sobol's), on scenes whose samples draw more of them (area lights:
+/// its strata by the sample count (grid), or hashes the sample index (cmj, sobol, zsobol), on scenes whose samples draw more of them (area lights:
 /// a point of the emitter; a thin lens: a point of the lens): split into batches of 1 and of 3
 /// samples (3 does not divide 8, so the last batch is short), the picture and the ray counts
 /// are those of one dispatch of all 8 samples. Without the random state carried between
@@ -53,6 +53,35 @@ fn batches_give_the_single_dispatch_picture_bit_for_bit() {
         }
         // SAFETY: every trace above waited for its work.
         unsafe { tracer.destroy(d) };
+    });
+}
+
+/// The ray counters past their slots: a workgroup adds to slot `id % STATS_SLOTS`, so an image of
+/// more 8 × 8 workgroups than slots (17 × 13 = 221, no multiple of 64) still counts every camera
+/// ray exactly, whole and in batches of one sample, and between one and three rays per camera
+/// ray in all (the soft scene's two area lights, one shadow ray each where a surface faces them).
+#[test]
+fn ray_counts_are_exact_over_more_workgroups_than_counter_slots() {
+    let scene = scene(include_str!("scenes/soft.toml"));
+    let (w, h) = (136u32, 104u32);
+    assert!((w / 8) * (h / 8) > ashlar::abi::STATS_SLOTS);
+    with_device(|d| {
+        let tracer = Tracer::new(d).unwrap();
+        let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Cmj), spp: 2, seed: 1, ..Default::default() };
+        let counts: Vec<_> = [None, Some(1)]
+            .into_iter()
+            .map(|batch| {
+                let mut control = Control { batch, ..Default::default() };
+                tracer.render_controlled(d, &scene, w, h, &opts, &mut control).unwrap().1
+            })
+            .collect();
+        // SAFETY: every trace above waited for its work.
+        unsafe { tracer.destroy(d) };
+        for stats in &counts {
+            assert_eq!(stats.camera_rays, 2 * (w * h) as u64, "{stats:?}");
+            assert!(stats.all_rays > stats.camera_rays && stats.all_rays <= 3 * stats.camera_rays, "{stats:?}");
+        }
+        assert_eq!(counts[0], counts[1], "whole and in batches of one");
     });
 }
 

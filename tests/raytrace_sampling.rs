@@ -57,13 +57,13 @@ fn sampling_error_falls_with_more_samples_and_jittered_beats_random() {
 }
 
 /// The samplers beyond the notes on the GPU: correlated multi-jittered, Owen-scrambled Sobol' and
-/// zsobol converge faster than jittered. RMSE (8-bit levels) against a 4096-spp jittered reference of
-/// the edge scene, at 4 to 256 spp: each falls with more samples, and at 64 and 256 spp each is
-/// below jittered's (the shader computes the positions of src/sampling/cmj.rs and sobol.rs; the
-/// stratification itself is tested on the CPU in tests/sampling.rs). The slope of log RMSE
-/// against log spp is printed.
+/// zsobol converge faster than jittered. RMSE (8-bit levels) against a 4096-spp jittered
+/// reference of the edge scene, at 4 to 256 spp: each falls with more samples, and at 64 and 256
+/// spp each is below jittered's (the shader computes the positions of src/sampling/cmj.rs,
+/// sobol.rs and zsobol.rs; the stratification itself is tested on the CPU in tests/sampling.rs).
+/// The slope of log RMSE against log spp is printed.
 #[test]
-fn cmj_and_sobol_converge_faster_than_jittered() {
+fn samplers_beyond_the_notes_converge_faster_than_jittered() {
     let s = scene(EDGES);
     let (w, h) = (48, 36);
     let spps = [4u32, 16, 64, 256];
@@ -95,17 +95,18 @@ fn cmj_and_sobol_converge_faster_than_jittered() {
 /// Soft shadows: a sphere and a cylinder under a rectangle and a spherical area light.
 const SOFT: &str = include_str!("scenes/soft.toml");
 
-/// RMS over `size` × `size` blocks of the blocks' mean error (8-bit levels, all three channels):
-/// the error left after a box low-pass, which white noise keeps 1/size of and blue noise less.
-fn block_error(reference: &image::RgbaImage, test: &image::RgbaImage, size: u32) -> f64 {
-    let (w, h) = (reference.width() / size, reference.height() / size);
+/// RMS over `size` × `size` blocks (from pixel `offset` in each axis) of the blocks' mean error
+/// (8-bit levels, all three channels): the error left after a box low-pass, which white noise
+/// keeps 1/size of and blue noise less.
+fn block_error(reference: &image::RgbaImage, test: &image::RgbaImage, size: u32, offset: u32) -> f64 {
+    let (w, h) = ((reference.width() - offset) / size, (reference.height() - offset) / size);
     let mut sum = 0.0;
     for by in 0..h {
         for bx in 0..w {
             for c in 0..3 {
                 let mut e = 0.0;
-                for y in by * size..(by + 1) * size {
-                    for x in bx * size..(bx + 1) * size {
+                for y in offset + by * size..offset + (by + 1) * size {
+                    for x in offset + bx * size..offset + (bx + 1) * size {
                         e += test.get_pixel(x, y)[c] as f64 - reference.get_pixel(x, y)[c] as f64;
                     }
                 }
@@ -117,8 +118,9 @@ fn block_error(reference: &image::RgbaImage, test: &image::RgbaImage, size: u32)
 }
 
 /// zsobol's error is blue noise (Ahmed & Wonka 2020): at 1 and 4 spp of the soft-shadow scene,
-/// against a 1024-spp CMJ reference, its per-pixel RMSE is about Sobol''s (each pixel's
-/// variance is the same), but the error left in 4 × 4 block means is a fraction of it, where
+/// against a 1024-spp CMJ reference, its per-pixel RMSE is about sobol's (each pixel's
+/// variance is the same), but the error left in 4 × 4 block means (aligned with the Z order's
+/// quads, and offset by 2 pixels across them) is a fraction of it, where
 /// neighbouring pixels' errors cancel, and so is mean FLIP, whose contrast-sensitivity filter
 /// averages neighbours the same way. Three seeds each.
 #[test]
@@ -138,30 +140,37 @@ fn zsobol_error_is_blue_noise() {
             .collect();
         (reference, images)
     });
-    // zsobol / Sobol' per seed: [RMSE, block error, FLIP], averaged over the seeds per spp.
-    let mut ratios = [[0.0f64; 3]; 2];
+    // zsobol / Sobol' per seed: [RMSE, block error, offset block error, FLIP], averaged over the
+    // seeds per spp.
+    let mut ratios = [[0.0f64; 4]; 2];
     for (spp, sobol, zsobol) in &images {
         let [r0, r1] = [sobol, zsobol].map(|i| rmse(&reference, i));
-        let [b0, b1] = [sobol, zsobol].map(|i| block_error(&reference, i, 4));
+        let [b0, b1] = [sobol, zsobol].map(|i| block_error(&reference, i, 4, 0));
+        // Blocks that straddle the Z order's aligned quads: the low-pass, not the construction.
+        let [s0, s1] = [sobol, zsobol].map(|i| block_error(&reference, i, 4, 2));
         let [f0, f1] = [sobol, zsobol].map(|i| ashlar::colour::compare::mean_flip(&reference, i));
         eprintln!(
-            "{spp} spp: RMSE sobol {r0:.2} zsobol {r1:.2} ({:.2}); 4×4 block error {b0:.2} {b1:.2} ({:.2}); FLIP {f0:.4} {f1:.4} ({:.2})",
+            "{spp} spp: RMSE sobol {r0:.2} zsobol {r1:.2} ({:.2}); 4×4 block error {b0:.2} {b1:.2} ({:.2}), \
+             offset by 2 {s0:.2} {s1:.2} ({:.2}); FLIP {f0:.4} {f1:.4} ({:.2})",
             r1 / r0,
             b1 / b0,
+            s1 / s0,
             f1 / f0
         );
         let at = &mut ratios[(*spp == 4) as usize];
-        for (a, r) in at.iter_mut().zip([r1 / r0, b1 / b0, f1 / f0]) {
+        for (a, r) in at.iter_mut().zip([r1 / r0, b1 / b0, s1 / s0, f1 / f0]) {
             *a += r / 3.0;
         }
     }
-    // Measured (three seeds; docs/bench.md): at 1 spp RMSE 1.03-1.06, block error 0.64-0.81,
-    // FLIP 0.75-0.76; at 4 spp FLIP 0.83-0.92. The bounds leave room for the seeds' spread.
+    // Measured (three seeds; docs/bench.md): at 1 spp RMSE 1.03-1.06, block error 0.64-0.81
+    // (offset 0.80-0.87), FLIP 0.75-0.76; at 4 spp FLIP 0.83-0.92. The seeds are fixed, so the
+    // bounds leave room for another driver's or CPU's roundings to move the noise, not for seeds.
     let [one, four] = ratios;
     assert!((0.9..1.15).contains(&one[0]), "1 spp: RMSE zsobol / sobol {:.2}, not about 1", one[0]);
     assert!(one[1] < 0.9, "1 spp: 4×4 block error zsobol / sobol {:.2}: no blue noise", one[1]);
-    assert!(one[2] < 0.85, "1 spp: FLIP zsobol / sobol {:.2}", one[2]);
-    assert!(four[2] < 0.97, "4 spp: FLIP zsobol / sobol {:.2}", four[2]);
+    assert!(one[2] < 0.95, "1 spp: offset 4×4 block error zsobol / sobol {:.2}: no blue noise", one[2]);
+    assert!(one[3] < 0.85, "1 spp: FLIP zsobol / sobol {:.2}", one[3]);
+    assert!(four[3] < 0.97, "4 spp: FLIP zsobol / sobol {:.2}", four[3]);
 }
 
 #[test]

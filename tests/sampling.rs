@@ -458,9 +458,32 @@ fn zsobol_tiles_seeds_and_pairs() {
         sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
         sorted.dedup();
         assert_eq!(sorted.len(), pts.len(), "spp {spp}: repeated points");
-        // The index arithmetic at counts past the tile's 16 bits: no overflow, a point in range.
-        let q = zsobol::sample(16383, 16383, spp - 1, spp, 5);
-        assert!(q.iter().all(|c| (0.0..1.0).contains(c)), "spp {spp}: {q:?}");
+    }
+    // The index arithmetic up to counts past the tile's 16 bits and past 2^31 (no rank bits left):
+    // sample s of pixel z is index rank·2^L + s, the rank z's low 2t bits, the tile's seed from
+    // the rest, so no two pixels of a tile share an index and no two tiles a seed.
+    for n in [1u32, 3, 4, 1 << 16, (1 << 16) + 3, 1 << 20, (1 << 31) + 1, u32::MAX] {
+        let (l, t) = (zsobol::sample_bits(n), zsobol::tile_bits(n));
+        assert!(2 * t + l <= 32, "n {n}");
+        let mask = (1u32 << (2 * t)) - 1;
+        let (mut inputs, mut outputs) = (std::collections::HashSet::new(), std::collections::HashSet::new());
+        for z in [0u32, 1, 2, 3, 5, mask, mask + 1, 0x1234_5678, u32::MAX] {
+            for s in [0, n / 2, n - 1] {
+                inputs.insert((z, s));
+                let (index, seed) = zsobol::locate(z, s, n, 9);
+                let rank = z & mask;
+                let expect = if l == 32 { s } else { (rank << l) + s };
+                assert_eq!(index, expect, "n {n} z {z:#x} s {s}");
+                assert_eq!(seed, zsobol::locate(z & !mask, 0, n, 9).1, "n {n} z {z:#x}: one seed per tile");
+                outputs.insert((index, seed));
+            }
+            if z > mask {
+                assert_ne!(zsobol::locate(z, 0, n, 9).1, zsobol::locate(z & mask, 0, n, 9).1, "n {n} z {z:#x}");
+            }
+        }
+        // Distinct (pixel, sample) pairs land on distinct (index, seed) pairs (at L = 32 a tile is
+        // one pixel, so its own seed tells the pixels apart).
+        assert_eq!(outputs.len(), inputs.len(), "n {n}: two samples share an index and a seed");
     }
     let n = 16u32;
     let (mut same, mut total) = (0usize, 0usize);

@@ -1,5 +1,6 @@
 // Sample patterns beyond the notes, stateless (each sample from its index and a per-pixel seed,
-// so batches and any order give the same points): correlated multi-jittered (Kensler 2013),
+// or for zsobol the pixel's Morton code and the image's seed, so batches and any order give the
+// same points): correlated multi-jittered (Kensler 2013),
 // Owen-scrambled Sobol' (Burley 2020), and Sobol' shared by the pixels in Z order (Ahmed & Wonka
 // 2020). Each is the CPU reference's arithmetic (src/sampling/cmj.rs, sobol.rs, zsobol.rs),
 // which documents it.

@@ -89,10 +89,10 @@ uint g_spp;
 uint g_cmj_m_light;
 
 // The lights, their area records, the ambient light, the camera and the objects (read_objects),
-// read once at the top of main (read_uniforms), before any branch. lavapipe loads a uniform word with one scalar load only
-// where it knows lane 0 is live, outside all control flow. Inside a loop or a branch, and after
-// main's early return, each word is a per-lane gather with a bounds test, and the sample loop
-// read these again for every sample and shadow ray. Read once: direct twin at 16 spp 37.6 →
+// read once at the top of main (read_uniforms), before any branch. lavapipe loads a uniform
+// word with one scalar load only where it knows lane 0 is live, outside all control flow.
+// Inside a loop or a branch, and after main's early return, each word is a per-lane gather with
+// a bounds test, and the sample loop read these again for every sample and shadow ray. Read once: direct twin at 16 spp 37.6 →
 // 28.8 ms (docs/bench.md). The generic kernel, whose light count is no constant, reads
 // frame.lights itself rather than index a private array with it.
 LightUniform g_lights[MAX_LIGHTS];
@@ -136,7 +136,7 @@ AreaLightRecord area_record(uint i) {
 }
 
 // Two numbers in [0, 1)² for pair d ≥ 1 of the camera sample's dimensions (the lens: 1; area
-// light i's shadow sample k: 2 + i, of spp × light_samples): CMJ and both Sobol's stratify it as they
+// light i's shadow sample k: 2 + i, of spp × light_samples): cmj, sobol and zsobol stratify it as they
 // do the pixel position; the other strategies draw two random numbers.
 vec2 sample_pair(uint d, uint k, uint per_sample) {
     uint i = g_sample * per_sample + k;
@@ -642,8 +642,8 @@ void main() {
     // own cache line) of the workgroup, not to one pair of words for the whole dispatch. On
     // lavapipe every invocation's add to the same two words cost 0.6-0.9 ms per dispatch of the
     // 256×192 twins (measured: 5.3 → 4.7 ms at 1 spp); then each subgroup's add to them still
-    // 6% of a 1-spp trace's samples (perf), the line passed between the cores at every add (the
-    // slots: direct twin, 1 spp, docs/bench.md). build.rs also builds this kernel with
+    // 6% of a 1-spp trace's samples (perf), the line passed between the cores at every add. The
+    // slots: direct twin, 1 spp, 2.42 → 2.34 ms (docs/bench.md). build.rs also builds this kernel with
     // NO_SUBGROUP_ARITHMETIC, for a device that lacks subgroupAdd in compute shaders.
     uint camera_rays = n - min(pc.batch_first, spp);
     uint slot = ((gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) % STATS_SLOTS) * STATS_SLOT_WORDS;

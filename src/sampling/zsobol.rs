@@ -5,13 +5,14 @@
 //! Every other pattern gives each pixel its own sequence, so neighbouring pixels' errors are
 //! independent: white noise. Here the whole image shares one sequence ([`super::sobol`]): the
 //! pixels are ranked along a Morton (Z) curve, and the pixel of rank r takes the points
-//! [r·2^L, r·2^L + spp) of it, L = ⌈log₂ spp⌉. An aligned 2^k × 2^k block of pixels is a run of
-//! 4^k ranks, so it holds an aligned block of 4^k·2^L points, which in a (0, 2)-sequence is a
-//! (0, 2k + L, 2)-net: the block's samples are stratified together, and each pixel's own points
-//! are still a (0, L, 2)-net at a power-of-two spp. The error of neighbouring pixels then tends
-//! to cancel; what is left is at high spatial frequencies, which the eye (and FLIP's contrast
-//! sensitivity filter) sees least. Per pixel the variance is the same as Sobol''s, so RMSE does
-//! not change; the perceived error does (docs/bench.md).
+//! [r·2^L, r·2^L + spp) of it, L = ⌈log₂ spp⌉. At a power-of-two spp, an aligned 2^k × 2^k block
+//! of pixels is a run of 4^k ranks, so it holds an aligned block of 4^k·2^L points, which in a
+//! (0, 2)-sequence is a (0, 2k + L, 2)-net: the block's samples are stratified together, and each
+//! pixel's own points are a (0, L, 2)-net. (At another spp each pixel takes the first spp points of
+//! its block of 2^L: the blocks are still disjoint, but not nets.) The error of neighbouring pixels
+//! then tends to cancel; what is left is at high spatial frequencies, which the eye (and FLIP's
+//! contrast sensitivity filter) sees least. Per pixel the variance is [`super::sobol`]'s, so
+//! RMSE hardly changes; the perceived error does (docs/bench.md).
 //!
 //! The index shuffle of [`super::sobol::sample`] (a nested uniform scramble of the index) maps
 //! every aligned block of 2^j indices onto another, so the Z order keeps its blocks while each
@@ -24,7 +25,8 @@
 //! 32-bit indices: the Morton rank is taken within tiles of 2^t × 2^t pixels, 2t + L ≤ 32 and
 //! t ≤ [`TILE_BITS`], and each tile has its own seed (tiles are independent, as pixels are in
 //! the other patterns). Stateless, as the GPU needs it: sample s of a pixel from the pixel, s,
-//! spp and the image's seed (shaders/include/samplers.glsl computes the same points).
+//! spp and the image's seed (shaders/include/samplers.glsl computes the same points; trace.comp
+//! derives the image's seed from `--seed` as `pcg_hash(seed ^ 0x85ebca6b)`).
 
 use super::sobol;
 
@@ -43,7 +45,7 @@ pub fn tile_bits(n: u32) -> u32 {
 }
 
 /// The Morton (Z-order) code of a pixel: x's bits at the even positions, y's at the odd, of the
-/// low 16 bits of each (wider images are tiled long before that matters).
+/// low 16 bits of each: enough, as images are at most `limits::MAX_IMAGE_SIZE` (16384) wide.
 pub fn morton(x: u32, y: u32) -> u32 {
     let spread = |v: u32| {
         let mut v = v & 0xffff;
@@ -71,7 +73,7 @@ pub fn sample(x: u32, y: u32, s: u32, n: u32, seed: u32) -> [f32; 2] {
     sobol::sample(index, seed)
 }
 
-/// Pair `d ≥ 1` (the lens, a light) of sample `s` of `n` in pixel `(x, y)`: Sobol''s own pair,
+/// Pair `d ≥ 1` (the lens, a light) of sample `s` of `n` in pixel `(x, y)`: [`super::sobol::pair`],
 /// whose index shuffle gives the pair its own order of the blocks.
 pub fn pair(x: u32, y: u32, s: u32, n: u32, seed: u32, d: u32) -> [f32; 2] {
     let (index, seed) = locate(morton(x, y), s, n, seed);

@@ -15,8 +15,8 @@ pub const STUDY: Study = Study {
     run,
 };
 
-/// Every `--aa` strategy: each pattern (the notes' and those beyond them, CMJ and Sobol'), then
-/// adaptive.
+/// Every `--aa` strategy: each pattern (the notes' and those beyond them, CMJ, Sobol' and
+/// zsobol), then adaptive.
 fn strategies() -> impl Iterator<Item = (&'static str, AaMode)> {
     Pattern::ALL.into_iter().map(|p| (p.name(), AaMode::Fixed(p))).chain([("adaptive", AaMode::Adaptive)])
 }
