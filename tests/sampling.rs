@@ -273,30 +273,34 @@ fn cmj_is_stratified_in_the_cells_and_in_both_projections() {
     assert_ne!(cmj::pattern(16, 1), cmj::pattern(16, 2));
 }
 
+/// Whether `pts` is a (0, k, 2)-net for k = log2 of their count: every elementary interval of
+/// area 2^-k holds one point.
+fn is_net(pts: &[[f32; 2]]) -> bool {
+    let k = pts.len().trailing_zeros();
+    assert!(pts.len().is_power_of_two());
+    (0..=k).all(|i| {
+        let mut cells = vec![0u32; pts.len()];
+        for q in pts {
+            let a = (q[0] * (1u32 << i) as f32) as usize;
+            let b = (q[1] * (1u32 << (k - i)) as f32) as usize;
+            cells[(b << i) | a] += 1;
+        }
+        cells.iter().all(|&c| c == 1)
+    })
+}
+
 /// Owen-scrambled Sobol' (Burley 2020): for every seed tried, the first 2^k points are a
 /// (0, k, 2)-net: each elementary interval [a/2^i, (a+1)/2^i) × [b/2^j, (b+1)/2^j) with i + j = k
 /// (area 2^-k) holds exactly one point; the unscrambled sequence too, and scrambling moves it.
 #[test]
 fn sobol_first_power_of_two_points_are_a_0_2_net() {
     use ashlar::sampling::sobol;
-    let check = |pts: &[[f32; 2]], k: u32, what: &str| {
-        for i in 0..=k {
-            let j = k - i;
-            let mut cells = vec![0u32; 1 << k];
-            for q in pts {
-                let a = (q[0] * (1u32 << i) as f32) as usize;
-                let b = (q[1] * (1u32 << j) as f32) as usize;
-                cells[(b << i) | a] += 1;
-            }
-            assert!(cells.iter().all(|&c| c == 1), "{what}: 2^{k} points, intervals 2^-{i} × 2^-{j}: {cells:?}");
-        }
-    };
     for k in 0..=10u32 {
         let raw: Vec<[f32; 2]> =
             (0..1u32 << k).map(|i| sobol::sobol2(i).map(|u| (u >> 8) as f32 / (1u32 << 24) as f32)).collect();
-        check(&raw, k, "unscrambled");
+        assert!(is_net(&raw), "unscrambled: 2^{k} points");
         for seed in [0u32, 1, 7, 0xdead_beef, 0x1234_5678, 99_991] {
-            check(&sobol::pattern(1 << k, seed), k, &format!("seed {seed:#x}"));
+            assert!(is_net(&sobol::pattern(1 << k, seed)), "seed {seed:#x}: 2^{k} points");
         }
     }
     assert_ne!(sobol::pattern(16, 1), sobol::pattern(16, 2));
@@ -377,22 +381,6 @@ fn sobol_dimension_one_is_the_direction_number_recurrence() {
         assert_eq!(sobol::sobol2(i)[1], recurrence(i), "index {i:#x}");
         assert_eq!(sobol::sobol2(i)[0], i.reverse_bits(), "index {i:#x}");
     }
-}
-
-/// Whether `pts` is a (0, k, 2)-net for k = log2 of their count: every elementary interval of
-/// area 2^-k holds one point.
-fn is_net(pts: &[[f32; 2]]) -> bool {
-    let k = pts.len().trailing_zeros();
-    assert!(pts.len().is_power_of_two());
-    (0..=k).all(|i| {
-        let mut cells = vec![0u32; pts.len()];
-        for q in pts {
-            let a = (q[0] * (1u32 << i) as f32) as usize;
-            let b = (q[1] * (1u32 << (k - i)) as f32) as usize;
-            cells[(b << i) | a] += 1;
-        }
-        cells.iter().all(|&c| c == 1)
-    })
 }
 
 /// zsobol (Ahmed & Wonka 2020): one sequence over the image in Z order. At a power-of-two spp

@@ -121,7 +121,7 @@ RtObject tested_object(uint i) {
     if (kinds_known()) {
         return g_objects[i];
     }
-    return objects[i];
+    return object_record(i);
 }
 
 // The most objects whose record at a per-lane index (the surface at each lane's hit) is chosen by
