@@ -1,5 +1,6 @@
-//! The golden images' bookkeeping: every golden has a threshold set from a measured spread
-//! (`tests/golden/thresholds.toml`), and every threshold belongs to a golden.
+//! The golden images' bookkeeping: every golden has a threshold set from its measured spreads
+//! (`tests/golden/thresholds.toml`: across llvmpipe configurations and across machines), and
+//! every threshold belongs to a golden.
 
 mod common;
 
@@ -18,11 +19,13 @@ fn every_golden_has_a_threshold_above_its_measured_spread() {
     let named: Vec<String> = limits.keys().cloned().collect();
     assert_eq!(pngs, named, "tests/golden/*.png and the entries of thresholds.toml must match");
     for (name, l) in &limits {
+        let floor = 1.5 * l.spread.max(l.cross_machine) + 0.001;
         assert!(
-            l.spread >= 0.0 && l.threshold > l.spread,
-            "{name}: threshold {} must exceed the spread {}",
+            l.spread >= 0.0 && l.cross_machine >= 0.0 && l.threshold >= floor - 1e-6,
+            "{name}: threshold {} must be at least 1.5 × max(spread {}, cross_machine {}) + 0.001",
             l.threshold,
-            l.spread
+            l.spread,
+            l.cross_machine
         );
     }
 }

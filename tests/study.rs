@@ -190,10 +190,14 @@ fn extra_at(json: &Value, method: &str, param: f64, i: usize) -> f64 {
 }
 
 fn filtering_area_light_and_torus(dir: &Path) {
-    // filtering: without mipmaps, nearest and bilinear alias where the texture is minified
-    // (lavapipe, 96²: mean FLIP 0.082 and 0.061 against trilinear's 0.040; at 16–64 texels a
-    // pixel 0.246 against 0.174); anisotropic ×16 beats trilinear near the horizon (64+
-    // texels a pixel: 0.028 against 0.049).
+    // filtering, against 256 point samples a pixel of the unfiltered texture: without mipmaps,
+    // nearest and bilinear alias where the texture is minified (lavapipe, 96²: mean FLIP 0.082
+    // and 0.061 against trilinear's 0.042; at 16–64 texels a pixel 0.239 against 0.184);
+    // anisotropic ×16 beats trilinear where the footprint is long (Mesa 25: 0.037 against 0.088
+    // at 4–16 texels a pixel, 0.084 against 0.184 at 16–64), and ×16 beats ×4 there. Past 64
+    // texels a pixel the footprint is longer than 16 samples reach, and Mesa 25 under-filters
+    // it (0.071 against trilinear's 0.064: docs/studies.md#filtering), so that band is shown, not
+    // asserted.
     let f = read(dir, "filtering");
     let trilinear = error_at(&f, "trilinear", 1.0);
     let band = |m: &str, p: f64, i: usize| extra_at(&f, m, p, i);
@@ -203,9 +207,14 @@ fn filtering_area_light_and_torus(dir: &Path) {
         assert!(e > 1.3 * trilinear, "{m} ({e}) should alias well above trilinear ({trilinear})");
         assert!(far > 1.2 * band("trilinear", 1.0, 2), "{m} at 16-64 texels/px: {far}");
     }
-    let (aniso, tri) = (band("anisotropic", 16.0, 3), band("trilinear", 1.0, 3));
-    eprintln!("filtering at 64+ texels/px: anisotropic ×16 {aniso:.4}, trilinear {tri:.4}");
-    assert!(aniso < 0.8 * tri, "anisotropic ×16 ({aniso}) should beat trilinear ({tri}) at grazing angles");
+    for (i, texels) in [(1, "4-16"), (2, "16-64"), (3, "64+")] {
+        let (x16, x4, tri) = (band("anisotropic", 16.0, i), band("anisotropic", 4.0, i), band("trilinear", 1.0, i));
+        eprintln!("filtering at {texels} texels/px: anisotropic ×16 {x16:.4}, ×4 {x4:.4}, trilinear {tri:.4}");
+        if i < 3 {
+            assert!(x16 < 0.8 * tri, "anisotropic ×16 ({x16}) should beat trilinear ({tri}) at {texels} texels/px");
+            assert!(x16 <= x4, "anisotropic ×16 ({x16}) should be no worse than ×4 ({x4}) at {texels} texels/px");
+        }
+    }
 
     // area-light: the error falls with camera samples and with shadow samples per light.
     let a = read(dir, "area-light");

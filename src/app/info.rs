@@ -9,8 +9,9 @@ use serde::Serialize;
 
 use crate::app::cli::InfoArgs;
 use crate::app::session::Session;
+use crate::vk::capabilities::{self, Capabilities, Kind};
 use crate::vk::convert::{device_type_name, format_name, present_mode_name, sample_counts};
-use crate::vk::device::{device_name, enumerate};
+use crate::vk::device::{device_name, driver_strings, enumerate};
 use crate::vk::{Check, Instance};
 
 #[derive(Serialize)]
@@ -20,6 +21,9 @@ struct DeviceInfo {
     kind: &'static str,
     api_version: String,
     driver_version: u32,
+    /// `VkPhysicalDeviceDriverProperties`: e.g. `llvmpipe`, `Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)`.
+    driver_name: String,
+    driver_info: String,
     vendor_id: u32,
     device_id: u32,
     depth_formats: Vec<String>,
@@ -27,7 +31,20 @@ struct DeviceInfo {
     depth_sample_counts: Vec<u32>,
     limits: Limits,
     features: Features,
+    /// ashlar's optional extensions, features and properties: offered or not, and what each does.
+    optional: Vec<OptionalInfo>,
+    /// The driver defects ashlar works around on this device (docs/bench.md#mesa-25).
+    workarounds: Vec<&'static str>,
     surface: Option<SurfaceInfo>,
+}
+
+#[derive(Serialize)]
+struct OptionalInfo {
+    name: &'static str,
+    kind: &'static str,
+    offered: bool,
+    enables: &'static str,
+    without: &'static str,
 }
 
 #[derive(Serialize)]
@@ -84,6 +101,23 @@ fn describe(
     // SAFETY: the physical device (and surface) come from this live instance.
     let f = unsafe { raw.get_physical_device_features(pd) };
     let l = &p.limits;
+    // A device whose extensions cannot be listed offers none of them, as far as ashlar can tell.
+    let (driver_name, driver_info) = driver_strings(instance, pd);
+    let caps = Capabilities::probe(instance, pd).unwrap_or_default();
+    let optional = capabilities::TABLE
+        .iter()
+        .map(|c| OptionalInfo {
+            name: c.name,
+            kind: match c.kind {
+                Kind::Extension => "extension",
+                Kind::Feature => "feature",
+                Kind::Property => "property",
+            },
+            offered: caps.offers(c),
+            enables: c.enables,
+            without: c.without,
+        })
+        .collect();
     let depth_formats = DEPTH_CANDIDATES
         .iter()
         .filter(|&&fmt| {
@@ -119,6 +153,8 @@ fn describe(
             vk::api_version_patch(p.api_version)
         ),
         driver_version: p.driver_version,
+        driver_name,
+        driver_info,
         vendor_id: p.vendor_id,
         device_id: p.device_id,
         depth_formats,
@@ -146,6 +182,14 @@ fn describe(
             sample_rate_shading: f.sample_rate_shading == vk::TRUE,
             shader_float64: f.shader_float64 == vk::TRUE,
         },
+        optional,
+        workarounds: [(
+            caps.workarounds.long_sample_loops,
+            "a dispatch traces at most 64 samples per pixel (long sample loops drift)",
+        )]
+        .into_iter()
+        .filter_map(|(on, what)| on.then_some(what))
+        .collect(),
         surface,
     }
 }
@@ -223,6 +267,7 @@ pub fn run(args: &InfoArgs, session: &mut Session) -> Result<()> {
             "[{}] {} ({}, Vulkan {}, vendor {:04x}, device {:04x})",
             d.index, d.name, d.kind, d.api_version, d.vendor_id, d.device_id
         );
+        println!("    driver: {} {}", d.driver_name, d.driver_info);
         println!("    depth formats: {}", d.depth_formats.join(", "));
         println!("    sample counts: colour {:?}, depth {:?}", d.color_sample_counts, d.depth_sample_counts);
         let l = &d.limits;
@@ -246,6 +291,15 @@ pub fn run(args: &InfoArgs, session: &mut Session) -> Result<()> {
             f.sample_rate_shading,
             f.shader_float64
         );
+        println!("    optional (what each enables; without it):");
+        let width = d.optional.iter().map(|o| o.name.len()).max().unwrap_or(0);
+        for o in &d.optional {
+            let (mark, what) = if o.offered { ("yes", o.enables) } else { ("no ", o.without) };
+            println!("      {:width$}  {mark}  {what}", o.name);
+        }
+        if !d.workarounds.is_empty() {
+            println!("    driver workarounds: {}", d.workarounds.join("; "));
+        }
         match &d.surface {
             Some(s) => {
                 println!("    present modes: {}", s.present_modes.join(", "));

@@ -4,7 +4,6 @@
 //! it. It owns the [`Instance`] too, so that dropping a `Device` tears down in reverse order of
 //! creation: allocator, samplers, command pool, device, messenger, instance.
 
-use std::ffi::CStr;
 use std::mem::ManuallyDrop;
 use std::sync::Mutex;
 
@@ -12,6 +11,7 @@ use anyhow::{Context as _, Result};
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 
+use super::capabilities::Capabilities;
 use super::convert::device_type_name;
 use super::samplers::SamplerCache;
 use super::{Check, Instance};
@@ -30,7 +30,10 @@ pub struct Device {
     pub raw: ash::Device,
     pub physical: vk::PhysicalDevice,
     pub properties: vk::PhysicalDeviceProperties,
+    /// The features enabled: those of [`Capabilities::enabled_features`].
     pub features: vk::PhysicalDeviceFeatures,
+    /// What the device offers of ashlar's optional extensions, features and properties.
+    pub capabilities: Capabilities,
     /// The graphics queue; it also presents when a surface was given.
     pub graphics_queue: vk::Queue,
     pub graphics_family: u32,
@@ -69,6 +72,22 @@ pub fn enumerate(instance: &Instance) -> Result<Vec<(vk::PhysicalDevice, vk::Phy
     let devices = unsafe { instance.raw.enumerate_physical_devices() }.check("vkEnumeratePhysicalDevices")?;
     // SAFETY: the physical device (and surface) come from this live instance.
     Ok(devices.into_iter().map(|d| (d, unsafe { instance.raw.get_physical_device_properties(d) })).collect())
+}
+
+/// The driver's name and version text of a physical device of `instance` (empty on a device
+/// older than Vulkan 1.2, which has no `VkPhysicalDeviceDriverProperties`).
+pub fn driver_strings(instance: &Instance, physical: vk::PhysicalDevice) -> (String, String) {
+    // SAFETY: `physical` was enumerated from this live instance.
+    let props = unsafe { instance.raw.get_physical_device_properties(physical) };
+    if props.api_version < vk::API_VERSION_1_2 {
+        return Default::default();
+    }
+    let mut driver = vk::PhysicalDeviceDriverProperties::default();
+    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+    // SAFETY: a query on the live physical device into structures that outlive the call.
+    unsafe { instance.raw.get_physical_device_properties2(physical, &mut props2) };
+    let text = |c: Result<&std::ffi::CStr, _>| c.map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+    (text(driver.driver_name_as_c_str()), text(driver.driver_info_as_c_str()))
 }
 
 impl Device {
@@ -164,34 +183,20 @@ impl Device {
             );
         }
 
-        // Enable only the optional features the renderer uses, and only where offered; users of
-        // a feature check `features` and report the missing one by name.
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let offered = unsafe { instance.raw.get_physical_device_features(physical) };
-        let features = vk::PhysicalDeviceFeatures {
-            sampler_anisotropy: offered.sampler_anisotropy,
-            fill_mode_non_solid: offered.fill_mode_non_solid,
-            tessellation_shader: offered.tessellation_shader,
-            geometry_shader: offered.geometry_shader,
-            sample_rate_shading: offered.sample_rate_shading,
-            depth_clamp: offered.depth_clamp,
-            ..Default::default()
-        };
-
+        // Enable only what the capability table lists and the device offers; users of a
+        // capability check `capabilities` and fall back or name the missing one.
+        let capabilities = Capabilities::probe(&instance, physical)?;
+        let features = capabilities.enabled_features();
         let mut extensions: Vec<*const i8> = Vec::new();
         if request.surface.is_some() {
-            // SAFETY: the physical device (and surface) come from this live instance.
-            let available = unsafe { instance.raw.enumerate_device_extension_properties(physical) }
-                .check("vkEnumerateDeviceExtensionProperties")?;
-            let want: &CStr = ash::khr::swapchain::NAME;
-            if !available.iter().any(|e| e.extension_name_as_c_str() == Ok(want)) {
+            if !capabilities.swapchain {
                 return Err(UserError::Message(format!(
                     "device {:?} lacks VK_KHR_swapchain, needed for a window",
                     device_name(&properties)
                 ))
                 .into());
             }
-            extensions.push(want.as_ptr());
+            extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
 
         let info = vk::DeviceCreateInfo::default()
@@ -235,6 +240,7 @@ impl Device {
             physical,
             properties,
             features,
+            capabilities,
             graphics_queue,
             graphics_family,
             compute_queue,
@@ -256,25 +262,9 @@ impl Device {
     }
 
     /// The driver's name and version text (`VkPhysicalDeviceDriverProperties`, core in Vulkan
-    /// 1.2, which [`Device::new`] requires): e.g. `llvmpipe` and `Mesa 22.3.6 (LLVM 15.0.6)`.
+    /// 1.2, which [`Device::new`] requires): e.g. `llvmpipe` and `Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)`.
     pub fn driver_strings(&self) -> (String, String) {
-        let mut driver = vk::PhysicalDeviceDriverProperties::default();
-        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
-        // SAFETY: a query on the live physical device into structures that outlive the call.
-        unsafe { self.instance.raw.get_physical_device_properties2(self.physical, &mut props2) };
-        let text = |c: Result<&std::ffi::CStr, _>| c.map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
-        (text(driver.driver_name_as_c_str()), text(driver.driver_info_as_c_str()))
-    }
-
-    /// Whether compute shaders have subgroup arithmetic (`subgroupAdd`; Vulkan 1.1's
-    /// `VkPhysicalDeviceSubgroupProperties`, which guarantees only the basic operations).
-    pub fn subgroup_arithmetic_in_compute(&self) -> bool {
-        let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
-        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup);
-        // SAFETY: a query on the live physical device into structures that outlive the call.
-        unsafe { self.instance.raw.get_physical_device_properties2(self.physical, &mut props2) };
-        subgroup.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
-            && subgroup.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC)
+        driver_strings(&self.instance, self.physical)
     }
 
     pub fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {

@@ -4,6 +4,7 @@
 
 pub mod barrier;
 pub mod buffer;
+pub mod capabilities;
 pub mod commands;
 pub mod convert;
 pub mod debug;

@@ -90,7 +90,10 @@ pub fn stderr(o: &Output) -> String {
 /// threshold its test allows (that file says how both were set).
 #[derive(serde::Deserialize)]
 pub struct GoldenLimit {
+    /// The largest mean FLIP over the llvmpipe configurations of the blessing machine.
     pub spread: f32,
+    /// The largest mean FLIP measured between two machines of this kind.
+    pub cross_machine: f32,
     pub threshold: f32,
 }
 

@@ -1,6 +1,9 @@
 //! `filtering`: the rasterizer's texture filters (nearest, bilinear, trilinear, anisotropic ×2…16,
 //! with and without mipmaps) on a checkerboard plane running to the horizon, against the same
-//! plane supersampled 16 × 16 per pixel with the finest filter.
+//! plane supersampled 16 × 16 per pixel with point samples of the texture (bilinear, no
+//! mipmaps): the box integral of the texture over each pixel, which no filter under test shapes
+//! (with the finest filter as the reference, a driver's anisotropic filter was measured against
+//! itself).
 //!
 //! One picture holds every minification: the camera is 1 unit above the plane, so a row r pixels
 //! below the horizon sees the ground ~1/r away, foreshortened by the grazing angle. Beside the
@@ -124,7 +127,7 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
         Axis::new("max anisotropy", "samples"),
         Axis::new("mean FLIP", "0..1"),
         format!(
-            "the rasterizer at SSAA {REFERENCE_SSAA}×{REFERENCE_SSAA} (256 samples per pixel, box filter in linear light) with the finest filter (anisotropic ×16, mipmaps), same size"
+            "the rasterizer at SSAA {REFERENCE_SSAA}×{REFERENCE_SSAA} (256 samples per pixel, box filter in linear light) of the unfiltered texture (bilinear, no mipmaps), same size"
         ),
         ChartKind::TimeError,
     );
@@ -138,9 +141,8 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
     };
     let cases = variants(ctx.quick);
     ctx.plan(cases.len() + 1);
-    ctx.progress(format!("reference: SSAA {REFERENCE_SSAA}, anisotropic ×16"));
-    let finest =
-        with(SamplerDesc { filter: Filter::Anisotropic, anisotropy: 16.0, mipmaps: true, ..Default::default() });
+    ctx.progress(format!("reference: SSAA {REFERENCE_SSAA}, point samples of the bilinear texture"));
+    let finest = with(SamplerDesc { filter: Filter::Bilinear, mipmaps: false, ..Default::default() });
     let options = RasterOptions { ssaa: REFERENCE_SSAA, ..Default::default() };
     let reference =
         crate::headless::render(ctx.device, &Request::new(&finest, size.0, size.1, Method::Raster(options)))?.image;

@@ -409,7 +409,13 @@ fn write_all(dir: &Path, study: &Study, r: &Results, device: &DeviceReport, quic
     crate::app::output::write_file(&path("json"), |w| {
         std::io::Write::write_all(w, json.as_bytes()).map_err(|e| e.to_string())
     })?;
-    let on = if r.on_cpu { "on the CPU".to_string() } else { device.name.clone() };
+    // The driver too: the same device name (lavapipe's) covers drivers that differ in speed
+    // and in the picture.
+    let on = match (r.on_cpu, device.driver_info.is_empty()) {
+        (true, _) => "on the CPU".to_string(),
+        (false, true) => device.name.clone(),
+        (false, false) => format!("{}, {}", device.name, device.driver_info),
+    };
     let title = format!("{}: {} — {on}", study.name, r.error.name);
     let image = chart::draw(&title, r)?;
     crate::app::output::save_image(&image, &path("png"))
