@@ -7,7 +7,7 @@
 //! a rectangle or disc then radiates `J(θ) = L·A·cos θ = I cos θ` at angle θ from its normal
 //! (Lambert's cosine law) and a sphere `L·πr² = I` in every direction.
 //!
-//! The ray tracer samples the emitter (shaders/raytrace/trace.comp, `area_sample`); the
+//! The ray tracer samples the emitter (shaders/include/raytrace/area_light.glsl, `area_sample`); the
 //! rasterizer lights with a point light at the centre carrying that same far-field intensity,
 //! `I·max(0, cos θ)` for a one-sided emitter and `I` for a sphere ([`stand_in_lobe`], applied by
 //! `light_at` in shaders/include/frame.glsl), so both give the emitter's power (πI one-sided, 4πI

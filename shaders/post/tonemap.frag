@@ -4,6 +4,7 @@
 layout(set = 0, binding = 0) uniform sampler2D hdr;
 
 #include "abi.glsl"
+#include "colour.glsl"
 
 // PostPush: src/abi/records.rs.
 layout(push_constant) uniform PostBlock { PostPush post; };
@@ -14,8 +15,7 @@ layout(location = 0) out vec4 out_color;
 // Reinhard et al. 2002, the global operator on luminance: L_d = L / (1 + L), colour scaled with it
 // so that hue is kept.
 vec3 reinhard(vec3 c) {
-    float l = dot(c, vec3(0.2126, 0.7152, 0.0722));
-    return c * (1.0 / (1.0 + l));
+    return c * (1.0 / (1.0 + luminance(c)));
 }
 
 // Narkowicz's 2015 fit of the ACES filmic curve: a toe, a shoulder and saturation near white.

@@ -1,7 +1,7 @@
 #version 450
 // A batch of given rays against the scene: closest hit distance, world normal and object id per
 // ray, for comparing the GPU intersections with the f64 CPU reference (tests/raytrace.rs).
-#include "rt_scene.glsl"
+#include "raytrace/scene.glsl"
 
 layout(local_size_x = 64) in;
 
@@ -17,11 +17,12 @@ void main() {
         return;
     }
     RayIn r = rays[i];
-    Hit h = closest_hit(r.origin.xyz, r.dir.xyz, r.origin.w, r.dir.w);
+    // At shutter time 0: the rays are the scene's at rest.
+    Hit h = closest_hit(r.origin.xyz, r.dir.xyz, r.origin.w, r.dir.w, 0.0);
     if (h.t == NO_HIT) {
         hits[i] = HitOut(vec4(0.0, 0.0, 0.0, NO_HIT), uvec4(0xffffffffu));
         return;
     }
-    Surface s = surface_at(h, r.origin.xyz, r.dir.xyz);
+    Surface s = surface_at(h, r.origin.xyz, r.dir.xyz, 0.0);
     hits[i] = HitOut(vec4(s.ng, h.t), uvec4(h.object, h.prim, 0u, 0u));
 }

@@ -66,7 +66,7 @@ abi_constants! {
     STATS_SLOTS: u32 = 64;
     STATS_SLOT_WORDS: u32 = 16;
 
-    /// The trace kernel's variant (specialization constants of rt_scene.glsl, chosen per scene
+    /// The trace kernel's variant (specialization constants of raytrace/bindings.glsl, chosen per scene
     /// by src/raytrace/gpu/variant.rs): `FEATURES` bits for code a scene may not need. A scene
     /// without the feature neither compiles nor runs its code.
     VARIANT_TEXTURES: u32 = 1;
@@ -112,15 +112,15 @@ abi_constants! {
 
     /// Distinct albedo textures one ray-traced scene may use.
     MAX_TEXTURES: i32 = 4;
-    /// Up to this many objects a specialised trace kernel knows each one's kind (rt_scene.glsl's
+    /// Up to this many objects a specialised trace kernel knows each one's kind (raytrace/bindings.glsl's
     /// OBJECT_KINDS_LO / _HI) and reads their records from the scene's uniform buffer.
     KNOWN_KINDS: u32 = 16;
     /// Up to this many materials a specialised trace kernel reads them from the scene's uniform
-    /// buffer (rt_scene.glsl's MATERIALS).
+    /// buffer (raytrace/bindings.glsl's MATERIALS).
     KNOWN_MATERIALS: u32 = 32;
     /// Poisson-disc patterns uploaded per render; each pixel picks one by a hash.
     POISSON_PATTERNS: u32 = 64;
-    /// The BVH traversal stack of rt_scene.glsl: a deeper BVH is refused.
+    /// The BVH traversal stack of raytrace/traversal.glsl: a deeper BVH is refused.
     BVH_STACK: i32 = 32;
     /// The deepest ray tree the ray tracer walks.
     MAX_DEPTH: i32 = 16;

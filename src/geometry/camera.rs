@@ -132,7 +132,7 @@ impl Camera {
     }
 
     /// The ray tracer's camera ray through `pixel` (in pixels from the top left, of an image of
-    /// `size`): trace.comp's `camera_dir`, in f64, for tests that need to know what each pixel sees.
+    /// `size`): raytrace/camera.glsl's `camera_dir`, in f64, for tests that need to know what each pixel sees.
     /// Its forward component is 1 (the image plane is at unit distance).
     pub fn primary_dir(&self, pixel: glam::DVec2, size: glam::DVec2) -> DVec3 {
         let forward = (self.look - self.eye).normalize();

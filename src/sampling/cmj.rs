@@ -4,7 +4,7 @@
 //! "correlated": one shuffle of the fine positions shared by every coarse column (and row), which
 //! Kensler measured to lower the variance further. The whole pattern comes from hashes of the
 //! sample index and a pattern number, so any sample is made on its own, in any order, without
-//! state: the GPU (shaders/raytrace/trace.comp) computes the same points in f32.
+//! state: the GPU (shaders/include/raytrace/patterns.glsl) computes the same points in f32.
 
 /// A permutation of `0..l` chosen by `p`: Kensler's hash, cycle-walked to stay below `l`
 /// (Listing 3 of the memo).

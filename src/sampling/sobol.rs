@@ -4,7 +4,7 @@
 //! index is scrambled the same way, which shuffles the sequence while keeping every aligned block
 //! of 2^k points a (0, k, 2)-net: one point in every elementary interval of area 2^-k. Each pixel
 //! gets its own seed, so pixels do not share a pattern (no structured aliasing). Stateless: the
-//! GPU (shaders/raytrace/trace.comp) computes the same points.
+//! GPU (shaders/include/raytrace/patterns.glsl) computes the same points.
 
 /// Laine & Karras's hash, which changes each bit only from the bits below it (Burley's
 /// `laine_karras_permutation`, with his improved constants).

@@ -25,8 +25,8 @@
 //! 32-bit indices: the Morton rank is taken within tiles of 2^t × 2^t pixels, 2t + L ≤ 32 and
 //! t ≤ [`TILE_BITS`], and each tile has its own seed (tiles are independent, as pixels are in
 //! the other patterns). Stateless, as the GPU needs it: sample s of a pixel from the pixel, s,
-//! spp and the image's seed (shaders/include/samplers.glsl computes the same points; trace.comp
-//! derives the image's seed from `--seed` as `pcg_hash(seed ^ 0x85ebca6b)`).
+//! spp and the image's seed (shaders/include/raytrace/patterns.glsl computes the same points;
+//! raytrace/sampling.glsl derives the image's seed from `--seed` as `pcg_hash(seed ^ 0x85ebca6b)`).
 
 use super::sobol;
 

@@ -16,7 +16,7 @@ use crate::limits::FileKind;
 
 /// The most lights one frame carries (the size of the light array in `shaders/include/frame.glsl`).
 pub const MAX_LIGHTS: usize = crate::abi::MAX_LIGHTS as usize;
-/// The deepest ray tree the ray tracer walks (`MAX_DEPTH` in `shaders/raytrace/trace.comp`).
+/// The deepest ray tree the ray tracer walks (`MAX_DEPTH`, the stack of `shaders/include/raytrace/ray_tree.glsl`).
 pub const MAX_TRACE_DEPTH: u32 = crate::abi::MAX_DEPTH as u32;
 
 #[derive(Clone, Debug, PartialEq)]

@@ -1,6 +1,6 @@
 //! `torus` (stability): rays at a torus (R = 1, r = 0.25) from 2 to 10⁶ (quick) or 10⁷ of its radii away, at
 //! three angles above its plane down to grazing, through each quartic solver the ray tracer has:
-//! the GPU's (`intersect.glsl` `torus_hit`: the scaled, recentred quartic, root isolation and
+//! the GPU's (`raytrace/intersect.glsl` `torus_hit`: the scaled, recentred quartic, root isolation and
 //! bracketed Newton, f32) and the CPU's textbook Ferrari closed form (f64), against the CPU's
 //! robust solve in f64 from the same f32 rays (tests/intersect_cpu.rs checks its hits on the
 //! surface). A wrong answer is a miss, a false hit, or a hit on the wrong surface.

@@ -3,7 +3,7 @@
 //!
 //! f32, because the renderer traces in f32 on the GPU and this is its reference. The GPU moves
 //! the origin past a bound on the hit point's error ([`offset_by_error`], PBRT's method, with
-//! the bounds of shaders/include/rt_scene.glsl, e.g. [`sphere_point_error`]); Wächter & Binder's
+//! the bounds of shaders/include/raytrace/surface.glsl, e.g. [`sphere_point_error`]); Wächter & Binder's
 //! ulp offset ([`offset_ray_origin`]) and the naive `p + εn` ([`offset_naive`]) are the
 //! comparison methods.
 
@@ -24,7 +24,7 @@ pub fn gamma(n: f32) -> f32 {
 }
 
 /// The next float above `x` (0 steps to the smallest normal float), as `next_float_up` in
-/// intersect.glsl.
+/// raytrace/surface.glsl.
 pub fn next_float_up(x: f32) -> f32 {
     if x == 0.0 {
         return f32::MIN_POSITIVE;
@@ -36,7 +36,7 @@ pub fn next_float_up(x: f32) -> f32 {
 /// `p + err·n`, then each coordinate one float further along `n` (PBRT 3rd ed. §3.9.5,
 /// OffsetRayOrigin): the origin is at least `err` from `p` along the unit normal `n` whatever the
 /// sum's rounding. `err` bounds `p`'s distance from the surface along `n` (`offset_by_error` in
-/// intersect.glsl).
+/// raytrace/surface.glsl).
 pub fn offset_by_error(p: Vec3, n: Vec3, err: f32) -> Vec3 {
     let o = p + err * n;
     let step = |o: f32, n: f32| {
@@ -52,11 +52,11 @@ pub fn offset_by_error(p: Vec3, n: Vec3, err: f32) -> Vec3 {
 }
 
 /// Roundings of a shape's own arithmetic on a ray that leaves it (`SHAPE_ROUNDINGS` in
-/// rt_scene.glsl).
+/// raytrace/surface.glsl).
 pub const SHAPE_ROUNDINGS: f32 = 16.0;
 
 /// The bound on the error, along the normal `n`, of the point `p = c + r·n` of a world-space
-/// sphere (rt_scene.glsl's OBJ_SPHERE_WORLD case): the sum's rounding, γ₄(|c| + |p|) per
+/// sphere (surface_at's OBJ_SPHERE_WORLD case, raytrace/surface.glsl): the sum's rounding, γ₄(|c| + |p|) per
 /// coordinate, and radially γ₁₆·r for the normalisation, the product and the intersection's own
 /// `o − c` and compensated `f·f − r²`.
 pub fn sphere_point_error(c: Vec3, r: f32, p: Vec3, n: Vec3) -> f32 {

@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-/// `crate::abi::OBJ_*`, as rt_scene.glsl reads them.
+/// `crate::abi::OBJ_*`, as raytrace/traversal.glsl reads them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u32)]
 pub enum ObjectKind {

@@ -43,11 +43,11 @@ use self::pack::SceneData;
 
 /// The storage image format: lavapipe offers no sRGB storage images, so the shader encodes.
 pub const TRACE_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
-/// Distinct albedo textures one scene may use (`MAX_TEXTURES` in rt_scene.glsl).
+/// Distinct albedo textures one scene may use (`MAX_TEXTURES` in raytrace/bindings.glsl).
 pub const MAX_TEXTURES: usize = crate::abi::MAX_TEXTURES as usize;
-/// Poisson-disc patterns uploaded per render; each pixel picks one by a hash (trace.comp).
+/// Poisson-disc patterns uploaded per render; each pixel picks one by a hash (raytrace/sampling.glsl).
 pub const POISSON_PATTERNS: usize = crate::abi::POISSON_PATTERNS as usize;
-/// The BVH traversal stack in rt_scene.glsl (`BVH_STACK`).
+/// The BVH traversal stack in raytrace/traversal.glsl (`BVH_STACK`).
 /// The most shadow samples per area light a trace takes ([`TraceOptions::light_samples`]).
 pub const MAX_LIGHT_SAMPLES: u32 = 256;
 
@@ -151,7 +151,7 @@ pub struct TraceStats {
     pub all_rays: u64,
 }
 
-/// The `crate::abi::AA_*` code trace.comp reads.
+/// The `crate::abi::AA_*` code raytrace/sampling.glsl reads.
 fn aa_code(aa: AaMode) -> u32 {
     match aa {
         AaMode::Fixed(Pattern::Centre) => crate::abi::AA_CENTRE,

@@ -18,7 +18,7 @@ use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
 use super::{BVH_STACK, MAX_TEXTURES};
 
 pub(in crate::raytrace) struct SceneData {
-    /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*` in rt_scene.glsl).
+    /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*`, read by raytrace/lights.glsl).
     pub(in crate::raytrace) area_lights: Vec<crate::abi::AreaLightRecord>,
     pub(in crate::raytrace) objects: Vec<RtObject>,
     pub(in crate::raytrace) materials: Vec<RtMaterial>,
@@ -187,7 +187,7 @@ impl SceneData {
             };
             info[0] = kind as u32;
             // The largest |coordinate| of the object in its own space: the shader's bound on a
-            // hit point's error grows with it (rt_scene.glsl, object_point_error).
+            // hit point's error grows with it (raytrace/surface.glsl, object_point_error).
             let extent = match &o.shape {
                 Shape::Torus { major, minor } => major + minor,
                 Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),

@@ -39,7 +39,7 @@ pub(in crate::raytrace) fn storage_buffer<T: bytemuck::Pod + Default>(
     Buffer::device_local_with(device, name, vk::BufferUsageFlags::STORAGE_BUFFER, data)
 }
 
-/// Binding 7, rt_scene.glsl's `SceneRecords` (std140, which for these records of vec4s and
+/// Binding 7, raytrace/bindings.glsl's `SceneRecords` (std140, which for these records of vec4s and
 /// matrices is their std430 layout): the first KNOWN_KINDS objects, every light's area-sampling
 /// record and the first KNOWN_MATERIALS materials: a uniform buffer is cheaper to read than a
 /// storage buffer on lavapipe, which loads the latter lane by lane.

@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of rt_scene.glsl (constant_id 0–13), as src/raster/pass.rs does for
+//! specialization constants of raytrace/bindings.glsl (constant_id 0–13), as src/raster/pass.rs does for
 //! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
 //! kernel that carries every object kind, material feature and camera model pays for all of them
 //! on every ray; a specialised one neither compiles nor runs what the scene does not use.
@@ -33,7 +33,7 @@ pub(in crate::raytrace) enum Carry {
     Progressive,
 }
 
-/// The specialization constants' values, in constant_id order (rt_scene.glsl).
+/// The specialization constants' values, in constant_id order (raytrace/bindings.glsl).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(in crate::raytrace) struct Variant {
     /// Bit `OBJ_*` for each object kind present.

@@ -1,57 +1,12 @@
 // Ray/shape intersections for the compute ray tracer: GLSL ports of the f64 reference in
 // src/raytrace/cpu/ (same formulas, same names), in f32. Every function takes a ray o + t·d with
-// d not necessarily unit, and returns the smallest root t with t_min < t < t_max (or -1.0 for
+// d not necessarily unit, and returns the smallest root t with t_min < t < t_max (or NO_HIT for
 // none) and the unit outward normal in the shape's own frame.
-#ifndef INTERSECT_GLSL
-#define INTERSECT_GLSL
+#ifndef RAYTRACE_INTERSECT_GLSL
+#define RAYTRACE_INTERSECT_GLSL
 
-#define NO_HIT -1.0
-
-// ---- Quadratics (src/raytrace/cpu/quadratic.rs) ----
-
-// The textbook roots (-b ∓ √(b² − 4ac)) / 2a, ascending: the notes' sphere formula, kept as the
-// comparison variant. Returns false for no real root.
-bool naive_roots(float a, float b, float c, out float t0, out float t1) {
-    float disc = b * b - 4.0 * a * c;
-    if (disc < 0.0) {
-        return false;
-    }
-    float s = sqrt(disc);
-    t0 = (-b - s) / (2.0 * a);
-    t1 = (-b + s) / (2.0 * a);
-    return true;
-}
-
-// The stable roots from b/2 and the quarter discriminant (b/2)² − ac, ascending:
-// q = −(b/2 + sign(b)√Δ) never cancels; the roots are q/a and c/q (Numerical Recipes §5.6).
-bool stable_roots(float a, float half_b, float quarter_disc, float c, out float t0, out float t1) {
-    if (quarter_disc < 0.0) {
-        return false;
-    }
-    float root = sqrt(quarter_disc);
-    float q = half_b < 0.0 ? root - half_b : -(half_b + root);
-    if (q == 0.0) {
-        t0 = 0.0;
-        t1 = 0.0;
-        return true;
-    }
-    float r0 = q / a;
-    float r1 = c / q;
-    t0 = min(r0, r1);
-    t1 = max(r0, r1);
-    return true;
-}
-
-// The first of two ascending roots inside (t_min, t_max), else NO_HIT.
-float first_root(float t0, float t1, float t_min, float t_max) {
-    if (t0 > t_min && t0 < t_max) {
-        return t0;
-    }
-    if (t1 > t_min && t1 < t_max) {
-        return t1;
-    }
-    return NO_HIT;
-}
+#include "math.glsl"
+#include "raytrace/roots.glsl"
 
 // ---- Sphere (src/raytrace/cpu/sphere.rs) ----
 
@@ -151,16 +106,6 @@ float disc_hit(vec3 o, vec3 d, float t_min, float t_max) {
     return dot(p.xz, p.xz) <= 1.0 ? t : NO_HIT;
 }
 
-// The index (0, 1, 2) of the largest component.
-int max_axis(vec3 v) {
-    return (v.x >= v.y && v.x >= v.z) ? 0 : (v.y >= v.z ? 1 : 2);
-}
-
-// The 2D projection that drops axis `drop` (keeps the projected area largest).
-vec2 drop_axis(vec3 v, int drop) {
-    return drop == 0 ? v.yz : (drop == 1 ? v.zx : v.xy);
-}
-
 // ---- Cylinder and cone (cylinder.rs; the cone has no CPU reference yet) ----
 
 // The side of the cylinder x² + z² = 1, −1 < y < 1 (the notes' equation with p₁ = (0, −1, 0),
@@ -251,104 +196,7 @@ float cube_hit(vec3 o, vec3 d, float t_min, float t_max) {
     return first_root(near, far, t_min, t_max);
 }
 
-// ---- Torus (torus.rs, poly.rs) ----
-
-// Σ c[i] xⁱ by Horner's rule (degree ≤ 4, ascending powers).
-float poly_eval(float c[5], int degree, float x) {
-    float acc = 0.0;
-    for (int i = degree; i >= 0; --i) {
-        acc = acc * x + c[i];
-    }
-    return acc;
-}
-
-// The root of p in [a, b], p(a) and p(b) of opposite signs: Newton steps, replaced by bisection
-// whenever a step would leave the bracket (Yuksel 2022), which shrinks every iteration.
-float bracketed_newton(float c[5], int degree, float a, float b) {
-    bool a_negative = poly_eval(c, degree, a) < 0.0;
-    float x = 0.5 * (a + b);
-    for (int it = 0; it < 48; ++it) {
-        float p = 0.0;
-        float dp = 0.0;
-        for (int i = degree; i >= 0; --i) {
-            dp = dp * x + p;
-            p = p * x + c[i];
-        }
-        if (p == 0.0) {
-            return x;
-        }
-        if ((p < 0.0) == a_negative) {
-            a = x;
-        } else {
-            b = x;
-        }
-        float newton = x - p / dp;
-        float next = (newton > a && newton < b) ? newton : 0.5 * (a + b);
-        if (abs(next - x) <= 4.0 * 1.1920929e-7 * max(abs(x), max(abs(a), abs(b))) || b <= a) {
-            return next;
-        }
-        x = next;
-    }
-    return x;
-}
-
-// The roots in [lo, hi] of p (degree `degree`), ascending, given the ascending roots `crit` of its
-// derivative in [lo, hi]: they split the interval into monotonic pieces, each holding a root
-// exactly when p changes sign over it. poly.rs's `roots_in`, with its recursion unrolled by the
-// caller (GLSL has none).
-int roots_between(float c[5], int degree, float crit[4], int ncrit, float lo, float hi, out float roots[4]) {
-    float ends[6];
-    ends[0] = lo;
-    for (int i = 0; i < ncrit; ++i) {
-        ends[i + 1] = crit[i];
-    }
-    ends[ncrit + 1] = hi;
-    int n = 0;
-    for (int i = 0; i <= ncrit; ++i) {
-        float a = ends[i];
-        float b = ends[i + 1];
-        float pa = poly_eval(c, degree, a);
-        float pb = poly_eval(c, degree, b);
-        bool found = false;
-        float x = 0.0;
-        if (pa == 0.0) {
-            found = true;
-            x = a;
-        } else if (pb == 0.0) {
-            found = i == ncrit;
-            x = b;
-        } else if ((pa < 0.0) != (pb < 0.0)) {
-            found = true;
-            x = bracketed_newton(c, degree, a, b);
-        }
-        if (found && (n == 0 || roots[n - 1] != x)) {
-            roots[n] = x;
-            n += 1;
-        }
-    }
-    return n;
-}
-
-// The real roots in [lo, hi] of the quartic Σ c[i] xⁱ (c[4] ≠ 0), ascending: the derivative
-// chain p⁗ → p‴ → p″ → p′ → p, each level's roots bracketing the next (Yuksel 2022).
-int quartic_roots(float c[5], float lo, float hi, out float roots[4]) {
-    float d1[5] = float[5](c[1], 2.0 * c[2], 3.0 * c[3], 4.0 * c[4], 0.0);
-    float d2[5] = float[5](d1[1], 2.0 * d1[2], 3.0 * d1[3], 0.0, 0.0);
-    float crit[4] = float[4](0.0, 0.0, 0.0, 0.0);
-    int n = 0;
-    // The one root of p‴, the derivative of p″ = d2[0] + d2[1] x + d2[2] x² (c[4] ≠ 0 makes
-    // d2[2] = 12 c[4] ≠ 0).
-    float x = -d2[1] / (2.0 * d2[2]);
-    if (x >= lo && x <= hi) {
-        crit[0] = x;
-        n = 1;
-    }
-    float r2[4];
-    n = roots_between(d2, 2, crit, n, lo, hi, r2);
-    float r1[4];
-    n = roots_between(d1, 3, r2, n, lo, hi, r1);
-    return roots_between(c, 4, r1, n, lo, hi, roots);
-}
+// ---- Torus (torus.rs; its quartic in roots.glsl) ----
 
 // Half-width of the root search in the scaled frame (torus.rs's SEARCH).
 #define TORUS_SEARCH (1.0 + 1.0 / 64.0)
@@ -446,45 +294,6 @@ vec3 triangle_hit(vec3 o, vec3 d, vec3 v0, vec3 v1, vec3 v2, float t_min, float 
     float inv = 1.0 / det;
     // u weighs v0, v weighs v1, w weighs v2.
     return vec3(t_scaled / det_abs, v * inv, w * inv);
-}
-
-// ---- Robust secondary-ray origins (src/raytrace/cpu/offset.rs) ----
-
-// γ_n = n·u / (1 − n·u), u = 2⁻²⁴ the unit roundoff: a bound on the relative error of n rounded
-// f32 operations (Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., §3.1; PBRT
-// 3rd ed. §3.9.1).
-float gamma_n(float n) {
-    const float u = 5.9604645e-8;
-    return n * u / (1.0 - n * u);
-}
-
-// The next float above x (PBRT's NextFloatUp); 0 steps to the smallest normal float, which
-// lavapipe does not flush.
-float next_float_up(float x) {
-    if (x == 0.0) {
-        return 1.17549435e-38;
-    }
-    return intBitsToFloat(floatBitsToInt(x) + (x > 0.0 ? 1 : -1));
-}
-
-// A secondary-ray origin off p, a point whose distance from the surface (as the intersection
-// code sees it) is at most `err` along the unit geometric normal n (on the side the new ray
-// leaves from): p + err·n, then each coordinate one float further the same way, so that the
-// rounding of the sum cannot bring it back inside the bound (PBRT 3rd ed. §3.9.5,
-// OffsetRayOrigin). `err` comes from how p was computed (surface_at): an offset scaled to p's
-// own coordinates instead (Wächter & Binder, Ray Tracing Gems ch. 6) is too small where p is
-// near the origin but its object is large or far (a ground sphere of radius 1000: error ≈ 6e-5,
-// offset 1.5e-5), and too large in a small scene (a fixed 1/65536 near the origin).
-vec3 offset_by_error(vec3 p, vec3 n, float err) {
-    vec3 o = p + err * n;
-    for (int i = 0; i < 3; ++i) {
-        if (n[i] > 0.0) {
-            o[i] = next_float_up(o[i]);
-        } else if (n[i] < 0.0) {
-            o[i] = -next_float_up(-o[i]);
-        }
-    }
-    return o;
 }
 
 #endif

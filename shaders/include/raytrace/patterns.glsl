@@ -1,11 +1,38 @@
-// Sample patterns beyond the notes, stateless (each sample from its index and a per-pixel seed,
-// or for zsobol the pixel's Morton code and the image's seed, so batches and any order give the
-// same points): correlated multi-jittered (Kensler 2013),
-// Owen-scrambled Sobol' (Burley 2020), and Sobol' shared by the pixels in Z order (Ahmed & Wonka
-// 2020). Each is the CPU reference's arithmetic (src/sampling/cmj.rs, sobol.rs, zsobol.rs),
-// which documents it.
-#ifndef SAMPLERS_GLSL
-#define SAMPLERS_GLSL
+// Sample patterns over [0, 1)², stateless (each sample from its index and a per-pixel seed, or
+// for zsobol the pixel's Morton code and the image's seed, so batches and any order give the same
+// points): the notes' strata (grid and jittered), and beyond the notes correlated multi-jittered
+// (Kensler 2013), Owen-scrambled Sobol' (Burley 2020) and Sobol' shared by the pixels in Z order
+// (Ahmed & Wonka 2020). Each is the CPU reference's arithmetic (src/sampling.rs `strata`,
+// src/sampling/cmj.rs, sobol.rs, zsobol.rs), which documents it.
+#ifndef RAYTRACE_PATTERNS_GLSL
+#define RAYTRACE_PATTERNS_GLSL
+
+// ZSOBOL_TILE_BITS (src/abi/constants.rs).
+#include "abi.glsl"
+#include "math.glsl"
+
+// Cell i of sampling::strata(n): ⌊√n⌋ rows, the first n mod rows of them one cell wider, every
+// cell of area exactly 1/n. Returns (x0, y0, x1, y1).
+vec4 stratum(uint i, uint n) {
+    uint rows = uint(floor(sqrt(float(n))));
+    uint base = n / rows;
+    uint extra = n % rows;
+    uint wide = extra * (base + 1u);
+    uint row, col, cols, done;
+    if (i < wide) {
+        cols = base + 1u;
+        row = i / cols;
+        col = i % cols;
+        done = row * cols;
+    } else {
+        uint j = i - wide;
+        cols = base;
+        row = extra + j / base;
+        col = j % base;
+        done = wide + (row - extra) * base;
+    }
+    return vec4(float(col) / float(cols), float(done) / float(n), float(col + 1u) / float(cols), float(done + cols) / float(n));
+}
 
 // ---- Correlated multi-jittered sampling (src/sampling/cmj.rs, Kensler 2013): the same hashes.
 uint cmj_permute(uint i, uint l, uint p) {
@@ -70,7 +97,7 @@ vec2 cmj_sample(uint s, uint m, uint n, uint p) {
     float jx = cmj_randfloat(s, p * 0xa399d265u);
     float jy = cmj_randfloat(s, p * 0x711ad6a5u);
     vec2 q = vec2((float(col) + (float(sy) + jx) / float(n)) / float(m), (float(row) + (float(sx) + jy) / float(m)) / float(n));
-    return min(q, vec2(1.0 - 5.9604645e-8));
+    return min(q, vec2(1.0 - UNIT_ROUNDOFF));
 }
 
 // ---- Owen-scrambled Sobol' (src/sampling/sobol.rs, Burley 2020): the same hashes.

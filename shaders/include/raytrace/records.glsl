@@ -1,0 +1,86 @@
+// Reading the scene's records: each object's and material's record from the uniform buffer where
+// the kernel knows it holds them (else from the storage buffers), and the copies of the objects'
+// records read once at the top of main.
+#ifndef RAYTRACE_RECORDS_GLSL
+#define RAYTRACE_RECORDS_GLSL
+
+#include "raytrace/bindings.glsl"
+
+// Object i's record: from the uniform buffer where kinds_known() (i < KNOWN_KINDS), else from
+// the storage buffer.
+RtObject object_record(uint i) {
+    // Not a ?: between the two blocks' records: their types differ in layout decorations, and
+    // glslang's select of them fails spirv-val.
+    if (kinds_known()) {
+        return known_objects[i];
+    }
+    return objects[i];
+}
+// The records of a kernel that knows its objects (kinds_known()), copied by read_objects at the top
+// of main, before any branch: lavapipe loads a uniform word with one scalar load only where it
+// knows lane 0 is live, and gathers it lane by lane, with a bounds test, inside any loop or
+// branch, which every ray's object tests are (the note on read_uniforms in trace.comp). Only
+// the fields the kernel uses stay alive. Indexed only at constants (the unrolled object loops)
+// or through hit_object's selects, so the array stays in registers: a private array indexed
+// per lane would go to scratch memory, which made an earlier copy slower (docs/bench.md).
+RtObject g_objects[KNOWN_KINDS];
+
+void read_objects() {
+    if (kinds_known()) {
+        [[unroll]] for (uint i = 0u; i < OBJECTS; ++i) {
+            g_objects[i] = known_objects[i];
+        }
+    }
+}
+
+// Object i's record at a constant i (each object's test).
+RtObject tested_object(uint i) {
+    if (kinds_known()) {
+        return g_objects[i];
+    }
+    return object_record(i);
+}
+
+// The most objects whose record at a per-lane index (the surface at each lane's hit) is chosen by
+// selects over the copies, one per object and field, rather than gathered from the uniform
+// buffer. Measured, 4 spp, against the gather: 6 objects 11% faster, 8 5%, 16 16% slower.
+#define SELECT_OBJECTS 8u
+
+// Object i's record at a per-lane i.
+RtObject hit_object(uint i) {
+    if (kinds_known() && OBJECTS <= SELECT_OBJECTS) {
+        RtObject ob = g_objects[0];
+        [[unroll]] for (uint k = 1u; k < OBJECTS; ++k) {
+            if (i == k) {
+                ob = g_objects[k];
+            }
+        }
+        return ob;
+    }
+    return object_record(i);
+}
+
+// Material i's record, from the uniform buffer where the kernel knows there are few enough.
+RtMaterial material_record(uint i) {
+    if (MATERIALS != VARIANT_DYNAMIC) {
+        return known_materials[i];
+    }
+    return materials[i];
+}
+// Object i's kind: a constant where kinds_known() and i is (an unrolled loop's index).
+uint object_kind(uint i, RtObject ob) {
+    if (!kinds_known()) {
+        return ob.info.x;
+    }
+    uint table = i < 8u ? OBJECT_KINDS_LO : OBJECT_KINDS_HI;
+    return (table >> (4u * (i % 8u))) & 15u;
+}
+
+vec3 obj_point(RtObject ob, vec3 p) {
+    return (ob.world_to_object * vec4(p, 1.0)).xyz;
+}
+vec3 obj_vector(RtObject ob, vec3 v) {
+    return mat3(ob.world_to_object) * v;
+}
+
+#endif

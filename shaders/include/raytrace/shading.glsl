@@ -1,0 +1,120 @@
+// Shading a hit: the notes' Phong model (phong.glsl, shared with the rasterizer) with a shadow
+// ray to each light, and the material's albedo texture.
+#ifndef RAYTRACE_SHADING_GLSL
+#define RAYTRACE_SHADING_GLSL
+
+#include "phong.glsl"
+#include "raytrace/lights.glsl"
+
+// The material's albedo texture at uv (linear; the sRGB texture decodes on sampling). Compute
+// shaders have no derivatives, so level 0 is sampled; supersampling is the filter. Each case has
+// a constant index: descriptorIndexing is off on lavapipe, so no non-uniform indexing.
+vec3 albedo(RtMaterial m, vec2 uv) {
+    int i = int(m.rti.w);
+    vec2 st = m.uv_rect.xy + uv * m.uv_scale_flags.xy * (m.uv_rect.zw - m.uv_rect.xy);
+    switch (i) {
+    case 0: return textureLod(textures[0], st, 0.0).rgb;
+    case 1: return textureLod(textures[1], st, 0.0).rgb;
+    case 2: return textureLod(textures[2], st, 0.0).rgb;
+    case 3: return textureLod(textures[3], st, 0.0).rgb;
+    }
+    return vec3(1.0);
+}
+
+// Phong's diffuse and specular terms of one light; without VARIANT_SPECULAR every k_s is 0, so
+// the specular term is +0 and is not compiled.
+vec3 lit(PhongMaterial pm, vec3 N, vec3 V, vec3 L, vec3 intensity) {
+    vec3 diffuse, specular;
+    phong_terms(pm, N, V, L, intensity, false, 0u, diffuse, specular);
+    return has_feature(VARIANT_SPECULAR) ? diffuse + specular : diffuse;
+}
+
+// One light per camera sample (--light-selection one) where the scene has more than one. A
+// specialised kernel has VARIANT_ONE_LIGHT only when asked, so it does not read the flag: a
+// test of it would run the all-lights path too, under a mask (only the generic kernel must).
+bool one_light(uint lights) {
+    bool asked = FEATURES != 0xffffffffu || (pc.flags & FLAG_ONE_LIGHT) != 0u;
+    return has_feature(VARIANT_ONE_LIGHT) && asked && lights > 1u;
+}
+
+// Direct light at a surface: the notes' I_a k_a + Σ visible lights (diffuse + specular), from
+// phong.glsl, with a shadow ray to each light; or, with one_light, the sum estimated from one
+// light chosen uniformly per camera sample (pdf 1/N, so its term × N: an unbiased estimate of
+// the sum, as Mitsuba's `direct` integrator does), one shadow ray instead of N.
+vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel, inout Sampler smp) {
+    PhongMaterial pm = PhongMaterial(m.ka.rgb * texel, m.kd.rgb * texel, m.ks_n.rgb, m.ks_n.a);
+    vec3 color = phong_ambient(pm, g_ambient);
+    vec3 N = s.n;
+    vec3 Ng = s.ng;
+    bool front = dot(Ng, V) > 0.0;
+    if (!phong_orient(N, front, m.uv_scale_flags.z > 0.5)) {
+        return color;
+    }
+    if (!front) {
+        Ng = -Ng;
+    }
+    uint skip = (pc.flags & FLAG_SHADOW_SKIP_SELF) != 0u ? object : 0xffffffffu;
+    // A constant trip count in a specialised kernel, unrolled, so each light's index is a
+    // constant and with it its area shape (below).
+    uint lights = LIGHTS == VARIANT_DYNAMIC ? frame.light_count.x : LIGHTS;
+    // Every light in turn, or with one_light one round for the chosen one (from its own
+    // stratified dimension pair, after the area lights' 2 + i), weighted by the light count.
+    // One shadow-ray call site for both (lavapipe compiles each call site's copy, dead or not).
+    bool one = one_light(lights);
+    uint chosen = one ? min(uint(sample_pair(smp, 2u + lights, 0u, 1u).x * float(lights)), lights - 1u) : 0u;
+    uint rounds = one ? 1u : lights;
+    float weight = one ? float(lights) : 1.0;
+    [[unroll]] for (uint j = 0u; j < rounds; ++j) {
+        // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
+        // whatever the count, its variance over the count); any other light one.
+        uint samples = (one ? AREA_LIGHTS != 0u : light_shape(j) != AREA_NONE) ? light_samples() : 1u;
+        // At least one: the test at the bottom (the note on loops in traversal.glsl).
+        uint k = 0u;
+        do {
+            bool found = false;
+            vec3 L, intensity, o, d;
+            float t_max;
+            if (one) {
+                // Every light's sample is made (each a few operations) and the chosen one kept,
+                // so that one shadow ray is traced: on lavapipe a per-lane choice of which light
+                // to trace would run all of them under a mask.
+                [[unroll]] for (uint i = 0u; i < lights; ++i) {
+                    float shape = light_shape(i);
+                    uint n = shape != AREA_NONE ? samples : 1u;
+                    vec3 Li, Ii, oi, di;
+                    float ti;
+                    if (i == chosen && k < n && light_sample(i, shape, k, n, s, N, Ng, smp, Li, Ii, oi, di, ti)) {
+                        found = true;
+                        L = Li;
+                        intensity = Ii;
+                        o = oi;
+                        d = di;
+                        t_max = ti;
+                    }
+                }
+            } else {
+                found = light_sample(j, light_shape(j), k, samples, s, N, Ng, smp, L, intensity, o, d, t_max);
+            }
+            if (found) {
+                float vis = transmittance(o, d, t_max, smp.time, skip);
+                if (vis > 0.0) {
+                    color += weight * vis * lit(pm, N, V, L, intensity);
+                }
+            }
+            ++k;
+        } while (k < samples);
+    }
+    return color;
+}
+
+// The light that hit h's surface sends back along d itself, (1 − k_t)·local; s and m its surface
+// and material.
+vec3 surface_light(Hit h, vec3 o, vec3 d, inout Sampler smp, out Surface s, out RtMaterial m) {
+    s = surface_at(h, o, d, smp.time);
+    m = material_record(s.material);
+    vec3 texel = has_feature(VARIANT_TEXTURES) && m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
+    float kt = m.rti.y;
+    return kt < 1.0 ? (1.0 - kt) * shade_local(s, h.object, -normalize(d), m, texel, smp) : vec3(0.0);
+}
+
+#endif
