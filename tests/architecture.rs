@@ -211,3 +211,29 @@ fn no_source_file_is_past_700_lines() {
         lengths.iter().filter(|(_, n)| *n > 700).map(|(f, n)| format!("{} ({n} lines)", f.display())).collect();
     assert!(long.is_empty(), "files past 700 lines: {long:?}");
 }
+
+/// Every text file under `dir` (recursively; binary files such as the golden PNGs are skipped),
+/// with its line count.
+fn text_files(dir: &Path, out: &mut Vec<(PathBuf, usize)>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            text_files(&path, out);
+        } else if let Ok(text) = std::fs::read_to_string(&path) {
+            out.push((path, text.lines().count()));
+        }
+    }
+}
+
+#[test]
+fn no_shader_past_400_lines_and_no_test_file_past_700() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut long = Vec::new();
+    for (dir, most) in [("shaders", 400), ("tests", 700)] {
+        let mut files = Vec::new();
+        text_files(&root.join(dir), &mut files);
+        assert!(files.len() > 20, "found only {} files under {dir}/: is the walk broken?", files.len());
+        long.extend(files.into_iter().filter(|&(_, n)| n > most).map(|(f, n)| format!("{} ({n} lines)", f.display())));
+    }
+    assert!(long.is_empty(), "files past their bound (a shader 400 lines, a test file 700): {long:?}");
+}

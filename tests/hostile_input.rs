@@ -199,7 +199,7 @@ fn a_cube_face_larger_than_the_device_allows_is_refused_from_its_header() {
     let mut face = png(max + 1, 1);
     face[16..20].copy_from_slice(&(max + 1).to_be_bytes());
     face[20..24].copy_from_slice(&(max + 1).to_be_bytes());
-    let crc = fuzz_support::crc32(&face[12..29]);
+    let crc = fuzz_support::image::crc32(&face[12..29]);
     face[29..33].copy_from_slice(&crc.to_be_bytes());
     write(&dir, "face.png", &face);
     let faces = ["\"face.png\""; 6].join(", ");
