@@ -192,9 +192,8 @@ fn main() {
         }
         // The ray tracer's kernels are specialised per scene at pipeline creation
         // (src/raytrace/gpu/variant.rs), which the driver folds and optimises itself; spirv-opt
-        // before that sees the generic kernel and inlines and unrolls all of it. Measured on
-        // lavapipe (direct twin, 16 spp): the same trace time, and vkCreateComputePipelines 3.4–3.7 s
-        // with its optimised SPIR-V against 1.5–1.6 s without.
+        // before that sees the generic kernel and inlines and unrolls all of it: the same trace
+        // time, and a pipeline creation twice as slow (docs/bench.md#spirv-opt).
         let optimise = release && !rel.starts_with("raytrace");
         options.set_optimization_level(if optimise {
             shaderc::OptimizationLevel::Performance

@@ -99,8 +99,9 @@ pub const MAX_INTEGER_POWER: u32 = 1023;
 
 /// The `POWER` specialization constant for a material's shininess n: n itself when it is a whole
 /// number in 1..=[`MAX_INTEGER_POWER`], so that (R·V)^n is ⌊log2 n⌋ squarings and a multiply per
-/// set bit of n, exact to rounding, instead of lavapipe's pow (exp2 of n·log2, two polynomials,
-/// about a tenth of the sphere_mesh.toml frame: docs/bench.md); 0 (pow) for any other n.
+/// set bit of n, exact to rounding, instead of pow; 0 (pow) for any other n.
+/// WORKAROUND(lavapipe 22.3): llvmpipe's pow is exp2 of n·log2, two polynomials
+/// (docs/bench.md#integer-power).
 pub fn integer_power(shininess: f32) -> u32 {
     let whole = shininess.fract() == 0.0 && (1.0..=MAX_INTEGER_POWER as f32).contains(&shininess);
     if whole {

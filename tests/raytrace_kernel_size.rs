@@ -1,4 +1,4 @@
-//! The trace kernel's start-up guard (docs/bench.md, "Start-up"): lavapipe inlines every call of
+//! The trace kernel's start-up guard (docs/bench.md#one-call-site-per-stage): lavapipe inlines every call of
 //! the kernel before it folds the specialization constants, so each call site of the hit and
 //! shading code is compiled whether or not the scene's kernel can reach it. A second, dead copy
 //! of the ray tree once doubled `vkCreateComputePipelines` (direct twin: 1.0 → 1.8 s). This counts,

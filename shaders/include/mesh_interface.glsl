@@ -17,10 +17,10 @@ layout(constant_id = 0) const uint SHADING = SHADING_PHONG;
 layout(constant_id = 1) const uint SHOW = SHOW_SHADED;
 
 // What the material uses and what the scene's lights are, one pipeline per combination
-// (PipelineKey in src/raster/scene.rs, LightLayout in src/gpu/frame.rs). On lavapipe a branch
-// on a uniform value runs both of its sides under a mask, so a plain material paid for the
-// texture lookups and derivatives of the textured and bumped ones, and every light for both
-// light kinds; as constants the unused code is not compiled. (constant_id 2 and 3 are mesh.tesc's.)
+// (PipelineKey in src/raster/specialize.rs, LightLayout in src/gpu/frame.rs): as constants, the
+// code a draw does not use is not compiled, where behind a test of a uniform a plain material
+// paid for the textured and bumped ones' lookups (docs/bench.md#masked-branches). (constant_id 2
+// and 3 are mesh.tesc's.)
 layout(constant_id = 4) const bool TEXTURED = false;
 layout(constant_id = 5) const uint SURFACE = SURFACE_INTERPOLATED;
 // The number of lights (frame.light_count.x, fixed for a scene), and bit i set when light i is
@@ -29,7 +29,8 @@ layout(constant_id = 6) const uint LIGHT_COUNT = 0u;
 layout(constant_id = 7) const uint LIGHT_POINTS = 0u;
 layout(constant_id = 8) const uint LIGHT_EMITTERS = 0u;
 // Bit i set when light i has shadow maps. shadow_visibility answers 1 for the others anyway, but
-// lavapipe ran its whole lookup (cube face, matrices, comparisons) under a mask for every light.
+// behind a test its whole lookup (cube face, matrices, comparisons) ran for every light
+// (docs/bench.md#masked-branches).
 layout(constant_id = 9) const uint LIGHT_SHADOWED = 0u;
 // The material's shininess n when it is a whole number in 1..=1023, else 0 (integer_power in
 // src/shading.rs): (R·V)^n by repeated squaring instead of pow (phong_weights).
@@ -78,8 +79,9 @@ void light_sum(PhongMaterial m, vec3 P, vec3 N, vec3 V, bool lit, out vec3 diffu
         LightUniform light = scene_light(i);
         light_at_kind(light, point, emitter, P, L, attenuation);
         phong_weights(N, V, L, m.shininess, SHADING == SHADING_BLINN_PHONG, POWER, wd, ws);
-        // Shadow maps (shadow.glsl), only where the light would reach. Selected, not returned
-        // early (as in phong_weights: lavapipe runs both sides of a branch).
+        // Shadow maps (shadow.glsl), only where the light would reach.
+        // WORKAROUND(lavapipe 22.3): selected, not returned early, as in phong_weights
+        // (docs/bench.md#masked-branches).
         float v = shadowed && attenuation * (wd + ws) > 0.0 ? shadow_visibility(i, P, N, L) : 1.0;
         v = lit ? v * attenuation : 0.0;
         d += light.radiance.rgb * (v * wd);

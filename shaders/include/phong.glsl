@@ -22,14 +22,14 @@ vec3 phong_ambient(PhongMaterial m, vec3 ia) {
 // Blinn 1977, with the half-vector H = (L + V)/|L + V|; cheaper, no reflection, the highlight
 // stays round at grazing angles, and for the same n it is wider, since the angle between N and H
 // is about half that between R and V). Scalars, so that the colours k_d, k_s and I_i multiply a
-// sum over the lights once instead of every term (light_sum): on lavapipe each vec3 operation is
-// three SIMD ones. If L·N < 0 the light is behind the surface and both weights are 0 (the notes'
+// sum over the lights once instead of every term (light_sum): fewer operations, the same values.
+// If L·N < 0 the light is behind the surface and both weights are 0 (the notes'
 // cos θ < 0 case); the specular term is also gated on it, since (R·V) can be positive for a light
 // below the horizon.
 // `power`: the shininess n as a whole number in 1..=1023 when the caller knows it at compile time
 // (the rasterizer's POWER), so that c^n is repeated squaring, unrolled and folded to
-// ⌊log2 n⌋ + popcount(n) − 1 multiplies (lavapipe's pow is exp2(n log2 c), two polynomials);
-// 0: pow(c, shininess).
+// ⌊log2 n⌋ + popcount(n) − 1 multiplies; 0: pow(c, shininess). WORKAROUND(lavapipe 22.3):
+// llvmpipe's pow is exp2(n log2 c), two polynomials (docs/bench.md#integer-power).
 void phong_weights(vec3 N, vec3 V, vec3 L, float shininess, bool blinn, uint power, out float wd, out float ws) {
     float ndotl = dot(N, L);
     float c;
@@ -52,8 +52,9 @@ void phong_weights(vec3 N, vec3 V, vec3 L, float shininess, bool blinn, uint pow
     } else {
         spec = shininess > 0.0 ? pow(c, shininess) : 1.0;
     }
-    // Selected, not branched on: lavapipe runs a branch's both sides under a mask anyway, and
-    // the early return cost it more than the select (docs/bench.md).
+    // Selected, not branched on. WORKAROUND(lavapipe 22.3): llvmpipe runs both sides of a branch
+    // under a mask anyway, and the early return cost more than the select
+    // (docs/bench.md#masked-branches).
     bool above = ndotl > 0.0;
     wd = above ? ndotl : 0.0;
     ws = above ? spec : 0.0;

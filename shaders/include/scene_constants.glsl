@@ -4,10 +4,9 @@
 // src/raster/specialize.rs). A scene's lights and materials are fixed for the life of its
 // renderer, and its pipelines are specialised for their kinds already (LIGHT_COUNT, POWER, ...
 // in mesh_interface.glsl).
-// Why not read them from the uniform buffers: lavapipe loads every uniform word a fragment shader
-// reads with a per-lane gather and a bounds test (it cannot assume lane 0 is live there). In the
-// profile of the wgpu workload the 29 words its fragment stage read cost 5.7 of the 7.4 ms its
-// shading took (docs/bench.md).
+// WORKAROUND(lavapipe 22.3): not read from the uniform buffers, because llvmpipe loads every
+// uniform word a fragment shader reads with a per-lane gather and a bounds test (it cannot assume
+// lane 0 is live there): docs/bench.md#fragment-uniforms.
 //   constant_id 16 + 9 i to 24 + 9 i: light i's position_or_direction.xyz, radiance.rgb and
 //     emitter.xyz (LightUniform, src/abi/records.rs), i < MAX_LIGHTS;
 //   88 to 90: the ambient light I_a;

@@ -10,9 +10,8 @@
 
 // The filter (SHADOW_HARD / _PCF / _PCSS) and PCF's n, one for every light of a render
 // (`--shadow-filter`, `--shadow-kernel`): specialization constants (src/raster/pass.rs), so that
-// only the chosen filter is compiled and PCF's n×n loop unrolls. As uniforms they cost lavapipe
-// every filter's code under a mask and a loop of unknown length on every fragment (the built-in
-// scene's scene pass at 640×480: about 7× the time it takes without shadow maps).
+// only the chosen filter is compiled and PCF's n×n loop unrolls, where as uniforms every fragment
+// ran every filter's code and a loop of unknown length (docs/bench.md#masked-branches).
 layout(constant_id = 11) const int SHADOW_FILTER = SHADOW_PCF;
 layout(constant_id = 12) const int SHADOW_KERNEL = 3;
 

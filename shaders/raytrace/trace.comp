@@ -54,8 +54,8 @@ void main() {
     uint n = min(pc.batch_first, spp);
     uint end = min(n + pc.batch_count, spp);
     // The carried state and the window's accumulation only in kernels that use them
-    // (VARIANT_BATCHES, VARIANT_PROGRESSIVE): lavapipe runs an image access behind a test of a
-    // push constant whichever way the test goes.
+    // (VARIANT_BATCHES, VARIANT_PROGRESSIVE): behind a test of a push constant, lavapipe makes the
+    // image accesses whichever way the test goes (docs/bench.md#masked-branches).
     bool carry_in = has_feature(VARIANT_BATCHES) && (pc.batch_flags & BATCH_CARRY_IN) != 0u;
     vec3 sum = carry_in ? imageLoad(accum, ivec2(px)).rgb : vec3(0.0);
     if (carry_in) {

@@ -63,8 +63,8 @@ pub struct CaseResult {
 
 impl CaseResult {
     /// GPU time far below the CPU's wall time means the timestamps missed the work: a safety
-    /// net, since lavapipe did exactly that (a 60 s trace read as 0.05 ms) until PassTimer put a
-    /// barrier after its opening timestamp.
+    /// net, since lavapipe 22.3 did exactly that until PassTimer put a barrier after its opening
+    /// timestamp (docs/bench.md#timestamp-barrier).
     pub fn timestamps_trusted(&self) -> bool {
         timestamps_trusted(self.total_median_ms, self.wall_median_ms)
     }

@@ -4,13 +4,11 @@
 //! and (in a scene of few materials) its colours, and whether the draw mirrors; per scene: the
 //! lights' kinds and values and the ambient light; per renderer: the options.
 //!
-//! Values, not only kinds, because lavapipe loads each uniform word a fragment shader reads with
-//! a per-lane gather and a bounds test (it cannot assume that lane 0 is live there). In the
-//! profile of the wgpu workload (docs/bench.md) the 29 words the fragment stage read (camera,
-//! lights, material) cost 5.7 of the 7.4 ms its shading took at 1080p. Flat inputs written by
-//! the vertex stage were tried first: as cheap per fragment, but llvmpipe's triangle setup copies
-//! each one per triangle, and at 400k triangles the frame got 26% slower. A scene's lights and
-//! materials are fixed for the life of its renderer; the camera, which moves, stays a uniform.
+//! Values, not only kinds. WORKAROUND(lavapipe 22.3): llvmpipe loads each uniform word a fragment
+//! shader reads with a per-lane gather and a bounds test (it cannot assume that lane 0 is live
+//! there), and flat inputs from the vertex stage cost it per triangle instead
+//! (docs/bench.md#fragment-uniforms). A scene's lights and materials are fixed for the life of
+//! its renderer; the camera, which moves, stays a uniform.
 
 use ash::vk;
 
@@ -58,12 +56,10 @@ pub struct RenderConstants {
     pub shadow_kernel: u32,
 }
 
-/// The most distinct material colour sets a scene's pipelines compile in. Each is a fragment
-/// shader lavapipe compiles on its own at start-up, about 60 ms cold and 15 ms warm (the direct
-/// twin, three of them: 0.29 → 0.47 s cold, 0.15 → 0.20 s warm; pipelines that differ only in
-/// their cull mode share one compile through Mesa's shader cache). A scene with more reads every
-/// material's colours from its uniform buffer, one shader for them all: 12 uniform words per
-/// fragment instead of 3, about 2 ms of the wgpu workload's 1080p frame (docs/bench.md).
+/// The most distinct material colour sets a scene's pipelines compile in: each is a fragment
+/// shader the driver compiles on its own at start-up. A scene with more reads every material's
+/// colours from its uniform buffer, one shader for them all: 12 uniform words per fragment
+/// instead of 3 (docs/bench.md#fragment-uniforms weighs the two).
 pub const MAX_COMPILED_MATERIALS: usize = 4;
 
 /// What a pipeline compiles in of its material (MATERIAL_* in scene_constants.glsl): whether it

@@ -24,10 +24,9 @@ layout(std430, set = 0, binding = 5) readonly buffer Triangles { RtTriangle tria
 layout(set = 0, binding = 6) uniform sampler2D textures[MAX_TEXTURES];
 // The small records every ray reads, in a uniform buffer (src/raytrace/gpu/scene.rs): the first
 // KNOWN_KINDS objects, which a kernel that knows their kinds copies from here (read_objects), every
-// light's area-sampling record, and the first KNOWN_MATERIALS materials (material_record). On
-// lavapipe a storage-buffer load is made lane by lane under the mask; a uniform buffer's is
-// cheaper, at a constant index (each object's test) and even more at a per-lane one (the surface
-// at each lane's hit): 4-7% and 17-18% of a sample on the twins (docs/bench.md).
+// light's area-sampling record, and the first KNOWN_MATERIALS materials (material_record).
+// WORKAROUND(lavapipe 22.3): llvmpipe loads a storage buffer lane by lane under the mask, a
+// uniform buffer more cheaply (docs/bench.md#records-in-a-uniform-buffer).
 layout(std140, set = 0, binding = 7) uniform SceneRecords {
     RtObject known_objects[KNOWN_KINDS];
     AreaLightRecord area_lights[MAX_LIGHTS];
@@ -37,10 +36,10 @@ layout(std140, set = 0, binding = 7) uniform SceneRecords {
 layout(push_constant) uniform TracePushBlock { TracePush pc; };
 
 // The kernel's variant, chosen per scene and render by src/raytrace/gpu/variant.rs: "model no
-// more than a scene needs". On lavapipe a branch on a uniform value runs both sides under a mask,
-// so code a scene does not use costs time unless it is not compiled at all; with these constants
-// it is not. The defaults are the generic kernel (everything, counts from the push constants),
-// which rays.comp and the comparison runs use.
+// more than a scene needs". Code a scene does not use is not compiled, where a test of a uniform
+// value would leave it in the kernel (and on lavapipe run both sides under a mask:
+// docs/bench.md#masked-branches). The defaults are the generic kernel (everything, counts from
+// the push constants), which rays.comp and the comparison runs use.
 // KINDS: bit OBJ_* set for each object kind the scene holds.
 layout(constant_id = 0) const uint KINDS = 0xffffffffu;
 // FEATURES: VARIANT_* bits.
@@ -55,7 +54,8 @@ layout(constant_id = 4) const uint AA = VARIANT_DYNAMIC;
 layout(constant_id = 5) const uint OBJECTS = VARIANT_DYNAMIC;
 // OBJECT_KINDS_LO / _HI: with a constant OBJECTS ≤ KNOWN_KINDS, object i's kind (OBJ_*) in bits
 // 4i..4i+3 of objects 0–7 / 8–15. The object loops are unrolled, so each copy of object_hit tests
-// one known kind: on lavapipe an `if` on a run-time kind runs every kind's test under a mask.
+// one known kind, where a test of a run-time kind keeps every kind's test (on lavapipe, run under
+// a mask).
 layout(constant_id = 6) const uint OBJECT_KINDS_LO = 0u;
 layout(constant_id = 7) const uint OBJECT_KINDS_HI = 0u;
 // AREA_SHAPES: area light i's shape (AREA_RECTANGLE, _DISC, _SPHERE as 1–3) in bits 2i..2i+1 of

@@ -12,10 +12,9 @@
 
 // x² as the unevaluated sum hi + lo, exactly: Dekker's product ("A floating-point technique for
 // extending the available precision", Numer. Math. 18, 1971) with Veltkamp's split of x into
-// 12-bit halves (4097 = 2¹² + 1). fma(x, x, −hi) gives lo in one step on hardware with a fused
-// multiply-add, but lavapipe's `fma` is not fused (measured: the compensation vanished, the
-// near-root error at r = 10⁴, height 1 stayed at the plain form's 5e-5), so the split is spelt out.
-// `precise` forbids contraction and re-association, which would undo it.
+// 12-bit halves (4097 = 2¹² + 1). `precise` forbids contraction and re-association, which would
+// undo it. WORKAROUND(lavapipe 22.3): fma(x, x, −hi) would give lo in one step where fma is fused,
+// but llvmpipe's is not, so the split is spelt out (docs/bench.md#unfused-fma).
 void two_square(float x, out float hi, out float lo) {
     precise float c = 4097.0 * x;
     precise float xh = c - (c - x);

@@ -23,12 +23,12 @@ struct Pending {
 // k_r the reflectivity, k_t the transparency, F the Fresnel reflectance (1 under total internal
 // reflection). Branches whose weight falls below 1/1024 are cut.
 //
-// One copy of the hit and the shading for the root and the secondary rays alike: lavapipe inlines
-// every call site before it folds the specialization constants, so a second copy compiles as
-// slowly as a live one even where it is dead (docs/bench.md, start-up). The ray being traced is
-// held apart from the stack, which only secondary rays touch: without VARIANT_SECONDARY the stack
-// is never indexed and the loop runs once (on lavapipe a local array indexed at run time lives
-// in memory, each lane's entry loaded and stored apart).
+// One copy of the hit and the shading for the root and the secondary rays alike: the driver
+// inlines every call site before it folds the specialization constants, so a second copy costs
+// compile time even where it is dead (docs/bench.md#one-call-site-per-stage;
+// tests/raytrace_kernel_size.rs holds it). The ray being traced is held apart from the stack,
+// which only secondary rays touch: without VARIANT_SECONDARY the stack is never indexed and the
+// loop runs once (a local array indexed at run time lives in memory).
 vec3 radiance(vec3 o, vec3 d, inout Sampler smp) {
     Pending stack[STACK];
     int sp = 0;

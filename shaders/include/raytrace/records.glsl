@@ -16,13 +16,12 @@ RtObject object_record(uint i) {
     }
     return objects[i];
 }
-// The records of a kernel that knows its objects (kinds_known()), copied by read_objects at the top
-// of main, before any branch: lavapipe loads a uniform word with one scalar load only where it
-// knows lane 0 is live, and gathers it lane by lane, with a bounds test, inside any loop or
-// branch, which every ray's object tests are (the note on read_uniforms in trace.comp). Only
-// the fields the kernel uses stay alive. Indexed only at constants (the unrolled object loops)
-// or through hit_object's selects, so the array stays in registers: a private array indexed
-// per lane would go to scratch memory, which made an earlier copy slower (docs/bench.md).
+// The records of a kernel that knows its objects (kinds_known()), copied by read_objects at the
+// top of main, before any branch. WORKAROUND(lavapipe 22.3): every ray's object tests are inside
+// loops and branches, where llvmpipe gathers each uniform word lane by lane
+// (docs/bench.md#uniform-reads). Indexed only at constants (the unrolled object loops) or through
+// hit_object's selects, so the array stays in registers: indexed per lane, it would go to
+// scratch memory.
 RtObject g_objects[KNOWN_KINDS];
 
 void read_objects() {
@@ -43,7 +42,8 @@ RtObject tested_object(uint i) {
 
 // The most objects whose record at a per-lane index (the surface at each lane's hit) is chosen by
 // selects over the copies, one per object and field, rather than gathered from the uniform
-// buffer. Measured, 4 spp, against the gather: 6 objects 11% faster, 8 5%, 16 16% slower.
+// buffer. WORKAROUND(lavapipe 22.3): the selects cost one per object and field, and beat the
+// gather only up to about 8 objects (docs/bench.md#object-selects).
 #define SELECT_OBJECTS 8u
 
 // Object i's record at a per-lane i.

@@ -7,8 +7,9 @@
 #include "raytrace/lights.glsl"
 
 // The material's albedo texture at uv (linear; the sRGB texture decodes on sampling). Compute
-// shaders have no derivatives, so level 0 is sampled; supersampling is the filter. Each case has
-// a constant index: descriptorIndexing is off on lavapipe, so no non-uniform indexing.
+// shaders have no derivatives, so level 0 is sampled; supersampling is the filter.
+// WORKAROUND(lavapipe 22.3): each case has a constant index, since without descriptorIndexing the
+// texture array cannot be indexed per lane (docs/bench.md#albedo-textures).
 vec3 albedo(RtMaterial m, vec2 uv) {
     int i = int(m.rti.w);
     vec2 st = m.uv_rect.xy + uv * m.uv_scale_flags.xy * (m.uv_rect.zw - m.uv_rect.xy);
@@ -59,7 +60,8 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel, inout
     uint lights = LIGHTS == VARIANT_DYNAMIC ? frame.light_count.x : LIGHTS;
     // Every light in turn, or with one_light one round for the chosen one (from its own
     // stratified dimension pair, after the area lights' 2 + i), weighted by the light count.
-    // One shadow-ray call site for both (lavapipe compiles each call site's copy, dead or not).
+    // One shadow-ray call site for both: each call site is compiled, dead or not (the note on
+    // radiance).
     bool one = one_light(lights);
     uint chosen = one ? min(uint(sample_pair(smp, 2u + lights, 0u, 1u).x * float(lights)), lights - 1u) : 0u;
     uint rounds = one ? 1u : lights;
@@ -76,8 +78,8 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel, inout
             float t_max;
             if (one) {
                 // Every light's sample is made (each a few operations) and the chosen one kept,
-                // so that one shadow ray is traced: on lavapipe a per-lane choice of which light
-                // to trace would run all of them under a mask.
+                // so that one shadow ray is traced: a per-lane choice of which light to trace
+                // would run every light's shadow ray under a mask.
                 [[unroll]] for (uint i = 0u; i < lights; ++i) {
                     float shape = light_shape(i);
                     uint n = shape != AREA_NONE ? samples : 1u;

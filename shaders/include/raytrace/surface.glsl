@@ -19,10 +19,10 @@ struct Surface {
 
 // Roundings of the shape's own arithmetic on a ray leaving its surface, in magnitudes up to the
 // object's size: the re-projection onto the surface, then object_hit's quadratic, slab test,
-// quartic (solved to 4 ulps, torus_hit) or watertight triangle test. The stability study
-// (src/raytrace/stability.rs) measured the margin of the whole bound: half of it still left no
-// acne anywhere; a quarter, acne on the torus ground (the tightest shape); a sixteenth, also on
-// the torus and the ellipsoid.
+// quartic (solved to 4 ulps, torus_hit) or watertight triangle test. The ray tracer's stability
+// study (issue 8) measured the margin of the whole bound: half of it still left no acne anywhere;
+// a quarter, acne on the torus ground (the tightest shape); a sixteenth, also on the torus and
+// the ellipsoid.
 #define SHAPE_ROUNDINGS 16.0
 
 // |m|·v, the matrix's entries by absolute value.

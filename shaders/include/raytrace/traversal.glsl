@@ -29,15 +29,15 @@ float slab(GpuNode n, vec3 o, vec3 inv, float t_min, float t_max) {
     return near <= far ? near : NO_HIT;
 }
 
-// Loops whose first test always passes test at the bottom (do … while). lavapipe runs a loop's
-// exit test as a mask, not a branch: the pass in which every lane leaves runs the whole body
-// under an empty mask before the loop ends, so a test at the top costs one more pass than the
-// loop makes (the sample loop of trace.comp: one more sample per dispatch, measured; here one
-// more node and one more triangle per leaf).
+// Loops whose first test always passes test at the bottom (do … while).
+// WORKAROUND(lavapipe 22.3): llvmpipe makes a loop's exit test a mask, not a branch, so the pass
+// in which every lane leaves runs the whole body under an empty mask: a test at the top costs one
+// more pass than the loop makes (docs/bench.md#loops-tested-at-the-bottom). Here one more node,
+// and one more triangle per leaf.
 
 // Closest triangle of a mesh's BVH in (t_min, t_max); `any` stops at the first hit (shadows).
 // The stack holds 32 entries: an SAH tree over n triangles with leaves of ≤ 8 is far shallower
-// for any mesh a scene loads (gpu.rs checks the depth on upload).
+// for any mesh a scene loads (src/raytrace/gpu/pack.rs checks the depth on upload).
 float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, inout uint prim, inout vec2 bary) {
     uint node_base = ob.info.z;
     uint tri_base = ob.info.w;

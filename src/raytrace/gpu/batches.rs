@@ -13,15 +13,12 @@ use std::time::{Duration, Instant};
 /// to update a progress bar twice a second, long enough that a submission's fixed cost is small.
 pub const BATCH_TARGET: Duration = Duration::from_millis(500);
 
-/// The most samples per pixel one dispatch traces, whatever the time allows. On lavapipe (Mesa
-/// 22.3.6, LLVM 15) an invocation whose sample loop runs longer than about 64–80 iterations
-/// returns other values for its later samples than the same samples traced in shorter loops
-/// (measured at 64×48: the built-in scene at 325 spp in one dispatch differs from batches of one
-/// in 1381 pixels, by up to 12 levels; whitted.toml at 256 spp in 484 pixels, up to 17; batches
-/// of 2 to 66 samples match batches of one bit for bit on every scene tried). The cause, in the
-/// driver's compiled loop, is not found. So no dispatch loops over more than 64 samples, and
-/// every split gives the picture of batches of one. (Adaptive sampling, which cannot be split,
-/// is the exception: its pixels may loop up to `--spp` times.)
+/// The most samples per pixel one dispatch traces, whatever the time allows, so that every split
+/// gives the picture of batches of one. WORKAROUND(lavapipe 22.3): an invocation whose sample
+/// loop runs longer than about 64–80 iterations returns other values for its later samples than
+/// the same samples traced in shorter loops, cause not found (docs/bench.md#batch-cap).
+/// (Adaptive sampling, which cannot be split, is the exception: its pixels may loop up to
+/// `--spp` times.)
 pub const MAX_BATCH: u32 = 64;
 
 /// How a long render may stop early and report its progress. The default runs to the end.
@@ -62,8 +59,8 @@ pub struct Reached {
 /// The first batch's work in pixels × samples: its time is the estimate for the rest. One sample
 /// of a small image is mostly a submission's fixed cost (a GPU's launch latency, lavapipe's
 /// per-dispatch work), so it estimates badly and costs a submission more (the 256×192 twins at
-/// 4 spp in one batch instead of 1 + 3: docs/bench.md); this many pixel-samples is 5 samples at
-/// 256×192 and one from 512×512 up, milliseconds on lavapipe for the twins.
+/// 4 spp in one batch instead of 1 + 3: docs/bench.md#first-batch); this many pixel-samples is 5
+/// samples at 256×192 and one from 512×512 up.
 pub const FIRST_BATCH_PIXEL_SAMPLES: u64 = 1 << 18;
 
 /// Chooses each batch: [`FIRST_BATCH_PIXEL_SAMPLES`]' worth first (at least one sample; its time

@@ -181,9 +181,9 @@ pub(in crate::raytrace) fn bind_images(
 }
 
 /// Zeroes the trace's images (made with TRANSFER_DST) and leaves them in GENERAL for the
-/// trace. The zeroes matter less than the writing: lavapipe's first write to a fresh page of
-/// device memory costs a page fault, about 5 ms for the twins' 256×192 sums and random states
-/// on this project's machines, more than a sample, so the first batch paid it inside the
+/// trace. The zeroes matter less than the writing. WORKAROUND(lavapipe 22.3): llvmpipe's first
+/// write to a fresh page of device memory costs a page fault, more than a sample
+/// (docs/bench.md#first-touch), so the first batch paid it inside the
 /// timed trace. Here it is paid once, with the allocation, as a renderer reusing its memory
 /// (the window; Mitsuba's warm render) pays it never.
 pub(in crate::raytrace) fn clear_to_general(device: &Device, cmd: vk::CommandBuffer, images: &[vk::Image]) {

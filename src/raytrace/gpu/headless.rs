@@ -163,11 +163,10 @@ pub(in crate::raytrace) fn trace_image(
 
     let groups = [extent.width.div_ceil(8), extent.height.div_ceil(8)];
     let images = [target.raw, accum.raw, rng.raw];
-    // A driver may finish compiling the kernel at its first dispatch (lavapipe: 5.2 s in
-    // vkCreateComputePipelines, then 0.38 s more in this dispatch, measured on a loaded 2-core
-    // machine): one workgroup tracing no samples pays that before the time limit's clock starts
-    // and before the first batch's time becomes the estimate (what it writes, the first batch
-    // writes again).
+    // A driver may finish compiling the kernel at its first dispatch (lavapipe does:
+    // docs/bench.md#first-dispatch): one workgroup tracing no samples pays that before the time
+    // limit's clock starts and before the first batch's time becomes the estimate (what it
+    // writes, the first batch writes again).
     let mut warm = *job.push;
     (warm.batch_first, warm.batch_count, warm.batch_flags) = (0, 0, 0);
     let warm_start = Instant::now();

@@ -41,8 +41,9 @@ pub(in crate::raytrace) fn storage_buffer<T: bytemuck::Pod + Default>(
 
 /// Binding 7, raytrace/bindings.glsl's `SceneRecords` (std140, which for these records of vec4s and
 /// matrices is their std430 layout): the first KNOWN_KINDS objects, every light's area-sampling
-/// record and the first KNOWN_MATERIALS materials: a uniform buffer is cheaper to read than a
-/// storage buffer on lavapipe, which loads the latter lane by lane.
+/// record and the first KNOWN_MATERIALS materials. WORKAROUND(lavapipe 22.3): a uniform buffer is
+/// cheaper to read than a storage buffer, which llvmpipe loads lane by lane
+/// (docs/bench.md#records-in-a-uniform-buffer).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct SceneRecords {

@@ -1,5 +1,5 @@
 //! The trace pipelines kept across renders. Compiling `trace.comp` is most of a small render's
-//! time on lavapipe (about a second, against milliseconds for a 64×48 frame), so a study that
+//! time on lavapipe (docs/bench.md#compile-time), so a study that
 //! traces many small scenes ([`crate::raytrace::stability`]) makes one [`Tracer`] and renders
 //! every scene with it: it compiles each kernel variant ([`super::variant`]) once, when a scene
 //! first needs it. [`render_frames`] is a tracer used once.

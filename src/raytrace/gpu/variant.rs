@@ -1,13 +1,14 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
 //! specialization constants of raytrace/bindings.glsl (constant_id 0–13), as src/raster/pass.rs does for
-//! the rasterizer. On lavapipe a branch on a uniform value runs both sides under a mask, so a
-//! kernel that carries every object kind, material feature and camera model pays for all of them
-//! on every ray; a specialised one neither compiles nor runs what the scene does not use.
+//! the rasterizer. A kernel that carries every object kind, material feature and camera model
+//! pays for all of them on every ray (on lavapipe, even behind a test that skips them:
+//! docs/bench.md#masked-branches); a specialised one neither compiles nor runs what the scene
+//! does not use.
 //!
 //! A specialised kernel draws the same random numbers as the generic one (a feature is left out
 //! only when it would draw none: the lens without an aperture, the shutter without an interval),
 //! so both render the same picture; `ASHLAR_RT_KERNEL=generic` picks the generic kernel, for
-//! measuring what specialisation buys (docs/bench.md).
+//! measuring what specialisation buys (docs/bench.md#kernel-variants).
 
 use ash::vk;
 
