@@ -1,6 +1,6 @@
-// The Fresnel reflectance of a dielectric interface, shared by the ray tracer (trace.comp) and
-// the rasterizer's environment mapping (mesh_frag.glsl), so that both weigh reflection and
-// refraction alike.
+// The Fresnel reflectance of a dielectric interface, shared by the ray tracer
+// (raytrace/ray_tree.glsl) and the rasterizer's environment mapping (mesh_frag.glsl), so that
+// both weigh reflection and refraction alike.
 #ifndef FRESNEL_GLSL
 #define FRESNEL_GLSL
 

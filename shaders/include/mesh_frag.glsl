@@ -38,7 +38,7 @@ vec3 bump(vec3 N) {
 }
 
 #ifdef ENVIRONMENT
-// Environment mapping with the ray tracer's mix (trace.comp, radiance):
+// Environment mapping with the ray tracer's mix (radiance, raytrace/ray_tree.glsl):
 //   I = (1 − k_t)·local + (k_r + k_t F)·env(R) + k_t (1 − F)·env(T)
 // R = reflect(−V, N), T = refract(−V, N, η) with η = 1/ior entering (front) and ior leaving, F
 // the exact dielectric Fresnel reflectance (fresnel.glsl; 1 under total internal reflection, so
