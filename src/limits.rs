@@ -147,22 +147,6 @@ impl TextureBudget {
         Self { max_2d, max_cube, left: bytes, total: bytes }
     }
 
-    /// The device's `maxImageDimension2D` / `maxImageDimensionCube`, and [`MAX_TEXTURE_BYTES`]
-    /// or half the largest device-local heap if that is less.
-    pub fn for_device(device: &crate::vk::Device) -> Self {
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let memory = unsafe { device.instance.raw.get_physical_device_memory_properties(device.physical) };
-        let heap = memory
-            .memory_heaps_as_slice()
-            .iter()
-            .filter(|h| h.flags.contains(ash::vk::MemoryHeapFlags::DEVICE_LOCAL))
-            .map(|h| h.size)
-            .max()
-            .unwrap_or(0);
-        let limits = &device.properties.limits;
-        Self::new(limits.max_image_dimension2_d, limits.max_image_dimension_cube, MAX_TEXTURE_BYTES.min(heap / 2))
-    }
-
     /// Checks an image of `width`×`height` used as `usage` against the limits and takes its
     /// texels from the budget; `name` is the file, for the message.
     pub fn charge(&mut self, name: &str, width: u32, height: u32, usage: ImageUse) -> Result<(), UserError> {
@@ -198,10 +182,4 @@ pub struct Budget {
     pub textures: TextureBudget,
     /// Triangles drawn a frame ([`MAX_SCENE_TRIANGLES`]).
     pub triangles: u64,
-}
-
-impl Budget {
-    pub fn for_device(device: &crate::vk::Device) -> Self {
-        Self { textures: TextureBudget::for_device(device), triangles: MAX_SCENE_TRIANGLES }
-    }
 }

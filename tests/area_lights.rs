@@ -15,6 +15,7 @@ use ashlar::raytrace::gpu::{self, GpuRay, TraceOptions};
 use ashlar::raytrace::gpu::{AreaSampling, Tracer};
 use ashlar::sampling::{AaMode, Pattern};
 use ashlar::scene::Scene;
+use ashlar::vk::guard::Destroy;
 use common::{scene, with_device};
 use glam::{DVec2, DVec3, Vec3};
 use std::f64::consts::PI;

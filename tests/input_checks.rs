@@ -27,7 +27,8 @@ fn a_user_error_anywhere_in_the_chain_exits_1_and_anything_else_2() {
     assert_eq!(exit_status(&user), 1);
     assert_eq!(exit_status(&user.context("rendering")), 1, "context on top of a user error");
     let vk: anyhow::Error =
-        ashlar::vk::VkError { call: "vkCreateImage", result: ash::vk::Result::ERROR_OUT_OF_DEVICE_MEMORY }.into();
+        ashlar::vk::VkError { call: "vkCreateImage", result: ashlar::vk::types::Result::ERROR_OUT_OF_DEVICE_MEMORY }
+            .into();
     assert_eq!(exit_status(&vk), 2);
     assert_eq!(exit_status(&vk.context("uploading textures")), 2);
     assert_eq!(exit_status(&anyhow::anyhow!("a bug")), 2);

@@ -10,6 +10,7 @@ use std::process::Stdio;
 
 use ashlar::raytrace::gpu::{Control, Stop, TraceOptions, Tracer};
 use ashlar::sampling::{AaMode, Pattern};
+use ashlar::vk::guard::Destroy;
 use common::{ashlar, ashlar_command, ashlar_in_terminal, scene, scratch_dir, stderr, with_device};
 
 /// Every strategy that draws random numbers per sample (jittered, random, Poisson) or orders

@@ -12,6 +12,7 @@ use ashlar::raster::renderer::Renderer;
 use ashlar::raster::sky::{equirect_direction, equirect_uv, face_direction, sky_faces, sky_radiance, FACE_SIZE};
 use ashlar::raster::tessellate::ViewBound;
 use ashlar::scene::Scene;
+use ashlar::vk::guard::Destroy;
 use common::{assert_gap, assert_golden, mean_flip, render_default, scratch_dir, with_device};
 use glam::Vec3;
 
@@ -168,7 +169,7 @@ fn environment_made_only_when_used() {
                 r.environment.is_some(),
                 r.sky.is_some(),
                 // Unculled variants only: a closed mesh also gets a culled one (src/raster/cull.rs).
-                r.raster.pipelines.iter().filter(|(k, _)| k.environment && k.cull == Cull::None).count(),
+                r.raster.keys.iter().filter(|k| k.environment && k.cull == Cull::None).count(),
             );
             // SAFETY: nothing was submitted with the renderer.
             unsafe { r.destroy(d) };

@@ -6,6 +6,7 @@ mod common;
 
 use ashlar::raytrace::gpu::{LightSelection, TraceOptions, TraceStats, Tracer};
 use ashlar::sampling::{AaMode, Pattern};
+use ashlar::vk::guard::Destroy;
 use common::{assert_gap, assert_golden, differing, rmse, scene, with_device};
 
 /// Distributed ray tracing (Cook, Porter & Carpenter 1984): a thin lens and a shutter interval.

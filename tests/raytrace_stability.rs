@@ -10,6 +10,7 @@ use ashlar::raytrace::cpu::sphere::roots_stable;
 use ashlar::raytrace::gpu::Tracer;
 use ashlar::raytrace::stability::{self, Layout, Placement, Receiver, RECEIVERS, SCALES};
 use ashlar::sampling::Rng;
+use ashlar::vk::guard::Destroy;
 use common::with_device;
 use glam::{DVec3, Vec3};
 

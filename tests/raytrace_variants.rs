@@ -12,6 +12,7 @@ mod common;
 
 use ashlar::raytrace::gpu::{AreaSampling, LightSelection, TraceOptions, Tracer};
 use ashlar::scene::Scene;
+use ashlar::vk::guard::Destroy;
 use common::{scene, with_device};
 
 #[test]

@@ -3,16 +3,20 @@
 
 mod common;
 
-use ash::vk;
+use ashlar::vk::guard::Destroy;
+use ashlar::vk::types as vk;
+use ashlar::vk::{sync, Buffer};
+use gpu_allocator::MemoryLocation;
 
 #[test]
 fn a_provoked_validation_error_is_counted() {
     let (device, counters) = common::validated_device();
     assert_eq!(counters.errors(), 0);
     // VUID-VkBufferCreateInfo-size-00912: size must be greater than 0.
-    let info = vk::BufferCreateInfo::default().size(0).usage(vk::BufferUsageFlags::UNIFORM_BUFFER);
-    if let Ok(buffer) = unsafe { device.raw.create_buffer(&info, None) } {
-        unsafe { device.raw.destroy_buffer(buffer, None) };
+    let usage = vk::BufferUsageFlags::UNIFORM_BUFFER;
+    if let Ok(buffer) = Buffer::new(&device, "empty", 0, usage, MemoryLocation::CpuToGpu) {
+        // SAFETY: nothing used it.
+        unsafe { buffer.destroy(&device) };
     }
     assert!(counters.errors() >= 1, "the invalid vkCreateBuffer was not reported");
 }
@@ -20,7 +24,7 @@ fn a_provoked_validation_error_is_counted() {
 #[test]
 fn an_object_left_alive_at_teardown_is_counted() {
     let (device, counters) = common::validated_device();
-    let _leaked = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }.unwrap();
+    let _leaked = sync::semaphore(&device, "leaked on purpose").unwrap();
     assert_eq!(counters.errors(), 0);
     drop(device);
     assert!(counters.errors() >= 1, "the leaked semaphore was not reported at vkDestroyDevice");

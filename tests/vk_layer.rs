@@ -3,10 +3,11 @@
 
 mod common;
 
-use ash::vk;
 use ashlar::filtering::{Filter, SamplerDesc, Wrap};
 use ashlar::vk::descriptors::{self, Writes};
+use ashlar::vk::guard::Destroy;
 use ashlar::vk::image::{Image, ImageDesc};
+use ashlar::vk::types as vk;
 use ashlar::vk::Buffer;
 use common::with_device;
 use gpu_allocator::MemoryLocation;
@@ -77,7 +78,7 @@ fn writes_fill_buffers_arrays_and_images_of_one_set() {
         // The validation layer checks each write against the layout: type, count, buffer and
         // image usage, and the range within the buffer.
         Writes::new(set)
-            .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, uniform.raw, 64, 128)
+            .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, &uniform, 64, 128)
             .buffers(1, s, &[&a, &b])
             .images(
                 3,
@@ -89,13 +90,6 @@ fn writes_fill_buffers_arrays_and_images_of_one_set() {
             .storage_image(4, image.view)
             .submit(device);
         // SAFETY: nothing was submitted with the set, its layout or what it points at.
-        unsafe {
-            image.destroy(device);
-            for x in [uniform, a, b] {
-                x.destroy(device);
-            }
-            device.raw.destroy_descriptor_pool(pool, None);
-            device.raw.destroy_descriptor_set_layout(layout, None);
-        }
+        unsafe { (layout, pool, (image, vec![uniform, a, b])).destroy(device) };
     });
 }

@@ -3,7 +3,6 @@
 //! modes and formats.
 
 use anyhow::{Context as _, Result};
-use ash::vk;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use serde::Serialize;
 
@@ -11,7 +10,8 @@ use crate::app::cli::InfoArgs;
 use crate::app::session::Session;
 use crate::vk::convert::{device_type_name, format_name, present_mode_name, sample_counts};
 use crate::vk::device::{device_name, enumerate};
-use crate::vk::{Check, Instance};
+use crate::vk::types as vk;
+use crate::vk::Instance;
 
 #[derive(Serialize)]
 struct DeviceInfo {
@@ -80,32 +80,23 @@ fn describe(
     p: &vk::PhysicalDeviceProperties,
     surface: Option<vk::SurfaceKHR>,
 ) -> DeviceInfo {
-    let raw = &instance.raw;
-    // SAFETY: the physical device (and surface) come from this live instance.
-    let f = unsafe { raw.get_physical_device_features(pd) };
+    let f = instance.features(pd);
     let l = &p.limits;
     let depth_formats = DEPTH_CANDIDATES
         .iter()
         .filter(|&&fmt| {
-            // SAFETY: the physical device (and surface) come from this live instance.
-            let props = unsafe { raw.get_physical_device_format_properties(pd, fmt) };
+            let props = instance.format_properties(pd, fmt);
             props.optimal_tiling_features.contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
         })
         .map(|&fmt| format_name(fmt))
         .collect();
     let surface = surface.and_then(|s| {
-        let loader = instance.surface.as_ref()?;
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let modes = unsafe { loader.get_physical_device_surface_present_modes(pd, s) }.ok()?;
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let formats = unsafe { loader.get_physical_device_surface_formats(pd, s) }.ok()?;
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let caps = unsafe { loader.get_physical_device_surface_capabilities(pd, s) }.ok()?;
+        let support = instance.surface_support(pd, s).ok()?;
         Some(SurfaceInfo {
-            present_modes: modes.iter().map(|&m| present_mode_name(m)).collect(),
-            formats: formats.iter().map(|f| format!("{:?} {:?}", f.format, f.color_space)).collect(),
-            min_image_count: caps.min_image_count,
-            max_image_count: caps.max_image_count,
+            present_modes: support.present_modes.iter().map(|&m| present_mode_name(m)).collect(),
+            formats: support.formats.iter().map(|f| format!("{:?} {:?}", f.format, f.color_space)).collect(),
+            min_image_count: support.capabilities.min_image_count,
+            max_image_count: support.capabilities.max_image_count,
         })
     });
     DeviceInfo {
@@ -178,8 +169,7 @@ fn infos_with_surface(session: &mut Session) -> Result<Vec<DeviceInfo>> {
             .context("creating a probe window")?;
         let display = window.display_handle().context("display handle")?.as_raw();
         let handle = window.window_handle().context("window handle")?.as_raw();
-        let mut instance =
-            session.instance(ash_window::enumerate_required_extensions(display).check("surface extensions")?)?;
+        let mut instance = session.instance(Instance::surface_extensions(display)?)?;
         let surface = instance.create_window_surface(display, handle)?;
         let infos = enumerate(&instance).map(|list| {
             list.iter().enumerate().map(|(i, (pd, p))| describe(&instance, i, *pd, p, Some(surface))).collect()

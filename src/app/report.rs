@@ -2,7 +2,7 @@
 //! write: the device as Vulkan describes it (name, type, IDs, driver, API version) and this build
 //! of ashlar (version, git commit), so that two reports can be told apart and compared.
 
-use ash::vk;
+use crate::vk::types as vk;
 use serde::{Deserialize, Serialize};
 
 use crate::vk::convert::device_type_name;

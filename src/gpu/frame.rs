@@ -4,14 +4,15 @@
 //! it only waits for the frame two submissions back.
 
 use anyhow::Result;
-use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::geometry::camera::Camera;
 use crate::scene::{LightType, Scene, MAX_LIGHTS};
-use crate::vk::guard::{Destroy, Guard};
+use crate::vk::commands::{self, CommandSlot};
+use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::query::PassTimer;
-use crate::vk::{descriptors, Buffer, Check, Device};
+use crate::vk::types as vk;
+use crate::vk::{descriptors, Buffer, Device, Recorder};
 
 pub const FRAMES_IN_FLIGHT: usize = 2;
 
@@ -96,13 +97,15 @@ impl FrameUniforms {
 }
 
 pub struct Frame {
-    pub cmd: vk::CommandBuffer,
-    /// Signalled when the GPU has finished this frame's last submission.
-    pub fence: vk::Fence,
+    /// The command buffer and the fence its submissions signal.
+    pub commands: CommandSlot,
     pub uniforms: Buffer,
+    /// Set 0: the uniforms, and the shadow maps (freed with the frames' pool).
     pub set: vk::DescriptorSet,
     pub timer: Option<PassTimer>,
 }
+
+destroy_in_order!(Frame { timer, uniforms, commands } without { set });
 
 pub struct Frames {
     pub frames: Vec<Frame>,
@@ -111,20 +114,11 @@ pub struct Frames {
     current: usize,
 }
 
+destroy_in_order!(Frames { frames, descriptor_pool, pool } without { current });
+
 impl Frames {
     pub fn new(device: &Device, frame_layout: vk::DescriptorSetLayout, count: usize, timings: bool) -> Result<Self> {
-        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-        let pool = unsafe {
-            device.raw.create_command_pool(
-                &vk::CommandPoolCreateInfo::default()
-                    .queue_family_index(device.graphics_family)
-                    .flags(vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER),
-                None,
-            )
-        }
-        .check("vkCreateCommandPool")?;
-        let pool = Guard::new(device, pool);
-        device.name(*pool, "frame command pool");
+        let pool = Guard::new(device, commands::frame_pool(device, "frame command pool")?);
         let descriptor_pool = Guard::new(
             device,
             descriptors::pool(
@@ -136,29 +130,11 @@ impl Frames {
                 &[(vk::DescriptorType::UNIFORM_BUFFER, 1), (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2)],
             )?,
         );
-        // Command buffers and sets are freed with their pools.
-        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-        let cmds = unsafe {
-            device.raw.allocate_command_buffers(
-                &vk::CommandBufferAllocateInfo::default()
-                    .command_pool(*pool)
-                    .level(vk::CommandBufferLevel::PRIMARY)
-                    .command_buffer_count(count as u32),
-            )
-        }
-        .check("vkAllocateCommandBuffers")?;
+        // The sets (and the command buffers) are freed with their pools.
         let sets = descriptors::allocate(device, *descriptor_pool, &vec![frame_layout; count])?;
         let mut frames = Guard::new(device, Vec::new());
-        for (i, (&cmd, &set)) in cmds.iter().zip(&sets).enumerate() {
-            device.name(cmd, &format!("frame {i} commands"));
-            // Created signalled, so that the first wait on each frame returns at once.
-            // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-            let fence = unsafe {
-                device.raw.create_fence(&vk::FenceCreateInfo::default().flags(vk::FenceCreateFlags::SIGNALED), None)
-            }
-            .check("vkCreateFence")?;
-            let fence = Guard::new(device, fence);
-            device.name(*fence, &format!("frame {i} fence"));
+        for (i, &set) in sets.iter().enumerate() {
+            let commands = Guard::new(device, CommandSlot::new(device, *pool, &format!("frame {i}"))?);
             let uniforms = Guard::new(
                 device,
                 Buffer::new(
@@ -171,7 +147,7 @@ impl Frames {
             );
             descriptors::Writes::new(set).buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &uniforms).submit(device);
             let timer = timings.then(|| PassTimer::new(device, &format!("frame {i} timestamps"), 5)).transpose()?;
-            frames.push(Frame { cmd, fence: fence.disarm(), uniforms: uniforms.disarm(), set, timer });
+            frames.push(Frame { commands: commands.disarm(), uniforms: uniforms.disarm(), set, timer });
         }
         Ok(Self { frames: frames.disarm(), pool: pool.disarm(), descriptor_pool: descriptor_pool.disarm(), current: 0 })
     }
@@ -186,88 +162,31 @@ impl Frames {
     }
 
     /// Waits until the GPU is done with the next frame slot (submitted FRAMES_IN_FLIGHT frames
-    /// ago), so that its command buffer and uniforms can be rewritten. Returns the slot; the
-    /// fence stays signalled until [`Frames::submitted`] is about to reuse it.
+    /// ago), so that its command buffer and uniforms can be rewritten. Returns the slot.
     pub fn begin(&mut self, device: &Device) -> Result<usize> {
-        let frame = &self.frames[self.current];
-        // SAFETY: the fence is this frame slot's own and alive.
-        unsafe { device.raw.wait_for_fences(&[frame.fence], true, u64::MAX) }.check("vkWaitForFences")?;
+        self.frames[self.current].commands.wait(device)?;
         Ok(self.current)
     }
 
-    /// Starts recording the current frame's command buffer.
-    pub fn begin_commands(&mut self, device: &Device) -> Result<vk::CommandBuffer> {
+    /// Starts recording the current frame's command buffer (its timer reset first).
+    pub fn begin_commands<'d>(&mut self, device: &'d Device) -> Result<Recorder<'d>> {
         let frame = &mut self.frames[self.current];
-        // SAFETY: the slot's fence was waited in `begin`, so the GPU is done with the command buffer (its pool allows reset).
-        unsafe {
-            device
-                .raw
-                .reset_command_buffer(frame.cmd, vk::CommandBufferResetFlags::empty())
-                .check("vkResetCommandBuffer")?;
-            device
-                .raw
-                .begin_command_buffer(
-                    frame.cmd,
-                    &vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
-                )
-                .check("vkBeginCommandBuffer")?;
-        }
+        let rec = frame.commands.begin(device)?;
         if let Some(t) = &mut frame.timer {
-            t.reset(device, frame.cmd);
+            t.reset(&rec);
         }
-        Ok(frame.cmd)
+        Ok(rec)
     }
 
     /// Ends recording and submits, signalling the frame's fence; then moves to the next slot.
     pub fn submit(
         &mut self,
-        device: &Device,
+        rec: Recorder,
         wait: Option<(vk::Semaphore, vk::PipelineStageFlags)>,
         signal: &[vk::Semaphore],
     ) -> Result<()> {
-        let frame = &self.frames[self.current];
-        // SAFETY: `frame.cmd` is recording (begun in `begin_commands`).
-        unsafe { device.raw.end_command_buffer(frame.cmd) }.check("vkEndCommandBuffer")?;
-        // At most one wait (the window's acquired image): slices of an Option, nothing allocated.
-        let (wait_sem, wait_stage) = (wait.map(|w| w.0), wait.map(|w| w.1));
-        let (wait_sems, wait_stages) = (wait_sem.as_slice(), wait_stage.as_slice());
-        let cmds = [frame.cmd];
-        let submit = vk::SubmitInfo::default()
-            .wait_semaphores(wait_sems)
-            .wait_dst_stage_mask(wait_stages)
-            .command_buffers(&cmds)
-            .signal_semaphores(signal);
-        // SAFETY: the fence was waited in `begin` (so reset is allowed); the submit's arrays outlive the call, the command buffer is executable.
-        unsafe {
-            device.raw.reset_fences(&[frame.fence]).check("vkResetFences")?;
-            device.raw.queue_submit(device.graphics_queue, &[submit], frame.fence).check("vkQueueSubmit")?;
-        }
+        self.frames[self.current].commands.submit(rec, wait, signal)?;
         self.current = (self.current + 1) % self.frames.len();
         Ok(())
-    }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller waited for the device (see the Renderer's destroy).
-        unsafe { self.frames.destroy(device) };
-        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
-        unsafe {
-            device.raw.destroy_descriptor_pool(self.descriptor_pool, None);
-            device.raw.destroy_command_pool(self.pool, None);
-        }
-    }
-}
-
-impl Destroy for Frame {
-    unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract (the frame's fence has signalled).
-        unsafe {
-            self.timer.destroy(device);
-            self.uniforms.destroy(device);
-            device.raw.destroy_fence(self.fence, None);
-        }
     }
 }

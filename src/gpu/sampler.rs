@@ -2,10 +2,10 @@
 //! ([`crate::vk::samplers`]), which makes one sampler per distinct key.
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::filtering::{Filter, SamplerDesc, Wrap};
 use crate::vk::samplers::SamplerKey;
+use crate::vk::types as vk;
 use crate::vk::Device;
 
 impl SamplerDesc {

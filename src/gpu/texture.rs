@@ -2,14 +2,14 @@
 //! buffer and mipmapped on the GPU with blits; `gpu/sampler.rs` makes the samplers.
 
 use anyhow::Result;
-use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::limits::{ImageUse, TextureBudget};
-use crate::vk::barrier::{self, Use};
-use crate::vk::guard::Guard;
+use crate::vk::barrier::Use;
+use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::image::ImageDesc;
+use crate::vk::types as vk;
 use crate::vk::{commands, Buffer, Device, Image};
 
 /// Colour textures hold sRGB-encoded values; sampling decodes them to linear light, and blits
@@ -21,6 +21,8 @@ pub const DATA_TEXTURE_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 pub struct Texture {
     pub image: Image,
 }
+
+destroy_in_order!(Texture { image });
 
 /// Decodes PNG / JPEG (or anything `image` reads) to RGBA8; `name` is for the message. The size
 /// in the header is checked against the device's limit for `usage` and charged to `budget`
@@ -103,8 +105,7 @@ impl Texture {
     fn upload(device: &Device, name: &str, pixels: &image::RgbaImage, format: vk::Format, cube: bool) -> Result<Self> {
         let layers = if cube { 6 } else { 1 };
         let (width, height) = (pixels.width(), pixels.height() / layers);
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, format) };
+        let props = device.format_properties(format);
         let needed = vk::FormatFeatureFlags::SAMPLED_IMAGE
             | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR
             | vk::FormatFeatureFlags::BLIT_SRC
@@ -137,21 +138,21 @@ impl Texture {
                 },
             )?,
         );
-        let raw = pixels.as_raw();
+        let texels = pixels.as_raw();
         let mut staging = Guard::new(
             device,
             Buffer::new(
                 device,
                 &format!("{name} staging"),
-                raw.len() as u64,
+                texels.len() as u64,
                 vk::BufferUsageFlags::TRANSFER_SRC,
                 MemoryLocation::CpuToGpu,
             )?,
         );
-        staging.mapped()[..raw.len()].copy_from_slice(raw);
+        staging.mapped()[..texels.len()].copy_from_slice(texels);
 
         // one_shot waits: the staging buffer's guard frees it after the GPU has read it.
-        commands::one_shot(device, |cmd| {
+        commands::one_shot(device, |rec| {
             let level = |base: u32, count: u32| vk::ImageSubresourceRange {
                 aspect_mask: vk::ImageAspectFlags::COLOR,
                 base_mip_level: base,
@@ -159,7 +160,7 @@ impl Texture {
                 base_array_layer: 0,
                 layer_count: layers,
             };
-            barrier::image(device, cmd, image.raw, level(0, levels), Use::Nothing, Use::TransferDst);
+            rec.image_barrier(image.raw, level(0, levels), Use::Nothing, Use::TransferDst);
             let copy = vk::BufferImageCopy::default()
                 .image_subresource(vk::ImageSubresourceLayers {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -168,21 +169,13 @@ impl Texture {
                     layer_count: layers,
                 })
                 .image_extent(vk::Extent3D { width, height, depth: 1 });
-            // SAFETY: `cmd` is recording; the staging buffer holds the pixels and level 0 is in TRANSFER_DST_OPTIMAL (barrier above).
-            unsafe {
-                device.raw.cmd_copy_buffer_to_image(
-                    cmd,
-                    staging.raw,
-                    image.raw,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[copy],
-                )
-            };
+            // Level 0 is in TRANSFER_DST_OPTIMAL (the barrier above).
+            rec.copy_buffer_to_image(&staging, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[copy]);
 
             // Each level is a linear-filtered blit of the one above, which is then read-only.
             let (mut w, mut h) = (width as i32, height as i32);
             for i in 1..levels {
-                barrier::image(device, cmd, image.raw, level(i - 1, 1), Use::TransferDst, Use::TransferSrc);
+                rec.image_barrier(image.raw, level(i - 1, 1), Use::TransferDst, Use::TransferSrc);
                 let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
                 let layers = |mip_level| vk::ImageSubresourceLayers {
                     aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -195,32 +188,14 @@ impl Texture {
                     .src_offsets([vk::Offset3D::default(), vk::Offset3D { x: w, y: h, z: 1 }])
                     .dst_subresource(layers(i))
                     .dst_offsets([vk::Offset3D::default(), vk::Offset3D { x: nw, y: nh, z: 1 }]);
-                // SAFETY: `cmd` is recording; level i − 1 is TRANSFER_SRC_OPTIMAL and level i TRANSFER_DST_OPTIMAL (barriers above), both within the image.
-                unsafe {
-                    device.raw.cmd_blit_image(
-                        cmd,
-                        image.raw,
-                        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                        image.raw,
-                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                        &[blit],
-                        vk::Filter::LINEAR,
-                    )
-                };
-                barrier::image(device, cmd, image.raw, level(i - 1, 1), Use::TransferSrc, Use::FragmentSampled);
+                // Level i − 1 is TRANSFER_SRC_OPTIMAL and level i TRANSFER_DST_OPTIMAL (barriers above).
+                let (src, dst) = (vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL);
+                rec.blit_image(image.raw, src, image.raw, dst, &[blit], vk::Filter::LINEAR);
+                rec.image_barrier(image.raw, level(i - 1, 1), Use::TransferSrc, Use::FragmentSampled);
                 (w, h) = (nw, nh);
             }
-            barrier::image(device, cmd, image.raw, level(levels - 1, 1), Use::TransferDst, Use::FragmentSampled);
+            rec.image_barrier(image.raw, level(levels - 1, 1), Use::TransferDst, Use::FragmentSampled);
         })?;
         Ok(Self { image: image.disarm() })
     }
-
-    /// # Safety
-    /// As [`Image::destroy`].
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract.
-        unsafe { self.image.destroy(device) };
-    }
 }
-
-crate::vk::guard::impl_destroy!(Texture);

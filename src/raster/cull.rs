@@ -35,11 +35,11 @@ pub enum Cull {
 }
 
 impl Cull {
-    pub fn flags(self) -> ash::vk::CullModeFlags {
+    pub fn flags(self) -> crate::vk::types::CullModeFlags {
         match self {
-            Self::None => ash::vk::CullModeFlags::NONE,
-            Self::Back => ash::vk::CullModeFlags::BACK,
-            Self::Front => ash::vk::CullModeFlags::FRONT,
+            Self::None => crate::vk::types::CullModeFlags::NONE,
+            Self::Back => crate::vk::types::CullModeFlags::BACK,
+            Self::Front => crate::vk::types::CullModeFlags::FRONT,
         }
     }
 }

@@ -4,10 +4,10 @@
 //! far plane), so that z-fighting at distance can be shown and measured.
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::error::UserError;
 use crate::vk::image::ImageDesc;
+use crate::vk::types as vk;
 use crate::vk::{Device, Image};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -65,8 +65,7 @@ impl DepthMode {
     /// An error naming the format when the device cannot use it as a depth attachment.
     pub fn check(self, device: &Device) -> Result<(), UserError> {
         let format = self.format.vk();
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, format) };
+        let props = device.format_properties(format);
         if !props.optimal_tiling_features.contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT) {
             return Err(UserError::Message(format!(
                 "device {:?} cannot use {format:?} as a depth attachment (--depth-format {:?})",

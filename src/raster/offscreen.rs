@@ -2,7 +2,6 @@
 //! buffer and a PNG. No window, display or surface is involved.
 
 use anyhow::Result;
-use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
@@ -18,7 +17,8 @@ use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTime;
 use crate::vk::readback::{read_pixels, record_readback};
-use crate::vk::{Buffer, Check, Device, Image};
+use crate::vk::types as vk;
+use crate::vk::{Buffer, Device, Image};
 
 /// The headless colour target: 8-bit sRGB, so lighting stays linear and the hardware encodes.
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
@@ -110,26 +110,20 @@ fn draw_and_read(
     read: Option<(&Image, &Buffer)>,
 ) -> Result<(image::RgbaImage, Vec<PassTime>)> {
     let slot = in_flight.begin(device)?;
-    let cmd = in_flight.begin_commands(device)?;
+    let rec = in_flight.begin_commands(device)?;
     let frame = in_flight.current();
-    renderer.record_frame(device, frame, targets, framebuffer, extent, scene, camera);
+    renderer.record_frame(&rec, frame, targets, framebuffer, extent, scene, camera);
     if let Some((color, readback)) = read {
-        if let Some(t) = &mut frame.timer {
-            t.begin(device, cmd, "readback");
-        }
+        // Timed (and labelled) with timings on only.
+        let _readback = frame.timer.as_mut().map(|t| rec.timed(Some(t), "readback"));
         // The last pass left the image in TRANSFER_SRC_OPTIMAL, after a dependency that orders
         // its colour writes before this transfer.
-        record_readback(device, cmd, color.raw, extent, readback);
-        if let Some(t) = &mut frame.timer {
-            t.end(device, cmd);
-        }
+        record_readback(&rec, color.raw, extent, readback);
     }
-    in_flight.submit(device, None, &[])?;
+    in_flight.submit(rec, None, &[])?;
 
     // A headless render is one frame: waiting for it here is the point, not a stall.
-    let fence = in_flight.frames[slot].fence;
-    // SAFETY: the fence is the frame slot's own and was just submitted with.
-    unsafe { device.raw.wait_for_fences(&[fence], true, u64::MAX) }.check("vkWaitForFences")?;
+    in_flight.frames[slot].commands.wait(device)?;
 
     let timings = match &in_flight.frames[slot].timer {
         Some(t) => t.read(device)?,

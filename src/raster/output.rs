@@ -2,7 +2,7 @@
 //! pass), and the layout and dependency that follow from it: shared by the scene pass, the
 //! skybox and the post chain.
 
-use ash::vk;
+use crate::vk::types as vk;
 
 use crate::vk::barrier::{self, Use};
 

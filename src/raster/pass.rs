@@ -3,7 +3,6 @@
 //! and the recording of a frame's draws.
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::error::UserError;
 use crate::geometry::mesh::Vertex;
@@ -14,9 +13,10 @@ use crate::raster::output::Output;
 use crate::raster::scene::{GpuScene, ObjectPush};
 use crate::raster::specialize::{self, PipelineKey, RenderConstants};
 use crate::vk::barrier::{self, Use};
-use crate::vk::guard::Guard;
+use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::image::ImageDesc;
-use crate::vk::{descriptors, pipeline, Check, Device, Image};
+use crate::vk::types as vk;
+use crate::vk::{descriptors, pipeline, Device, Image, Recorder, RenderPass};
 
 /// The rasterizer's switches that are not part of the scene.
 #[derive(Clone, Copy, Debug)]
@@ -66,12 +66,19 @@ pub struct Raster {
     pub pipeline_layout: vk::PipelineLayout,
     /// The stages that see the push constants.
     push_stages: vk::ShaderStageFlags,
-    /// One pipeline per variant in use, made once at load (never in the frame path).
-    pub pipelines: Vec<(PipelineKey, vk::Pipeline)>,
+    /// The variants in use, and one pipeline for each (same order), made once at load (never in
+    /// the frame path).
+    pub keys: Vec<PipelineKey>,
+    pipelines: Vec<vk::Pipeline>,
     pub color_format: vk::Format,
     pub depth: DepthMode,
     pub samples: vk::SampleCountFlags,
 }
+
+destroy_in_order!(
+    Raster { pipelines, pipeline_layout, material_layout, frame_layout, render_pass }
+    without { push_stages, keys, color_format, depth, samples }
+);
 
 /// `--msaa n` as a sample count, if the device offers it for both colour and depth attachments.
 pub fn sample_count(device: &Device, n: u32) -> Result<vk::SampleCountFlags, UserError> {
@@ -161,10 +168,7 @@ fn render_pass(
     ];
     let info =
         vk::RenderPassCreateInfo::default().attachments(&attachments).subpasses(&subpass).dependencies(&dependencies);
-    // SAFETY: `info` and the attachment, subpass and dependency arrays it points at outlive the call.
-    let pass = unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
-    device.name(pass, "raster render pass");
-    Ok(pass)
+    pipeline::render_pass(device, &info, "raster render pass")
 }
 
 /// The tessellation stages where the device has them (displacement mapping), else none.
@@ -437,13 +441,14 @@ impl Raster {
             Guard::new(device, pipeline::layout(device, "mesh pipeline layout", &set_layouts, &push)?);
         let target =
             PipelineTarget { cache, render_pass: *render_pass, layout: *pipeline_layout, samples, depth, lights };
-        let pipelines = keys.iter().copied().zip(mesh_pipelines(device, &target, keys, options)?).collect();
+        let pipelines = mesh_pipelines(device, &target, keys, options)?;
         Ok(Self {
             render_pass: render_pass.disarm(),
             frame_layout: frame_layout.disarm(),
             material_layout: material_layout.disarm(),
             pipeline_layout: pipeline_layout.disarm(),
             push_stages,
+            keys: keys.to_vec(),
             pipelines,
             color_format,
             depth,
@@ -453,7 +458,8 @@ impl Raster {
 
     fn pipeline(&self, key: PipelineKey) -> vk::Pipeline {
         // Renderer::new made a pipeline for every key the scene's draws use.
-        self.pipelines.iter().find(|(k, _)| *k == key).map(|(_, p)| *p).expect("a pipeline for every key in use")
+        let i = self.keys.iter().position(|k| *k == key).expect("a pipeline for every key in use");
+        self.pipelines[i]
     }
 
     /// Records the scene pass into `framebuffer`: clear, then every object's draw, culled as
@@ -461,8 +467,7 @@ impl Raster {
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
-        device: &Device,
-        cmd: vk::CommandBuffer,
+        rec: &Recorder,
         framebuffer: vk::Framebuffer,
         extent: vk::Extent2D,
         frame_set: vk::DescriptorSet,
@@ -471,92 +476,59 @@ impl Raster {
         environment: Option<&crate::raster::sky::Environment>,
         sky: Option<&crate::raster::sky::Sky>,
     ) {
-        let d = &device.raw;
-        self.begin(device, cmd, framebuffer, extent, scene.background);
-        // SAFETY: `cmd` is recording (the caller's) inside the pass just begun; every handle recorded stays alive until the submission's fence signals.
-        unsafe {
-            d.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.pipeline_layout,
-                0,
-                &[frame_set],
-                &[],
-            );
-            // The environment (set 2) once, when some draw reflects it; binding set 1 per draw
-            // leaves it bound (the sets' layouts are the pipeline layout's).
-            if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.pipeline.environment)) {
-                d.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.pipeline_layout,
-                    2,
-                    &[env.set],
-                    &[],
-                );
+        let graphics = vk::PipelineBindPoint::GRAPHICS;
+        let pass = self.begin(rec, framebuffer, extent, scene.background);
+        pass.bind_descriptor_sets(graphics, self.pipeline_layout, 0, &[frame_set]);
+        // The environment (set 2) once, when some draw reflects it; binding set 1 per draw
+        // leaves it bound (the sets' layouts are the pipeline layout's).
+        if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.pipeline.environment)) {
+            pass.bind_descriptor_sets(graphics, self.pipeline_layout, 2, &[env.set]);
+        }
+        let mut bound = None;
+        for draw in &scene.draws {
+            let key = draw.key(view);
+            if bound != Some(key) {
+                pass.bind_pipeline(graphics, self.pipeline(key));
+                bound = Some(key);
             }
-            let mut bound = None;
-            for draw in &scene.draws {
-                let key = draw.key(view);
-                if bound != Some(key) {
-                    d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline(key));
-                    bound = Some(key);
-                }
-                // The viewport size rides in the push constants for the tessellation level.
-                let mut push = draw.push;
-                push.viewport_width = extent.width;
-                push.viewport_height = extent.height;
-                let mesh = &scene.meshes[draw.mesh];
-                d.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.pipeline_layout,
-                    1,
-                    &[scene.material_sets[draw.material]],
-                    &[],
-                );
-                d.cmd_push_constants(cmd, self.pipeline_layout, self.push_stages, 0, bytemuck::bytes_of(&push));
-                d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
-                let level = scene.level(draw);
-                d.cmd_draw_indexed(cmd, level.index_count, 1, level.first_index, level.vertex_offset, 0);
-            }
-            // Last, so that the depth test leaves it only where no surface is.
-            if let (Some(sky), Some(env)) = (sky, environment) {
-                sky.record(device, cmd, frame_set, env);
-            }
-            d.cmd_end_render_pass(cmd);
+            // The viewport size rides in the push constants for the tessellation level.
+            let mut push = draw.push;
+            push.viewport_width = extent.width;
+            push.viewport_height = extent.height;
+            let mesh = &scene.meshes[draw.mesh];
+            pass.bind_descriptor_sets(graphics, self.pipeline_layout, 1, &[scene.material_sets[draw.material]]);
+            pass.push_constants(self.pipeline_layout, self.push_stages, 0, &push);
+            pass.bind_vertex_buffers(0, [(&mesh.vertices, 0)]);
+            pass.bind_index_buffer(&mesh.indices, 0, vk::IndexType::UINT32);
+            // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
+            let level = scene.level(draw);
+            pass.draw_indexed(level.index_count, 1, level.first_index, level.vertex_offset, 0);
+        }
+        // Last, so that the depth test leaves it only where no surface is.
+        if let (Some(sky), Some(env)) = (sky, environment) {
+            sky.record(&pass, frame_set, env);
         }
     }
 
     /// Begins the scene pass on `framebuffer` (colour cleared to `background`, depth to the far
-    /// value) with a full viewport; the caller records its draws and ends the pass.
-    pub fn begin(
+    /// value) with a full viewport; the caller records its draws, and the pass ends when the
+    /// returned scope drops.
+    pub fn begin<'r, 'd>(
         &self,
-        device: &Device,
-        cmd: vk::CommandBuffer,
+        rec: &'r Recorder<'d>,
         framebuffer: vk::Framebuffer,
         extent: vk::Extent2D,
         bg: glam::Vec3,
-    ) {
+    ) -> RenderPass<'r, 'd> {
         let clears = [
             vk::ClearValue { color: vk::ClearColorValue { float32: [bg.x, bg.y, bg.z, 1.0] } },
             vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: self.depth.clear(), stencil: 0 } },
             // The resolve target (MSAA only) is not cleared; its value here is unused.
             vk::ClearValue::default(),
         ];
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let begin = vk::RenderPassBeginInfo::default()
-            .render_pass(self.render_pass)
-            .framebuffer(framebuffer)
-            .render_area(area)
-            .clear_values(&clears);
-        // SAFETY: `cmd` is recording (the caller's), outside a render pass; the pass and framebuffer stay alive until the submission's fence signals.
-        unsafe {
-            device.raw.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
-            pipeline::set_full_viewport(device, cmd, extent);
-        }
+        let pass = rec.render_pass(self.render_pass, framebuffer, extent, &clears);
+        pass.set_full_viewport(extent);
+        pass
     }
 
     /// `color` is the single-sample output; `msaa_color` the multisampled target, when
@@ -586,22 +558,5 @@ impl Raster {
         let desc =
             ImageDesc { samples: self.samples, ..ImageDesc::new("MSAA colour", self.color_format, extent, usage) };
         Ok(Some(Image::new(device, &desc)?))
-    }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
-        unsafe {
-            for (_, p) in &self.pipelines {
-                device.raw.destroy_pipeline(*p, None);
-            }
-            device.raw.destroy_pipeline_layout(self.pipeline_layout, None);
-            device.raw.destroy_descriptor_set_layout(self.material_layout, None);
-            device.raw.destroy_descriptor_set_layout(self.frame_layout, None);
-            device.raw.destroy_render_pass(self.render_pass, None);
-        }
     }
 }

@@ -3,13 +3,13 @@
 //! displayable picture: bloom, exposure, a tone curve (`--tonemap`), sRGB encode.
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::filtering::{Filter, SamplerDesc, Wrap};
 use crate::raster::output::Output;
 use crate::vk::barrier::{self, Use};
-use crate::vk::guard::Guard;
-use crate::vk::{descriptors, pipeline, Check, Device};
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::types as vk;
+use crate::vk::{descriptors, pipeline, Device, Recorder};
 
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 
@@ -55,6 +55,12 @@ pub struct PostPass {
     push: PostPush,
 }
 
+destroy_in_order!(
+    PostPass { pool, pipeline, pipeline_layout, set_layout, render_pass }
+    // The set goes with its pool; the sampler is the device's.
+    without { set, sampler, push }
+);
+
 impl PostPass {
     pub fn new(
         device: &Device,
@@ -91,10 +97,7 @@ impl PostPass {
             .attachments(&attachment)
             .subpasses(&subpass)
             .dependencies(&dependencies);
-        // SAFETY: `info` and the arrays it points at outlive the call.
-        let render_pass =
-            Guard::new(device, unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?);
-        device.name(*render_pass, "post render pass");
+        let render_pass = Guard::new(device, pipeline::render_pass(device, &info, "post render pass")?);
 
         let (set_layout, pool, set) = descriptors::single_image_set(device, "post", vk::ShaderStageFlags::FRAGMENT)?;
         let (set_layout, pool) = (Guard::new(device, set_layout), Guard::new(device, pool));
@@ -136,41 +139,14 @@ impl PostPass {
         pipeline::framebuffer(device, self.render_pass, &[view], extent)
     }
 
-    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
-        let d = &device.raw;
-        let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-        let begin =
-            vk::RenderPassBeginInfo::default().render_pass(self.render_pass).framebuffer(framebuffer).render_area(area);
-        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
-        unsafe {
-            d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
-            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
-            pipeline::set_full_viewport(device, cmd, extent);
-            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline_layout, 0, &[self.set], &[]);
-            d.cmd_push_constants(
-                cmd,
-                self.pipeline_layout,
-                vk::ShaderStageFlags::FRAGMENT,
-                0,
-                bytemuck::bytes_of(&self.push),
-            );
-            d.cmd_draw(cmd, 3, 1, 0, 0);
-            d.cmd_end_render_pass(cmd);
-        }
-    }
-
-    /// # Safety
-    /// No pending submission uses the pass, and nothing uses it afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract; every object is this pass's own (the sampler is the
-        // device's), freed in reverse order of creation.
-        unsafe {
-            device.raw.destroy_descriptor_pool(self.pool, None);
-            device.raw.destroy_pipeline(self.pipeline, None);
-            device.raw.destroy_pipeline_layout(self.pipeline_layout, None);
-            device.raw.destroy_descriptor_set_layout(self.set_layout, None);
-            device.raw.destroy_render_pass(self.render_pass, None);
-        }
+    pub fn record(&self, rec: &Recorder, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
+        let graphics = vk::PipelineBindPoint::GRAPHICS;
+        let pass = rec.render_pass(self.render_pass, framebuffer, extent, &[]);
+        pass.bind_pipeline(graphics, self.pipeline);
+        pass.set_full_viewport(extent);
+        pass.bind_descriptor_sets(graphics, self.pipeline_layout, 0, &[self.set]);
+        pass.push_constants(self.pipeline_layout, vk::ShaderStageFlags::FRAGMENT, 0, &self.push);
+        pass.draw(3, 1, 0, 0);
     }
 }
 

@@ -4,7 +4,6 @@
 //! the window's raster and ray-tracing modes share one frame loop.
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
@@ -22,9 +21,10 @@ use crate::raster::sky::{self, Environment, Sky};
 use crate::raster::targets::Targets;
 use crate::raster::tessellate::ViewBound;
 use crate::scene::Scene;
-use crate::vk::guard::{Destroy, Guard};
+use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::pipeline_cache::PipelineCache;
-use crate::vk::Device;
+use crate::vk::types as vk;
+use crate::vk::{Device, Recorder};
 
 pub struct Renderer {
     pub cache: PipelineCache,
@@ -142,12 +142,12 @@ impl Renderer {
 
     /// Records one whole raster frame into `output` (an output framebuffer of `targets`): the
     /// scene pass, into the HDR image when there is a post chain, then the post chain, into
-    /// `frame`'s command buffer (claimed and begun by the front end's `Frames`), its set-0
+    /// `frame`'s command buffer (claimed and begun by the front end's `Frames`: `rec`), its set-0
     /// uniforms written and its timer used.
     #[allow(clippy::too_many_arguments)]
     pub fn record_frame(
         &self,
-        device: &Device,
+        rec: &Recorder,
         frame: &mut Frame,
         targets: &Targets,
         output: vk::Framebuffer,
@@ -155,15 +155,15 @@ impl Renderer {
         scene: &Scene,
         camera: &Camera,
     ) {
-        self.record_scene(device, frame, targets.scene_framebuffer(output), extent, scene, camera);
-        self.record_post(device, frame, output, extent);
+        self.record_scene(rec, frame, targets.scene_framebuffer(output), extent, scene, camera);
+        self.record_post(rec, frame, output, extent);
     }
 
     /// Writes this frame's camera and lights, and records the scene pass (timed when timings
     /// are on).
     fn record_scene(
         &self,
-        device: &Device,
+        rec: &Recorder,
         frame: &mut Frame,
         framebuffer: vk::Framebuffer,
         extent: vk::Extent2D,
@@ -171,7 +171,6 @@ impl Renderer {
         camera: &Camera,
     ) {
         let aspect = extent.width as f64 / extent.height.max(1) as f64;
-        let cmd = frame.cmd;
         // Each procedural shape at the coarsest level of detail this camera allows (for the
         // first camera, the cut it was tessellated with at load).
         let height = extent.height / self.ssaa;
@@ -181,32 +180,21 @@ impl Renderer {
         uniforms.shadow_lights = shadows.lights;
         uniforms.shadow_matrices = shadows.matrices;
         frame.uniforms.write(0, &[uniforms]);
-        // The shadow maps first, outside the scene pass (their own render pass).
-        match &mut frame.timer {
-            Some(t) if self.shadow.active() => t.begin(device, cmd, "shadow"),
-            _ => device.begin_label(cmd, "shadow"),
+        // The shadow maps first, outside the scene pass (their own render pass); timed only
+        // when some light casts a shadow.
+        {
+            let _shadow = rec.timed(frame.timer.as_mut().filter(|_| self.shadow.active()), "shadow");
+            self.shadow.record(rec, &self.gpu_scene, &shadows.matrices);
         }
-        self.shadow.record(device, cmd, &self.gpu_scene, &shadows.matrices);
-        match &mut frame.timer {
-            Some(t) if self.shadow.active() => t.end(device, cmd),
-            _ => device.end_label(cmd),
-        }
-        if let Some(t) = &mut frame.timer {
-            t.begin(device, cmd, "raster");
-        } else {
-            device.begin_label(cmd, "raster");
-        }
+        let _raster = rec.timed(frame.timer.as_mut(), "raster");
         if let Some(shown) = &self.shadow_view {
             // `--show shadow-map`: the maps in place of the scene's draws.
-            self.raster.begin(device, cmd, framebuffer, extent, self.gpu_scene.background);
-            shown.record(device, cmd, frame.set, extent);
-            // SAFETY: `cmd` is recording inside the scene pass begun above.
-            unsafe { device.raw.cmd_end_render_pass(cmd) };
+            let pass = self.raster.begin(rec, framebuffer, extent, self.gpu_scene.background);
+            shown.record(&pass, frame.set, extent);
         } else {
             let view = CullView::new(camera, aspect, self.raster.depth.reverse_z);
             self.raster.record(
-                device,
-                cmd,
+                rec,
                 framebuffer,
                 extent,
                 frame.set,
@@ -216,57 +204,17 @@ impl Renderer {
                 self.sky.as_ref(),
             );
         }
-        if let Some(t) = &mut frame.timer {
-            t.end(device, cmd);
-        } else {
-            device.end_label(cmd);
-        }
     }
 
     /// Records the post chain into `framebuffer` (the output framebuffer), after the scene pass
     /// in the same command buffer. Does nothing without a post chain.
-    fn record_post(&self, device: &Device, frame: &mut Frame, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
+    fn record_post(&self, rec: &Recorder, frame: &mut Frame, framebuffer: vk::Framebuffer, extent: vk::Extent2D) {
         let Some(post) = &self.post else { return };
-        let cmd = frame.cmd;
-        match &mut frame.timer {
-            Some(t) => t.begin(device, cmd, "post"),
-            None => device.begin_label(cmd, "post"),
-        }
-        post.record(device, cmd, framebuffer, extent);
-        match &mut frame.timer {
-            Some(t) => t.end(device, cmd),
-            None => device.end_label(cmd),
-        }
-    }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract covers every part; freed in reverse order of creation.
-        unsafe {
-            self.post.destroy(device);
-            self.sky.destroy(device);
-            self.shadow_view.destroy(device);
-            self.shadow.destroy(device);
-            self.gpu_scene.destroy(device);
-            self.raster.destroy(device);
-            self.environment.destroy(device);
-            self.cache.destroy(device);
-        }
+        let _post = rec.timed(frame.timer.as_mut(), "post");
+        post.record(rec, framebuffer, extent);
     }
 }
 
-crate::vk::guard::impl_destroy!(
-    PipelineCache,
-    Environment,
-    Raster,
-    GpuScene,
-    Sky,
-    PostPass,
-    ShadowPass,
-    ShadowMapView,
-    Renderer,
-    crate::gpu::frame::Frames
+destroy_in_order!(
+    Renderer { post, sky, shadow_view, shadow, gpu_scene, raster, environment, cache } without { ssaa }
 );

@@ -6,7 +6,6 @@ use std::cell::Cell;
 use std::collections::{HashMap, HashSet};
 
 use anyhow::Result;
-use ash::vk;
 use glam::{Mat4, Vec3};
 use gpu_allocator::MemoryLocation;
 
@@ -22,7 +21,8 @@ use crate::raster::specialize::{MaterialConstants, PipelineKey};
 use crate::raster::tessellate::{self, Plan, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::Surface;
-use crate::vk::guard::{Destroy, Guard};
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
 
 use crate::abi::MaterialUniform;
@@ -53,15 +53,7 @@ pub struct GpuMesh {
     pub label: String,
 }
 
-impl Destroy for GpuMesh {
-    unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract.
-        unsafe {
-            self.indices.destroy(device);
-            self.vertices.destroy(device);
-        }
-    }
-}
+destroy_in_order!(GpuMesh { indices, vertices } without { levels, label });
 
 pub struct Draw {
     pub mesh: usize,
@@ -105,6 +97,12 @@ pub struct GpuScene {
     pool: vk::DescriptorPool,
     textures: Vec<Texture>,
 }
+
+destroy_in_order!(
+    GpuScene { pool, material_buffer, textures, meshes }
+    // The sets go with their pool.
+    without { draws, max_error_px, material_sets, background }
+);
 
 /// Where `m`'s shading normal comes from, as the shader decided it from the material block
 /// before it was a constant: a bump map of scale 0 bends nothing, and bump mapping wins over a
@@ -591,7 +589,7 @@ impl GpuScene {
             let sampler = if textured { m.sampler } else { SamplerDesc::default() }.sampler(device)?;
             let size = std::mem::size_of::<MaterialUniform>() as u64;
             descriptors::Writes::new(set)
-                .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, material_buffer.raw, (i * stride) as u64, size)
+                .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, &material_buffer, (i * stride) as u64, size)
                 .sampled(1, textures[texture].image.view, sampler)
                 .sampled(2, textures[height].image.view, sampler)
                 .submit(device);
@@ -624,18 +622,5 @@ impl GpuScene {
     /// the coarsest within the bound. Called per frame; allocates nothing.
     pub fn select_levels(&self, view: &ViewBound) {
         select(&self.draws, |m| &self.meshes[m].levels, view);
-    }
-
-    /// # Safety
-    /// No pending submission uses the scene's buffers, textures or sets, and nothing uses them
-    /// afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract, for every object (the sets go with their pool).
-        unsafe {
-            device.raw.destroy_descriptor_pool(self.pool, None);
-            self.material_buffer.destroy(device);
-            self.textures.destroy(device);
-            self.meshes.destroy(device);
-        }
     }
 }

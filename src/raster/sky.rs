@@ -5,7 +5,6 @@
 //! (`[render] sky = true`); reflective and refractive materials sample it (mesh_env.frag).
 
 use anyhow::Result;
-use ash::vk;
 use glam::Vec3;
 
 use crate::error::UserError;
@@ -14,8 +13,9 @@ use crate::gpu::texture::Texture;
 use crate::limits::{FileKind, ImageUse, TextureBudget};
 use crate::raster::depth::DepthMode;
 use crate::scene::{Environment as EnvironmentFiles, Scene};
-use crate::vk::guard::Guard;
-use crate::vk::{descriptors, pipeline, Device};
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::types as vk;
+use crate::vk::{descriptors, pipeline, Device, RenderPass};
 
 /// Texels along a cube face's edge.
 pub const FACE_SIZE: u32 = 128;
@@ -166,6 +166,8 @@ pub struct Environment {
     pub set: vk::DescriptorSet,
 }
 
+destroy_in_order!(Environment { pool, set_layout, cube } without { set });
+
 impl Environment {
     /// `faces` from [`environment_faces`].
     pub fn new(device: &Device, faces: &image::RgbaImage) -> Result<Self> {
@@ -177,19 +179,6 @@ impl Environment {
         descriptors::Writes::new(set).sampled(0, cube.image.view, sampler).submit(device);
         Ok(Self { cube: cube.disarm(), set_layout, pool, set })
     }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
-        unsafe {
-            device.raw.destroy_descriptor_pool(self.pool, None);
-            device.raw.destroy_descriptor_set_layout(self.set_layout, None);
-            self.cube.destroy(device);
-        }
-    }
 }
 
 /// The skybox: a pipeline that draws the environment where no surface is.
@@ -197,6 +186,8 @@ pub struct Sky {
     layout: vk::PipelineLayout,
     pipeline: vk::Pipeline,
 }
+
+destroy_in_order!(Sky { pipeline, layout });
 
 impl Sky {
     /// The skybox pipeline for `render_pass` (the scene pass, with its sample count and depth
@@ -219,38 +210,11 @@ impl Sky {
     }
 
     /// Inside the scene pass, after the objects (the depth test keeps it behind them).
-    pub fn record(
-        &self,
-        device: &Device,
-        cmd: vk::CommandBuffer,
-        frame_set: vk::DescriptorSet,
-        environment: &Environment,
-    ) {
-        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
-        unsafe {
-            device.raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
-            device.raw.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout,
-                0,
-                &[frame_set, environment.set],
-                &[],
-            );
-            device.raw.cmd_draw(cmd, 3, 1, 0, 0);
-        }
-    }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
-        unsafe {
-            device.raw.destroy_pipeline(self.pipeline, None);
-            device.raw.destroy_pipeline_layout(self.layout, None);
-        }
+    pub fn record(&self, pass: &RenderPass, frame_set: vk::DescriptorSet, environment: &Environment) {
+        let graphics = vk::PipelineBindPoint::GRAPHICS;
+        pass.bind_pipeline(graphics, self.pipeline);
+        pass.bind_descriptor_sets(graphics, self.layout, 0, &[frame_set, environment.set]);
+        pass.draw(3, 1, 0, 0);
     }
 }
 
@@ -262,20 +226,22 @@ fn sky_pipeline(
     samples: vk::SampleCountFlags,
     depth: DepthMode,
 ) -> Result<vk::Pipeline> {
-    let vert = pipeline::shader_module(device, "raster/sky.vert", crate::shaders::RASTER_SKY_VERT)?;
-    let frag = pipeline::shader_module(device, "raster/sky.frag", crate::shaders::RASTER_SKY_FRAG)?;
+    // Scoped: the modules are freed once the pipeline exists (or failed), the vertex one too
+    // when the fragment one fails.
+    let vert = Guard::new(device, pipeline::shader_module(device, "raster/sky.vert", crate::shaders::RASTER_SKY_VERT)?);
+    let frag = Guard::new(device, pipeline::shader_module(device, "raster/sky.frag", crate::shaders::RASTER_SKY_FRAG)?);
     let far = [if depth.reverse_z { 0.0f32 } else { 1.0 }];
     let entries = [vk::SpecializationMapEntry { constant_id: 0, offset: 0, size: 4 }];
     let spec = vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(&far));
     let stages = [
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::VERTEX)
-            .module(vert)
+            .module(*vert)
             .name(c"main")
             .specialization_info(&spec),
         vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::FRAGMENT)
-            .module(frag)
+            .module(*frag)
             .name(c"main")
             .specialization_info(&spec),
     ];
@@ -285,12 +251,5 @@ fn sky_pipeline(
         .depth_test_enable(true)
         .depth_write_enable(false)
         .depth_compare_op(compare);
-    let pipeline =
-        pipeline::fullscreen(device, cache, render_pass, layout, &stages, samples, Some(&depth_state), "sky pipeline");
-    // SAFETY: the modules were only needed to create the pipeline, which is made (or failed).
-    unsafe {
-        device.raw.destroy_shader_module(vert, None);
-        device.raw.destroy_shader_module(frag, None);
-    }
-    pipeline
+    pipeline::fullscreen(device, cache, render_pass, layout, &stages, samples, Some(&depth_state), "sky pipeline")
 }

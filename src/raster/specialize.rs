@@ -12,7 +12,7 @@
 //! each one per triangle, and at 400k triangles the frame got 26% slower. A scene's lights and
 //! materials are fixed for the life of its renderer; the camera, which moves, stays a uniform.
 
-use ash::vk;
+use crate::vk::types as vk;
 
 use crate::gpu::frame::LightLayout;
 use crate::raster::cull::Cull;

@@ -9,13 +9,13 @@
 //! scene pass's over that image.
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::raster::depth::depth_image;
 use crate::raster::pass::Raster;
 use crate::raster::post::{PostPass, HDR_FORMAT};
-use crate::vk::guard::{Destroy, Guard};
+use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::image::ImageDesc;
+use crate::vk::types as vk;
 use crate::vk::{Device, Image};
 
 pub struct Targets {
@@ -24,6 +24,9 @@ pub struct Targets {
     /// The HDR image and the scene pass's framebuffer over it, with the post chain.
     hdr: Option<(Image, vk::Framebuffer)>,
 }
+
+// Each framebuffer before its images (a pair frees its second first).
+destroy_in_order!(Targets { hdr, msaa, depth });
 
 impl Targets {
     /// Makes the attachments for `extent` and, with a post chain, points it at the HDR image
@@ -48,6 +51,7 @@ impl Targets {
                 let fb = raster.framebuffer(device, image.view, depth.view, msaa.as_ref().map(|m| m.view), extent)?;
                 device.name(fb, &format!("{name} HDR framebuffer"));
                 post.bind_input(device, image.view);
+                // The last object made: nothing fails after it, so it needs no guard.
                 Some((image.disarm(), fb))
             }
             None => None,
@@ -74,22 +78,4 @@ impl Targets {
     pub fn scene_framebuffer(&self, output: vk::Framebuffer) -> vk::Framebuffer {
         self.hdr.as_ref().map_or(output, |(_, fb)| *fb)
     }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract; each framebuffer goes before its image.
-        unsafe {
-            if let Some((image, fb)) = self.hdr {
-                device.raw.destroy_framebuffer(fb, None);
-                image.destroy(device);
-            }
-            self.msaa.destroy(device);
-            self.depth.destroy(device);
-        }
-    }
 }
-
-crate::vk::guard::impl_destroy!(Targets);

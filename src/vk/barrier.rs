@@ -2,11 +2,10 @@
 //! code names how a resource was used before and how it is used next, and [`Use::scope`]'s one
 //! table turns each use into its pipeline stage, access mask and image layout. A barrier's
 //! first scope keeps only the previous uses' writes (a read needs no availability operation);
-//! its second scope takes every access of the next uses.
+//! its second scope takes every access of the next uses. [`super::Recorder`]'s
+//! `image_barrier`, `buffer_barrier` and `memory_barrier` record them.
 
 use ash::vk;
-
-use super::Device;
 
 /// How a resource is used by a command (or, for the first few, by no command at all).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -133,23 +132,13 @@ pub fn image_barrier(
     (barrier, src_stage, dst_stage)
 }
 
-/// Records [`image_barrier`].
-pub fn image(
-    device: &Device,
-    cmd: vk::CommandBuffer,
-    image: vk::Image,
-    range: vk::ImageSubresourceRange,
+/// The barrier on the whole of `buffer` from `prev` to `next`, with its two stage masks.
+pub fn buffer_barrier(
+    buffer: vk::Buffer,
     prev: Use,
     next: Use,
-) {
-    let (barrier, src, dst) = image_barrier(image, range, prev, next);
-    // SAFETY: `cmd` is recording (the caller's); the barrier points at no host memory.
-    unsafe { device.raw.cmd_pipeline_barrier(cmd, src, dst, vk::DependencyFlags::empty(), &[], &[], &[barrier]) };
-}
-
-/// Records a barrier on the whole of `buffer` from `prev` to `next`.
-pub fn buffer(device: &Device, cmd: vk::CommandBuffer, buffer: vk::Buffer, prev: Use, next: Use) {
-    let (src, src_access, dst, dst_access) = scopes(&[prev], &[next]);
+) -> (vk::BufferMemoryBarrier<'static>, vk::PipelineStageFlags, vk::PipelineStageFlags) {
+    let (src_stage, src_access, dst_stage, dst_access) = scopes(&[prev], &[next]);
     let barrier = vk::BufferMemoryBarrier::default()
         .src_access_mask(src_access)
         .dst_access_mask(dst_access)
@@ -158,17 +147,17 @@ pub fn buffer(device: &Device, cmd: vk::CommandBuffer, buffer: vk::Buffer, prev:
         .buffer(buffer)
         .offset(0)
         .size(vk::WHOLE_SIZE);
-    // SAFETY: as in `image`.
-    unsafe { device.raw.cmd_pipeline_barrier(cmd, src, dst, vk::DependencyFlags::empty(), &[], &[barrier], &[]) };
+    (barrier, src_stage, dst_stage)
 }
 
-/// Records a global memory barrier from every use in `prev` to every use in `next` (no layout
-/// change): for resources used several ways in one frame.
-pub fn memory(device: &Device, cmd: vk::CommandBuffer, prev: &[Use], next: &[Use]) {
-    let (src, src_access, dst, dst_access) = scopes(prev, next);
-    let barrier = vk::MemoryBarrier::default().src_access_mask(src_access).dst_access_mask(dst_access);
-    // SAFETY: as in `image`.
-    unsafe { device.raw.cmd_pipeline_barrier(cmd, src, dst, vk::DependencyFlags::empty(), &[barrier], &[], &[]) };
+/// The global memory barrier from every use in `prev` to every use in `next` (no layout
+/// change), with its two stage masks.
+pub fn memory_barrier(
+    prev: &[Use],
+    next: &[Use],
+) -> (vk::MemoryBarrier<'static>, vk::PipelineStageFlags, vk::PipelineStageFlags) {
+    let (src_stage, src_access, dst_stage, dst_access) = scopes(prev, next);
+    (vk::MemoryBarrier::default().src_access_mask(src_access).dst_access_mask(dst_access), src_stage, dst_stage)
 }
 
 /// A subpass dependency from the uses `prev` in `src` to the uses `next` in `dst` (either may

@@ -5,13 +5,39 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
-use super::guard::{Destroy, Guard};
-use super::{commands, Check, Device};
+use super::guard::{destroy_in_order, Guard};
+use super::{commands, inject, Check, Device};
 
 pub struct Buffer {
     pub raw: vk::Buffer,
     pub size: vk::DeviceSize,
-    allocation: Option<Allocation>,
+    allocation: Allocation,
+}
+
+destroy_in_order!(Buffer { raw, allocation } without { size });
+
+/// Memory for an object with `requirements`, counted as the failure injector's DEVICE_MEMORY
+/// (the allocator's blocks are its own; each allocation is freed through `Destroy`).
+pub(super) fn allocate(
+    device: &Device,
+    name: &str,
+    requirements: vk::MemoryRequirements,
+    location: MemoryLocation,
+    linear: bool,
+) -> Result<Allocation> {
+    inject::before("gpu_allocator::Allocator::allocate")?;
+    let allocation = device
+        .allocator()
+        .allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })
+        .with_context(|| format!("allocating {} bytes for {name:?}", requirements.size))?;
+    inject::made(vk::ObjectType::DEVICE_MEMORY, 1);
+    Ok(allocation)
 }
 
 impl Buffer {
@@ -24,34 +50,25 @@ impl Buffer {
     ) -> Result<Self> {
         let info = vk::BufferCreateInfo::default().size(size).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: a valid create info on a live device.
-        let raw = Guard::new(device, unsafe { device.raw.create_buffer(&info, None) }.check("vkCreateBuffer")?);
+        let raw =
+            Guard::new(device, inject::make("vkCreateBuffer", || unsafe { device.raw.create_buffer(&info, None) })?);
         // SAFETY: `raw` is alive.
         let requirements = unsafe { device.raw.get_buffer_memory_requirements(*raw) };
-        let allocation = device
-            .allocator()
-            .allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location,
-                linear: true,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .with_context(|| format!("allocating {size} bytes for buffer {name:?}"))?;
-        let allocation = Guard::new(device, allocation);
+        let allocation = Guard::new(device, allocate(device, name, requirements, location, true)?);
         // SAFETY: the memory was allocated for `raw`'s requirements and is bound once.
         unsafe { device.raw.bind_buffer_memory(*raw, allocation.memory(), allocation.offset()) }
             .check("vkBindBufferMemory")?;
         device.name(*raw, name);
-        Ok(Self { raw: raw.disarm(), size, allocation: Some(allocation.disarm()) })
+        Ok(Self { raw: raw.disarm(), size, allocation: allocation.disarm() })
     }
 
     /// The persistently mapped bytes of a host-visible buffer.
     pub fn mapped(&mut self) -> &mut [u8] {
-        self.allocation.as_mut().and_then(|a| a.mapped_slice_mut()).expect("buffer is not host-visible")
+        self.allocation.mapped_slice_mut().expect("buffer is not host-visible")
     }
 
     pub fn mapped_ref(&self) -> &[u8] {
-        self.allocation.as_ref().and_then(|a| a.mapped_slice()).expect("buffer is not host-visible")
+        self.allocation.mapped_slice().expect("buffer is not host-visible")
     }
 
     pub fn write<T: bytemuck::Pod>(&mut self, offset: usize, data: &[T]) {
@@ -83,25 +100,10 @@ impl Buffer {
             device,
             Buffer::new(device, name, size, usage | vk::BufferUsageFlags::TRANSFER_DST, MemoryLocation::GpuOnly)?,
         );
-        let region = vk::BufferCopy { src_offset: 0, dst_offset: 0, size };
-        // SAFETY: both buffers are alive and `size` fits both; one_shot waits for the copy, so the
-        // staging buffer's guard frees it only after the GPU is done.
-        commands::one_shot(device, |cmd| unsafe {
-            device.raw.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region])
+        // one_shot waits for the copy, so the staging buffer's guard frees it after the GPU is done.
+        commands::one_shot(device, |rec| {
+            rec.copy_buffer(&staging, &buffer, &[vk::BufferCopy { src_offset: 0, dst_offset: 0, size }])
         })?;
         Ok(buffer.disarm())
-    }
-
-    /// Frees the buffer and its memory.
-    ///
-    /// # Safety
-    /// No pending submission uses the buffer, and nothing uses it afterwards.
-    pub unsafe fn destroy(mut self, device: &Device) {
-        // SAFETY: the caller's contract; the buffer is this object's own.
-        unsafe { device.raw.destroy_buffer(self.raw, None) };
-        if let Some(a) = self.allocation.take() {
-            // SAFETY: the buffer that used the memory is gone.
-            unsafe { a.destroy(device) };
-        }
     }
 }

@@ -1,5 +1,6 @@
 //! Debug names on objects and labels on command-buffer regions (VK_EXT_debug_utils), so that a
-//! RenderDoc capture or a validation message names things. No-ops when the extension is absent.
+//! RenderDoc capture or a validation message names things (labels through [`super::Recorder::label`]).
+//! No-ops when the extension is absent.
 
 use std::ffi::CString;
 
@@ -17,7 +18,7 @@ impl Device {
         let _ = unsafe { du.set_debug_utils_object_name(&info) };
     }
 
-    pub fn begin_label(&self, cmd: vk::CommandBuffer, label: &str) {
+    pub(super) fn begin_label(&self, cmd: vk::CommandBuffer, label: &str) {
         let Some(du) = &self.debug_utils else { return };
         let Ok(name) = CString::new(label) else { return };
         let info = vk::DebugUtilsLabelEXT::default().label_name(&name).color([0.3, 0.6, 0.9, 1.0]);
@@ -25,7 +26,7 @@ impl Device {
         unsafe { du.cmd_begin_debug_utils_label(cmd, &info) };
     }
 
-    pub fn end_label(&self, cmd: vk::CommandBuffer) {
+    pub(super) fn end_label(&self, cmd: vk::CommandBuffer) {
         if let Some(du) = &self.debug_utils {
             // SAFETY: `cmd` is recording, inside the label begun above.
             unsafe { du.cmd_end_debug_utils_label(cmd) };

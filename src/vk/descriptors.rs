@@ -5,7 +5,7 @@ use anyhow::Result;
 use ash::vk;
 
 use super::guard::Guard;
-use super::{Buffer, Check, Device};
+use super::{inject, Buffer, Check, Device};
 
 pub fn layout(
     device: &Device,
@@ -13,9 +13,10 @@ pub fn layout(
     bindings: &[vk::DescriptorSetLayoutBinding],
 ) -> Result<vk::DescriptorSetLayout> {
     let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
-    let layout =
-        // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-        unsafe { device.raw.create_descriptor_set_layout(&info, None) }.check("vkCreateDescriptorSetLayout")?;
+    // SAFETY: a valid create info on a live device; what it points at outlives the call.
+    let layout = inject::make("vkCreateDescriptorSetLayout", || unsafe {
+        device.raw.create_descriptor_set_layout(&info, None)
+    })?;
     device.name(layout, name);
     Ok(layout)
 }
@@ -41,7 +42,7 @@ pub fn pool(
         .collect();
     let info = vk::DescriptorPoolCreateInfo::default().max_sets(sets.max(1)).pool_sizes(&sizes);
     // SAFETY: a valid create info on a live device; what it points at outlives the call.
-    let pool = unsafe { device.raw.create_descriptor_pool(&info, None) }.check("vkCreateDescriptorPool")?;
+    let pool = inject::make("vkCreateDescriptorPool", || unsafe { device.raw.create_descriptor_pool(&info, None) })?;
     device.name(pool, name);
     Ok(pool)
 }
@@ -64,6 +65,8 @@ pub fn allocate(
     layouts: &[vk::DescriptorSetLayout],
 ) -> Result<Vec<vk::DescriptorSet>> {
     let info = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(layouts);
+    // The sets go with their pool: not counted as objects of their own.
+    inject::before("vkAllocateDescriptorSets")?;
     // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
     Ok(unsafe { device.raw.allocate_descriptor_sets(&info) }.check("vkAllocateDescriptorSets")?)
 }
@@ -111,7 +114,7 @@ impl Writes {
 
     /// The whole of `buffer` at `binding`.
     pub fn buffer(self, binding: u32, ty: vk::DescriptorType, buffer: &Buffer) -> Self {
-        self.buffer_range(binding, ty, buffer.raw, 0, vk::WHOLE_SIZE)
+        self.buffer_range(binding, ty, buffer, 0, vk::WHOLE_SIZE)
     }
 
     /// `range` bytes of `buffer` from `offset` at `binding`.
@@ -119,11 +122,12 @@ impl Writes {
         mut self,
         binding: u32,
         ty: vk::DescriptorType,
-        buffer: vk::Buffer,
+        buffer: &Buffer,
         offset: vk::DeviceSize,
         range: vk::DeviceSize,
     ) -> Self {
-        self.entries.push((binding, ty, Infos::Buffers(vec![vk::DescriptorBufferInfo { buffer, offset, range }])));
+        let info = vk::DescriptorBufferInfo { buffer: buffer.raw, offset, range };
+        self.entries.push((binding, ty, Infos::Buffers(vec![info])));
         self
     }
 

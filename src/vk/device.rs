@@ -27,23 +27,24 @@ pub struct DeviceRequest<'a> {
 }
 
 pub struct Device {
-    pub raw: ash::Device,
+    /// The loader every device-level call goes through: this layer's alone.
+    pub(super) raw: ash::Device,
     pub physical: vk::PhysicalDevice,
     pub properties: vk::PhysicalDeviceProperties,
     pub features: vk::PhysicalDeviceFeatures,
     /// The graphics queue; it also presents when a surface was given.
-    pub graphics_queue: vk::Queue,
+    pub(super) graphics_queue: vk::Queue,
     pub graphics_family: u32,
     /// A compute queue: a dedicated family when there is one, else the graphics queue.
     pub compute_queue: vk::Queue,
     pub compute_family: u32,
-    pub debug_utils: Option<ash::ext::debug_utils::Device>,
-    pub swapchain_loader: Option<ash::khr::swapchain::Device>,
+    pub(super) debug_utils: Option<ash::ext::debug_utils::Device>,
+    pub(super) swapchain_loader: Option<ash::khr::swapchain::Device>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     /// Every sampler, shared by key ([`Device::sampler`]).
     pub(super) samplers: SamplerCache,
     /// For one-time uploads and setup work, never for per-frame recording.
-    pub upload_pool: vk::CommandPool,
+    pub(super) upload_pool: vk::CommandPool,
     pub instance: Instance,
 }
 
@@ -277,7 +278,20 @@ impl Device {
             && subgroup.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC)
     }
 
-    pub fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
+    /// What the device can do with `format` in each tiling (and in buffers).
+    pub fn format_properties(&self, format: vk::Format) -> vk::FormatProperties {
+        self.instance.format_properties(self.physical, format)
+    }
+
+    /// The size of the device's largest device-local memory heap, in bytes.
+    pub fn largest_device_local_heap(&self) -> u64 {
+        // SAFETY: a query on the live physical device.
+        let memory = unsafe { self.instance.raw.get_physical_device_memory_properties(self.physical) };
+        let heaps = memory.memory_heaps_as_slice().iter();
+        heaps.filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL)).map(|h| h.size).max().unwrap_or(0)
+    }
+
+    pub(super) fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
         // A poisoned lock means a panic elsewhere already; the allocator itself is still sound.
         self.allocator.lock().unwrap_or_else(|e| e.into_inner())
     }

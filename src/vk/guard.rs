@@ -4,10 +4,15 @@
 //! order of creation (Rust drops locals in reverse order), so an error leaves nothing behind.
 //! A guard that is never disarmed is a scoped object: a shader module freed after pipeline
 //! creation, or a headless frame's attachments freed once its fence has signalled.
+//!
+//! [`Destroy`] is the one way an object is freed. The Vulkan handles get it here, from one table;
+//! an owner of several objects gets it from [`destroy_in_order!`], which lists its fields in the
+//! order they are freed; `Vec`, `Option`, pairs, triples and `RefCell` of owners free what they
+//! hold. Only the two roots, [`super::Instance`] and [`super::Device`], free themselves in `Drop`.
 
 use ash::vk;
 
-use super::Device;
+use super::{inject, Device};
 
 /// A Vulkan object, or a group of them, that can be freed.
 pub trait Destroy {
@@ -24,7 +29,8 @@ macro_rules! destroy_handles {
         $(impl Destroy for $ty {
             unsafe fn destroy(self, device: &Device) {
                 // SAFETY: the caller's contract (see the trait).
-                unsafe { device.raw.$call(self, None) }
+                unsafe { device.raw.$call(self, None) };
+                inject::freed(<$ty as vk::Handle>::TYPE);
             }
         })*
     };
@@ -42,43 +48,42 @@ destroy_handles!(
     vk::PipelineLayout => destroy_pipeline_layout,
     vk::DescriptorSetLayout => destroy_descriptor_set_layout,
     vk::DescriptorPool => destroy_descriptor_pool,
-    vk::Sampler => destroy_sampler,
     vk::ShaderModule => destroy_shader_module,
     vk::CommandPool => destroy_command_pool,
     vk::QueryPool => destroy_query_pool,
 );
-
-impl Destroy for vk::SwapchainKHR {
-    unsafe fn destroy(self, device: &Device) {
-        let loader = device.swapchain_loader.as_ref().expect("a swapchain exists only on a device made with a surface");
-        // SAFETY: the caller's contract.
-        unsafe { loader.destroy_swapchain(self, None) }
-    }
-}
 
 /// Memory from the device's allocator.
 impl Destroy for gpu_allocator::vulkan::Allocation {
     unsafe fn destroy(self, device: &Device) {
         // Freeing only fails for a foreign allocation, which none of the device's is.
         let _ = device.allocator().free(self);
+        inject::freed(vk::ObjectType::DEVICE_MEMORY);
     }
 }
 
-/// `Destroy` for types that free themselves with an `unsafe fn destroy(self, &Device)` of their
-/// own, whose contract is the trait's.
-macro_rules! impl_destroy {
-    ($($ty:ty),* $(,)?) => {
-        $(impl $crate::vk::guard::Destroy for $ty {
+/// `Destroy` for a struct that owns Vulkan objects, from one list of its fields: those in the
+/// braces are freed in the order listed (the reverse of creation), those after `without` own
+/// nothing of their own (plain data, a descriptor set that goes with its pool, a sampler of the
+/// device's cache). Every field is named in one list or the other, or the owner does not
+/// compile: a field added later must be placed.
+///
+/// ```ignore
+/// destroy_in_order!(PostPass { pool, pipeline, pipeline_layout, set_layout, render_pass } without { set, sampler, push });
+/// ```
+macro_rules! destroy_in_order {
+    ($ty:ident { $($field:ident),* $(,)? } $(without { $($plain:ident),* $(,)? })?) => {
+        impl $crate::vk::guard::Destroy for $ty {
             unsafe fn destroy(self, device: &$crate::vk::Device) {
-                // SAFETY: the same contract, passed on.
-                unsafe { <$ty>::destroy(self, device) }
+                let $ty { $($field,)* $($($plain: _,)*)? } = self;
+                // SAFETY: the caller's contract covers every object the owner holds, and each is
+                // freed once, after those made from it.
+                unsafe { $($crate::vk::guard::Destroy::destroy($field, device);)* }
             }
-        })*
+        }
     };
 }
-pub(crate) use impl_destroy;
-
-impl_destroy!(super::Image, super::Buffer);
+pub(crate) use destroy_in_order;
 
 /// In reverse order: the last made is freed first.
 impl<T: Destroy> Destroy for Vec<T> {
@@ -113,6 +118,13 @@ impl<A: Destroy, B: Destroy, C: Destroy> Destroy for (A, B, C) {
     }
 }
 
+impl<T: Destroy> Destroy for std::cell::RefCell<T> {
+    unsafe fn destroy(self, device: &Device) {
+        // SAFETY: the caller's contract.
+        unsafe { self.into_inner().destroy(device) };
+    }
+}
+
 impl<T: Destroy> Destroy for Option<T> {
     unsafe fn destroy(self, device: &Device) {
         if let Some(x) = self {
@@ -135,7 +147,7 @@ impl<'d, T: Destroy> Guard<'d, T> {
         Self { device, value: Some(value) }
     }
 
-    /// The object, now owned by the caller (who frees it in its own `destroy`).
+    /// The object, now owned by the caller (who frees it through its own `Destroy`).
     pub fn disarm(mut self) -> T {
         self.value.take().expect("a guard holds its value until disarmed")
     }

@@ -1,12 +1,13 @@
 //! Images, their views and memory (layout transitions are [`super::barrier`]'s).
 
-use anyhow::{Context as _, Result};
+use anyhow::Result;
 use ash::vk;
-use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::vulkan::Allocation;
 use gpu_allocator::MemoryLocation;
 
-use super::guard::{Destroy, Guard};
-use super::{Check, Device};
+use super::buffer::allocate;
+use super::guard::{destroy_in_order, Guard};
+use super::{inject, Check, Device};
 
 pub struct ImageDesc<'a> {
     pub name: &'a str,
@@ -45,8 +46,10 @@ pub struct Image {
     pub extent: vk::Extent2D,
     pub mip_levels: u32,
     pub aspect: vk::ImageAspectFlags,
-    allocation: Option<Allocation>,
+    allocation: Allocation,
 }
+
+destroy_in_order!(Image { view, raw, allocation } without { format, extent, mip_levels, aspect });
 
 impl Image {
     pub fn new(device: &Device, desc: &ImageDesc) -> Result<Self> {
@@ -63,28 +66,24 @@ impl Image {
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: a valid create info on a live device.
-        let raw = Guard::new(device, unsafe { device.raw.create_image(&info, None) }.check("vkCreateImage")?);
+        let raw =
+            Guard::new(device, inject::make("vkCreateImage", || unsafe { device.raw.create_image(&info, None) })?);
         // SAFETY: `raw` is alive.
         let requirements = unsafe { device.raw.get_image_memory_requirements(*raw) };
-        let allocation = device
-            .allocator()
-            .allocate(&AllocationCreateDesc {
-                name: desc.name,
-                requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .with_context(|| format!("allocating image {:?}", desc.name))?;
-        let allocation = Guard::new(device, allocation);
+        let allocation = Guard::new(device, allocate(device, desc.name, requirements, MemoryLocation::GpuOnly, false)?);
         // SAFETY: the memory was allocated for `raw`'s requirements and is bound once.
         unsafe { device.raw.bind_image_memory(*raw, allocation.memory(), allocation.offset()) }
             .check("vkBindImageMemory")?;
-        let view = if desc.cube {
-            create_cube_view(device, *raw, desc.format, desc.mip_levels)?
-        } else {
-            create_view(device, *raw, desc.format, desc.aspect, desc.mip_levels)?
+        let (view_type, layers) =
+            if desc.cube { (vk::ImageViewType::CUBE, 6) } else { (vk::ImageViewType::TYPE_2D, 1) };
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: desc.aspect,
+            base_mip_level: 0,
+            level_count: desc.mip_levels,
+            base_array_layer: 0,
+            layer_count: layers,
         };
+        let view = create_view(device, *raw, view_type, desc.format, range)?;
         device.name(*raw, desc.name);
         device.name(view, &format!("{} view", desc.name));
         // The view is the last object made: nothing can fail after it, so it needs no guard.
@@ -95,7 +94,7 @@ impl Image {
             extent: desc.extent,
             mip_levels: desc.mip_levels,
             aspect: desc.aspect,
-            allocation: Some(allocation.disarm()),
+            allocation: allocation.disarm(),
         })
     }
 
@@ -108,66 +107,20 @@ impl Image {
             layer_count: 1,
         }
     }
-
-    /// Frees the view, the image and its memory.
-    ///
-    /// # Safety
-    /// No pending submission uses the image, and nothing uses it afterwards.
-    pub unsafe fn destroy(mut self, device: &Device) {
-        // SAFETY: the caller's contract; the view and image are this object's own.
-        unsafe {
-            device.raw.destroy_image_view(self.view, None);
-            device.raw.destroy_image(self.raw, None);
-        }
-        if let Some(a) = self.allocation.take() {
-            // SAFETY: the image that used the memory is gone.
-            unsafe { a.destroy(device) };
-        }
-    }
 }
 
+/// A view of `range` of `image` (a swapchain image's, a cube's, one layer of an array's).
 pub fn create_view(
     device: &Device,
     image: vk::Image,
+    view_type: vk::ImageViewType,
     format: vk::Format,
-    aspect: vk::ImageAspectFlags,
-    mip_levels: u32,
+    range: vk::ImageSubresourceRange,
 ) -> Result<vk::ImageView> {
-    let info = vk::ImageViewCreateInfo::default()
-        .image(image)
-        .view_type(vk::ImageViewType::TYPE_2D)
-        .format(format)
-        .subresource_range(vk::ImageSubresourceRange {
-            aspect_mask: aspect,
-            base_mip_level: 0,
-            level_count: mip_levels,
-            base_array_layer: 0,
-            layer_count: 1,
-        });
-    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-    Ok(unsafe { device.raw.create_image_view(&info, None) }.check("vkCreateImageView")?)
-}
-
-/// A cube view of the six layers of a CUBE_COMPATIBLE colour image.
-pub fn create_cube_view(
-    device: &Device,
-    image: vk::Image,
-    format: vk::Format,
-    mip_levels: u32,
-) -> Result<vk::ImageView> {
-    let info = vk::ImageViewCreateInfo::default()
-        .image(image)
-        .view_type(vk::ImageViewType::CUBE)
-        .format(format)
-        .subresource_range(vk::ImageSubresourceRange {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            base_mip_level: 0,
-            level_count: mip_levels,
-            base_array_layer: 0,
-            layer_count: 6,
-        });
-    // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-    Ok(unsafe { device.raw.create_image_view(&info, None) }.check("vkCreateImageView")?)
+    let info =
+        vk::ImageViewCreateInfo::default().image(image).view_type(view_type).format(format).subresource_range(range);
+    // SAFETY: a valid create info on a live device; the image is alive and the range within it.
+    Ok(inject::make("vkCreateImageView", || unsafe { device.raw.create_image_view(&info, None) })?)
 }
 
 /// The colour aspect of mip level 0, layer 0: the whole of a swapchain or render-target image.

@@ -34,19 +34,28 @@ impl ValidationCounters {
 }
 
 pub struct Instance {
-    pub entry: ash::Entry,
-    pub raw: ash::Instance,
+    entry: ash::Entry,
+    /// The loader every instance-level call goes through: this layer's alone.
+    pub(super) raw: ash::Instance,
     /// Present when the debug-utils extension was enabled (always with validation; otherwise when
     /// available, so that object names and labels reach tools such as RenderDoc).
-    pub debug_utils: Option<ash::ext::debug_utils::Instance>,
+    pub(super) debug_utils: Option<ash::ext::debug_utils::Instance>,
     messenger: vk::DebugUtilsMessengerEXT,
     pub counters: Arc<ValidationCounters>,
     pub validation: bool,
     /// Surface extension loader, present when created for a window.
-    pub surface: Option<ash::khr::surface::Instance>,
+    pub(super) surface: Option<ash::khr::surface::Instance>,
     /// The window surface, owned here so that it is destroyed after every device object and
     /// before the instance, whichever way the program ends (error paths included).
     window_surface: vk::SurfaceKHR,
+}
+
+/// What a window surface offers on a device.
+#[derive(Clone, Debug)]
+pub struct SurfaceSupport {
+    pub formats: Vec<vk::SurfaceFormatKHR>,
+    pub present_modes: Vec<vk::PresentModeKHR>,
+    pub capabilities: vk::SurfaceCapabilitiesKHR,
 }
 
 unsafe extern "system" fn debug_callback(
@@ -195,6 +204,42 @@ impl Instance {
             .check("vkCreate*SurfaceKHR")?;
         self.window_surface = surface;
         Ok(surface)
+    }
+
+    /// The instance extensions a window on `display` needs (for [`Instance::new`]).
+    pub fn surface_extensions(display: raw_window_handle::RawDisplayHandle) -> Result<&'static [*const i8]> {
+        Ok(ash_window::enumerate_required_extensions(display).check("enumerating surface extensions")?)
+    }
+
+    /// The optional features `physical` offers.
+    pub fn features(&self, physical: vk::PhysicalDevice) -> vk::PhysicalDeviceFeatures {
+        // SAFETY: the physical device comes from this live instance.
+        unsafe { self.raw.get_physical_device_features(physical) }
+    }
+
+    /// What `physical` can do with `format`.
+    pub fn format_properties(&self, physical: vk::PhysicalDevice, format: vk::Format) -> vk::FormatProperties {
+        // SAFETY: the physical device comes from this live instance.
+        unsafe { self.raw.get_physical_device_format_properties(physical, format) }
+    }
+
+    /// What `surface` offers on `physical`: its formats, present modes and capabilities.
+    pub fn surface_support(&self, physical: vk::PhysicalDevice, surface: vk::SurfaceKHR) -> Result<SurfaceSupport> {
+        let loader = self.surface.as_ref().expect("an instance made with a window's surface extensions");
+        // SAFETY: the physical device and the surface come from this live instance.
+        unsafe {
+            Ok(SurfaceSupport {
+                formats: loader
+                    .get_physical_device_surface_formats(physical, surface)
+                    .check("vkGetPhysicalDeviceSurfaceFormatsKHR")?,
+                present_modes: loader
+                    .get_physical_device_surface_present_modes(physical, surface)
+                    .check("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
+                capabilities: loader
+                    .get_physical_device_surface_capabilities(physical, surface)
+                    .check("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?,
+            })
+        }
     }
 
     /// API version of the loader (instance-level), for `ashlar info`.

@@ -1,6 +1,16 @@
-//! The thin Vulkan layer. Every object here owns its handles and frees them in `destroy` (or
-//! `Drop` for the two roots, [`Instance`] and [`Device`]), in reverse order of creation. Calls
-//! to Vulkan stay visible in the code that needs them; this layer only removes repetition.
+//! The thin Vulkan layer, and the only code that calls Vulkan: `ash`'s loaders (the device, the
+//! instance and their extensions) are private to it. Everything above names Vulkan's own types
+//! through [`types`] and calls through this layer's functions, one per Vulkan call it needs:
+//!
+//! - **objects** are made by a function or constructor here ([`buffer`], [`image`], [`pipeline`],
+//!   [`descriptors`], [`commands`], [`sync`], [`query`], [`swapchain`]) and freed through
+//!   [`guard::Destroy`], which a composite owner gets from [`destroy_in_order!`];
+//! - **commands** are recorded through a [`Recorder`] ([`record`]), a method per Vulkan command,
+//!   with the render pass, the debug label and the GPU timer as scopes that end themselves;
+//! - **barriers** are written as uses ([`barrier`]).
+//!
+//! Calls stay visible in the code that needs them: this layer removes repetition and the raw
+//! handles, not the structure of the Vulkan program.
 
 pub mod barrier;
 pub mod buffer;
@@ -11,17 +21,27 @@ pub mod descriptors;
 pub mod device;
 pub mod guard;
 pub mod image;
+pub mod inject;
 pub mod instance;
 pub mod pipeline;
 pub mod pipeline_cache;
 pub mod query;
 pub mod readback;
+pub mod record;
 pub mod samplers;
+pub mod swapchain;
+pub mod sync;
 
 pub use buffer::Buffer;
 pub use device::{Device, DeviceRequest};
 pub use image::Image;
 pub use instance::{Instance, ValidationCounters};
+pub use record::{Recorder, RenderPass};
+
+/// Vulkan's own types (structs, enums, flags and handles), for the layers above to name formats,
+/// extents, stages and handles with. They carry no way to call Vulkan: that needs the loaders,
+/// which are this layer's alone. Code above writes `use crate::vk::types as vk;`.
+pub use ash::vk as types;
 
 /// A Vulkan failure that is not the user's fault: the call that failed and its result code.
 #[derive(Debug, thiserror::Error)]

@@ -1,19 +1,28 @@
-//! Shader modules, pipeline layouts and framebuffers. Each technique builds its own pipeline in
-//! full view (see `raster/pass.rs`); only these steps repeat everywhere.
+//! Shader modules, render passes, pipeline layouts, pipelines and framebuffers. Each technique
+//! fills in its own create infos in full view (see `raster/pass.rs`); these make the objects.
 
 use anyhow::{Context as _, Result};
 use ash::vk;
 
-use super::{Check, Device};
+use super::guard::Guard;
+use super::{inject, Device, VkError};
 
 /// A shader module from SPIR-V embedded by build.rs (see `crate::shaders`).
 pub fn shader_module(device: &Device, name: &str, spirv: &[u8]) -> Result<vk::ShaderModule> {
     let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv)).with_context(|| format!("SPIR-V of {name}"))?;
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
     // SAFETY: `words` is SPIR-V read and aligned by ash::util::read_spv (and validated by build.rs).
-    let module = unsafe { device.raw.create_shader_module(&info, None) }.check("vkCreateShaderModule")?;
+    let module = inject::make("vkCreateShaderModule", || unsafe { device.raw.create_shader_module(&info, None) })?;
     device.name(module, name);
     Ok(module)
+}
+
+/// A render pass from `info` (its attachments, subpasses and dependencies), named `name`.
+pub fn render_pass(device: &Device, info: &vk::RenderPassCreateInfo, name: &str) -> Result<vk::RenderPass> {
+    // SAFETY: `info` and the arrays it points at outlive the call.
+    let pass = inject::make("vkCreateRenderPass", || unsafe { device.raw.create_render_pass(info, None) })?;
+    device.name(pass, name);
+    Ok(pass)
 }
 
 /// A framebuffer of `views` (in the render pass's attachment order) for one layer.
@@ -30,25 +39,7 @@ pub fn framebuffer(
         .height(extent.height)
         .layers(1);
     // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-    Ok(unsafe { device.raw.create_framebuffer(&info, None) }.check("vkCreateFramebuffer")?)
-}
-
-/// Dynamic viewport and scissor covering all of `extent` (depth range 0..1).
-pub fn set_full_viewport(device: &Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
-    let viewport = vk::Viewport {
-        x: 0.0,
-        y: 0.0,
-        width: extent.width as f32,
-        height: extent.height as f32,
-        min_depth: 0.0,
-        max_depth: 1.0,
-    };
-    let area = vk::Rect2D { offset: vk::Offset2D::default(), extent };
-    // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
-    unsafe {
-        device.raw.cmd_set_viewport(cmd, 0, &[viewport]);
-        device.raw.cmd_set_scissor(cmd, 0, &[area]);
-    }
+    Ok(inject::make("vkCreateFramebuffer", || unsafe { device.raw.create_framebuffer(&info, None) })?)
 }
 
 /// A pipeline that draws one full-screen triangle from `gl_VertexIndex` (no vertex input, no
@@ -106,16 +97,47 @@ pub fn graphics(
     cache: vk::PipelineCache,
     infos: &[vk::GraphicsPipelineCreateInfo],
 ) -> Result<Vec<vk::Pipeline>> {
+    inject::before("vkCreateGraphicsPipelines")?;
     // SAFETY: the callers' infos and every state struct they point at outlive the call; the
     // layouts, render passes and cache they name are alive.
     let created = unsafe { device.raw.create_graphics_pipelines(cache, infos, None) };
-    Ok(created.map_err(|(made, r)| {
-        for p in made.into_iter().filter(|p| *p != vk::Pipeline::null()) {
-            // SAFETY: pipelines the failed call made; nothing has used them.
-            unsafe { device.raw.destroy_pipeline(p, None) };
+    made_all(device, created, "vkCreateGraphicsPipelines")
+}
+
+/// A compute pipeline from `info`, named `name`.
+pub fn compute(
+    device: &Device,
+    cache: vk::PipelineCache,
+    info: &vk::ComputePipelineCreateInfo,
+    name: &str,
+) -> Result<vk::Pipeline> {
+    inject::before("vkCreateComputePipelines")?;
+    // SAFETY: `info` and what it points at outlive the call; the layout and module are alive.
+    let created = unsafe { device.raw.create_compute_pipelines(cache, std::slice::from_ref(info), None) };
+    let pipeline = made_all(device, created, "vkCreateComputePipelines")?[0];
+    device.name(pipeline, name);
+    Ok(pipeline)
+}
+
+/// The pipelines of a `vkCreate*Pipelines` call, counted; on failure those the call did make are
+/// freed before the error returns, so nothing leaks.
+fn made_all(
+    device: &Device,
+    created: Result<Vec<vk::Pipeline>, (Vec<vk::Pipeline>, vk::Result)>,
+    call: &'static str,
+) -> Result<Vec<vk::Pipeline>> {
+    match created {
+        Ok(pipelines) => {
+            inject::made(vk::ObjectType::PIPELINE, pipelines.len());
+            Ok(pipelines)
         }
-        super::VkError { call: "vkCreateGraphicsPipelines", result: r }
-    })?)
+        Err((made, result)) => {
+            inject::made(vk::ObjectType::PIPELINE, made.iter().filter(|p| **p != vk::Pipeline::null()).count());
+            // Pipelines the failed call made; nothing has used them.
+            drop(Guard::new(device, made.into_iter().filter(|p| *p != vk::Pipeline::null()).collect::<Vec<_>>()));
+            Err(VkError { call, result }.into())
+        }
+    }
 }
 
 pub fn layout(
@@ -126,7 +148,7 @@ pub fn layout(
 ) -> Result<vk::PipelineLayout> {
     let info = vk::PipelineLayoutCreateInfo::default().set_layouts(sets).push_constant_ranges(push);
     // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-    let layout = unsafe { device.raw.create_pipeline_layout(&info, None) }.check("vkCreatePipelineLayout")?;
+    let layout = inject::make("vkCreatePipelineLayout", || unsafe { device.raw.create_pipeline_layout(&info, None) })?;
     device.name(layout, name);
     Ok(layout)
 }

@@ -15,7 +15,8 @@ use std::path::PathBuf;
 use anyhow::Result;
 use ash::vk;
 
-use super::{Check, Device};
+use super::guard::Destroy;
+use super::{inject, Device};
 
 /// The ashlar header: magic, then the configuration key (little-endian).
 const MAGIC: &[u8; 8] = b"ASHLARPC";
@@ -136,7 +137,7 @@ impl PipelineCache {
         let create = |data: &[u8]| {
             let info = vk::PipelineCacheCreateInfo::default().initial_data(data);
             // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-            unsafe { device.raw.create_pipeline_cache(&info, None) }.check("vkCreatePipelineCache")
+            inject::make("vkCreatePipelineCache", || unsafe { device.raw.create_pipeline_cache(&info, None) })
         };
         let raw = match create(initial) {
             Ok(raw) => {
@@ -157,13 +158,11 @@ impl PipelineCache {
         device.name(raw, "pipeline cache");
         Ok(Self { raw, path, key })
     }
+}
 
-    /// Writes the cache to disk (best effort: a read-only home must not fail a render) and
-    /// destroys it.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
+/// Writes the cache to disk (best effort: a read-only home must not fail a render), then frees it.
+impl Destroy for PipelineCache {
+    unsafe fn destroy(self, device: &Device) {
         // SAFETY: the cache is alive (it is freed below).
         if let (Some(path), Ok(data)) = (&self.path, unsafe { device.raw.get_pipeline_cache_data(self.raw) }) {
             let written = path.parent().map(std::fs::create_dir_all).transpose().and_then(|_| {
@@ -183,5 +182,6 @@ impl PipelineCache {
         }
         // SAFETY: the caller's contract: no pipeline creation uses the cache any more.
         unsafe { device.raw.destroy_pipeline_cache(self.raw, None) };
+        inject::freed(vk::ObjectType::PIPELINE_CACHE);
     }
 }

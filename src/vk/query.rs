@@ -6,7 +6,8 @@
 use anyhow::Result;
 use ash::vk;
 
-use super::{Check, Device};
+use super::guard::destroy_in_order;
+use super::{inject, Check, Device, Recorder};
 use crate::error::UserError;
 
 pub struct PassTimer {
@@ -18,6 +19,8 @@ pub struct PassTimer {
     period_ns: f64,
     valid_bits: u32,
 }
+
+destroy_in_order!(PassTimer { pool } without { capacity, passes, period_ns, valid_bits });
 
 /// The GPU time of one pass, in milliseconds.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -58,7 +61,7 @@ impl PassTimer {
         let capacity = max_passes * 2;
         let info = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(capacity);
         // SAFETY: a valid create info on a live device (the pool or layouts it names are alive); what it points at outlives the call.
-        let pool = unsafe { device.raw.create_query_pool(&info, None) }.check("vkCreateQueryPool")?;
+        let pool = inject::make("vkCreateQueryPool", || unsafe { device.raw.create_query_pool(&info, None) })?;
         device.name(pool, name);
         Ok(Self {
             pool,
@@ -69,38 +72,31 @@ impl PassTimer {
         })
     }
 
-    /// Recorded at the start of a frame's command buffer.
-    pub fn reset(&mut self, device: &Device, cmd: vk::CommandBuffer) {
-        // SAFETY: `cmd` is recording, outside a render pass; the pool is alive.
-        unsafe { device.raw.cmd_reset_query_pool(cmd, self.pool, 0, self.capacity) };
+    /// Recorded at the start of a frame's command buffer, before its first timed pass.
+    pub fn reset(&mut self, rec: &Recorder) {
+        rec.reset_query_pool(self.pool, 0, self.capacity);
         self.passes.clear();
     }
 
-    pub fn begin(&mut self, device: &Device, cmd: vk::CommandBuffer, pass: &'static str) {
+    /// The opening timestamp of `pass` ([`Recorder::timed`] scopes it).
+    pub(super) fn begin(&mut self, rec: &Recorder, pass: &'static str) {
         let index = self.passes.len() as u32 * 2;
         assert!(index + 1 < self.capacity, "more passes than the timer was made for");
         self.passes.push(pass);
-        // SAFETY: `cmd` is recording and the query index is within the pool (checked above).
-        unsafe {
-            device.raw.cmd_write_timestamp(cmd, vk::PipelineStageFlags::TOP_OF_PIPE, self.pool, index);
-            // lavapipe (Mesa 22.3) defers a timestamp until its next flush, which came after the
-            // pass's compute dispatch had run (a 3 s trace measured 0.01 ms); a pipeline barrier
-            // makes it flush here. On a GPU the barrier only keeps passes from overlapping, which
-            // a per-pass timing wants anyway.
-            barrier(device, cmd);
-        }
-        device.begin_label(cmd, pass);
+        rec.write_timestamp(vk::PipelineStageFlags::TOP_OF_PIPE, self.pool, index);
+        // lavapipe (Mesa 22.3) defers a timestamp until its next flush, which came after the
+        // pass's compute dispatch had run (a 3 s trace measured 0.01 ms); a pipeline barrier
+        // makes it flush here. On a GPU the barrier only keeps passes from overlapping, which
+        // a per-pass timing wants anyway.
+        rec.execution_barrier();
     }
 
-    pub fn end(&mut self, device: &Device, cmd: vk::CommandBuffer) {
+    /// The closing timestamp of the pass begun last.
+    pub(super) fn end(&self, rec: &Recorder) {
         let index = self.passes.len() as u32 * 2 - 1;
-        // SAFETY: `cmd` is recording and the query index is within the pool.
-        unsafe {
-            // The pass's work, compute included, before its closing timestamp.
-            barrier(device, cmd);
-            device.raw.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.pool, index);
-        }
-        device.end_label(cmd);
+        // The pass's work, compute included, before its closing timestamp.
+        rec.execution_barrier();
+        rec.write_timestamp(vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.pool, index);
     }
 
     /// The times of the passes recorded last; call only after that submission's fence signalled.
@@ -124,34 +120,4 @@ impl PassTimer {
             })
             .collect())
     }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract.
-        unsafe { device.raw.destroy_query_pool(self.pool, None) };
-    }
 }
-
-/// A full execution dependency (everything before, everything after), around timestamps.
-///
-/// # Safety
-/// `cmd` is recording.
-unsafe fn barrier(device: &Device, cmd: vk::CommandBuffer) {
-    // SAFETY: the caller's contract; the barrier names no resources.
-    unsafe {
-        device.raw.cmd_pipeline_barrier(
-            cmd,
-            vk::PipelineStageFlags::ALL_COMMANDS,
-            vk::PipelineStageFlags::ALL_COMMANDS,
-            vk::DependencyFlags::empty(),
-            &[],
-            &[],
-            &[],
-        );
-    }
-}
-
-crate::vk::guard::impl_destroy!(PassTimer);

@@ -3,28 +3,19 @@
 
 use ash::vk;
 
-use crate::vk::barrier::{self, Use};
-use crate::vk::{Buffer, Device};
+use super::barrier::Use;
+use super::{Buffer, Recorder};
 
 /// Records the copy of a 4-byte-per-texel colour image (in TRANSFER_SRC_OPTIMAL, its writes
 /// already ordered before TRANSFER) into a host-visible buffer, and the barrier that makes the
 /// copy visible to the host read after the fence. Shared by the rasterizer's and the ray
-/// tracer's headless paths.
-pub fn record_readback(
-    device: &Device,
-    cmd: vk::CommandBuffer,
-    image: vk::Image,
-    extent: vk::Extent2D,
-    readback: &Buffer,
-) {
+/// tracer's headless paths, and the window's screenshot.
+pub fn record_readback(rec: &Recorder, image: vk::Image, extent: vk::Extent2D, readback: &Buffer) {
     let copy = vk::BufferImageCopy::default()
-        .image_subresource(crate::vk::image::color_layers(0))
+        .image_subresource(super::image::color_layers(0))
         .image_extent(vk::Extent3D { width: extent.width, height: extent.height, depth: 1 });
-    // SAFETY: `cmd` is recording; the image is in TRANSFER_SRC_OPTIMAL (the caller's) and the buffer holds width × height × 4 bytes.
-    unsafe {
-        device.raw.cmd_copy_image_to_buffer(cmd, image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback.raw, &[copy])
-    };
-    barrier::buffer(device, cmd, readback.raw, Use::TransferDst, Use::HostRead);
+    rec.copy_image_to_buffer(image, vk::ImageLayout::TRANSFER_SRC_OPTIMAL, readback, &[copy]);
+    rec.buffer_barrier(readback, Use::TransferDst, Use::HostRead);
 }
 
 /// The RGBA8 pixels of a readback buffer filled by [`record_readback`] (after its fence).

@@ -9,7 +9,7 @@ use std::sync::Mutex;
 use anyhow::Result;
 use ash::vk;
 
-use super::{Check, Device};
+use super::{inject, Check, Device};
 
 /// What a sampler is: the fields of `VkSamplerCreateInfo` the renderer varies (the rest are
 /// Vulkan's defaults: min_lod 0, unnormalized coordinates off).
@@ -125,6 +125,8 @@ impl Device {
             .border_color(key.border)
             .min_lod(0.0)
             .max_lod(key.max_lod);
+        // The cache, not the caller, owns it: not counted as an object the caller must free.
+        inject::before("vkCreateSampler")?;
         // SAFETY: `self.raw` is a live device and `info` a valid create info (anisotropy only
         // where the caller checked the feature: `crate::gpu::sampler` does).
         let sampler = unsafe { self.raw.create_sampler(&info, None) }.check("vkCreateSampler")?;

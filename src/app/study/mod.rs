@@ -35,6 +35,7 @@ use crate::error::UserError;
 use crate::headless::{self, Request};
 use crate::raytrace::gpu::{Control, TraceOptions, TraceRequest, Tracer};
 use crate::scene::Scene;
+use crate::vk::guard::Guard;
 use crate::vk::Device;
 
 /// One study: its name on the command line, one line on what it measures, and its run.
@@ -265,12 +266,10 @@ fn median_ms(frames: &[crate::vk::query::FrameTiming]) -> f64 {
 
 /// Runs `f` with a [`Tracer`] and destroys it whatever `f` returns.
 pub fn with_tracer<T>(device: &Device, f: impl FnOnce(&Tracer) -> Result<T>) -> Result<T> {
-    let tracer = Tracer::new(device)?;
-    let out = f(&tracer);
-    // Safety: every trace `f` made waited for its submission (Tracer::trace is synchronous),
-    // and the tracer is not used again.
-    unsafe { tracer.destroy(device) };
-    out
+    // Every trace `f` makes waits for its submission (Tracer::trace is synchronous), so the
+    // guard frees the tracer after the GPU is done with it.
+    let tracer = Guard::new(device, Tracer::new(device)?);
+    f(&tracer)
 }
 
 /// `ashlar study`.

@@ -83,7 +83,7 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
     };
     let limits = &ctx.device.properties.limits;
     let msaa = if (limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts)
-        .contains(ash::vk::SampleCountFlags::TYPE_4)
+        .contains(crate::vk::types::SampleCountFlags::TYPE_4)
     {
         4
     } else {

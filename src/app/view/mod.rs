@@ -9,11 +9,11 @@
 pub mod overhead;
 pub mod swapchain;
 
+use std::mem::ManuallyDrop;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use ash::vk;
 use gpu_allocator::MemoryLocation;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use winit::application::ApplicationHandler;
@@ -38,8 +38,10 @@ use crate::raytrace::gpu::{Progressive, TraceOptions};
 use crate::scene::Scene;
 use crate::shading::ShadingModel;
 use crate::vk::convert::{is_bgra, present_mode_name, PresentMode};
-use crate::vk::guard::{Destroy, Guard};
-use crate::vk::{Buffer, Check, Device, DeviceRequest};
+use crate::vk::guard::{destroy_in_order, Destroy, Guard};
+use crate::vk::swapchain::Acquired;
+use crate::vk::types as vk;
+use crate::vk::{sync, Buffer, Device, DeviceRequest, Instance, Recorder};
 
 pub fn run(args: &ViewArgs, session: &mut Session) -> Result<()> {
     let scene = load_scene(args.scene.as_ref())?;
@@ -86,26 +88,79 @@ struct App<'a> {
     error: Option<anyhow::Error>,
 }
 
-/// Everything that lives as long as the window. Declared so that `finish` can free it in
-/// reverse order of creation: frames, renderer, swapchain, semaphores, surface, device, window.
-struct ViewState {
-    renderer: Renderer,
+/// The window's GPU objects, freed in one place whatever path closes the window: when the
+/// [`ViewState`] that holds them drops (after a wait for the device), or, while they are being
+/// made, by the guards of [`ViewObjects::new`]. Made in this order: the renderer, the frames in
+/// flight, the image-available semaphores; then, as they are needed, the ray tracer, the
+/// swapchain and the screenshot buffers.
+pub struct ViewObjects {
+    pub renderer: Renderer,
     /// The frames in flight, shared by both methods: one frame loop (`draw`) records either the
     /// raster frame or the ray tracer's into the same command buffer, fence and timer.
-    frames: Frames,
+    pub frames: Frames,
+    /// Signalled by image acquisition; one per frame in flight, reused only after that frame's
+    /// fence (and so the submit that waited on it) completed.
+    image_available: Vec<vk::Semaphore>,
     /// The ray tracer, made the first time ray tracing is chosen.
-    tracer: Option<Progressive>,
+    pub tracer: Option<Progressive>,
+    pub swapchain: Option<Swapchain>,
+    /// Per frame in flight, when `--screenshot` was given: the frame's image is copied here.
+    readbacks: Vec<Buffer>,
+}
+
+destroy_in_order!(ViewObjects { readbacks, swapchain, tracer, image_available, frames, renderer });
+
+impl ViewObjects {
+    /// The renderer for `scene` drawing `format` images (which end in `output`: presented, in
+    /// the window), its frames in flight and their semaphores. Everything made so far is freed
+    /// if a step fails.
+    pub fn new(
+        device: &Device,
+        scene: &Scene,
+        format: vk::Format,
+        output: Output,
+        options: &RasterOptions,
+    ) -> Result<Self> {
+        // Procedural shapes get their chains of levels of detail here, once: each frame picks
+        // the level the moved camera and the window's height need (src/raster/lod.rs), so the
+        // frame loop allocates nothing.
+        let view = ViewBound::new(&scene.camera, scene.height, options.max_error_px);
+        let renderer = Guard::new(device, Renderer::new(device, scene, format, output, &view, options)?);
+        let frames = Guard::new(device, Frames::new(device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?);
+        renderer.bind_frames(device, &frames);
+        let mut image_available = Guard::new(device, Vec::new());
+        for i in 0..FRAMES_IN_FLIGHT {
+            image_available.push(sync::semaphore(device, &format!("image available {i}"))?);
+        }
+        Ok(Self {
+            image_available: image_available.disarm(),
+            frames: frames.disarm(),
+            renderer: renderer.disarm(),
+            tracer: None,
+            swapchain: None,
+            readbacks: Vec::new(),
+        })
+    }
+
+    /// The ray tracer for `scene`, made on its first use (an event, not the frame loop).
+    pub fn ray_tracer(&mut self, device: &Device, scene: &Scene, trace: &TraceOptions) -> Result<&mut Progressive> {
+        if self.tracer.is_none() {
+            self.tracer = Some(Progressive::new(device, scene, trace)?);
+        }
+        Ok(self.tracer.as_mut().expect("just made"))
+    }
+}
+
+/// Everything that lives as long as the window. The GPU objects are freed when it drops, after
+/// a wait for the device; then the device (and with it the surface, the instance's) and the
+/// window last, in the order the fields are declared.
+struct ViewState {
+    objects: ManuallyDrop<ViewObjects>,
     method: Method,
     trace: TraceOptions,
     options: RasterOptions,
     /// `S` cycles every material through the shading models; None keeps the scene's own.
     shading: Option<ShadingModel>,
-    swapchain: Option<Swapchain>,
-    /// Signalled by image acquisition; one per frame in flight, reused only after that frame's
-    /// fence (and so the submit that waited on it) completed.
-    image_available: Vec<vk::Semaphore>,
-    /// Per frame in flight, when `--screenshot` was given: the frame's image is copied here.
-    readbacks: Vec<Buffer>,
     readbacks_wanted: bool,
     surface: vk::SurfaceKHR,
     format: vk::SurfaceFormatKHR,
@@ -132,6 +187,16 @@ struct ViewState {
     overhead: Overhead,
 }
 
+impl Drop for ViewState {
+    fn drop(&mut self) {
+        // A failed wait means a lost device, whose objects may be freed all the same.
+        let _ = self.device.wait_idle();
+        // SAFETY: the device is idle (or lost), nothing is used after the window closes, and
+        // `objects` is not touched again (the state is being dropped).
+        unsafe { ManuallyDrop::take(&mut self.objects).destroy(&self.device) };
+    }
+}
+
 fn extent_of(size: PhysicalSize<u32>) -> vk::Extent2D {
     vk::Extent2D { width: size.width, height: size.height }
 }
@@ -144,40 +209,21 @@ impl ViewState {
         let window = event_loop.create_window(attrs).context("creating the window")?;
         let display = window.display_handle().context("display handle")?.as_raw();
         let handle = window.window_handle().context("window handle")?.as_raw();
-        let extensions = ash_window::enumerate_required_extensions(display).check("enumerating surface extensions")?;
-        let mut instance = app.session.instance(extensions)?;
+        let mut instance = app.session.instance(Instance::surface_extensions(display)?)?;
         // The instance owns the surface; the window outlives both (it is dropped last).
         let surface = instance.create_window_surface(display, handle)?;
         let device =
             Device::new(instance, &DeviceRequest { selector: app.session.device.as_deref(), surface: Some(surface) })?;
         let format = choose_format(&device, surface)?;
         let present_mode = choose_present_mode(&device, surface, app.wanted_mode)?;
-        // Procedural shapes get their chains of levels of detail here, once: each frame picks
-        // the level the moved camera and the window's height need (src/raster/lod.rs), so the
-        // frame loop allocates nothing.
-        let view = ViewBound::new(&app.scene.camera, app.scene.height, app.options.max_error_px);
-        let renderer = Renderer::new(&device, &app.scene, format.format, Output::Present, &view, &app.options)?;
-        let frames = Frames::new(&device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
-        renderer.bind_frames(&device, &frames);
-        let mut image_available = Vec::new();
-        for i in 0..FRAMES_IN_FLIGHT {
-            // SAFETY: a default create info on a live device.
-            let s = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
-                .check("vkCreateSemaphore")?;
-            device.name(s, &format!("image available {i}"));
-            image_available.push(s);
-        }
+        let objects = ViewObjects::new(&device, &app.scene, format.format, Output::Present, &app.options)?;
+        // From here the state owns every object: an error below drops it, which frees them.
         let mut state = Self {
-            renderer,
-            frames,
-            tracer: None,
+            objects: ManuallyDrop::new(objects),
             method: Method::Raster,
             trace: app.trace.clone(),
             options: app.options,
             shading: None,
-            swapchain: None,
-            image_available,
-            readbacks: Vec::new(),
             readbacks_wanted: false,
             surface,
             format,
@@ -209,10 +255,7 @@ impl ViewState {
     }
 
     fn want_screenshots(&mut self, on: bool) {
-        if !on {
-            self.readbacks.clear();
-        }
-        // Sized at recreation; an empty Vec with `on` means "make them with the swapchain".
+        // Made (or freed) with the swapchain.
         self.needs_recreate |= on;
         self.readbacks_wanted = on;
     }
@@ -221,21 +264,20 @@ impl ViewState {
     /// chosen present mode. Waits for the device: recreation is rare and must not race frames.
     fn recreate(&mut self) -> Result<()> {
         self.device.wait_idle()?;
-        for b in self.readbacks.drain(..) {
-            // SAFETY: the device is idle.
-            unsafe { b.destroy(&self.device) };
-        }
-        let old = self.swapchain.take();
-        self.swapchain = Swapchain::new(
+        let objects = &mut *self.objects;
+        // SAFETY: the device is idle.
+        unsafe { std::mem::take(&mut objects.readbacks).destroy(&self.device) };
+        let old = objects.swapchain.take();
+        objects.swapchain = Swapchain::new(
             &self.device,
             self.surface,
             self.format,
             self.present_mode,
             extent_of(self.window.inner_size()),
-            &self.renderer,
+            &objects.renderer,
             old,
         )?;
-        if let (Some(sc), true) = (&self.swapchain, self.readbacks_wanted) {
+        if let (Some(sc), true) = (&objects.swapchain, self.readbacks_wanted) {
             if !sc.can_read_back {
                 return Err(UserError::Message(
                     "this surface's images cannot be copied (no TRANSFER_SRC usage), so --screenshot cannot work"
@@ -245,7 +287,7 @@ impl ViewState {
             }
             let size = sc.extent.width as u64 * sc.extent.height as u64 * 4;
             for i in 0..FRAMES_IN_FLIGHT {
-                self.readbacks.push(Buffer::new(
+                objects.readbacks.push(Buffer::new(
                     &self.device,
                     &format!("screenshot readback {i}"),
                     size,
@@ -254,7 +296,7 @@ impl ViewState {
                 )?);
             }
         }
-        if let (Some(tracer), Some(sc)) = (&mut self.tracer, &self.swapchain) {
+        if let (Some(tracer), Some(sc)) = (&mut objects.tracer, &objects.swapchain) {
             tracer.resize(&self.device, sc.extent)?;
         }
         self.needs_recreate = false;
@@ -265,12 +307,11 @@ impl ViewState {
     /// Switches between rasterization and ray tracing. The ray tracer is made on first use (an
     /// event, not the frame loop) and copies into the swapchain images, so they must allow it.
     fn set_method(&mut self, method: Method) -> Result<()> {
-        if method == Method::Raytrace && self.tracer.is_none() {
-            let tracer = Progressive::new(&self.device, &self.scene, &self.trace)?;
-            self.tracer = Some(tracer);
+        if method == Method::Raytrace && self.objects.tracer.is_none() {
+            self.objects.ray_tracer(&self.device, &self.scene, &self.trace)?;
             self.needs_recreate = true; // sizes the tracer's images with the swapchain
         }
-        if let (Method::Raytrace, Some(sc)) = (method, &self.swapchain) {
+        if let (Method::Raytrace, Some(sc)) = (method, &self.objects.swapchain) {
             if !sc.can_write {
                 return Err(UserError::Message("this surface's images cannot be copied into (no TRANSFER_DST usage), so the window cannot show the ray tracer".into()).into());
             }
@@ -301,11 +342,13 @@ impl ViewState {
         // The frames' set-0 descriptor sets were allocated with the old renderer's layout.
         let frames = Frames::new(&self.device, renderer.raster.frame_layout, FRAMES_IN_FLIGHT, true)?;
         renderer.bind_frames(&self.device, &frames);
+        let objects = &mut *self.objects;
+        let old = (
+            std::mem::replace(&mut objects.renderer, renderer.disarm()),
+            std::mem::replace(&mut objects.frames, frames),
+        );
         // SAFETY: the device is idle (waited for above), so no frame uses the old frames or renderer.
-        unsafe {
-            std::mem::replace(&mut self.frames, frames).destroy(&self.device);
-            std::mem::replace(&mut self.renderer, renderer.disarm()).destroy(&self.device);
-        }
+        unsafe { old.destroy(&self.device) };
         self.shading = Some(next);
         // The framebuffers belong to the old render pass.
         self.needs_recreate = true;
@@ -314,13 +357,13 @@ impl ViewState {
     }
 
     fn update_title(&mut self) {
-        let images = self.swapchain.as_ref().map_or(0, |s| s.images.len());
+        let images = self.objects.swapchain.as_ref().map_or(0, |s| s.images().len());
         let elapsed = self.title_clock.elapsed().as_secs_f64();
         let ms = if self.title_frames > 0 { elapsed * 1e3 / self.title_frames as f64 } else { 0.0 };
         self.window.set_title(&format!(
             "ashlar — {}{}, {}, {} images — {:.2} ms/frame (GPU {:.2} ms)",
             method_name(self.method),
-            match (self.method, &self.tracer) {
+            match (self.method, &self.objects.tracer) {
                 (Method::Raytrace, Some(t)) => format!(" ({} frames × {} spp)", t.frames, self.trace.spp.max(1)),
                 _ => self.shading.map_or(String::new(), |m| format!(" ({})", m.name())),
             },
@@ -335,21 +378,21 @@ impl ViewState {
 
     /// Draws and presents one frame. Returns whether a frame was presented.
     fn draw(&mut self) -> Result<bool> {
-        if self.needs_recreate || self.swapchain.is_none() {
+        if self.needs_recreate || self.objects.swapchain.is_none() {
             self.recreate()?;
         }
-        let Some(sc) = &self.swapchain else {
+        let d = &self.device;
+        let objects = &mut *self.objects;
+        let Some(sc) = &objects.swapchain else {
             return Ok(false); // zero-size window: paused
         };
-        let (raw_swapchain, extent) = (sc.raw, sc.extent);
-        let d = &self.device;
-        let loader = d.swapchain_loader.as_ref().unwrap();
+        let extent = sc.extent;
 
         // The one CPU wait of the frame loop: for the frame FRAMES_IN_FLIGHT submissions ago.
         let mut clock = Clock::start();
-        let slot = self.frames.begin(d)?;
+        let slot = objects.frames.begin(d)?;
         clock.fence();
-        if let Some(t) = &self.frames.frames[slot].timer {
+        if let Some(t) = &objects.frames.frames[slot].timer {
             // Nothing was recorded in this slot before its first use.
             if let Ok(times) = t.read(d) {
                 if !times.is_empty() {
@@ -360,67 +403,48 @@ impl ViewState {
         }
         // Reading the last frame's timestamps counts as recording this one.
         clock.part(RECORD);
-        // SAFETY: the swapchain and semaphore are alive; the semaphore is unsignalled (its frame slot's previous wait completed, the slot's fence was waited in `begin`).
-        let acquired = unsafe {
-            loader.acquire_next_image(raw_swapchain, u64::MAX, self.image_available[slot], vk::Fence::null())
-        };
-        let index = match acquired {
-            Ok((index, suboptimal)) => {
+        // The semaphore is unsignalled: its frame slot's previous wait completed (the slot's
+        // fence was waited for in `begin`).
+        let index = match sc.acquire(d, objects.image_available[slot])? {
+            Acquired::Image { index, suboptimal } => {
                 // Draw this one (its semaphore is signalled), re-create before the next.
                 self.needs_recreate |= suboptimal;
-                index
+                index as usize
             }
-            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => {
+            Acquired::OutOfDate => {
                 self.needs_recreate = true;
                 return Ok(false);
             }
-            Err(e) => return Err(crate::vk::VkError { call: "vkAcquireNextImageKHR", result: e }.into()),
         };
         clock.part(ACQUIRE);
 
-        let sc = self.swapchain.as_ref().unwrap();
-        let cmd = self.frames.begin_commands(d)?;
-        let frame = self.frames.current();
+        let rec = objects.frames.begin_commands(d)?;
+        let frame = objects.frames.current();
+        let image = sc.images()[index];
         // Where the first use of the acquired image is: the raster pass writes it as a colour
         // attachment, the ray tracer copies into it.
-        let first_use = match (self.method, &mut self.tracer) {
+        let first_use = match (self.method, &mut objects.tracer) {
             (Method::Raytrace, Some(tracer)) => {
                 let timer = frame.timer.as_mut();
-                tracer.record(d, cmd, &self.scene, &self.camera, sc.images[index as usize], is_bgra(sc.format), timer);
+                tracer.record(&rec, &self.scene, &self.camera, image, is_bgra(sc.format), timer);
                 vk::PipelineStageFlags::TRANSFER
             }
             _ => {
-                self.renderer.record_frame(
-                    d,
-                    frame,
-                    &sc.targets,
-                    sc.framebuffers[index as usize],
-                    extent,
-                    &self.scene,
-                    &self.camera,
-                );
+                let output = sc.framebuffers[index];
+                objects.renderer.record_frame(&rec, frame, &sc.targets, output, extent, &self.scene, &self.camera);
                 vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
             }
         };
-        if let Some(buffer) = self.readbacks.get(slot) {
-            record_copy_out(d, cmd, sc.images[index as usize], extent, buffer);
+        if let Some(buffer) = objects.readbacks.get(slot) {
+            record_copy_out(&rec, image, extent, buffer);
         }
-        let render_finished = sc.render_finished[index as usize];
         clock.part(RECORD);
-        self.frames.submit(d, Some((self.image_available[slot], first_use)), &[render_finished])?;
+        let wait = (objects.image_available[slot], first_use);
+        objects.frames.submit(rec, Some(wait), &[sc.render_finished[index]])?;
         clock.part(SUBMIT);
 
-        let waits = [render_finished];
-        let swapchains = [raw_swapchain];
-        let indices = [index];
-        let present =
-            vk::PresentInfoKHR::default().wait_semaphores(&waits).swapchains(&swapchains).image_indices(&indices);
-        // SAFETY: the swapchain and render-finished semaphore (one per image) are alive; the submit that signals it came first on this queue.
-        match unsafe { loader.queue_present(d.graphics_queue, &present) } {
-            Ok(suboptimal) => self.needs_recreate |= suboptimal,
-            Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => self.needs_recreate = true,
-            Err(e) => return Err(crate::vk::VkError { call: "vkQueuePresentKHR", result: e }.into()),
-        }
+        // After the submit that signals the image's render-finished semaphore, on this queue.
+        self.needs_recreate |= sc.present(d, index as u32)?;
         clock.part(PRESENT);
         self.overhead.record(self.present_mode, clock.sample);
         self.presented += 1;
@@ -441,8 +465,8 @@ impl ViewState {
         Ok(())
     }
 
-    /// Saves the screenshot (if asked) and frees everything in reverse order of creation.
-    fn finish(mut self, screenshot: Option<&PathBuf>) -> Result<()> {
+    /// Saves the screenshot (if asked); the state's drop then frees everything.
+    fn finish(self, screenshot: Option<&PathBuf>) -> Result<()> {
         let idle = self.device.wait_idle();
         if let (Some(t0), true) = (self.first_present, self.presented > 1) {
             let mut gpu = self.gpu_samples.clone();
@@ -461,31 +485,16 @@ impl ViewState {
                 eprintln!("ashlar: {line}");
             }
         }
-        let saved = match (screenshot, self.last_slot, &self.swapchain) {
-            (Some(path), Some(slot), Some(sc)) if idle.is_ok() => save_screenshot(&self.readbacks[slot], sc, path),
+        let saved = match (screenshot, self.last_slot, &self.objects.swapchain) {
+            (Some(path), Some(slot), Some(sc)) if idle.is_ok() => {
+                save_screenshot(&self.objects.readbacks[slot], sc, path)
+            }
             (Some(path), _, _) => {
                 Err(UserError::file(path, "no frame was presented, so there is no screenshot").into())
             }
             _ => Ok(()),
         };
-        let d = &self.device;
-        // SAFETY: the device was waited for (`idle`; if that failed the device is lost, and a
-        // lost device's objects may be freed), and nothing is used after the window closes.
-        unsafe {
-            self.tracer.take().destroy(d);
-            self.frames.destroy(d);
-            self.renderer.destroy(d);
-            for b in self.readbacks.drain(..) {
-                b.destroy(d);
-            }
-            self.swapchain.take().destroy(d);
-            for &s in &self.image_available {
-                d.raw.destroy_semaphore(s, None);
-            }
-        }
-        // The device's drop frees the surface too (the instance owns it).
-        drop(self.device);
-        drop(self.window);
+        drop(self);
         idle?;
         saved
     }
@@ -493,12 +502,12 @@ impl ViewState {
 
 /// Copies the frame's swapchain image into `buffer` after the render pass (for `--screenshot`),
 /// leaving the image ready to present.
-fn record_copy_out(d: &Device, cmd: vk::CommandBuffer, image: vk::Image, extent: vk::Extent2D, buffer: &Buffer) {
-    use crate::vk::barrier::{self, Use};
+fn record_copy_out(rec: &Recorder, image: vk::Image, extent: vk::Extent2D, buffer: &Buffer) {
+    use crate::vk::barrier::Use;
     let range = crate::vk::image::COLOR_RANGE;
-    barrier::image(d, cmd, image, range, Use::PresentableColorAttachment, Use::TransferSrc);
-    crate::vk::readback::record_readback(d, cmd, image, extent, buffer);
-    barrier::image(d, cmd, image, range, Use::TransferSrc, Use::Present);
+    rec.image_barrier(image, range, Use::PresentableColorAttachment, Use::TransferSrc);
+    crate::vk::readback::record_readback(rec, image, extent, buffer);
+    rec.image_barrier(image, range, Use::TransferSrc, Use::Present);
 }
 
 fn save_screenshot(buffer: &Buffer, sc: &Swapchain, path: &std::path::Path) -> Result<()> {

@@ -6,7 +6,7 @@
 
 use std::time::Instant;
 
-use ash::vk;
+use crate::vk::types as vk;
 
 use crate::app::bench::percentile;
 use crate::vk::convert::present_mode_name;

@@ -4,20 +4,20 @@
 //! render-finished semaphore per image (a semaphore per frame in flight could be reused while
 //! the presentation engine still holds it).
 
-use anyhow::{bail, Result};
-use ash::vk;
+use anyhow::Result;
 
 use crate::error::UserError;
 use crate::raster::renderer::Renderer;
 use crate::raster::targets::Targets;
 use crate::vk::convert::{present_mode_name, PresentMode};
-use crate::vk::guard::Guard;
-use crate::vk::{image::create_view, Check, Device};
+use crate::vk::guard::{destroy_in_order, Destroy, Guard};
+use crate::vk::swapchain::{self, Acquired};
+use crate::vk::types as vk;
+use crate::vk::{sync, Device};
 
 pub struct Swapchain {
-    pub raw: vk::SwapchainKHR,
-    pub images: Vec<vk::Image>,
-    views: Vec<vk::ImageView>,
+    /// The swapchain itself, its images and a view of each.
+    chain: swapchain::Swapchain,
     /// Per image, its output framebuffer (the post pass's with the post chain, else the scene
     /// pass's).
     pub framebuffers: Vec<vk::Framebuffer>,
@@ -33,12 +33,14 @@ pub struct Swapchain {
     pub can_write: bool,
 }
 
+destroy_in_order!(
+    Swapchain { render_finished, framebuffers, targets, chain }
+    without { format, extent, present_mode, can_read_back, can_write }
+);
+
 /// The sRGB surface format the renderer writes linear light into; the hardware encodes.
 pub fn choose_format(device: &Device, surface: vk::SurfaceKHR) -> Result<vk::SurfaceFormatKHR> {
-    let loader = device.instance.surface.as_ref().expect("instance made for a window");
-    // SAFETY: the physical device (and surface) come from this live instance.
-    let formats = unsafe { loader.get_physical_device_surface_formats(device.physical, surface) }
-        .check("vkGetPhysicalDeviceSurfaceFormatsKHR")?;
+    let formats = device.surface_support(surface)?.formats;
     let preferred = [vk::Format::B8G8R8A8_SRGB, vk::Format::R8G8B8A8_SRGB];
     preferred
         .iter()
@@ -57,10 +59,7 @@ pub fn choose_present_mode(
     surface: vk::SurfaceKHR,
     wanted: PresentMode,
 ) -> Result<vk::PresentModeKHR> {
-    let loader = device.instance.surface.as_ref().expect("instance made for a window");
-    // SAFETY: the physical device (and surface) come from this live instance.
-    let modes = unsafe { loader.get_physical_device_surface_present_modes(device.physical, surface) }
-        .check("vkGetPhysicalDeviceSurfacePresentModesKHR")?;
+    let modes = device.surface_support(surface)?.present_modes;
     if modes.contains(&wanted.to_vk()) {
         Ok(wanted.to_vk())
     } else {
@@ -76,7 +75,8 @@ pub fn choose_present_mode(
 
 impl Swapchain {
     /// Creates (or re-creates, passing the old one) the swapchain for the window's current size.
-    /// Returns `None` while the surface has zero area (a minimised window).
+    /// Returns `None` while the surface has zero area (a minimised window). The caller waited
+    /// for the device: the old swapchain and what was drawn with it are freed here.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         device: &Device,
@@ -87,11 +87,15 @@ impl Swapchain {
         renderer: &Renderer,
         old: Option<Swapchain>,
     ) -> Result<Option<Self>> {
-        let surface_loader = device.instance.surface.as_ref().expect("instance made for a window");
-        let loader = device.swapchain_loader.as_ref().expect("device made with a surface");
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let caps = unsafe { surface_loader.get_physical_device_surface_capabilities(device.physical, surface) }
-            .check("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?;
+        // What was drawn into the old images goes now; the old swapchain itself is retired by
+        // the new one's creation.
+        let old = old.map(|old| {
+            let Swapchain { chain, render_finished, framebuffers, targets, .. } = old;
+            // SAFETY: the caller waited for the device.
+            unsafe { (targets, framebuffers, render_finished).destroy(device) };
+            chain
+        });
+        let caps = device.surface_support(surface)?.capabilities;
         // u32::MAX means "the surface follows the swapchain": then the window's size decides.
         let extent = if caps.current_extent.width != u32::MAX {
             caps.current_extent
@@ -102,10 +106,8 @@ impl Swapchain {
             }
         };
         if extent.width == 0 || extent.height == 0 {
-            if let Some(old) = old {
-                // SAFETY: the caller waited for the device before re-creating (see `recreate`).
-                unsafe { old.destroy(device) };
-            }
+            // SAFETY: the caller waited for the device.
+            unsafe { old.destroy(device) };
             return Ok(None);
         }
 
@@ -144,55 +146,31 @@ impl Swapchain {
             .pre_transform(caps.current_transform)
             .composite_alpha(composite)
             .present_mode(present_mode)
-            .clipped(true)
-            .old_swapchain(old.as_ref().map_or(vk::SwapchainKHR::null(), |o| o.raw));
-        // SAFETY: the surface is alive and `info` (with the old swapchain, retired by this call) outlives it.
-        let raw = unsafe { loader.create_swapchain(&info, None) }.check("vkCreateSwapchainKHR");
-        // The old swapchain is retired by the create call; free it whether or not that worked.
-        if let Some(old) = old {
-            // SAFETY: the device is idle (the caller waited), and the new swapchain does not
-            // refer to the old one's images, views or framebuffers.
-            unsafe { old.destroy(device) };
-        }
-        let raw = Guard::new(device, raw?);
-        device.name(*raw, "swapchain");
-        // SAFETY: the swapchain was just created.
-        let images = unsafe { loader.get_swapchain_images(*raw) }.check("vkGetSwapchainImagesKHR")?;
-        if images.is_empty() {
-            bail!("the swapchain has no images");
-        }
+            .clipped(true);
+        let chain = Guard::new(device, swapchain::Swapchain::new(device, &info, old)?);
         let (raster, post) = (&renderer.raster, renderer.post.as_ref());
         let targets = Guard::new(device, Targets::new(device, "swapchain", raster, post, extent)?);
-        let mut views = Guard::new(device, Vec::new());
         let mut framebuffers = Guard::new(device, Vec::new());
         let mut render_finished = Guard::new(device, Vec::new());
-        for (i, &image) in images.iter().enumerate() {
-            device.name(image, &format!("swapchain image {i}"));
-            views.push(create_view(device, image, format.format, vk::ImageAspectFlags::COLOR, 1)?);
-            let fb = targets.output_framebuffer(device, raster, post, views[i], extent)?;
+        for (i, &view) in chain.views.iter().enumerate() {
+            let fb = targets.output_framebuffer(device, raster, post, view, extent)?;
             framebuffers.push(fb);
             device.name(fb, &format!("swapchain framebuffer {i}"));
-            // SAFETY: a default create info on a live device.
-            let sem = unsafe { device.raw.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
-                .check("vkCreateSemaphore")?;
-            render_finished.push(sem);
-            device.name(sem, &format!("render finished {i}"));
+            render_finished.push(sync::semaphore(device, &format!("render finished {i}"))?);
         }
         crate::verbose!(
             "swapchain: {}×{}, {} images, {}, {:?}",
             extent.width,
             extent.height,
-            images.len(),
+            chain.images.len(),
             present_mode_name(present_mode),
             format.format
         );
         Ok(Some(Self {
             render_finished: render_finished.disarm(),
             framebuffers: framebuffers.disarm(),
-            views: views.disarm(),
             targets: targets.disarm(),
-            raw: raw.disarm(),
-            images,
+            chain: chain.disarm(),
             format: format.format,
             extent,
             present_mode,
@@ -201,30 +179,18 @@ impl Swapchain {
         }))
     }
 
-    /// Frees its Vulkan objects (the caller waits for the device first).
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        let loader = device.swapchain_loader.as_ref().expect("device made with a surface");
-        // SAFETY: the caller's contract (see # Safety); each object is this one's own, freed once.
-        unsafe {
-            for &s in &self.render_finished {
-                device.raw.destroy_semaphore(s, None);
-            }
-            for &fb in &self.framebuffers {
-                device.raw.destroy_framebuffer(fb, None);
-            }
-            for &v in &self.views {
-                device.raw.destroy_image_view(v, None);
-            }
-        }
-        // SAFETY: the caller's contract; the views and framebuffers on the images went first.
-        unsafe {
-            self.targets.destroy(device);
-            loader.destroy_swapchain(self.raw, None);
-        }
+    /// The presentation engine's images.
+    pub fn images(&self) -> &[vk::Image] {
+        &self.chain.images
+    }
+
+    /// The next image to draw into; `signal` is signalled when it may be written.
+    pub fn acquire(&self, device: &Device, signal: vk::Semaphore) -> Result<Acquired> {
+        self.chain.acquire(device, signal)
+    }
+
+    /// Presents image `index` after its frame's `render_finished`; whether to re-create.
+    pub fn present(&self, device: &Device, index: u32) -> Result<bool> {
+        self.chain.present(device, index, self.render_finished[index as usize])
     }
 }
-
-crate::vk::guard::impl_destroy!(Swapchain);

@@ -4,7 +4,6 @@
 //! Everything is made at load; a frame only fits the views and records the draws.
 
 use anyhow::Result;
-use ash::vk;
 use glam::Mat4;
 
 use super::fit::{self, Bounds, LayerView};
@@ -16,10 +15,11 @@ use crate::geometry::camera::Camera;
 use crate::geometry::mesh::Vertex;
 use crate::raster::scene::GpuScene;
 use crate::scene::{AreaShape, LightType, Scene};
-use crate::vk::guard::Guard;
-use crate::vk::image::ImageDesc;
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::image::{create_view, ImageDesc};
 use crate::vk::samplers::SamplerKey;
-use crate::vk::{pipeline, Check, Device, Image};
+use crate::vk::types as vk;
+use crate::vk::{pipeline, Device, Image, Recorder};
 
 const MAX_VIEWS: usize = crate::abi::MAX_SHADOW_VIEWS as usize;
 const FORMAT: vk::Format = vk::Format::D32_SFLOAT;
@@ -58,6 +58,11 @@ pub struct ShadowPass {
     compare_sampler: vk::Sampler,
     depth_sampler: vk::Sampler,
 }
+
+destroy_in_order!(
+    ShadowPass { framebuffers, layer_views, array_view, pipeline, layout, render_pass, image }
+    without { options, plan, layers, bounds, compare_sampler, depth_sampler }
+);
 
 /// The shader stages that read the maps: lighting happens in the fragment stage, or per vertex
 /// (Gouraud) in the vertex or tessellation-evaluation stage.
@@ -129,10 +134,7 @@ fn render_pass(device: &Device) -> Result<vk::RenderPass> {
     ];
     let info =
         vk::RenderPassCreateInfo::default().attachments(&attachment).subpasses(&subpass).dependencies(&dependencies);
-    // SAFETY: the create info and the arrays it points to live through the call.
-    let pass = unsafe { device.raw.create_render_pass(&info, None) }.check("vkCreateRenderPass")?;
-    device.name(pass, "shadow render pass");
-    Ok(pass)
+    pipeline::render_pass(device, &info, "shadow render pass")
 }
 
 /// The depth-only pipeline: positions only (the mesh vertex layout's first attribute), no
@@ -221,17 +223,14 @@ fn layer_view(
     count: u32,
     ty: vk::ImageViewType,
 ) -> Result<vk::ImageView> {
-    let info = vk::ImageViewCreateInfo::default().image(image).view_type(ty).format(FORMAT).subresource_range(
-        vk::ImageSubresourceRange {
-            aspect_mask: vk::ImageAspectFlags::DEPTH,
-            base_mip_level: 0,
-            level_count: 1,
-            base_array_layer: first,
-            layer_count: count,
-        },
-    );
-    // SAFETY: the image is alive and the view lies within its layers.
-    Ok(unsafe { device.raw.create_image_view(&info, None) }.check("vkCreateImageView")?)
+    let range = vk::ImageSubresourceRange {
+        aspect_mask: vk::ImageAspectFlags::DEPTH,
+        base_mip_level: 0,
+        level_count: 1,
+        base_array_layer: first,
+        layer_count: count,
+    };
+    create_view(device, image, ty, FORMAT, range)
 }
 
 /// Per scene light, its layers (None: it casts no shadow), and the layers in all.
@@ -330,8 +329,7 @@ impl ShadowPass {
             framebuffers.push(fb);
         }
         // A format that cannot be filtered linearly still compares, one texel at a time.
-        // SAFETY: a query on the live physical device.
-        let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, FORMAT) };
+        let props = device.format_properties(FORMAT);
         let linear = props.optimal_tiling_features.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR);
         let filter =
             if options.filter == ShadowFilter::Hard || !linear { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
@@ -436,65 +434,28 @@ impl ShadowPass {
 
     /// Records every layer's depth pass (the views [`ShadowPass::prepare`] fitted); with no
     /// light casting a shadow, only the clear of the stand-in.
-    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, scene: &GpuScene, matrices: &[[[f32; 4]; 4]]) {
-        let d = &device.raw;
+    pub fn record(&self, rec: &Recorder, scene: &GpuScene, matrices: &[[[f32; 4]; 4]]) {
         let extent = self.image.extent;
         let clear = [vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } }];
         for (layer, fb) in self.framebuffers.iter().enumerate() {
-            let begin = vk::RenderPassBeginInfo::default()
-                .render_pass(self.render_pass)
-                .framebuffer(*fb)
-                .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-                .clear_values(&clear);
-            // SAFETY: `cmd` is recording; the render pass, framebuffer, pipeline and mesh buffers are alive until the frame's fence.
-            unsafe {
-                d.cmd_begin_render_pass(cmd, &begin, vk::SubpassContents::INLINE);
-                if self.active() {
-                    pipeline::set_full_viewport(device, cmd, extent);
-                    d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
-                    d.cmd_set_depth_bias(cmd, self.options.constant_bias, 0.0, self.options.slope_bias);
-                    let clip = matrices[layer];
-                    for draw in &scene.draws {
-                        let mesh = &scene.meshes[draw.mesh];
-                        let push = ShadowPush { model: draw.push.model, light_clip: clip };
-                        d.cmd_push_constants(
-                            cmd,
-                            self.layout,
-                            vk::ShaderStageFlags::VERTEX,
-                            0,
-                            bytemuck::bytes_of(&push),
-                        );
-                        d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                        d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                        // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
-                        let level = scene.level(draw);
-                        d.cmd_draw_indexed(cmd, level.index_count, 1, level.first_index, level.vertex_offset, 0);
-                    }
-                }
-                d.cmd_end_render_pass(cmd);
+            let pass = rec.render_pass(self.render_pass, *fb, extent, &clear);
+            if !self.active() {
+                continue;
+            }
+            pass.set_full_viewport(extent);
+            pass.bind_pipeline(vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+            pass.set_depth_bias(self.options.constant_bias, self.options.slope_bias);
+            let clip = matrices[layer];
+            for draw in &scene.draws {
+                let mesh = &scene.meshes[draw.mesh];
+                let push = ShadowPush { model: draw.push.model, light_clip: clip };
+                pass.push_constants(self.layout, vk::ShaderStageFlags::VERTEX, 0, &push);
+                pass.bind_vertex_buffers(0, [(&mesh.vertices, 0)]);
+                pass.bind_index_buffer(&mesh.indices, 0, vk::IndexType::UINT32);
+                // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
+                let level = scene.level(draw);
+                pass.draw_indexed(level.index_count, 1, level.first_index, level.vertex_offset, 0);
             }
         }
-    }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract covers every object; freed in reverse order of creation.
-        unsafe {
-            for fb in &self.framebuffers {
-                device.raw.destroy_framebuffer(*fb, None);
-            }
-            for v in &self.layer_views {
-                device.raw.destroy_image_view(*v, None);
-            }
-            device.raw.destroy_image_view(self.array_view, None);
-            device.raw.destroy_pipeline(self.pipeline, None);
-            device.raw.destroy_pipeline_layout(self.layout, None);
-            device.raw.destroy_render_pass(self.render_pass, None);
-        }
-        // SAFETY: the caller's contract.
-        unsafe { self.image.destroy(device) };
     }
 }

@@ -4,11 +4,11 @@
 //! laid out for each frame's extent.
 
 use anyhow::Result;
-use ash::vk;
 
 use super::ShadowPass;
-use crate::vk::guard::Guard;
-use crate::vk::{pipeline, Device};
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::types as vk;
+use crate::vk::{pipeline, Device, RenderPass};
 
 /// `ShadowMapShowPush` in shaders/raster/shadow_map.frag.
 #[repr(C)]
@@ -35,6 +35,8 @@ pub struct ShadowMapView {
     light: u32,
     layers: u32,
 }
+
+destroy_in_order!(ShadowMapView { pipeline, layout } without { light, layers });
 
 impl ShadowMapView {
     /// `None` when no light casts a shadow (the caller says so to the user).
@@ -87,28 +89,12 @@ impl ShadowMapView {
     }
 
     /// Inside the scene pass, in place of the scene's draws.
-    pub fn record(&self, device: &Device, cmd: vk::CommandBuffer, frame_set: vk::DescriptorSet, extent: vk::Extent2D) {
+    pub fn record(&self, pass: &RenderPass, frame_set: vk::DescriptorSet, extent: vk::Extent2D) {
         let (cols, tile) = tiling(self.layers, extent);
         let push = Push { grid: [self.light as i32, cols as i32, self.layers as i32, 0], tile: [tile, 0.0, 0.0, 0.0] };
-        // SAFETY: `cmd` is recording inside the scene pass (the caller's); the pipeline, layout and set stay alive until the frame's fence signals.
-        unsafe {
-            let d = &device.raw;
-            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
-            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout, 0, &[frame_set], &[]);
-            d.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::FRAGMENT, 0, bytemuck::bytes_of(&push));
-            d.cmd_draw(cmd, 3, 1, 0, 0);
-        }
-    }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract; freed in reverse order of creation.
-        unsafe {
-            device.raw.destroy_pipeline(self.pipeline, None);
-            device.raw.destroy_pipeline_layout(self.layout, None);
-        }
+        pass.bind_pipeline(vk::PipelineBindPoint::GRAPHICS, self.pipeline);
+        pass.bind_descriptor_sets(vk::PipelineBindPoint::GRAPHICS, self.layout, 0, &[frame_set]);
+        pass.push_constants(self.layout, vk::ShaderStageFlags::FRAGMENT, 0, &push);
+        pass.draw(3, 1, 0, 0);
     }
 }

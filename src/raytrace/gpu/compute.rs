@@ -2,14 +2,12 @@
 //! constants; the trace kernel's set 1 (output and accumulation images).
 
 use anyhow::{Context, Result};
-use ash::vk;
-
 use gpu_allocator::MemoryLocation;
 
-use crate::vk::barrier::{self, Use};
-use crate::vk::guard::Guard;
-use crate::vk::Buffer;
-use crate::vk::{descriptors, pipeline, Device};
+use crate::vk::barrier::Use;
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::types as vk;
+use crate::vk::{descriptors, pipeline, Buffer, Device, Recorder};
 
 use super::abi::Push;
 use super::scene::storage;
@@ -24,6 +22,8 @@ pub(in crate::raytrace) struct Compute {
     pub(in crate::raytrace) pool: vk::DescriptorPool,
     pub(in crate::raytrace) set1: vk::DescriptorSet,
 }
+
+destroy_in_order!(Compute { pipeline, pool, layout, set1_layout } without { set1 });
 
 impl Compute {
     pub(in crate::raytrace) fn new(
@@ -42,7 +42,10 @@ impl Compute {
         }];
         let layouts = [scene_layout, *set1_layout];
         let layout = Guard::new(device, pipeline::layout(device, &format!("{name} pipeline layout"), &layouts, &push)?);
-        // Scoped: the module is freed once the pipeline exists.
+        let pool = Guard::new(device, descriptors::pool_for(device, &format!("{name} descriptor pool"), 1, set1)?);
+        let set1 = descriptors::allocate(device, *pool, &[*set1_layout])?[0];
+        // Scoped: the module is freed once the pipeline exists. The pipeline is made last, as
+        // it is the slow part (the driver compiles the kernel).
         let module = Guard::new(device, pipeline::shader_module(device, name, spirv)?);
         let (entries, data) = variant.specialization();
         let spec = vk::SpecializationInfo::default().map_entries(&entries).data(&data);
@@ -52,57 +55,23 @@ impl Compute {
             .name(c"main")
             .specialization_info(&spec);
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(*layout);
-        // SAFETY: the layout and module are alive; `info` points at locals that outlive the call.
-        let created = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) };
-        let pipeline = created.map_err(|(_, r)| crate::vk::VkError { call: "vkCreateComputePipelines", result: r })?[0];
-        let pipeline = Guard::new(device, pipeline);
-        device.name(*pipeline, name);
-        let pool = Guard::new(device, descriptors::pool_for(device, &format!("{name} descriptor pool"), 1, set1)?);
-        let set1 = descriptors::allocate(device, *pool, &[*set1_layout])?[0];
-        Ok(Self {
-            set1_layout: set1_layout.disarm(),
-            layout: layout.disarm(),
-            pipeline: pipeline.disarm(),
-            pool: pool.disarm(),
-            set1,
-        })
+        let pipeline = pipeline::compute(device, vk::PipelineCache::null(), &info, name)?;
+        Ok(Self { set1_layout: set1_layout.disarm(), layout: layout.disarm(), pipeline, pool: pool.disarm(), set1 })
     }
 
     /// Binds the pipeline, both sets and the push constants, and dispatches `groups`.
     pub(in crate::raytrace) fn record(
         &self,
-        device: &Device,
-        cmd: vk::CommandBuffer,
+        rec: &Recorder,
         scene_set: vk::DescriptorSet,
         push: &Push,
         groups: [u32; 2],
     ) {
-        // SAFETY: `cmd` is recording (the caller's); every handle recorded stays alive until the submission's fence signals.
-        unsafe {
-            device.raw.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline);
-            device.raw.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::COMPUTE,
-                self.layout,
-                0,
-                &[scene_set, self.set1],
-                &[],
-            );
-            device.raw.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::COMPUTE, 0, bytemuck::bytes_of(push));
-            device.raw.cmd_dispatch(cmd, groups[0], groups[1], 1);
-        }
-    }
-
-    /// # Safety
-    /// No pending submission uses the pipeline or set 1, and nothing uses them afterwards.
-    pub(in crate::raytrace) unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract; each object is this one's own, freed in reverse order.
-        unsafe {
-            device.raw.destroy_descriptor_pool(self.pool, None);
-            device.raw.destroy_pipeline(self.pipeline, None);
-            device.raw.destroy_pipeline_layout(self.layout, None);
-            device.raw.destroy_descriptor_set_layout(self.set1_layout, None);
-        }
+        let compute = vk::PipelineBindPoint::COMPUTE;
+        rec.bind_pipeline(compute, self.pipeline);
+        rec.bind_descriptor_sets(compute, self.layout, 0, &[scene_set, self.set1]);
+        rec.push_constants(self.layout, vk::ShaderStageFlags::COMPUTE, 0, push);
+        rec.dispatch(groups[0], groups[1], 1);
     }
 }
 
@@ -186,22 +155,11 @@ pub(in crate::raytrace) fn bind_images(
 /// on this project's machines, more than a sample, so the first batch paid it inside the
 /// timed trace. Here it is paid once, with the allocation, as a renderer reusing its memory
 /// (the window; Mitsuba's warm render) pays it never.
-pub(in crate::raytrace) fn clear_to_general(device: &Device, cmd: vk::CommandBuffer, images: &[vk::Image]) {
+pub(in crate::raytrace) fn clear_to_general(rec: &Recorder, images: &[vk::Image]) {
     let range = crate::vk::image::COLOR_RANGE;
     for &image in images {
-        barrier::image(device, cmd, image, range, Use::Nothing, Use::TransferDst);
-        // SAFETY: `cmd` is recording; the image is alive, has TRANSFER_DST usage and is in TRANSFER_DST_OPTIMAL (the barrier above).
-        unsafe {
-            device.raw.cmd_clear_color_image(
-                cmd,
-                image,
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &vk::ClearColorValue::default(),
-                &[range],
-            )
-        };
-        barrier::image(device, cmd, image, range, Use::TransferDst, Use::ComputeReadWrite);
+        rec.image_barrier(image, range, Use::Nothing, Use::TransferDst);
+        rec.clear_color_image(image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &vk::ClearColorValue::default(), &[range]);
+        rec.image_barrier(image, range, Use::TransferDst, Use::ComputeReadWrite);
     }
 }
-
-crate::vk::guard::impl_destroy!(Compute);

@@ -1,19 +1,19 @@
 //! Headless ray tracing: trace a scene into a storage image and read it back.
 
 use anyhow::Result;
-use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::barrier::{self, Use};
+use crate::vk::barrier::Use;
 use crate::vk::guard::Guard;
 use crate::vk::image::ImageDesc;
 use crate::vk::query::{FrameTiming, PassTimer};
 use crate::vk::readback::{read_pixels, record_readback};
-use crate::vk::{commands, descriptors, Buffer, Device, Image};
+use crate::vk::types as vk;
+use crate::vk::{commands, descriptors, Buffer, Device, Image, Recorder};
 use std::time::Instant;
 
 use super::abi::Push;
@@ -28,8 +28,7 @@ use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMA
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
 pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {
-    // SAFETY: the physical device (and surface) come from this live instance.
-    let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.physical, TRACE_FORMAT) };
+    let props = device.format_properties(TRACE_FORMAT);
     if !props.optimal_tiling_features.contains(vk::FormatFeatureFlags::STORAGE_IMAGE) {
         return Err(UserError::Message(format!(
             "device {:?} cannot write {TRACE_FORMAT:?} storage images (needed for --method raytrace)",
@@ -171,9 +170,9 @@ pub(in crate::raytrace) fn trace_image(
     let mut warm = *job.push;
     (warm.batch_first, warm.batch_count, warm.batch_flags) = (0, 0, 0);
     let warm_start = Instant::now();
-    commands::one_shot(device, |cmd| {
-        clear_to_general(device, cmd, &images);
-        job.compute.record(device, cmd, job.scene.set, &warm, [1, 1]);
+    commands::one_shot(device, |rec| {
+        clear_to_general(rec, &images);
+        job.compute.record(rec, job.scene.set, &warm, [1, 1]);
     })?;
     crate::verbose!("trace: first dispatch (one workgroup, no samples) {:.2} s", warm_start.elapsed().as_secs_f64());
 
@@ -203,18 +202,18 @@ pub(in crate::raytrace) fn trace_image(
             (push.batch_first, push.batch_count, push.batch_flags) = (first, count, carry_in | carry_out);
             reset_stats(&mut stats);
             let batch_start = Instant::now();
-            commands::one_shot(device, |cmd| {
+            commands::one_shot(device, |rec| {
                 // The last batch's (or the warm-up's) writes of all three images come first.
-                compute_to_compute(device, cmd);
+                compute_to_compute(rec);
+                let mut timer = timer.as_deref_mut();
                 if let Some(t) = timer.as_deref_mut() {
-                    t.reset(device, cmd);
-                    t.begin(device, cmd, "trace");
+                    t.reset(rec);
                 }
-                job.compute.record(device, cmd, job.scene.set, &push, groups);
-                if let Some(t) = timer.as_deref_mut() {
-                    t.end(device, cmd);
-                }
-                barrier::buffer(device, cmd, stats.raw, Use::ComputeWrite, Use::HostRead);
+                // Not labelled without timings (one dispatch a submission needs no label).
+                let trace = timer.map(|t| rec.timed(Some(t), "trace"));
+                job.compute.record(rec, job.scene.set, &push, groups);
+                drop(trace);
+                rec.buffer_barrier(&stats, Use::ComputeWrite, Use::HostRead);
             })?;
             planner.record(count, batch_start.elapsed());
             if let Some(t) = timer.as_deref() {
@@ -233,14 +232,14 @@ pub(in crate::raytrace) fn trace_image(
             break;
         }
     }
-    commands::one_shot(device, |cmd| {
-        barrier::image(device, cmd, target.raw, target.full_range(), Use::ComputeWrite, Use::TransferSrc);
-        record_readback(device, cmd, target.raw, extent, &readback);
+    commands::one_shot(device, |rec| {
+        rec.image_barrier(target.raw, target.full_range(), Use::ComputeWrite, Use::TransferSrc);
+        record_readback(rec, target.raw, extent, &readback);
     })?;
     Ok((read_pixels(&readback, extent), all_times, counters, reached))
 }
 
 /// One batch's writes (images and counters) before the next batch reads or writes them again.
-fn compute_to_compute(device: &Device, cmd: vk::CommandBuffer) {
-    barrier::memory(device, cmd, &[Use::ComputeWrite], &[Use::ComputeReadWrite]);
+fn compute_to_compute(rec: &Recorder) {
+    rec.memory_barrier(&[Use::ComputeWrite], &[Use::ComputeReadWrite]);
 }

@@ -32,11 +32,11 @@ pub use rays::trace_rays;
 pub use tracer::{render_frames, Tracer};
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::error::UserError;
 use crate::sampling::{poisson_disc, AaMode, Pattern, Rng};
 use crate::scene::Scene;
+use crate::vk::types as vk;
 
 use self::abi::Push;
 use self::pack::SceneData;

@@ -1,17 +1,17 @@
 //! The progressive ray tracer of the window: samples accumulate while the camera is still.
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::gpu::frame::FrameUniforms;
 use crate::limits::TextureBudget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
-use crate::vk::barrier::{self, Use};
-use crate::vk::guard::{Destroy, Guard};
+use crate::vk::barrier::Use;
+use crate::vk::guard::{destroy_in_order, Destroy, Guard};
 use crate::vk::image::ImageDesc;
 use crate::vk::query::PassTimer;
-use crate::vk::{commands, descriptors, Buffer, Device, Image};
+use crate::vk::types as vk;
+use crate::vk::{commands, descriptors, Buffer, Device, Image, Recorder};
 
 use super::abi::Push;
 use super::compute::{bind_images, clear_to_general, stats_buffer, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
@@ -41,6 +41,10 @@ pub struct Progressive {
     camera: Option<crate::geometry::camera::Camera>,
 }
 
+destroy_in_order!(
+    Progressive { images, compute, buffers, scene } without { extent, push, base_seed, frames, camera }
+);
+
 impl Progressive {
     pub fn new(device: &Device, scene: &Scene, opts: &TraceOptions) -> Result<Self> {
         let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
@@ -52,12 +56,13 @@ impl Progressive {
         };
         let gpu_scene =
             Guard::new(device, GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?);
+        let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
+        let stats = Guard::new(device, stats_buffer(device, "progressive ray counters")?);
+        // Last: compiling the kernel is the slow part.
         let compute = Guard::new(
             device,
             trace_compute(device, gpu_scene.layout, &Variant::choose(&data, &push, Carry::Progressive))?,
         );
-        let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
-        let stats = Guard::new(device, stats_buffer(device, "progressive ray counters")?);
         descriptors::Writes::new(compute.set1)
             .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])
             .submit(device);
@@ -104,7 +109,7 @@ impl Progressive {
             Image::new(device, &ImageDesc::new("progressive random state (unused)", RNG_FORMAT, one, storage))?,
         );
         // one_shot waits, so on an error the guards free images the GPU is done with.
-        commands::one_shot(device, |cmd| clear_to_general(device, cmd, &[output.raw, accum.raw, rng.raw]))?;
+        commands::one_shot(device, |rec| clear_to_general(rec, &[output.raw, accum.raw, rng.raw]))?;
         bind_images(device, self.compute.set1, output.view, accum.view, rng.view);
         self.images = Some((output.disarm(), accum.disarm(), rng.disarm()));
         self.extent = extent;
@@ -120,8 +125,7 @@ impl Progressive {
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
-        device: &Device,
-        cmd: vk::CommandBuffer,
+        rec: &Recorder,
         scene: &Scene,
         camera: &crate::geometry::camera::Camera,
         target: vk::Image,
@@ -129,7 +133,6 @@ impl Progressive {
         timer: Option<&mut PassTimer>,
     ) {
         let Some((output, _, _)) = &self.images else { return };
-        let d = &device.raw;
         if self.camera.as_ref() != Some(camera) {
             self.frames = 0;
             self.camera = Some(camera.clone());
@@ -138,15 +141,12 @@ impl Progressive {
         let uniforms = FrameUniforms::new(scene, camera, aspect, true);
         // The previous frame's trace read the uniforms and wrote the images, and its copy read
         // the output: all of it before this frame writes them again.
-        barrier::memory(
-            device,
-            cmd,
+        rec.memory_barrier(
             &[Use::ComputeUniformRead, Use::ComputeReadWrite, Use::TransferSrc],
             &[Use::TransferDst, Use::ComputeReadWrite],
         );
-        // SAFETY: `cmd` is recording; the uniform buffer is alive and has TRANSFER_DST usage, and the barrier before this orders the previous frame's reads first.
-        unsafe { d.cmd_update_buffer(cmd, self.scene.buffers[0].raw, 0, bytemuck::bytes_of(&uniforms)) };
-        barrier::memory(device, cmd, &[Use::TransferDst], &[Use::ComputeUniformRead]);
+        rec.update_buffer(&self.scene.buffers[0], 0, &uniforms);
+        rec.memory_barrier(&[Use::TransferDst], &[Use::ComputeUniformRead]);
 
         let mut push = self.push;
         push.seed = self.base_seed.wrapping_add(self.frames.wrapping_mul(0x9E37_79B9));
@@ -154,18 +154,14 @@ impl Progressive {
         push.blue_first = target_is_bgra as u32;
         push.accumulate = 1;
         let groups = [self.extent.width.div_ceil(8), self.extent.height.div_ceil(8)];
-        let mut timer = timer;
-        if let Some(t) = timer.as_deref_mut() {
-            t.begin(device, cmd, "trace");
-        }
-        self.compute.record(device, cmd, self.scene.set, &push, groups);
-        if let Some(t) = timer {
-            t.end(device, cmd);
+        {
+            let _trace = rec.timed(timer, "trace");
+            self.compute.record(rec, self.scene.set, &push, groups);
         }
         let range = crate::vk::image::COLOR_RANGE;
         // The trace's writes before the copy reads them, in the layout copies want.
-        barrier::image(device, cmd, output.raw, range, Use::ComputeReadWrite, Use::TransferSrc);
-        barrier::image(device, cmd, target, range, Use::AcquiredForTransfer, Use::TransferDst);
+        rec.image_barrier(output.raw, range, Use::ComputeReadWrite, Use::TransferSrc);
+        rec.image_barrier(target, range, Use::AcquiredForTransfer, Use::TransferDst);
         let layers = crate::vk::image::color_layers(0);
         let copy = vk::ImageCopy::default().src_subresource(layers).dst_subresource(layers).extent(vk::Extent3D {
             width: self.extent.width,
@@ -173,35 +169,11 @@ impl Progressive {
             depth: 1,
         });
         // A bit-for-bit copy: the shader already encoded sRGB and ordered the channels.
-        // SAFETY: `cmd` is recording; the output is TRANSFER_SRC_OPTIMAL and the acquired image TRANSFER_DST_OPTIMAL (barriers above), both of this extent.
-        unsafe {
-            d.cmd_copy_image(
-                cmd,
-                output.raw,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                target,
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[copy],
-            )
-        };
+        let (src, dst) = (vk::ImageLayout::TRANSFER_SRC_OPTIMAL, vk::ImageLayout::TRANSFER_DST_OPTIMAL);
+        rec.copy_image(output.raw, src, target, dst, &[copy]);
         // Back to GENERAL for the next frame's trace (its first barrier orders the copy first).
-        barrier::image(device, cmd, output.raw, range, Use::TransferSrc, Use::ComputeReadWrite);
-        barrier::image(device, cmd, target, range, Use::TransferDst, Use::Present);
+        rec.image_barrier(output.raw, range, Use::TransferSrc, Use::ComputeReadWrite);
+        rec.image_barrier(target, range, Use::TransferDst, Use::Present);
         self.frames += 1;
     }
-
-    /// # Safety
-    /// No pending submission uses the ray tracer (the window waits for the device to be idle),
-    /// and nothing uses it afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract, for every object; freed in reverse order of creation.
-        unsafe {
-            self.images.destroy(device);
-            self.buffers.destroy(device);
-            self.compute.destroy(device);
-            self.scene.destroy(device);
-        }
-    }
 }
-
-crate::vk::guard::impl_destroy!(Progressive);

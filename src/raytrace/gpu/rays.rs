@@ -2,15 +2,15 @@
 //! intersection tests compare with the f64 reference.
 
 use anyhow::Result;
-use ash::vk;
 use glam::Vec3;
 use gpu_allocator::MemoryLocation;
 
 use crate::abi::{HitOut, RayIn};
 use crate::limits::TextureBudget;
 use crate::scene::Scene;
-use crate::vk::barrier::{self, Use};
+use crate::vk::barrier::Use;
 use crate::vk::guard::Guard;
+use crate::vk::types as vk;
 use crate::vk::{commands, descriptors, Buffer, Device};
 
 use super::abi::{GpuHit, GpuRay, Push};
@@ -65,9 +65,9 @@ pub(in crate::raytrace) fn trace_batch(
     descriptors::Writes::new(compute.set1)
         .buffers(0, vk::DescriptorType::STORAGE_BUFFER, &[&input, &output])
         .submit(device);
-    commands::one_shot(device, |cmd| {
-        compute.record(device, cmd, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
-        barrier::buffer(device, cmd, output.raw, Use::ComputeWrite, Use::HostRead);
+    commands::one_shot(device, |rec| {
+        compute.record(rec, scene.set, push, [(rays.len() as u32).div_ceil(64), 1]);
+        rec.buffer_barrier(&output, Use::ComputeWrite, Use::HostRead);
     })?;
     let out: &[HitOut] = bytemuck::cast_slice(&output.mapped_ref()[..rays.len() * std::mem::size_of::<HitOut>()]);
     Ok(out

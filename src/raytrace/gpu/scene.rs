@@ -1,13 +1,13 @@
 //! The packed scene on the GPU: its storage buffers, textures and set 0.
 
 use anyhow::Result;
-use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::gpu::frame::FrameUniforms;
 use crate::gpu::texture::Texture;
 use crate::scene::Scene;
-use crate::vk::guard::{Destroy, Guard};
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
 
 use super::pack::SceneData;
@@ -22,6 +22,9 @@ pub(in crate::raytrace) struct GpuTraceScene {
     pub(in crate::raytrace) buffers: Vec<Buffer>,
     pub(in crate::raytrace) textures: Vec<Texture>,
 }
+
+// The set goes with its pool.
+destroy_in_order!(GpuTraceScene { pool, textures, buffers, layout } without { set });
 
 pub(in crate::raytrace) fn storage(i: u32) -> vk::DescriptorSetLayoutBinding<'static> {
     descriptors::binding(i, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)
@@ -158,20 +161,4 @@ impl GpuTraceScene {
             textures: textures.disarm(),
         })
     }
-
-    /// # Safety
-    /// No pending submission uses the scene's set, buffers or textures, and nothing uses them
-    /// afterwards.
-    pub(in crate::raytrace) unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract; every object is this scene's own, the set freed with its
-        // pool, the layout after the pool.
-        unsafe {
-            device.raw.destroy_descriptor_pool(self.pool, None);
-            device.raw.destroy_descriptor_set_layout(self.layout, None);
-            self.textures.destroy(device);
-            self.buffers.destroy(device);
-        }
-    }
 }
-
-crate::vk::guard::impl_destroy!(GpuTraceScene);

@@ -7,7 +7,6 @@
 use std::cell::{Ref, RefCell};
 
 use anyhow::Result;
-use ash::vk;
 
 use super::batches::{Control, Reached};
 use super::compute::{trace_compute, Compute};
@@ -16,15 +15,27 @@ use super::scene::scene_layout;
 use super::variant::Variant;
 use super::{TraceOptions, TraceStats};
 use crate::scene::Scene;
-use crate::vk::guard::Guard;
+use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::types as vk;
 use crate::vk::Device;
 
 /// The trace pipelines made so far, one per kernel variant, and the set-0 layout they were made
 /// with; any scene's set is compatible with it (every scene's layout is defined the same way).
 pub struct Tracer {
     layout: vk::DescriptorSetLayout,
-    kernels: RefCell<Vec<(Variant, Compute)>>,
+    kernels: RefCell<Vec<Kernel>>,
 }
+
+// The pipelines go (newest first) before the set layout they were made with.
+destroy_in_order!(Tracer { kernels, layout });
+
+/// One kernel variant's pipeline.
+struct Kernel {
+    variant: Variant,
+    compute: Compute,
+}
+
+destroy_in_order!(Kernel { compute } without { variant });
 
 impl Tracer {
     pub fn new(device: &Device) -> Result<Self> {
@@ -35,15 +46,15 @@ impl Tracer {
 
     /// The pipeline of `variant`, compiled on first use.
     fn kernel(&self, device: &Device, variant: &Variant) -> Result<Ref<'_, Compute>> {
-        let position = |kernels: &[(Variant, Compute)]| kernels.iter().position(|(v, _)| v == variant);
+        let position = |kernels: &[Kernel]| kernels.iter().position(|k| k.variant == *variant);
         if position(&self.kernels.borrow()).is_none() {
             let start = std::time::Instant::now();
             let compute = trace_compute(device, self.layout, variant)?;
             crate::verbose!("trace: pipeline {variant:?} created in {:.2} s", start.elapsed().as_secs_f64());
-            self.kernels.borrow_mut().push((*variant, compute));
+            self.kernels.borrow_mut().push(Kernel { variant: *variant, compute });
         }
         let i = position(&self.kernels.borrow()).expect("just made");
-        Ok(Ref::map(self.kernels.borrow(), |k| &k[i].1))
+        Ok(Ref::map(self.kernels.borrow(), |k| &k[i].compute))
     }
 
     /// One untimed frame with this pipeline: the image and the ray counters.
@@ -79,21 +90,6 @@ impl Tracer {
     pub fn trace(&self, device: &Device, request: &TraceRequest, control: &mut Control) -> Result<Traced> {
         trace_scene(device, |v| self.kernel(device, v), request, control)
     }
-
-    /// Frees its Vulkan objects.
-    ///
-    /// # Safety
-    /// No pending submission uses them, and nothing uses them afterwards.
-    pub unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract; the pipelines go (newest first) before the set layout
-        // they were made with.
-        unsafe {
-            for (_, compute) in self.kernels.into_inner().into_iter().rev() {
-                compute.destroy(device);
-            }
-            device.raw.destroy_descriptor_set_layout(self.layout, None);
-        }
-    }
 }
 
 /// [`Tracer::trace`] with a tracer used once. Callers go through
@@ -103,5 +99,3 @@ pub fn render_frames(device: &Device, request: &TraceRequest, control: &mut Cont
     let tracer = Guard::new(device, Tracer::new(device)?);
     tracer.trace(device, &TraceRequest { frames: request.frames.max(1), ..*request }, control)
 }
-
-crate::vk::guard::impl_destroy!(Tracer);

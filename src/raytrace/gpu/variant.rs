@@ -9,7 +9,7 @@
 //! so both render the same picture; `ASHLAR_RT_KERNEL=generic` picks the generic kernel, for
 //! measuring what specialisation buys (docs/bench.md).
 
-use ash::vk;
+use crate::vk::types as vk;
 
 use crate::abi::{
     AREA_NONE, VARIANT_BATCHES, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET,
