@@ -1,11 +1,16 @@
 //! ashlar: a low-level Vulkan renderer on `ash` that makes a graphics course real.
 //!
-//! One module per concept of the course notes, in layers (docs/architecture.md draws them):
-//! [`vk`], the thin Vulkan layer; the methods that need no device ([`colour`], [`sampling`],
-//! [`shading`], [`area_light`]), the checked [`scene`] and its [`geometry`] (camera, transforms,
-//! meshes, tessellation); [`gpu`], what both techniques share on the device (the Rust/GLSL ABI,
-//! frames in flight, textures, samplers); the two techniques, [`raster`] and [`raytrace`]; and
-//! [`app`], the commands and the window on top.
+//! One module per concept of the course notes, in layers, bottom up (docs/architecture.md draws
+//! them; tests/architecture.rs ranks every module and checks that each import points down):
+//! [`error`], [`limits`] and [`assets`] (user errors, the bounds on what is read, files from disk
+//! or embedded); [`vk`], the thin Vulkan layer and the only code that calls Vulkan; [`abi`], the
+//! Rust/GLSL interface written once; the methods that need no device ([`colour`], [`sampling`],
+//! [`shading`], [`filtering`]); [`geometry`] (camera, transforms, meshes) and the checked
+//! [`scene`] (with its area lights' radiometry); [`gpu`], what both techniques share on the
+//! device (frames in flight, textures, samplers, the input bounds for a device); the two
+//! techniques, [`raster`] (which also tessellates) and [`raytrace`] (the f64 reference `cpu`
+//! below the Vulkan compute tracer `gpu`); [`headless`], the one headless entry point; and
+//! [`app`], the commands, the studies and the window, on top.
 
 // Range checks are written `!(x > 0.0)` on purpose: the negation refuses NaN as well, which
 // `x <= 0.0` would let through.
@@ -16,7 +21,6 @@
 
 pub mod abi;
 pub mod app;
-pub mod area_light;
 pub mod assets;
 pub mod colour;
 pub mod error;

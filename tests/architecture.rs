@@ -1,7 +1,8 @@
-//! The layout docs/architecture.md promises, checked from the source: no module of `src/` imports
-//! one that imports it back (directly or through others), no folder (layer) does either, and no
-//! file passes 700 lines. The edges are every `crate::a::b` path and `super::` path in code
-//! (comments are skipped; `use crate::{…}` groups are expanded).
+//! The layout docs/architecture.md promises, checked from the source: every module has a rank
+//! and imports only modules of its rank or below ([`RANKS`]); no module of `src/` imports one
+//! that imports it back (directly or through others), no folder (layer) does either; Vulkan is
+//! called only from `src/vk/`; and no file passes 700 lines. The edges are every `crate::a::b`
+//! path and `super::` path in code (comments are skipped; `use crate::{…}` groups are expanded).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -62,16 +63,32 @@ struct Graph {
     edges: BTreeMap<String, BTreeSet<String>>,
 }
 
-fn graph() -> (Graph, Vec<(PathBuf, usize)>) {
+/// Every source file of `src/` with its module name (`lib` and `main` included) and text.
+fn sources() -> Vec<(PathBuf, String, String)> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
+    files.sort();
+    files
+        .into_iter()
+        .map(|f| {
+            let text = std::fs::read_to_string(&f).unwrap();
+            (f.clone(), module_name(&src, &f), text)
+        })
+        .collect()
+}
+
+/// A line without its comment (from the first `//` on: no path or call in this crate's code is
+/// inside a string that holds `//`).
+fn code(line: &str) -> &str {
+    line.split("//").next().unwrap_or("")
+}
+
+fn graph() -> (Graph, Vec<(PathBuf, usize)>) {
     let mut texts = BTreeMap::new();
     let mut lengths = Vec::new();
-    for f in &files {
-        let name = module_name(&src, f);
-        let text = std::fs::read_to_string(f).unwrap();
-        lengths.push((f.clone(), text.lines().count()));
+    for (f, name, text) in sources() {
+        lengths.push((f, text.lines().count()));
         if name != "lib" && name != "main" {
             texts.insert(name, text);
         }
@@ -86,7 +103,7 @@ fn graph() -> (Graph, Vec<(PathBuf, usize)>) {
     for (m, text) in &texts {
         let parent = m.rsplit_once("::").map_or("", |(p, _)| p);
         for line in text.lines() {
-            let code = line.split("//").next().unwrap_or("");
+            let code = code(line);
             let mut refs = paths_after(code, "crate::");
             for p in paths_after(code, "super::") {
                 refs.push(if parent.is_empty() { p } else { format!("{parent}::{p}") });
@@ -177,7 +194,7 @@ fn no_module_imports_one_that_imports_it_back() {
 fn no_layer_imports_one_that_imports_it_back() {
     let (g, _) = graph();
     // A layer is a top-level folder or file of src/; raytrace's cpu/ and gpu/ are layers of their
-    // own (the f64 reference is below the GPU tracer, the stability study above it).
+    // own (the f64 reference is below the GPU tracer).
     let layer = |m: &str| {
         let segs: Vec<&str> = m.split("::").collect();
         if segs[0] == "raytrace" && segs.len() > 1 {
@@ -210,4 +227,135 @@ fn no_source_file_is_past_700_lines() {
     let long: Vec<String> =
         lengths.iter().filter(|(_, n)| *n > 700).map(|(f, n)| format!("{} ({n} lines)", f.display())).collect();
     assert!(long.is_empty(), "files past 700 lines: {long:?}");
+}
+
+/// The layers, bottom up: each module's rank is that of the longest prefix listed (a folder's
+/// modules share its rank unless listed themselves). A module imports only modules of a lower
+/// rank, or of its own rank in its own folder (a technique's files use each other); the only
+/// layer whose folders import each other sideways is the methods' (colour, sampling, shading and
+/// filtering share one rank and may use each other, without cycles). docs/architecture.md draws
+/// the same table.
+const RANKS: &[(&str, u32)] = &[
+    // User errors; the bounds on what is read; files from disk or embedded.
+    ("error", 0),
+    ("limits", 1),
+    ("assets", 2),
+    // The thin Vulkan layer: the only code that calls Vulkan.
+    ("vk", 3),
+    // The Rust/GLSL interface, written once.
+    ("abi", 4),
+    // The course's methods, no Vulkan.
+    ("colour", 5),
+    ("sampling", 5),
+    ("shading", 5),
+    ("filtering", 5),
+    // Camera, transforms, meshes; the checked scene (its area lights' radiometry with it).
+    ("geometry", 6),
+    ("scene", 7),
+    // What both techniques share on the device.
+    ("gpu", 8),
+    // The f64 reference ray tracer, below the GPU one that packs its BVH.
+    ("raytrace::cpu", 9),
+    // The two techniques.
+    ("raster", 10),
+    ("raytrace", 10),
+    // The one headless entry point, then the commands and the window.
+    ("headless", 11),
+    ("app", 12),
+];
+
+/// The folders whose modules may import each other at one rank (see [`RANKS`]).
+const SIDEWAYS: &[&str] = &["colour", "sampling", "shading", "filtering"];
+
+fn rank(module: &str) -> Option<(&'static str, u32)> {
+    let segs: Vec<&str> = module.split("::").collect();
+    (1..=segs.len()).rev().find_map(|k| {
+        let prefix = segs[..k].join("::");
+        RANKS.iter().find(|(m, _)| *m == prefix).map(|&(m, r)| (m, r))
+    })
+}
+
+#[test]
+fn every_import_points_down_the_ranks() {
+    let (g, _) = graph();
+    let unranked: Vec<&String> = g.modules.iter().filter(|m| rank(m).is_none()).collect();
+    assert!(unranked.is_empty(), "modules without a rank in tests/architecture.rs' RANKS: {unranked:?}");
+    let mut up = Vec::new();
+    let mut checked = 0;
+    for (a, bs) in &g.edges {
+        let (la, ra) = rank(a).unwrap();
+        for b in bs {
+            let (lb, rb) = rank(b).unwrap();
+            checked += 1;
+            let sideways = ra == rb && (la == lb || (SIDEWAYS.contains(&la) && SIDEWAYS.contains(&lb)));
+            if rb > ra || (rb == ra && !sideways) {
+                up.push(format!("{a} (rank {ra}, {la}) imports {b} (rank {rb}, {lb})"));
+            }
+        }
+    }
+    assert!(checked > 100, "only {checked} imports checked: is the parser broken?");
+    assert!(up.is_empty(), "imports that point up or sideways across layers:\n{}", up.join("\n"));
+}
+
+/// Whether `text` holds `token` where an identifier or path starts (`cmd_x` but not `record_cmd_x`).
+fn holds(text: &str, token: &str) -> bool {
+    text.match_indices(token).any(|(i, _)| {
+        let before = text[..i].chars().last();
+        token.starts_with('.') || before.is_none_or(|c| !(c.is_ascii_alphanumeric() || c == '_'))
+    })
+}
+
+/// What only the Vulkan layer may write: `ash`'s and ash-window's paths (its loaders, calls and
+/// types: code above names Vulkan's types through `crate::vk::types`), a call through a `raw`
+/// loader (`device.raw.create_…`, `instance.raw.…`) and a command (`cmd_…`).
+const VULKAN_CALLS: [&str; 4] = ["ash::", "ash_window::", ".raw.", "cmd_"];
+
+#[test]
+fn vulkan_is_called_only_from_the_vulkan_layer() {
+    let mut outside = Vec::new();
+    let mut inside = 0;
+    for (f, module, text) in sources() {
+        let in_vk = module == "vk" || module.starts_with("vk::");
+        for (n, line) in text.lines().enumerate() {
+            let code = code(line);
+            for token in VULKAN_CALLS {
+                if holds(code, token) {
+                    if in_vk {
+                        inside += 1;
+                    } else {
+                        outside.push(format!("{}:{}: `{token}` in {}", f.display(), n + 1, line.trim()));
+                    }
+                }
+            }
+        }
+    }
+    // The scan finds the layer's own calls: it would find them anywhere else.
+    assert!(inside > 100, "only {inside} Vulkan calls found in src/vk/: is the scan broken?");
+    assert!(outside.is_empty(), "Vulkan called outside src/vk/:\n{}", outside.join("\n"));
+}
+
+#[test]
+fn the_loaders_are_private_to_the_vulkan_layer() {
+    let loaders = ["ash::Device", "ash::Instance", "ash::Entry", "ash::khr::", "ash::ext::"];
+    let mut public = Vec::new();
+    let mut fields = 0;
+    for (f, module, text) in sources() {
+        if !(module == "vk" || module.starts_with("vk::")) {
+            continue;
+        }
+        for (n, line) in text.lines().enumerate() {
+            let code = code(line).trim();
+            // A struct field of a loader's type: `name: ash::…,` or `name: Option<ash::…>,`.
+            let Some((head, ty)) = code.split_once(": ") else { continue };
+            if !code.ends_with(',') || !loaders.iter().any(|l| ty.trim_start_matches("Option<").starts_with(l)) {
+                continue;
+            }
+            fields += 1;
+            if head.starts_with("pub ") || head.starts_with("pub(crate) ") {
+                public.push(format!("{}:{}: {code}", f.display(), n + 1));
+            }
+        }
+    }
+    assert!(fields >= 6, "only {fields} loader fields found in src/vk/: is the scan broken?");
+    assert!(public.is_empty(), "Vulkan loaders visible outside src/vk/:\n{}", public.join("\n"));
 }

@@ -9,11 +9,11 @@
 
 mod common;
 
-use ashlar::area_light;
 use ashlar::colour::transfer::{srgb_decode, srgb_encode};
 use ashlar::raytrace::gpu::{self, GpuRay, TraceOptions};
 use ashlar::raytrace::gpu::{AreaSampling, Tracer};
 use ashlar::sampling::{AaMode, Pattern};
+use ashlar::scene::area_light;
 use ashlar::scene::Scene;
 use ashlar::vk::guard::Destroy;
 use common::{scene, with_device};
@@ -25,7 +25,7 @@ const KD: f64 = 0.5;
 const SIZE: u32 = 32;
 const SPP: u32 = 1024;
 
-// ---- Closed forms, in f64 (the contour integral is ashlar::area_light's) ----
+// ---- Closed forms, in f64 (the contour integral is ashlar::scene::area_light's) ----
 
 /// A point under a corner of a parallel a × b rectangle at distance c (Howell's catalogue of
 /// configuration factors, B-1 as a differential element).

@@ -10,7 +10,7 @@ use ashlar::raytrace::cpu::disc::Disc;
 use ashlar::raytrace::cpu::plane::{plane_t, Plane};
 use ashlar::raytrace::cpu::poly::{eval, roots_in};
 use ashlar::raytrace::cpu::polygon::Polygon;
-use ashlar::raytrace::cpu::scene::{any_hit, closest_hit, Shape};
+use ashlar::raytrace::cpu::shapes::{any_hit, closest_hit, Shape};
 use ashlar::raytrace::cpu::sphere::{roots_naive, roots_stable, Sphere};
 use ashlar::raytrace::cpu::torus::Torus;
 use ashlar::raytrace::cpu::triangle::Triangle;

@@ -10,7 +10,7 @@ use ashlar::limits::Budget;
 use ashlar::raster::cull::{closed_outward, Bounds, Cull, CullView};
 use ashlar::raster::depth::DepthMode;
 use ashlar::raster::pass::RasterOptions;
-use ashlar::raster::scene::SceneData;
+use ashlar::raster::resources::SceneData;
 use ashlar::raster::tessellate::{shape_mesh, ViewBound};
 use ashlar::scene::Shape;
 use ashlar::shading::Surface;

@@ -158,7 +158,7 @@ fn a_scene_of_many_materials_reads_their_colours_and_draws_the_same() {
     let keys = |toml: &str| {
         let s = common::scene(toml);
         common::with_device(|d| {
-            ashlar::raster::scene::SceneData::load(&s, &view(&s), false, &mut ashlar::limits::Budget::for_device(d))
+            ashlar::raster::resources::SceneData::load(&s, &view(&s), false, &mut ashlar::limits::Budget::for_device(d))
                 .unwrap()
                 .pipeline_keys()
         })

@@ -1,14 +1,14 @@
 //! The ray tracer's stability study on lavapipe with validation on (issue 8): shadow acne for
 //! every shape against the scene's scale and distance from the origin, and light leaking through
-//! thin geometry (`ashlar::raytrace::stability` builds and measures the scenes).
+//! thin geometry (`ashlar::app::study::shadow_rays` builds and measures the scenes).
 
 mod common;
 
+use ashlar::app::study::shadow_rays::{self, Layout, Placement, Receiver, RECEIVERS, SCALES};
 use ashlar::assets::Source;
 use ashlar::raytrace::cpu::offset::{offset_by_error, offset_ray_origin, sphere_point_error};
 use ashlar::raytrace::cpu::sphere::roots_stable;
 use ashlar::raytrace::gpu::Tracer;
-use ashlar::raytrace::stability::{self, Layout, Placement, Receiver, RECEIVERS, SCALES};
 use ashlar::sampling::Rng;
 use ashlar::vk::guard::Destroy;
 use common::with_device;
@@ -24,7 +24,7 @@ fn assets() -> Source {
 fn sphere_ground_of_radius_1000_has_no_acne() {
     let a = with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
-        let a = stability::acne(d, &tracer, &assets(), Receiver::Sphere, Layout::Ground, Placement::at_origin(1.0));
+        let a = shadow_rays::acne(d, &tracer, &assets(), Receiver::Sphere, Layout::Ground, Placement::at_origin(1.0));
         // SAFETY: every render waited for its fence.
         unsafe { tracer.destroy(d) };
         a.unwrap()
@@ -49,7 +49,7 @@ fn no_shadow_acne_for_any_shape_scale_or_distance() {
                 for far in [false, true] {
                     for k in SCALES {
                         let at = if far { Placement::far(k) } else { Placement::at_origin(k) };
-                        let a = stability::acne(d, &tracer, &assets(), r, layout, at).unwrap();
+                        let a = shadow_rays::acne(d, &tracer, &assets(), r, layout, at).unwrap();
                         out.push((layout, r, far, k, a));
                     }
                 }
@@ -80,7 +80,7 @@ fn thin_geometry_casts_full_shadows_at_every_scale() {
         for far in [false, true] {
             for k in SCALES {
                 let at = if far { Placement::far(k) } else { Placement::at_origin(k) };
-                out.push((far, k, stability::leak(d, &tracer, at).unwrap()));
+                out.push((far, k, shadow_rays::leak(d, &tracer, at).unwrap()));
             }
         }
         // SAFETY: every render waited for its fence.

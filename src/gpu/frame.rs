@@ -31,7 +31,7 @@ fn light_uniforms(scene: &Scene) -> [LightUniform; MAX_LIGHTS] {
             LightType::Area { position, .. } => position.extend(crate::abi::LIGHT_POINT).into(),
         };
         u.radiance = l.radiance.extend(0.0).into();
-        u.emitter = crate::area_light::stand_in_lobe(l);
+        u.emitter = crate::scene::area_light::stand_in_lobe(l);
     }
     lights
 }

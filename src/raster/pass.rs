@@ -10,7 +10,7 @@ use crate::gpu::frame::LightLayout;
 use crate::raster::cull::{Cull, CullView};
 use crate::raster::depth::DepthMode;
 use crate::raster::output::Output;
-use crate::raster::scene::{GpuScene, ObjectPush};
+use crate::raster::resources::{GpuScene, ObjectPush};
 use crate::raster::specialize::{self, PipelineKey, RenderConstants};
 use crate::vk::barrier::{self, Use};
 use crate::vk::guard::{destroy_in_order, Guard};

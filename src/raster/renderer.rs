@@ -13,7 +13,7 @@ use crate::raster::cull::CullView;
 use crate::raster::output::Output;
 use crate::raster::pass::{Raster, RasterOptions};
 use crate::raster::post::{PostPass, HDR_FORMAT};
-use crate::raster::scene::{GpuScene, SceneData};
+use crate::raster::resources::{GpuScene, SceneData};
 use crate::raster::shadow::pass::shadowed_lights;
 use crate::raster::shadow::show::ShadowMapView;
 use crate::raster::shadow::ShadowPass;

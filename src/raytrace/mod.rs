@@ -4,4 +4,3 @@
 
 pub mod cpu;
 pub mod gpu;
-pub mod stability;

@@ -1,7 +1,9 @@
 //! The TOML scene format (documented in docs/scene-format.md), parsed and checked.
 //!
-//! Every error names the file, and the line and column where there is one.
+//! Every error names the file, and the line and column where there is one. Its area lights'
+//! radiometry, which both techniques use, is [`area_light`].
 
+pub mod area_light;
 mod file;
 mod parse;
 mod range;

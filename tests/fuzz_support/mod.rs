@@ -804,7 +804,7 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
                 let view = ashlar::raster::tessellate::ViewBound::new(&scene.camera, height, *max_error);
                 let mut budget = budget();
                 // With the levels of detail: the window's load, the one that makes the most.
-                ashlar::raster::scene::SceneData::load(&scene, &view, true, &mut budget)?;
+                ashlar::raster::resources::SceneData::load(&scene, &view, true, &mut budget)?;
                 scene.check_files()?;
                 if scene.sky || scene.environment.is_some() {
                     ashlar::raster::sky::environment_faces(&scene, &mut budget.textures)?;

@@ -1,6 +1,6 @@
 //! `area-light`: the ray tracer's soft light, shadow samples per area light (`--light-samples`)
 //! × camera samples per pixel, against the closed-form irradiance of a rectangle light on a
-//! diffuse ground (Lambert's contour integral, [`crate::area_light::polygon_irradiance`]).
+//! diffuse ground (Lambert's contour integral, [`crate::scene::area_light::polygon_irradiance`]).
 //!
 //! Nothing occludes the light, so the only error is the Monte Carlo estimate of E (and the
 //! 8-bit output's rounding, a floor near 0.2 %): how fast each way of spending rays buys it down.
@@ -8,10 +8,10 @@
 use anyhow::Result;
 
 use super::{with_tracer, Axis, ChartKind, Ctx, Results, Study};
-use crate::area_light::{ground_pixel_mean, polygon_irradiance, radiance, rectangle_corners};
 use crate::colour::transfer::srgb_decode;
 use crate::raytrace::gpu::TraceOptions;
 use crate::sampling::{AaMode, Pattern};
+use crate::scene::area_light::{ground_pixel_mean, polygon_irradiance, radiance, rectangle_corners};
 use crate::scene::Scene;
 
 pub const STUDY: Study = Study {

@@ -3,7 +3,8 @@
 //! against a named reference, and writes `DIR/NAME.csv` (one row per measurement, units in the
 //! header), `DIR/NAME.json` (the same with the device, driver, ashlar build and reference) and
 //! `DIR/NAME.png` (a chart, [`chart`]). This file holds the registry and what every study shares:
-//! the progress line, the timed render, and the files.
+//! the progress line, the timed render, and the files. [`shadow_rays`] holds the ray tracer's
+//! acne and leak scenes, which the `shadow-offset` study and tests/raytrace_stability.rs measure.
 
 mod area_light;
 mod cct;
@@ -17,6 +18,7 @@ mod sampling;
 mod shadow_bias;
 mod shadow_map;
 mod shadow_offset;
+pub mod shadow_rays;
 mod sphere;
 mod tessellation;
 mod torus;

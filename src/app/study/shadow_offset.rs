@@ -6,9 +6,9 @@
 use anyhow::Result;
 
 use super::{with_tracer, Axis, ChartKind, Ctx, Results, Study};
+use crate::app::study::shadow_rays::{acne_scene, count_acne, Acne, Layout, Placement, Receiver, ACNE_SIZE, RECEIVERS};
 use crate::assets::Source;
 use crate::raytrace::gpu::{TraceFlags, TraceOptions};
-use crate::raytrace::stability::{acne_scene, count_acne, Acne, Layout, Placement, Receiver, ACNE_SIZE, RECEIVERS};
 
 pub const STUDY: Study = Study {
     name: "shadow-offset",

@@ -13,7 +13,7 @@ use super::{ShadowFilter, ShadowOptions};
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
 use crate::geometry::mesh::Vertex;
-use crate::raster::scene::GpuScene;
+use crate::raster::resources::GpuScene;
 use crate::scene::{AreaShape, LightType, Scene};
 use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::image::{create_view, ImageDesc};

@@ -16,7 +16,7 @@ pub mod polygon;
 pub mod quadratic;
 pub mod ray;
 pub mod real;
-pub mod scene;
+pub mod shapes;
 pub mod sphere;
 pub mod torus;
 pub mod triangle;

@@ -10,7 +10,7 @@ use crate::vk::types as vk;
 use crate::vk::{descriptors, pipeline, Buffer, Device, Recorder};
 
 use super::abi::Push;
-use super::scene::storage;
+use super::scene_set::storage;
 use super::variant::Variant;
 use super::TraceStats;
 

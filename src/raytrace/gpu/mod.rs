@@ -15,20 +15,20 @@
 mod abi;
 pub mod batches;
 mod compute;
-mod headless;
 mod pack;
 mod progressive;
 mod rays;
-mod scene;
+mod scene_set;
+mod trace;
 mod tracer;
 mod variant;
 
 pub use abi::{GpuHit, GpuRay, ObjectKind};
 pub use batches::{Control, Reached, Stop};
 pub use compute::ACCUM_FORMAT;
-pub use headless::TraceRequest;
 pub use progressive::Progressive;
 pub use rays::trace_rays;
+pub use trace::TraceRequest;
 pub use tracer::{render_frames, Tracer};
 
 use anyhow::Result;

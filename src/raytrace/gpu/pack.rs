@@ -214,7 +214,7 @@ impl SceneData {
                 .lights
                 .iter()
                 .map(|l| {
-                    let [kind_radius, u, v] = crate::area_light::sampling_record(l);
+                    let [kind_radius, u, v] = crate::scene::area_light::sampling_record(l);
                     crate::abi::AreaLightRecord { kind_radius, u, v }
                 })
                 .collect(),

@@ -16,7 +16,7 @@ use crate::vk::{commands, descriptors, Buffer, Device, Image, Recorder};
 use super::abi::Push;
 use super::compute::{bind_images, clear_to_general, stats_buffer, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
-use super::scene::{storage_buffer, GpuTraceScene};
+use super::scene_set::{storage_buffer, GpuTraceScene};
 use super::variant::{Carry, Variant};
 use super::{poisson_table, push_constants, TraceOptions, TRACE_FORMAT};
 

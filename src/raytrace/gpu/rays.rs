@@ -16,7 +16,7 @@ use crate::vk::{commands, descriptors, Buffer, Device};
 use super::abi::{GpuHit, GpuRay, Push};
 use super::compute::Compute;
 use super::pack::SceneData;
-use super::scene::{storage, storage_buffer, GpuTraceScene};
+use super::scene_set::{storage, storage_buffer, GpuTraceScene};
 use super::variant::Variant;
 use super::{push_constants, TraceFlags, TraceOptions};
 

@@ -1,8 +1,8 @@
 //! The trace pipelines kept across renders. Compiling `trace.comp` is most of a small render's
 //! time on lavapipe (about a second, against milliseconds for a 64×48 frame), so a study that
-//! traces many small scenes ([`crate::raytrace::stability`]) makes one [`Tracer`] and renders
-//! every scene with it: it compiles each kernel variant ([`super::variant`]) once, when a scene
-//! first needs it. [`render_frames`] is a tracer used once.
+//! traces many small scenes (the shadow-ray scenes, `app::study::shadow_rays`) makes one
+//! [`Tracer`] and renders every scene with it: it compiles each kernel variant
+//! ([`super::variant`]) once, when a scene first needs it. [`render_frames`] is a tracer used once.
 
 use std::cell::{Ref, RefCell};
 
@@ -10,8 +10,8 @@ use anyhow::Result;
 
 use super::batches::{Control, Reached};
 use super::compute::{trace_compute, Compute};
-use super::headless::{check_trace_format, trace_scene, TraceRequest, Traced};
-use super::scene::scene_layout;
+use super::scene_set::scene_layout;
+use super::trace::{check_trace_format, trace_scene, TraceRequest, Traced};
 use super::variant::Variant;
 use super::{TraceOptions, TraceStats};
 use crate::scene::Scene;

@@ -1,4 +1,4 @@
-//! Headless ray tracing: trace a scene into a storage image and read it back.
+//! Tracing a scene headless: into a storage image, in batches of samples, then read back.
 
 use anyhow::Result;
 use gpu_allocator::MemoryLocation;
@@ -22,7 +22,7 @@ use super::compute::{
     bind_images, clear_to_general, read_stats, reset_stats, stats_buffer, Compute, ACCUM_FORMAT, RNG_FORMAT,
 };
 use super::pack::SceneData;
-use super::scene::{storage_buffer, GpuTraceScene};
+use super::scene_set::{storage_buffer, GpuTraceScene};
 use super::variant::{Carry, Variant};
 use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
 
@@ -52,7 +52,7 @@ pub struct TraceRequest<'a> {
 }
 
 /// Traces the request's scene with the trace pipeline `kernel` gives for the scene's variant,
-/// made on a [`super::scene::scene_layout`].
+/// made on a [`super::scene_set::scene_layout`].
 pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     device: &Device,
     kernel: impl FnOnce(&Variant) -> Result<K>,

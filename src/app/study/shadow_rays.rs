@@ -1,5 +1,7 @@
-//! The ray tracer's stability study (issue 8): shadow acne against the scene's scale and its
-//! distance from the origin, for every shape, and light leaking through thin geometry.
+//! The scenes of the ray tracer's shadow-ray stability study (issue 8), and their counts: shadow
+//! acne against the scene's scale and its distance from the origin, for every shape, and light
+//! leaking through thin geometry. The `shadow-offset` study charts the acne; the tests
+//! (tests/raytrace_stability.rs) check both.
 //!
 //! **Acne.** Each scene holds one receiver, convex or planar (the torus lit along its axis, where
 //! it cannot shadow itself), under a directional and a point light. Nothing can shadow it, so the

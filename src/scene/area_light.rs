@@ -17,8 +17,8 @@ use std::f64::consts::PI;
 
 use glam::{DVec2, DVec3, Vec3};
 
+use super::{basis, AreaShape, Light, LightType};
 use crate::geometry::camera::Camera;
-use crate::scene::{basis, AreaShape, Light, LightType};
 
 impl AreaShape {
     /// The area the emitter shows face-on: `L = I / A`. For a sphere its silhouette πr², not its

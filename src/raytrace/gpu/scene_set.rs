@@ -1,4 +1,5 @@
-//! The packed scene on the GPU: its storage buffers, textures and set 0.
+//! The packed scene on the GPU as set 0 of the ray-tracing shaders: its storage buffers, the
+//! uniform buffer of the records every ray reads, and its textures.
 
 use anyhow::Result;
 use gpu_allocator::MemoryLocation;
