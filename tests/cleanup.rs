@@ -33,88 +33,6 @@ use ashlar::vk::types as vk;
 use ashlar::vk::Device;
 use glam::Vec3;
 
-/// A scene that makes every kind of object the rasterizer makes: a texture from a file (its
-/// mip chain blitted) and the white texel, two meshes, a reflective material (the environment
-/// cube map), the sky and a point light's six shadow maps.
-const SCENE: &str = r#"
-[camera]
-eye = [0.0, 1.5, 3.0]
-look = [0.0, 0.2, 0.0]
-fov_y = 45.0
-[render]
-sky = true
-[[light]]
-kind = "point"
-position = [1.0, 2.0, 1.0]
-[[material]]
-name = "textured"
-texture = "../textures/checker.png"
-[[material]]
-name = "mirror"
-reflectivity = 0.8
-[[object]]
-shape = "plane"
-material = "textured"
-scale = 2.0
-[[object]]
-shape = "sphere"
-material = "mirror"
-translate = [0.0, 0.5, 0.0]
-scale = 0.5
-"#;
-
-/// What the ray tracer adds: a mesh (its BVH and triangles) and an area light (its record).
-const TRACED: &str = r#"
-[[light]]
-kind = "area"
-shape = "disc"
-position = [0.0, 2.0, 0.0]
-radius = 0.3
-normal = [0.0, -1.0, 0.0]
-intensity = 0.5
-[[object]]
-shape = "mesh"
-path = "../meshes/icosphere.obj"
-material = "textured"
-translate = [1.0, 0.4, 0.0]
-scale = 0.3
-"#;
-
-/// One untextured sphere under one light casting no shadow: the fewest objects a frame needs,
-/// for the paths whose own objects are few (the headless frame, the window's objects).
-const SMALL: &str = r#"
-[camera]
-eye = [0.0, 0.0, 3.0]
-look = [0.0, 0.0, 0.0]
-[[light]]
-kind = "directional"
-direction = [0.0, -1.0, -1.0]
-shadows = false
-[[material]]
-name = "m"
-[[object]]
-shape = "sphere"
-material = "m"
-"#;
-
-/// A plane displaced by a height map: the tessellation stages and the height map's texture.
-const DISPLACED: &str = r#"
-[camera]
-eye = [0.0, 1.0, 3.0]
-look = [0.0, 0.0, 0.0]
-fov_y = 45.0
-[[light]]
-kind = "directional"
-direction = [-0.5, -1.0, -0.3]
-[[material]]
-name = "m"
-displacement = "../textures/marble.png"
-displacement_scale = 0.2
-[[object]]
-shape = "plane"
-material = "m"
-"#;
-
 /// The rasterizer with every optional part: MSAA, the post chain with bloom, shadows.
 fn full_options() -> RasterOptions {
     RasterOptions { msaa: 4, post: Some(PostOptions { bloom: 0.5, ..Default::default() }), ..Default::default() }
@@ -168,12 +86,22 @@ fn fail_at_every_creation(name: &str, mut construct: impl FnMut() -> Result<()>)
     creations
 }
 
+/// tests/scenes/cleanup.toml: every kind of object the rasterizer makes.
 fn scene() -> Scene {
-    common::scene(SCENE)
+    common::scene_file("cleanup.toml")
 }
 
+/// cleanup.toml and what the ray tracer adds: a mesh (its BVH) and an area light.
 fn traced_scene() -> Scene {
-    common::scene(&format!("{SCENE}{TRACED}"))
+    common::scene(
+        &(common::scene_text_with("cleanup.toml", &[]) + &common::scene_text_with("cleanup_traced.toml", &[])),
+    )
+}
+
+/// A plane displaced by a height map: the tessellation stages and the height map's texture.
+fn displaced_scene() -> Scene {
+    let keys = "displacement = \"../textures/marble.png\"\ndisplacement_scale = 0.2";
+    common::scene_file_with("displaced_plane.toml", &[("displacement", keys)])
 }
 
 fn renderer(device: &Device, scene: &Scene, options: &RasterOptions) -> Result<Renderer> {
@@ -192,7 +120,7 @@ fn the_rasterizer_leaves_nothing_on_any_error_path() {
         injected += fail_at_every_creation("Renderer::new", || free(d, renderer(d, &s, &options)));
         // Displacement: the tessellation stages and the height map.
         if d.features.tessellation_shader == vk::TRUE {
-            let displaced = common::scene(DISPLACED);
+            let displaced = displaced_scene();
             let plain = RasterOptions::default();
             injected +=
                 fail_at_every_creation("Renderer::new (displaced)", || free(d, renderer(d, &displaced, &plain)));
@@ -212,7 +140,7 @@ fn the_rasterizer_leaves_nothing_on_any_error_path() {
         drop(r);
         // A whole headless frame: the renderer, its frame, the colour image, the readback and
         // the submission (of a small scene: the renderer's own paths are covered above).
-        let small = common::scene(SMALL);
+        let small = common::scene_file("small.toml");
         let request = Request::new(&small, 64, 48, headless::Method::Raster(options)).timed(true);
         injected += fail_at_every_creation("headless::render (raster)", || headless::render(d, &request).map(drop));
         eprintln!("rasterizer: {injected} failures injected in all");
@@ -267,7 +195,7 @@ fn the_windows_objects_leave_nothing_on_any_error_path() {
     common::with_device(|d| {
         // A small scene and the default options: the renderer's and the ray tracer's own paths
         // are covered above.
-        let s = common::scene(SMALL);
+        let s = common::scene_file("small.toml");
         let options = RasterOptions::default();
         let trace = TraceOptions::default();
         // What the window makes besides its swapchain (which needs a display): the renderer,
