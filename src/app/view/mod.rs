@@ -430,8 +430,16 @@ impl ViewState {
                 vk::PipelineStageFlags::TRANSFER
             }
             _ => {
-                let output = sc.framebuffers[index];
-                objects.renderer.record_frame(&rec, frame, &sc.targets, output, extent, &self.scene, &self.camera);
+                let output = sc.outputs.framebuffers[index];
+                objects.renderer.record_frame(
+                    &rec,
+                    frame,
+                    &sc.outputs.targets,
+                    output,
+                    extent,
+                    &self.scene,
+                    &self.camera,
+                );
                 vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
             }
         };
@@ -440,7 +448,7 @@ impl ViewState {
         }
         clock.part(RECORD);
         let wait = (objects.image_available[slot], first_use);
-        objects.frames.submit(rec, Some(wait), &[sc.render_finished[index]])?;
+        objects.frames.submit(rec, Some(wait), &[sc.outputs.render_finished[index]])?;
         clock.part(SUBMIT);
 
         // After the submit that signals the image's render-finished semaphore, on this queue.

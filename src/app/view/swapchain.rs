@@ -18,12 +18,8 @@ use crate::vk::{sync, Device};
 pub struct Swapchain {
     /// The swapchain itself, its images and a view of each.
     chain: swapchain::Swapchain,
-    /// Per image, its output framebuffer (the post pass's with the post chain, else the scene
-    /// pass's).
-    pub framebuffers: Vec<vk::Framebuffer>,
-    pub targets: Targets,
-    /// Signalled by the frame's submission, waited on by the present of that image.
-    pub render_finished: Vec<vk::Semaphore>,
+    /// What is drawn into the images.
+    pub outputs: Outputs,
     pub format: vk::Format,
     pub extent: vk::Extent2D,
     pub present_mode: vk::PresentModeKHR,
@@ -33,10 +29,19 @@ pub struct Swapchain {
     pub can_write: bool,
 }
 
-destroy_in_order!(
-    Swapchain { render_finished, framebuffers, targets, chain }
-    without { format, extent, present_mode, can_read_back, can_write }
-);
+destroy_in_order!(Swapchain { outputs, chain } without { format, extent, present_mode, can_read_back, can_write });
+
+/// What the frames draw into the swapchain's images: per image, its output framebuffer and
+/// render-finished semaphore, over one shared set of attachments.
+pub struct Outputs {
+    /// The post pass's framebuffers with the post chain, else the scene pass's.
+    pub framebuffers: Vec<vk::Framebuffer>,
+    pub targets: Targets,
+    /// Signalled by the frame's submission, waited on by the present of that image.
+    pub render_finished: Vec<vk::Semaphore>,
+}
+
+destroy_in_order!(Outputs { render_finished, framebuffers, targets });
 
 /// The sRGB surface format the renderer writes linear light into; the hardware encodes.
 pub fn choose_format(device: &Device, surface: vk::SurfaceKHR) -> Result<vk::SurfaceFormatKHR> {
@@ -90,10 +95,9 @@ impl Swapchain {
         // What was drawn into the old images goes now; the old swapchain itself is retired by
         // the new one's creation.
         let old = old.map(|old| {
-            let Swapchain { chain, render_finished, framebuffers, targets, .. } = old;
             // SAFETY: the caller waited for the device.
-            unsafe { (targets, framebuffers, render_finished).destroy(device) };
-            chain
+            unsafe { old.outputs.destroy(device) };
+            old.chain
         });
         let caps = device.surface_support(surface)?.capabilities;
         // u32::MAX means "the surface follows the swapchain": then the window's size decides.
@@ -166,10 +170,13 @@ impl Swapchain {
             present_mode_name(present_mode),
             format.format
         );
-        Ok(Some(Self {
+        let outputs = Outputs {
             render_finished: render_finished.disarm(),
             framebuffers: framebuffers.disarm(),
             targets: targets.disarm(),
+        };
+        Ok(Some(Self {
+            outputs,
             chain: chain.disarm(),
             format: format.format,
             extent,
@@ -191,6 +198,6 @@ impl Swapchain {
 
     /// Presents image `index` after its frame's `render_finished`; whether to re-create.
     pub fn present(&self, device: &Device, index: u32) -> Result<bool> {
-        self.chain.present(device, index, self.render_finished[index as usize])
+        self.chain.present(device, index, self.outputs.render_finished[index as usize])
     }
 }
