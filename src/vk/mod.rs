@@ -4,7 +4,7 @@
 //!
 //! - **objects** are made by a function or constructor here ([`buffer`], [`image`], [`pipeline`],
 //!   [`descriptors`], [`commands`], [`sync`], [`query`], [`swapchain`]) and freed through
-//!   [`guard::Destroy`], which a composite owner gets from [`destroy_in_order!`];
+//!   [`guard::Destroy`], which an owner of several gets from `guard::destroy_in_order!`;
 //! - **commands** are recorded through a [`Recorder`] ([`record`]), a method per Vulkan command,
 //!   with the render pass, the debug label and the GPU timer as scopes that end themselves;
 //! - **barriers** are written as uses ([`barrier`]).

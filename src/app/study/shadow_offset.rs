@@ -1,6 +1,6 @@
 //! `shadow-offset` (stability): shadow acne against the scene's scale, 10⁻³ to 10⁴, for the
 //! textbook fixed offset p + ε·n (ε = 10⁻⁴ world units) against the offset past the hit point's
-//! error bound. The scenes and the count are `raytrace::stability`'s: each receiver cannot
+//! error bound. The scenes and the count are `shadow_rays`'s: each receiver cannot
 //! shadow itself, so the render whose shadow rays skip their own object is the exact reference.
 
 use anyhow::Result;
@@ -38,7 +38,7 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
         ChartKind::Sweep { log_y: false },
     );
     r.scene = format!(
-        "raytrace::stability's acne scenes, {} receivers at the origin: {}",
+        "app::study::shadow_rays' acne scenes, {} receivers at the origin: {}",
         receivers.len(),
         receivers.iter().map(|(r, l)| format!("{r:?} {l:?}")).collect::<Vec<_>>().join(", ")
     );
