@@ -69,7 +69,10 @@ impl Destroy for gpu_allocator::vulkan::Allocation {
 /// compile: a field added later must be placed.
 ///
 /// ```ignore
-/// destroy_in_order!(PostPass { pool, pipeline, pipeline_layout, set_layout, render_pass } without { set, sampler, push });
+/// destroy_in_order!(
+///     PostPass { pool, pipeline, pipeline_layout, set_layout, render_pass }
+///     without { set, sampler, push }
+/// );
 /// ```
 macro_rules! destroy_in_order {
     ($ty:ident { $($field:ident),* $(,)? } $(without { $($plain:ident),* $(,)? })?) => {
