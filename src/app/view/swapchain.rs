@@ -99,6 +99,8 @@ impl Swapchain {
             unsafe { old.outputs.destroy(device) };
             old.chain
         });
+        // Freed if anything fails before the new swapchain retires it.
+        let old = Guard::new(device, old);
         let caps = device.surface_support(surface)?.capabilities;
         // u32::MAX means "the surface follows the swapchain": then the window's size decides.
         let extent = if caps.current_extent.width != u32::MAX {
@@ -110,8 +112,7 @@ impl Swapchain {
             }
         };
         if extent.width == 0 || extent.height == 0 {
-            // SAFETY: the caller waited for the device.
-            unsafe { old.destroy(device) };
+            // The guard frees the old swapchain (the caller waited for the device).
             return Ok(None);
         }
 
@@ -151,7 +152,7 @@ impl Swapchain {
             .composite_alpha(composite)
             .present_mode(present_mode)
             .clipped(true);
-        let chain = Guard::new(device, swapchain::Swapchain::new(device, &info, old)?);
+        let chain = Guard::new(device, swapchain::Swapchain::new(device, &info, old.disarm())?);
         let (raster, post) = (&renderer.raster, renderer.post.as_ref());
         let targets = Guard::new(device, Targets::new(device, "swapchain", raster, post, extent)?);
         let mut framebuffers = Guard::new(device, Vec::new());
