@@ -8,8 +8,9 @@ mod common;
 use std::io::{BufRead, BufReader};
 use std::process::Stdio;
 
-use ashlar::raytrace::gpu::{Control, Stop, TraceOptions, Tracer};
+use ashlar::raytrace::gpu::{max_batch, Control, Stop, TraceOptions, Tracer};
 use ashlar::sampling::{AaMode, Pattern};
+use ashlar::vk::guard::Destroy;
 use common::{ashlar, ashlar_command, ashlar_in_terminal, scene, scratch_dir, stderr, with_device};
 
 /// Every strategy that draws random numbers per sample (jittered, random, Poisson) or orders
@@ -85,27 +86,38 @@ fn ray_counts_are_exact_over_more_workgroups_than_counter_slots() {
     });
 }
 
-/// Past about 64 samples in one invocation's loop, lavapipe's compiled kernel returns other
-/// values for the later samples (batches::MAX_BATCH says what was measured), so no dispatch
-/// traces more than 64: at 130 spp on a scene with reflection and refraction (where the effect
-/// showed most), batches of one, of 7 and the planner's own (as many as fit in its time target,
-/// capped) make the same picture. Without the cap, one dispatch of 130 differed in 205 of these 1536
-/// pixels.
+/// On lavapipe 22.3, past about 64 samples in one invocation's loop the compiled kernel returns
+/// other values for the later samples (docs/bench.md#batch-cap: the built-in scene at 64×48 and
+/// 325 spp in one dispatch differs from batches of one in 429 pixels), so there no dispatch
+/// traces more than 64 (`max_batch`); Mesa 25 has no such drift and no cap. Either way batches
+/// of one, of 7, the planner's own (as many as fit in its time target) and one batch of all 325
+/// make the same picture, and no batch is longer than the device allows. On a device without the
+/// cap the batch of all 325 is one dispatch, so this also checks the driver has no drift.
 #[test]
-fn long_renders_split_into_batches_of_at_most_64_agree_bit_for_bit() {
-    let scene = scene(include_str!("scenes/whitted.toml"));
+fn long_renders_in_batches_agree_bit_for_bit_and_respect_the_devices_cap() {
+    let scene = ashlar::scene::Scene::builtin();
     with_device(|d| {
         let tracer = Tracer::new(d).unwrap();
-        let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Random), spp: 130, seed: 3, ..Default::default() };
+        let cap = max_batch(d);
+        let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Random), spp: 325, seed: 3, ..Default::default() };
         let render = |batch| {
-            let mut control = Control { batch, ..Default::default() };
-            tracer.render_controlled(d, &scene, 48, 32, &opts, &mut control).unwrap().0
+            let mut done = vec![0u32];
+            let mut progress = |n: u32, _of: u32| done.push(n);
+            let mut control = Control { batch, progress: Some(&mut progress), ..Default::default() };
+            let image = tracer.render_controlled(d, &scene, 64, 48, &opts, &mut control).unwrap().0;
+            let batches: Vec<u32> = done.windows(2).map(|w| w[1] - w[0]).filter(|&n| n > 0).collect();
+            (image, batches)
         };
-        let ones = render(Some(1));
-        for batch in [Some(7), None, Some(130)] {
-            let other = render(batch);
+        let (ones, _) = render(Some(1));
+        for batch in [Some(7), None, Some(325)] {
+            let (other, batches) = render(batch);
             let differing = ones.pixels().zip(other.pixels()).filter(|(a, b)| a != b).count();
             assert_eq!(differing, 0, "batches of {batch:?} against batches of one: {differing} pixels differ");
+            assert_eq!(batches.iter().sum::<u32>(), 325, "{batch:?}: {batches:?}");
+            assert!(batches.iter().all(|&n| n <= cap), "{batch:?}: batches {batches:?} past the cap {cap}");
+            if batch == Some(325) && cap >= 325 {
+                assert_eq!(batches, [325], "one batch of all the samples where the device has no cap");
+            }
         }
         // SAFETY: every trace above waited for its work.
         unsafe { tracer.destroy(d) };

@@ -15,7 +15,7 @@ abi_records! {
         /// rgb: colour × intensity (for a point light, the intensity at unit distance).
         radiance: vec4,
         /// xyz: the unit normal of a one-sided area emitter standing in as this point light;
-        /// w: 1 for one (src/area_light.rs), else 0.
+        /// w: 1 for one (src/scene/area_light.rs), else 0.
         emitter: vec4,
     }
 

@@ -3,16 +3,17 @@
 //! modes and formats.
 
 use anyhow::{Context as _, Result};
-use ash::vk;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
 use serde::Serialize;
 
 use crate::app::cli::InfoArgs;
 use crate::app::session::Session;
-use crate::vk::capabilities::{self, Capabilities, Kind};
+use crate::raytrace::gpu::MAX_BATCH;
+use crate::vk::capabilities::{self, Capabilities, Kind, Workarounds};
 use crate::vk::convert::{device_type_name, format_name, present_mode_name, sample_counts};
 use crate::vk::device::{device_name, driver_strings, enumerate};
-use crate::vk::{Check, Instance};
+use crate::vk::types as vk;
+use crate::vk::Instance;
 
 #[derive(Serialize)]
 struct DeviceInfo {
@@ -34,7 +35,7 @@ struct DeviceInfo {
     /// ashlar's optional extensions, features and properties: offered or not, and what each does.
     optional: Vec<OptionalInfo>,
     /// The driver defects ashlar works around on this device (docs/bench.md#mesa-25).
-    workarounds: Vec<&'static str>,
+    workarounds: Vec<String>,
     surface: Option<SurfaceInfo>,
 }
 
@@ -97,9 +98,7 @@ fn describe(
     p: &vk::PhysicalDeviceProperties,
     surface: Option<vk::SurfaceKHR>,
 ) -> DeviceInfo {
-    let raw = &instance.raw;
-    // SAFETY: the physical device (and surface) come from this live instance.
-    let f = unsafe { raw.get_physical_device_features(pd) };
+    let f = instance.features(pd);
     let l = &p.limits;
     // A device whose extensions cannot be listed offers none of them, as far as ashlar can tell.
     let (driver_name, driver_info) = driver_strings(instance, pd);
@@ -121,25 +120,18 @@ fn describe(
     let depth_formats = DEPTH_CANDIDATES
         .iter()
         .filter(|&&fmt| {
-            // SAFETY: the physical device (and surface) come from this live instance.
-            let props = unsafe { raw.get_physical_device_format_properties(pd, fmt) };
+            let props = instance.format_properties(pd, fmt);
             props.optimal_tiling_features.contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
         })
         .map(|&fmt| format_name(fmt))
         .collect();
     let surface = surface.and_then(|s| {
-        let loader = instance.surface.as_ref()?;
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let modes = unsafe { loader.get_physical_device_surface_present_modes(pd, s) }.ok()?;
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let formats = unsafe { loader.get_physical_device_surface_formats(pd, s) }.ok()?;
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let caps = unsafe { loader.get_physical_device_surface_capabilities(pd, s) }.ok()?;
+        let support = instance.surface_support(pd, s).ok()?;
         Some(SurfaceInfo {
-            present_modes: modes.iter().map(|&m| present_mode_name(m)).collect(),
-            formats: formats.iter().map(|f| format!("{:?} {:?}", f.format, f.color_space)).collect(),
-            min_image_count: caps.min_image_count,
-            max_image_count: caps.max_image_count,
+            present_modes: support.present_modes.iter().map(|&m| present_mode_name(m)).collect(),
+            formats: support.formats.iter().map(|f| format!("{:?} {:?}", f.format, f.color_space)).collect(),
+            min_image_count: support.capabilities.min_image_count,
+            max_image_count: support.capabilities.max_image_count,
         })
     });
     DeviceInfo {
@@ -183,15 +175,21 @@ fn describe(
             shader_float64: f.shader_float64 == vk::TRUE,
         },
         optional,
-        workarounds: [(
-            caps.workarounds.long_sample_loops,
-            "a dispatch traces at most 64 samples per pixel (long sample loops drift)",
-        )]
-        .into_iter()
-        .filter_map(|(on, what)| on.then_some(what))
-        .collect(),
+        workarounds: workarounds(&caps.workarounds),
         surface,
     }
+}
+
+/// What each driver workaround on a device does, in words.
+fn workarounds(w: &Workarounds) -> Vec<String> {
+    let mut out = Vec::new();
+    if w.long_sample_loops {
+        out.push(format!("a dispatch traces at most {MAX_BATCH} samples per pixel (long sample loops drift)"));
+    }
+    if w.deferred_timestamps {
+        out.push("a barrier after each pass's opening timestamp (timestamps deferred)".to_string());
+    }
+    out
 }
 
 fn has_display() -> bool {
@@ -222,8 +220,7 @@ fn infos_with_surface(session: &mut Session) -> Result<Vec<DeviceInfo>> {
             .context("creating a probe window")?;
         let display = window.display_handle().context("display handle")?.as_raw();
         let handle = window.window_handle().context("window handle")?.as_raw();
-        let mut instance =
-            session.instance(ash_window::enumerate_required_extensions(display).check("surface extensions")?)?;
+        let mut instance = session.instance(Instance::surface_extensions(display)?)?;
         let surface = instance.create_window_surface(display, handle)?;
         let infos = enumerate(&instance).map(|list| {
             list.iter().enumerate().map(|(i, (pd, p))| describe(&instance, i, *pd, p, Some(surface))).collect()

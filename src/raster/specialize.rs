@@ -10,7 +10,7 @@
 //! (docs/bench.md#fragment-uniforms). A scene's lights and materials are fixed for the life of
 //! its renderer; the camera, which moves, stays a uniform.
 
-use ash::vk;
+use crate::vk::types as vk;
 
 use crate::gpu::frame::LightLayout;
 use crate::raster::cull::Cull;

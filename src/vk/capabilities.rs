@@ -72,13 +72,18 @@ pub struct Capabilities {
 }
 
 /// Driver defects ashlar works around, each applied only on the drivers where it was measured
-/// (docs/bench.md#mesa-25) and tagged `WORKAROUND(driver)` where it is applied.
+/// (docs/bench.md#mesa-25) and tagged with the driver and version where it is applied.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Workarounds {
     /// WORKAROUND(lavapipe 22.3): an invocation whose sample loop runs past about 64
     /// iterations returns other values for its later samples, so a dispatch traces at most 64
-    /// samples per pixel. Mesa 25's lavapipe gives one dispatch's picture bit for bit.
+    /// samples per pixel (docs/bench.md#batch-cap). Mesa 25's lavapipe gives one dispatch's
+    /// picture bit for bit.
     pub long_sample_loops: bool,
+    /// WORKAROUND(lavapipe 22.3): a pass's opening timestamp was deferred until the driver's
+    /// next flush, after the pass had run, so the timer puts a barrier after it
+    /// (docs/bench.md#timestamp-barrier). Mesa 25's lavapipe times a pass without it.
+    pub deferred_timestamps: bool,
 }
 
 impl Workarounds {
@@ -87,7 +92,7 @@ impl Workarounds {
     /// measured ones (23, 24) are treated as the older one.
     pub fn for_driver(driver_id: vk::DriverId, driver_version: u32) -> Self {
         let lavapipe_before_25 = driver_id == vk::DriverId::MESA_LLVMPIPE && vk::api_version_major(driver_version) < 25;
-        Self { long_sample_loops: lavapipe_before_25 }
+        Self { long_sample_loops: lavapipe_before_25, deferred_timestamps: lavapipe_before_25 }
     }
 }
 

@@ -1,4 +1,4 @@
-// Sampling an area light (src/area_light.rs): a point of the emitter per shadow ray, weighted so
+// Sampling an area light (src/scene/area_light.rs): a point of the emitter per shadow ray, weighted so
 // that "a point light of w·I there" (light_at) is an unbiased estimate of the emitter's light.
 #ifndef RAYTRACE_AREA_LIGHT_GLSL
 #define RAYTRACE_AREA_LIGHT_GLSL
@@ -74,7 +74,7 @@ vec4 rectangle_by_solid_angle(AreaLightRecord a, vec3 c, vec3 p, vec2 st, vec4 b
     return usable ? vec4(q, w) : by_area;
 }
 
-// One sample of the Lambertian area light centred at c (src/area_light.rs: radiance
+// One sample of the Lambertian area light centred at c (src/scene/area_light.rs: radiance
 // L = I / A, I its colour × intensity) for the shaded point p: xyz a point of the emitter, w the
 // factor on I that makes "a point light of w·I there" (light_at) an unbiased estimate of the
 // emitter's light at p.

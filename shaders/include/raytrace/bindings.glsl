@@ -1,5 +1,5 @@
 // The ray tracer's scene as its kernels see it: the set 0 bindings (records from src/abi/records.rs,
-// filled by src/raytrace/gpu/scene.rs), the push constants, and the specialization constants that
+// filled by src/raytrace/gpu/scene_set.rs), the push constants, and the specialization constants that
 // make a kernel for one scene (src/raytrace/gpu/variant.rs), with the questions they answer.
 #ifndef RAYTRACE_BINDINGS_GLSL
 #define RAYTRACE_BINDINGS_GLSL
@@ -22,7 +22,7 @@ layout(std430, set = 0, binding = 3) readonly buffer PolygonVertices { vec4 poly
 layout(std430, set = 0, binding = 4) readonly buffer Nodes { GpuNode nodes[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Triangles { RtTriangle triangles[]; };
 layout(set = 0, binding = 6) uniform sampler2D textures[MAX_TEXTURES];
-// The small records every ray reads, in a uniform buffer (src/raytrace/gpu/scene.rs): the first
+// The small records every ray reads, in a uniform buffer (src/raytrace/gpu/scene_set.rs): the first
 // KNOWN_KINDS objects, which a kernel that knows their kinds copies from here (read_objects), every
 // light's area-sampling record, and the first KNOWN_MATERIALS materials (material_record).
 // WORKAROUND(lavapipe 22.3): llvmpipe loads a storage buffer lane by lane under the mask, a

@@ -70,18 +70,13 @@ vec2 sample_pair(inout Sampler smp, uint d, uint k, uint per_sample) {
     return vec2(a, rnd(smp));
 }
 
-// The sub-pixel position, in [0, 1)², of the camera sample being traced.
-// WORKAROUND(lavapipe 22.3): grid and jittered visit their n strata in the order i·7919 mod n
-// (7919 is prime, so a permutation for any n ≤ 4096), not row by row: the set of samples, and so
-// the estimate, is the same, but the row-by-row order made the image drift with n, cause not
-// found (docs/bench.md#stratum-order).
+// The sub-pixel position, in [0, 1)², of the camera sample being traced. Grid and jittered
+// visit their strata row by row (docs/bench.md#stratum-order: the permuted order lavapipe 22.3
+// once needed is the batch cap's defect, which that driver's batches now avoid).
 vec2 sample_position(inout Sampler smp) {
     uint i = smp.sample_index;
     uint n = smp.spp;
     uint pattern = smp.pattern;
-    if (pattern == AA_GRID || pattern == AA_JITTERED) {
-        i = (i * 7919u) % n;
-    }
     switch (pattern) {
     case AA_GRID: {
         vec4 c = stratum(i, n);

@@ -3,7 +3,8 @@
 //! against a named reference, and writes `DIR/NAME.csv` (one row per measurement, units in the
 //! header), `DIR/NAME.json` (the same with the device, driver, ashlar build and reference) and
 //! `DIR/NAME.png` (a chart, [`chart`]). This file holds the registry and what every study shares:
-//! the progress line, the timed render, and the files.
+//! the progress line, the timed render, and the files. [`shadow_rays`] holds the ray tracer's
+//! acne and leak scenes, which the `shadow-offset` study and tests/raytrace_stability.rs measure.
 
 mod area_light;
 mod cct;
@@ -17,6 +18,7 @@ mod sampling;
 mod shadow_bias;
 mod shadow_map;
 mod shadow_offset;
+pub mod shadow_rays;
 mod sphere;
 mod tessellation;
 mod torus;
@@ -35,6 +37,7 @@ use crate::error::UserError;
 use crate::headless::{self, Request};
 use crate::raytrace::gpu::{Control, TraceOptions, TraceRequest, Tracer};
 use crate::scene::Scene;
+use crate::vk::guard::Guard;
 use crate::vk::Device;
 
 /// One study: its name on the command line, one line on what it measures, and its run.
@@ -265,12 +268,10 @@ fn median_ms(frames: &[crate::vk::query::FrameTiming]) -> f64 {
 
 /// Runs `f` with a [`Tracer`] and destroys it whatever `f` returns.
 pub fn with_tracer<T>(device: &Device, f: impl FnOnce(&Tracer) -> Result<T>) -> Result<T> {
-    let tracer = Tracer::new(device)?;
-    let out = f(&tracer);
-    // Safety: every trace `f` made waited for its submission (Tracer::trace is synchronous),
-    // and the tracer is not used again.
-    unsafe { tracer.destroy(device) };
-    out
+    // Every trace `f` makes waits for its submission (Tracer::trace is synchronous), so the
+    // guard frees the tracer after the GPU is done with it.
+    let tracer = Guard::new(device, Tracer::new(device)?);
+    f(&tracer)
 }
 
 /// `ashlar study`.

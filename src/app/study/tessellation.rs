@@ -63,7 +63,7 @@ fn scene() -> Result<Scene, UserError> {
 }
 
 /// The triangles the rasterizer draws for the procedural shapes at `max_error` px (as
-/// `raster::scene` counts them before tessellating).
+/// `raster::resources` counts them before tessellating).
 fn triangles(scene: &Scene, height: u32, max_error: f32) -> u64 {
     let view = ViewBound::new(&scene.camera, height, max_error);
     scene
@@ -83,7 +83,7 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
     };
     let limits = &ctx.device.properties.limits;
     let msaa = if (limits.framebuffer_color_sample_counts & limits.framebuffer_depth_sample_counts)
-        .contains(ash::vk::SampleCountFlags::TYPE_4)
+        .contains(crate::vk::types::SampleCountFlags::TYPE_4)
     {
         4
     } else {

@@ -4,7 +4,7 @@
 //! be shown between them, and a render can stop early at a whole number of samples per pixel:
 //! at a time limit, or when interrupted (Ctrl-C). trace.comp carries each pixel's running sum and
 //! random state from one batch to the next, so the batches make bit for bit the same picture,
-//! however the work is split (each at most [`MAX_BATCH`] samples).
+//! however the work is split (each at most [`max_batch`] samples).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -13,13 +13,23 @@ use std::time::{Duration, Instant};
 /// to update a progress bar twice a second, long enough that a submission's fixed cost is small.
 pub const BATCH_TARGET: Duration = Duration::from_millis(500);
 
-/// The most samples per pixel one dispatch traces, whatever the time allows, so that every split
-/// gives the picture of batches of one. WORKAROUND(lavapipe 22.3): an invocation whose sample
-/// loop runs longer than about 64–80 iterations returns other values for its later samples than
-/// the same samples traced in shorter loops, cause not found (docs/bench.md#batch-cap).
-/// (Adaptive sampling, which cannot be split, is the exception: its pixels may loop up to
-/// `--spp` times.)
+/// The most samples per pixel one dispatch traces on a driver with long-loop drift, whatever the
+/// time allows, so that every split gives the picture of batches of one.
+/// WORKAROUND(lavapipe 22.3): an invocation whose sample loop runs longer than about 64–80
+/// iterations returns other values for its later samples than the same samples traced in shorter
+/// loops, cause not found (docs/bench.md#batch-cap; `Workarounds::long_sample_loops` says where it
+/// applies). Elsewhere a batch is as long as [`BATCH_TARGET`] allows. (Adaptive sampling, which cannot be split, is the
+/// exception: its pixels may loop up to `--spp` times.)
 pub const MAX_BATCH: u32 = 64;
+
+/// The most samples per pixel one dispatch may trace on `device`.
+pub fn max_batch(device: &crate::vk::Device) -> u32 {
+    if device.capabilities.workarounds.long_sample_loops {
+        MAX_BATCH
+    } else {
+        u32::MAX
+    }
+}
 
 /// How a long render may stop early and report its progress. The default runs to the end.
 #[derive(Default)]
@@ -32,7 +42,7 @@ pub struct Control<'a> {
     /// Called with the samples per pixel done and asked for: with 0 when sampling begins (the
     /// kernel compiled), then after each batch.
     pub progress: Option<&'a mut dyn FnMut(u32, u32)>,
-    /// Every batch this many samples per pixel (at most [`MAX_BATCH`]) instead of what
+    /// Every batch this many samples per pixel (at most [`max_batch`]) instead of what
     /// [`BATCH_TARGET`] asks (tests: force a split, or one dispatch for all).
     pub batch: Option<u32>,
 }
@@ -79,6 +89,8 @@ pub(super) struct Planner {
     /// Whether the render can be split at all (adaptive sampling cannot: its stopping rule
     /// needs every sample of a pixel in one invocation).
     splittable: bool,
+    /// The most samples one batch traces ([`max_batch`]).
+    max_batch: u32,
 }
 
 impl Planner {
@@ -90,8 +102,16 @@ impl Planner {
         time_limit: Option<Duration>,
         fixed: Option<u32>,
     ) -> Self {
-        let first = (FIRST_BATCH_PIXEL_SAMPLES / pixels.max(1)).clamp(1, MAX_BATCH as u64) as u32;
-        Self { spp, first, done: 0, per_sample: None, started: None, time_limit, fixed, splittable }
+        let first = (FIRST_BATCH_PIXEL_SAMPLES / pixels.max(1)).clamp(1, u32::MAX as u64) as u32;
+        let max_batch = u32::MAX;
+        Self { spp, first, done: 0, per_sample: None, started: None, time_limit, fixed, splittable, max_batch }
+    }
+
+    /// At most `n` samples a batch (the device's [`max_batch`]).
+    pub(super) fn with_max_batch(mut self, n: u32) -> Self {
+        self.max_batch = n.max(1);
+        self.first = self.first.min(self.max_batch);
+        self
     }
 
     /// The next batch as (first sample, count), or why to stop. The first batch always runs:
@@ -120,7 +140,7 @@ impl Planner {
                 return Err(Stop::TimeLimit);
             }
         }
-        Ok((self.done, (count.max(1.0) as u32).min(MAX_BATCH).min(left)))
+        Ok((self.done, (count.max(1.0) as u32).min(self.max_batch).min(left)))
     }
 
     /// `count` samples were traced in `took`.
@@ -145,7 +165,7 @@ mod tests {
 
     /// The batches a planner makes when every sample takes `per_sample`.
     fn plan(spp: u32, pixels: u64, per_sample: Duration) -> Vec<u32> {
-        let mut p = Planner::new(spp, pixels, true, None, None);
+        let mut p = Planner::new(spp, pixels, true, None, None).with_max_batch(MAX_BATCH);
         let mut batches = Vec::new();
         while let Ok((first, count)) = p.next(false) {
             assert_eq!(first, batches.iter().sum::<u32>(), "batches follow on");
@@ -164,7 +184,7 @@ mod tests {
         // From 512×512 up one sample, as before.
         assert_eq!(plan(16, 512 * 512, ms), vec![1, 15]);
         assert_eq!(plan(16, 1920 * 1080, ms), vec![1, 15]);
-        // A tiny image: at most MAX_BATCH.
+        // A tiny image: at most MAX_BATCH where the device caps batches.
         assert_eq!(plan(200, 8 * 8, Duration::from_micros(10)), vec![64, 64, 64, 8]);
     }
 

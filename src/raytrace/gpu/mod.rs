@@ -15,28 +15,28 @@
 mod abi;
 pub mod batches;
 mod compute;
-mod headless;
 mod pack;
 mod progressive;
 mod rays;
-mod scene;
+mod scene_set;
+mod trace;
 mod tracer;
 mod variant;
 
 pub use abi::{GpuHit, GpuRay, ObjectKind};
-pub use batches::{Control, Reached, Stop};
+pub use batches::{max_batch, Control, Reached, Stop, MAX_BATCH};
 pub use compute::ACCUM_FORMAT;
-pub use headless::TraceRequest;
 pub use progressive::Progressive;
 pub use rays::trace_rays;
+pub use trace::TraceRequest;
 pub use tracer::{render_frames, Tracer};
 
 use anyhow::Result;
-use ash::vk;
 
 use crate::error::UserError;
 use crate::sampling::{poisson_disc, AaMode, Pattern, Rng};
 use crate::scene::Scene;
+use crate::vk::types as vk;
 
 use self::abi::Push;
 use self::pack::SceneData;
