@@ -136,7 +136,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     use glam::Vec2;
     let concave =
         [Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(4.0, 3.0), Vec2::new(2.0, 1.0), Vec2::new(0.0, 3.0)];
-    let tris = ashlar::raster::tessellate::ear_clip(&concave).expect("a simple polygon has ears");
+    let tris = ashlar::geometry::triangulate::ear_clip(&concave).expect("a simple polygon has ears");
     assert_eq!(tris.len(), 3 * (concave.len() - 2));
     let mut total = 0.0;
     for t in tris.chunks(3) {
@@ -146,7 +146,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
     }
     assert!((total - area2(&concave)).abs() < 1e-4, "the triangles cover the polygon exactly once");
     let bow_tie = [Vec2::new(0.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(2.0, 0.0), Vec2::new(0.0, 2.0)];
-    assert!(ashlar::raster::tessellate::ear_clip(&bow_tie).is_none(), "a crossing polygon cannot be triangulated");
+    assert!(!ashlar::geometry::triangulate::is_simple(&bow_tie), "a crossing polygon is not simple");
     // Two collinear edges that do not meet (the bottom of a U) are fine.
     let u = [
         Vec2::new(0.0, 0.0),
@@ -158,7 +158,7 @@ fn ear_clipping_triangulates_concave_polygons_and_rejects_crossing_ones() {
         Vec2::new(3.0, 3.0),
         Vec2::new(0.0, 3.0),
     ];
-    assert_eq!(ashlar::raster::tessellate::ear_clip(&u).map(|t| t.len()), Some(18));
+    assert_eq!(ashlar::geometry::triangulate::ear_clip(&u).map(|t| t.len()), Some(18));
 }
 
 #[test]

@@ -13,6 +13,7 @@ use glam::{Mat4, Vec2, Vec3};
 use crate::error::UserError;
 use crate::geometry::camera::Camera;
 use crate::geometry::mesh::MeshData;
+use crate::geometry::triangulate;
 use crate::scene::{polygon_normal, Shape};
 
 /// The default `--max-error`, in pixels.
@@ -370,10 +371,7 @@ fn torus(major: f32, minor: f32, around_n: u32, tube_n: u32) -> MeshData {
 /// plane; the corners are counter-clockwise about the Newell normal by definition.
 pub fn polygon(vertices: &[Vec3]) -> Result<MeshData, UserError> {
     let n = polygon_normal(vertices).normalize();
-    let u_axis = (vertices[1] - vertices[0]).normalize();
-    let v_axis = n.cross(u_axis);
-    let flat: Vec<Vec2> =
-        vertices.iter().map(|p| Vec2::new((*p - vertices[0]).dot(u_axis), (*p - vertices[0]).dot(v_axis))).collect();
+    let flat = triangulate::flatten(vertices, n, vertices[1] - vertices[0]);
     let (lo, hi) = flat.iter().fold((Vec2::MAX, Vec2::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let size = (hi - lo).max(Vec2::splat(1e-12));
     let mut m = MeshData::default();
@@ -381,74 +379,12 @@ pub fn polygon(vertices: &[Vec3]) -> Result<MeshData, UserError> {
         let uv = (*q - lo) / size;
         m.push(*p, n, Vec2::new(uv.x, 1.0 - uv.y));
     }
-    m.indices = ear_clip(&flat)
-        .ok_or_else(|| UserError::Message("the polygon cannot be triangulated (its edges cross or overlap)".into()))?;
+    // Ear clipping assumes a polygon that does not cross itself; the scene's polygons may not
+    // even touch themselves (the ray tracer's inside test would disagree with the triangles).
+    let cannot = || UserError::Message("the polygon cannot be triangulated (its edges cross or overlap)".into());
+    if !triangulate::is_simple(&flat) {
+        return Err(cannot());
+    }
+    m.indices = triangulate::ear_clip(&flat).ok_or_else(cannot)?;
     Ok(m)
-}
-
-fn cross2(a: Vec2, b: Vec2) -> f32 {
-    a.x * b.y - a.y * b.x
-}
-
-/// Ear clipping of a counter-clockwise simple polygon: repeatedly cut off a convex corner whose
-/// triangle holds no other corner. None when no ear exists (a self-intersecting polygon).
-pub fn ear_clip(points: &[Vec2]) -> Option<Vec<u32>> {
-    // Ear clipping assumes a simple polygon; one whose edges cross would come out with
-    // overlapping triangles, so it is refused instead.
-    if !is_simple(points) {
-        return None;
-    }
-    let mut left: Vec<u32> = (0..points.len() as u32).collect();
-    let mut out = Vec::new();
-    let p = |i: u32| points[i as usize];
-    while left.len() > 3 {
-        let k = left.len();
-        let ear = (0..k).find(|&i| {
-            let (a, b, c) = (left[(i + k - 1) % k], left[i], left[(i + 1) % k]);
-            if cross2(p(b) - p(a), p(c) - p(b)) <= 0.0 {
-                return false;
-            }
-            left.iter().all(|&o| {
-                o == a || o == b || o == c || {
-                    let q = p(o);
-                    // Strictly outside one edge, or it lies in the ear (touching counts as inside).
-                    cross2(p(b) - p(a), q - p(a)) < 0.0
-                        || cross2(p(c) - p(b), q - p(b)) < 0.0
-                        || cross2(p(a) - p(c), q - p(c)) < 0.0
-                }
-            })
-        })?;
-        out.extend_from_slice(&[left[(ear + k - 1) % k], left[ear], left[(ear + 1) % k]]);
-        left.remove(ear);
-    }
-    out.extend_from_slice(&left);
-    Some(out)
-}
-
-/// Whether no two non-adjacent edges of the closed polygon touch or cross.
-fn is_simple(p: &[Vec2]) -> bool {
-    let n = p.len();
-    let crosses = |a: Vec2, b: Vec2, c: Vec2, d: Vec2| {
-        let side = |o: Vec2, q: Vec2, r: Vec2| cross2(q - o, r - o);
-        let (d1, d2) = (side(a, b, c), side(a, b, d));
-        let (d3, d4) = (side(c, d, a), side(c, d, b));
-        if d1 == 0.0 && d2 == 0.0 {
-            // Collinear: they meet only if their extents along the line overlap.
-            let t = |q: Vec2| (q - a).dot(b - a);
-            let (lo, hi) = (t(c).min(t(d)), t(c).max(t(d)));
-            return hi >= 0.0 && lo <= (b - a).length_squared();
-        }
-        d1 * d2 <= 0.0 && d3 * d4 <= 0.0
-    };
-    for i in 0..n {
-        for j in i + 2..n {
-            if i == 0 && j == n - 1 {
-                continue; // the closing edge is adjacent to the first
-            }
-            if crosses(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]) {
-                return false;
-            }
-        }
-    }
-    true
 }

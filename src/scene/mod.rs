@@ -198,15 +198,7 @@ pub struct Lens {
     pub shutter: [f32; 2],
 }
 
-/// Newell's normal of a polygon: robust for any planar polygon, its length twice the area.
-pub fn polygon_normal(vertices: &[Vec3]) -> Vec3 {
-    let mut n = Vec3::ZERO;
-    for (i, a) in vertices.iter().enumerate() {
-        let b = vertices[(i + 1) % vertices.len()];
-        n += Vec3::new((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
-    }
-    n
-}
+pub use crate::geometry::triangulate::polygon_normal;
 
 /// The built-in scene: `assets/scenes/default.toml`, with its assets embedded in the binary.
 pub const DEFAULT_SCENE: &str = include_str!("../../assets/scenes/default.toml");
