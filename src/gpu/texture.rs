@@ -47,7 +47,62 @@ pub fn decode(
     let mut reader = reader()?;
     reader.limits(limits);
     let img = reader.decode().map_err(|e| cannot(&e))?;
+    // A cut-off PNG fails to decode; a cut-off JPEG decodes, its missing part grey.
+    if jpeg_is_cut_short(bytes) {
+        eprintln!(
+            "ashlar: warning: {name}: the JPEG ends before its end-of-image marker (cut short?); what is missing is drawn grey"
+        );
+    }
     Ok(img.to_rgba8())
+}
+
+/// Whether `b` is a JPEG whose data ends before its EOI marker: the segments are walked by
+/// their lengths (an embedded thumbnail's markers lie inside one and are skipped), and each
+/// scan's entropy-coded data up to the next marker (ITU T.81, B.1.1: `FF 00` is a data byte,
+/// `FF D0`–`FF D7` restart markers within the scan). A file that is not a JPEG, or whose
+/// structure is broken otherwise, is the decoder's to judge: false.
+pub fn jpeg_is_cut_short(b: &[u8]) -> bool {
+    if !b.starts_with(&[0xFF, 0xD8]) {
+        return false;
+    }
+    let mut i = 2;
+    loop {
+        // A marker, after any fill bytes (0xFF).
+        if b.get(i) != Some(&0xFF) {
+            return i >= b.len();
+        }
+        while b.get(i) == Some(&0xFF) {
+            i += 1;
+        }
+        let Some(&marker) = b.get(i) else { return true };
+        i += 1;
+        match marker {
+            0xD9 => return false,
+            0x01 | 0xD0..=0xD8 => continue,
+            _ => {
+                let Some(len) = b.get(i..i + 2).map(|l| u16::from_be_bytes([l[0], l[1]]) as usize) else { return true };
+                if len < 2 {
+                    return false;
+                }
+                i += len;
+                if i > b.len() {
+                    return true;
+                }
+                if marker == 0xDA {
+                    // The scan's data runs to the next marker.
+                    loop {
+                        let Some(k) = memchr::memchr(0xFF, &b[i..]) else { return true };
+                        i += k;
+                        match b.get(i + 1) {
+                            None => return true,
+                            Some(0x00 | 0xD0..=0xD7) => i += 2,
+                            Some(_) => break,
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// A texture atlas: equally sized `tiles` in a grid of `columns`, each surrounded by a `gutter`
