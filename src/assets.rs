@@ -28,6 +28,14 @@ impl Source {
         }
     }
 
+    /// Whether the file is there (a regular file or not: [`Source::read`] says what is wrong).
+    pub fn exists(&self, rel: &str) -> bool {
+        match self {
+            Source::Dir(d) => d.join(rel).exists(),
+            Source::Embedded => EMBEDDED.iter().any(|(name, _)| *name == rel),
+        }
+    }
+
     /// The file's bytes; from a directory, only a regular file within `kind`'s size limit.
     pub fn read(&self, rel: &str, kind: FileKind) -> Result<Vec<u8>, UserError> {
         match self {

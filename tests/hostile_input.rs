@@ -273,12 +273,16 @@ fn a_face_of_two_corners_is_refused_with_file_and_line() {
 
 #[test]
 fn a_short_mtl_colour_is_refused_not_a_crash() {
-    // tobj 4.0 panics on `Kd 0.5` (exit 2, "a bug"): it is the file's fault.
+    // tobj 4.0 panicked on `Kd 0.5` (exit 2, "a bug"); one number is grey (the MTL spec), two
+    // are the file's fault.
     let dir = scratch_dir("short-kd");
     write(&dir, "m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
-    write(&dir, "m.mtl", "newmtl a\nKd 0.5\n");
+    write(&dir, "m.mtl", "newmtl a\nKd 0.5 0.5\n");
     let s = write(&dir, "m.toml", format!("{CAMERA}{SUN}[[object]]\nshape = \"mesh\"\npath = \"m.obj\"\n"));
-    assert_refused(&render(&s, &[], &dir.join("x.png")), &["m.mtl:2: Kd needs three numbers"]);
+    assert_refused(
+        &render(&s, &[], &dir.join("x.png")),
+        &["m.mtl:2: Kd takes one number (grey) or three (r g b), got 2"],
+    );
 }
 
 #[test]

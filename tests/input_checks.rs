@@ -314,12 +314,12 @@ fn a_value_missing_at_the_end_of_a_cut_off_file_says_so() {
 // ---- OBJ and MTL ----
 
 /// `files` written into a fresh directory; the OBJ loaded from there.
-fn load_obj(name: &str, files: &[(&str, &str)]) -> Result<ashlar::geometry::mesh::ObjFile, String> {
+fn load_obj(name: &str, files: &[(&str, &str)]) -> Result<ashlar::geometry::obj::ObjFile, String> {
     let dir = common::scratch_dir(name);
     for (f, text) in files {
         std::fs::write(dir.join(f), text).unwrap();
     }
-    ashlar::geometry::mesh::load_obj_parts(&ashlar::assets::Source::Dir(dir), "m.obj", true).map_err(|e| e.to_string())
+    ashlar::geometry::obj::load_obj_parts(&ashlar::assets::Source::Dir(dir), "m.obj", true).map_err(|e| e.to_string())
 }
 
 const QUAD: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
@@ -360,10 +360,16 @@ fn face_indices_out_of_range_are_refused_with_their_line() {
 }
 
 #[test]
-fn an_mtl_colour_of_fewer_than_three_numbers_is_refused_not_a_panic() {
+fn an_mtl_colour_of_two_numbers_is_refused_and_one_is_grey() {
     let obj = format!("mtllib m.mtl\n{QUAD}usemtl a\nf 1 2 3\n");
-    let e = load_obj("short-kd", &[("m.obj", &obj), ("m.mtl", "newmtl a\nKd 0.5\n")]).err().unwrap();
-    assert!(e.ends_with("m.mtl:2: Kd needs three numbers (r g b), got 1"), "{e}");
+    let e = load_obj("short-kd", &[("m.obj", &obj), ("m.mtl", "newmtl a\nKd 0.5 0.5\n")]).err().unwrap();
+    assert!(e.contains("m.mtl:2: Kd takes one number (grey) or three (r g b), got 2"), "{e}");
+    assert!(
+        e.starts_with(&format!("{}", common::scratch_dir("short-kd").join("m.mtl").display())),
+        "the MTL's error names it first: {e}"
+    );
+    let grey = load_obj("grey-kd", &[("m.obj", &obj), ("m.mtl", "newmtl a\nKd 0.5\n")]).unwrap();
+    assert_eq!(grey.materials[0].phong.diffuse, Some([0.5; 3]));
 }
 
 #[test]

@@ -165,7 +165,7 @@ fn gpu_intersections_match_f64_reference_per_shape() {
             &|r| poly.intersect(r, 0.0, 1e30),
             1.5,
         );
-        let mesh = ashlar::geometry::mesh::load_obj(
+        let mesh = ashlar::geometry::obj::load_obj(
             &ashlar::assets::Source::Dir(common::root().join("assets/scenes")),
             "../meshes/knot.obj",
         )

@@ -12,8 +12,10 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::filtering::SamplerDesc;
-use crate::geometry::mesh::{self, MeshData};
+use crate::geometry::mesh::MeshData;
+use crate::geometry::obj::{self, ObjFile};
 use crate::geometry::transform::{model_matrix, normal_matrix};
+use crate::geometry::{mtl::MtlMaterial, wavefront};
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
@@ -128,7 +130,7 @@ fn object_meshes(
     object: &Object,
     model: &Mat4,
     view: &ViewBound,
-    objs: &HashMap<(&str, bool), mesh::ObjFile>,
+    objs: &HashMap<(&str, bool), ObjFile>,
     materials: &mut Vec<Material>,
     mtl_base: &mut HashMap<String, usize>,
 ) -> Result<Vec<(String, MeshData, usize)>, UserError> {
@@ -148,7 +150,7 @@ fn object_meshes(
         None => {
             let b = materials.len();
             for m in &file.materials {
-                materials.push(mtl_material(m, &scene.materials[object.material], &name)?);
+                materials.push(mtl_material(m, &scene.materials[object.material], &name));
             }
             mtl_base.insert(path.clone(), b);
             b
@@ -158,31 +160,43 @@ fn object_meshes(
         .parts
         .iter()
         .map(|(id, data)| match *id {
-            Some(i) => (format!("{name} [{}]", file.materials[i].name), data.clone(), base + i),
+            Some(i) => (format!("{name} [{}]", wavefront::show(&file.materials[i].name)), data.clone(), base + i),
             None => (name.clone(), data.clone(), object.material),
         })
         .collect())
 }
 
 /// An MTL material as the notes' Phong parameters: Ka → k_a, Kd → k_d, Ks → k_s, Ns → n, map_Kd
-/// → the texture. What the MTL leaves out, and the shading and sampling, come from `fallback`
-/// (the object's default material, which `--shading` also sets).
-fn mtl_material(m: &tobj::Material, fallback: &Material, obj: &str) -> Result<Material, UserError> {
+/// → the texture (`-clamp on`: clamped), bump → the bump map (`-bm` × the default bump scale),
+/// norm → the normal map. What the MTL leaves out, and the shading and sampling, come from
+/// `fallback` (the object's default material, which `--shading` also sets). The MTL reader
+/// checked the numbers (finite, not negative) with their lines.
+fn mtl_material(m: &MtlMaterial, fallback: &Material, obj: &str) -> Material {
+    let p = &m.phong;
     let rgb = |c: Option<[f32; 3]>, d: Vec3| c.map_or(d, Vec3::from);
-    let material = Material {
-        name: format!("{obj} [{}]", m.name),
-        ka: rgb(m.ambient, fallback.ka),
-        kd: rgb(m.diffuse, fallback.kd),
-        ks: rgb(m.specular, fallback.ks),
-        shininess: m.shininess.unwrap_or(fallback.shininess),
-        texture: m.diffuse_texture.clone(),
+    let mut material = Material {
+        name: format!("{obj} [{}]", wavefront::show(&m.name)),
+        ka: rgb(p.ambient, fallback.ka),
+        kd: rgb(p.diffuse, fallback.kd),
+        ks: rgb(p.specular, fallback.ks),
+        shininess: p.shininess.unwrap_or(fallback.shininess),
         ..fallback.clone()
     };
-    let numbers = [material.ka, material.kd, material.ks].into_iter().flat_map(|v| v.to_array());
-    if numbers.chain([material.shininess]).any(|x| !x.is_finite() || x < 0.0) {
-        return Err(UserError::Message(format!("{obj}: MTL material {:?} has a negative or non-finite value", m.name)));
+    if let Some(map) = &m.diffuse_map {
+        material.texture = Some(map.path.clone());
+        if map.clamp {
+            material.sampler.wrap = crate::filtering::Wrap::Clamp;
+        }
     }
-    Ok(material)
+    // A map the MTL gives replaces the fallback's; a material takes one height or normal map.
+    if let Some(map) = &m.bump_map {
+        material.bump = Some((map.path.clone(), crate::scene::DEFAULT_HEIGHT_SCALE * map.bump_multiplier));
+        (material.displacement, material.normal_map) = (None, None);
+    } else if let Some(map) = &m.normal_map {
+        material.normal_map = Some(map.path.clone());
+        (material.displacement, material.bump) = (None, None);
+    }
+    material
 }
 
 /// A mesh on the CPU: its label, its vertices and indices, and the levels a draw chooses from.
@@ -280,7 +294,7 @@ impl SceneData {
         budget: &mut Budget,
     ) -> Result<Self, UserError> {
         // Each OBJ file once (with or without its MTL materials), however many objects draw it.
-        let mut objs: HashMap<(&str, bool), mesh::ObjFile> = HashMap::new();
+        let mut objs: HashMap<(&str, bool), ObjFile> = HashMap::new();
         let mut mesh_triangles = 0u64;
         let mut shapes = Vec::new();
         for object in &scene.objects {
@@ -292,7 +306,7 @@ impl SceneData {
             let file = match objs.entry((path.as_str(), object.use_mtl)) {
                 std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
                 std::collections::hash_map::Entry::Vacant(e) => {
-                    e.insert(mesh::load_obj_parts(&scene.source, path, object.use_mtl)?)
+                    e.insert(obj::load_obj_parts(&scene.source, path, object.use_mtl)?)
                 }
             };
             mesh_triangles += file.parts.iter().map(|(_, p)| p.triangle_count() as u64).sum::<u64>();
@@ -392,6 +406,17 @@ impl SceneData {
             cpu_meshes[mesh].data = chain.mesh;
             cpu_meshes[mesh].levels = chain.levels;
         }
+        // Only the materials some draw uses get textures, a uniform slice and a set: an MTL
+        // may define materials (and name textures) that no face uses.
+        let mut slot = vec![None; materials.len()];
+        let mut used = Vec::new();
+        for d in &mut draws {
+            d.material = *slot[d.material].get_or_insert_with(|| {
+                used.push(materials[d.material].clone());
+                used.len() - 1
+            });
+        }
+        let materials = used;
         // Each draw starts at the level the first camera needs: for a chained shape its exact cut.
         select(&draws, |m| &cpu_meshes[m].levels, view);
         let mut constants: Vec<_> = draws.iter().map(|d| d.pipeline.material).collect();
@@ -419,6 +444,13 @@ impl SceneData {
                     )));
                 }
             }
+        }
+        for m in materials.iter().filter(|m| m.shininess < 1.0 && m.ks != Vec3::ZERO) {
+            crate::verbose!(
+                "material {:?}: shininess {} is below 1, so (R·V)^n stays near 1 over the whole lit side: its specular light is as wide as its diffuse",
+                m.name,
+                m.shininess
+            );
         }
         // One texture per (file, format): colour textures are sRGB, height maps data.
         let mut texture_keys: Vec<(String, vk::Format)> = Vec::new();

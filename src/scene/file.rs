@@ -205,7 +205,7 @@ pub(super) struct MaterialDef {
     pub(super) normal_map: Option<String>,
 }
 pub(super) fn default_displacement_scale() -> f32 {
-    0.1
+    super::DEFAULT_HEIGHT_SCALE
 }
 pub(super) fn default_ior() -> f32 {
     1.0

@@ -14,6 +14,8 @@ use crate::geometry::camera::Camera;
 use crate::geometry::transform::Rotation;
 use crate::limits::FileKind;
 
+/// The world distance of height 1 of a displacement or bump map, unless a material says.
+pub const DEFAULT_HEIGHT_SCALE: f32 = 0.1;
 /// The most lights one frame carries (the size of the light array in `shaders/include/frame.glsl`).
 pub const MAX_LIGHTS: usize = crate::abi::MAX_LIGHTS as usize;
 /// The deepest ray tree the ray tracer walks (`MAX_DEPTH` in `shaders/raytrace/trace.comp`).

@@ -819,7 +819,7 @@ pub fn run_case(case: &Case, dir: &Path) -> Result<Outcome, String> {
         Case::Obj { obj, mtl } => {
             write(dir, &[("m.obj", obj), ("m.mtl", mtl), ("t.png", b"")]);
             let source = ashlar::assets::Source::Dir(dir.to_path_buf());
-            match ashlar::geometry::mesh::load_obj_parts(&source, "m.obj", true) {
+            match ashlar::geometry::obj::load_obj_parts(&source, "m.obj", true) {
                 Ok(file) => {
                     let mesh = file.merged();
                     check_mesh(&mesh)?;

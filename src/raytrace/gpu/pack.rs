@@ -44,7 +44,7 @@ pub(in crate::raytrace) fn bvh_depth(bvh: &Bvh, node: usize) -> usize {
 
 /// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes.
 pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<GpuNode>, Vec<RtTriangle>), UserError> {
-    let mesh = crate::geometry::mesh::load_obj(&scene.source, path)?;
+    let mesh = crate::geometry::obj::load_obj(&scene.source, path)?;
     let v = |i: u32| mesh.vertices[i as usize];
     let tris: Vec<Triangle> = mesh
         .indices
