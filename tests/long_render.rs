@@ -1,6 +1,7 @@
 //! Long ray-traced renders: the samples per pixel in batches (one submission each) give the
 //! single dispatch's picture bit for bit; `--time-limit` stops at a whole number of samples and
-//! says how many; Ctrl-C writes the samples so far and exits 130; the progress bar shows on a
+//! says what stopped it; Ctrl-C (or SIGTERM) writes the samples so far and exits 130, and with
+//! adaptive sampling says that its pass ends first; the progress bar shows on a
 //! terminal only, and not with `-q`. All validated (tests/common).
 
 mod common;
@@ -156,7 +157,8 @@ fn time_limit_stops_at_a_whole_sample_count_and_says_how_many() {
     let run = ashlar(&args);
     let err = stderr(&run);
     assert!(run.status.success(), "{err}");
-    assert_is_the_mean_of_its_samples(&err, "time limit 2 s reached at", &out, &dir);
+    assert_is_the_mean_of_its_samples(&err, "time limit 2 s: stopped at", &out, &dir);
+    assert!(err.contains("would have ended past it"), "the message says what stopped it: {err}");
 }
 
 #[test]
@@ -165,6 +167,8 @@ fn time_limit_is_checked() {
         (&["--time-limit", "0"][..], "--time-limit must be a positive number of seconds"),
         (&["--time-limit", "-3"][..], "--time-limit must be a positive number of seconds"),
         (&["--time-limit", "nan"][..], "--time-limit must be a positive number of seconds"),
+        // Numbers as people write them, not 300 digits.
+        (&["--time-limit", "-1e300"][..], "(got -1e300)"),
         (&["--time-limit", "2", "--aa", "adaptive"][..], "cannot stop --aa adaptive"),
     ] {
         let mut args = vec!["render", "--method", "raytrace", "--width", "8", "--height", "8", "-o", "/dev/null"];
@@ -173,21 +177,34 @@ fn time_limit_is_checked() {
         assert_eq!(run.status.code(), Some(1), "{extra:?}: {}", stderr(&run));
         assert!(stderr(&run).contains(says), "{extra:?}: {}", stderr(&run));
     }
+    // A limit longer than a Duration holds is no limit, not an error.
+    let run = ashlar(&[
+        "render",
+        "--method",
+        "raytrace",
+        "--time-limit",
+        "1e300",
+        "--width",
+        "8",
+        "--height",
+        "8",
+        "-o",
+        "/dev/null",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
     let run = ashlar(&["render", "--time-limit", "2", "--width", "8", "--height", "8", "-o", "/dev/null"]);
     assert_eq!(run.status.code(), Some(1));
     assert!(stderr(&run).contains("--time-limit applies to --method raytrace"), "{}", stderr(&run));
 }
 
-#[test]
-fn ctrl_c_writes_the_samples_so_far_and_exits_130() {
-    let dir = scratch_dir("interrupt");
-    let out = dir.join("interrupted.png");
-    let mut args = LONG.to_vec();
-    args.extend(["48", "-v", "-o", out.to_str().unwrap()]);
+/// Runs `ashlar ARGS -v`, sends `signal` half a second after sampling begins (-v says when the
+/// kernel's first dispatch is done), and returns its exit status and stderr.
+fn signalled(args: &[&str], signal: &str) -> (Option<i32>, String) {
+    let mut args = args.to_vec();
+    args.push("-v");
     let mut child = ashlar_command(&args).stderr(Stdio::piped()).spawn().expect("running ashlar");
     let mut err = String::new();
     let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
-    // -v says when the kernel is compiled and sampling begins; interrupt a moment later.
     for line in lines.by_ref() {
         let line = line.unwrap();
         err += &line;
@@ -197,15 +214,42 @@ fn ctrl_c_writes_the_samples_so_far_and_exits_130() {
         }
     }
     std::thread::sleep(std::time::Duration::from_millis(500));
-    let kill = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let kill = std::process::Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap();
     assert!(kill.success());
     for line in lines {
         err += &line.unwrap();
         err += "\n";
     }
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "{err}");
-    assert_is_the_mean_of_its_samples(&err, "interrupted: wrote", &out, &dir);
+    (child.wait().unwrap().code(), err)
+}
+
+/// SIGTERM (a service manager's stop, `timeout`) is taken as the first Ctrl-C.
+#[test]
+fn ctrl_c_or_sigterm_writes_the_samples_so_far_and_exits_130() {
+    for signal in ["-INT", "-TERM"] {
+        let dir = scratch_dir(&format!("interrupt{signal}"));
+        let out = dir.join("interrupted.png");
+        let mut args = LONG.to_vec();
+        args.extend(["48", "-o", out.to_str().unwrap()]);
+        let (status, err) = signalled(&args, signal);
+        assert_eq!(status, Some(130), "{signal}: {err}");
+        assert_is_the_mean_of_its_samples(&err, "interrupted: wrote", &out, &dir);
+    }
+}
+
+#[test]
+fn ctrl_c_with_adaptive_sampling_says_it_finishes_its_pass_and_writes_it() {
+    let out = scratch_dir("interrupt-adaptive").join("adaptive.png");
+    let mut args: Vec<&str> =
+        "render --method raytrace --aa adaptive --spp 1024 --threshold 0 --width 64 --height 48 -o"
+            .split(' ')
+            .collect();
+    args.push(out.to_str().unwrap());
+    let (status, err) = signalled(&args, "-INT");
+    assert_eq!(status, Some(130), "{err}");
+    assert!(err.contains("adaptive traces all of a pixel's samples in one pass"), "said when the signal came: {err}");
+    assert!(err.contains("interrupted: wrote"), "{err}");
+    assert_eq!(pixels(&out).dimensions(), (64, 48));
 }
 
 /// On a terminal the bar shows (its "N/M spp"); with -q it does not, and neither does it when

@@ -35,7 +35,9 @@ pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
     let request = Request::new(&scene, width, height, method).timed(args.timings);
     let mut rendered = match &request.method {
         headless::Method::Raytrace(opts) => {
-            let bar = progress::bar(opts.spp, args.quiet, time_limit);
+            let limit_text = args.time_limit.map(progress::seconds);
+            let bar = progress::bar(opts.spp, args.quiet, limit_text.as_deref());
+            progress::set_stoppable(opts.aa != crate::sampling::AaMode::Adaptive);
             // Elapsed time and estimate count from the first sample, not from the compile.
             let mut report = |done: u32, _of: u32| if done == 0 { bar.reset() } else { bar.set_position(done as u64) };
             let mut control = Control {
@@ -70,13 +72,30 @@ pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
     }
     crate::app::output::save_image(&rendered.image, &args.output)?;
     crate::verbose!("wrote {} ({width}×{height})", args.output.display());
+    let interrupted = progress::interrupt_flag().load(std::sync::atomic::Ordering::SeqCst);
     match rendered.reached {
-        Some(Reached { spp, of, stop: Stop::Interrupted }) => {
+        Some(Reached { spp, of, stop: Stop::Interrupted, .. }) => {
             Err(Interrupted(format!("wrote {} with {spp} of {of} samples per pixel", args.output.display())).into())
         }
-        Some(Reached { spp, of, stop: Stop::TimeLimit }) => {
-            let limit = time_limit.map(progress::seconds).unwrap_or_default();
-            eprintln!("ashlar: time limit {limit} reached at {spp} of {of} samples per pixel");
+        // Adaptive sampling ran its one pass to the end after the interrupt.
+        Some(Reached { spp, of, .. }) if interrupted && args.trace.aa == crate::sampling::AaMode::Adaptive => {
+            Err(Interrupted(format!(
+                "wrote {} with all its {spp} of {of} samples per pixel at most (adaptive sampling finishes its pass)",
+                args.output.display()
+            ))
+            .into())
+        }
+        Some(Reached { spp, of, stop: Stop::TimeLimit, elapsed, next_sample }) => {
+            let limit = args.time_limit.map(progress::seconds).unwrap_or_default();
+            let why = if time_limit.is_some_and(|l| elapsed > l) {
+                format!("the first batch always runs, and took {}", progress::took(elapsed))
+            } else {
+                format!("one more sample, about {}, would have ended past it", progress::took(next_sample))
+            };
+            eprintln!(
+                "ashlar: time limit {limit}: stopped at {spp} of {of} samples per pixel after {} ({why})",
+                progress::took(elapsed)
+            );
             Ok(())
         }
         _ => Ok(()),
@@ -86,8 +105,11 @@ pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
 /// `--time-limit`, checked: positive seconds, for a ray tracer that can stop between samples.
 fn time_limit(args: &RenderArgs) -> Result<Option<Duration>, UserError> {
     let Some(seconds) = args.time_limit else { return Ok(None) };
-    if !(seconds > 0.0) || Duration::try_from_secs_f64(seconds).is_err() {
-        return Err(UserError::Message(format!("--time-limit must be a positive number of seconds (got {seconds})")));
+    if !(seconds > 0.0) || seconds.is_infinite() {
+        return Err(UserError::Message(format!(
+            "--time-limit must be a positive number of seconds (got {})",
+            progress::number(seconds)
+        )));
     }
     if args.trace.method != Method::Raytrace {
         return Err(UserError::Message("--time-limit applies to --method raytrace".into()));
@@ -96,7 +118,8 @@ fn time_limit(args: &RenderArgs) -> Result<Option<Duration>, UserError> {
         // Its stopping rule needs all of a pixel's samples in one invocation: it cannot be split.
         return Err(UserError::Message("--time-limit cannot stop --aa adaptive between samples".into()));
     }
-    Ok(Some(Duration::from_secs_f64(seconds)))
+    // Past what a Duration holds (about 585 billion years) is no limit at all.
+    Ok(Some(Duration::try_from_secs_f64(seconds).unwrap_or(Duration::MAX)))
 }
 
 pub fn print_timings(device: &str, timings: &[crate::vk::query::PassTime]) {

@@ -7,7 +7,7 @@
 //! however the work is split (each at most [`MAX_BATCH`] samples).
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// What a submission's GPU time aims at: short enough to stay well inside a watchdog's 2 s and
 /// to update a progress bar twice a second, long enough that a submission's fixed cost is small.
@@ -51,12 +51,17 @@ pub enum Stop {
     Interrupted,
 }
 
-/// How far a render got: `spp` of the `of` samples per pixel asked for.
+/// How far a render got: `spp` of the `of` samples per pixel asked for, and why it stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Reached {
     pub spp: u32,
     pub of: u32,
     pub stop: Stop,
+    /// From the first batch's start to the stop.
+    pub elapsed: Duration,
+    /// What one more sample per pixel was estimated to take (the last batch's time per
+    /// sample), for the message of a [`Stop::TimeLimit`].
+    pub next_sample: Duration,
 }
 
 /// The first batch's work in pixels × samples: its time is the estimate for the rest. One sample
@@ -76,7 +81,6 @@ pub(super) struct Planner {
     done: u32,
     /// Seconds per sample per pixel, from the last batch.
     per_sample: Option<f64>,
-    started: Option<Instant>,
     time_limit: Option<Duration>,
     fixed: Option<u32>,
     /// Whether the render can be split at all (adaptive sampling cannot: its stopping rule
@@ -94,16 +98,17 @@ impl Planner {
         fixed: Option<u32>,
     ) -> Self {
         let first = (FIRST_BATCH_PIXEL_SAMPLES / pixels.max(1)).clamp(1, MAX_BATCH as u64) as u32;
-        Self { spp, first, done: 0, per_sample: None, started: None, time_limit, fixed, splittable }
+        Self { spp, first, done: 0, per_sample: None, time_limit, fixed, splittable }
     }
 
-    /// The next batch as (first sample, count), or why to stop. The first batch always runs:
-    /// an image needs one sample.
-    pub(super) fn next(&mut self, interrupted: bool) -> Result<(u32, u32), Stop> {
+    /// The next batch as (first sample, count), or why to stop, `elapsed` after the first
+    /// batch began. The first batch always runs: an image needs one sample. Under a time limit,
+    /// a batch runs only as many samples as the last batch's time per sample says end within
+    /// it, and none when not even one would.
+    pub(super) fn next(&mut self, interrupted: bool, elapsed: Duration) -> Result<(u32, u32), Stop> {
         if self.done >= self.spp {
             return Err(Stop::Done);
         }
-        let started = *self.started.get_or_insert_with(Instant::now);
         if self.done > 0 && interrupted {
             return Err(Stop::Interrupted);
         }
@@ -111,19 +116,21 @@ impl Planner {
             return Ok((0, self.spp));
         }
         let left = self.spp - self.done;
+        // What the batch target asks: at least one sample, however long one takes (a sample
+        // that takes longer than the target is a batch of one, not a reason to stop).
         let mut count = match (self.fixed, self.per_sample) {
             (Some(n), _) => n as f64,
             (None, None) => self.first as f64,
-            (None, Some(per_sample)) => (BATCH_TARGET.as_secs_f64() / per_sample).floor(),
+            (None, Some(per_sample)) => (BATCH_TARGET.as_secs_f64() / per_sample).floor().max(1.0),
         };
         if let (Some(limit), Some(per_sample)) = (self.time_limit, self.per_sample) {
-            let remaining = limit.as_secs_f64() - started.elapsed().as_secs_f64();
-            count = count.min((remaining / per_sample).floor());
-            if count < 1.0 {
+            let fit = ((limit.as_secs_f64() - elapsed.as_secs_f64()) / per_sample).floor();
+            if fit < 1.0 {
                 return Err(Stop::TimeLimit);
             }
+            count = count.min(fit);
         }
-        Ok((self.done, (count.max(1.0) as u32).min(MAX_BATCH).min(left)))
+        Ok((self.done, (count as u32).clamp(1, MAX_BATCH).min(left)))
     }
 
     /// `count` samples were traced in `took`.
@@ -134,6 +141,12 @@ impl Planner {
 
     pub(super) fn done(&self) -> u32 {
         self.done
+    }
+
+    /// How far the render got when it stopped for `stop`, `elapsed` after the first batch.
+    pub(super) fn reached(&self, stop: Stop, elapsed: Duration) -> Reached {
+        let next_sample = Duration::from_secs_f64(self.per_sample.unwrap_or(0.0));
+        Reached { spp: self.done, of: self.spp, stop, elapsed, next_sample }
     }
 }
 
@@ -146,16 +159,26 @@ pub(super) fn is_set(flag: Option<&AtomicBool>) -> bool {
 mod tests {
     use super::*;
 
-    /// The batches a planner makes when every sample takes `per_sample`.
-    fn plan(spp: u32, pixels: u64, per_sample: Duration) -> Vec<u32> {
-        let mut p = Planner::new(spp, pixels, true, None, None);
+    /// The batches a planner makes when every sample takes `per_sample` (a simulated clock),
+    /// under `limit`, and why it stopped.
+    fn plan_within(spp: u32, pixels: u64, per_sample: Duration, limit: Option<Duration>) -> (Vec<u32>, Stop) {
+        let mut p = Planner::new(spp, pixels, true, limit, None);
         let mut batches = Vec::new();
-        while let Ok((first, count)) = p.next(false) {
-            assert_eq!(first, batches.iter().sum::<u32>(), "batches follow on");
-            p.record(count, per_sample * count);
-            batches.push(count);
+        loop {
+            let elapsed = per_sample * batches.iter().sum::<u32>();
+            match p.next(false, elapsed) {
+                Ok((first, count)) => {
+                    assert_eq!(first, batches.iter().sum::<u32>(), "batches follow on");
+                    p.record(count, per_sample * count);
+                    batches.push(count);
+                }
+                Err(stop) => return (batches, stop),
+            }
         }
-        batches
+    }
+
+    fn plan(spp: u32, pixels: u64, per_sample: Duration) -> Vec<u32> {
+        plan_within(spp, pixels, per_sample, None).0
     }
 
     #[test]
@@ -175,5 +198,19 @@ mod tests {
     fn later_batches_fill_the_target_time() {
         // 100 ms a sample: 5 per 500 ms batch after the first one.
         assert_eq!(plan(12, 1920 * 1080, Duration::from_millis(100)), vec![1, 5, 5, 1]);
+    }
+
+    #[test]
+    fn a_time_limit_is_honoured_whatever_a_sample_takes() {
+        let s = Duration::from_secs_f64;
+        // Samples longer than the batch target (0.47 s: the 16 in 7.5 s) under a
+        // limit far beyond the render: every sample, one a batch. It stopped after one.
+        assert_eq!(plan_within(16, 1920 * 1080, s(0.6), Some(s(100.0))), (vec![1; 16], Stop::Done));
+        assert_eq!(plan_within(16, 1920 * 1080, s(0.47), Some(s(100.0))).1, Stop::Done);
+        // A limit that ends mid-render: as many samples as end within it, then the stop.
+        let (batches, stop) = plan_within(4096, 1920 * 1080, s(0.3), Some(s(2.0)));
+        assert_eq!((batches.iter().sum::<u32>(), stop), (6, Stop::TimeLimit), "{batches:?}");
+        // The first batch runs even past the limit; nothing after it.
+        assert_eq!(plan_within(8, 1920 * 1080, s(3.0), Some(s(1.0))), (vec![1], Stop::TimeLimit));
     }
 }

@@ -179,20 +179,23 @@ pub(in crate::raytrace) fn trace_image(
 
     let mut all_times = Vec::new();
     let mut counters = TraceStats::default();
-    let mut reached = Reached { spp: 0, of: spp, stop: Stop::Done };
+    let mut reached =
+        Reached { spp: 0, of: spp, stop: Stop::Done, elapsed: Default::default(), next_sample: Default::default() };
     for _ in 0..frames {
         let frame_start = Instant::now();
         let mut planner = Planner::new(spp, pixels, splittable, control.time_limit, control.batch);
         if let Some(progress) = control.progress.as_deref_mut() {
             progress(0, spp);
         }
+        // The time limit's clock: from here, after the compile and the warm-up dispatch.
+        let sampling = Instant::now();
         let mut gpu_ms = 0.0;
         counters = TraceStats::default();
         loop {
-            let (first, count) = match planner.next(is_set(control.interrupt)) {
+            let (first, count) = match planner.next(is_set(control.interrupt), sampling.elapsed()) {
                 Ok(b) => b,
                 Err(stop) => {
-                    reached = Reached { spp: planner.done(), of: spp, stop };
+                    reached = planner.reached(stop, sampling.elapsed());
                     break;
                 }
             };
