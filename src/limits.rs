@@ -150,15 +150,7 @@ impl TextureBudget {
     /// The device's `maxImageDimension2D` / `maxImageDimensionCube`, and [`MAX_TEXTURE_BYTES`]
     /// or half the largest device-local heap if that is less.
     pub fn for_device(device: &crate::vk::Device) -> Self {
-        // SAFETY: the physical device (and surface) come from this live instance.
-        let memory = unsafe { device.instance.raw.get_physical_device_memory_properties(device.physical) };
-        let heap = memory
-            .memory_heaps_as_slice()
-            .iter()
-            .filter(|h| h.flags.contains(ash::vk::MemoryHeapFlags::DEVICE_LOCAL))
-            .map(|h| h.size)
-            .max()
-            .unwrap_or(0);
+        let heap = device.largest_device_local_heap();
         let limits = &device.properties.limits;
         Self::new(limits.max_image_dimension2_d, limits.max_image_dimension_cube, MAX_TEXTURE_BYTES.min(heap / 2))
     }

@@ -235,3 +235,21 @@ fn show_shadow_map_without_a_shadowed_light_is_a_user_error() {
         assert!(!std::path::Path::new(out).exists(), "a refused render writes nothing");
     }
 }
+
+/// Maps that the device cannot hold (six 16384² faces of a point light are 6 GiB; lavapipe
+/// allocates at most 2 GiB at once) are refused before anything is allocated, with the size,
+/// the limit and what fits; the failed allocation was exit 2, "internal error".
+#[test]
+fn shadow_maps_larger_than_the_device_allows_are_refused_with_size_and_limit() {
+    let scene = sphere_over_plane(POINT, 0.5);
+    let shadow = ShadowOptions { resolution: 16384, ..Default::default() };
+    with_device(|d| {
+        let e = common::raster(d, &scene, 32, 24, &RasterOptions { shadow, ..Default::default() });
+        if d.max_allocation() < 6 << 30 {
+            let e = e.unwrap_err();
+            assert!(ashlar::error::is_user_error(&e), "{e:#}");
+            let e = e.to_string();
+            assert!(e.contains("(6 layers of 16384², 32-bit depth) take 6.0 GiB") && e.contains(" fits"), "{e}");
+        }
+    });
+}

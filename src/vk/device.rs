@@ -277,6 +277,29 @@ impl Device {
             && subgroup.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC)
     }
 
+    /// The largest single allocation the device makes (`maxMemoryAllocationSize`, Vulkan 1.1's
+    /// `VkPhysicalDeviceMaintenance3Properties`): 2 GiB on lavapipe.
+    pub fn max_allocation(&self) -> u64 {
+        let mut maintenance3 = vk::PhysicalDeviceMaintenance3Properties::default();
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut maintenance3);
+        // SAFETY: a query on the live physical device into structures that outlive the call.
+        unsafe { self.instance.raw.get_physical_device_properties2(self.physical, &mut props2) };
+        maintenance3.max_memory_allocation_size
+    }
+
+    /// The size of the largest device-local memory heap.
+    pub fn largest_device_local_heap(&self) -> u64 {
+        // SAFETY: a query on the live physical device.
+        let memory = unsafe { self.instance.raw.get_physical_device_memory_properties(self.physical) };
+        memory
+            .memory_heaps_as_slice()
+            .iter()
+            .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0)
+    }
+
     pub fn allocator(&self) -> std::sync::MutexGuard<'_, Allocator> {
         // A poisoned lock means a panic elsewhere already; the allocator itself is still sound.
         self.allocator.lock().unwrap_or_else(|e| e.into_inner())

@@ -250,6 +250,37 @@ fn plan(scene: &Scene, bounds: &Bounds, options: &ShadowOptions) -> (Vec<Option<
     (plan, layers)
 }
 
+/// Refuses maps of `layers` layers of `size`² depth texels that the device cannot hold: more
+/// bytes than one allocation may have (`maxMemoryAllocationSize`) or than half its largest
+/// device-local heap (the budget textures get too), or more layers than an image may have.
+/// Checked before anything is allocated, with the size, the limit and what would fit.
+fn check_size(device: &Device, size: u32, layers: u32) -> Result<(), UserError> {
+    let bytes = size as u64 * size as u64 * 4 * layers as u64;
+    let (allocation, heap) = (device.max_allocation(), device.largest_device_local_heap() / 2);
+    let (limit, which) = if allocation <= heap {
+        (allocation, "the device's largest allocation (maxMemoryAllocationSize)")
+    } else {
+        (heap, "half the device's memory")
+    };
+    let max_layers = device.properties.limits.max_image_array_layers;
+    if layers > max_layers {
+        return Err(UserError::Message(format!(
+            "the shadow maps need {layers} layers, more than the device's maxImageArrayLayers of {max_layers}"
+        )));
+    }
+    if bytes > limit {
+        // The largest power of two that fits, for the message.
+        let fits = (limit / (4 * layers as u64)).isqrt().max(1);
+        let fits = 1u64 << (63 - fits.leading_zeros());
+        return Err(UserError::Message(format!(
+            "--shadow-resolution {size}: the shadow maps ({layers} layers of {size}², 32-bit depth) take {}, more than {which} of {}; at most {fits} fits",
+            crate::limits::bytes(bytes),
+            crate::limits::bytes(limit)
+        )));
+    }
+    Ok(())
+}
+
 /// Bit i set when scene light i will have shadow maps (the mesh pipelines' `LIGHT_SHADOWED`):
 /// the same plan [`ShadowPass::new`] makes, so the two cannot disagree. Known before the pass is
 /// made, so that the pipelines can be specialised first.
@@ -285,6 +316,7 @@ impl ShadowPass {
             .into());
         }
         let size = if layers == 0 { 1 } else { options.resolution };
+        check_size(device, size, layers.max(1))?;
         let extent = vk::Extent2D { width: size, height: size };
         let image = Guard::new(
             device,
