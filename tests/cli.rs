@@ -154,7 +154,8 @@ fn a_scene_without_objects_renders_its_background() {
 #[test]
 fn non_finite_numbers_are_rejected_with_the_line() {
     let f = data("nan-material.toml");
-    assert_user_error(&["render", &f, "-o", &out_path("x.png")], &format!("{f}:4:"));
+    // The value's own line and key (the material table begins on line 4).
+    assert_user_error(&["render", &f, "-o", &out_path("x.png")], &format!("{f}:6:12: `diffuse` = nan"));
 }
 
 #[test]

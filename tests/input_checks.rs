@@ -268,9 +268,61 @@ const CAMERA: &str = "[camera]\neye = [0.0, 0.0, 4.0]\nlook = [0.0, 0.0, 0.0]\n"
 #[test]
 fn a_zero_up_is_refused() {
     let e = parse(&format!("{CAMERA}up = [0.0, 0.0, 0.0]\n")).unwrap_err();
-    assert_eq!(e, "(test scene): [camera] up must not be zero");
+    assert_eq!(e, "(test scene):4:6: [camera] up must not be zero");
     let e = parse(&format!("{CAMERA}up = [0.0, 0.0, 1.0]\n")).unwrap_err();
     assert!(e.contains("up must not be parallel"), "{e}");
+}
+
+#[test]
+fn non_finite_numbers_are_refused_with_their_key_and_line() {
+    // Each passed every check and drew a wrong picture with exit 0.
+    for (extra, line, key) in [
+        ("shutter = [0.0, inf]\n", 4, "`shutter` = inf"),
+        ("[[object]]\nshape = \"torus\"\nminor_radius = inf\n", 6, "`minor_radius` = inf"),
+        (
+            "[[light]]\nkind = \"area\"\nshape = \"rectangle\"\nposition = [0.0, 1.0, 0.0]\nsize = [inf, 1.0]\n",
+            8,
+            "`size` = inf",
+        ),
+        ("[[material]]\nname = \"m\"\ntexture = \"t.png\"\nuv_scale = [nan, 1.0]\n", 7, "`uv_scale` = nan"),
+        (
+            "[[object]]\nshape = \"polygon\"\nvertices = [[0.0, 0.0, 0.0], [1.0, nan, 0.0], [0.0, 1.0, 0.0]]\n",
+            6,
+            "`vertices` = nan",
+        ),
+        ("[[light]]\nkind = \"point\"\nposition = [0.0, -inf, 0.0]\n", 6, "`position` = -inf"),
+    ] {
+        let e = parse(&format!("{CAMERA}{extra}")).unwrap_err();
+        assert!(e.starts_with(&format!("(test scene):{line}:")), "{extra}: {e}");
+        assert!(e.ends_with(&format!("{key}: every number of a scene must be finite")), "{extra}: {e}");
+    }
+}
+
+#[test]
+fn camera_and_render_errors_name_their_line_and_key() {
+    let e = parse(&format!("{CAMERA}fov_y = 200.0\n")).unwrap_err();
+    assert_eq!(e, "(test scene):4:9: [camera] fov_y must be between 0 and 180 degrees");
+    let e = parse(&format!("{CAMERA}shutter = [1.0, 0.0]\n")).unwrap_err();
+    assert_eq!(e, "(test scene):4:11: [camera] shutter must be [open, close] with open ≤ close");
+    let e = parse(&format!("{CAMERA}[render]\nambient = [0.1, 0.1, 0.1]\nheight = 0\n")).unwrap_err();
+    assert!(e.starts_with("(test scene):6:10: [render] width and height must be"), "{e}");
+    let e = parse(&format!("{CAMERA}[render]\nbackground = [0.0, -1.0, 0.0]\n")).unwrap_err();
+    assert_eq!(e, "(test scene):5:14: [render] background must not be negative");
+}
+
+#[test]
+fn far_follows_near_unless_given_and_near_has_an_honest_lower_bound() {
+    // Large, far-away objects: a near plane past 1000 needs no far plane under reverse-Z, and
+    // the standard projection's default far follows it.
+    let s = parse("[camera]\neye = [0.0, 0.0, 4000.0]\nlook = [0.0, 0.0, 0.0]\nnear = 1500.0\n").unwrap();
+    assert_eq!((s.camera.near, s.camera.far), (1500.0, 1.5e7));
+    let e = parse(&format!("{CAMERA}near = 1500.0\nfar = 1000.0\n")).unwrap_err();
+    assert_eq!(e, "(test scene):5:7: [camera] far must be beyond near");
+    // The depth buffer holds near / distance: a near plane below the smallest normal 32-bit
+    // float flushes to the background's depth (the raster image was empty).
+    let e = parse(&format!("{CAMERA}near = 1e-38\n")).unwrap_err();
+    assert!(e.starts_with("(test scene):4:8: [camera] near must be at least 1.1754944e-38"), "{e}");
+    assert!(parse(&format!("{CAMERA}near = 1e-37\n")).is_ok());
 }
 
 #[test]

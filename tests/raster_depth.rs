@@ -50,3 +50,26 @@ fn depth_options_on_the_command_line() {
     let o = ashlar(&["render", "--depth-format", "d8"]);
     assert_eq!(o.status.code(), Some(1), "an unknown format is a usage error, status 1: {}", stderr(&o));
 }
+
+/// Reverse-Z stores near / distance: a near plane so small that the farthest surface's depth is
+/// below the smallest normal 32-bit float drew nothing with exit 0; now refused, with the bound.
+/// A near plane past 1000 with no far plane is fine (the far plane follows near), and draws.
+#[test]
+fn near_is_checked_against_the_scene_and_a_large_one_needs_no_far() {
+    let tiny = common::scene(
+        "[camera]\neye = [0.0, 0.0, 3.0]\nlook = [0.0, 0.0, 0.0]\nnear = 1e-37\n\
+         [[object]]\nshape = \"sphere\"\ntranslate = [0.0, 0.0, -1e30]\nscale = 1e29\n",
+    );
+    let e = common::with_device(|d| common::raster(d, &tiny, 32, 24, &Default::default()).unwrap_err().to_string());
+    assert!(e.contains("[camera] near = 1e-37") && e.contains("near must be at least 1.304e-8 here"), "{e}");
+
+    let far = common::scene(
+        "[camera]\neye = [0.0, 0.0, 4000.0]\nlook = [0.0, 0.0, 0.0]\nnear = 1500.0\n[render]\nambient = [1.0, 1.0, 1.0]\n\
+         [[object]]\nshape = \"sphere\"\nscale = 500.0\n",
+    );
+    for reverse_z in [true, false] {
+        let options = RasterOptions { depth: DepthMode { reverse_z, ..Default::default() }, ..Default::default() };
+        let img = render_with(&far, 32, 24, &options);
+        assert!(img.get_pixel(16, 12)[0] > 100, "reverse-Z {reverse_z}: the sphere is not drawn");
+    }
+}

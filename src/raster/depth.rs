@@ -62,6 +62,29 @@ impl DepthMode {
         }
     }
 
+    /// Under reverse-Z a surface at distance d stores depth near / d, a 32-bit float: past
+    /// near / f32::MIN_POSITIVE it is below the smallest normal float, flushes to 0 (the
+    /// background's depth) and vanishes. An error naming `[camera] near` when the farthest
+    /// corner of the scene's `bounds` lies there.
+    pub fn check_near(
+        self,
+        scene: &crate::scene::Scene,
+        bounds: &crate::raster::shadow::fit::Bounds,
+    ) -> Result<(), UserError> {
+        // In f64: the distances of far-flung scenes overflow f32 when squared.
+        let farthest = bounds.corners().iter().map(|c| c.as_dvec3().distance(scene.camera.eye)).fold(0.0, f64::max);
+        let near = scene.camera.near;
+        if self.reverse_z && !bounds.is_empty() && near < farthest * f32::MIN_POSITIVE as f64 {
+            return Err(UserError::Message(format!(
+                "{}: [camera] near = {near:e}: the farthest surface, {farthest:.3e} away, would have depth near / distance = {:.3e}, below the smallest normal 32-bit float, and vanish; near must be at least {:.3e} here",
+                scene.origin,
+                near / farthest,
+                farthest * f32::MIN_POSITIVE as f64
+            )));
+        }
+        Ok(())
+    }
+
     /// An error naming the format when the device cannot use it as a depth attachment.
     pub fn check(self, device: &Device) -> Result<(), UserError> {
         let format = self.format.vk();

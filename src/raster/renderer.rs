@@ -64,6 +64,7 @@ impl Renderer {
         // Pipelines only for the variants the scene's objects use.
         let keys = data.pipeline_keys();
         let bounds = data.world_bounds();
+        options.depth.check_near(scene, &bounds)?;
         // Each part goes into a guard as it is made: a part that fails (an unsupported option,
         // a device limit) frees the parts made before it, so that no Vulkan object is left.
         let cache = Guard::new(device, PipelineCache::new(device)?);

@@ -30,8 +30,8 @@ pub(super) struct CameraDef {
     #[serde(default = "default_near")]
     pub(super) near: f64,
     /// The far plane of the standard-Z projection (`--reverse-z off`); reverse-Z needs none.
-    #[serde(default = "default_far")]
-    pub(super) far: f64,
+    /// Default: [`DEFAULT_FAR_OVER_NEAR`] × near.
+    pub(super) far: Option<f64>,
     /// Ray tracing, thin lens: the diameter of the lens (0: a pinhole, everything sharp).
     #[serde(default)]
     pub(super) aperture: f32,
@@ -42,9 +42,9 @@ pub(super) struct CameraDef {
     #[serde(default)]
     pub(super) shutter: [f32; 2],
 }
-pub(super) fn default_far() -> f64 {
-    1000.0
-}
+/// The standard-Z far plane unless a scene gives one: 10⁴ × near (1000 at the default near of
+/// 0.1), so that the depth range follows the scene's scale.
+pub(super) const DEFAULT_FAR_OVER_NEAR: f64 = 1e4;
 pub(super) fn default_up() -> [f64; 3] {
     [0.0, 1.0, 0.0]
 }

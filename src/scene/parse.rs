@@ -61,80 +61,112 @@ impl Scene {
             None => UserError::Message(format!("{origin}: {}", e.message())),
         })?;
         if let Some(bad) = range::first_out_of_range(text) {
+            let written = text.get(bad.span.clone()).unwrap_or_default();
             return Err(at(
                 bad.span.start,
-                format!(
-                    "`{}` = {:e} is out of range: scene numbers are 32-bit floats, at most ±{:e}",
-                    bad.key,
-                    bad.value,
-                    f32::MAX
-                ),
+                if bad.value.is_finite() {
+                    format!(
+                        "`{}` = {:e} is out of range: scene numbers are 32-bit floats, at most ±{:e}",
+                        bad.key,
+                        bad.value,
+                        f32::MAX
+                    )
+                } else {
+                    format!("`{}` = {written}: every number of a scene must be finite", bad.key)
+                },
             ));
         }
 
+        // An error about a key of [camera] or [render]: at its line where the file gives it.
+        let table_err = |table: &str, key: &str, m: String| match range::key_span(text, table, key) {
+            Some(span) => at(span.start, format!("[{table}] {m}")),
+            None => UserError::Message(format!("{origin}: [{table}] {m}")),
+        };
         let c = &file.camera;
+        let cam_err = |key: &str, m: &str| table_err("camera", key, m.to_string());
+        if !(c.fov_y > 0.0 && c.fov_y < 180.0) {
+            return Err(cam_err("fov_y", "fov_y must be between 0 and 180 degrees"));
+        }
+        if !(c.near > 0.0) {
+            return Err(cam_err("near", "near must be positive"));
+        }
+        // Reverse-Z stores near / distance as a 32-bit float: below the smallest normal one the
+        // near plane itself flushes to 0, the background's depth, and nothing is drawn (a
+        // scene's far surfaces are checked against it when they are known: raster::scene).
+        if c.near < f32::MIN_POSITIVE as f64 {
+            return Err(cam_err(
+                "near",
+                &format!(
+                    "near must be at least {:e}, the smallest normal 32-bit float (the depth buffer holds near / distance)",
+                    f32::MIN_POSITIVE
+                ),
+            ));
+        }
+        // Only the standard-Z projection has a far plane; unless given, it follows near.
+        let far = match c.far {
+            Some(far) if !(far > c.near) => return Err(cam_err("far", "far must be beyond near")),
+            Some(far) => far,
+            None => c.near * super::file::DEFAULT_FAR_OVER_NEAR,
+        };
         let camera = Camera {
             eye: DVec3::from(c.eye),
             look: DVec3::from(c.look),
             up: DVec3::from(c.up),
             fov_y: c.fov_y,
             near: c.near,
-            far: c.far,
+            far,
         };
-        let cam_err = |m: &str| UserError::Message(format!("{origin}: [camera] {m}"));
-        // TOML has `nan` and `inf`; no number in a scene may be either.
-        if !finite(&[c.eye, c.look, c.up].concat()) || !c.fov_y.is_finite() || !c.near.is_finite() || !c.far.is_finite()
-        {
-            return Err(cam_err("every number must be finite"));
-        }
-        if !(camera.fov_y > 0.0 && camera.fov_y < 180.0) {
-            return Err(cam_err("fov_y must be between 0 and 180 degrees"));
-        }
-        if !(camera.near > 0.0) {
-            return Err(cam_err("near must be positive"));
-        }
-        if !(camera.far > camera.near && camera.far.is_finite()) {
-            return Err(cam_err("far must be finite and beyond near"));
-        }
         let view_dir = camera.look - camera.eye;
         // A zero `up` normalises to NaN, which no comparison catches.
         if !(camera.up.length() > 1e-9) {
-            return Err(cam_err("up must not be zero"));
+            return Err(cam_err("up", "up must not be zero"));
         }
-        if view_dir.length() < 1e-9 || view_dir.normalize().cross(camera.up.normalize()).length() < 1e-6 {
-            return Err(cam_err("eye and look must differ, and up must not be parallel to look − eye"));
+        if view_dir.length() < 1e-9 {
+            return Err(cam_err("look", "eye and look must differ"));
+        }
+        if view_dir.normalize().cross(camera.up.normalize()).length() < 1e-6 {
+            return Err(cam_err("up", "up must not be parallel to look − eye"));
         }
         let focus_distance = c.focus_distance.unwrap_or(view_dir.length() as f32);
-        if !(c.aperture >= 0.0 && c.aperture.is_finite()) || !(focus_distance > 0.0 && focus_distance.is_finite()) {
-            return Err(cam_err("aperture must be ≥ 0 and focus_distance > 0"));
+        if !(c.aperture >= 0.0) {
+            return Err(cam_err("aperture", "aperture must be ≥ 0"));
+        }
+        if !(focus_distance > 0.0) {
+            return Err(cam_err("focus_distance", "focus_distance must be positive"));
         }
         if !(c.shutter[0] <= c.shutter[1]) {
-            return Err(cam_err("shutter must be [open, close] with open ≤ close"));
+            return Err(cam_err("shutter", "shutter must be [open, close] with open ≤ close"));
         }
         let lens = Lens { aperture: c.aperture, focus_distance, shutter: c.shutter };
         let r = &file.render;
-        if !finite(&[r.background, r.ambient].concat()) || r.background.iter().chain(&r.ambient).any(|&x| x < 0.0) {
-            return Err(UserError::Message(format!(
-                "{origin}: [render] background and ambient must be finite and not negative"
-            )));
+        let render_err = |key: &str, m: String| table_err("render", key, m);
+        for (key, colour) in [("background", r.background), ("ambient", r.ambient)] {
+            if colour.iter().any(|&x| x < 0.0) {
+                return Err(render_err(key, format!("{key} must not be negative")));
+            }
         }
-        if r.width == 0 || r.height == 0 || r.width > MAX_IMAGE_SIZE || r.height > MAX_IMAGE_SIZE {
-            return Err(UserError::Message(format!(
-                "{origin}: [render] width and height must be 1..={MAX_IMAGE_SIZE}"
-            )));
+        for (key, size) in [("width", r.width), ("height", r.height)] {
+            if size == 0 || size > MAX_IMAGE_SIZE {
+                return Err(render_err(key, format!("width and height must be 1..={MAX_IMAGE_SIZE}")));
+            }
         }
         let environment = match &r.environment {
             None => None,
             Some(EnvironmentDef::Equirect(p)) => Some(Environment::Equirect(p.clone())),
-            Some(EnvironmentDef::Faces(f)) => Some(Environment::Faces(f.clone().try_into().map_err(|f: Vec<String>| {
-                UserError::Message(format!(
-                    "{origin}: [render] environment takes one equirectangular image or six faces (+X, −X, +Y, −Y, +Z, −Z), not {}",
-                    f.len()
-                ))
-            })?)),
+            Some(EnvironmentDef::Faces(f)) => {
+                Some(Environment::Faces(f.clone().try_into().map_err(|f: Vec<String>| {
+                    render_err(
+                        "environment",
+                        format!(
+                            "environment takes one equirectangular image or six faces (+X, −X, +Y, −Y, +Z, −Z), not {}",
+                            f.len()
+                        ),
+                    )
+                })?))
+            }
         };
         if r.max_depth == 0 || r.max_depth > MAX_TRACE_DEPTH {
-            return Err(UserError::Message(format!("{origin}: [render] max_depth must be 1..={MAX_TRACE_DEPTH}")));
+            return Err(render_err("max_depth", format!("max_depth must be 1..={MAX_TRACE_DEPTH}")));
         }
 
         if file.lights.len() > MAX_LIGHTS {

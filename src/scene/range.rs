@@ -1,22 +1,26 @@
-//! Numbers too large for the 32-bit floats the renderer computes with. TOML numbers are f64, and
-//! serde turns 1e308 into an f32 infinity without a word, so the scene's own checks would call
-//! it "not finite"; this walk over the document finds such a number first, with its line and key.
+//! Numbers the renderer cannot compute with: TOML's `inf` and `nan`, and numbers too large for
+//! the 32-bit floats it computes with (TOML numbers are f64, and serde turns 1e308 into an f32
+//! infinity without a word). This walk over the document finds the first, with its line and key,
+//! before any field is checked, so that none can pass a check by comparing false (NaN) or draw a
+//! wrong picture (an infinite shutter, radius or size). Also where a key of a table stands
+//! ([`key_span`]), for the messages of checks made after parsing.
 
 use std::ops::Range;
 
 use serde::de::{Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use toml::Spanned;
 
-/// The first out-of-range number: its key (the innermost table key above it) and place.
+/// The first number that is not finite or is out of range: its key (the innermost table key
+/// above it) and place.
 pub struct OutOfRange {
     pub key: String,
     pub value: f64,
     pub span: Range<usize>,
 }
 
-/// Finite, but beyond ±f32::MAX.
+/// Not finite, or beyond ±f32::MAX.
 fn out_of_range(x: f64) -> bool {
-    x.is_finite() && x.abs() > f32::MAX as f64
+    !(x.abs() <= f32::MAX as f64)
 }
 
 /// A value of the document, reduced to what the walk needs.
@@ -87,11 +91,28 @@ impl<'de> Deserialize<'de> for Node {
     }
 }
 
-/// The first number in the document beyond the range of a 32-bit float, if any. `text` must
-/// already have parsed as TOML (a parse error here is not reported again).
+/// The first number in the document that is not finite or beyond the range of a 32-bit float,
+/// if any. `text` must already have parsed as TOML (a parse error here is not reported again).
 pub fn first_out_of_range(text: &str) -> Option<OutOfRange> {
     match toml::from_str::<Node>(text) {
         Ok(Node::Other(found)) => found,
         _ => None,
     }
+}
+
+/// The keys of the tables `[camera]` and `[render]`, with their values' places.
+#[derive(serde::Deserialize)]
+struct Tables {
+    #[serde(default)]
+    camera: std::collections::HashMap<String, Spanned<serde::de::IgnoredAny>>,
+    #[serde(default)]
+    render: std::collections::HashMap<String, Spanned<serde::de::IgnoredAny>>,
+}
+
+/// Where the value of `key` in `[table]` (camera or render) stands, if the document gives it.
+/// Parsed again only for a message, so a scene that is right pays nothing for it.
+pub fn key_span(text: &str, table: &str, key: &str) -> Option<Range<usize>> {
+    let tables: Tables = toml::from_str(text).ok()?;
+    let keys = if table == "camera" { tables.camera } else { tables.render };
+    keys.get(key).map(Spanned::span)
 }
