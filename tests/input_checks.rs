@@ -44,6 +44,20 @@ fn leftovers(dir: &std::path::Path) -> Vec<String> {
 }
 
 #[test]
+fn a_target_of_any_valid_name_length_is_written() {
+    // 244 to 255 bytes are valid names; the temporary beside them was longer than a name may be.
+    let dir = common::scratch_dir("long-names");
+    for len in [244, 250, 255] {
+        let target = dir.join(format!("{}.png", "a".repeat(len - 4)));
+        ashlar::app::output::write_file(&target, |w| std::io::Write::write_all(w, b"x").map_err(|e| e.to_string()))
+            .unwrap_or_else(|e| panic!("{len} bytes: {e}"));
+        assert_eq!(std::fs::read(&target).unwrap(), b"x");
+        std::fs::remove_file(&target).unwrap();
+    }
+    assert_eq!(leftovers(&dir), Vec::<String>::new());
+}
+
+#[test]
 fn a_write_that_fails_midway_leaves_the_old_file_and_no_temporary() {
     let dir = common::scratch_dir("write-fails");
     let target = dir.join("out.png");

@@ -22,16 +22,25 @@ impl Drop for Temporary {
     }
 }
 
-/// A name beside `target` that no other file has: `.NAME.ashlar-PID-N.tmp`.
+/// The longest file name (in bytes) the file systems ashlar writes to take: Linux's NAME_MAX.
+const MAX_NAME_BYTES: usize = 255;
+
+/// A name beside `target` that no other file has: `.NAME.ashlar-PID-N.tmp`, with NAME cut short
+/// where the whole would be longer than a file name may be (a target's name of 244 to 255 bytes
+/// is valid, and its temporary name must be too).
 fn temporary_beside(target: &Path) -> Result<(File, PathBuf), std::io::Error> {
+    use std::os::unix::ffi::{OsStrExt, OsStringExt};
     let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let name = target.file_name().map_or("output".into(), |n| n.to_string_lossy().into_owned());
+    let name = target.file_name().map_or(&b"output"[..], |n| n.as_bytes());
     let mut attempt = 0;
     loop {
-        let path = dir.join(format!(".{name}.ashlar-{}-{attempt}.tmp", std::process::id()));
+        let suffix = format!(".ashlar-{}-{attempt}.tmp", std::process::id());
+        let keep = name.len().min(MAX_NAME_BYTES - 1 - suffix.len());
+        let temporary = [b".", &name[..keep], suffix.as_bytes()].concat();
+        let path = dir.join(std::ffi::OsString::from_vec(temporary));
         match OpenOptions::new().write(true).create_new(true).open(&path) {
             Ok(f) => return Ok((f, path)),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
