@@ -176,3 +176,20 @@ fn both_methods_refuse_the_same_bad_scene_and_raster_only_switches() {
     }
     assert_user_error(&["render", "--method", "raytrace", "--msaa", "4", "-o", &out_path("x.png")], "--msaa");
 }
+
+#[test]
+fn view_without_a_display_says_so_without_a_path_of_the_build_machine() {
+    let o = common::ashlar_command(&["view", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot open a window (neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set.)"),
+        "{err}"
+    );
+    assert!(!err.contains(".rs:") && !err.contains("winit"), "{err}");
+}

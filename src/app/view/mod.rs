@@ -44,7 +44,11 @@ use crate::vk::{Buffer, Check, Device, DeviceRequest};
 pub fn run(args: &ViewArgs, session: &mut Session) -> Result<()> {
     let scene = load_scene(args.scene.as_ref())?;
     let event_loop = EventLoop::new().map_err(|e| {
-        UserError::Message(format!("cannot open a window ({e}); is there a display? `ashlar render` needs none"))
+        // winit's OS errors begin "os error at SOURCE:LINE:", a file of the machine ashlar was
+        // built on: only what follows is the user's to read.
+        let e = e.to_string();
+        let why = e.strip_prefix("os error at ").and_then(|r| r.splitn(3, ':').nth(2)).unwrap_or(&e).trim();
+        UserError::Message(format!("cannot open a window ({why}); is there a display? `ashlar render` needs none"))
     })?;
     let mut scene = scene;
     args.raster.apply(&mut scene);
