@@ -57,3 +57,48 @@ fn a_missing_mtl_is_an_error_naming_it() {
     let err = with_device(|d| common::raster(d, &s, 32, 32, &RasterOptions::default()).unwrap_err().to_string());
     assert!(err.contains("quads.mtl"), "{err}");
 }
+
+/// An OBJ of `n` triangles, each with an MTL material of its own, in a fresh directory, and a
+/// scene that draws it with its MTL materials.
+fn many_materials(n: usize) -> Scene {
+    let dir = common::scratch_dir(&format!("mtl-many-{n}"));
+    let (mut obj, mut mtl) = (String::from("mtllib m.mtl\n"), String::new());
+    for i in 0..n {
+        let (x, y) = ((i % 100) as f32 * 0.02 - 1.0, (i / 100) as f32 * 0.02 - 1.0);
+        obj += &format!("v {x} {y} 0\nv {} {y} 0\nv {x} {} 0\n", x + 0.02, y + 0.02);
+        mtl += &format!("newmtl m{i}\nKa {} 0.5 0.5\n", (i % 10) as f32 / 10.0);
+    }
+    for i in 0..n {
+        obj += &format!("usemtl m{i}\nf {} {} {}\n", 3 * i + 1, 3 * i + 2, 3 * i + 3);
+    }
+    std::fs::write(dir.join("m.obj"), obj).unwrap();
+    std::fs::write(dir.join("m.mtl"), mtl).unwrap();
+    let text =
+        "[camera]\neye = [0.0, 0.0, 3.0]\nlook = [0.0, 0.0, 0.0]\n[[object]]\nshape = \"mesh\"\npath = \"m.obj\"\n";
+    Scene::parse(text, "many materials", ashlar::assets::Source::Dir(dir)).unwrap()
+}
+
+/// An OBJ of 60 000 MTL materials, a face each, took 4 minutes to set up in the rasterizer: a
+/// buffer pair, two staging buffers and two waited submissions per part, in an allocator whose
+/// search grew with every allocation (quadratic: 15.9 s at 20 000). Linear now: ×4 the
+/// materials is about ×4 the time (the quadratic setup made it ×11 between these two).
+#[test]
+fn many_mtl_materials_set_up_in_linear_time() {
+    let (small, large) = (many_materials(5_000), many_materials(20_000));
+    let time = |s: &Scene| {
+        with_device(|d| {
+            (0..2)
+                .map(|_| {
+                    let start = std::time::Instant::now();
+                    common::raster(d, s, 32, 24, &RasterOptions::default()).unwrap();
+                    start.elapsed()
+                })
+                .min()
+                .unwrap()
+        })
+    };
+    let (t_small, t_large) = (time(&small), time(&large));
+    let ratio = t_large.as_secs_f64() / t_small.as_secs_f64();
+    eprintln!("5k MTL materials: {t_small:?}, 20k: {t_large:?} (×{ratio:.1} for ×4 the input)");
+    assert!(ratio < 8.0, "×{ratio:.1}");
+}

@@ -253,3 +253,70 @@ fn shadow_maps_larger_than_the_device_allows_are_refused_with_size_and_limit() {
         }
     });
 }
+
+/// Peak resident memory (KiB) and exit status of `ashlar ARGS` on the Vulkan driver of ICD
+/// manifest `icd` (None: the one the tests run on), its stderr in `log`. The child's own rusage,
+/// so that tests running beside it do not count.
+// The child is reaped by wait4 (which gives its rusage), not by Child::wait.
+#[allow(clippy::zombie_processes)]
+fn peak_rss_kib(icd: Option<&str>, args: &[&str], log: &std::path::Path) -> (u64, i32) {
+    let mut command = common::ashlar_command(args);
+    if let Some(icd) = icd {
+        command.env("VK_ICD_FILENAMES", icd);
+    }
+    let child =
+        command.stdout(std::process::Stdio::null()).stderr(std::fs::File::create(log).unwrap()).spawn().unwrap();
+    // SAFETY: rusage is plain integers, for which all zeroes is a valid value.
+    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
+    // SAFETY: the child is ours and not yet waited for; both out-pointers are valid.
+    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+    assert_eq!(pid, child.id() as i32);
+    (usage.ru_maxrss as u64, libc::WEXITSTATUS(status))
+}
+
+/// 1000 small spheres under a point light: the shadow maps' draws must not cost memory per
+/// object beyond what the scene needs. On Mesa 22.3's lavapipe every bind of a draw's material
+/// set compiled its fragment shader anew (about 600 KB each: 60 000 spheres reached 24 GB), so
+/// the scene pass binds set 1 only when the material changes. Run on the driver under test and
+/// on the stock Mesa 22.3 that .ci/setup unpacks beside it, where the defect was.
+#[test]
+fn many_objects_with_shadows_take_no_memory_per_draw_beyond_the_scene() {
+    let dir = common::scratch_dir("many-spheres");
+    let mut scene = String::from(
+        "[camera]\neye = [0.0, 30.0, 80.0]\nlook = [0.0, 0.0, 0.0]\n[[light]]\nkind = \"point\"\nposition = [0.0, 40.0, 0.0]\nintensity = 2000.0\n",
+    );
+    for i in 0..1000 {
+        let (x, z) = ((i % 40) as f32 * 2.0 - 40.0, (i / 40) as f32 * 2.0 - 25.0);
+        scene += &format!("[[object]]\nshape = \"sphere\"\ntranslate = [{x}, 0.0, {z}]\nscale = 0.3\n");
+    }
+    let path = dir.join("spheres.toml");
+    std::fs::write(&path, scene).unwrap();
+    let out = dir.join("x.png");
+    // Small maps (six of 256², 1.5 MiB), so that what the maps take does not hide what the draws do.
+    let args = [
+        "render",
+        path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "160",
+        "--height",
+        "120",
+        "--shadow-resolution",
+        "256",
+    ];
+    let stock = std::process::Command::new(common::root().join(".ci/lavapipe-icd")).arg("--stock").output().unwrap();
+    let mut icds = vec![None];
+    if stock.status.success() {
+        icds.push(Some(String::from_utf8(stock.stdout).unwrap().trim().to_string()));
+    }
+    for icd in icds.iter().map(Option::as_deref) {
+        let log = dir.join("stderr.txt");
+        let (on, status) = peak_rss_kib(icd, &args, &log);
+        assert_eq!(status, 0, "{icd:?}: {}", std::fs::read_to_string(&log).unwrap_or_default());
+        let (off, _) = peak_rss_kib(icd, &[&args[..], &["--shadows", "off"]].concat(), &log);
+        eprintln!("{icd:?}: 1000 spheres, peak RSS {} MiB with shadows, {} MiB without", on / 1024, off / 1024);
+        // 600 KB a sphere made it 600 MB more; the recorded draws themselves take some KB each.
+        assert!(on < off + 64 * 1024, "{icd:?}: {} MiB with shadows, {} MiB without", on / 1024, off / 1024);
+    }
+}

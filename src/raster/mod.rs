@@ -1,6 +1,6 @@
 //! The rasterizer, one file per concept: the render pass and pipelines ([`pass`]), where its
 //! output goes ([`output`]), the z-buffer ([`depth`]), the attachments of a frame ([`targets`]),
-//! the scene's GPU resources ([`scene`]), what its pipelines compile in ([`specialize`]), the sky
+//! the scene's GPU resources ([`scene`], its meshes packed in [`mesh_buffers`]), what its pipelines compile in ([`specialize`]), the sky
 //! cube map ([`sky`]), the HDR post chain ([`post`]), procedural shapes tessellated to a
 //! screen-space error bound ([`tessellate`]) with levels of detail chosen per frame ([`lod`]),
 //! shadow maps ([`shadow`]), the culling of closed meshes' hidden insides ([`cull`]), the whole
@@ -9,6 +9,7 @@
 pub mod cull;
 pub mod depth;
 pub mod lod;
+pub mod mesh_buffers;
 pub mod offscreen;
 pub mod output;
 pub mod pass;

@@ -495,7 +495,7 @@ impl Raster {
                     &[],
                 );
             }
-            let mut bound = None;
+            let (mut bound, mut bound_material, mut bound_block) = (None, None, None);
             for draw in &scene.draws {
                 let key = draw.key(view);
                 if bound != Some(key) {
@@ -506,18 +506,21 @@ impl Raster {
                 let mut push = draw.push;
                 push.viewport_width = extent.width;
                 push.viewport_height = extent.height;
-                let mesh = &scene.meshes[draw.mesh];
-                d.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.pipeline_layout,
-                    1,
-                    &[scene.material_sets[draw.material]],
-                    &[],
-                );
+                // Set 1 only when the material changes: Mesa 22.3's lavapipe compiled the
+                // fragment shader again at every bind of it (docs/bench.md, "Many objects").
+                if bound_material != Some(draw.material) {
+                    d.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        self.pipeline_layout,
+                        1,
+                        &[scene.material_sets[draw.material]],
+                        &[],
+                    );
+                    bound_material = Some(draw.material);
+                }
                 d.cmd_push_constants(cmd, self.pipeline_layout, self.push_stages, 0, bytemuck::bytes_of(&push));
-                d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                scene.bind_mesh(device, cmd, draw, &mut bound_block);
                 // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
                 let level = scene.level(draw);
                 d.cmd_draw_indexed(cmd, level.index_count, 1, level.first_index, level.vertex_offset, 0);

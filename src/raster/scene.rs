@@ -20,6 +20,8 @@ use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
 use crate::raster::lod::{self, Chain, Level};
+pub use crate::raster::mesh_buffers::GpuMesh;
+use crate::raster::mesh_buffers::{self, MeshBlock};
 use crate::raster::specialize::{MaterialConstants, PipelineKey};
 use crate::raster::tessellate::{self, Plan, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
@@ -42,25 +44,6 @@ impl ObjectPush {
             viewport_width: 0,
             viewport_height: 0,
             pad: 0,
-        }
-    }
-}
-
-pub struct GpuMesh {
-    pub vertices: Buffer,
-    pub indices: Buffer,
-    /// What a draw may draw of the buffers, coarsest first: a procedural shape's chain of
-    /// levels of detail (src/raster/lod.rs), or the whole mesh as its one level.
-    pub levels: Vec<Level>,
-    pub label: String,
-}
-
-impl Destroy for GpuMesh {
-    unsafe fn destroy(self, device: &Device) {
-        // SAFETY: the caller's contract.
-        unsafe {
-            self.indices.destroy(device);
-            self.vertices.destroy(device);
         }
     }
 }
@@ -97,6 +80,8 @@ impl Draw {
 }
 
 pub struct GpuScene {
+    /// The buffers the meshes share (src/raster/mesh_buffers.rs).
+    pub blocks: Vec<MeshBlock>,
     pub meshes: Vec<GpuMesh>,
     pub draws: Vec<Draw>,
     /// The error bound, in pixels, the draws' levels are chosen by each frame.
@@ -531,25 +516,9 @@ impl GpuScene {
         }
 
         // Each object goes into a guard as it is made: an error midway frees what exists.
-        let mut meshes = Guard::new(device, Vec::new());
-        for CpuMesh { label, data, levels } in cpu_meshes {
-            let vertices = Guard::new(
-                device,
-                Buffer::device_local_with(
-                    device,
-                    &format!("{label} vertices"),
-                    vk::BufferUsageFlags::VERTEX_BUFFER,
-                    &data.vertices,
-                )?,
-            );
-            let indices = Buffer::device_local_with(
-                device,
-                &format!("{label} indices"),
-                vk::BufferUsageFlags::INDEX_BUFFER,
-                &data.indices,
-            )?;
-            meshes.push(GpuMesh { vertices: vertices.disarm(), indices, levels, label });
-        }
+        let (blocks, meshes) =
+            mesh_buffers::upload(device, cpu_meshes.into_iter().map(|m| (m.label, m.data, m.levels)))?;
+        let blocks = Guard::new(device, blocks);
         let mut textures = Guard::new(device, Vec::new());
         for ((path, format), img) in texture_keys.iter().zip(&images) {
             textures.push(Texture::from_rgba_as(device, path, img, *format)?);
@@ -631,7 +600,8 @@ impl GpuScene {
         }
 
         Ok(Self {
-            meshes: meshes.disarm(),
+            blocks: blocks.disarm(),
+            meshes,
             draws,
             max_error_px,
             material_sets,
@@ -647,7 +617,13 @@ impl GpuScene {
         self.draws.iter().map(|d| self.level(d).index_count as u64 / 3).sum()
     }
 
-    /// The level `draw` draws this frame: its index range and vertex offset in its mesh.
+    /// Binds the buffers that hold `draw`'s mesh, unless `bound` (the block bound last) says
+    /// they are bound already.
+    pub fn bind_mesh(&self, device: &Device, cmd: vk::CommandBuffer, draw: &Draw, bound: &mut Option<usize>) {
+        mesh_buffers::bind(device, cmd, &self.blocks, self.meshes[draw.mesh].block, bound);
+    }
+
+    /// The level `draw` draws this frame: its index range and vertex offset in its mesh's block.
     pub fn level(&self, draw: &Draw) -> &Level {
         &self.meshes[draw.mesh].levels[draw.level.get()]
     }
@@ -667,7 +643,7 @@ impl GpuScene {
             device.raw.destroy_descriptor_pool(self.pool, None);
             self.material_buffer.destroy(device);
             self.textures.destroy(device);
-            self.meshes.destroy(device);
+            self.blocks.destroy(device);
         }
     }
 }

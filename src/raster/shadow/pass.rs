@@ -486,8 +486,8 @@ impl ShadowPass {
                     d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline);
                     d.cmd_set_depth_bias(cmd, self.options.constant_bias, 0.0, self.options.slope_bias);
                     let clip = matrices[layer];
+                    let mut bound = None;
                     for draw in &scene.draws {
-                        let mesh = &scene.meshes[draw.mesh];
                         let push = ShadowPush { model: draw.push.model, light_clip: clip };
                         d.cmd_push_constants(
                             cmd,
@@ -496,8 +496,7 @@ impl ShadowPass {
                             0,
                             bytemuck::bytes_of(&push),
                         );
-                        d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                        d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                        scene.bind_mesh(device, cmd, draw, &mut bound);
                         // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
                         let level = scene.level(draw);
                         d.cmd_draw_indexed(cmd, level.index_count, 1, level.first_index, level.vertex_offset, 0);
