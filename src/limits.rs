@@ -14,6 +14,8 @@ pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 pub const MAX_MESH_BYTES: u64 = 256 << 20;
 /// The largest MTL file read.
 pub const MAX_MTL_BYTES: u64 = 16 << 20;
+/// The largest pipeline cache read (a driver's cache of every pipeline ashlar makes is a few MiB).
+pub const MAX_PIPELINE_CACHE_BYTES: u64 = 256 << 20;
 /// The largest image file (texture, height map, environment) read, before decoding.
 pub const MAX_IMAGE_BYTES: u64 = 256 << 20;
 /// The decoded RGBA8 texels of all of a scene's images together (the GPU adds a third for mip
@@ -36,6 +38,7 @@ pub enum FileKind {
     Mesh,
     Material,
     Image,
+    PipelineCache,
 }
 
 impl FileKind {
@@ -45,6 +48,7 @@ impl FileKind {
             FileKind::Mesh => MAX_MESH_BYTES,
             FileKind::Material => MAX_MTL_BYTES,
             FileKind::Image => MAX_IMAGE_BYTES,
+            FileKind::PipelineCache => MAX_PIPELINE_CACHE_BYTES,
         }
     }
 
@@ -54,6 +58,7 @@ impl FileKind {
             FileKind::Mesh => "mesh",
             FileKind::Material => "MTL",
             FileKind::Image => "image",
+            FileKind::PipelineCache => "pipeline cache",
         }
     }
 }

@@ -80,3 +80,24 @@ fn a_damaged_cache_is_dropped_not_fatal() {
     cache_line(&render(&dir, &[]));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_cache_that_is_a_device_or_a_pipe_is_dropped_at_once() {
+    // A link to /dev/zero was read until the kernel killed the process; a FIFO hung forever.
+    let dir = common::scratch_dir("pc-special");
+    cache_line(&render(&dir, &[]));
+    let file = cache_files(&dir).pop().expect("a cache file");
+    std::fs::remove_file(&file).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &file).unwrap();
+    let start = std::time::Instant::now();
+    let line = cache_line(&render(&dir, &[]));
+    assert!(line.contains("pipeline cache dropped") && line.contains("a character device"), "{line}");
+    assert!(start.elapsed() < std::time::Duration::from_secs(60));
+
+    std::fs::remove_file(&file).unwrap();
+    let made = Command::new("mkfifo").arg(&file).status().unwrap();
+    assert!(made.success());
+    let line = cache_line(&render(&dir, &[]));
+    assert!(line.contains("pipeline cache dropped") && line.contains("a named pipe"), "{line}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -122,7 +122,14 @@ impl PipelineCache {
         let key = configuration_key(p);
         let path = cache_dir()
             .map(|d| d.join(format!("pipeline-cache-{:04x}-{:04x}-{key:016x}.bin", p.vendor_id, p.device_id)));
-        let file = path.as_ref().and_then(|p| std::fs::read(p).ok());
+        // Read like every file ashlar reads: a regular file within its limit (a link to
+        // /dev/zero was read until the kernel killed the process; a pipe there blocked forever).
+        // No file is the first run's case; any other problem drops it with a -v line.
+        let file = path.as_ref().filter(|p| std::fs::symlink_metadata(p).is_ok()).and_then(|p| {
+            crate::limits::read_file(p, crate::limits::FileKind::PipelineCache)
+                .inspect_err(|e| crate::verbose!("pipeline cache dropped: {e}"))
+                .ok()
+        });
         let initial = match (&file, &path) {
             (Some(file), Some(path)) => match driver_data(file, key, p) {
                 Ok(data) => data,
