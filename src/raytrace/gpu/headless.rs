@@ -5,7 +5,7 @@ use ash::vk;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
-use crate::limits::TextureBudget;
+use crate::limits::Budget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
@@ -61,7 +61,7 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     control: &mut Control,
 ) -> Result<Traced> {
     let TraceRequest { scene, width, height, opts, timings, frames } = *request;
-    let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
+    let data = SceneData::new(scene, &mut Budget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let extent = vk::Extent2D { width, height };
     let compute = kernel(&Variant::choose(&data, &push, carry(&push, extent)))?;

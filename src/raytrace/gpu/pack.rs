@@ -9,7 +9,7 @@ use glam::{DVec3, Mat4, Vec3};
 use crate::error::UserError;
 use crate::geometry::transform::{model_matrix, normal_matrix};
 use crate::gpu::texture;
-use crate::limits::{FileKind, ImageUse, TextureBudget};
+use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raytrace::cpu::bvh::Bvh;
 use crate::raytrace::cpu::triangle::Triangle;
 use crate::scene::{polygon_normal, Scene, Shape};
@@ -42,9 +42,25 @@ pub(in crate::raytrace) fn bvh_depth(bvh: &Bvh, node: usize) -> usize {
     1 + bvh_depth(bvh, l).max(bvh_depth(bvh, l + 1))
 }
 
-/// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes.
-pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<GpuNode>, Vec<RtTriangle>), UserError> {
+/// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes. Its
+/// triangles are taken from `triangles_left` (the scene's triangle budget: each mesh is stored
+/// once, however many objects draw it) before anything is built from them.
+pub(in crate::raytrace) fn mesh_data(
+    scene: &Scene,
+    path: &str,
+    triangles_left: &mut u64,
+) -> Result<(Vec<GpuNode>, Vec<RtTriangle>), UserError> {
     let mesh = crate::geometry::obj::load_obj(&scene.source, path)?;
+    let count = mesh.triangle_count() as u64;
+    if count > *triangles_left {
+        let max = crate::limits::MAX_SCENE_TRIANGLES;
+        let left = if *triangles_left < max { format!("the {triangles_left} left of ") } else { String::new() };
+        return Err(UserError::Message(format!(
+            "{}: {count} triangles, more than {left}the ray tracer's budget of {max} triangles a scene (the rasterizer's too)",
+            scene.source.describe(path),
+        )));
+    }
+    *triangles_left -= count;
     let v = |i: u32| mesh.vertices[i as usize];
     let tris: Vec<Triangle> = mesh
         .indices
@@ -84,7 +100,8 @@ pub(in crate::raytrace) fn mesh_data(scene: &Scene, path: &str) -> Result<(Vec<G
 }
 
 impl SceneData {
-    pub(in crate::raytrace) fn new(scene: &Scene, budget: &mut TextureBudget) -> Result<Self, UserError> {
+    /// `budget`: the textures' memory and the meshes' triangles.
+    pub(in crate::raytrace) fn new(scene: &Scene, budget: &mut Budget) -> Result<Self, UserError> {
         let mut texture_paths: Vec<&str> = Vec::new();
         let mut images = Vec::new();
         let mut materials = Vec::new();
@@ -105,7 +122,7 @@ impl SceneData {
                             images.push(texture::decode(
                                 &scene.source.read(path, FileKind::Image)?,
                                 &name,
-                                budget,
+                                &mut budget.textures,
                                 ImageUse::Texture,
                             )?);
                             texture_paths.push(path);
@@ -172,7 +189,7 @@ impl SceneData {
                     let (node_base, tri_base) = match meshes.get(path.as_str()) {
                         Some(&bases) => bases,
                         None => {
-                            let (n, t) = mesh_data(scene, path)?;
+                            let (n, t) = mesh_data(scene, path, &mut budget.triangles)?;
                             let bases = (nodes.len() as u32, triangles.len() as u32);
                             nodes.extend(n);
                             triangles.extend(t);
@@ -225,5 +242,35 @@ impl SceneData {
             triangles,
             images,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scene drawing an OBJ of `n` triangles twice (one mesh, stored once), and the budget.
+    fn traced(n: usize, triangles: u64) -> Result<SceneData, UserError> {
+        let dir = std::env::temp_dir().join(format!("ashlar-rt-budget-{n}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let faces: String = (0..n).map(|_| "f 1 2 3\n").collect();
+        std::fs::write(dir.join("m.obj"), format!("v 0 0 0\nv 1 0 0\nv 0 1 0\n{faces}")).unwrap();
+        let object = "[[object]]\nshape = \"mesh\"\npath = \"m.obj\"\n";
+        let text = format!("[camera]\neye = [0.0, 0.0, 3.0]\nlook = [0.0, 0.0, 0.0]\n{object}{object}");
+        let scene = Scene::parse(&text, "budget", crate::assets::Source::Dir(dir)).unwrap();
+        let mut budget = Budget { textures: crate::limits::TextureBudget::new(16, 16, 0), triangles };
+        SceneData::new(&scene, &mut budget)
+    }
+
+    #[test]
+    fn the_ray_tracers_meshes_are_held_to_the_triangle_budget() {
+        // 32.7M triangles ended in an allocation failure (exit 2) after 42 s; the budget is the
+        // rasterizer's, counted per mesh (an instance stores nothing more).
+        assert_eq!(traced(100, 100).unwrap().triangles.len(), 100);
+        let e = traced(101, 100).err().expect("over the budget").to_string();
+        assert!(
+            e.contains("m.obj: 101 triangles, more than the 100 left of the ray tracer's budget of 10000000"),
+            "{e}"
+        );
     }
 }

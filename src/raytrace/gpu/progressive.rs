@@ -4,7 +4,7 @@ use anyhow::Result;
 use ash::vk;
 
 use crate::gpu::frame::FrameUniforms;
-use crate::limits::TextureBudget;
+use crate::limits::Budget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
@@ -43,7 +43,7 @@ pub struct Progressive {
 
 impl Progressive {
     pub fn new(device: &Device, scene: &Scene, opts: &TraceOptions) -> Result<Self> {
-        let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
+        let data = SceneData::new(scene, &mut Budget::for_device(device))?;
         let push = push_constants(scene, &data, opts, [1, 1])?;
         let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) {
             poisson_table(opts.spp.max(1), opts.seed)

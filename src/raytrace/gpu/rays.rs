@@ -7,7 +7,7 @@ use glam::Vec3;
 use gpu_allocator::MemoryLocation;
 
 use crate::abi::{HitOut, RayIn};
-use crate::limits::TextureBudget;
+use crate::limits::Budget;
 use crate::scene::Scene;
 use crate::vk::barrier::{self, Use};
 use crate::vk::guard::Guard;
@@ -24,7 +24,7 @@ use super::{push_constants, TraceFlags, TraceOptions};
 /// of `flags` ([`TraceFlags::NAIVE_SPHERE`]): the compute path the intersection tests compare
 /// with the f64 reference. A miss has `t = -1` and `object = u32::MAX`.
 pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceFlags) -> Result<Vec<GpuHit>> {
-    let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
+    let data = SceneData::new(scene, &mut Budget::for_device(device))?;
     let opts = TraceOptions { flags, ..TraceOptions::default() };
     let push = push_constants(scene, &data, &opts, [rays.len() as u32, 1])?;
     // trace_batch waits for its work: the guards free the scene and pipeline after the GPU.
