@@ -193,3 +193,17 @@ fn view_without_a_display_says_so_without_a_path_of_the_build_machine() {
     );
     assert!(!err.contains(".rs:") && !err.contains("winit"), "{err}");
 }
+
+#[test]
+fn numbers_in_messages_read_as_people_write_them() {
+    // Display wrote -3e38 with 39 digits, 1e300 with 301.
+    for (args, says) in [
+        (&["render", "--max-error", "-3e38"][..], "--max-error must be a positive number of pixels (got -3e38)"),
+        (&["render", "--method", "raytrace", "--threshold=-2.5e-7"][..], "(got -2.5e-7)"),
+        (&["render", "--method", "raytrace", "--time-limit", "-1e300"][..], "(got -1e300)"),
+    ] {
+        let o = ashlar(&[args, &["--width", "8", "--height", "8", "-o", "/dev/null"][..]].concat());
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+    }
+}

@@ -159,6 +159,14 @@ pub struct TraceArgs {
     pub area_sampling: crate::raytrace::gpu::AreaSampling,
 }
 
+/// A number as people write it, for messages: `12`, `1.5`, `1e300`, `2.5e-7` (the shortest
+/// digits that read back as the number, f32 or f64, with an exponent where plain digits would run
+/// long: Display writes 1e300 with 301 digits).
+pub fn number(x: impl std::fmt::Debug) -> String {
+    let shortest = format!("{x:?}");
+    shortest.strip_suffix(".0").map_or(shortest.clone(), str::to_string)
+}
+
 /// A 32-bit float option, read as written: a number that an f32 cannot hold is refused as
 /// such, where a plain f32 parse would turn 1e-300 into 0 and 1e39 into infinity, and the
 /// option's own check would then report those instead.
@@ -244,13 +252,13 @@ impl RasterFlags {
         if !(self.max_error > 0.0 && self.max_error.is_finite()) {
             return Err(UserError::Message(format!(
                 "--max-error must be a positive number of pixels (got {})",
-                self.max_error
+                number(self.max_error)
             )));
         }
         if !(self.tess_edge_px >= 1.0 && self.tess_edge_px.is_finite()) {
             return Err(UserError::Message(format!(
                 "--tess-edge-px must be at least 1 pixel (got {})",
-                self.tess_edge_px
+                number(self.tess_edge_px)
             )));
         }
         Ok(crate::raster::pass::RasterOptions {
@@ -295,7 +303,7 @@ impl TraceArgs {
         if !(self.threshold >= 0.0 && self.threshold.is_finite()) {
             return Err(UserError::Message(format!(
                 "--threshold must be a finite number, not negative (got {})",
-                self.threshold
+                number(self.threshold)
             )));
         }
         Ok(crate::raytrace::gpu::TraceOptions {

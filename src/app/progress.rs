@@ -58,16 +58,9 @@ pub fn bar(spp: u32, quiet: bool, time_limit: Option<&str>) -> ProgressBar {
     bar
 }
 
-/// A number as people write it: `12`, `1.5`, `1e300`, `2.5e-7` (the shortest digits that read
-/// back as it, with an exponent where plain digits would run long).
-pub fn number(x: f64) -> String {
-    let shortest = format!("{x:?}");
-    shortest.strip_suffix(".0").map_or(shortest.clone(), str::to_string)
-}
-
 /// `12 s`, `1.5 s`: seconds as the user wrote them.
 pub fn seconds(s: f64) -> String {
-    format!("{} s", number(s))
+    format!("{} s", crate::app::cli::number(s))
 }
 
 /// A measured duration: `1.93 s`.

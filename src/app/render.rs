@@ -108,7 +108,7 @@ fn time_limit(args: &RenderArgs) -> Result<Option<Duration>, UserError> {
     if !(seconds > 0.0) || seconds.is_infinite() {
         return Err(UserError::Message(format!(
             "--time-limit must be a positive number of seconds (got {})",
-            progress::number(seconds)
+            crate::app::cli::number(seconds)
         )));
     }
     if args.trace.method != Method::Raytrace {
