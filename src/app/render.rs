@@ -85,9 +85,9 @@ pub fn run(args: &RenderArgs, session: &mut Session) -> Result<()> {
             ))
             .into())
         }
-        Some(Reached { spp, of, stop: Stop::TimeLimit, elapsed, next_sample }) => {
+        Some(Reached { spp, of, stop: Stop::TimeLimit, elapsed, next_sample, batches }) => {
             let limit = args.time_limit.map(progress::seconds).unwrap_or_default();
-            let why = if time_limit.is_some_and(|l| elapsed > l) {
+            let why = if batches == 1 && time_limit.is_some_and(|l| elapsed > l) {
                 format!("the first batch always runs, and took {}", progress::took(elapsed))
             } else {
                 format!("one more sample, about {}, would have ended past it", progress::took(next_sample))

@@ -62,6 +62,8 @@ pub struct Reached {
     /// What one more sample per pixel was estimated to take (the last batch's time per
     /// sample), for the message of a [`Stop::TimeLimit`].
     pub next_sample: Duration,
+    /// The batches (submissions) traced.
+    pub batches: u32,
 }
 
 /// The first batch's work in pixels × samples: its time is the estimate for the rest. One sample
@@ -79,6 +81,7 @@ pub(super) struct Planner {
     /// The first batch's samples.
     first: u32,
     done: u32,
+    batches: u32,
     /// Seconds per sample per pixel, from the last batch.
     per_sample: Option<f64>,
     time_limit: Option<Duration>,
@@ -98,7 +101,7 @@ impl Planner {
         fixed: Option<u32>,
     ) -> Self {
         let first = (FIRST_BATCH_PIXEL_SAMPLES / pixels.max(1)).clamp(1, MAX_BATCH as u64) as u32;
-        Self { spp, first, done: 0, per_sample: None, time_limit, fixed, splittable }
+        Self { spp, first, done: 0, batches: 0, per_sample: None, time_limit, fixed, splittable }
     }
 
     /// The next batch as (first sample, count), or why to stop, `elapsed` after the first
@@ -136,6 +139,7 @@ impl Planner {
     /// `count` samples were traced in `took`.
     pub(super) fn record(&mut self, count: u32, took: Duration) {
         self.done += count;
+        self.batches += 1;
         self.per_sample = Some(took.as_secs_f64() / count.max(1) as f64);
     }
 
@@ -146,7 +150,7 @@ impl Planner {
     /// How far the render got when it stopped for `stop`, `elapsed` after the first batch.
     pub(super) fn reached(&self, stop: Stop, elapsed: Duration) -> Reached {
         let next_sample = Duration::from_secs_f64(self.per_sample.unwrap_or(0.0));
-        Reached { spp: self.done, of: self.spp, stop, elapsed, next_sample }
+        Reached { spp: self.done, of: self.spp, stop, elapsed, next_sample, batches: self.batches }
     }
 }
 
