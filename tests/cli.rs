@@ -154,7 +154,8 @@ fn a_scene_without_objects_renders_its_background() {
 #[test]
 fn non_finite_numbers_are_rejected_with_the_line() {
     let f = data("nan-material.toml");
-    assert_user_error(&["render", &f, "-o", &out_path("x.png")], &format!("{f}:4:"));
+    // The value's own line and key (the material table begins on line 4).
+    assert_user_error(&["render", &f, "-o", &out_path("x.png")], &format!("{f}:6:12: `diffuse` = nan"));
 }
 
 #[test]
@@ -174,4 +175,35 @@ fn both_methods_refuse_the_same_bad_scene_and_raster_only_switches() {
         assert_user_error(&["render", &f, "--method", method, "-o", &out_path("x.png")], "no-such-height-map.png");
     }
     assert_user_error(&["render", "--method", "raytrace", "--msaa", "4", "-o", &out_path("x.png")], "--msaa");
+}
+
+#[test]
+fn view_without_a_display_says_so_without_a_path_of_the_build_machine() {
+    let o = common::ashlar_command(&["view", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("cannot open a window (neither WAYLAND_DISPLAY nor WAYLAND_SOCKET nor DISPLAY is set.)"),
+        "{err}"
+    );
+    assert!(!err.contains(".rs:") && !err.contains("winit"), "{err}");
+}
+
+#[test]
+fn numbers_in_messages_read_as_people_write_them() {
+    // Display wrote -3e38 with 39 digits, 1e300 with 301.
+    for (args, says) in [
+        (&["render", "--max-error", "-3e38"][..], "--max-error must be a positive number of pixels (got -3e38)"),
+        (&["render", "--method", "raytrace", "--threshold=-2.5e-7"][..], "(got -2.5e-7)"),
+        (&["render", "--method", "raytrace", "--time-limit", "-1e300"][..], "(got -1e300)"),
+    ] {
+        let o = ashlar(&[args, &["--width", "8", "--height", "8", "-o", "/dev/null"][..]].concat());
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+    }
 }

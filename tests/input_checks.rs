@@ -45,6 +45,20 @@ fn leftovers(dir: &std::path::Path) -> Vec<String> {
 }
 
 #[test]
+fn a_target_of_any_valid_name_length_is_written() {
+    // 244 to 255 bytes are valid names; the temporary beside them was longer than a name may be.
+    let dir = common::scratch_dir("long-names");
+    for len in [244, 250, 255] {
+        let target = dir.join(format!("{}.png", "a".repeat(len - 4)));
+        ashlar::app::output::write_file(&target, |w| std::io::Write::write_all(w, b"x").map_err(|e| e.to_string()))
+            .unwrap_or_else(|e| panic!("{len} bytes: {e}"));
+        assert_eq!(std::fs::read(&target).unwrap(), b"x");
+        std::fs::remove_file(&target).unwrap();
+    }
+    assert_eq!(leftovers(&dir), Vec::<String>::new());
+}
+
+#[test]
 fn a_write_that_fails_midway_leaves_the_old_file_and_no_temporary() {
     let dir = common::scratch_dir("write-fails");
     let target = dir.join("out.png");
@@ -269,9 +283,61 @@ const CAMERA: &str = "[camera]\neye = [0.0, 0.0, 4.0]\nlook = [0.0, 0.0, 0.0]\n"
 #[test]
 fn a_zero_up_is_refused() {
     let e = parse(&format!("{CAMERA}up = [0.0, 0.0, 0.0]\n")).unwrap_err();
-    assert_eq!(e, "(test scene): [camera] up must not be zero");
+    assert_eq!(e, "(test scene):4:6: [camera] up must not be zero");
     let e = parse(&format!("{CAMERA}up = [0.0, 0.0, 1.0]\n")).unwrap_err();
     assert!(e.contains("up must not be parallel"), "{e}");
+}
+
+#[test]
+fn non_finite_numbers_are_refused_with_their_key_and_line() {
+    // Each passed every check and drew a wrong picture with exit 0.
+    for (extra, line, key) in [
+        ("shutter = [0.0, inf]\n", 4, "`shutter` = inf"),
+        ("[[object]]\nshape = \"torus\"\nminor_radius = inf\n", 6, "`minor_radius` = inf"),
+        (
+            "[[light]]\nkind = \"area\"\nshape = \"rectangle\"\nposition = [0.0, 1.0, 0.0]\nsize = [inf, 1.0]\n",
+            8,
+            "`size` = inf",
+        ),
+        ("[[material]]\nname = \"m\"\ntexture = \"t.png\"\nuv_scale = [nan, 1.0]\n", 7, "`uv_scale` = nan"),
+        (
+            "[[object]]\nshape = \"polygon\"\nvertices = [[0.0, 0.0, 0.0], [1.0, nan, 0.0], [0.0, 1.0, 0.0]]\n",
+            6,
+            "`vertices` = nan",
+        ),
+        ("[[light]]\nkind = \"point\"\nposition = [0.0, -inf, 0.0]\n", 6, "`position` = -inf"),
+    ] {
+        let e = parse(&format!("{CAMERA}{extra}")).unwrap_err();
+        assert!(e.starts_with(&format!("(test scene):{line}:")), "{extra}: {e}");
+        assert!(e.ends_with(&format!("{key}: every number of a scene must be finite")), "{extra}: {e}");
+    }
+}
+
+#[test]
+fn camera_and_render_errors_name_their_line_and_key() {
+    let e = parse(&format!("{CAMERA}fov_y = 200.0\n")).unwrap_err();
+    assert_eq!(e, "(test scene):4:9: [camera] fov_y must be between 0 and 180 degrees");
+    let e = parse(&format!("{CAMERA}shutter = [1.0, 0.0]\n")).unwrap_err();
+    assert_eq!(e, "(test scene):4:11: [camera] shutter must be [open, close] with open ≤ close");
+    let e = parse(&format!("{CAMERA}[render]\nambient = [0.1, 0.1, 0.1]\nheight = 0\n")).unwrap_err();
+    assert!(e.starts_with("(test scene):6:10: [render] width and height must be"), "{e}");
+    let e = parse(&format!("{CAMERA}[render]\nbackground = [0.0, -1.0, 0.0]\n")).unwrap_err();
+    assert_eq!(e, "(test scene):5:14: [render] background must not be negative");
+}
+
+#[test]
+fn far_follows_near_unless_given_and_near_has_an_honest_lower_bound() {
+    // Large, far-away objects: a near plane past 1000 needs no far plane under reverse-Z, and
+    // the standard projection's default far follows it.
+    let s = parse("[camera]\neye = [0.0, 0.0, 4000.0]\nlook = [0.0, 0.0, 0.0]\nnear = 1500.0\n").unwrap();
+    assert_eq!((s.camera.near, s.camera.far), (1500.0, 1.5e7));
+    let e = parse(&format!("{CAMERA}near = 1500.0\nfar = 1000.0\n")).unwrap_err();
+    assert_eq!(e, "(test scene):5:7: [camera] far must be beyond near");
+    // The depth buffer holds near / distance: a near plane below the smallest normal 32-bit
+    // float flushes to the background's depth (the raster image was empty).
+    let e = parse(&format!("{CAMERA}near = 1e-38\n")).unwrap_err();
+    assert!(e.starts_with("(test scene):4:8: [camera] near must be at least 1.1754944e-38"), "{e}");
+    assert!(parse(&format!("{CAMERA}near = 1e-37\n")).is_ok());
 }
 
 #[test]
@@ -315,12 +381,12 @@ fn a_value_missing_at_the_end_of_a_cut_off_file_says_so() {
 // ---- OBJ and MTL ----
 
 /// `files` written into a fresh directory; the OBJ loaded from there.
-fn load_obj(name: &str, files: &[(&str, &str)]) -> Result<ashlar::geometry::mesh::ObjFile, String> {
+fn load_obj(name: &str, files: &[(&str, &str)]) -> Result<ashlar::geometry::obj::ObjFile, String> {
     let dir = common::scratch_dir(name);
     for (f, text) in files {
         std::fs::write(dir.join(f), text).unwrap();
     }
-    ashlar::geometry::mesh::load_obj_parts(&ashlar::assets::Source::Dir(dir), "m.obj", true).map_err(|e| e.to_string())
+    ashlar::geometry::obj::load_obj_parts(&ashlar::assets::Source::Dir(dir), "m.obj", true).map_err(|e| e.to_string())
 }
 
 const QUAD: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
@@ -361,10 +427,16 @@ fn face_indices_out_of_range_are_refused_with_their_line() {
 }
 
 #[test]
-fn an_mtl_colour_of_fewer_than_three_numbers_is_refused_not_a_panic() {
+fn an_mtl_colour_of_two_numbers_is_refused_and_one_is_grey() {
     let obj = format!("mtllib m.mtl\n{QUAD}usemtl a\nf 1 2 3\n");
-    let e = load_obj("short-kd", &[("m.obj", &obj), ("m.mtl", "newmtl a\nKd 0.5\n")]).err().unwrap();
-    assert!(e.ends_with("m.mtl:2: Kd needs three numbers (r g b), got 1"), "{e}");
+    let e = load_obj("short-kd", &[("m.obj", &obj), ("m.mtl", "newmtl a\nKd 0.5 0.5\n")]).err().unwrap();
+    assert!(e.contains("m.mtl:2: Kd takes one number (grey) or three (r g b), got 2"), "{e}");
+    assert!(
+        e.starts_with(&format!("{}", common::scratch_dir("short-kd").join("m.mtl").display())),
+        "the MTL's error names it first: {e}"
+    );
+    let grey = load_obj("grey-kd", &[("m.obj", &obj), ("m.mtl", "newmtl a\nKd 0.5\n")]).unwrap();
+    assert_eq!(grey.materials[0].phong.diffuse, Some([0.5; 3]));
 }
 
 #[test]

@@ -484,7 +484,7 @@ impl Raster {
         if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.pipeline.environment)) {
             pass.bind_descriptor_sets(graphics, self.pipeline_layout, 2, &[env.set]);
         }
-        let mut bound = None;
+        let (mut bound, mut bound_material, mut bound_block) = (None, None, None);
         for draw in &scene.draws {
             let key = draw.key(view);
             if bound != Some(key) {
@@ -495,11 +495,14 @@ impl Raster {
             let mut push = draw.push;
             push.viewport_width = extent.width;
             push.viewport_height = extent.height;
-            let mesh = &scene.meshes[draw.mesh];
-            pass.bind_descriptor_sets(graphics, self.pipeline_layout, 1, &[scene.material_sets[draw.material]]);
+            // Set 1 only when the material changes: Mesa 22.3's lavapipe compiled the fragment
+            // shader again at every bind of it (docs/bench.md#many-objects-many-materials-issue-24).
+            if bound_material != Some(draw.material) {
+                pass.bind_descriptor_sets(graphics, self.pipeline_layout, 1, &[scene.material_sets[draw.material]]);
+                bound_material = Some(draw.material);
+            }
             pass.push_constants(self.pipeline_layout, self.push_stages, 0, &push);
-            pass.bind_vertex_buffers(0, [(&mesh.vertices, 0)]);
-            pass.bind_index_buffer(&mesh.indices, 0, vk::IndexType::UINT32);
+            scene.bind_mesh(&pass, draw, &mut bound_block);
             // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
             let level = scene.level(draw);
             pass.draw_indexed(level.index_count, 1, level.first_index, level.vertex_offset, 0);

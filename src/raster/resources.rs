@@ -1,5 +1,5 @@
-//! A scene's resources on the GPU, made only for what the scene uses: one vertex / index buffer
-//! pair per distinct mesh, one texture per distinct image file, one uniform slice and descriptor
+//! A scene's resources on the GPU, made only for what the scene uses: each distinct mesh once, in
+//! a few shared vertex / index buffers (src/raster/mesh_buffers.rs), one texture per distinct image file, one uniform slice and descriptor
 //! set per material, and a 1×1 white texture only if some material has none.
 
 use std::cell::Cell;
@@ -11,17 +11,22 @@ use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
 use crate::filtering::SamplerDesc;
-use crate::geometry::mesh::{self, MeshData};
+use crate::geometry::mesh::MeshData;
+use crate::geometry::obj::{self, ObjFile};
 use crate::geometry::transform::{model_matrix, normal_matrix};
+use crate::geometry::{mtl::MtlMaterial, wavefront};
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
 use crate::raster::lod::{self, Chain, Level};
+pub use crate::raster::mesh_buffers::GpuMesh;
+use crate::raster::mesh_buffers::{self, MeshBlock};
 use crate::raster::specialize::{MaterialConstants, PipelineKey};
 use crate::raster::tessellate::{self, Plan, ViewBound};
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::Surface;
 use crate::vk::guard::{destroy_in_order, Guard};
+use crate::vk::record::RenderPass;
 use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
 
@@ -43,17 +48,6 @@ impl ObjectPush {
         }
     }
 }
-
-pub struct GpuMesh {
-    pub vertices: Buffer,
-    pub indices: Buffer,
-    /// What a draw may draw of the buffers, coarsest first: a procedural shape's chain of
-    /// levels of detail (src/raster/lod.rs), or the whole mesh as its one level.
-    pub levels: Vec<Level>,
-    pub label: String,
-}
-
-destroy_in_order!(GpuMesh { indices, vertices } without { levels, label });
 
 pub struct Draw {
     pub mesh: usize,
@@ -87,6 +81,8 @@ impl Draw {
 }
 
 pub struct GpuScene {
+    /// The buffers the meshes share (src/raster/mesh_buffers.rs).
+    pub blocks: Vec<MeshBlock>,
     pub meshes: Vec<GpuMesh>,
     pub draws: Vec<Draw>,
     /// The error bound, in pixels, the draws' levels are chosen by each frame.
@@ -99,9 +95,9 @@ pub struct GpuScene {
 }
 
 destroy_in_order!(
-    GpuScene { pool, material_buffer, textures, meshes }
+    GpuScene { pool, material_buffer, textures, blocks }
     // The sets go with their pool.
-    without { draws, max_error_px, material_sets, background }
+    without { meshes, draws, max_error_px, material_sets, background }
 );
 
 /// Where `m`'s shading normal comes from, as the shader decided it from the material block
@@ -126,7 +122,7 @@ fn object_meshes(
     object: &Object,
     model: &Mat4,
     view: &ViewBound,
-    objs: &HashMap<(&str, bool), mesh::ObjFile>,
+    objs: &HashMap<(&str, bool), ObjFile>,
     materials: &mut Vec<Material>,
     mtl_base: &mut HashMap<String, usize>,
 ) -> Result<Vec<(String, MeshData, usize)>, UserError> {
@@ -146,7 +142,7 @@ fn object_meshes(
         None => {
             let b = materials.len();
             for m in &file.materials {
-                materials.push(mtl_material(m, &scene.materials[object.material], &name)?);
+                materials.push(mtl_material(m, &scene.materials[object.material], &name));
             }
             mtl_base.insert(path.clone(), b);
             b
@@ -156,31 +152,43 @@ fn object_meshes(
         .parts
         .iter()
         .map(|(id, data)| match *id {
-            Some(i) => (format!("{name} [{}]", file.materials[i].name), data.clone(), base + i),
+            Some(i) => (format!("{name} [{}]", wavefront::show(&file.materials[i].name)), data.clone(), base + i),
             None => (name.clone(), data.clone(), object.material),
         })
         .collect())
 }
 
 /// An MTL material as the notes' Phong parameters: Ka → k_a, Kd → k_d, Ks → k_s, Ns → n, map_Kd
-/// → the texture. What the MTL leaves out, and the shading and sampling, come from `fallback`
-/// (the object's default material, which `--shading` also sets).
-fn mtl_material(m: &tobj::Material, fallback: &Material, obj: &str) -> Result<Material, UserError> {
+/// → the texture (`-clamp on`: clamped), bump → the bump map (`-bm` × the default bump scale),
+/// norm → the normal map. What the MTL leaves out, and the shading and sampling, come from
+/// `fallback` (the object's default material, which `--shading` also sets). The MTL reader
+/// checked the numbers (finite, not negative) with their lines.
+fn mtl_material(m: &MtlMaterial, fallback: &Material, obj: &str) -> Material {
+    let p = &m.phong;
     let rgb = |c: Option<[f32; 3]>, d: Vec3| c.map_or(d, Vec3::from);
-    let material = Material {
-        name: format!("{obj} [{}]", m.name),
-        ka: rgb(m.ambient, fallback.ka),
-        kd: rgb(m.diffuse, fallback.kd),
-        ks: rgb(m.specular, fallback.ks),
-        shininess: m.shininess.unwrap_or(fallback.shininess),
-        texture: m.diffuse_texture.clone(),
+    let mut material = Material {
+        name: format!("{obj} [{}]", wavefront::show(&m.name)),
+        ka: rgb(p.ambient, fallback.ka),
+        kd: rgb(p.diffuse, fallback.kd),
+        ks: rgb(p.specular, fallback.ks),
+        shininess: p.shininess.unwrap_or(fallback.shininess),
         ..fallback.clone()
     };
-    let numbers = [material.ka, material.kd, material.ks].into_iter().flat_map(|v| v.to_array());
-    if numbers.chain([material.shininess]).any(|x| !x.is_finite() || x < 0.0) {
-        return Err(UserError::Message(format!("{obj}: MTL material {:?} has a negative or non-finite value", m.name)));
+    if let Some(map) = &m.diffuse_map {
+        material.texture = Some(map.path.clone());
+        if map.clamp {
+            material.sampler.wrap = crate::filtering::Wrap::Clamp;
+        }
     }
-    Ok(material)
+    // A map the MTL gives replaces the fallback's; a material takes one height or normal map.
+    if let Some(map) = &m.bump_map {
+        material.bump = Some((map.path.clone(), crate::scene::DEFAULT_HEIGHT_SCALE * map.bump_multiplier));
+        (material.displacement, material.normal_map) = (None, None);
+    } else if let Some(map) = &m.normal_map {
+        material.normal_map = Some(map.path.clone());
+        (material.displacement, material.bump) = (None, None);
+    }
+    material
 }
 
 /// A mesh on the CPU: its label, its vertices and indices, and the levels a draw chooses from.
@@ -278,7 +286,7 @@ impl SceneData {
         budget: &mut Budget,
     ) -> Result<Self, UserError> {
         // Each OBJ file once (with or without its MTL materials), however many objects draw it.
-        let mut objs: HashMap<(&str, bool), mesh::ObjFile> = HashMap::new();
+        let mut objs: HashMap<(&str, bool), ObjFile> = HashMap::new();
         let mut mesh_triangles = 0u64;
         let mut shapes = Vec::new();
         for object in &scene.objects {
@@ -290,7 +298,7 @@ impl SceneData {
             let file = match objs.entry((path.as_str(), object.use_mtl)) {
                 std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
                 std::collections::hash_map::Entry::Vacant(e) => {
-                    e.insert(mesh::load_obj_parts(&scene.source, path, object.use_mtl)?)
+                    e.insert(obj::load_obj_parts(&scene.source, path, object.use_mtl)?)
                 }
             };
             mesh_triangles += file.parts.iter().map(|(_, p)| p.triangle_count() as u64).sum::<u64>();
@@ -390,6 +398,17 @@ impl SceneData {
             cpu_meshes[mesh].data = chain.mesh;
             cpu_meshes[mesh].levels = chain.levels;
         }
+        // Only the materials some draw uses get textures, a uniform slice and a set: an MTL
+        // may define materials (and name textures) that no face uses.
+        let mut slot = vec![None; materials.len()];
+        let mut used = Vec::new();
+        for d in &mut draws {
+            d.material = *slot[d.material].get_or_insert_with(|| {
+                used.push(materials[d.material].clone());
+                used.len() - 1
+            });
+        }
+        let materials = used;
         // Each draw starts at the level the first camera needs: for a chained shape its exact cut.
         select(&draws, |m| &cpu_meshes[m].levels, view);
         let mut constants: Vec<_> = draws.iter().map(|d| d.pipeline.material).collect();
@@ -417,6 +436,13 @@ impl SceneData {
                     )));
                 }
             }
+        }
+        for m in materials.iter().filter(|m| m.shininess < 1.0 && m.ks != Vec3::ZERO) {
+            crate::verbose!(
+                "material {:?}: shininess {} is below 1, so (R·V)^n stays near 1 over the whole lit side: its specular light is as wide as its diffuse",
+                m.name,
+                m.shininess
+            );
         }
         // One texture per (file, format): colour textures are sRGB, height maps data.
         let mut texture_keys: Vec<(String, vk::Format)> = Vec::new();
@@ -497,25 +523,9 @@ impl GpuScene {
         }
 
         // Each object goes into a guard as it is made: an error midway frees what exists.
-        let mut meshes = Guard::new(device, Vec::new());
-        for CpuMesh { label, data, levels } in cpu_meshes {
-            let vertices = Guard::new(
-                device,
-                Buffer::device_local_with(
-                    device,
-                    &format!("{label} vertices"),
-                    vk::BufferUsageFlags::VERTEX_BUFFER,
-                    &data.vertices,
-                )?,
-            );
-            let indices = Buffer::device_local_with(
-                device,
-                &format!("{label} indices"),
-                vk::BufferUsageFlags::INDEX_BUFFER,
-                &data.indices,
-            )?;
-            meshes.push(GpuMesh { vertices: vertices.disarm(), indices, levels, label });
-        }
+        let (blocks, meshes) =
+            mesh_buffers::upload(device, cpu_meshes.into_iter().map(|m| (m.label, m.data, m.levels)))?;
+        let blocks = Guard::new(device, blocks);
         let mut textures = Guard::new(device, Vec::new());
         for ((path, format), img) in texture_keys.iter().zip(&images) {
             textures.push(Texture::from_rgba_as(device, path, img, *format)?);
@@ -597,7 +607,8 @@ impl GpuScene {
         }
 
         Ok(Self {
-            meshes: meshes.disarm(),
+            blocks: blocks.disarm(),
+            meshes,
             draws,
             max_error_px,
             material_sets,
@@ -613,7 +624,13 @@ impl GpuScene {
         self.draws.iter().map(|d| self.level(d).index_count as u64 / 3).sum()
     }
 
-    /// The level `draw` draws this frame: its index range and vertex offset in its mesh.
+    /// Binds the buffers that hold `draw`'s mesh, unless `bound` (the block bound last) says
+    /// they are bound already.
+    pub fn bind_mesh(&self, pass: &RenderPass, draw: &Draw, bound: &mut Option<usize>) {
+        mesh_buffers::bind(pass, &self.blocks, self.meshes[draw.mesh].block, bound);
+    }
+
+    /// The level `draw` draws this frame: its index range and vertex offset in its mesh's block.
     pub fn level(&self, draw: &Draw) -> &Level {
         &self.meshes[draw.mesh].levels[draw.level.get()]
     }

@@ -273,6 +273,16 @@ impl Device {
         self.instance.format_properties(self.physical, format)
     }
 
+    /// The largest single allocation the device makes (`maxMemoryAllocationSize`, Vulkan 1.1's
+    /// `VkPhysicalDeviceMaintenance3Properties`): 2 GiB on lavapipe.
+    pub fn max_allocation(&self) -> u64 {
+        let mut maintenance3 = vk::PhysicalDeviceMaintenance3Properties::default();
+        let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut maintenance3);
+        // SAFETY: a query on the live physical device into structures that outlive the call.
+        unsafe { self.instance.raw.get_physical_device_properties2(self.physical, &mut props2) };
+        maintenance3.max_memory_allocation_size
+    }
+
     /// The size of the device's largest device-local memory heap, in bytes.
     pub fn largest_device_local_heap(&self) -> u64 {
         // SAFETY: a query on the live physical device.

@@ -4,7 +4,7 @@ use anyhow::Result;
 use gpu_allocator::MemoryLocation;
 
 use crate::error::UserError;
-use crate::limits::TextureBudget;
+use crate::limits::Budget;
 use crate::sampling::{AaMode, Pattern};
 use crate::scene::Scene;
 use crate::vk::barrier::Use;
@@ -60,7 +60,7 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     control: &mut Control,
 ) -> Result<Traced> {
     let TraceRequest { scene, width, height, opts, timings, frames } = *request;
-    let data = SceneData::new(scene, &mut TextureBudget::for_device(device))?;
+    let data = SceneData::new(scene, &mut Budget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let extent = vk::Extent2D { width, height };
     let compute = kernel(&Variant::choose(&data, &push, carry(&push, extent)))?;
@@ -177,7 +177,14 @@ pub(in crate::raytrace) fn trace_image(
 
     let mut all_times = Vec::new();
     let mut counters = TraceStats::default();
-    let mut reached = Reached { spp: 0, of: spp, stop: Stop::Done };
+    let mut reached = Reached {
+        spp: 0,
+        of: spp,
+        stop: Stop::Done,
+        elapsed: Default::default(),
+        next_sample: Default::default(),
+        batches: 0,
+    };
     for _ in 0..frames {
         let frame_start = Instant::now();
         let mut planner = Planner::new(spp, pixels, splittable, control.time_limit, control.batch)
@@ -185,13 +192,15 @@ pub(in crate::raytrace) fn trace_image(
         if let Some(progress) = control.progress.as_deref_mut() {
             progress(0, spp);
         }
+        // The time limit's clock: from here, after the compile and the warm-up dispatch.
+        let sampling = Instant::now();
         let mut gpu_ms = 0.0;
         counters = TraceStats::default();
         loop {
-            let (first, count) = match planner.next(is_set(control.interrupt)) {
+            let (first, count) = match planner.next(is_set(control.interrupt), sampling.elapsed()) {
                 Ok(b) => b,
                 Err(stop) => {
-                    reached = Reached { spp: planner.done(), of: spp, stop };
+                    reached = planner.reached(stop, sampling.elapsed());
                     break;
                 }
             };
