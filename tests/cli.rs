@@ -67,6 +67,27 @@ fn info_lists_the_device_and_its_depth_formats() {
     assert!(d["depth_formats"].as_array().unwrap().iter().any(|f| f == "D32_SFLOAT"));
 }
 
+/// The ray-tracing extensions are reported on every device, and lavapipe's workarounds follow the
+/// Mesa release its info text names (its `driverVersion` is 0.0.1 on every release).
+#[test]
+fn info_reports_ray_tracing_extensions_and_the_workarounds_for_this_driver() {
+    let o = ashlar(&["info", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    for d in v["devices"].as_array().unwrap() {
+        let names: Vec<&str> =
+            d["ray_tracing"].as_array().unwrap().iter().map(|e| e["name"].as_str().unwrap()).collect();
+        assert_eq!(names, ["VK_KHR_acceleration_structure", "VK_KHR_ray_query", "VK_KHR_ray_tracing_pipeline"]);
+        let info = d["driver_info"].as_str().unwrap();
+        let workarounds = d["workarounds"].as_array().unwrap();
+        if d["driver_name"] == "llvmpipe" && info.starts_with("Mesa 22.") {
+            assert!(!workarounds.is_empty(), "{info}: lavapipe 22 without its workarounds");
+        } else if info.starts_with("Mesa 25.") {
+            assert!(workarounds.is_empty(), "{info}: {workarounds:?}");
+        }
+    }
+}
+
 /// Runs a failing command: exit status 1, one line on stderr that names `needle`, no panic.
 fn assert_user_error(args: &[&str], needle: &str) {
     let o = ashlar(args);

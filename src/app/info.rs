@@ -36,6 +36,8 @@ struct DeviceInfo {
     optional: Vec<OptionalInfo>,
     /// The driver defects ashlar works around on this device (docs/bench.md#mesa-25).
     workarounds: Vec<String>,
+    /// Vulkan's ray-tracing extensions: offered or not (ashlar does not use them yet).
+    ray_tracing: Vec<ExtensionInfo>,
     surface: Option<SurfaceInfo>,
 }
 
@@ -46,6 +48,12 @@ struct OptionalInfo {
     offered: bool,
     enables: &'static str,
     without: &'static str,
+}
+
+#[derive(Serialize)]
+struct ExtensionInfo {
+    name: &'static str,
+    offered: bool,
 }
 
 #[derive(Serialize)]
@@ -176,6 +184,7 @@ fn describe(
         },
         optional,
         workarounds: workarounds(&caps.workarounds),
+        ray_tracing: caps.ray_tracing.listed().map(|(name, offered)| ExtensionInfo { name, offered }).into(),
         surface,
     }
 }
@@ -294,8 +303,15 @@ pub fn run(args: &InfoArgs, session: &mut Session) -> Result<()> {
             let (mark, what) = if o.offered { ("yes", o.enables) } else { ("no ", o.without) };
             println!("      {:width$}  {mark}  {what}", o.name);
         }
-        if !d.workarounds.is_empty() {
-            println!("    driver workarounds: {}", d.workarounds.join("; "));
+        let rt: Vec<String> =
+            d.ray_tracing.iter().map(|e| format!("{} {}", e.name, if e.offered { "yes" } else { "no" })).collect();
+        println!(
+            "    ray-tracing extensions (not used yet: the ray tracer runs its own BVH everywhere): {}",
+            rt.join(", ")
+        );
+        match d.workarounds.is_empty() {
+            true => println!("    driver workarounds: none"),
+            false => println!("    driver workarounds: {}", d.workarounds.join("; ")),
         }
         match &d.surface {
             Some(s) => {

@@ -69,6 +69,29 @@ pub struct Capabilities {
     pub tessellation_shader: bool,
     pub subgroup_arithmetic: bool,
     pub workarounds: Workarounds,
+    /// Vulkan's ray-tracing extensions, reported so that `ashlar info` tells which devices have
+    /// them. ashlar does not enable them yet: its ray tracer traces its own BVH from a compute
+    /// kernel on every device (the ray-query backend is issue 22's).
+    pub ray_tracing: RayTracingExtensions,
+}
+
+/// Which of Vulkan's ray-tracing extensions a device offers (none of them enabled).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RayTracingExtensions {
+    pub acceleration_structure: bool,
+    pub ray_query: bool,
+    pub ray_tracing_pipeline: bool,
+}
+
+impl RayTracingExtensions {
+    /// Each extension's name with whether it is offered, in the order `ashlar info` prints them.
+    pub fn listed(&self) -> [(&'static str, bool); 3] {
+        [
+            ("VK_KHR_acceleration_structure", self.acceleration_structure),
+            ("VK_KHR_ray_query", self.ray_query),
+            ("VK_KHR_ray_tracing_pipeline", self.ray_tracing_pipeline),
+        ]
+    }
 }
 
 /// Driver defects ashlar works around, each applied only on the drivers where it was measured
@@ -87,13 +110,21 @@ pub struct Workarounds {
 }
 
 impl Workarounds {
-    /// The workarounds a driver needs, from its Vulkan driver ID and version. Mesa encodes its
-    /// own version in `driverVersion` as Vulkan does (22.3.6 → 22.3.6). Versions between the
-    /// measured ones (23, 24) are treated as the older one.
-    pub fn for_driver(driver_id: vk::DriverId, driver_version: u32) -> Self {
-        let lavapipe_before_25 = driver_id == vk::DriverId::MESA_LLVMPIPE && vk::api_version_major(driver_version) < 25;
+    /// The workarounds a driver needs, from its Vulkan driver ID and its driver info text.
+    /// lavapipe reports `driverVersion` 0.0.1 whatever its release, so its Mesa version is read
+    /// from `driverInfo` ("Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"). Versions between the measured
+    /// ones (23, 24), and a text that names none, are treated as the older one.
+    pub fn for_driver(driver_id: vk::DriverId, driver_info: &str) -> Self {
+        let lavapipe_before_25 =
+            driver_id == vk::DriverId::MESA_LLVMPIPE && mesa_major(driver_info).is_none_or(|major| major < 25);
         Self { long_sample_loops: lavapipe_before_25, deferred_timestamps: lavapipe_before_25 }
     }
+}
+
+/// The major version of a Mesa driver's info text: the number after "Mesa ".
+fn mesa_major(driver_info: &str) -> Option<u32> {
+    let rest = &driver_info[driver_info.find("Mesa ")? + "Mesa ".len()..];
+    rest.split(|c: char| !c.is_ascii_digit()).next()?.parse().ok()
 }
 
 impl Capabilities {
@@ -116,14 +147,19 @@ impl Capabilities {
         }
         // SAFETY: a query on the live physical device into structures that outlive the call.
         unsafe { raw.get_physical_device_properties2(physical, &mut props2) };
-        let driver_version = props2.properties.driver_version;
+        let driver_info = driver.driver_info_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
         Ok(Self {
             swapchain: has(ash::khr::swapchain::NAME),
             sampler_anisotropy: features.sampler_anisotropy == vk::TRUE,
             tessellation_shader: features.tessellation_shader == vk::TRUE,
             subgroup_arithmetic: subgroup.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
                 && subgroup.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC),
-            workarounds: Workarounds::for_driver(driver.driver_id, driver_version),
+            workarounds: Workarounds::for_driver(driver.driver_id, &driver_info),
+            ray_tracing: RayTracingExtensions {
+                acceleration_structure: has(ash::khr::acceleration_structure::NAME),
+                ray_query: has(ash::khr::ray_query::NAME),
+                ray_tracing_pipeline: has(ash::khr::ray_tracing_pipeline::NAME),
+            },
         })
     }
 
@@ -145,5 +181,25 @@ impl Capabilities {
             tessellation_shader: self.tessellation_shader.into(),
             ..Default::default()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lavapipe_workarounds_follow_the_mesa_version_in_its_info_text() {
+        let lvp = vk::DriverId::MESA_LLVMPIPE;
+        let none = Workarounds::default();
+        let old = Workarounds { long_sample_loops: true, deferred_timestamps: true };
+        // lavapipe's driverVersion is 0.0.1 on both; the info text is what tells them apart.
+        assert_eq!(Workarounds::for_driver(lvp, "Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"), none);
+        assert_eq!(Workarounds::for_driver(lvp, "Mesa 26.1.0-devel (git-abc) (LLVM 19.1.7)"), none);
+        assert_eq!(Workarounds::for_driver(lvp, "Mesa 22.3.6 (LLVM 15.0.6)"), old);
+        assert_eq!(Workarounds::for_driver(lvp, "Mesa 24.2.8-1 (LLVM 17.0.6)"), old);
+        assert_eq!(Workarounds::for_driver(lvp, "an unknown build"), old);
+        assert_eq!(Workarounds::for_driver(vk::DriverId::MESA_RADV, "Mesa 22.3.6"), none);
+        assert_eq!(Workarounds::for_driver(vk::DriverId::NVIDIA_PROPRIETARY, ""), none);
     }
 }
