@@ -18,7 +18,12 @@ fn scratch(name: &str) -> PathBuf {
 
 /// A small raster bench of the built-in scene at `width`×24, as JSON in `path`.
 fn bench(path: &Path, width: &str) -> Value {
-    let out = ashlar(&[
+    bench_with(path, width, &[])
+}
+
+/// [`bench`] with more switches.
+fn bench_with(path: &Path, width: &str, extra: &[&str]) -> Value {
+    let mut args = vec![
         "bench",
         "--method",
         "raster",
@@ -32,7 +37,9 @@ fn bench(path: &Path, width: &str) -> Value {
         "1",
         "--json",
         path.to_str().unwrap(),
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    let out = ashlar(&args);
     assert!(out.status.success(), "bench failed: {}", stderr(&out));
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -62,6 +69,14 @@ fn reports_follow_the_schema_and_compare_like_cases_only() {
         assert!(!pass[key].is_null(), "passes[0].{key} missing: {pass}");
     }
     assert!(case["total_median_ms"].as_f64().unwrap() > 0.0 && case["wall_median_ms"].as_f64().unwrap() > 0.0);
+    // The shadow settings are options; the first frame draws the shadow maps and is reported on
+    // its own, the steady frames reuse them (no "shadow" pass).
+    assert_eq!(case["options"]["shadows"], "on", "{case}");
+    assert_eq!(case["options"]["shadow_resolution"], "2048", "{case}");
+    assert!(case["first"]["passes"]["shadow"].as_f64().unwrap() > 0.0, "{case}");
+    assert!(case["first"]["wall_ms"].as_f64().unwrap() > 0.0, "{case}");
+    let passes: Vec<&str> = case["passes"].as_array().unwrap().iter().map(|p| p["pass"].as_str().unwrap()).collect();
+    assert!(!passes.contains(&"shadow"), "the steady frames draw no shadow map: {passes:?}");
 
     // Like cases: a table with both ratios, and a chart.
     let chart = dir.join("ab.png");
@@ -78,6 +93,14 @@ fn reports_follow_the_schema_and_compare_like_cases_only() {
     let out = ashlar(&["bench", "compare", a.to_str().unwrap(), c.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert!(stderr(&out).contains("unlike") && stderr(&out).contains("40×24"), "{}", stderr(&out));
+
+    // Other shadow settings are other work: refused, naming the option.
+    let off = dir.join("off.json");
+    let report = bench_with(&off, "32", &["--shadows", "off"]);
+    assert_eq!(report["cases"][0]["options"]["shadows"], "off");
+    let out = ashlar(&["bench", "compare", a.to_str().unwrap(), off.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("shadows"), "{}", stderr(&out));
 
     // Another scene under the same name: refused by its content hash.
     let mut edited: Value = serde_json::from_str(&std::fs::read_to_string(&b).unwrap()).unwrap();

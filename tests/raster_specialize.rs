@@ -57,7 +57,14 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
         mirrored: true,
         material: MaterialConstants::new(m),
     };
-    let render = RenderConstants { show: 2, tess_edge_px: 8.5, max_level: 64.0, shadow_filter: 1, shadow_kernel: 5 };
+    let render = RenderConstants {
+        show: 2,
+        tess_edge_px: 8.5,
+        max_level: 64.0,
+        shadow_filter: 1,
+        shadow_kernel: 5,
+        shadow_pairs: true,
+    };
     let values = data(&key, &lights, &render);
 
     let mut expected: HashMap<String, u32> = [
@@ -74,6 +81,7 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
         ("POWER", 16),
         ("SHADOW_FILTER", 1),
         ("SHADOW_KERNEL", 5),
+        ("SHADOW_PAIRS", 1),
         ("MIRRORED", 1),
         ("MATERIAL_SHININESS", 16f32.to_bits()),
         ("MATERIAL_TWO_SIDED", 1),

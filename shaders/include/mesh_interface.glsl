@@ -36,7 +36,7 @@ layout(constant_id = 9) const uint LIGHT_SHADOWED = 0u;
 // src/shading.rs): (R·V)^n by repeated squaring instead of pow (phong_weights).
 layout(constant_id = 10) const uint POWER = 0u;
 // The draw's model matrix mirrors (a negative determinant), which flips its winding; one
-// pipeline per value a scene's draws use (constant_id 11 and 12 are shadow.glsl's).
+// pipeline per value a scene's draws use (constant_id 11, 12 and 14 are shadow.glsl's).
 layout(constant_id = 13) const bool MIRRORED = false;
 
 // ObjectPush and MaterialUniform: src/abi/records.rs.

@@ -14,6 +14,10 @@
 // ran every filter's code and a loop of unknown length (docs/bench.md#masked-branches).
 layout(constant_id = 11) const int SHADOW_FILTER = SHADOW_PCF;
 layout(constant_id = 12) const int SHADOW_KERNEL = 3;
+// The comparison sampler weighs its four comparisons bilinearly (the depth format's
+// SAMPLED_IMAGE_FILTER_LINEAR: src/vk/device.rs `depth_compare`): PCF one comparison per pair
+// of texels (shadow_pcf_pairs).
+layout(constant_id = 14) const bool SHADOW_PAIRS = false;
 
 // The depth comparison done by the sampler (LESS_OR_EQUAL: 1 where lit), bilinearly weighted
 // for PCF and PCSS (a NEAREST sampler for hard shadows).
@@ -36,6 +40,39 @@ float shadow_pcf(vec2 uv, float layer, float ref, int n, float step) {
         for (int x = 0; x < n; ++x) {
             vec2 o = (vec2(x, y) - 0.5 * float(n - 1)) * step * texel;
             sum += shadow_tap(uv + o, layer, ref);
+        }
+    }
+    return sum / float(n * n);
+}
+
+// Pair j of `pairs` along one axis in shadow_pcf_pairs: its weight w_2j + w_2j+1 and where in
+// it to compare, the fraction w_2j+1 / (w_2j + w_2j+1) past texel 2j's centre.
+vec2 shadow_pair(int j, int pairs, float f) {
+    float a = j == 0 ? 1.0 - f : 1.0;
+    float b = j == pairs - 1 ? f : 1.0;
+    return vec2(a + b, b / (a + b));
+}
+
+// shadow_pcf at step 1 with half the comparisons per axis. Its n×n bilinear comparisons one
+// texel apart weigh the (n + 1)² texels around uv by separable weights w_0 = 1 − f, w_1 … w_n−1
+// = 1, w_n = f (f: how far uv lies past a texel centre, per axis), over n². One bilinear
+// comparison a fraction p past a texel's centre weighs that texel 1 − p and the next p; so one
+// per pair of texels (2j, 2j + 1), at p = w_2j+1 / (w_2j + w_2j+1) and weighted by
+// w_2j + w_2j+1, gives the same sum: ((n + 1) / 2)² comparisons for n² (4 for 3×3).
+float shadow_pcf_pairs(vec2 uv, float layer, float ref, int n) {
+    vec2 size = vec2(textureSize(shadow_maps, 0).xy);
+    vec2 t = uv * size - 0.5;
+    vec2 first = floor(t);
+    vec2 f = t - first;
+    first -= float((n - 1) / 2);
+    int pairs = (n + 1) / 2;
+    float sum = 0.0;
+    for (int y = 0; y < pairs; ++y) {
+        vec2 py = shadow_pair(y, pairs, f.y);
+        for (int x = 0; x < pairs; ++x) {
+            vec2 px = shadow_pair(x, pairs, f.x);
+            vec2 at = (first + 2.0 * vec2(x, y) + vec2(px.y, py.y) + 0.5) / size;
+            sum += px.x * py.x * shadow_tap(at, layer, ref);
         }
     }
     return sum / float(n * n);
@@ -140,6 +177,9 @@ float shadow_visibility(uint i, vec3 P, vec3 N, vec3 L) {
     }
     if (SHADOW_FILTER == SHADOW_PCSS && s.params.y > 0.0 && zr > 0.0) {
         return shadow_pcss(uv, float(layer), ndc.z, s, zr);
+    }
+    if (SHADOW_PAIRS) {
+        return shadow_pcf_pairs(uv, float(layer), ndc.z, SHADOW_KERNEL);
     }
     return shadow_pcf(uv, float(layer), ndc.z, SHADOW_KERNEL, 1.0);
 }

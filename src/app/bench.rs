@@ -51,6 +51,7 @@ pub struct CaseResult {
     /// The method's options that change the work, by name (values as text).
     pub options: BTreeMap<String, String>,
     pub frames: u32,
+    /// The steady frames' (the timed ones, after the warm-up).
     pub passes: Vec<PassStats>,
     /// Median of the per-frame sums of all passes.
     pub total_median_ms: f64,
@@ -59,6 +60,29 @@ pub struct CaseResult {
     /// Ray tracing only: every ray traced (camera, shadow, secondary) per second of the median
     /// trace pass.
     pub mrays_per_s: Option<f64>,
+    /// The first frame, which no median includes: it pays the one-time costs (on lavapipe a
+    /// pipeline's first use; the rasterizer's shadow maps, which later frames reuse while the
+    /// camera and lights stay). Absent in reports from before it was recorded.
+    #[serde(default)]
+    pub first: Option<FirstFrame>,
+}
+
+/// One frame's GPU time per pass, their sum, and its wall time, in milliseconds.
+#[derive(Serialize, Deserialize, Debug, Clone)]
+pub struct FirstFrame {
+    pub passes: BTreeMap<String, f64>,
+    pub total_ms: f64,
+    pub wall_ms: f64,
+}
+
+impl FirstFrame {
+    fn of(frame: &FrameTiming) -> Self {
+        let mut passes = BTreeMap::new();
+        for p in &frame.passes {
+            *passes.entry(p.pass.to_string()).or_insert(0.0) += p.ms;
+        }
+        Self { total_ms: passes.values().sum(), passes, wall_ms: frame.wall_ms }
+    }
 }
 
 impl CaseResult {
@@ -113,6 +137,20 @@ fn options_of(method: &Method) -> BTreeMap<String, String> {
             o.insert("max_error_px".into(), r.max_error_px.to_string());
             o.insert("depth".into(), format!("{:?} reverse_z={}", r.depth.format, r.depth.reverse_z));
             o.insert("post".into(), format!("{:?}", r.post.is_some()));
+            // The shadow maps' settings (`--shadows off` included): runs that differ in them
+            // timed different work.
+            let s = &r.shadow;
+            o.insert("shadows".into(), if s.enabled { "on" } else { "off" }.into());
+            if s.enabled {
+                o.insert("shadow_filter".into(), format!("{:?}", s.filter).to_lowercase());
+                o.insert("shadow_resolution".into(), s.resolution.to_string());
+                o.insert("shadow_kernel".into(), s.kernel.to_string());
+                o.insert("shadow_cascades".into(), s.cascades.to_string());
+                o.insert(
+                    "shadow_bias".into(),
+                    format!("{} slope={} normal={}", s.constant_bias, s.slope_bias, s.normal_offset),
+                );
+            }
         }
         Method::Raytrace(t) => {
             o.insert("aa".into(), format!("{:?}", t.aa));
@@ -268,6 +306,7 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
                 total_median_ms: total,
                 wall_median_ms: wall,
                 mrays_per_s: None,
+                first: rendered.frames.first().map(FirstFrame::of),
             };
             if let Some(stats) = rendered.rays {
                 let trace_ms = case.passes.iter().find(|p| p.pass == "trace").map_or(total, |p| p.median_ms);
@@ -297,6 +336,7 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
 
 fn print_report(r: &Report) {
     println!("device: {} ({}, {} {})", r.device.name, r.device.kind, r.device.driver_name, r.device.driver_info);
+    println!("steady frames: {} warm-up frames, then the medians over the timed frames", r.warmup);
     println!(
         "{:<24} {:<9} {:>9} {:>5} {:<10} {:>10} {:>10} {:>10} {:>10}",
         "scene", "method", "size", "spp", "pass", "median ms", "min ms", "p90 ms", "Mrays/s"
@@ -324,6 +364,15 @@ fn print_report(r: &Report) {
         }
         for (row, ms) in [("total", c.total_median_ms), ("wall", c.wall_median_ms)] {
             println!("{:<24} {:<9} {:>9} {:>5} {:<10} {:>10.3}", truncate(&c.scene, 24), c.method, size, spp, row, ms);
+        }
+        if let Some(f) = &c.first {
+            let passes: Vec<String> = f.passes.iter().map(|(p, ms)| format!("{p} {ms:.3}")).collect();
+            println!(
+                "  first frame (one-time costs, not in the medians): total {:.3} ms, wall {:.3} ms ({})",
+                f.total_ms,
+                f.wall_ms,
+                passes.join(", ")
+            );
         }
         if !c.timestamps_trusted() {
             println!("  warning: the GPU timestamps ({:.3} ms) cover less than a quarter of the wall time ({:.3} ms); trust the wall time for this case", c.total_median_ms, c.wall_median_ms);

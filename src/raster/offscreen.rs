@@ -24,12 +24,16 @@ use crate::vk::{Buffer, Device, Image};
 pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
 /// One headless frame: its image (empty when it was not read back), its GPU times (empty
-/// without timings), its wall time in ms, and the triangles its levels of detail drew.
+/// without timings), its wall time in ms, the triangles its levels of detail drew, the draw
+/// calls it made (scene pass and shadow maps) and the shadow-map layers it drew (0 where it
+/// reused the last frame's).
 pub struct Drawn {
     pub image: image::RgbaImage,
     pub passes: Vec<PassTime>,
     pub wall_ms: f64,
     pub triangles: u64,
+    pub draws: u64,
+    pub shadow_layers: u32,
 }
 
 /// The one headless raster frame loop: a renderer loaded for the scene's camera, its frame and
@@ -91,7 +95,25 @@ pub fn render_frames<'c>(
             draw_and_read(device, &renderer, &mut in_flight, scene, camera, extent, &targets, *fb, read)?;
         let wall_ms = start.elapsed().as_secs_f64() * 1e3;
         let image = if k > 1 && read.is_some() { crate::colour::image::box_downsample(&image, k) } else { image };
-        all.push(Drawn { image, passes, wall_ms, triangles: renderer.gpu_scene.triangle_count() });
+        all.push(Drawn {
+            image,
+            passes,
+            wall_ms,
+            triangles: renderer.gpu_scene.triangle_count(),
+            draws: renderer.draws_last(),
+            shadow_layers: renderer.shadow.drawn_last(),
+        });
+    }
+    // `-v`: the first frame draws the shadow maps, the later ones reuse them.
+    for (which, d) in [("first", all.first()), ("last", all.last().filter(|_| all.len() > 1))] {
+        if let Some(d) = d {
+            crate::verbose!(
+                "{which} frame: {} draws ({} shadow-map layers drawn), {} triangles",
+                d.draws,
+                d.shadow_layers,
+                d.triangles
+            );
+        }
     }
     // Each frame waited for its fence, so the guards free what the GPU is done with.
     Ok(all)

@@ -322,6 +322,7 @@ fn mesh_pipelines(
         max_level: device.properties.limits.max_tessellation_generation_level.max(1) as f32,
         shadow_filter: options.shadow.filter.abi() as u32,
         shadow_kernel: options.shadow.kernel,
+        shadow_pairs: crate::raster::shadow::pass::pcf_in_pairs(device, &options.shadow),
     };
     let spec_values: Vec<Vec<u32>> = keys.iter().map(|k| specialize::data(k, &target.lights, &render)).collect();
     let spec_entries = specialize::entries(spec_values.first().map_or(0, Vec::len));

@@ -175,17 +175,20 @@ impl Renderer {
         // Each procedural shape at the coarsest level of detail this camera allows (for the
         // first camera, the cut it was tessellated with at load).
         let height = extent.height / self.ssaa;
-        self.gpu_scene.select_levels(&ViewBound::new(camera, height, self.gpu_scene.max_error_px));
+        let levels_changed = self.gpu_scene.select_levels(&ViewBound::new(camera, height, self.gpu_scene.max_error_px));
         let mut uniforms = FrameUniforms::new(scene, camera, aspect, self.raster.depth.reverse_z);
         let shadows = self.shadow.prepare(scene, camera, aspect);
         uniforms.shadow_lights = shadows.lights;
         uniforms.shadow_matrices = shadows.matrices;
         frame.uniforms.write(0, &[uniforms]);
-        // The shadow maps first, outside the scene pass (their own render pass); timed only
-        // when some light casts a shadow.
+        // The shadow maps first, outside the scene pass (their own render pass), only the layers
+        // whose view changed; timed only when some light casts a shadow and some layer is drawn,
+        // so that a frame that reuses the maps has no "shadow" time.
+        let stale = self.shadow.stale(&shadows.matrices, levels_changed);
         {
-            let _shadow = rec.timed(frame.timer.as_mut().filter(|_| self.shadow.active()), "shadow");
-            self.shadow.record(rec, &self.gpu_scene, &shadows.matrices);
+            let timed = self.shadow.active() && stale != 0;
+            let _shadow = rec.timed(frame.timer.as_mut().filter(|_| timed), "shadow");
+            self.shadow.record(rec, &self.gpu_scene, &shadows.matrices, stale);
         }
         let _raster = rec.timed(frame.timer.as_mut(), "raster");
         if let Some(shown) = &self.shadow_view {
@@ -205,6 +208,14 @@ impl Renderer {
                 self.sky.as_ref(),
             );
         }
+    }
+
+    /// The draw calls the last recorded frame made: the scene pass's (one per object, and the
+    /// sky's) and the shadow maps' (one per object in each layer drawn).
+    pub fn draws_last(&self) -> u64 {
+        let objects = self.gpu_scene.draws.len() as u64;
+        let shadow = if self.shadow.active() { self.shadow.drawn_last() as u64 * objects } else { 0 };
+        objects + self.sky.is_some() as u64 + shadow
     }
 
     /// Records the post chain into `framebuffer` (the output framebuffer), after the scene pass

@@ -214,13 +214,17 @@ impl CpuMesh {
 
 /// For each draw with a level of detail, the coarsest of its mesh's levels that keeps the
 /// shape within `view`'s bound (one `plan` per draw: no allocation, called per frame).
-fn select<'a>(draws: &[Draw], levels_of: impl Fn(usize) -> &'a [Level], view: &ViewBound) {
+/// Returns whether some draw's level changed (the shadow maps drawn with the old ones are stale).
+fn select<'a>(draws: &[Draw], levels_of: impl Fn(usize) -> &'a [Level], view: &ViewBound) -> bool {
+    let mut changed = false;
     for d in draws {
         if let Some(shape) = &d.lod {
             let model = Mat4::from_cols_array_2d(&d.push.model);
-            d.level.set(lod::level_for(levels_of(d.mesh), shape, &model, view));
+            let level = lod::level_for(levels_of(d.mesh), shape, &model, view);
+            changed |= d.level.replace(level) != level;
         }
     }
+    changed
 }
 
 /// MikkTSpace tangents for each level on its own: over the whole chain it would weld the
@@ -636,8 +640,9 @@ impl GpuScene {
     }
 
     /// Chooses each procedural draw's level for `view` (this frame's camera and image height):
-    /// the coarsest within the bound. Called per frame; allocates nothing.
-    pub fn select_levels(&self, view: &ViewBound) {
-        select(&self.draws, |m| &self.meshes[m].levels, view);
+    /// the coarsest within the bound. Called per frame; allocates nothing. True when some
+    /// draw's level changed.
+    pub fn select_levels(&self, view: &ViewBound) -> bool {
+        select(&self.draws, |m| &self.meshes[m].levels, view)
     }
 }

@@ -54,6 +54,8 @@ pub struct RenderConstants {
     pub max_level: f32,
     pub shadow_filter: u32,
     pub shadow_kernel: u32,
+    /// PCF one bilinear comparison per pair of texels (`SHADOW_PAIRS`).
+    pub shadow_pairs: bool,
 }
 
 /// The most distinct material colour sets a scene's pipelines compile in: each is a fragment
@@ -110,8 +112,9 @@ pub fn data(key: &PipelineKey, lights: &LightLayout, render: &RenderConstants) -
         render.shadow_filter,
         render.shadow_kernel,
         key.mirrored as u32,
+        render.shadow_pairs as u32,
     ];
-    // constant_id 14 and 15 are unused: an entry that no stage declares is ignored.
+    // constant_id 15 is unused: an entry that no stage declares is ignored.
     v.resize(LIGHT_VALUES, 0);
     v.extend(lights.values.as_flattened().iter().map(|x| x.to_bits()));
     v.extend(lights.ambient.map(f32::to_bits));

@@ -26,6 +26,18 @@ pub struct DeviceRequest<'a> {
     pub surface: Option<vk::SurfaceKHR>,
 }
 
+/// What [`Device::depth_compare`] found for a depth format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DepthCompare {
+    /// A comparison sampler may read it.
+    pub compare: bool,
+    /// ... with a linear filter.
+    pub linear: bool,
+    /// ... which weighs the four comparisons bilinearly, as the PCF kernel in pairs of texels
+    /// relies on (shaders/include/shadow.glsl).
+    pub bilinear: bool,
+}
+
 pub struct Device {
     /// The loader every device-level call goes through: this layer's alone.
     pub(super) raw: ash::Device,
@@ -271,6 +283,36 @@ impl Device {
     /// What the device can do with `format` in each tiling (and in buffers).
     pub fn format_properties(&self, format: vk::Format) -> vk::FormatProperties {
         self.instance.format_properties(self.physical, format)
+    }
+
+    /// How the device samples the depth format `format` through a comparison sampler. Format
+    /// features 2 (VK_KHR_format_feature_flags2, core in Vulkan 1.3) say whether it compares at
+    /// all (SAMPLED_IMAGE_DEPTH_COMPARISON); before them every sampled depth format did. A
+    /// linear comparison sampler is allowed wherever the format compares, but only with
+    /// SAMPLED_IMAGE_FILTER_LINEAR (in either set of flags) does it weigh the four comparisons
+    /// bilinearly; without it what it computes is the implementation's (Vulkan spec, "Format
+    /// Feature Flags"), as on lavapipe 22.3, which lacks the bit for D32_SFLOAT and has it in 25.
+    pub fn depth_compare(&self, format: vk::Format) -> DepthCompare {
+        let sampled = self.format_properties(format).optimal_tiling_features;
+        let legacy_linear = sampled.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR);
+        // SAFETY: `physical` was enumerated from this live instance.
+        let extensions = unsafe { self.instance.raw.enumerate_device_extension_properties(self.physical) };
+        let flags2 = extensions.is_ok_and(|list| {
+            list.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::format_feature_flags2::NAME))
+        });
+        if !flags2 {
+            let compare = sampled.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE);
+            return DepthCompare { compare, linear: compare, bilinear: compare && legacy_linear };
+        }
+        let mut props3 = vk::FormatProperties3::default();
+        let mut props2 = vk::FormatProperties2::default().push_next(&mut props3);
+        // SAFETY: a query on the live physical device, which offers the extension, into
+        // structures that outlive the call.
+        unsafe { self.instance.raw.get_physical_device_format_properties2(self.physical, format, &mut props2) };
+        let features = props3.optimal_tiling_features;
+        let compare = features.contains(vk::FormatFeatureFlags2::SAMPLED_IMAGE_DEPTH_COMPARISON);
+        let linear = legacy_linear || features.contains(vk::FormatFeatureFlags2::SAMPLED_IMAGE_FILTER_LINEAR);
+        DepthCompare { compare, linear: compare, bilinear: compare && linear }
     }
 
     /// The largest single allocation the device makes (`maxMemoryAllocationSize`, Vulkan 1.1's

@@ -34,7 +34,7 @@ pub mod swapchain;
 pub mod sync;
 
 pub use buffer::Buffer;
-pub use device::{Device, DeviceRequest};
+pub use device::{DepthCompare, Device, DeviceRequest};
 pub use image::Image;
 pub use instance::{Instance, ValidationCounters};
 pub use record::{Recorder, RenderPass};

@@ -272,6 +272,9 @@ impl ViewState {
         // SAFETY: the device is idle.
         unsafe { std::mem::take(&mut objects.readbacks).destroy(&self.device) };
         let old = objects.swapchain.take();
+        // A new size draws the shadow maps again (a cascade's fit follows the aspect; the
+        // matrices would tell, this says it).
+        objects.renderer.shadow.invalidate();
         objects.swapchain = Swapchain::new(
             &self.device,
             self.surface,
@@ -484,11 +487,13 @@ impl ViewState {
             let mut gpu = self.gpu_samples.clone();
             gpu.sort_by(f64::total_cmp);
             crate::verbose!(
-                "{} frames presented ({}), {:.2} ms per frame, median GPU time {:.3} ms",
+                "{} frames presented ({}), {:.2} ms per frame, median GPU time {:.3} ms; the last frame made {} draws ({} shadow-map layers drawn)",
                 self.presented,
                 present_mode_name(self.present_mode),
                 t0.elapsed().as_secs_f64() * 1e3 / (self.presented - 1) as f64,
-                gpu.get(gpu.len() / 2).copied().unwrap_or(0.0)
+                gpu.get(gpu.len() / 2).copied().unwrap_or(0.0),
+                self.objects.renderer.draws_last(),
+                self.objects.renderer.shadow.drawn_last()
             );
         }
         if self.presented > 0 {

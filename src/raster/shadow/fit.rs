@@ -150,11 +150,31 @@ pub fn directional(
     // A margin for the PCF kernel and the normal offset at the edges, and for a flat scene.
     let extent = (x1 - x0).max(y1 - y0).max(1e-3);
     let pad = extent * 0.02;
+    // The depth range is the whole box's: it does not move with the camera.
     let depth_pad = (hi.z - lo.z).max(extent) * 0.01;
+    let (near, far) = (-(hi.z + depth_pad), -(lo.z - depth_pad));
+    let (tx, x0) = snap(x0 - pad, x1 - x0 + 2.0 * pad, resolution);
+    let (ty, y0) = snap(y0 - pad, y1 - y0 + 2.0 * pad, resolution);
+    let (w, h) = (tx * resolution as f32, ty * resolution as f32);
     // look_to_rh looks down −z: the nearest point has the largest z.
-    let ortho = Mat4::orthographic_rh(x0 - pad, x1 + pad, y0 - pad, y1 + pad, -(hi.z + depth_pad), -(lo.z - depth_pad));
-    let texel = (x1 - x0 + 2.0 * pad).max(y1 - y0 + 2.0 * pad) / resolution as f32;
-    LayerView { clip: ortho * view, texel }
+    let ortho = Mat4::orthographic_rh(x0, x0 + w, y0, y0 + h, near, far);
+    LayerView { clip: ortho * view, texel: tx.max(ty) }
+}
+
+/// Steps per octave of a snapped texel size: a texel is at most 2^(1/16) (4.4 %) larger than
+/// the fit asks for.
+const TEXEL_STEPS: f32 = 16.0;
+
+/// One axis of a window at least `size` wide from `lo`, on a grid that moves only in whole
+/// steps (Valient 2008, "Stable rendering of cascaded shadow maps"): the texel size rounded up
+/// to a power of 2^(1/TEXEL_STEPS), one texel spare for the start moved down onto a multiple of
+/// it. So a camera that moves a little gives the same matrix, bit for bit, and the map need not
+/// be drawn again (src/raster/shadow/pass.rs keeps the last drawn matrices). Returns the
+/// texel's world size and the snapped start.
+fn snap(lo: f32, size: f32, resolution: u32) -> (f32, f32) {
+    let wanted = size.max(1e-6) / (resolution.max(2) - 1) as f32;
+    let texel = ((wanted.log2() * TEXEL_STEPS).ceil() / TEXEL_STEPS).exp2();
+    (texel, (lo / texel).floor() * texel)
 }
 
 /// The directions of a point light's six faces, in the order shadow.glsl picks them by the
@@ -245,6 +265,27 @@ mod tests {
         let top = ndc(v.clip, Vec3::new(0.0, 2.0, 0.0));
         let bottom = ndc(v.clip, Vec3::new(0.0, 0.0, 0.0));
         assert!(top.z < bottom.z);
+    }
+
+    #[test]
+    fn a_small_camera_move_keeps_the_directional_view_and_a_large_one_moves_it() {
+        let b = bounds();
+        let light = Vec3::new(-0.4, -1.0, -0.6);
+        let at = |dx: f64| {
+            let mut cam = camera();
+            cam.eye.x += dx;
+            cam.look.x += dx;
+            directional(light, &b, &cam, 4.0 / 3.0, cascade_slice(&cam, &b, 0, 2), 1024)
+        };
+        let (a, near, far) = (at(0.0), at(1e-4), at(0.5));
+        assert_eq!(a.clip, near.clip, "a move far below a texel keeps the snapped window");
+        assert_ne!(a.clip, far.clip, "half a unit is many texels: the window moves");
+        // The window moves by whole texels: a texel's corner lands on another texel's corner.
+        if a.texel == far.texel {
+            let corner = |v: &LayerView| ndc(v.clip, Vec3::ZERO).xy() * 0.5 * 1024.0;
+            let moved = corner(&a) - corner(&far);
+            assert!((moved - moved.round()).abs().max_element() < 1e-2, "{moved}");
+        }
     }
 
     #[test]

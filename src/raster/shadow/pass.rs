@@ -1,7 +1,10 @@
 //! The shadow pass on the GPU: one depth array (a layer per cascade or cube face of each light
 //! that casts shadows), a depth-only render pass and pipeline (shaders/raster/shadow.vert on the
 //! mesh vertex layout, depth bias as dynamic state), and the two samplers set 0 reads it through.
-//! Everything is made at load; a frame only fits the views and records the draws.
+//! Everything is made at load; a frame only fits the views and records the draws of the layers
+//! whose view changed since they were last drawn (the maps are kept across frames).
+
+use std::cell::{Cell, RefCell};
 
 use anyhow::Result;
 use glam::Mat4;
@@ -57,11 +60,21 @@ pub struct ShadowPass {
     /// The device's (its sampler cache owns them).
     compare_sampler: vk::Sampler,
     depth_sampler: vk::Sampler,
+    /// Per layer, the matrix it was last drawn with (None: not drawn yet, or stale). A layer is
+    /// drawn again only when its matrix changes (the camera moved a cascade's snapped window, a
+    /// light moved, a resize) or the casters' levels of detail changed: a point light's cube or
+    /// a still camera's cascades cost nothing after the first frame. Set while recording: a
+    /// recorded frame is always submitted, in order, and the render pass's dependencies order
+    /// its writes before every later frame's reads (submission order) and after every earlier
+    /// frame's reads.
+    drawn: RefCell<[Option<[[f32; 4]; 4]>; MAX_VIEWS]>,
+    /// How many layers the last recorded frame drew (`bench -v`, the tests).
+    drawn_last: Cell<u32>,
 }
 
 destroy_in_order!(
     ShadowPass { framebuffers, layer_views, array_view, pipeline, layout, render_pass, image }
-    without { options, plan, layers, bounds, compare_sampler, depth_sampler }
+    without { options, plan, layers, bounds, compare_sampler, depth_sampler, drawn, drawn_last }
 );
 
 /// The shader stages that read the maps: lighting happens in the fragment stage, or per vertex
@@ -280,6 +293,12 @@ fn check_size(device: &Device, size: u32, layers: u32) -> Result<(), UserError> 
     Ok(())
 }
 
+/// PCF one bilinear comparison per pair of texels (shadow.glsl's `SHADOW_PAIRS`): where the
+/// comparison sampler is linear and weighs bilinearly (the same test as [`ShadowPass::new`]'s).
+pub fn pcf_in_pairs(device: &Device, options: &ShadowOptions) -> bool {
+    options.filter != ShadowFilter::Hard && device.depth_compare(FORMAT).bilinear
+}
+
 /// Bit i set when scene light i will have shadow maps (the mesh pipelines' `LIGHT_SHADOWED`):
 /// the same plan [`ShadowPass::new`] makes, so the two cannot disagree. Known before the pass is
 /// made, so that the pipelines can be specialised first.
@@ -360,11 +379,22 @@ impl ShadowPass {
             device.name(fb, &format!("shadow map {i} framebuffer"));
             framebuffers.push(fb);
         }
-        // A format that cannot be filtered linearly still compares, one texel at a time.
-        let props = device.format_properties(FORMAT);
-        let linear = props.optimal_tiling_features.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR);
-        let filter =
-            if options.filter == ShadowFilter::Hard || !linear { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+        // The comparison sampler filters linearly wherever the format compares (format features
+        // 2); only a device without them and without linear filtering compares one texel at a
+        // time.
+        let support = device.depth_compare(FORMAT);
+        if layers > 0 && !support.compare {
+            return Err(UserError::Message(format!(
+                "device {:?} cannot sample {FORMAT:?} with depth comparison (SAMPLED_IMAGE_DEPTH_COMPARISON), which shadow maps need: give --shadows off",
+                device.name_string()
+            ))
+            .into());
+        }
+        let filter = if options.filter == ShadowFilter::Hard || !support.linear {
+            vk::Filter::NEAREST
+        } else {
+            vk::Filter::LINEAR
+        };
         // Shared with the device (and freed with it): never destroyed here.
         let compare_sampler = device.sampler(&sampler_key(filter, true))?;
         let depth_sampler = device.sampler(&sampler_key(vk::Filter::NEAREST, false))?;
@@ -375,6 +405,8 @@ impl ShadowPass {
             bounds,
             depth_sampler,
             compare_sampler,
+            drawn: RefCell::new([None; MAX_VIEWS]),
+            drawn_last: Cell::new(0),
             framebuffers: framebuffers.disarm(),
             layer_views: layer_views.disarm(),
             array_view: array_view.disarm(),
@@ -464,20 +496,45 @@ impl ShadowPass {
         filter + self.options.normal_offset
     }
 
-    /// Records every layer's depth pass (the views [`ShadowPass::prepare`] fitted); with no
-    /// light casting a shadow, only the clear of the stand-in.
-    pub fn record(&self, rec: &Recorder, scene: &GpuScene, matrices: &[[[f32; 4]; 4]]) {
+    /// The layers [`ShadowPass::record`] would draw this frame: those whose matrix differs from
+    /// the one they were last drawn with, or all of them when `levels_changed` (the casters'
+    /// meshes differ). With no light casting a shadow, the stand-in once (its clear).
+    pub fn stale(&self, matrices: &[[[f32; 4]; 4]], levels_changed: bool) -> u32 {
+        let drawn = self.drawn.borrow();
+        (0..self.framebuffers.len())
+            .filter(|&l| levels_changed || drawn[l] != Some(if self.active() { matrices[l] } else { [[0.0; 4]; 4] }))
+            .fold(0, |mask, l| mask | 1 << l)
+    }
+
+    /// Forgets what was drawn: the next frame draws every layer.
+    pub fn invalidate(&self) {
+        *self.drawn.borrow_mut() = [None; MAX_VIEWS];
+    }
+
+    /// How many layers the last recorded frame drew.
+    pub fn drawn_last(&self) -> u32 {
+        self.drawn_last.get()
+    }
+
+    /// Records the depth pass of each layer in `stale` (a mask from [`ShadowPass::stale`], the
+    /// views [`ShadowPass::prepare`] fitted); with no light casting a shadow, only the clear of
+    /// the stand-in.
+    pub fn record(&self, rec: &Recorder, scene: &GpuScene, matrices: &[[[f32; 4]; 4]], stale: u32) {
         let extent = self.image.extent;
         let clear = [vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 1.0, stencil: 0 } }];
-        for (layer, fb) in self.framebuffers.iter().enumerate() {
+        let mut drawn = self.drawn.borrow_mut();
+        self.drawn_last.set(stale.count_ones());
+        for (layer, fb) in self.framebuffers.iter().enumerate().filter(|(l, _)| stale & 1 << l != 0) {
             let pass = rec.render_pass(self.render_pass, *fb, extent, &clear);
             if !self.active() {
+                drawn[layer] = Some([[0.0; 4]; 4]);
                 continue;
             }
+            let clip = matrices[layer];
+            drawn[layer] = Some(clip);
             pass.set_full_viewport(extent);
             pass.bind_pipeline(vk::PipelineBindPoint::GRAPHICS, self.pipeline);
             pass.set_depth_bias(self.options.constant_bias, self.options.slope_bias);
-            let clip = matrices[layer];
             let mut bound = None;
             for draw in &scene.draws {
                 let push = ShadowPush { model: draw.push.model, light_clip: clip };
