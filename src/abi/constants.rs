@@ -122,6 +122,9 @@ abi_constants! {
     POISSON_PATTERNS: u32 = 64;
     /// The BVH traversal stack of raytrace/traversal.glsl: a deeper BVH is refused.
     BVH_STACK: i32 = 32;
+    /// The storage buffers the ray tracer's BVH nodes, and as many its triangles, are split over
+    /// (src/raytrace/gpu/chunks.rs), none larger than the device's maxStorageBufferRange.
+    STORAGE_CHUNKS: u32 = 8;
     /// The deepest ray tree the ray tracer walks.
     MAX_DEPTH: i32 = 16;
 

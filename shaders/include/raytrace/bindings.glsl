@@ -19,8 +19,19 @@
 layout(std430, set = 0, binding = 1) readonly buffer Objects { RtObject objects[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Materials { RtMaterial materials[]; };
 layout(std430, set = 0, binding = 3) readonly buffer PolygonVertices { vec4 polygon_vertices[]; };
+// The BVH nodes and the triangles, each in up to STORAGE_CHUNKS buffers (the first at 4 and 5,
+// the others at 8 … and 8 + STORAGE_CHUNKS − 1 …: src/raytrace/gpu/scene_set.rs), so that none is
+// larger than the device's maxStorageBufferRange; read through node_at and triangle_at
+// (raytrace/records.glsl).
 layout(std430, set = 0, binding = 4) readonly buffer Nodes { GpuNode nodes[]; };
 layout(std430, set = 0, binding = 5) readonly buffer Triangles { RtTriangle triangles[]; };
+#define MORE_NODES(k, b) layout(std430, set = 0, binding = b) readonly buffer Nodes##k { GpuNode nodes##k[]; };
+#define MORE_TRIANGLES(k, b) \
+    layout(std430, set = 0, binding = b) readonly buffer Triangles##k { RtTriangle triangles##k[]; };
+MORE_NODES(1, 8) MORE_NODES(2, 9) MORE_NODES(3, 10) MORE_NODES(4, 11)
+MORE_NODES(5, 12) MORE_NODES(6, 13) MORE_NODES(7, 14)
+MORE_TRIANGLES(1, 15) MORE_TRIANGLES(2, 16) MORE_TRIANGLES(3, 17) MORE_TRIANGLES(4, 18)
+MORE_TRIANGLES(5, 19) MORE_TRIANGLES(6, 20) MORE_TRIANGLES(7, 21)
 layout(set = 0, binding = 6) uniform sampler2D textures[MAX_TEXTURES];
 // The small records every ray reads, in a uniform buffer (src/raytrace/gpu/scene_set.rs): the first
 // KNOWN_KINDS objects, which a kernel that knows their kinds copies from here (read_objects), every
@@ -76,6 +87,14 @@ layout(constant_id = 12) const uint CMJ_M_LIGHT = VARIANT_DYNAMIC;
 // MATERIALS: KNOWN_MATERIALS where the scene has at most that many materials, read from the
 // uniform buffer (material_record); VARIANT_DYNAMIC: from the storage buffer.
 layout(constant_id = 13) const uint MATERIALS = VARIANT_DYNAMIC;
+// NODE_CHUNK / TRI_CHUNK: BVH nodes / triangles per buffer, NODE_CHUNKS / TRI_CHUNKS: how many
+// buffers hold them (src/raytrace/gpu/chunks.rs). With one, node_at and triangle_at read the first
+// buffer as an unsplit scene always did; past one, element i is at i % NODE_CHUNK of buffer
+// i / NODE_CHUNK (a division by a constant: a multiply and a shift), one branch per buffer.
+layout(constant_id = 14) const uint NODE_CHUNK = 0xffffffffu;
+layout(constant_id = 15) const uint NODE_CHUNKS = 1u;
+layout(constant_id = 16) const uint TRI_CHUNK = 0xffffffffu;
+layout(constant_id = 17) const uint TRI_CHUNKS = 1u;
 
 bool has_kind(uint kind) {
     return (KINDS & (1u << kind)) != 0u;

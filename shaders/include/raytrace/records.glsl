@@ -76,6 +76,34 @@ uint object_kind(uint i, RtObject ob) {
     return (table >> (4u * (i % 8u))) & 15u;
 }
 
+// BVH node i and triangle i of the scene's split arrays (NODE_CHUNK in raytrace/bindings.glsl).
+#define CHUNK_READ(array, k, chunks) \
+    if (chunks > uint(k) && c == uint(k)) { \
+        return array##k[j]; \
+    }
+GpuNode node_at(uint i) {
+    if (NODE_CHUNKS == 1u) {
+        return nodes[i];
+    }
+    uint c = i / NODE_CHUNK;
+    uint j = i - c * NODE_CHUNK;
+    CHUNK_READ(nodes, 1, NODE_CHUNKS) CHUNK_READ(nodes, 2, NODE_CHUNKS) CHUNK_READ(nodes, 3, NODE_CHUNKS)
+    CHUNK_READ(nodes, 4, NODE_CHUNKS) CHUNK_READ(nodes, 5, NODE_CHUNKS) CHUNK_READ(nodes, 6, NODE_CHUNKS)
+    CHUNK_READ(nodes, 7, NODE_CHUNKS)
+    return nodes[j];
+}
+RtTriangle triangle_at(uint i) {
+    if (TRI_CHUNKS == 1u) {
+        return triangles[i];
+    }
+    uint c = i / TRI_CHUNK;
+    uint j = i - c * TRI_CHUNK;
+    CHUNK_READ(triangles, 1, TRI_CHUNKS) CHUNK_READ(triangles, 2, TRI_CHUNKS) CHUNK_READ(triangles, 3, TRI_CHUNKS)
+    CHUNK_READ(triangles, 4, TRI_CHUNKS) CHUNK_READ(triangles, 5, TRI_CHUNKS) CHUNK_READ(triangles, 6, TRI_CHUNKS)
+    CHUNK_READ(triangles, 7, TRI_CHUNKS)
+    return triangles[j];
+}
+
 vec3 obj_point(RtObject ob, vec3 p) {
     return (ob.world_to_object * vec4(p, 1.0)).xyz;
 }

@@ -127,7 +127,7 @@ Surface surface_at(Hit h, vec3 o, vec3 d, float time) {
         p -= (dot(ob.params.xyz, p) + ob.params.w) * ob.params.xyz; // onto the plane (unit normal)
         uv = drop_axis(p, max_axis(abs(n)));
     } else if (has_kind(OBJ_MESH) && kind == OBJ_MESH) {
-        RtTriangle tri = triangles[h.prim];
+        RtTriangle tri = triangle_at(h.prim);
         float b0 = 1.0 - h.bary.x - h.bary.y;
         // p from the barycentrics, not o + t·d (Wächter & Binder §6.2.2).
         p = b0 * tri.p[0].xyz + h.bary.x * tri.p[1].xyz + h.bary.y * tri.p[2].xyz;

@@ -35,6 +35,14 @@ float slab(GpuNode n, vec3 o, vec3 inv, float t_min, float t_max) {
 // more pass than the loop makes (docs/bench.md#loops-tested-at-the-bottom). Here one more node,
 // and one more triangle per leaf.
 
+// Of node l and l + 1 (at node_base), whether l is nearer (entered first; a missed box is the
+// farthest): the farther child is pushed first so the nearer one is visited first.
+bool left_first(uint node_base, uint l, vec3 o, vec3 inv, float t_min, float t_max) {
+    float tl = slab(node_at(node_base + l), o, inv, t_min, t_max);
+    float tr = slab(node_at(node_base + l + 1u), o, inv, t_min, t_max);
+    return (tl == NO_HIT ? 1e30 : tl) <= (tr == NO_HIT ? 1e30 : tr);
+}
+
 // Closest triangle of a mesh's BVH in (t_min, t_max); `any` stops at the first hit (shadows).
 // The stack holds 32 entries: an SAH tree over n triangles with leaves of ≤ 8 is far shallower
 // for any mesh a scene loads (src/raytrace/gpu/pack.rs checks the depth on upload).
@@ -49,7 +57,7 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
     // Both loops test at the bottom (the note above): the stack starts with the root, and a
     // leaf has at least one triangle.
     do {
-        GpuNode n = nodes[node_base + stack[--sp]];
+        GpuNode n = node_at(node_base + stack[--sp]);
         if (slab(n, o, inv, t_min, t_max) == NO_HIT) {
             continue;
         }
@@ -57,7 +65,7 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
             uint i = 0u;
             do {
                 uint ti = tri_base + n.left_or_first + i;
-                RtTriangle tri = triangles[ti];
+                RtTriangle tri = triangle_at(ti);
                 vec3 h = triangle_hit(o, d, tri.p[0].xyz, tri.p[1].xyz, tri.p[2].xyz, t_min, t_max);
                 if (h.x != NO_HIT) {
                     t_max = h.x;
@@ -73,13 +81,10 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
             continue;
         }
         uint l = n.left_or_first;
-        float tl = slab(nodes[node_base + l], o, inv, t_min, t_max);
-        float tr = slab(nodes[node_base + l + 1u], o, inv, t_min, t_max);
-        // Push the farther child first so the nearer one is visited first.
-        bool left_first = (tl == NO_HIT ? 1e30 : tl) <= (tr == NO_HIT ? 1e30 : tr);
+        bool near_left = left_first(node_base, l, o, inv, t_min, t_max);
         if (sp + 2 <= BVH_STACK) {
-            stack[sp++] = left_first ? l + 1u : l;
-            stack[sp++] = left_first ? l : l + 1u;
+            stack[sp++] = near_left ? l + 1u : l;
+            stack[sp++] = near_left ? l : l + 1u;
         }
     } while (sp > 0);
     return best;
@@ -183,46 +188,87 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, float time, b
     return NO_HIT;
 }
 
-// The closest hit over all objects at shutter time `time` (brute force over objects; meshes have
-// their own BVH).
-Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max, float time) {
-    g_rays += 1u;
+// The objects along o + t·d, t in (t_min, t_max), at shutter time `time`: each compiled-in object
+// in turn, or those whose world boxes the ray enters, through the top-level BVH
+// (src/raytrace/gpu/tlas.rs: nodes[0 ..], a leaf per object, at most BVH_STACK − 1 deep); meshes
+// have their own BVH below either. `any`: the transmittance of a shadow ray, in `through` (each
+// object in the way lets its material's transparency through, once per object, not per surface
+// crossed; no refraction of shadow rays, the usual Whitted simplification), skipping object
+// `skip` (only for the test reference, FLAG_SHADOW_SKIP_SELF); else the closest hit. One call of
+// object_hit for both ways of finding the objects (tests/raytrace_kernel_size.rs).
+Hit trace_objects(vec3 o, vec3 d, float t_min, float t_max, float time, bool any, uint skip, out float through) {
     Hit h = Hit(NO_HIT, 0xffffffffu, 0u, vec2(0.0));
-    [[unroll]] for (uint i = 0u; i < object_count(); ++i) {
+    through = 1.0;
+    vec3 inv = 1.0 / d;
+    uint stack[BVH_STACK];
+    int sp = 0;
+    if (!kinds_known() && object_count() > 0u) {
+        stack[sp++] = 0u;
+    }
+    // Each object at most once: a leaf of the tree is one object.
+    [[unroll]] for (uint k = 0u; k < object_count(); ++k) {
+        uint i = k;
+        if (!kinds_known()) {
+            // Down the tree to the next leaf the ray enters.
+            i = 0xffffffffu;
+            while (sp > 0) {
+                GpuNode n = node_at(stack[--sp]);
+                if (slab(n, o, inv, t_min, t_max) == NO_HIT) {
+                    continue;
+                }
+                if (n.count > 0u) {
+                    i = n.left_or_first;
+                    break;
+                }
+                uint l = n.left_or_first;
+                bool near_left = left_first(0u, l, o, inv, t_min, t_max);
+                if (sp + 2 <= BVH_STACK) {
+                    stack[sp++] = near_left ? l + 1u : l;
+                    stack[sp++] = near_left ? l : l + 1u;
+                }
+            }
+            if (i == 0xffffffffu) {
+                break;
+            }
+        }
+        if (any && has_feature(VARIANT_SKIP_SELF) && i == skip) {
+            continue;
+        }
         uint prim = 0u;
         vec2 bary = vec2(0.0);
-        float t = object_hit(i, o, d, t_min, t_max, time, false, prim, bary);
-        if (t != NO_HIT) {
+        float t = object_hit(i, o, d, t_min, t_max, time, any, prim, bary);
+        if (t == NO_HIT) {
+            continue;
+        }
+        if (!any) {
             t_max = t;
             h = Hit(t, i, prim, bary);
+            continue;
+        }
+        if (!has_feature(VARIANT_TRANSPARENT)) {
+            through = 0.0;
+            break;
+        }
+        through *= material_record(tested_object(i).info.y).rti.y;
+        if (through == 0.0) {
+            break;
         }
     }
     return h;
 }
 
-// The fraction of light that reaches along o + t·d, t in (0, t_max): each object in the way
-// lets its material's transparency through (once per object, not per surface crossed; no
-// refraction of shadow rays, the usual Whitted simplification). `skip` is an object to ignore
-// (only for the test reference, FLAG_SHADOW_SKIP_SELF).
+// The closest hit over all objects at shutter time `time`.
+Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max, float time) {
+    g_rays += 1u;
+    float unused;
+    return trace_objects(o, d, t_min, t_max, time, false, 0u, unused);
+}
+
+// The fraction of light that reaches along o + t·d, t in (0, t_max) (trace_objects).
 float transmittance(vec3 o, vec3 d, float t_max, float time, uint skip) {
     g_rays += 1u;
-    float through = 1.0;
-    [[unroll]] for (uint i = 0u; i < object_count(); ++i) {
-        if (has_feature(VARIANT_SKIP_SELF) && i == skip) {
-            continue;
-        }
-        uint prim = 0u;
-        vec2 bary = vec2(0.0);
-        if (object_hit(i, o, d, 0.0, t_max, time, true, prim, bary) != NO_HIT) {
-            if (!has_feature(VARIANT_TRANSPARENT)) {
-                return 0.0;
-            }
-            through *= material_record(tested_object(i).info.y).rti.y;
-            if (through == 0.0) {
-                return 0.0;
-            }
-        }
-    }
+    float through;
+    trace_objects(o, d, 0.0, t_max, time, true, skip, through);
     return through;
 }
 

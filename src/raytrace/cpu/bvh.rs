@@ -93,6 +93,8 @@ struct Builder {
     indices: Vec<u32>,
     nodes: Vec<BvhNode>,
     method: SplitMethod,
+    /// The largest leaf: [`MAX_LEAF`] for triangles, 1 for a tree of objects.
+    max_leaf: usize,
 }
 
 impl Builder {
@@ -132,11 +134,11 @@ impl Builder {
         let range = first..first + count;
         if extent[axis] <= 0.0 {
             // All centroids coincide: no spatial split exists; halve only to bound leaf size.
-            return (count > MAX_LEAF).then_some(first + count / 2);
+            return (count > self.max_leaf).then_some(first + count / 2);
         }
         match self.method {
             SplitMethod::Median => {
-                if count <= MEDIAN_LEAF {
+                if count <= MEDIAN_LEAF.min(self.max_leaf) {
                     return None;
                 }
                 let c = &self.centroids;
@@ -147,7 +149,7 @@ impl Builder {
             SplitMethod::Sah => {
                 let (axis, bin, cost) = self.best_sah_bin(first, count, cb)?;
                 let leaf_cost = count as f64;
-                if cost >= leaf_cost && count <= MAX_LEAF {
+                if cost >= leaf_cost && count <= self.max_leaf {
                     return None;
                 }
                 let bin_of = |c: DVec3| sah_bin(c[axis], cb.min[axis], cb.max[axis]);
@@ -214,20 +216,40 @@ impl Bvh {
     }
 
     pub fn build_with(tris: &[Triangle], method: SplitMethod) -> Self {
-        let boxes: Vec<Aabb> = tris.iter().map(triangle_box).collect();
+        let boxes: Vec<[DVec3; 2]> = tris.iter().map(triangle_box).map(|b| [b.min, b.max]).collect();
+        Self::over_boxes(&boxes, method, MAX_LEAF)
+    }
+
+    /// A BVH over boxes `[min, max]` (triangles', or objects' for a top-level tree), leaves of at
+    /// most `max_leaf` (`indices` then says which box each leaf holds).
+    pub fn over_boxes(boxes: &[[DVec3; 2]], method: SplitMethod, max_leaf: usize) -> Self {
+        let boxes: Vec<Aabb> = boxes.iter().map(|&[min, max]| Aabb { min, max }).collect();
         let centroids = boxes.iter().map(|b| 0.5 * (b.min + b.max)).collect();
+        let n = boxes.len();
         let mut builder = Builder {
             boxes,
             centroids,
-            indices: (0..tris.len() as u32).collect(),
-            nodes: Vec::with_capacity(2 * tris.len()),
+            indices: (0..n as u32).collect(),
+            nodes: Vec::with_capacity(2 * n),
             method,
+            max_leaf,
         };
-        if !tris.is_empty() {
+        if n > 0 {
             builder.nodes.push(BvhNode::default());
-            builder.build(0, 0, tris.len());
+            builder.build(0, 0, n);
         }
         Self { nodes: builder.nodes, indices: builder.indices }
+    }
+
+    /// Depth of the tree below `node` (a leaf is 1; a depth-first walk that pushes both children
+    /// holds at most depth + 1 entries).
+    pub fn depth(&self, node: usize) -> usize {
+        let n = &self.nodes[node];
+        if n.count > 0 {
+            return 1;
+        }
+        let l = n.left_or_first as usize;
+        1 + self.depth(l).max(self.depth(l + 1))
     }
 
     /// The SAH cost of the tree (expected cost of a random ray that hits the root box, in units

@@ -14,11 +14,13 @@
 
 mod abi;
 pub mod batches;
+mod chunks;
 mod compute;
 mod pack;
 mod progressive;
 mod rays;
 mod scene_set;
+mod tlas;
 mod trace;
 mod tracer;
 mod variant;

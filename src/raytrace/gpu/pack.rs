@@ -32,16 +32,6 @@ pub(in crate::raytrace) fn cols(m: Mat4) -> [[f32; 4]; 4] {
     m.to_cols_array_2d()
 }
 
-/// Depth of the tree below `node` (a leaf is 1).
-pub(in crate::raytrace) fn bvh_depth(bvh: &Bvh, node: usize) -> usize {
-    let n = &bvh.nodes[node];
-    if n.count > 0 {
-        return 1;
-    }
-    let l = n.left_or_first as usize;
-    1 + bvh_depth(bvh, l).max(bvh_depth(bvh, l + 1))
-}
-
 /// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes. Its
 /// triangles are taken from `triangles_left` (the scene's triangle budget: each mesh is stored
 /// once, however many objects draw it) before anything is built from them.
@@ -73,7 +63,7 @@ pub(in crate::raytrace) fn mesh_data(
         .collect();
     let bvh = Bvh::build(&tris);
     // A depth-first walk that pushes both children holds at most depth + 1 entries.
-    let depth = bvh_depth(&bvh, 0);
+    let depth = bvh.depth(0);
     if depth + 1 > BVH_STACK {
         return Err(UserError::Message(format!(
             "{}: its BVH is {depth} levels deep, more than the GPU traversal's stack of {BVH_STACK}",
@@ -148,6 +138,9 @@ impl SceneData {
         let mut triangles = Vec::new();
         // Meshes by path: each file is loaded and its BVH built once, however many objects use it.
         let mut meshes: HashMap<&str, (u32, u32)> = HashMap::new();
+        // Each object's world box, for the top-level BVH.
+        let mut boxes = Vec::with_capacity(scene.objects.len());
+        let times = [0.0, scene.lens.shutter[0], scene.lens.shutter[1]];
         for o in &scene.objects {
             let model = model_matrix(o.translate, o.rotate, o.scale);
             let n = normal_matrix(&model);
@@ -214,6 +207,24 @@ impl SceneData {
                 }
                 _ => 1.0,
             };
+            // The object-space box the kind's test stays in (raytrace/intersect.glsl).
+            let (lo, hi) = match &o.shape {
+                Shape::Plane | Shape::Disc => (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 0.0, 1.0)),
+                Shape::Torus { major, minor } => {
+                    let r = major + minor;
+                    (Vec3::new(-r, -minor, -r), Vec3::new(r, *minor, r))
+                }
+                Shape::Polygon { vertices } => (
+                    vertices.iter().copied().fold(Vec3::INFINITY, Vec3::min),
+                    vertices.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max),
+                ),
+                Shape::Mesh { .. } => {
+                    let root = &nodes[info[2] as usize];
+                    (Vec3::from(root.min_corner), Vec3::from(root.max_corner))
+                }
+                _ => (Vec3::splat(-1.0), Vec3::ONE),
+            };
+            boxes.push(super::tlas::world_box(lo, hi, model, o.velocity, &times));
             let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
             objects.push(RtObject {
                 // Inverted in f64 and rounded once, so that it undoes `model` to within an ulp
@@ -226,6 +237,12 @@ impl SceneData {
                 velocity: o.velocity.extend(extent).into(),
             });
         }
+        // The top-level BVH goes first in the node buffer: the meshes' nodes move up behind it.
+        let top = super::tlas::build(&boxes);
+        for o in objects.iter_mut().filter(|o| o.info[0] == ObjectKind::Mesh as u32) {
+            o.info[2] += top.len() as u32;
+        }
+        nodes.splice(0..0, top);
         Ok(Self {
             area_lights: scene
                 .lights

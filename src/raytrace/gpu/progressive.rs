@@ -14,6 +14,7 @@ use crate::vk::types as vk;
 use crate::vk::{commands, descriptors, Buffer, Device, Image, Recorder};
 
 use super::abi::Push;
+use super::chunks::Chunks;
 use super::compute::{bind_images, clear_to_general, stats_buffer, trace_compute, Compute, ACCUM_FORMAT, RNG_FORMAT};
 use super::pack::SceneData;
 use super::scene_set::{storage_buffer, GpuTraceScene};
@@ -54,14 +55,15 @@ impl Progressive {
         } else {
             Vec::new()
         };
-        let gpu_scene =
-            Guard::new(device, GpuTraceScene::new(device, scene, &data, scene.width as f64 / scene.height as f64)?);
+        let chunks = Chunks::new(device, scene, &data)?;
+        let aspect = scene.width as f64 / scene.height as f64;
+        let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, aspect)?);
         let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
         let stats = Guard::new(device, stats_buffer(device, "progressive ray counters")?);
         // Last: compiling the kernel is the slow part.
         let compute = Guard::new(
             device,
-            trace_compute(device, gpu_scene.layout, &Variant::choose(&data, &push, Carry::Progressive))?,
+            trace_compute(device, gpu_scene.layout, &Variant::choose(&data, chunks, &push, Carry::Progressive))?,
         );
         descriptors::Writes::new(compute.set1)
             .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])

@@ -14,6 +14,7 @@ use crate::vk::types as vk;
 use crate::vk::{commands, descriptors, Buffer, Device};
 
 use super::abi::{GpuHit, GpuRay, Push};
+use super::chunks::Chunks;
 use super::compute::Compute;
 use super::pack::SceneData;
 use super::scene_set::{storage, storage_buffer, GpuTraceScene};
@@ -28,7 +29,8 @@ pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceF
     let opts = TraceOptions { flags, ..TraceOptions::default() };
     let push = push_constants(scene, &data, &opts, [rays.len() as u32, 1])?;
     // trace_batch waits for its work: the guards free the scene and pipeline after the GPU.
-    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, 1.0)?);
+    let chunks = Chunks::new(device, scene, &data)?;
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, 1.0)?);
     let compute = Guard::new(
         device,
         Compute::new(
@@ -38,7 +40,7 @@ pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceF
             gpu_scene.layout,
             &[storage(0), storage(1)],
             // Every shape's intersection, as the generic trace kernel has it.
-            &Variant::GENERIC,
+            &Variant { chunks, ..Variant::GENERIC },
         )?,
     );
     trace_batch(device, &gpu_scene, &compute, &push, rays)

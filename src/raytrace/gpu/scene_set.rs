@@ -11,9 +11,15 @@ use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
 
+use super::chunks::Chunks;
 use super::pack::SceneData;
 use super::MAX_TEXTURES;
-use crate::abi::{AreaLightRecord, RtMaterial, RtObject};
+use crate::abi::{AreaLightRecord, RtMaterial, RtObject, STORAGE_CHUNKS};
+
+/// The bindings of the nodes' and the triangles' buffers after the first (at 4 and 5):
+/// raytrace/bindings.glsl's `Nodes1` … and `Triangles1` … (src/raytrace/gpu/chunks.rs).
+const MORE_NODES: u32 = 8;
+const MORE_TRIANGLES: u32 = MORE_NODES + STORAGE_CHUNKS - 1;
 
 /// Set 0 of both ray-tracing shaders, and everything it points to.
 pub(in crate::raytrace) struct GpuTraceScene {
@@ -90,11 +96,20 @@ pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::Descripto
             .descriptor_count(MAX_TEXTURES as u32),
         descriptors::binding(7, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     ];
+    let more = (MORE_NODES..MORE_TRIANGLES + STORAGE_CHUNKS - 1).map(storage);
+    let bindings: Vec<_> = bindings.into_iter().chain(more).collect();
     descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)
 }
 
 impl GpuTraceScene {
-    pub(in crate::raytrace) fn new(device: &Device, scene: &Scene, data: &SceneData, aspect: f64) -> Result<Self> {
+    /// `chunks`: how `data`'s nodes and triangles are split over buffers (the variant's).
+    pub(in crate::raytrace) fn new(
+        device: &Device,
+        scene: &Scene,
+        data: &SceneData,
+        chunks: Chunks,
+        aspect: f64,
+    ) -> Result<Self> {
         let layout = Guard::new(device, scene_layout(device)?);
         let mut buffers = Guard::new(device, Vec::new());
         let mut textures = Guard::new(device, Vec::new());
@@ -112,14 +127,33 @@ impl GpuTraceScene {
         buffers.push(storage_buffer(device, "ray-trace objects", &data.objects)?);
         buffers.push(storage_buffer(device, "ray-trace materials", &data.materials)?);
         buffers.push(storage_buffer(device, "ray-trace polygon vertices", &data.polygon_vertices)?);
-        buffers.push(storage_buffer(device, "ray-trace BVH nodes", &data.nodes)?);
-        buffers.push(storage_buffer(device, "ray-trace triangles", &data.triangles)?);
         buffers.push(Buffer::device_local_with(
             device,
             "ray-trace scene records",
             vk::BufferUsageFlags::UNIFORM_BUFFER,
             &[SceneRecords::new(data)],
         )?);
+        if chunks != Chunks::WHOLE {
+            crate::verbose!(
+                "trace: BVH nodes in {} buffers, triangles in {} (maxStorageBufferRange {} bytes)",
+                chunks.nodes.chunks,
+                chunks.triangles.chunks,
+                device.properties.limits.max_storage_buffer_range
+            );
+        }
+        // Then the nodes' buffers, then the triangles': the first of each always (an empty array
+        // gets its one element).
+        for k in 0..chunks.nodes.chunks as usize {
+            buffers.push(storage_buffer(
+                device,
+                &format!("ray-trace BVH nodes {k}"),
+                chunks.nodes.chunk(&data.nodes, k),
+            )?);
+        }
+        for k in 0..chunks.triangles.chunks as usize {
+            let part = chunks.triangles.chunk(&data.triangles, k);
+            buffers.push(storage_buffer(device, &format!("ray-trace triangles {k}"), part)?);
+        }
         for (i, img) in data.images.iter().enumerate() {
             textures.push(Texture::from_rgba(device, &format!("ray-trace texture {i}"), img)?);
         }
@@ -139,21 +173,29 @@ impl GpuTraceScene {
                 1,
                 &[
                     (vk::DescriptorType::UNIFORM_BUFFER, 2),
-                    (vk::DescriptorType::STORAGE_BUFFER, 5),
+                    (vk::DescriptorType::STORAGE_BUFFER, 3 + 2 * STORAGE_CHUNKS),
                     (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, MAX_TEXTURES as u32),
                 ],
             )?,
         );
         let set = descriptors::allocate(device, *pool, &[*layout])?[0];
         let b = &buffers;
+        // Chunk k of the nodes and of the triangles; past their last, the first again (every
+        // binding needs a buffer; the kernel reads only the chunks it has).
+        let (nodes, triangles) = (&b[5..5 + chunks.nodes.chunks as usize], &b[5 + chunks.nodes.chunks as usize..]);
+        fn chunk(all: &[Buffer], k: u32) -> &Buffer {
+            all.get(k as usize).unwrap_or(&all[0])
+        }
         let views: Vec<vk::ImageView> =
             (0..MAX_TEXTURES).map(|i| textures[i.min(textures.len() - 1)].image.view).collect();
         let (storage, sampled) = (vk::DescriptorType::STORAGE_BUFFER, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         descriptors::Writes::new(set)
             .buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &b[0])
-            .buffers(1, storage, &[&b[1], &b[2], &b[3], &b[4], &b[5]])
+            .buffers(1, storage, &[&b[1], &b[2], &b[3], chunk(nodes, 0), chunk(triangles, 0)])
             .images(6, sampled, &views, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, sampler)
-            .buffer(7, vk::DescriptorType::UNIFORM_BUFFER, &b[6])
+            .buffer(7, vk::DescriptorType::UNIFORM_BUFFER, &b[4])
+            .buffers(MORE_NODES, storage, &(1..STORAGE_CHUNKS).map(|k| chunk(nodes, k)).collect::<Vec<_>>())
+            .buffers(MORE_TRIANGLES, storage, &(1..STORAGE_CHUNKS).map(|k| chunk(triangles, k)).collect::<Vec<_>>())
             .submit(device);
         Ok(Self {
             layout: layout.disarm(),

@@ -18,6 +18,7 @@ use std::time::Instant;
 
 use super::abi::Push;
 use super::batches::{is_set, Control, Planner, Reached, Stop};
+use super::chunks::Chunks;
 use super::compute::{
     bind_images, clear_to_general, read_stats, reset_stats, stats_buffer, Compute, ACCUM_FORMAT, RNG_FORMAT,
 };
@@ -63,12 +64,13 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     let data = SceneData::new(scene, &mut Budget::for_device(device))?;
     let push = push_constants(scene, &data, opts, [width, height])?;
     let extent = vk::Extent2D { width, height };
-    let compute = kernel(&Variant::choose(&data, &push, carry(&push, extent)))?;
+    let chunks = Chunks::new(device, scene, &data)?;
+    let compute = kernel(&Variant::choose(&data, chunks, &push, carry(&push, extent)))?;
     let poisson =
         if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
     // trace_image waits for its work, so the guard frees the scene after the GPU is done.
-    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, width as f64 / height as f64)?);
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, width as f64 / height as f64)?);
     let job = Job { scene: &gpu_scene, compute: &compute, push: &push, extent };
     trace_image(device, &job, &poisson, timings, frames, control)
 }

@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of raytrace/bindings.glsl (constant_id 0–13), as src/raster/pass.rs does for
+//! specialization constants of raytrace/bindings.glsl (constant_id 0–17), as src/raster/pass.rs does for
 //! the rasterizer. A kernel that carries every object kind, material feature and camera model
 //! pays for all of them on every ray (on lavapipe, even behind a test that skips them:
 //! docs/bench.md#masked-branches); a specialised one neither compiles nor runs what the scene
@@ -19,6 +19,7 @@ use crate::abi::{
 };
 
 use super::abi::Push;
+use super::chunks::Chunks;
 use super::pack::SceneData;
 
 /// What the kernel keeps per pixel from one of its dispatches to the next.
@@ -66,14 +67,24 @@ pub(in crate::raytrace) struct Variant {
     /// Not a constant but which build of trace.comp: the one that adds its ray counters per
     /// invocation (NO_SUBGROUP_ARITHMETIC), as a device without subgroup arithmetic gets.
     pub(in crate::raytrace) per_invocation_counters: bool,
+    /// How the nodes and triangles are split over storage buffers: not a choice but the
+    /// scene's buffers on the device, which every kernel, the generic one too, reads.
+    pub(in crate::raytrace) chunks: Chunks,
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 14;
+const CONSTANTS: usize = 18;
 
 /// Up to this many objects, a specialised kernel knows each one's kind: its object loops unroll
 /// into one test of one kind per object.
 const KNOWN_KINDS: usize = crate::abi::KNOWN_KINDS as usize;
+
+/// Up to this many objects (at most [`KNOWN_KINDS`]) a kernel compiles its objects in (one
+/// unrolled test each); past it, it traverses the top-level BVH (src/raytrace/gpu/tlas.rs), which
+/// measured faster there (docs/bench.md#ray-tracing-at-scale-issue-22).
+const SPECIALISED_OBJECTS: usize = KNOWN_KINDS;
+
+const _SPECIALISED_KNOWN: () = assert!(SPECIALISED_OBJECTS <= KNOWN_KINDS);
 
 /// Every `OBJ_*` fits the table's 4 bits.
 const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
@@ -97,19 +108,20 @@ impl Variant {
         spp: VARIANT_DYNAMIC,
         materials: VARIANT_DYNAMIC,
         per_invocation_counters: false,
+        chunks: Chunks::WHOLE,
     };
 
     /// The smallest kernel that renders `data` with `push` exactly as the generic one does;
     /// the generic kernel under `ASHLAR_RT_KERNEL=generic`, or generic in the named parts only
     /// (`ASHLAR_RT_KERNEL=kinds,features,lights,aa,objects`, any of them), to measure what each
     /// part of the specialisation buys; `counters` picks the per-invocation counters' build.
-    pub(in crate::raytrace) fn choose(data: &SceneData, push: &Push, carry: Carry) -> Self {
-        let mut v = Self::for_scene(data, push, carry);
+    pub(in crate::raytrace) fn choose(data: &SceneData, chunks: Chunks, push: &Push, carry: Carry) -> Self {
+        let mut v = Self::for_scene(data, chunks, push, carry);
         let Ok(generic) = std::env::var("ASHLAR_RT_KERNEL") else { return v };
         for part in generic.split(',').map(str::trim) {
             let g = Self::GENERIC;
             match part {
-                "generic" => v = g,
+                "generic" => v = Self { chunks, ..g },
                 "kinds" => v.kinds = g.kinds,
                 "features" => v.features = g.features,
                 "lights" => {
@@ -126,7 +138,7 @@ impl Variant {
     }
 
     /// [`Variant::choose`] without the override.
-    pub(in crate::raytrace) fn for_scene(data: &SceneData, push: &Push, carry: Carry) -> Self {
+    pub(in crate::raytrace) fn for_scene(data: &SceneData, chunks: Chunks, push: &Push, carry: Carry) -> Self {
         // One record per light of the frame uniforms.
         let lights = data.area_lights.len();
         let kinds = data.objects.iter().fold(0, |k, o| k | 1u32 << o.info[0]);
@@ -165,7 +177,8 @@ impl Variant {
         let area_shapes =
             data.area_lights.iter().take(16).enumerate().fold(0, |m, (i, a)| m | (a.kind_radius[0] as u32) << (2 * i));
         // OBJ_* fit 4 bits (_KIND_BITS_FIT).
-        let object_kinds = if data.objects.len() <= KNOWN_KINDS {
+        let specialised = data.objects.len() <= SPECIALISED_OBJECTS;
+        let object_kinds = if specialised {
             data.objects.iter().enumerate().fold(0u64, |t, (i, o)| t | u64::from(o.info[0]) << (4 * i))
         } else {
             0
@@ -176,9 +189,8 @@ impl Variant {
             lights: lights as u32,
             area_lights,
             aa: push.aa,
-            // Past KNOWN_KINDS a run-time count: the kernel's [[unroll]] would otherwise copy every
-            // kind's test once per object.
-            objects: if data.objects.len() <= KNOWN_KINDS { data.objects.len() as u32 } else { VARIANT_DYNAMIC },
+            // Past SPECIALISED_OBJECTS a run-time count: the top-level BVH.
+            objects: if specialised { data.objects.len() as u32 } else { VARIANT_DYNAMIC },
             object_kinds,
             area_shapes,
             light_samples: push.light_samples,
@@ -189,6 +201,7 @@ impl Variant {
                 VARIANT_DYNAMIC
             },
             per_invocation_counters: false,
+            chunks,
         }
     }
 
@@ -202,6 +215,7 @@ impl Variant {
                 crate::sampling::cmj::grid(n.iter().product()).0
             }
         };
+        let [node_chunk, node_chunks, tri_chunk, tri_chunks] = self.chunks.values();
         [
             self.kinds,
             self.features,
@@ -217,6 +231,10 @@ impl Variant {
             columns(&[self.spp]),
             columns(&[self.spp, self.light_samples]),
             self.materials,
+            node_chunk,
+            node_chunks,
+            tri_chunk,
+            tri_chunks,
         ]
     }
 
