@@ -201,7 +201,7 @@ fn nodes_and_triangles_past_one_buffer_are_split_and_draw_the_same_picture() {
     device.properties.limits.max_storage_buffer_range = 70 * 96;
     let split = common::trace(&device, &scene, 64, 48, &opts).unwrap();
     device.properties.limits.max_storage_buffer_range = 40 * 96;
-    let refused = common::trace(&device, &scene, 64, 48, &opts).err().expect("more than 8 buffers").to_string();
+    let refused = common::trace(&device, &scene, 64, 48, &opts).expect_err("more than 8 buffers").to_string();
     device.properties.limits.max_storage_buffer_range = range;
     drop(device);
     assert_eq!(counters.errors(), 0, "the validation layer reported errors (see stderr)");
