@@ -135,7 +135,7 @@ impl GpuTraceScene {
         )?);
         if chunks != Chunks::WHOLE {
             crate::verbose!(
-                "trace: BVH nodes in {} buffers, triangles in {} (maxStorageBufferRange {} bytes)",
+                "trace: storage buffers: {} of BVH nodes, {} of triangles (maxStorageBufferRange {} bytes)",
                 chunks.nodes.chunks,
                 chunks.triangles.chunks,
                 device.properties.limits.max_storage_buffer_range
