@@ -122,6 +122,10 @@ abi_constants! {
     POISSON_PATTERNS: u32 = 64;
     /// The BVH traversal stack of raytrace/traversal.glsl: a deeper BVH is refused.
     BVH_STACK: i32 = 32;
+    /// A top-level BVH node's `count` (src/raytrace/gpu/tlas.rs): this bit on a leaf, the rest its
+    /// skip link, this value past the last node.
+    TLAS_LEAF: u32 = 0x8000_0000;
+    TLAS_END: u32 = 0x7fff_ffff;
     /// The storage buffers the ray tracer's BVH nodes, and as many its triangles, are split over
     /// (src/raytrace/gpu/chunks.rs), none larger than the device's maxStorageBufferRange.
     STORAGE_CHUNKS: u32 = 8;

@@ -190,7 +190,7 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, float time, b
 
 // The objects along o + t·d, t in (t_min, t_max), at shutter time `time`: each compiled-in object
 // in turn, or those whose world boxes the ray enters, through the top-level BVH
-// (src/raytrace/gpu/tlas.rs: nodes[0 ..], a leaf per object, at most BVH_STACK − 1 deep); meshes
+// (src/raytrace/gpu/tlas.rs: nodes[0 ..], a leaf per object, threaded); meshes
 // have their own BVH below either. `any`: the transmittance of a shadow ray, in `through` (each
 // object in the way lets its material's transparency through, once per object, not per surface
 // crossed; no refraction of shadow rays, the usual Whitted simplification), skipping object
@@ -200,31 +200,23 @@ Hit trace_objects(vec3 o, vec3 d, float t_min, float t_max, float time, bool any
     Hit h = Hit(NO_HIT, 0xffffffffu, 0u, vec2(0.0));
     through = 1.0;
     vec3 inv = 1.0 / d;
-    uint stack[BVH_STACK];
-    int sp = 0;
-    if (!kinds_known() && object_count() > 0u) {
-        stack[sp++] = 0u;
-    }
+    // The next top-level node (src/raytrace/gpu/tlas.rs's threaded order: no stack).
+    uint next = !kinds_known() && object_count() > 0u ? 0u : TLAS_END;
     // Each object at most once: a leaf of the tree is one object.
     [[unroll]] for (uint k = 0u; k < object_count(); ++k) {
         uint i = k;
         if (!kinds_known()) {
-            // Down the tree to the next leaf the ray enters.
+            // On through the tree to the next leaf the ray enters: into an entered node's
+            // children, else past its subtree.
             i = 0xffffffffu;
-            while (sp > 0) {
-                GpuNode n = node_at(stack[--sp]);
-                if (slab(n, o, inv, t_min, t_max) == NO_HIT) {
-                    continue;
-                }
-                if (n.count > 0u) {
+            while (next != TLAS_END) {
+                GpuNode n = node_at(next);
+                bool enter = slab(n, o, inv, t_min, t_max) != NO_HIT;
+                bool leaf = (n.count & TLAS_LEAF) != 0u;
+                next = enter && !leaf ? next + 1u : n.count & ~TLAS_LEAF;
+                if (enter && leaf) {
                     i = n.left_or_first;
                     break;
-                }
-                uint l = n.left_or_first;
-                bool near_left = left_first(0u, l, o, inv, t_min, t_max);
-                if (sp + 2 <= BVH_STACK) {
-                    stack[sp++] = near_left ? l + 1u : l;
-                    stack[sp++] = near_left ? l : l + 1u;
                 }
             }
             if (i == 0xffffffffu) {

@@ -11,6 +11,7 @@ use crate::raytrace::cpu::bvh::{Bvh, SplitMethod};
 
 use super::abi::GpuNode;
 use super::BVH_STACK;
+use crate::abi::{TLAS_END, TLAS_LEAF};
 
 /// The world box of an object whose object-space box is `[lo, hi]` under `model`, swept over its
 /// motion `velocity · t` for t in `times` (the shutter's ends, and 0 where rays are traced at
@@ -34,24 +35,52 @@ pub(in crate::raytrace) fn world_box(lo: Vec3, hi: Vec3, model: Mat4, velocity: 
     [min - DVec3::splat(pad), max + DVec3::splat(pad)]
 }
 
-/// The top-level nodes over `boxes` (object i's world box at i): leaves of one object, whose
-/// `left_or_first` is the object's index. The binned SAH, or where its tree is deeper than the
-/// kernel's traversal stack, object medians (depth ⌈log₂ n⌉ + 1).
+/// The top-level nodes over `boxes` (object i's world box at i), threaded for a traversal
+/// without a stack: in depth-first order (a node's first child right after it), each node's
+/// `count` is the node to go to once its subtree is done or missed (its skip link,
+/// [`TLAS_END`] past the last), with [`TLAS_LEAF`] set on a leaf, whose `left_or_first` is its one
+/// object's index. WORKAROUND(lavapipe 25.0): a stack indexed per lane lives in scratch memory,
+/// and each push and pop is a scatter or gather lane by lane
+/// (docs/bench.md#ray-tracing-at-scale-issue-22). The binned SAH, or where its tree is deeper
+/// than the kernel's traversal stack, object medians (depth ⌈log₂ n⌉ + 1).
 pub(in crate::raytrace) fn build(boxes: &[[DVec3; 2]]) -> Vec<GpuNode> {
     let mut bvh = Bvh::over_boxes(boxes, SplitMethod::Sah, 1);
     // A depth-first walk that pushes both children holds at most depth + 1 entries.
     if !bvh.nodes.is_empty() && bvh.depth(0) + 1 > BVH_STACK {
         bvh = Bvh::over_boxes(boxes, SplitMethod::Median, 1);
     }
-    bvh.nodes
-        .iter()
-        .map(|n| GpuNode {
+    if bvh.nodes.is_empty() {
+        return Vec::new();
+    }
+    // Subtree sizes, children after parents in `bvh.nodes`: filled from the back.
+    let mut size = vec![1u32; bvh.nodes.len()];
+    for i in (0..bvh.nodes.len()).rev() {
+        let n = &bvh.nodes[i];
+        if n.count == 0 {
+            let l = n.left_or_first as usize;
+            size[i] = 1 + size[l] + size[l + 1];
+        }
+    }
+    let mut out = vec![<GpuNode as bytemuck::Zeroable>::zeroed(); bvh.nodes.len()];
+    // (node of bvh, its place in `out`, its skip link)
+    let mut todo = vec![(0usize, 0u32, TLAS_END)];
+    while let Some((i, at, skip)) = todo.pop() {
+        let n = &bvh.nodes[i];
+        let leaf = n.count > 0;
+        out[at as usize] = GpuNode {
             min_corner: n.min,
-            left_or_first: if n.count > 0 { bvh.indices[n.left_or_first as usize] } else { n.left_or_first },
+            left_or_first: if leaf { bvh.indices[n.left_or_first as usize] } else { 0 },
             max_corner: n.max,
-            count: n.count,
-        })
-        .collect()
+            count: skip | if leaf { TLAS_LEAF } else { 0 },
+        };
+        if !leaf {
+            let l = n.left_or_first as usize;
+            let right = at + 1 + size[l];
+            todo.push((l + 1, right, skip));
+            todo.push((l, at + 1, right));
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -68,14 +97,26 @@ mod tests {
             })
             .collect();
         let nodes = build(&boxes);
+        let skip = |n: &GpuNode| n.count & !TLAS_LEAF;
+        assert_eq!(skip(&nodes[0]), TLAS_END, "the root's subtree is the whole tree");
         let mut seen = vec![0; boxes.len()];
-        let mut stack = vec![(0usize, 1usize)];
+        // Where the subtree of each node above the current one ends.
+        let mut above: Vec<u32> = vec![];
         let mut depth = 0;
-        while let Some((i, d)) = stack.pop() {
-            depth = depth.max(d);
-            let n = &nodes[i];
-            if n.count > 0 {
-                assert_eq!(n.count, 1);
+        for (i, n) in nodes.iter().enumerate() {
+            let i = i as u32;
+            while above.last().is_some_and(|&end| end <= i) {
+                above.pop();
+            }
+            depth = depth.max(above.len() + 1);
+            let end = if skip(n) == TLAS_END { nodes.len() as u32 } else { skip(n) };
+            if let Some(&parent_end) = above.last() {
+                assert!(end <= parent_end, "node {i}'s subtree ends inside its parent's");
+            }
+            assert!(end > i, "node {i} skips forward");
+            if n.count & TLAS_LEAF != 0 {
+                // A leaf skips to the next node: entering everything visits each node once.
+                assert_eq!(end, i + 1);
                 let [lo, hi] = boxes[n.left_or_first as usize];
                 assert!(
                     Vec3::from(n.min_corner).as_dvec3().cmple(lo).all()
@@ -84,11 +125,11 @@ mod tests {
                 seen[n.left_or_first as usize] += 1;
                 continue;
             }
-            for c in [n.left_or_first as usize, n.left_or_first as usize + 1] {
-                let (p, k) = (&nodes[i], &nodes[c]);
-                assert!((0..3).all(|a| p.min_corner[a] <= k.min_corner[a] && p.max_corner[a] >= k.max_corner[a]));
-                stack.push((c, d + 1));
+            assert!(end >= i + 3, "an inner node has two children");
+            for k in &nodes[i as usize + 1..end as usize] {
+                assert!((0..3).all(|a| n.min_corner[a] <= k.min_corner[a] && n.max_corner[a] >= k.max_corner[a]));
             }
+            above.push(end);
         }
         assert!(seen.iter().all(|&s| s == 1), "each object in exactly one leaf");
         assert!(depth < BVH_STACK, "depth {depth}");
