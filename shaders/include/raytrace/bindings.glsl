@@ -44,6 +44,11 @@ layout(std140, set = 0, binding = 7) uniform SceneRecords {
     RtMaterial known_materials[KNOWN_MATERIALS];
 };
 
+// TOP_UNIFORM: the top-level BVH nodes TopNodes holds (src/raytrace/gpu/chunks.rs's top_uniform),
+// or 0: the kernel reads them from the node buffers (top_node_at in raytrace/records.glsl).
+layout(constant_id = 18) const uint TOP_UNIFORM = 0u;
+layout(std140, set = 0, binding = 22) uniform TopNodes { GpuNode top_nodes[TOP_UNIFORM > 0u ? TOP_UNIFORM : 1u]; };
+
 layout(push_constant) uniform TracePushBlock { TracePush pc; };
 
 // The kernel's variant, chosen per scene and render by src/raytrace/gpu/variant.rs: "model no

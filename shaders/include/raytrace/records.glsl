@@ -92,6 +92,15 @@ GpuNode node_at(uint i) {
     CHUNK_READ(nodes, 7, NODE_CHUNKS)
     return nodes[j];
 }
+// Top-level node i (src/raytrace/gpu/tlas.rs), from TopNodes where it holds them.
+// WORKAROUND(lavapipe 25.0): a uniform buffer's words at a per-lane index are gathered, a storage
+// buffer's loaded lane by lane (docs/bench.md#ray-tracing-at-scale-issue-22).
+GpuNode top_node_at(uint i) {
+    if (TOP_UNIFORM > 0u) {
+        return top_nodes[i];
+    }
+    return node_at(i);
+}
 RtTriangle triangle_at(uint i) {
     if (TRI_CHUNKS == 1u) {
         return triangles[i];

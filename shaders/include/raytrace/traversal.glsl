@@ -210,7 +210,7 @@ Hit trace_objects(vec3 o, vec3 d, float t_min, float t_max, float time, bool any
             // children, else past its subtree.
             i = 0xffffffffu;
             while (next != TLAS_END) {
-                GpuNode n = node_at(next);
+                GpuNode n = top_node_at(next);
                 bool enter = slab(n, o, inv, t_min, t_max) != NO_HIT;
                 bool leaf = (n.count & TLAS_LEAF) != 0u;
                 next = enter && !leaf ? next + 1u : n.count & ~TLAS_LEAF;

@@ -25,6 +25,10 @@ const _BUDGET_FITS: () = {
     assert!(2 * tris <= MIN_RANGE / std::mem::size_of::<GpuNode>() as u64 * chunks);
 };
 
+/// The most bytes of top-level nodes in the uniform buffer (the largest maxUniformBufferRange
+/// lavapipe reports): 2047 nodes, the tree of 1024 objects.
+const MAX_TOP_UNIFORM_BYTES: u32 = 1 << 16;
+
 /// How one array is split: `chunks` buffers of `per_chunk` elements (the last may be shorter).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(in crate::raytrace) struct Split {
@@ -65,15 +69,28 @@ impl Split {
 pub(in crate::raytrace) struct Chunks {
     pub(in crate::raytrace) nodes: Split,
     pub(in crate::raytrace) triangles: Split,
+    /// The top-level nodes the uniform buffer of raytrace/bindings.glsl's `TopNodes` holds where
+    /// they all fit it, else 0 (read from the node buffer); 0 in the variant of a kernel that
+    /// compiles its objects in (variant.rs), which reads no tree. WORKAROUND(lavapipe 25.0): llvmpipe gathers a uniform
+    /// buffer's words at a per-lane index, and loads a storage buffer's lane by lane
+    /// (docs/bench.md#ray-tracing-at-scale-issue-22).
+    pub(in crate::raytrace) top_uniform: u32,
 }
 
 impl Chunks {
-    pub(in crate::raytrace) const WHOLE: Self = Self { nodes: Split::WHOLE, triangles: Split::WHOLE };
+    pub(in crate::raytrace) const WHOLE: Self = Self { nodes: Split::WHOLE, triangles: Split::WHOLE, top_uniform: 0 };
 
     /// `data`'s split on `device`; a clear error where even `STORAGE_CHUNKS` buffers are too few
     /// (the triangle budget keeps a scene within them at the smallest range Vulkan allows).
     pub(in crate::raytrace) fn new(device: &Device, scene: &Scene, data: &SceneData) -> Result<Self, UserError> {
-        Self::for_range(u64::from(device.properties.limits.max_storage_buffer_range), scene, data)
+        let mut chunks = Self::for_range(u64::from(device.properties.limits.max_storage_buffer_range), scene, data)?;
+        // The capacity is the device's, not the scene's: one kernel for every scene that fits.
+        let range = device.properties.limits.max_uniform_buffer_range.min(MAX_TOP_UNIFORM_BYTES);
+        let capacity = range / std::mem::size_of::<GpuNode>() as u32;
+        if data.top_nodes > 0 && data.top_nodes <= capacity as usize {
+            chunks.top_uniform = capacity;
+        }
+        Ok(chunks)
     }
 
     fn for_range(range: u64, scene: &Scene, data: &SceneData) -> Result<Self, UserError> {
@@ -81,12 +98,14 @@ impl Chunks {
         Ok(Self {
             nodes: Split::new("BVH nodes", nodes, std::mem::size_of::<GpuNode>(), range, &scene.origin)?,
             triangles: Split::new("triangles", triangles, std::mem::size_of::<RtTriangle>(), range, &scene.origin)?,
+            top_uniform: 0,
         })
     }
 
-    /// The specialization constants NODE_CHUNK, NODE_CHUNKS, TRI_CHUNK and TRI_CHUNKS.
-    pub(in crate::raytrace) fn values(&self) -> [u32; 4] {
-        [self.nodes.per_chunk, self.nodes.chunks, self.triangles.per_chunk, self.triangles.chunks]
+    /// The specialization constants NODE_CHUNK, NODE_CHUNKS, TRI_CHUNK, TRI_CHUNKS and
+    /// TOP_UNIFORM.
+    pub(in crate::raytrace) fn values(&self) -> [u32; 5] {
+        [self.nodes.per_chunk, self.nodes.chunks, self.triangles.per_chunk, self.triangles.chunks, self.top_uniform]
     }
 }
 

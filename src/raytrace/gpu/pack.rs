@@ -24,6 +24,8 @@ pub(in crate::raytrace) struct SceneData {
     pub(in crate::raytrace) materials: Vec<RtMaterial>,
     pub(in crate::raytrace) polygon_vertices: Vec<[f32; 4]>,
     pub(in crate::raytrace) nodes: Vec<GpuNode>,
+    /// How many of `nodes`, at the front, are the top-level BVH's (src/raytrace/gpu/tlas.rs).
+    pub(in crate::raytrace) top_nodes: usize,
     pub(in crate::raytrace) triangles: Vec<RtTriangle>,
     pub(in crate::raytrace) images: Vec<image::RgbaImage>,
 }
@@ -242,6 +244,7 @@ impl SceneData {
         for o in objects.iter_mut().filter(|o| o.info[0] == ObjectKind::Mesh as u32) {
             o.info[2] += top.len() as u32;
         }
+        let top_nodes = top.len();
         nodes.splice(0..0, top);
         Ok(Self {
             area_lights: scene
@@ -256,6 +259,7 @@ impl SceneData {
             materials,
             polygon_vertices,
             nodes,
+            top_nodes,
             triangles,
             images,
         })

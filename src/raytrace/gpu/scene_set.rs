@@ -11,6 +11,7 @@ use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
 
+use super::abi::GpuNode;
 use super::chunks::Chunks;
 use super::pack::SceneData;
 use super::MAX_TEXTURES;
@@ -20,6 +21,8 @@ use crate::abi::{AreaLightRecord, RtMaterial, RtObject, STORAGE_CHUNKS};
 /// raytrace/bindings.glsl's `Nodes1` … and `Triangles1` … (src/raytrace/gpu/chunks.rs).
 const MORE_NODES: u32 = 8;
 const MORE_TRIANGLES: u32 = MORE_NODES + STORAGE_CHUNKS - 1;
+/// The uniform buffer of top-level nodes (raytrace/bindings.glsl's `TopNodes`), after the triangles'.
+const TOP_NODES: u32 = MORE_TRIANGLES + STORAGE_CHUNKS - 1;
 
 /// Set 0 of both ray-tracing shaders, and everything it points to.
 pub(in crate::raytrace) struct GpuTraceScene {
@@ -96,8 +99,9 @@ pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::Descripto
             .descriptor_count(MAX_TEXTURES as u32),
         descriptors::binding(7, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE),
     ];
-    let more = (MORE_NODES..MORE_TRIANGLES + STORAGE_CHUNKS - 1).map(storage);
-    let bindings: Vec<_> = bindings.into_iter().chain(more).collect();
+    let more = (MORE_NODES..TOP_NODES).map(storage);
+    let top = descriptors::binding(TOP_NODES, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE);
+    let bindings: Vec<_> = bindings.into_iter().chain(more).chain([top]).collect();
     descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)
 }
 
@@ -162,6 +166,18 @@ impl GpuTraceScene {
             let white = image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4]));
             textures.push(Texture::from_rgba(device, "ray-trace white 1x1", &white)?);
         }
+        // The top-level nodes, in a buffer of the kernel's capacity (chunks.top_uniform), or one
+        // node where the kernel reads them from the node buffer (every binding needs a buffer).
+        let mut top = vec![<GpuNode as bytemuck::Zeroable>::zeroed(); (chunks.top_uniform as usize).max(1)];
+        if chunks.top_uniform > 0 {
+            top[..data.top_nodes].copy_from_slice(&data.nodes[..data.top_nodes]);
+        }
+        buffers.push(Buffer::device_local_with(
+            device,
+            "ray-trace top-level BVH",
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            &top,
+        )?);
         // One trilinear repeating sampler for the texture array (per-material samplers are the rasterizer's).
         let sampler = crate::filtering::SamplerDesc::default().sampler(device)?;
 
@@ -172,7 +188,7 @@ impl GpuTraceScene {
                 "ray-trace scene descriptor pool",
                 1,
                 &[
-                    (vk::DescriptorType::UNIFORM_BUFFER, 2),
+                    (vk::DescriptorType::UNIFORM_BUFFER, 3),
                     (vk::DescriptorType::STORAGE_BUFFER, 3 + 2 * STORAGE_CHUNKS),
                     (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, MAX_TEXTURES as u32),
                 ],
@@ -182,7 +198,8 @@ impl GpuTraceScene {
         let b = &buffers;
         // Chunk k of the nodes and of the triangles; past their last, the first again (every
         // binding needs a buffer; the kernel reads only the chunks it has).
-        let (nodes, triangles) = (&b[5..5 + chunks.nodes.chunks as usize], &b[5 + chunks.nodes.chunks as usize..]);
+        let (nc, tc) = (chunks.nodes.chunks as usize, chunks.triangles.chunks as usize);
+        let (nodes, triangles) = (&b[5..5 + nc], &b[5 + nc..5 + nc + tc]);
         fn chunk(all: &[Buffer], k: u32) -> &Buffer {
             all.get(k as usize).unwrap_or(&all[0])
         }
@@ -196,6 +213,7 @@ impl GpuTraceScene {
             .buffer(7, vk::DescriptorType::UNIFORM_BUFFER, &b[4])
             .buffers(MORE_NODES, storage, &(1..STORAGE_CHUNKS).map(|k| chunk(nodes, k)).collect::<Vec<_>>())
             .buffers(MORE_TRIANGLES, storage, &(1..STORAGE_CHUNKS).map(|k| chunk(triangles, k)).collect::<Vec<_>>())
+            .buffer(TOP_NODES, vk::DescriptorType::UNIFORM_BUFFER, &b[5 + nc + tc])
             .submit(device);
         Ok(Self {
             layout: layout.disarm(),

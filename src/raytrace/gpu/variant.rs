@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of raytrace/bindings.glsl (constant_id 0–17), as src/raster/pass.rs does for
+//! specialization constants of raytrace/bindings.glsl (constant_id 0–18), as src/raster/pass.rs does for
 //! the rasterizer. A kernel that carries every object kind, material feature and camera model
 //! pays for all of them on every ray (on lavapipe, even behind a test that skips them:
 //! docs/bench.md#masked-branches); a specialised one neither compiles nor runs what the scene
@@ -73,7 +73,7 @@ pub(in crate::raytrace) struct Variant {
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 18;
+const CONSTANTS: usize = 19;
 
 /// Up to this many objects, a specialised kernel knows each one's kind: its object loops unroll
 /// into one test of one kind per object.
@@ -201,7 +201,8 @@ impl Variant {
                 VARIANT_DYNAMIC
             },
             per_invocation_counters: false,
-            chunks,
+            // Without a tree to read, one kernel whatever the uniform buffer holds.
+            chunks: Chunks { top_uniform: if specialised { 0 } else { chunks.top_uniform }, ..chunks },
         }
     }
 
@@ -215,7 +216,7 @@ impl Variant {
                 crate::sampling::cmj::grid(n.iter().product()).0
             }
         };
-        let [node_chunk, node_chunks, tri_chunk, tri_chunks] = self.chunks.values();
+        let [node_chunk, node_chunks, tri_chunk, tri_chunks, top_uniform] = self.chunks.values();
         [
             self.kinds,
             self.features,
@@ -235,6 +236,7 @@ impl Variant {
             node_chunks,
             tri_chunk,
             tri_chunks,
+            top_uniform,
         ]
     }
 
