@@ -202,26 +202,24 @@ Hit trace_objects(vec3 o, vec3 d, float t_min, float t_max, float time, bool any
     vec3 inv = 1.0 / d;
     // The next top-level node (src/raytrace/gpu/tlas.rs's threaded order: no stack).
     uint next = !kinds_known() && object_count() > 0u ? 0u : TLAS_END;
-    // Each object at most once: a leaf of the tree is one object.
-    [[unroll]] for (uint k = 0u; k < object_count(); ++k) {
+    // Each object at most once; through the tree (2n − 1 nodes: a leaf is one object) one node a
+    // pass, into an entered node's children, else past its subtree, testing the object of an
+    // entered leaf. A pass per node measured faster than a loop down to each leaf under the
+    // objects' loop (docs/bench.md#ray-tracing-at-scale-issue-22).
+    [[unroll]] for (uint k = 0u; k < (kinds_known() ? object_count() : 2u * object_count()); ++k) {
         uint i = k;
         if (!kinds_known()) {
-            // On through the tree to the next leaf the ray enters: into an entered node's
-            // children, else past its subtree.
-            i = 0xffffffffu;
-            while (next != TLAS_END) {
-                GpuNode n = top_node_at(next);
-                bool enter = slab(n, o, inv, t_min, t_max) != NO_HIT;
-                bool leaf = (n.count & TLAS_LEAF) != 0u;
-                next = enter && !leaf ? next + 1u : n.count & ~TLAS_LEAF;
-                if (enter && leaf) {
-                    i = n.left_or_first;
-                    break;
-                }
-            }
-            if (i == 0xffffffffu) {
+            if (next == TLAS_END) {
                 break;
             }
+            GpuNode n = top_node_at(next);
+            bool enter = slab(n, o, inv, t_min, t_max) != NO_HIT;
+            bool leaf = (n.count & TLAS_LEAF) != 0u;
+            next = enter && !leaf ? next + 1u : n.count & ~TLAS_LEAF;
+            if (!(enter && leaf)) {
+                continue;
+            }
+            i = n.left_or_first;
         }
         if (any && has_feature(VARIANT_SKIP_SELF) && i == skip) {
             continue;
