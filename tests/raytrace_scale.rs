@@ -154,6 +154,29 @@ fn past_sixteen_objects_the_bvh_draws_the_per_object_kernels_picture() {
     assert_eq!(differing, 0, "the BVH's picture differs from the per-object kernel's (RMSE {rmse})");
 }
 
+/// The top-level tree read from the node buffer, where it does not fit the device's
+/// maxUniformBufferRange (over about 1024 objects on lavapipe; here the device is told its range
+/// is 1 KiB, 32 nodes, fewer than the 24 objects' 47), draws the picture of the tree read from
+/// the uniform buffer bit for bit, validation-clean.
+#[test]
+fn a_tree_past_the_uniform_range_is_read_from_the_node_buffer_and_draws_the_same_picture() {
+    let many = common::scene(&shapes_scene(8));
+    let opts = ashlar::raytrace::gpu::TraceOptions { spp: 2, ..Default::default() };
+    let (mut device, counters) = common::validated_device();
+    let uniform = common::trace(&device, &many, 64, 48, &opts).unwrap();
+    let range = device.properties.limits.max_uniform_buffer_range;
+    device.properties.limits.max_uniform_buffer_range = 1024;
+    let storage = common::trace(&device, &many, 64, 48, &opts);
+    device.properties.limits.max_uniform_buffer_range = range;
+    drop(device);
+    let storage = storage.unwrap();
+    assert_eq!(counters.errors(), 0, "the validation layer reported errors (see stderr)");
+    let lit = uniform.pixels().filter(|p| p[0] != uniform.get_pixel(0, 0)[0]).count();
+    assert!(lit > 64 * 48 / 4, "the objects cover the picture ({lit} pixels differ from the corner)");
+    let differing = common::differing(&uniform, &storage);
+    assert_eq!(differing, 0, "the node buffer's picture differs (RMSE {})", common::rmse(&uniform, &storage));
+}
+
 /// An OBJ of the square [−1, 1]² at z = 0, gently waved, as a grid of `k` × `k` vertices
 /// (2(k − 1)² triangles).
 fn grid_obj(path: &std::path::Path, k: usize) {

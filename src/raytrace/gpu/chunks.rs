@@ -12,7 +12,7 @@ use crate::scene::Scene;
 use crate::vk::Device;
 
 use super::abi::{GpuNode, RtTriangle};
-use super::pack::SceneData;
+use super::pack::{SceneData, SPECIALISED_OBJECTS};
 
 // The triangle budget's triangles, and their BVHs' nodes (fewer than two a triangle), fit the
 // buffers there are at the smallest range: a scene within the budget is refused only by a device
@@ -85,9 +85,12 @@ impl Chunks {
     pub(in crate::raytrace) fn new(device: &Device, scene: &Scene, data: &SceneData) -> Result<Self, UserError> {
         let mut chunks = Self::for_range(u64::from(device.properties.limits.max_storage_buffer_range), scene, data)?;
         // The capacity is the device's, not the scene's: one kernel for every scene that fits.
+        // Only a scene whose kernel walks the tree gets the buffer (a kernel forced generic on a
+        // smaller one reads the node buffer: the same picture).
         let range = device.properties.limits.max_uniform_buffer_range.min(MAX_TOP_UNIFORM_BYTES);
         let capacity = range / std::mem::size_of::<GpuNode>() as u32;
-        if data.top_nodes > 0 && data.top_nodes <= capacity as usize {
+        let walks_tree = data.objects.len() > SPECIALISED_OBJECTS;
+        if walks_tree && data.top_nodes > 0 && data.top_nodes <= capacity as usize {
             chunks.top_uniform = capacity;
         }
         Ok(chunks)

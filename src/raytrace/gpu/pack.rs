@@ -17,6 +17,12 @@ use crate::scene::{polygon_normal, Scene, Shape};
 use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
 use super::{BVH_STACK, MAX_TEXTURES};
 
+/// Up to this many objects a kernel compiles its objects in (variant.rs: one unrolled test of one
+/// kind each, as far as `abi::KNOWN_KINDS` lets a kernel know each object's kind); past it, it
+/// traverses the top-level BVH (tlas.rs), which measured faster there
+/// (docs/bench.md#ray-tracing-at-scale-issue-22).
+pub(in crate::raytrace) const SPECIALISED_OBJECTS: usize = crate::abi::KNOWN_KINDS as usize;
+
 pub(in crate::raytrace) struct SceneData {
     /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*`, read by raytrace/lights.glsl).
     pub(in crate::raytrace) area_lights: Vec<crate::abi::AreaLightRecord>,

@@ -1,7 +1,7 @@
 //! The top level of the compute path's two-level BVH: a binned-SAH tree over the objects' world
 //! boxes (the analytic shapes and the mesh instances), one object per leaf, flattened into the
 //! front of the node buffer; each mesh's own triangle BVH stays below it. A kernel that does not
-//! compile its objects in (more than variant.rs's `SPECIALISED_OBJECTS`) traverses it
+//! compile its objects in (more than pack.rs's `SPECIALISED_OBJECTS`) traverses it
 //! (raytrace/traversal.glsl's `trace_objects`), so a ray's cost grows like the tree's depth, not
 //! the object count (docs/bench.md#ray-tracing-at-scale-issue-22).
 

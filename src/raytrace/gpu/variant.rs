@@ -20,7 +20,7 @@ use crate::abi::{
 
 use super::abi::Push;
 use super::chunks::Chunks;
-use super::pack::SceneData;
+use super::pack::{SceneData, SPECIALISED_OBJECTS};
 
 /// What the kernel keeps per pixel from one of its dispatches to the next.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,7 +51,7 @@ pub(in crate::raytrace) struct Variant {
     /// The object count, or `VARIANT_DYNAMIC`.
     pub(in crate::raytrace) objects: u32,
     /// Object i's kind (`OBJ_*`) in bits 4i..4i+3, objects 0–15; read only with a constant
-    /// object count of at most [`KNOWN_KINDS`].
+    /// object count of at most `abi::KNOWN_KINDS`.
     pub(in crate::raytrace) object_kinds: u64,
     /// Area light i's shape (`AREA_*` as 1–3) in bits 2i..2i+1, lights 0–15; 0: at run time.
     pub(in crate::raytrace) area_shapes: u32,
@@ -74,17 +74,6 @@ pub(in crate::raytrace) struct Variant {
 
 /// How many specialization constants the trace kernel has.
 const CONSTANTS: usize = 19;
-
-/// Up to this many objects, a specialised kernel knows each one's kind: its object loops unroll
-/// into one test of one kind per object.
-const KNOWN_KINDS: usize = crate::abi::KNOWN_KINDS as usize;
-
-/// Up to this many objects (at most [`KNOWN_KINDS`]) a kernel compiles its objects in (one
-/// unrolled test each); past it, it traverses the top-level BVH (src/raytrace/gpu/tlas.rs), which
-/// measured faster there (docs/bench.md#ray-tracing-at-scale-issue-22).
-const SPECIALISED_OBJECTS: usize = KNOWN_KINDS;
-
-const _SPECIALISED_KNOWN: () = assert!(SPECIALISED_OBJECTS <= KNOWN_KINDS);
 
 /// Every `OBJ_*` fits the table's 4 bits.
 const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
