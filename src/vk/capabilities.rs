@@ -73,6 +73,9 @@ pub struct Capabilities {
     /// them. ashlar does not enable them yet: its ray tracer traces its own BVH from a compute
     /// kernel on every device (the ray-query backend is issue 22's).
     pub ray_tracing: RayTracingExtensions,
+    /// The VK_KHR_format_feature_flags2 extension (its FormatProperties3 says whether a depth
+    /// format compares: `Device::depth_compare`). Queried, nothing to enable.
+    pub format_feature_flags2: bool,
 }
 
 /// Which of Vulkan's ray-tracing extensions a device offers (none of them enabled).
@@ -155,6 +158,7 @@ impl Capabilities {
             subgroup_arithmetic: subgroup.supported_stages.contains(vk::ShaderStageFlags::COMPUTE)
                 && subgroup.supported_operations.contains(vk::SubgroupFeatureFlags::ARITHMETIC),
             workarounds: Workarounds::for_driver(driver.driver_id, &driver_info),
+            format_feature_flags2: has(ash::khr::format_feature_flags2::NAME),
             ray_tracing: RayTracingExtensions {
                 acceleration_structure: has(ash::khr::acceleration_structure::NAME),
                 ray_query: has(ash::khr::ray_query::NAME),

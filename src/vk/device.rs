@@ -29,11 +29,9 @@ pub struct DeviceRequest<'a> {
 /// What [`Device::depth_compare`] found for a depth format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DepthCompare {
-    /// A comparison sampler may read it.
+    /// A comparison sampler may read it, with a linear filter too.
     pub compare: bool,
-    /// ... with a linear filter.
-    pub linear: bool,
-    /// ... which weighs the four comparisons bilinearly, as the PCF kernel in pairs of texels
+    /// ... whose linear filter weighs the four comparisons bilinearly, as the PCF kernel in pairs of texels
     /// relies on (shaders/include/shadow.glsl).
     pub bilinear: bool,
 }
@@ -295,24 +293,19 @@ impl Device {
     pub fn depth_compare(&self, format: vk::Format) -> DepthCompare {
         let sampled = self.format_properties(format).optimal_tiling_features;
         let legacy_linear = sampled.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR);
-        // SAFETY: `physical` was enumerated from this live instance.
-        let extensions = unsafe { self.instance.raw.enumerate_device_extension_properties(self.physical) };
-        let flags2 = extensions.is_ok_and(|list| {
-            list.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::khr::format_feature_flags2::NAME))
-        });
-        if !flags2 {
+        if !self.capabilities.format_feature_flags2 {
             let compare = sampled.contains(vk::FormatFeatureFlags::SAMPLED_IMAGE);
-            return DepthCompare { compare, linear: compare, bilinear: compare && legacy_linear };
+            return DepthCompare { compare, bilinear: compare && legacy_linear };
         }
         let mut props3 = vk::FormatProperties3::default();
         let mut props2 = vk::FormatProperties2::default().push_next(&mut props3);
-        // SAFETY: a query on the live physical device, which offers the extension, into
+        // SAFETY: a query on the live physical device, which offers format features 2, into
         // structures that outlive the call.
         unsafe { self.instance.raw.get_physical_device_format_properties2(self.physical, format, &mut props2) };
         let features = props3.optimal_tiling_features;
         let compare = features.contains(vk::FormatFeatureFlags2::SAMPLED_IMAGE_DEPTH_COMPARISON);
         let linear = legacy_linear || features.contains(vk::FormatFeatureFlags2::SAMPLED_IMAGE_FILTER_LINEAR);
-        DepthCompare { compare, linear: compare, bilinear: compare && linear }
+        DepthCompare { compare, bilinear: compare && linear }
     }
 
     /// The largest single allocation the device makes (`maxMemoryAllocationSize`, Vulkan 1.1's

@@ -76,22 +76,27 @@ uint object_kind(uint i, RtObject ob) {
     return (table >> (4u * (i % 8u))) & 15u;
 }
 
-// BVH node i and triangle i of the scene's split arrays (NODE_CHUNK in raytrace/bindings.glsl).
+// BVH node i and triangle i of the scene's split arrays (NODE_CHUNK in raytrace/bindings.glsl):
+// element i of `array` is at i % per of buffer i / per, one branch per buffer past the first.
 #define CHUNK_READ(array, k, chunks) \
     if (chunks > uint(k) && c == uint(k)) { \
         return array##k[j]; \
     }
-GpuNode node_at(uint i) {
-    if (NODE_CHUNKS == 1u) {
-        return nodes[i];
+#define CHUNKED_AT(T, name, array, chunks, per) \
+    T name(uint i) { \
+        if (chunks == 1u) { \
+            return array[i]; \
+        } \
+        uint c = i / per; \
+        uint j = i - c * per; \
+        CHUNK_READ(array, 1, chunks) CHUNK_READ(array, 2, chunks) CHUNK_READ(array, 3, chunks) \
+        CHUNK_READ(array, 4, chunks) CHUNK_READ(array, 5, chunks) CHUNK_READ(array, 6, chunks) \
+        CHUNK_READ(array, 7, chunks) \
+        return array[j]; \
     }
-    uint c = i / NODE_CHUNK;
-    uint j = i - c * NODE_CHUNK;
-    CHUNK_READ(nodes, 1, NODE_CHUNKS) CHUNK_READ(nodes, 2, NODE_CHUNKS) CHUNK_READ(nodes, 3, NODE_CHUNKS)
-    CHUNK_READ(nodes, 4, NODE_CHUNKS) CHUNK_READ(nodes, 5, NODE_CHUNKS) CHUNK_READ(nodes, 6, NODE_CHUNKS)
-    CHUNK_READ(nodes, 7, NODE_CHUNKS)
-    return nodes[j];
-}
+CHUNKED_AT(GpuNode, node_at, nodes, NODE_CHUNKS, NODE_CHUNK)
+CHUNKED_AT(RtTriangle, triangle_at, triangles, TRI_CHUNKS, TRI_CHUNK)
+
 // Top-level node i (src/raytrace/gpu/tlas.rs), from TopNodes where it holds them.
 // WORKAROUND(lavapipe 25.0): a uniform buffer's words at a per-lane index are gathered, a storage
 // buffer's loaded lane by lane (docs/bench.md#ray-tracing-at-scale-issue-22).
@@ -100,17 +105,6 @@ GpuNode top_node_at(uint i) {
         return top_nodes[i];
     }
     return node_at(i);
-}
-RtTriangle triangle_at(uint i) {
-    if (TRI_CHUNKS == 1u) {
-        return triangles[i];
-    }
-    uint c = i / TRI_CHUNK;
-    uint j = i - c * TRI_CHUNK;
-    CHUNK_READ(triangles, 1, TRI_CHUNKS) CHUNK_READ(triangles, 2, TRI_CHUNKS) CHUNK_READ(triangles, 3, TRI_CHUNKS)
-    CHUNK_READ(triangles, 4, TRI_CHUNKS) CHUNK_READ(triangles, 5, TRI_CHUNKS) CHUNK_READ(triangles, 6, TRI_CHUNKS)
-    CHUNK_READ(triangles, 7, TRI_CHUNKS)
-    return triangles[j];
 }
 
 vec3 obj_point(RtObject ob, vec3 p) {

@@ -35,14 +35,6 @@ float slab(GpuNode n, vec3 o, vec3 inv, float t_min, float t_max) {
 // more pass than the loop makes (docs/bench.md#loops-tested-at-the-bottom). Here one more node,
 // and one more triangle per leaf.
 
-// Of node l and l + 1 (at node_base), whether l is nearer (entered first; a missed box is the
-// farthest): the farther child is pushed first so the nearer one is visited first.
-bool left_first(uint node_base, uint l, vec3 o, vec3 inv, float t_min, float t_max) {
-    float tl = slab(node_at(node_base + l), o, inv, t_min, t_max);
-    float tr = slab(node_at(node_base + l + 1u), o, inv, t_min, t_max);
-    return (tl == NO_HIT ? 1e30 : tl) <= (tr == NO_HIT ? 1e30 : tr);
-}
-
 // Closest triangle of a mesh's BVH in (t_min, t_max); `any` stops at the first hit (shadows).
 // The stack holds 32 entries: an SAH tree over n triangles with leaves of ≤ 8 is far shallower
 // for any mesh a scene loads (src/raytrace/gpu/pack.rs checks the depth on upload).
@@ -81,10 +73,13 @@ float mesh_hit(RtObject ob, vec3 o, vec3 d, float t_min, float t_max, bool any, 
             continue;
         }
         uint l = n.left_or_first;
-        bool near_left = left_first(node_base, l, o, inv, t_min, t_max);
+        float tl = slab(node_at(node_base + l), o, inv, t_min, t_max);
+        float tr = slab(node_at(node_base + l + 1u), o, inv, t_min, t_max);
+        // Push the farther child first so the nearer one is visited first.
+        bool left_first = (tl == NO_HIT ? 1e30 : tl) <= (tr == NO_HIT ? 1e30 : tr);
         if (sp + 2 <= BVH_STACK) {
-            stack[sp++] = near_left ? l + 1u : l;
-            stack[sp++] = near_left ? l : l + 1u;
+            stack[sp++] = left_first ? l + 1u : l;
+            stack[sp++] = left_first ? l : l + 1u;
         }
     } while (sp > 0);
     return best;

@@ -390,7 +390,7 @@ impl ShadowPass {
             ))
             .into());
         }
-        let filter = if options.filter == ShadowFilter::Hard || !support.linear {
+        let filter = if options.filter == ShadowFilter::Hard || !support.compare {
             vk::Filter::NEAREST
         } else {
             vk::Filter::LINEAR

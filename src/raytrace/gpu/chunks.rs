@@ -70,9 +70,9 @@ pub(in crate::raytrace) struct Chunks {
     pub(in crate::raytrace) nodes: Split,
     pub(in crate::raytrace) triangles: Split,
     /// The top-level nodes the uniform buffer of raytrace/bindings.glsl's `TopNodes` holds where
-    /// they all fit it, else 0 (read from the node buffer); 0 in the variant of a kernel that
-    /// compiles its objects in (variant.rs), which reads no tree. WORKAROUND(lavapipe 25.0): llvmpipe gathers a uniform
-    /// buffer's words at a per-lane index, and loads a storage buffer's lane by lane
+    /// the kernel walks the tree and it all fits, else 0 (read from the node buffer, or not at
+    /// all by a kernel that compiles its objects in). WORKAROUND(lavapipe 25.0): llvmpipe gathers
+    /// a uniform buffer's words at a per-lane index, and loads a storage buffer's lane by lane
     /// (docs/bench.md#ray-tracing-at-scale-issue-22).
     pub(in crate::raytrace) top_uniform: u32,
 }

@@ -10,8 +10,12 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use crate::raytrace::cpu::bvh::{Bvh, SplitMethod};
 
 use super::abi::GpuNode;
-use super::BVH_STACK;
 use crate::abi::{TLAS_END, TLAS_LEAF};
+
+/// The deepest top-level tree kept from the SAH. The walk has no stack, so depth is not a limit
+/// of the kernel's, but the SAH can chain boxes that grow geometrically one inside the next,
+/// and a ray down a chain visits every node of it.
+const MAX_DEPTH: usize = 32;
 
 /// The world box of an object whose object-space box is `[lo, hi]` under `model`, swept over its
 /// motion `velocity · t` for t in `times` (the shutter's ends, and 0 where rays are traced at
@@ -42,11 +46,10 @@ pub(in crate::raytrace) fn world_box(lo: Vec3, hi: Vec3, model: Mat4, velocity: 
 /// object's index. WORKAROUND(lavapipe 25.0): a stack indexed per lane lives in scratch memory,
 /// and each push and pop is a scatter or gather lane by lane
 /// (docs/bench.md#ray-tracing-at-scale-issue-22). The binned SAH, or where its tree is deeper
-/// than the kernel's traversal stack, object medians (depth ⌈log₂ n⌉ + 1).
+/// than [`MAX_DEPTH`], object medians (depth ⌈log₂ n⌉ + 1).
 pub(in crate::raytrace) fn build(boxes: &[[DVec3; 2]]) -> Vec<GpuNode> {
     let mut bvh = Bvh::over_boxes(boxes, SplitMethod::Sah, 1);
-    // A depth-first walk that pushes both children holds at most depth + 1 entries.
-    if !bvh.nodes.is_empty() && bvh.depth(0) + 1 > BVH_STACK {
+    if !bvh.nodes.is_empty() && bvh.depth(0) > MAX_DEPTH {
         bvh = Bvh::over_boxes(boxes, SplitMethod::Median, 1);
     }
     if bvh.nodes.is_empty() {
@@ -132,6 +135,6 @@ mod tests {
             above.push(end);
         }
         assert!(seen.iter().all(|&s| s == 1), "each object in exactly one leaf");
-        assert!(depth < BVH_STACK, "depth {depth}");
+        assert!(depth <= MAX_DEPTH, "depth {depth}");
     }
 }

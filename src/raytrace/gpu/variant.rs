@@ -190,8 +190,8 @@ impl Variant {
                 VARIANT_DYNAMIC
             },
             per_invocation_counters: false,
-            // Without a tree to read, one kernel whatever the uniform buffer holds.
-            chunks: Chunks { top_uniform: if specialised { 0 } else { chunks.top_uniform }, ..chunks },
+            // Chunks::new gives the tree a uniform buffer only where the kernel walks it.
+            chunks,
         }
     }
 
