@@ -110,8 +110,10 @@ abi_constants! {
     AREA_DISC: f32 = 2.0;
     AREA_SPHERE: f32 = 3.0;
 
-    /// Distinct albedo textures one ray-traced scene may use.
-    MAX_TEXTURES: i32 = 4;
+    /// Distinct albedo textures one ray-traced scene may use: the least maxPerStageDescriptorSamplers
+    /// Vulkan lets a device have, so that every device takes the texture array (the trace
+    /// kernel samples no other texture).
+    MAX_TEXTURES: i32 = 16;
     /// Up to this many objects a specialised trace kernel knows each one's kind (raytrace/bindings.glsl's
     /// OBJECT_KINDS_LO / _HI) and reads their records from the scene's uniform buffer.
     KNOWN_KINDS: u32 = 16;

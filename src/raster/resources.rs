@@ -14,7 +14,7 @@ use crate::filtering::SamplerDesc;
 use crate::geometry::mesh::MeshData;
 use crate::geometry::obj::{self, ObjFile};
 use crate::geometry::transform::{model_matrix, normal_matrix};
-use crate::geometry::{mtl::MtlMaterial, wavefront};
+use crate::geometry::wavefront;
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
@@ -23,6 +23,7 @@ pub use crate::raster::mesh_buffers::GpuMesh;
 use crate::raster::mesh_buffers::{self, MeshBlock};
 use crate::raster::specialize::{MaterialConstants, PipelineKey};
 use crate::raster::tessellate::{self, Plan, ViewBound};
+use crate::scene::mtl::MtlMaterials;
 use crate::scene::{Material, Object, Scene, Shape};
 use crate::shading::Surface;
 use crate::vk::guard::{destroy_in_order, Guard};
@@ -123,8 +124,7 @@ fn object_meshes(
     model: &Mat4,
     view: &ViewBound,
     objs: &HashMap<(&str, bool), ObjFile>,
-    materials: &mut Vec<Material>,
-    mtl_base: &mut HashMap<String, usize>,
+    mtl: &mut MtlMaterials,
 ) -> Result<Vec<(String, MeshData, usize)>, UserError> {
     let Shape::Mesh { path } = &object.shape else {
         let (label, data) = tessellate::shape_mesh(&object.shape, model, view)
@@ -137,58 +137,16 @@ fn object_meshes(
     if !object.use_mtl {
         return Ok(vec![(name, file.merged(), object.material)]);
     }
-    let base = match mtl_base.get(path) {
-        Some(&b) => b,
-        None => {
-            let b = materials.len();
-            for m in &file.materials {
-                materials.push(mtl_material(m, &scene.materials[object.material], &name));
-            }
-            mtl_base.insert(path.clone(), b);
-            b
-        }
-    };
+    let materials = mtl.of_parts(scene, path, file, object.material);
     Ok(file
         .parts
         .iter()
-        .map(|(id, data)| match *id {
-            Some(i) => (format!("{name} [{}]", wavefront::show(&file.materials[i].name)), data.clone(), base + i),
-            None => (name.clone(), data.clone(), object.material),
+        .zip(materials)
+        .map(|((id, data), material)| match *id {
+            Some(i) => (format!("{name} [{}]", wavefront::show(&file.materials[i].name)), data.clone(), material),
+            None => (name.clone(), data.clone(), material),
         })
         .collect())
-}
-
-/// An MTL material as the notes' Phong parameters: Ka → k_a, Kd → k_d, Ks → k_s, Ns → n, map_Kd
-/// → the texture (`-clamp on`: clamped), bump → the bump map (`-bm` × the default bump scale),
-/// norm → the normal map. What the MTL leaves out, and the shading and sampling, come from
-/// `fallback` (the object's default material, which `--shading` also sets). The MTL reader
-/// checked the numbers (finite, not negative) with their lines.
-fn mtl_material(m: &MtlMaterial, fallback: &Material, obj: &str) -> Material {
-    let p = &m.phong;
-    let rgb = |c: Option<[f32; 3]>, d: Vec3| c.map_or(d, Vec3::from);
-    let mut material = Material {
-        name: format!("{obj} [{}]", wavefront::show(&m.name)),
-        ka: rgb(p.ambient, fallback.ka),
-        kd: rgb(p.diffuse, fallback.kd),
-        ks: rgb(p.specular, fallback.ks),
-        shininess: p.shininess.unwrap_or(fallback.shininess),
-        ..fallback.clone()
-    };
-    if let Some(map) = &m.diffuse_map {
-        material.texture = Some(map.path.clone());
-        if map.clamp {
-            material.sampler.wrap = crate::filtering::Wrap::Clamp;
-        }
-    }
-    // A map the MTL gives replaces the fallback's; a material takes one height or normal map.
-    if let Some(map) = &m.bump_map {
-        material.bump = Some((map.path.clone(), crate::scene::DEFAULT_HEIGHT_SCALE * map.bump_multiplier));
-        (material.displacement, material.normal_map) = (None, None);
-    } else if let Some(map) = &m.normal_map {
-        material.normal_map = Some(map.path.clone());
-        (material.displacement, material.bump) = (None, None);
-    }
-    material
 }
 
 /// A mesh on the CPU: its label, its vertices and indices, and the levels a draw chooses from.
@@ -318,8 +276,7 @@ impl SceneData {
         let mut cpu_meshes: Vec<CpuMesh> = Vec::new();
         let mut chains: HashMap<usize, Chain> = HashMap::new();
         let mut draws = Vec::new();
-        let mut materials: Vec<Material> = scene.materials.clone();
-        let mut mtl_base: HashMap<String, usize> = HashMap::new();
+        let mut mtl = MtlMaterials::new(scene);
         for (index, object) in scene.objects.iter().enumerate() {
             let model = model_matrix(object.translate, object.rotate, object.scale);
             let parts = match lod::chain_label(&object.shape) {
@@ -351,9 +308,7 @@ impl SceneData {
                 }
                 None => {
                     let mut parts = Vec::new();
-                    for (label, data, material) in
-                        object_meshes(scene, index, object, &model, view, &objs, &mut materials, &mut mtl_base)?
-                    {
+                    for (label, data, material) in object_meshes(scene, index, object, &model, view, &objs, &mut mtl)? {
                         let mesh = match mesh_index.get(&label) {
                             Some(&i) => i,
                             None => {
@@ -374,7 +329,7 @@ impl SceneData {
                 }
             };
             for (mesh, material) in parts {
-                let m = &materials[material];
+                let m = &mtl.materials[material];
                 let push = ObjectPush::new(model);
                 let pipeline = PipelineKey {
                     shading: m.shading,
@@ -404,11 +359,11 @@ impl SceneData {
         }
         // Only the materials some draw uses get textures, a uniform slice and a set: an MTL
         // may define materials (and name textures) that no face uses.
-        let mut slot = vec![None; materials.len()];
+        let mut slot = vec![None; mtl.materials.len()];
         let mut used = Vec::new();
         for d in &mut draws {
             d.material = *slot[d.material].get_or_insert_with(|| {
-                used.push(materials[d.material].clone());
+                used.push(mtl.materials[d.material].clone());
                 used.len() - 1
             });
         }

@@ -5,6 +5,7 @@
 
 pub mod area_light;
 mod file;
+pub mod mtl;
 mod parse;
 mod range;
 

@@ -100,6 +100,9 @@ layout(constant_id = 14) const uint NODE_CHUNK = 0xffffffffu;
 layout(constant_id = 15) const uint NODE_CHUNKS = 1u;
 layout(constant_id = 16) const uint TRI_CHUNK = 0xffffffffu;
 layout(constant_id = 17) const uint TRI_CHUNKS = 1u;
+// TEXTURES: how many of the array's textures the scene's materials sample, rounded up to a power
+// of two (scenes with about as many share a kernel); albedo compiles no case past it.
+layout(constant_id = 19) const uint TEXTURES = MAX_TEXTURES;
 
 bool has_kind(uint kind) {
     return (KINDS & (1u << kind)) != 0u;

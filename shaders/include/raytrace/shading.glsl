@@ -9,18 +9,29 @@
 // The material's albedo texture at uv (linear; the sRGB texture decodes on sampling). Compute
 // shaders have no derivatives, so level 0 is sampled; supersampling is the filter.
 // WORKAROUND(lavapipe 22.3): each case has a constant index, since without descriptorIndexing the
-// texture array cannot be indexed per lane (docs/bench.md#albedo-textures).
+// texture array cannot be indexed per lane (docs/bench.md#albedo-textures). Cases past the
+// scene's TEXTURES fold away when the kernel is specialised.
+#define ALBEDO_CASE(k) \
+    case k: \
+        if (uint(k) < TEXTURES) { \
+            return textureLod(textures[k], st, 0.0).rgb; \
+        } \
+        break;
 vec3 albedo(RtMaterial m, vec2 uv) {
     int i = int(m.rti.w);
     vec2 st = m.uv_rect.xy + uv * m.uv_scale_flags.xy * (m.uv_rect.zw - m.uv_rect.xy);
     switch (i) {
-    case 0: return textureLod(textures[0], st, 0.0).rgb;
-    case 1: return textureLod(textures[1], st, 0.0).rgb;
-    case 2: return textureLod(textures[2], st, 0.0).rgb;
-    case 3: return textureLod(textures[3], st, 0.0).rgb;
+        ALBEDO_CASE(0) ALBEDO_CASE(1) ALBEDO_CASE(2) ALBEDO_CASE(3)
+        ALBEDO_CASE(4) ALBEDO_CASE(5) ALBEDO_CASE(6) ALBEDO_CASE(7)
+        ALBEDO_CASE(8) ALBEDO_CASE(9) ALBEDO_CASE(10) ALBEDO_CASE(11)
+        ALBEDO_CASE(12) ALBEDO_CASE(13) ALBEDO_CASE(14) ALBEDO_CASE(15)
     }
     return vec3(1.0);
 }
+// The switch's cases are the array's elements.
+#if MAX_TEXTURES != 16
+#error albedo's ALBEDO_CASEs must cover MAX_TEXTURES
+#endif
 
 // Phong's diffuse and specular terms of one light; without VARIANT_SPECULAR every k_s is 0, so
 // the specular term is +0 and is not compiled.

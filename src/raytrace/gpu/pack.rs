@@ -7,12 +7,15 @@ use anyhow::Result;
 use glam::{DVec3, Mat4, Vec3};
 
 use crate::error::UserError;
+use crate::geometry::mesh::MeshData;
+use crate::geometry::obj::{load_obj_parts, ObjFile};
 use crate::geometry::transform::{model_matrix, normal_matrix};
 use crate::gpu::texture;
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raytrace::cpu::bvh::Bvh;
 use crate::raytrace::cpu::triangle::Triangle;
-use crate::scene::{polygon_normal, Scene, Shape};
+use crate::scene::mtl::MtlMaterials;
+use crate::scene::{polygon_normal, Material, Scene, Shape};
 
 use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
 use super::{BVH_STACK, MAX_TEXTURES};
@@ -42,20 +45,18 @@ pub(in crate::raytrace) fn cols(m: Mat4) -> [[f32; 4]; 4] {
 
 /// A mesh's triangles in object space, permuted into BVH leaf order, and its nodes. Its
 /// triangles are taken from `triangles_left` (the scene's triangle budget: each mesh is stored
-/// once, however many objects draw it) before anything is built from them.
+/// once, however many objects draw it) before anything is built from them. `name`: its file.
 pub(in crate::raytrace) fn mesh_data(
-    scene: &Scene,
-    path: &str,
+    name: &str,
+    mesh: &MeshData,
     triangles_left: &mut u64,
 ) -> Result<(Vec<GpuNode>, Vec<RtTriangle>), UserError> {
-    let mesh = crate::geometry::obj::load_obj(&scene.source, path)?;
     let count = mesh.triangle_count() as u64;
     if count > *triangles_left {
         let max = crate::limits::MAX_SCENE_TRIANGLES;
         let left = if *triangles_left < max { format!("the {triangles_left} left of ") } else { String::new() };
         return Err(UserError::Message(format!(
-            "{}: {count} triangles, more than {left}the ray tracer's budget of {max} triangles a scene (the rasterizer's too)",
-            scene.source.describe(path),
+            "{name}: {count} triangles, more than {left}the ray tracer's budget of {max} triangles a scene (the rasterizer's too)",
         )));
     }
     *triangles_left -= count;
@@ -74,8 +75,7 @@ pub(in crate::raytrace) fn mesh_data(
     let depth = bvh.depth(0);
     if depth + 1 > BVH_STACK {
         return Err(UserError::Message(format!(
-            "{}: its BVH is {depth} levels deep, more than the GPU traversal's stack of {BVH_STACK}",
-            scene.source.describe(path)
+            "{name}: its BVH is {depth} levels deep, more than the GPU traversal's stack of {BVH_STACK}",
         )));
     }
     let nodes = bvh
@@ -97,154 +97,206 @@ pub(in crate::raytrace) fn mesh_data(
     Ok((nodes, triangles))
 }
 
+/// The materials `used` (the scene's, then the MTL materials some face uses) as the kernel's
+/// records, and their distinct textures, decoded within `budget`.
+fn pack_materials(
+    scene: &Scene,
+    used: &[&Material],
+    budget: &mut Budget,
+) -> Result<(Vec<RtMaterial>, Vec<image::RgbaImage>), UserError> {
+    let mut texture_paths: Vec<&str> = Vec::new();
+    let mut images = Vec::new();
+    let mut materials = Vec::new();
+    for m in used {
+        let texture = match &m.texture {
+            None => -1.0,
+            Some(path) => {
+                let index = match texture_paths.iter().position(|p| p == path) {
+                    Some(i) => i,
+                    None => {
+                        if texture_paths.len() == MAX_TEXTURES {
+                            return Err(UserError::Message(format!(
+                                "{}: the ray tracer takes at most {MAX_TEXTURES} distinct textures, the array every Vulkan device can bind (material {:?})",
+                                scene.origin, m.name
+                            )));
+                        }
+                        let name = scene.source.describe(path);
+                        images.push(texture::decode(
+                            &scene.source.read(path, FileKind::Image)?,
+                            &name,
+                            &mut budget.textures,
+                            ImageUse::Texture,
+                        )?);
+                        texture_paths.push(path);
+                        texture_paths.len() - 1
+                    }
+                };
+                index as f32
+            }
+        };
+        materials.push(RtMaterial {
+            ka: m.ka.extend(0.0).into(),
+            kd: m.kd.extend(0.0).into(),
+            ks_n: m.ks.extend(m.shininess).into(),
+            rti: [m.reflectivity, m.transparency, m.ior, texture],
+            uv_scale_flags: [m.uv_scale[0], m.uv_scale[1], m.two_sided as u32 as f32, 0.0],
+            uv_rect: m.uv_rect,
+        });
+    }
+    Ok((materials, images))
+}
+
 impl SceneData {
     /// `budget`: the textures' memory and the meshes' triangles.
     pub(in crate::raytrace) fn new(scene: &Scene, budget: &mut Budget) -> Result<Self, UserError> {
-        let mut texture_paths: Vec<&str> = Vec::new();
-        let mut images = Vec::new();
-        let mut materials = Vec::new();
-        for m in &scene.materials {
-            let texture = match &m.texture {
-                None => -1.0,
-                Some(path) => {
-                    let index = match texture_paths.iter().position(|p| p == path) {
-                        Some(i) => i,
-                        None => {
-                            if texture_paths.len() == MAX_TEXTURES {
-                                return Err(UserError::Message(format!(
-                                    "{}: the ray tracer takes at most {MAX_TEXTURES} distinct textures (material {:?})",
-                                    scene.origin, m.name
-                                )));
-                            }
-                            let name = scene.source.describe(path);
-                            images.push(texture::decode(
-                                &scene.source.read(path, FileKind::Image)?,
-                                &name,
-                                &mut budget.textures,
-                                ImageUse::Texture,
-                            )?);
-                            texture_paths.push(path);
-                            texture_paths.len() - 1
-                        }
-                    };
-                    index as f32
-                }
-            };
-            materials.push(RtMaterial {
-                ka: m.ka.extend(0.0).into(),
-                kd: m.kd.extend(0.0).into(),
-                ks_n: m.ks.extend(m.shininess).into(),
-                rti: [m.reflectivity, m.transparency, m.ior, texture],
-                uv_scale_flags: [m.uv_scale[0], m.uv_scale[1], m.two_sided as u32 as f32, 0.0],
-                uv_rect: m.uv_rect,
-            });
-        }
-
         let mut objects = Vec::new();
         let mut polygon_vertices = Vec::new();
         let mut nodes = Vec::new();
         let mut triangles = Vec::new();
-        // Meshes by path: each file is loaded and its BVH built once, however many objects use it.
-        let mut meshes: HashMap<&str, (u32, u32)> = HashMap::new();
+        let mut mtl = MtlMaterials::new(scene);
+        // OBJ files by path and whether their MTL is used: each read once.
+        let mut files: HashMap<(&str, bool), ObjFile> = HashMap::new();
+        // Meshes by file and part: each stored and its BVH built once, however many objects use it.
+        let mut meshes: HashMap<(&str, bool, usize), (u32, u32)> = HashMap::new();
         // Each object's world box, for the top-level BVH.
         let mut boxes = Vec::with_capacity(scene.objects.len());
         let times = [0.0, scene.lens.shutter[0], scene.lens.shutter[1]];
         for o in &scene.objects {
             let model = model_matrix(o.translate, o.rotate, o.scale);
             let n = normal_matrix(&model);
-            let mut info = [0u32, o.material as u32, 0, 0];
-            let mut params = [0.0f32; 4];
-            let uniform = (o.scale.abs() - Vec3::splat(o.scale.x.abs())).abs().max_element() <= 1e-6 * o.scale.x.abs();
-            let kind = match &o.shape {
-                Shape::Sphere if uniform => {
-                    params = [o.translate.x, o.translate.y, o.translate.z, o.scale.x.abs()];
-                    ObjectKind::SphereWorld
-                }
-                Shape::Sphere => ObjectKind::Sphere,
-                Shape::Plane => ObjectKind::Plane,
-                Shape::Cube => ObjectKind::Cube,
-                Shape::Disc => ObjectKind::Disc,
-                Shape::Cylinder { caps } => {
-                    params[0] = *caps as u32 as f32;
-                    ObjectKind::Cylinder
-                }
-                Shape::Cone { caps } => {
-                    params[0] = *caps as u32 as f32;
-                    ObjectKind::Cone
-                }
-                Shape::Torus { major, minor } => {
-                    params = [*major, *minor, 0.0, 0.0];
-                    ObjectKind::Torus
-                }
-                Shape::Polygon { vertices } => {
-                    // The notes' plane N·P + d = 0 through the centroid, N by Newell's method.
-                    let normal = polygon_normal(vertices).normalize();
-                    let centroid = vertices.iter().copied().sum::<Vec3>() / vertices.len() as f32;
-                    params = [normal.x, normal.y, normal.z, -normal.dot(centroid)];
-                    info[2] = polygon_vertices.len() as u32;
-                    info[3] = vertices.len() as u32;
-                    polygon_vertices.extend(vertices.iter().map(|v| v.extend(0.0).to_array()));
-                    ObjectKind::Polygon
-                }
+            // An OBJ drawn with its MTL is one traced object per material's part of it (the
+            // rasterizer's draws): each part keeps the one material its records hold.
+            let pieces: Vec<(Option<(u32, u32)>, usize)> = match &o.shape {
                 Shape::Mesh { path } => {
-                    let (node_base, tri_base) = match meshes.get(path.as_str()) {
-                        Some(&bases) => bases,
-                        None => {
-                            let (n, t) = mesh_data(scene, path, &mut budget.triangles)?;
-                            let bases = (nodes.len() as u32, triangles.len() as u32);
-                            nodes.extend(n);
-                            triangles.extend(t);
-                            meshes.insert(path, bases);
-                            bases
+                    let key = (path.as_str(), o.use_mtl);
+                    let file = match files.entry(key) {
+                        std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+                        std::collections::hash_map::Entry::Vacant(e) => {
+                            e.insert(load_obj_parts(&scene.source, path, o.use_mtl)?)
                         }
                     };
-                    info[2] = node_base;
-                    info[3] = tri_base;
-                    ObjectKind::Mesh
+                    let materials =
+                        if o.use_mtl { mtl.of_parts(scene, path, file, o.material) } else { vec![o.material] };
+                    let mut pieces = Vec::with_capacity(materials.len());
+                    for (part, material) in materials.into_iter().enumerate() {
+                        let bases = match meshes.get(&(key.0, key.1, part)) {
+                            Some(&bases) => bases,
+                            None => {
+                                let mesh = if o.use_mtl { file.parts[part].1.clone() } else { file.merged() };
+                                let name = scene.source.describe(path);
+                                let (n, t) = mesh_data(&name, &mesh, &mut budget.triangles)?;
+                                let bases = (nodes.len() as u32, triangles.len() as u32);
+                                nodes.extend(n);
+                                triangles.extend(t);
+                                meshes.insert((key.0, key.1, part), bases);
+                                bases
+                            }
+                        };
+                        pieces.push((Some(bases), material));
+                    }
+                    pieces
                 }
+                _ => vec![(None, o.material)],
             };
-            info[0] = kind as u32;
-            // The largest |coordinate| of the object in its own space: the shader's bound on a
-            // hit point's error grows with it (raytrace/surface.glsl, object_point_error).
-            let extent = match &o.shape {
-                Shape::Torus { major, minor } => major + minor,
-                Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),
-                Shape::Mesh { .. } => {
-                    let root = &nodes[info[2] as usize];
-                    Vec3::from(root.min_corner).abs().max(Vec3::from(root.max_corner).abs()).max_element()
-                }
-                _ => 1.0,
-            };
-            // The object-space box the kind's test stays in (raytrace/intersect.glsl).
-            let (lo, hi) = match &o.shape {
-                Shape::Plane | Shape::Disc => (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 0.0, 1.0)),
-                Shape::Torus { major, minor } => {
-                    let r = major + minor;
-                    (Vec3::new(-r, -minor, -r), Vec3::new(r, *minor, r))
-                }
-                Shape::Polygon { vertices } => (
-                    vertices.iter().copied().fold(Vec3::INFINITY, Vec3::min),
-                    vertices.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max),
-                ),
-                Shape::Mesh { .. } => {
-                    let root = &nodes[info[2] as usize];
-                    (Vec3::from(root.min_corner), Vec3::from(root.max_corner))
-                }
-                _ => (Vec3::splat(-1.0), Vec3::ONE),
-            };
-            boxes.push(super::tlas::world_box(lo, hi, model, o.velocity, &times));
-            let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
-            objects.push(RtObject {
-                // Inverted in f64 and rounded once, so that it undoes `model` to within an ulp
-                // per entry (glam's f32 inverse loses more, far from the origin).
-                world_to_object: cols(model.as_dmat4().inverse().as_mat4()),
-                object_to_world: cols(model),
-                normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
-                info,
-                params,
-                velocity: o.velocity.extend(extent).into(),
+            for (bases, material) in pieces {
+                let mut info = [0u32, material as u32, 0, 0];
+                let mut params = [0.0f32; 4];
+                let uniform =
+                    (o.scale.abs() - Vec3::splat(o.scale.x.abs())).abs().max_element() <= 1e-6 * o.scale.x.abs();
+                let kind = match &o.shape {
+                    Shape::Sphere if uniform => {
+                        params = [o.translate.x, o.translate.y, o.translate.z, o.scale.x.abs()];
+                        ObjectKind::SphereWorld
+                    }
+                    Shape::Sphere => ObjectKind::Sphere,
+                    Shape::Plane => ObjectKind::Plane,
+                    Shape::Cube => ObjectKind::Cube,
+                    Shape::Disc => ObjectKind::Disc,
+                    Shape::Cylinder { caps } => {
+                        params[0] = *caps as u32 as f32;
+                        ObjectKind::Cylinder
+                    }
+                    Shape::Cone { caps } => {
+                        params[0] = *caps as u32 as f32;
+                        ObjectKind::Cone
+                    }
+                    Shape::Torus { major, minor } => {
+                        params = [*major, *minor, 0.0, 0.0];
+                        ObjectKind::Torus
+                    }
+                    Shape::Polygon { vertices } => {
+                        // The notes' plane N·P + d = 0 through the centroid, N by Newell's method.
+                        let normal = polygon_normal(vertices).normalize();
+                        let centroid = vertices.iter().copied().sum::<Vec3>() / vertices.len() as f32;
+                        params = [normal.x, normal.y, normal.z, -normal.dot(centroid)];
+                        info[2] = polygon_vertices.len() as u32;
+                        info[3] = vertices.len() as u32;
+                        polygon_vertices.extend(vertices.iter().map(|v| v.extend(0.0).to_array()));
+                        ObjectKind::Polygon
+                    }
+                    Shape::Mesh { .. } => {
+                        let (node_base, tri_base) = bases.expect("a mesh's pieces have their mesh");
+                        info[2] = node_base;
+                        info[3] = tri_base;
+                        ObjectKind::Mesh
+                    }
+                };
+                info[0] = kind as u32;
+                // The largest |coordinate| of the object in its own space: the shader's bound on a
+                // hit point's error grows with it (raytrace/surface.glsl, object_point_error).
+                let extent = match &o.shape {
+                    Shape::Torus { major, minor } => major + minor,
+                    Shape::Polygon { vertices } => vertices.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max),
+                    Shape::Mesh { .. } => {
+                        let root = &nodes[info[2] as usize];
+                        Vec3::from(root.min_corner).abs().max(Vec3::from(root.max_corner).abs()).max_element()
+                    }
+                    _ => 1.0,
+                };
+                // The object-space box the kind's test stays in (raytrace/intersect.glsl).
+                let (lo, hi) = match &o.shape {
+                    Shape::Plane | Shape::Disc => (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 0.0, 1.0)),
+                    Shape::Torus { major, minor } => {
+                        let r = major + minor;
+                        (Vec3::new(-r, -minor, -r), Vec3::new(r, *minor, r))
+                    }
+                    Shape::Polygon { vertices } => (
+                        vertices.iter().copied().fold(Vec3::INFINITY, Vec3::min),
+                        vertices.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max),
+                    ),
+                    Shape::Mesh { .. } => {
+                        let root = &nodes[info[2] as usize];
+                        (Vec3::from(root.min_corner), Vec3::from(root.max_corner))
+                    }
+                    _ => (Vec3::splat(-1.0), Vec3::ONE),
+                };
+                boxes.push(super::tlas::world_box(lo, hi, model, o.velocity, &times));
+                let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
+                objects.push(RtObject {
+                    // Inverted in f64 and rounded once, so that it undoes `model` to within an ulp
+                    // per entry (glam's f32 inverse loses more, far from the origin).
+                    world_to_object: cols(model.as_dmat4().inverse().as_mat4()),
+                    object_to_world: cols(model),
+                    normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
+                    info,
+                    params,
+                    velocity: o.velocity.extend(extent).into(),
+                });
+            }
+        }
+        // The scene's materials keep their indices; of the MTL materials only those some face
+        // uses are packed (an MTL may name a texture no face shows).
+        let mut slot: Vec<Option<u32>> =
+            (0..mtl.materials.len()).map(|i| (i < scene.materials.len()).then_some(i as u32)).collect();
+        let mut used: Vec<&Material> = scene.materials.iter().collect();
+        for o in &mut objects {
+            let m = &mut o.info[1];
+            *m = *slot[*m as usize].get_or_insert_with(|| {
+                used.push(&mtl.materials[*m as usize]);
+                used.len() as u32 - 1
             });
         }
+        let (materials, images) = pack_materials(scene, &used, budget)?;
         // The top-level BVH goes first in the node buffer: the meshes' nodes move up behind it.
         let top = super::tlas::build(&boxes);
         for o in objects.iter_mut().filter(|o| o.info[0] == ObjectKind::Mesh as u32) {

@@ -1,5 +1,5 @@
 //! Which trace kernel a scene and render get: the one place that maps them to the
-//! specialization constants of raytrace/bindings.glsl (constant_id 0–18), as src/raster/pass.rs does for
+//! specialization constants of raytrace/bindings.glsl (constant_id 0–19), as src/raster/pass.rs does for
 //! the rasterizer. A kernel that carries every object kind, material feature and camera model
 //! pays for all of them on every ray (on lavapipe, even behind a test that skips them:
 //! docs/bench.md#masked-branches); a specialised one neither compiles nor runs what the scene
@@ -64,6 +64,9 @@ pub(in crate::raytrace) struct Variant {
     /// uniform buffer), else `VARIANT_DYNAMIC` (one value for all such scenes, so that they share
     /// a kernel).
     pub(in crate::raytrace) materials: u32,
+    /// The distinct textures the kernel samples, rounded up to a power of two (at most
+    /// `MAX_TEXTURES`).
+    pub(in crate::raytrace) textures: u32,
     /// Not a constant but which build of trace.comp: the one that adds its ray counters per
     /// invocation (NO_SUBGROUP_ARITHMETIC), as a device without subgroup arithmetic gets.
     pub(in crate::raytrace) per_invocation_counters: bool,
@@ -73,7 +76,7 @@ pub(in crate::raytrace) struct Variant {
 }
 
 /// How many specialization constants the trace kernel has.
-const CONSTANTS: usize = 19;
+const CONSTANTS: usize = 20;
 
 /// Every `OBJ_*` fits the table's 4 bits.
 const _KIND_BITS_FIT: () = assert!(crate::abi::OBJ_CUBE < 16 && crate::abi::OBJ_MESH < 16);
@@ -96,6 +99,7 @@ impl Variant {
         light_samples: VARIANT_DYNAMIC,
         spp: VARIANT_DYNAMIC,
         materials: VARIANT_DYNAMIC,
+        textures: crate::abi::MAX_TEXTURES as u32,
         per_invocation_counters: false,
         chunks: Chunks::WHOLE,
     };
@@ -118,7 +122,10 @@ impl Variant {
                         (g.lights, g.area_lights, g.area_shapes, g.light_samples)
                 }
                 "aa" => (v.aa, v.spp) = (g.aa, g.spp),
-                "objects" => (v.objects, v.object_kinds, v.materials) = (g.objects, g.object_kinds, g.materials),
+                "objects" => {
+                    (v.objects, v.object_kinds, v.materials, v.textures) =
+                        (g.objects, g.object_kinds, g.materials, g.textures)
+                }
                 "counters" => v.per_invocation_counters = true,
                 _ => crate::verbose!("trace: ASHLAR_RT_KERNEL: ignoring unknown part {part:?}"),
             }
@@ -189,6 +196,7 @@ impl Variant {
             } else {
                 VARIANT_DYNAMIC
             },
+            textures: (data.images.len() as u32).next_power_of_two(),
             per_invocation_counters: false,
             // Chunks::new gives the tree a uniform buffer only where the kernel walks it.
             chunks,
@@ -226,6 +234,7 @@ impl Variant {
             tri_chunk,
             tri_chunks,
             top_uniform,
+            self.textures,
         ]
     }
 
