@@ -95,3 +95,46 @@ fn bump_mapping_shades_ripples_facing_the_light_brighter() {
     assert_golden("bump", &bumped);
     assert_gap("bumped vs flat", &bumped, &bumped_render(false), &["bump"]);
 }
+
+/// The ray tracer bumps the ripples as the rasterizer does (one formula, shaders/include/bump.glsl,
+/// along the texture's directions instead of the screen's): on the analytic plane, and on the
+/// same plane as an OBJ quad whose MTL names the bump map (a mesh's ∂P/∂u from its triangle).
+#[test]
+fn the_ray_tracer_bumps_the_ripples_as_the_rasterizer_does() {
+    let column_means = |img: &image::RgbaImage| -> Vec<f64> {
+        (10..118).map(|x| (32..96).map(|y| img.get_pixel(x, y)[0] as f64).sum::<f64>() / 64.0).collect()
+    };
+    let bump = "bump = \"ripples.png\"\nbump_scale = 0.1";
+    let text = scene_text_with("bumped_plane.toml", &[("bump", bump)]);
+    let ripples = |u: f32, _| 0.5 + 0.5 * (8.0 * std::f32::consts::PI * u).sin();
+    let plane = scene_with_height_map("ripples.png", 256, ripples, &text);
+    // The plane's quad as an OBJ (u along +x, v along +z, as the plane's), bumped by its MTL.
+    let dir = match &plane.source {
+        ashlar::assets::Source::Dir(d) => d.clone(),
+        _ => unreachable!(),
+    };
+    std::fs::write(
+        dir.join("quad.obj"),
+        "mtllib quad.mtl\nv -2 0 -2\nv 2 0 -2\nv 2 0 2\nv -2 0 2\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 1 0\n\
+         usemtl rippled\nf 4/4/1 3/3/1 2/2/1 1/1/1\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("quad.mtl"), "newmtl rippled\nKd 0.8 0.8 0.8\nKs 0 0 0\nbump -bm 1 ripples.png\n").unwrap();
+    let quad_text = text.replace(
+        "shape = \"plane\"\nmaterial = \"m\"\nscale = [2.0, 1.0, 2.0]",
+        "shape = \"mesh\"\npath = \"quad.obj\"",
+    );
+    assert_ne!(quad_text, text);
+    let quad = Scene::parse(&quad_text, "quad", ashlar::assets::Source::Dir(dir)).unwrap();
+    let raster = column_means(&render(&plane, 128, 128, 0.5));
+    for (name, s) in [("plane", &plane), ("OBJ quad", &quad)] {
+        let traced = common::with_device(|d| common::trace(d, s, 128, 128, &Default::default()).unwrap());
+        let traced = column_means(&traced);
+        let rmse = (raster.iter().zip(&traced).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / raster.len() as f64).sqrt();
+        let spread = traced.iter().cloned().fold(f64::MIN, f64::max) - traced.iter().cloned().fold(f64::MAX, f64::min);
+        eprintln!("{name}: column means, raster against ray-traced: RMSE {rmse:.2} levels; spread {spread:.1}");
+        // Measured 2.49 on Mesa 22.3 and 25 (the rasterizer's derivatives are per 2×2 pixels, the
+        // ray tracer's per texel); unbumped, the columns would differ by the ripples' ±10 and more.
+        assert!(rmse < 5.0 && spread > 20.0, "{name}: RMSE {rmse:.2}, spread {spread:.1}");
+    }
+}

@@ -4,6 +4,7 @@
 // materials that reflect or refract the environment cube map (set 2), so that only their
 // pipelines need it bound.
 #include "mesh_interface.glsl"
+#include "bump.glsl"
 #ifdef ENVIRONMENT
 #include "fresnel.glsl"
 layout(set = 2, binding = 0) uniform samplerCube environment;
@@ -23,18 +24,11 @@ layout(location = 7) in vec4 in_tangent;
 
 layout(location = 0) out vec4 out_color;
 
-// Bump mapping without tangents (Mikkelsen 2010, "Bump mapping unparametrized surfaces on the
-// GPU"): the surface gradient of the height h from screen-space derivatives of the position and
-// of h, and N' = normalize(|det| N − sign(det) (∂h/∂x R1 + ∂h/∂y R2)), with R1 = ∂P/∂y × N,
-// R2 = N × ∂P/∂x and det = ∂P/∂x · R1. No tangent frame (nor MikkTSpace) is needed, and it works
-// on any mesh with texture coordinates.
+// Bump mapping without tangents (bump.glsl): the surface gradient from screen-space derivatives
+// of the position and of the height h, so it works on any mesh with texture coordinates.
 vec3 bump(vec3 N) {
-    vec3 dpdx = dFdx(in_world), dpdy = dFdy(in_world);
     float h = material.displacement.y * texture(height_map, in_uv).r;
-    vec3 r1 = cross(dpdy, N), r2 = cross(N, dpdx);
-    float det = dot(dpdx, r1);
-    vec3 grad = sign(det) * (dFdx(h) * r1 + dFdy(h) * r2);
-    return normalize(abs(det) * N - grad);
+    return surface_gradient_bump(N, dFdx(in_world), dFdy(in_world), dFdx(h), dFdy(h));
 }
 
 #ifdef ENVIRONMENT

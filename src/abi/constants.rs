@@ -94,6 +94,8 @@ abi_constants! {
     /// A rectangle light sampled by solid angle (some light is a rectangle, and
     /// FLAG_AREA_BY_AREA is not asked).
     VARIANT_SOLID_ANGLE: u32 = 4096;
+    /// Bump mapping (some material has a bump map of a scale other than 0).
+    VARIANT_BUMP: u32 = 8192;
     /// A `LIGHTS`, `OBJECTS` or `AA` specialization constant left to the push constants and
     /// frame uniforms (the generic kernel; rays.comp).
     VARIANT_DYNAMIC: u32 = 0xffffffff;

@@ -123,6 +123,9 @@ abi_records! {
         uv_scale_flags: vec4,
         /// The atlas sub-rectangle (u0, v0, u1, v1), as the rasterizer's.
         uv_rect: vec4,
+        /// x: the bump map's texture index (< 0: none), y: the world height of height 1, zw: the
+        /// map's texel size in texture coordinates (the step of the height's differences).
+        bump: vec4,
     }
 
     /// A BVH node (crate::raytrace::cpu::bvh::BvhNode as plain data).

@@ -3,35 +3,63 @@
 #ifndef RAYTRACE_SHADING_GLSL
 #define RAYTRACE_SHADING_GLSL
 
+#include "bump.glsl"
 #include "phong.glsl"
 #include "raytrace/lights.glsl"
 
-// The material's albedo texture at uv (linear; the sRGB texture decodes on sampling). Compute
-// shaders have no derivatives, so level 0 is sampled; supersampling is the filter.
+// Texture i of the array at st. Compute shaders have no derivatives, so level 0 is sampled;
+// supersampling is the filter.
 // WORKAROUND(lavapipe 22.3): each case has a constant index, since without descriptorIndexing the
 // texture array cannot be indexed per lane (docs/bench.md#albedo-textures). Cases past the
 // scene's TEXTURES fold away when the kernel is specialised.
-#define ALBEDO_CASE(k) \
+#define TEXEL_CASE(k) \
     case k: \
         if (uint(k) < TEXTURES) { \
-            return textureLod(textures[k], st, 0.0).rgb; \
+            return textureLod(textures[k], st, 0.0); \
         } \
         break;
-vec3 albedo(RtMaterial m, vec2 uv) {
-    int i = int(m.rti.w);
-    vec2 st = m.uv_rect.xy + uv * m.uv_scale_flags.xy * (m.uv_rect.zw - m.uv_rect.xy);
+vec4 texel_at(int i, vec2 st) {
     switch (i) {
-        ALBEDO_CASE(0) ALBEDO_CASE(1) ALBEDO_CASE(2) ALBEDO_CASE(3)
-        ALBEDO_CASE(4) ALBEDO_CASE(5) ALBEDO_CASE(6) ALBEDO_CASE(7)
-        ALBEDO_CASE(8) ALBEDO_CASE(9) ALBEDO_CASE(10) ALBEDO_CASE(11)
-        ALBEDO_CASE(12) ALBEDO_CASE(13) ALBEDO_CASE(14) ALBEDO_CASE(15)
+        TEXEL_CASE(0) TEXEL_CASE(1) TEXEL_CASE(2) TEXEL_CASE(3)
+        TEXEL_CASE(4) TEXEL_CASE(5) TEXEL_CASE(6) TEXEL_CASE(7)
+        TEXEL_CASE(8) TEXEL_CASE(9) TEXEL_CASE(10) TEXEL_CASE(11)
+        TEXEL_CASE(12) TEXEL_CASE(13) TEXEL_CASE(14) TEXEL_CASE(15)
     }
-    return vec3(1.0);
+    return vec4(1.0);
 }
 // The switch's cases are the array's elements.
 #if MAX_TEXTURES != 16
-#error albedo's ALBEDO_CASEs must cover MAX_TEXTURES
+#error texel_at's TEXEL_CASEs must cover MAX_TEXTURES
 #endif
+
+// The material's texture coordinates at the surface's uv: its scale, then its atlas rectangle
+// (the rasterizer's material_uv).
+vec2 material_st(RtMaterial m, vec2 uv) {
+    return m.uv_rect.xy + uv * m.uv_scale_flags.xy * (m.uv_rect.zw - m.uv_rect.xy);
+}
+
+// The material's albedo texture at uv (linear; the sRGB texture decodes on sampling).
+vec3 albedo(RtMaterial m, vec2 uv) {
+    return texel_at(int(m.rti.w), material_st(m, uv)).rgb;
+}
+
+// s's shading normal bent by the material's bump map (bump.glsl) along the surface's texture
+// directions: the height's derivatives by u and v are forward differences of one texel (level
+// 0, as albedo samples), through the chain rule of material_st. A shape without texture
+// directions (s.dpdu = s.dpdv = 0) is left as it is.
+vec3 bumped_normal(Surface s, RtMaterial m) {
+    vec2 st = material_st(m, s.uv);
+    int i = int(m.bump.x);
+    float h = texel_at(i, st).r;
+    float hu = texel_at(i, st + vec2(m.bump.z, 0.0)).r;
+    float hv = texel_at(i, st + vec2(0.0, m.bump.w)).r;
+    vec2 dst_duv = m.uv_scale_flags.xy * (m.uv_rect.zw - m.uv_rect.xy);
+    vec2 dh = m.bump.y * vec2(hu - h, hv - h) / m.bump.zw * dst_duv;
+    if (dot(s.dpdu, s.dpdu) == 0.0 || dot(s.dpdv, s.dpdv) == 0.0) {
+        return s.n;
+    }
+    return surface_gradient_bump(s.n, s.dpdu, s.dpdv, dh.x, dh.y);
+}
 
 // Phong's diffuse and specular terms of one light; without VARIANT_SPECULAR every k_s is 0, so
 // the specular term is +0 and is not compiled.
@@ -125,6 +153,9 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel, inout
 vec3 surface_light(Hit h, vec3 o, vec3 d, inout Sampler smp, out Surface s, out RtMaterial m) {
     s = surface_at(h, o, d, smp.time);
     m = material_record(s.material);
+    if (has_feature(VARIANT_BUMP) && m.bump.x >= 0.0) {
+        s.n = bumped_normal(s, m);
+    }
     vec3 texel = has_feature(VARIANT_TEXTURES) && m.rti.w >= 0.0 ? albedo(m, s.uv) : vec3(1.0);
     float kt = m.rti.y;
     return kt < 1.0 ? (1.0 - kt) * shade_local(s, h.object, -normalize(d), m, texel, smp) : vec3(0.0);

@@ -13,6 +13,9 @@ struct Surface {
     vec3 n;       // unit world shading normal, outward
     vec3 ng;      // unit world geometric normal, outward
     vec2 uv;
+    // World ∂P/∂u and ∂P/∂v, where VARIANT_BUMP asks for them (bump mapping): 0 for a shape
+    // without texture directions here.
+    vec3 dpdu, dpdv;
     uint material;
     float err;    // a bound on p's distance from the surface along ng, as object_hit sees it
 };
@@ -45,6 +48,15 @@ float object_point_error(RtObject ob, mat3 nm, vec3 p, vec3 n, vec3 p_w, vec3 sh
     return (dot(abs(nw), fwd) + dot(abs(n), back)) / length(nw);
 }
 
+// ∂P/∂u and ∂P/∂v on the unit sphere at p, for uv = (atan(−z, x)/2π, acos(y)/π) (the
+// rasterizer's UV sphere), mapped by m: 2π(z, 0, −x) and π(xy/r, −r, zy/r), r = √(x² + z²);
+// 0 at the poles, where u has no direction.
+void sphere_directions(vec3 p, mat3 m, out vec3 dpdu, out vec3 dpdv) {
+    float r = length(p.xz);
+    dpdu = r > 0.0 ? m * (TAU * vec3(p.z, 0.0, -p.x)) : vec3(0.0);
+    dpdv = r > 0.0 ? m * (PI * vec3(p.x * p.y / r, -r, p.z * p.y / r)) : vec3(0.0);
+}
+
 // The surface at hit h of ray o + t·d at shutter time `time`: object-space normal and texture coordinates per shape
 // (the coordinates match the rasterizer's tessellations in src/geometry/mesh.rs), then to world space with
 // the normal matrix. Every shape's point is re-projected onto its surface (or, for meshes, taken
@@ -56,6 +68,8 @@ Surface surface_at(Hit h, vec3 o, vec3 d, float time) {
     o -= shift;
     Surface s;
     s.err = 0.0;
+    s.dpdu = vec3(0.0);
+    s.dpdv = vec3(0.0);
     s.material = ob.info.y;
     uint kind = ob.info.x;
     mat3 nm = mat3(ob.normal_cols[0].xyz, ob.normal_cols[1].xyz, ob.normal_cols[2].xyz);
@@ -72,6 +86,9 @@ Surface surface_at(Hit h, vec3 o, vec3 d, float time) {
         // Object-space direction: the model's 3×3 is s·R, so its transpose maps back up to s.
         vec3 local = normalize(transpose(mat3(ob.object_to_world)) * dir);
         s.uv = vec2(fract(atan(-local.z, local.x) / TAU), acos(clamp(local.y, -1.0, 1.0)) / PI);
+        if (has_feature(VARIANT_BUMP)) {
+            sphere_directions(local, mat3(ob.object_to_world), s.dpdu, s.dpdv);
+        }
         s.p += shift;
         return s;
     }
@@ -81,14 +98,20 @@ Surface surface_at(Hit h, vec3 o, vec3 d, float time) {
     vec3 n = vec3(0.0, 1.0, 0.0);
     vec3 shading = n;
     vec2 uv = vec2(0.0);
+    vec3 dpdu = vec3(0.0), dpdv = vec3(0.0);
     // Only the kinds of the variant (has_kind): a switch on the object's kind would run every case.
     if (has_kind(OBJ_SPHERE) && kind == OBJ_SPHERE) {
         p = normalize(p);
         n = p;
         uv = vec2(fract(atan(-p.z, p.x) / TAU), acos(clamp(p.y, -1.0, 1.0)) / PI);
+        if (has_feature(VARIANT_BUMP)) {
+            sphere_directions(p, mat3(1.0), dpdu, dpdv);
+        }
     } else if ((has_kind(OBJ_PLANE) && kind == OBJ_PLANE) || (has_kind(OBJ_DISC) && kind == OBJ_DISC)) {
         p.y = 0.0;
         uv = vec2(0.5 * (p.x + 1.0), 0.5 * (p.z + 1.0));
+        dpdu = vec3(2.0, 0.0, 0.0);
+        dpdv = vec3(0.0, 0.0, 2.0);
     } else if (has_kind(OBJ_CUBE) && kind == OBJ_CUBE) {
         vec3 a = abs(p);
         int k = max_axis(a);
@@ -135,6 +158,17 @@ Surface surface_at(Hit h, vec3 o, vec3 d, float time) {
         vec3 sn = b0 * tri.n[0].xyz + h.bary.x * tri.n[1].xyz + h.bary.y * tri.n[2].xyz;
         shading = dot(sn, sn) > 0.0 ? normalize(sn) : n;
         uv = b0 * vec2(tri.p[0].w, tri.n[0].w) + h.bary.x * vec2(tri.p[1].w, tri.n[1].w) + h.bary.y * vec2(tri.p[2].w, tri.n[2].w);
+        if (has_feature(VARIANT_BUMP)) {
+            // [∂P/∂u ∂P/∂v] = [e1 e2]·[Δuv1 Δuv2]⁻¹ over the triangle (0 where its uvs are degenerate).
+            vec3 e1 = tri.p[1].xyz - tri.p[0].xyz, e2 = tri.p[2].xyz - tri.p[0].xyz;
+            vec2 d1 = vec2(tri.p[1].w - tri.p[0].w, tri.n[1].w - tri.n[0].w);
+            vec2 d2 = vec2(tri.p[2].w - tri.p[0].w, tri.n[2].w - tri.n[0].w);
+            float det = d1.x * d2.y - d1.y * d2.x;
+            if (det != 0.0) {
+                dpdu = (d2.y * e1 - d1.y * e2) / det;
+                dpdv = (d1.x * e2 - d2.x * e1) / det;
+            }
+        }
     }
     if (kind != OBJ_MESH) {
         shading = n;
@@ -149,6 +183,10 @@ Surface surface_at(Hit h, vec3 o, vec3 d, float time) {
     s.ng = normalize(nm * n);
     s.n = normalize(nm * shading);
     s.uv = uv;
+    if (has_feature(VARIANT_BUMP)) {
+        s.dpdu = mat3(ob.object_to_world) * dpdu;
+        s.dpdv = mat3(ob.object_to_world) * dpdv;
+    }
     return s;
 }
 

@@ -16,6 +16,7 @@ use crate::raytrace::cpu::bvh::Bvh;
 use crate::raytrace::cpu::triangle::Triangle;
 use crate::scene::mtl::MtlMaterials;
 use crate::scene::{polygon_normal, Material, Scene, Shape};
+use crate::vk::types as vk;
 
 use super::abi::{GpuNode, ObjectKind, RtMaterial, RtObject, RtTriangle};
 use super::{BVH_STACK, MAX_TEXTURES};
@@ -36,7 +37,8 @@ pub(in crate::raytrace) struct SceneData {
     /// How many of `nodes`, at the front, are the top-level BVH's (src/raytrace/gpu/tlas.rs).
     pub(in crate::raytrace) top_nodes: usize,
     pub(in crate::raytrace) triangles: Vec<RtTriangle>,
-    pub(in crate::raytrace) images: Vec<image::RgbaImage>,
+    /// The textures, each with the format it is sampled in (colour: sRGB; heights: data).
+    pub(in crate::raytrace) images: Vec<(image::RgbaImage, vk::Format)>,
 }
 
 pub(in crate::raytrace) fn cols(m: Mat4) -> [[f32; 4]; 4] {
@@ -99,40 +101,26 @@ pub(in crate::raytrace) fn mesh_data(
 
 /// The materials `used` (the scene's, then the MTL materials some face uses) as the kernel's
 /// records, and their distinct textures, decoded within `budget`.
-fn pack_materials(
-    scene: &Scene,
-    used: &[&Material],
+fn pack_materials<'a>(
+    scene: &'a Scene,
+    used: &[&'a Material],
     budget: &mut Budget,
-) -> Result<(Vec<RtMaterial>, Vec<image::RgbaImage>), UserError> {
-    let mut texture_paths: Vec<&str> = Vec::new();
-    let mut images = Vec::new();
+) -> Result<(Vec<RtMaterial>, Vec<(image::RgbaImage, vk::Format)>), UserError> {
+    let mut textures = Textures { keys: Vec::new(), images: Vec::new() };
     let mut materials = Vec::new();
     for m in used {
         let texture = match &m.texture {
             None => -1.0,
-            Some(path) => {
-                let index = match texture_paths.iter().position(|p| p == path) {
-                    Some(i) => i,
-                    None => {
-                        if texture_paths.len() == MAX_TEXTURES {
-                            return Err(UserError::Message(format!(
-                                "{}: the ray tracer takes at most {MAX_TEXTURES} distinct textures, the array every Vulkan device can bind (material {:?})",
-                                scene.origin, m.name
-                            )));
-                        }
-                        let name = scene.source.describe(path);
-                        images.push(texture::decode(
-                            &scene.source.read(path, FileKind::Image)?,
-                            &name,
-                            &mut budget.textures,
-                            ImageUse::Texture,
-                        )?);
-                        texture_paths.push(path);
-                        texture_paths.len() - 1
-                    }
-                };
-                index as f32
+            Some(path) => textures.index(scene, path, texture::COLOR_TEXTURE_FORMAT, m, budget)? as f32,
+        };
+        // A bump map of scale 0 bends nothing (as the rasterizer's surface_of has it).
+        let bump = match &m.bump {
+            Some((path, scale)) if *scale != 0.0 => {
+                let i = textures.index(scene, path, texture::DATA_TEXTURE_FORMAT, m, budget)?;
+                let (w, h) = textures.images[i].0.dimensions();
+                [i as f32, *scale, 1.0 / w as f32, 1.0 / h as f32]
             }
+            _ => [-1.0, 0.0, 0.0, 0.0],
         };
         materials.push(RtMaterial {
             ka: m.ka.extend(0.0).into(),
@@ -141,9 +129,43 @@ fn pack_materials(
             rti: [m.reflectivity, m.transparency, m.ior, texture],
             uv_scale_flags: [m.uv_scale[0], m.uv_scale[1], m.two_sided as u32 as f32, 0.0],
             uv_rect: m.uv_rect,
+            bump,
         });
     }
-    Ok((materials, images))
+    Ok((materials, textures.images))
+}
+
+/// The distinct textures of the materials: each file decoded once per format it is read in.
+struct Textures<'a> {
+    keys: Vec<(&'a str, vk::Format)>,
+    images: Vec<(image::RgbaImage, vk::Format)>,
+}
+
+impl<'a> Textures<'a> {
+    /// The index of the texture at `path` (material `m`'s) read as `format`.
+    fn index(
+        &mut self,
+        scene: &Scene,
+        path: &'a str,
+        format: vk::Format,
+        m: &Material,
+        budget: &mut Budget,
+    ) -> Result<usize, UserError> {
+        if let Some(i) = self.keys.iter().position(|&k| k == (path, format)) {
+            return Ok(i);
+        }
+        if self.keys.len() == MAX_TEXTURES {
+            return Err(UserError::Message(format!(
+                "{}: the ray tracer takes at most {MAX_TEXTURES} distinct textures, the array every Vulkan device can bind (material {:?})",
+                scene.origin, m.name
+            )));
+        }
+        let bytes = scene.source.read(path, FileKind::Image)?;
+        let image = texture::decode(&bytes, &scene.source.describe(path), &mut budget.textures, ImageUse::Texture)?;
+        self.images.push((image, format));
+        self.keys.push((path, format));
+        Ok(self.keys.len() - 1)
+    }
 }
 
 impl SceneData {

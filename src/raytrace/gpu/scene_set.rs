@@ -158,8 +158,8 @@ impl GpuTraceScene {
             let part = chunks.triangles.chunk(&data.triangles, k);
             buffers.push(storage_buffer(device, &format!("ray-trace triangles {k}"), part)?);
         }
-        for (i, img) in data.images.iter().enumerate() {
-            textures.push(Texture::from_rgba(device, &format!("ray-trace texture {i}"), img)?);
+        for (i, (img, format)) in data.images.iter().enumerate() {
+            textures.push(Texture::from_rgba_as(device, &format!("ray-trace texture {i}"), img, *format)?);
         }
         // Unused slots get a white texel: every element of a bound array must be valid.
         if textures.len() < MAX_TEXTURES {

@@ -13,7 +13,7 @@
 use crate::vk::types as vk;
 
 use crate::abi::{
-    AREA_NONE, VARIANT_BATCHES, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET,
+    AREA_NONE, VARIANT_BATCHES, VARIANT_BUMP, VARIANT_DYNAMIC, VARIANT_LENS, VARIANT_MOTION, VARIANT_NAIVE_OFFSET,
     VARIANT_NAIVE_SPHERE, VARIANT_ONE_LIGHT, VARIANT_PROGRESSIVE, VARIANT_SECONDARY, VARIANT_SKIP_SELF,
     VARIANT_SOLID_ANGLE, VARIANT_SPECULAR, VARIANT_TEXTURES, VARIANT_TRANSPARENT,
 };
@@ -146,7 +146,8 @@ impl Variant {
         };
         let flag = |on: bool, bit: u32| if on { bit } else { 0 };
         let moving = data.objects.iter().any(|o| o.velocity[..3].iter().any(|&v| v != 0.0));
-        let features = flag(used.iter().any(|m| m.rti[3] >= 0.0), VARIANT_TEXTURES)
+        let features = flag(used.iter().any(|m| m.rti[3] >= 0.0 || m.bump[0] >= 0.0), VARIANT_TEXTURES)
+            | flag(used.iter().any(|m| m.bump[0] >= 0.0), VARIANT_BUMP)
             | flag(used.iter().any(|m| m.rti[0] > 0.0 || m.rti[1] > 0.0) && push.max_depth > 1, VARIANT_SECONDARY)
             | flag(used.iter().any(|m| m.rti[1] > 0.0), VARIANT_TRANSPARENT)
             | flag(used.iter().any(|m| m.ks_n[..3].iter().any(|&k| k != 0.0)), VARIANT_SPECULAR)
