@@ -197,3 +197,23 @@ fn sah_costs_less_than_a_median_split() {
     assert!(sah.sah_cost() < median.sah_cost());
     assert!(su < mu);
 }
+
+/// A build on several threads (each half of a top split a subtree of its own, joined under their
+/// parent: 100k boxes, above the builder's PARALLEL_MIN of 16k, split several levels down in
+/// parallel) is the tree one thread builds, node for node and in the same layout, since every
+/// split depends only on its own boxes and the join keeps the depth-first order of pairs.
+#[test]
+fn a_parallel_bvh_build_is_the_single_threaded_tree() {
+    let tris = soup(&mut Rng::new(14, 0), 100_000);
+    let boxes: Vec<[DVec3; 2]> =
+        tris.iter().map(|t| [t.v[0].min(t.v[1]).min(t.v[2]), t.v[0].max(t.v[1]).max(t.v[2])]).collect();
+    let build = |threads| Bvh::over_boxes_on(&boxes, SplitMethod::Sah, ashlar::raytrace::cpu::bvh::MAX_LEAF, threads);
+    let one = build(1);
+    let mut seen = one.indices.clone();
+    seen.sort_unstable();
+    assert_eq!(seen, (0..100_000).collect::<Vec<u32>>());
+    assert!(one.nodes.len() > 100_000);
+    for threads in [2, 3, 8] {
+        assert!(build(threads) == one, "{threads} threads: another tree");
+    }
+}

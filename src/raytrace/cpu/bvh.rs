@@ -3,7 +3,7 @@
 //! into a flat array of 32-byte nodes ready for a GPU storage buffer, and an f64 reference
 //! traversal.
 
-use glam::DVec3;
+use glam::{DVec3, Vec3A};
 
 use super::ray::{max_axis, Hit, Ray};
 use super::triangle::Triangle;
@@ -87,126 +87,251 @@ fn node_box(n: &BvhNode) -> Aabb {
     Aabb { min: DVec3::from(n.min.map(f64::from)), max: DVec3::from(n.max.map(f64::from)) }
 }
 
-struct Builder {
-    boxes: Vec<Aabb>,
-    centroids: Vec<DVec3>,
-    indices: Vec<u32>,
-    nodes: Vec<BvhNode>,
+/// A box in f32 SIMD lanes, as the builder keeps them.
+#[derive(Clone, Copy, Debug)]
+struct Box3 {
+    min: Vec3A,
+    max: Vec3A,
+}
+
+impl Box3 {
+    const EMPTY: Self = Self { min: Vec3A::INFINITY, max: Vec3A::NEG_INFINITY };
+
+    fn grow(self, other: Self) -> Self {
+        Self { min: self.min.min(other.min), max: self.max.max(other.max) }
+    }
+
+    fn grow_point(self, p: Vec3A) -> Self {
+        Self { min: self.min.min(p), max: self.max.max(p) }
+    }
+
+    /// The surface area, summed in f64 (the SAH compares areas of very different sizes).
+    fn area(self) -> f64 {
+        let e = (self.max - self.min).max(Vec3A::ZERO).as_dvec3();
+        2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
+    }
+}
+
+/// How a build splits.
+struct Input {
     method: SplitMethod,
     /// The largest leaf: [`MAX_LEAF`] for triangles, 1 for a tree of objects.
     max_leaf: usize,
 }
 
-impl Builder {
-    fn bounds(&self, range: std::ops::Range<usize>) -> (Aabb, Aabb) {
-        self.indices[range].iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(b, c), &i| {
-            let i = i as usize;
-            (b.grow(self.boxes[i]), c.grow_point(self.centroids[i]))
-        })
-    }
+/// One box to be placed: its bounds, centroid and index, in f32 (SIMD lanes; a triangle's box
+/// is exact in f32, another box is rounded outwards first). The build partitions these records
+/// themselves, not indices into them, so that each pass reads them in order
+/// (docs/bench.md#bvh-build).
+#[derive(Clone, Copy, Debug)]
+struct Prim {
+    bounds: Box3,
+    centroid: Vec3A,
+    index: u32,
+}
 
-    /// Fill node `node` with the triangles `indices[first..first + count]`, splitting it if the
-    /// split method says so.
-    fn build(&mut self, node: usize, first: usize, count: usize) {
-        let (bounds, centroid_bounds) = self.bounds(first..first + count);
-        self.nodes[node] = BvhNode {
-            min: bounds.min.to_array().map(|x| round_f32(x, true)),
-            max: bounds.max.to_array().map(|x| round_f32(x, false)),
-            left_or_first: first as u32,
-            count: count as u32,
-        };
-        let Some(mid) = self.split(first, count, centroid_bounds) else {
+/// A node's box and its centroids' box.
+#[derive(Clone, Copy, Debug)]
+struct Bounds {
+    boxes: Box3,
+    centroids: Box3,
+}
+
+fn bounds(prims: &[Prim]) -> Bounds {
+    prims.iter().fold(Bounds { boxes: Box3::EMPTY, centroids: Box3::EMPTY }, |b, p| Bounds {
+        boxes: b.boxes.grow(p.bounds),
+        centroids: b.centroids.grow_point(p.centroid),
+    })
+}
+
+/// Builds one subtree over `prims` (a slice of the whole list starting at `offset`) into
+/// `nodes`, its root at `nodes[0]`, children in adjacent pairs, leaves' `left_or_first`
+/// indexing the whole list.
+struct Builder<'a> {
+    input: &'a Input,
+    prims: &'a mut [Prim],
+    offset: usize,
+    nodes: Vec<BvhNode>,
+}
+
+impl Builder<'_> {
+    /// Fill node `node` with `prims[first..first + count]` (their bounds `b`), splitting it if
+    /// the split method says so.
+    fn build(&mut self, node: usize, first: usize, count: usize, b: Bounds) {
+        self.nodes[node] = leaf(b.boxes, self.offset + first, count);
+        let Some((mid, left, right)) = split(self.input, &mut self.prims[first..first + count], b) else {
             return;
         };
-        let left = self.nodes.len();
+        let child = self.nodes.len();
         self.nodes.extend([BvhNode::default(); 2]);
-        self.nodes[node].left_or_first = left as u32;
+        self.nodes[node].left_or_first = child as u32;
         self.nodes[node].count = 0;
-        self.build(left, first, mid - first);
-        self.build(left + 1, mid, first + count - mid);
-    }
-
-    /// Partition `indices[first..first + count]`; returns the start of the right half, or `None`
-    /// for a leaf.
-    fn split(&mut self, first: usize, count: usize, cb: Aabb) -> Option<usize> {
-        let extent = cb.max - cb.min;
-        let axis = max_axis(extent);
-        let range = first..first + count;
-        if extent[axis] <= 0.0 {
-            // All centroids coincide: no spatial split exists; halve only to bound leaf size.
-            return (count > self.max_leaf).then_some(first + count / 2);
-        }
-        match self.method {
-            SplitMethod::Median => {
-                if count <= MEDIAN_LEAF.min(self.max_leaf) {
-                    return None;
-                }
-                let c = &self.centroids;
-                self.indices[range]
-                    .select_nth_unstable_by(count / 2, |&a, &b| c[a as usize][axis].total_cmp(&c[b as usize][axis]));
-                Some(first + count / 2)
-            }
-            SplitMethod::Sah => {
-                let (axis, bin, cost) = self.best_sah_bin(first, count, cb)?;
-                let leaf_cost = count as f64;
-                if cost >= leaf_cost && count <= self.max_leaf {
-                    return None;
-                }
-                let bin_of = |c: DVec3| sah_bin(c[axis], cb.min[axis], cb.max[axis]);
-                let (centroids, idx) = (&self.centroids, &mut self.indices[range]);
-                let mut mid = 0;
-                for i in 0..count {
-                    if bin_of(centroids[idx[i] as usize]) <= bin {
-                        idx.swap(i, mid);
-                        mid += 1;
-                    }
-                }
-                Some(first + mid)
-            }
-        }
-    }
-
-    /// The cheapest binned split `(axis, last left bin, cost)`, cost in units of one triangle
-    /// test relative to the node: `C_trav + (A_L N_L + A_R N_R) / A`.
-    fn best_sah_bin(&self, first: usize, count: usize, cb: Aabb) -> Option<(usize, usize, f64)> {
-        let mut best: Option<(usize, usize, f64)> = None;
-        let (parent, _) = self.bounds(first..first + count);
-        for axis in 0..3 {
-            if cb.max[axis] <= cb.min[axis] {
-                continue;
-            }
-            let mut bins = [(Aabb::EMPTY, 0usize); SAH_BINS];
-            for &i in &self.indices[first..first + count] {
-                let b = sah_bin(self.centroids[i as usize][axis], cb.min[axis], cb.max[axis]);
-                bins[b].0 = bins[b].0.grow(self.boxes[i as usize]);
-                bins[b].1 += 1;
-            }
-            // Sweep from the right to get every right-side area and count, then from the left.
-            let mut right = [(0.0, 0usize); SAH_BINS];
-            let mut acc = (Aabb::EMPTY, 0);
-            for b in (1..SAH_BINS).rev() {
-                acc = (acc.0.grow(bins[b].0), acc.1 + bins[b].1);
-                right[b] = (acc.0.area(), acc.1);
-            }
-            let mut left = (Aabb::EMPTY, 0);
-            for b in 0..SAH_BINS - 1 {
-                left = (left.0.grow(bins[b].0), left.1 + bins[b].1);
-                let (ar, nr) = right[b + 1];
-                if left.1 == 0 || nr == 0 {
-                    continue;
-                }
-                let cost = TRAVERSAL_COST + (left.0.area() * left.1 as f64 + ar * nr as f64) / parent.area();
-                if best.is_none_or(|(_, _, c)| cost < c) {
-                    best = Some((axis, b, cost));
-                }
-            }
-        }
-        best
+        self.build(child, first, mid, left);
+        self.build(child + 1, first + mid, count - mid, right);
     }
 }
 
-fn sah_bin(x: f64, lo: f64, hi: f64) -> usize {
-    (((x - lo) / (hi - lo) * SAH_BINS as f64) as usize).min(SAH_BINS - 1)
+/// A leaf of `count` boxes from `first` in `b`.
+fn leaf(b: Box3, first: usize, count: usize) -> BvhNode {
+    BvhNode { min: b.min.to_array(), max: b.max.to_array(), left_or_first: first as u32, count: count as u32 }
+}
+
+/// Below this many boxes a subtree is built on the thread that split it (a thread costs more).
+const PARALLEL_MIN: usize = 1 << 14;
+
+/// The subtree over `prims` (bounds `b`, `offset` into the whole list), the top `threads`
+/// ways in parallel: each half of a split is a subtree of its own, and the two are joined under
+/// their parent ([`join`]). The tree and its layout are the ones a single thread builds: every
+/// split depends only on its own boxes, and the join keeps the depth-first order of pairs.
+fn subtree(input: &Input, prims: &mut [Prim], offset: usize, b: Bounds, threads: usize) -> Vec<BvhNode> {
+    let count = prims.len();
+    if threads > 1 && count >= PARALLEL_MIN {
+        let Some((mid, left, right)) = split(input, prims, b) else {
+            return vec![leaf(b.boxes, offset, count)];
+        };
+        let (l, r) = prims.split_at_mut(mid);
+        let (ln, rn) = std::thread::scope(|s| {
+            let ln = s.spawn(|| subtree(input, l, offset, left, threads / 2));
+            let rn = subtree(input, r, offset + mid, right, threads - threads / 2);
+            (ln.join().expect("a BVH build thread panicked"), rn)
+        });
+        return join(b.boxes, ln, rn);
+    }
+    let mut builder = Builder { input, prims, offset, nodes: Vec::with_capacity(2 * count) };
+    builder.nodes.push(BvhNode::default());
+    builder.build(0, 0, count, b);
+    builder.nodes
+}
+
+/// The tree of box `b` whose root's children are the roots of `l` and `r`: `[root, l₀, r₀,
+/// l₁.., r₁..]`, each subtree's child indices moved by where its nodes went.
+fn join(b: Box3, l: Vec<BvhNode>, r: Vec<BvhNode>) -> Vec<BvhNode> {
+    let mut nodes = Vec::with_capacity(l.len() + r.len() + 1);
+    nodes.push(BvhNode { left_or_first: 1, count: 0, ..leaf(b, 0, 0) });
+    // l's node k ≥ 1 goes to k + 2; r's node k ≥ 1 to k + |l| + 1.
+    let shift = |n: &BvhNode, by: usize| {
+        if n.count == 0 {
+            BvhNode { left_or_first: n.left_or_first + by as u32, ..*n }
+        } else {
+            *n
+        }
+    };
+    let (ls, rs) = (2, l.len() + 1);
+    nodes.push(shift(&l[0], ls));
+    nodes.push(shift(&r[0], rs));
+    nodes.extend(l[1..].iter().map(|n| shift(n, ls)));
+    nodes.extend(r[1..].iter().map(|n| shift(n, rs)));
+    nodes
+}
+
+/// Partition `prims` (bounds `b`); returns the start of the right part and both parts'
+/// bounds, or `None` for a leaf.
+fn split(input: &Input, prims: &mut [Prim], b: Bounds) -> Option<(usize, Bounds, Bounds)> {
+    let count = prims.len();
+    let cb = b.centroids;
+    let extent = cb.max - cb.min;
+    let axis = max_axis(extent.as_dvec3());
+    let halves = |prims: &[Prim], mid: usize| Some((mid, bounds(&prims[..mid]), bounds(&prims[mid..])));
+    if extent[axis] <= 0.0 {
+        // All centroids coincide: no spatial split exists; halve only to bound leaf size.
+        return if count > input.max_leaf { halves(prims, count / 2) } else { None };
+    }
+    match input.method {
+        SplitMethod::Median => {
+            if count <= MEDIAN_LEAF.min(input.max_leaf) {
+                return None;
+            }
+            prims.select_nth_unstable_by(count / 2, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+            halves(prims, count / 2)
+        }
+        SplitMethod::Sah => {
+            let best = best_sah_bin(prims, b)?;
+            let leaf_cost = count as f64;
+            if best.cost >= leaf_cost && count <= input.max_leaf {
+                return None;
+            }
+            let (axis, binner) = (best.axis, Binner::new(cb));
+            let (mut mid, mut lc, mut rc) = (0, Box3::EMPTY, Box3::EMPTY);
+            for i in 0..count {
+                let c = prims[i].centroid;
+                if binner.bin(axis, c[axis]) <= best.bin {
+                    prims.swap(i, mid);
+                    mid += 1;
+                    lc = lc.grow_point(c);
+                } else {
+                    rc = rc.grow_point(c);
+                }
+            }
+            Some((mid, Bounds { boxes: best.left, centroids: lc }, Bounds { boxes: best.right, centroids: rc }))
+        }
+    }
+}
+
+/// The cheapest binned split: its axis, last left bin, cost and the two sides' boxes.
+struct SahSplit {
+    axis: usize,
+    bin: usize,
+    cost: f64,
+    left: Box3,
+    right: Box3,
+}
+
+/// The cheapest binned split of `prims` (bounds `b`), cost in units of one triangle test
+/// relative to the node: `C_trav + (A_L N_L + A_R N_R) / A`. One pass bins every axis, and the
+/// sweeps give the children's boxes.
+fn best_sah_bin(prims: &[Prim], b: Bounds) -> Option<SahSplit> {
+    let cb = b.centroids;
+    let mut bins = [[(Box3::EMPTY, 0usize); SAH_BINS]; 3];
+    let live: [bool; 3] = std::array::from_fn(|axis| cb.max[axis] > cb.min[axis]);
+    let binner = Binner::new(cb);
+    for p in prims {
+        for axis in (0..3).filter(|&a| live[a]) {
+            let bin = &mut bins[axis][binner.bin(axis, p.centroid[axis])];
+            *bin = (bin.0.grow(p.bounds), bin.1 + 1);
+        }
+    }
+    let parent = b.boxes.area();
+    let mut best: Option<SahSplit> = None;
+    for axis in (0..3).filter(|&a| live[a]) {
+        let bins = &bins[axis];
+        // Sweep from the right to get every right side's box and count, then from the left.
+        let mut right = [(Box3::EMPTY, 0usize); SAH_BINS];
+        let mut acc = (Box3::EMPTY, 0);
+        for k in (1..SAH_BINS).rev() {
+            acc = (acc.0.grow(bins[k].0), acc.1 + bins[k].1);
+            right[k] = acc;
+        }
+        let mut left = (Box3::EMPTY, 0);
+        for k in 0..SAH_BINS - 1 {
+            left = (left.0.grow(bins[k].0), left.1 + bins[k].1);
+            let (r, nr) = right[k + 1];
+            if left.1 == 0 || nr == 0 {
+                continue;
+            }
+            let cost = TRAVERSAL_COST + (left.0.area() * left.1 as f64 + r.area() * nr as f64) / parent;
+            if best.as_ref().is_none_or(|s| cost < s.cost) {
+                best = Some(SahSplit { axis, bin: k, cost, left: left.0, right: r });
+            }
+        }
+    }
+    best
+}
+
+/// The bin of a centroid along each axis of a node's centroid box: a multiply, not a divide,
+/// per centroid and axis (the binning pass is the build's inner loop).
+struct Binner {
+    lo: Vec3A,
+    scale: Vec3A,
+}
+
+impl Binner {
+    fn new(cb: Box3) -> Self {
+        Self { lo: cb.min, scale: SAH_BINS as f32 / (cb.max - cb.min) }
+    }
+
+    fn bin(&self, axis: usize, x: f32) -> usize {
+        (((x - self.lo[axis]) * self.scale[axis]) as usize).min(SAH_BINS - 1)
+    }
 }
 
 impl Bvh {
@@ -221,24 +346,30 @@ impl Bvh {
     }
 
     /// A BVH over boxes `[min, max]` (triangles', or objects' for a top-level tree), leaves of at
-    /// most `max_leaf` (`indices` then says which box each leaf holds).
+    /// most `max_leaf` (`indices` then says which box each leaf holds). Built on every core
+    /// (the same tree as on one: [`subtree`]).
     pub fn over_boxes(boxes: &[[DVec3; 2]], method: SplitMethod, max_leaf: usize) -> Self {
-        let boxes: Vec<Aabb> = boxes.iter().map(|&[min, max]| Aabb { min, max }).collect();
-        let centroids = boxes.iter().map(|b| 0.5 * (b.min + b.max)).collect();
-        let n = boxes.len();
-        let mut builder = Builder {
-            boxes,
-            centroids,
-            indices: (0..n as u32).collect(),
-            nodes: Vec::with_capacity(2 * n),
-            method,
-            max_leaf,
-        };
-        if n > 0 {
-            builder.nodes.push(BvhNode::default());
-            builder.build(0, 0, n);
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self::over_boxes_on(boxes, method, max_leaf, threads)
+    }
+
+    /// [`Bvh::over_boxes`] on `threads` threads.
+    pub fn over_boxes_on(boxes: &[[DVec3; 2]], method: SplitMethod, max_leaf: usize, threads: usize) -> Self {
+        if boxes.is_empty() {
+            return Self::default();
         }
-        Self { nodes: builder.nodes, indices: builder.indices }
+        let mut prims: Vec<Prim> = boxes
+            .iter()
+            .enumerate()
+            .map(|(i, &[min, max])| {
+                let down = Vec3A::from_array(min.to_array().map(|x| round_f32(x, true)));
+                let up = Vec3A::from_array(max.to_array().map(|x| round_f32(x, false)));
+                Prim { bounds: Box3 { min: down, max: up }, centroid: 0.5 * (down + up), index: i as u32 }
+            })
+            .collect();
+        let b = bounds(&prims);
+        let nodes = subtree(&Input { method, max_leaf }, &mut prims, 0, b, threads);
+        Self { nodes, indices: prims.iter().map(|p| p.index).collect() }
     }
 
     /// Depth of the tree below `node` (a leaf is 1; a depth-first walk that pushes both children

@@ -72,7 +72,10 @@ pub(in crate::raytrace) fn mesh_data(
             Triangle::new(p(t[0]), p(t[1]), p(t[2]), k as u32)
         })
         .collect();
+    let start = std::time::Instant::now();
     let bvh = Bvh::build(&tris);
+    let s = start.elapsed().as_secs_f64();
+    crate::verbose!("trace: {name}: BVH of {} nodes over {count} triangles built in {s:.2} s", bvh.nodes.len());
     // A depth-first walk that pushes both children holds at most depth + 1 entries.
     let depth = bvh.depth(0);
     if depth + 1 > BVH_STACK {
@@ -194,7 +197,11 @@ impl SceneData {
                     let file = match files.entry(key) {
                         std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
                         std::collections::hash_map::Entry::Vacant(e) => {
-                            e.insert(load_obj_parts(&scene.source, path, o.use_mtl)?)
+                            let start = std::time::Instant::now();
+                            let file = e.insert(load_obj_parts(&scene.source, path, o.use_mtl)?);
+                            let s = start.elapsed().as_secs_f64();
+                            crate::verbose!("trace: {}: read in {s:.2} s", scene.source.describe(path));
+                            file
                         }
                     };
                     let materials =
