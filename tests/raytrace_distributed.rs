@@ -121,3 +121,54 @@ fn one_light_per_sample_estimates_the_sum_over_all_lights() {
     assert!(shadow(&one_stats) <= one_stats.camera_rays, "one light: {one_stats:?}");
     assert!(shadow(&all_stats) > all_stats.camera_rays, "all lights: {all_stats:?}");
 }
+
+/// `--light-selection power`: one light per camera sample chosen in proportion to its power,
+/// its term over its probability. Among one bright and seven dim point lights (a hundredth of its
+/// intensity each), choosing uniformly spends seven samples in eight on lights that barely
+/// matter; by power, the bright one takes nearly all. At 4 samples a pixel, by power the picture
+/// is nearer all lights' (uniformly, half the pixels see the bright light at twice its light,
+/// clipped, and half not at all); at 32, where the choice's stratification gives every light its
+/// share, both have all lights' mean (unbiased).
+#[test]
+fn choosing_a_light_by_power_is_unbiased_and_less_noisy_among_unequal_lights() {
+    let mut text = include_str!("../assets/bench/twins/direct.toml").to_string();
+    let first = text.find("[[light]]").unwrap();
+    let end = text.find("[[material]]").unwrap();
+    let mut lights = String::from("[[light]]\nkind = \"point\"\nposition = [2.0, 3.0, 2.0]\nintensity = 6.0\n\n");
+    for i in 0..7 {
+        let x = -3.0 + i as f32;
+        lights += &format!("[[light]]\nkind = \"point\"\nposition = [{x:.1}, 2.5, -1.0]\nintensity = 0.06\n\n");
+    }
+    text.replace_range(first..end, &lights);
+    let s = scene(&text);
+    assert_eq!(s.lights.len(), 8);
+    let opts = |light_selection, spp| TraceOptions {
+        aa: AaMode::Fixed(Pattern::Cmj),
+        spp,
+        seed: 1,
+        light_selection,
+        ..TraceOptions::default()
+    };
+    let renders = with_device(|d| {
+        let tracer = Tracer::new(d).unwrap();
+        let mut out = Vec::new();
+        for spp in [4, 32] {
+            for l in [LightSelection::All, LightSelection::One, LightSelection::Power] {
+                out.push(tracer.render(d, &s, 96, 72, &opts(l, spp)).unwrap().0);
+            }
+        }
+        // SAFETY: every render above waited for its work.
+        unsafe { tracer.destroy(d) };
+        out
+    });
+    let [all, one, power, all32, one32, power32] = &renders[..] else { unreachable!() };
+    let (one_noise, power_noise) = (rmse(one, all), rmse(power, all));
+    let sum = |img: &image::RgbaImage| img.pixels().map(|p| p[0] as f64 + p[1] as f64 + p[2] as f64).sum::<f64>();
+    let (one_bias, power_bias) = (sum(one32) / sum(all32) - 1.0, sum(power32) / sum(all32) - 1.0);
+    eprintln!(
+        "4 spp: RMSE from all lights uniformly {one_noise:.2}, by power {power_noise:.2}; \
+         32 spp: means uniformly {one_bias:+.4}, by power {power_bias:+.4} of all lights'"
+    );
+    assert!(power_noise < 0.5 * one_noise, "by power {power_noise:.2} from all lights, uniformly {one_noise:.2}");
+    assert!(one_bias.abs() < 0.01 && power_bias.abs() < 0.01, "means {one_bias:+.4}, {power_bias:+.4} off all lights'");
+}

@@ -44,6 +44,9 @@ abi_constants! {
     FLAG_ONE_LIGHT: u32 = 8;
     /// Rectangle lights sampled by area (`--area-sampling area`), not by solid angle.
     FLAG_AREA_BY_AREA: u32 = 16;
+    /// With FLAG_ONE_LIGHT, the light chosen in proportion to its power
+    /// (`AreaLightRecord.kind_radius.zw`), not uniformly (`--light-selection power`).
+    FLAG_LIGHT_POWER: u32 = 32;
 
     /// The sampling strategies (`Push.mode.x`).
     AA_CENTRE: u32 = 0;

@@ -147,6 +147,8 @@ abi_records! {
     /// Per light of `frame.lights`: how to sample it over its area (area_light.rs).
     std430 struct AreaLightRecord {
         /// x: AREA_* kind, y: radius (disc, sphere).
+        /// z: the lights' power distribution up to this one (cumulative), w: this light's
+        /// probability in it (`--light-selection power`).
         kind_radius: vec4,
         /// Rectangle: half-edge; disc: in-plane axis × radius.
         u: vec4,

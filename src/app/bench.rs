@@ -157,6 +157,8 @@ fn options_of(method: &Method) -> BTreeMap<String, String> {
             o.insert("spp".into(), t.spp.to_string());
             o.insert("seed".into(), t.seed.to_string());
             o.insert("threshold".into(), t.threshold.to_string());
+            o.insert("light_selection".into(), format!("{:?}", t.light_selection).to_lowercase());
+            o.insert("light_samples".into(), t.light_samples.to_string());
         }
     }
     o
@@ -287,7 +289,13 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
             methods.push(Method::Raster(RasterOptions { shadow, ..Default::default() }));
         }
         if matches!(w.method, BenchMethod::Raytrace | BenchMethod::Both) {
-            methods.push(Method::Raytrace(TraceOptions { aa: args.aa, spp: args.spp, ..Default::default() }));
+            methods.push(Method::Raytrace(TraceOptions {
+                aa: args.aa,
+                spp: args.spp,
+                light_selection: args.light_selection,
+                light_samples: args.light_samples,
+                ..Default::default()
+            }));
         }
         for method in &methods {
             let request = Request::new(&w.scene, w.size.0, w.size.1, method.clone()).timed(true).frames(total_frames);

@@ -150,7 +150,8 @@ pub struct TraceArgs {
     pub light_samples: u32,
     /// Ray tracing: direct light from every light (all), or from one per camera sample chosen
     /// uniformly and weighted by the light count (one: one shadow ray instead of one per light,
-    /// noisier per sample).
+    /// noisier per sample) or chosen by its power and weighted by its probability (power: less
+    /// noise than one where the lights differ).
     #[arg(long, value_enum, default_value_t)]
     pub light_selection: crate::raytrace::gpu::LightSelection,
     /// Ray tracing: a rectangle light's shadow-ray points uniform over the directions it fills
@@ -350,6 +351,13 @@ pub struct BenchArgs {
     /// Ray tracing: the sampling strategy.
     #[arg(long, default_value = "jittered")]
     pub aa: crate::sampling::AaMode,
+    /// Ray tracing: direct light from every light, or from one per camera sample (as for
+    /// `render`).
+    #[arg(long, value_enum, default_value_t)]
+    pub light_selection: crate::raytrace::gpu::LightSelection,
+    /// Ray tracing: shadow rays to each area light per surface point (as for `render`).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=crate::raytrace::gpu::MAX_LIGHT_SAMPLES as i64))]
+    pub light_samples: u32,
     /// Also write the results as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,

@@ -79,6 +79,20 @@ pub fn sampling_record(light: &Light) -> [[f32; 4]; 3] {
     }
 }
 
+/// The light's power as the luminance of the flux it sends into a scene of bounding radius
+/// `scene_radius` (what `--light-selection power` chooses lights by): 4πI for a point light and
+/// a sphere emitter, πI for a one-sided rectangle or disc (module docs), and for a directional
+/// light its irradiance over the scene's cross-section, πr²E (PBRT's power light sampler).
+pub fn power(light: &Light, scene_radius: f32) -> f32 {
+    let y = crate::colour::luma::relative_luminance(light.radiance.as_dvec3().to_array()) as f32;
+    let pi = std::f32::consts::PI;
+    y * match light.ty {
+        LightType::Point { .. } | LightType::Area { shape: AreaShape::Sphere { .. }, .. } => 4.0 * pi,
+        LightType::Area { .. } => pi,
+        LightType::Directional { .. } => pi * scene_radius * scene_radius,
+    }
+}
+
 // ---- Closed forms, in f64 (the tests' and the `area-light` study's truth) ----
 
 /// Lambert's contour integral for the form factor from a differential area at p (unit normal n)

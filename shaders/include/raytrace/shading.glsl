@@ -102,9 +102,29 @@ vec3 shade_local(Surface s, uint object, vec3 V, RtMaterial m, vec3 texel, inout
     // One shadow-ray call site for both: each call site is compiled, dead or not (the note on
     // radiance).
     bool one = one_light(lights);
-    uint chosen = one ? min(uint(sample_pair(smp, 2u + lights, 0u, 1u).x * float(lights)), lights - 1u) : 0u;
+    uint chosen = 0u;
+    float weight = 1.0;
+    if (one) {
+        float u = sample_pair(smp, 2u + lights, 0u, 1u).x;
+        chosen = min(uint(u * float(lights)), lights - 1u);
+        weight = float(lights);
+        if ((pc.flags & FLAG_LIGHT_POWER) != 0u) {
+            // The first light whose cumulative power passes u, its term over its probability
+            // (selects over the lights: the chosen one's index differs per lane).
+            chosen = lights - 1u;
+            float pdf = area_record(lights - 1u).kind_radius.w;
+            [[unroll]] for (uint i = lights - 1u; i > 0u; --i) {
+                AreaLightRecord a = area_record(i - 1u);
+                if (u < a.kind_radius.z) {
+                    chosen = i - 1u;
+                    pdf = a.kind_radius.w;
+                }
+            }
+            // A light of no power is never chosen, but for u past the sum's rounding.
+            weight = pdf > 0.0 ? 1.0 / pdf : 0.0;
+        }
+    }
     uint rounds = one ? 1u : lights;
-    float weight = one ? float(lights) : 1.0;
     [[unroll]] for (uint j = 0u; j < rounds; ++j) {
         // An area light takes light_samples() shadow rays here, averaged (an unbiased estimate
         // whatever the count, its variance over the count); any other light one.

@@ -91,6 +91,10 @@ pub enum LightSelection {
     /// its term × the light count: an unbiased estimate of the sum with one shadow ray instead
     /// of one per light, noisier per sample (Mitsuba's `direct` integrator does this).
     One,
+    /// One light per camera sample, chosen in proportion to its power (area_light::power), its
+    /// term divided by its probability: as unbiased as `one`, with less noise where the lights'
+    /// powers differ (a few bright lights among many dim ones cost about what one does).
+    Power,
 }
 
 /// How a rectangle light's shadow rays choose their points (`--area-sampling`).
@@ -184,7 +188,11 @@ fn push_constants(scene: &Scene, data: &SceneData, opts: &TraceOptions, size: [u
         aa: aa_code(opts.aa),
         max_depth: depth,
         flags: opts.flags.0
-            | if opts.light_selection == LightSelection::One { crate::abi::FLAG_ONE_LIGHT } else { 0 }
+            | match opts.light_selection {
+                LightSelection::All => 0,
+                LightSelection::One => crate::abi::FLAG_ONE_LIGHT,
+                LightSelection::Power => crate::abi::FLAG_ONE_LIGHT | crate::abi::FLAG_LIGHT_POWER,
+            }
             | if opts.area_sampling == AreaSampling::Area { crate::abi::FLAG_AREA_BY_AREA } else { 0 },
         object_count: data.objects.len() as u32,
         background: scene.background.into(),

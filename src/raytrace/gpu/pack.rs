@@ -332,24 +332,27 @@ impl SceneData {
             o.info[2] += top.len() as u32;
         }
         let top_nodes = top.len();
-        nodes.splice(0..0, top);
-        Ok(Self {
-            area_lights: scene
-                .lights
-                .iter()
-                .map(|l| {
-                    let [kind_radius, u, v] = crate::scene::area_light::sampling_record(l);
-                    crate::abi::AreaLightRecord { kind_radius, u, v }
-                })
-                .collect(),
-            objects,
-            materials,
-            polygon_vertices,
-            nodes,
-            top_nodes,
-            triangles,
-            images,
-        })
+        nodes.splice(0..0, top.iter().copied());
+        // The lights' power distribution over the scene's bounding sphere (the root box's).
+        let radius = top.first().map_or(0.0, |r| 0.5 * (Vec3::from(r.max_corner) - Vec3::from(r.min_corner)).length());
+        let powers: Vec<f32> = scene.lights.iter().map(|l| crate::scene::area_light::power(l, radius)).collect();
+        let total: f32 = powers.iter().sum();
+        let mut below = 0.0;
+        let area_lights = scene
+            .lights
+            .iter()
+            .zip(&powers)
+            .map(|(l, &p)| {
+                let [mut kind_radius, u, v] = crate::scene::area_light::sampling_record(l);
+                // Uniform where no light has power (or it is not finite).
+                let p = if total > 0.0 && total.is_finite() { p / total } else { 1.0 / powers.len() as f32 };
+                below += p;
+                kind_radius[2] = below;
+                kind_radius[3] = p;
+                crate::abi::AreaLightRecord { kind_radius, u, v }
+            })
+            .collect();
+        Ok(Self { area_lights, objects, materials, polygon_vertices, nodes, top_nodes, triangles, images })
     }
 }
 
