@@ -27,6 +27,9 @@ use super::{BVH_STACK, MAX_TEXTURES};
 /// (docs/bench.md#ray-tracing-at-scale-issue-22).
 pub(in crate::raytrace) const SPECIALISED_OBJECTS: usize = crate::abi::KNOWN_KINDS as usize;
 
+/// A texture and the format it is sampled in (colour: sRGB; heights: data).
+pub(in crate::raytrace) type TextureImage = (image::RgbaImage, vk::Format);
+
 pub(in crate::raytrace) struct SceneData {
     /// Per light of the frame uniforms: `[kind, radius, 0, 0], u, v` (`AREA_*`, read by raytrace/lights.glsl).
     pub(in crate::raytrace) area_lights: Vec<crate::abi::AreaLightRecord>,
@@ -37,8 +40,7 @@ pub(in crate::raytrace) struct SceneData {
     /// How many of `nodes`, at the front, are the top-level BVH's (src/raytrace/gpu/tlas.rs).
     pub(in crate::raytrace) top_nodes: usize,
     pub(in crate::raytrace) triangles: Vec<RtTriangle>,
-    /// The textures, each with the format it is sampled in (colour: sRGB; heights: data).
-    pub(in crate::raytrace) images: Vec<(image::RgbaImage, vk::Format)>,
+    pub(in crate::raytrace) images: Vec<TextureImage>,
 }
 
 pub(in crate::raytrace) fn cols(m: Mat4) -> [[f32; 4]; 4] {
@@ -108,7 +110,7 @@ fn pack_materials<'a>(
     scene: &'a Scene,
     used: &[&'a Material],
     budget: &mut Budget,
-) -> Result<(Vec<RtMaterial>, Vec<(image::RgbaImage, vk::Format)>), UserError> {
+) -> Result<(Vec<RtMaterial>, Vec<TextureImage>), UserError> {
     let mut textures = Textures { keys: Vec::new(), images: Vec::new() };
     let mut materials = Vec::new();
     for m in used {
@@ -141,7 +143,7 @@ fn pack_materials<'a>(
 /// The distinct textures of the materials: each file decoded once per format it is read in.
 struct Textures<'a> {
     keys: Vec<(&'a str, vk::Format)>,
-    images: Vec<(image::RgbaImage, vk::Format)>,
+    images: Vec<TextureImage>,
 }
 
 impl<'a> Textures<'a> {
