@@ -142,8 +142,10 @@ fn git_commit() {
 
 /// Shaders built a second time with a macro defined, as `<CONST>_<MACRO>`: the trace kernel
 /// for a device without subgroup arithmetic in compute shaders (its ray counters added per
-/// invocation; src/raytrace/gpu/compute.rs picks one).
-const MACRO_VARIANTS: &[(&str, &str)] = &[("raytrace/trace.comp", "NO_SUBGROUP_ARITHMETIC")];
+/// invocation), and the one that traces through Vulkan's acceleration structures (ray queries,
+/// SPIR-V 1.4 and up, which the Vulkan 1.2 target gives); src/raytrace/gpu/compute.rs picks one.
+const MACRO_VARIANTS: &[(&str, &str)] =
+    &[("raytrace/trace.comp", "NO_SUBGROUP_ARITHMETIC"), ("raytrace/trace.comp", "RAY_QUERY")];
 
 fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap());
@@ -190,6 +192,15 @@ fn main() {
         if let Some(m) = macro_name {
             options.add_macro_definition(m, None);
         }
+        // glslang declares the ray-query built-ins only for GLSL 460 and SPIR-V 1.4 and up: that
+        // build's #version is raised (a forced version differing from the source's is a
+        // warning, here an error); the other builds keep the source's.
+        let source = if macro_name == Some("RAY_QUERY") {
+            options.set_target_spirv(shaderc::SpirvVersion::V1_4);
+            source.replacen("#version 450", "#version 460", 1)
+        } else {
+            source
+        };
         // The ray tracer's kernels are specialised per scene at pipeline creation
         // (src/raytrace/gpu/variant.rs), which the driver folds and optimises itself; spirv-opt
         // before that sees the generic kernel and inlines and unrolls all of it: the same trace

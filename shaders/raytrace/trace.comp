@@ -7,6 +7,10 @@
 #ifndef NO_SUBGROUP_ARITHMETIC
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #endif
+// The build with RAY_QUERY traces through Vulkan's acceleration structures (raytrace/ray_query.glsl).
+#ifdef RAY_QUERY
+#extension GL_EXT_ray_query : require
+#endif
 #include "colour.glsl"
 #include "raytrace/camera.glsl"
 #include "raytrace/ray_tree.glsl"

@@ -157,6 +157,8 @@ fn options_of(method: &Method) -> BTreeMap<String, String> {
             o.insert("spp".into(), t.spp.to_string());
             o.insert("seed".into(), t.seed.to_string());
             o.insert("threshold".into(), t.threshold.to_string());
+            // Runs of different backends trace the same picture but are different work.
+            o.insert("rt_backend".into(), t.backend.name().into());
         }
     }
     o
@@ -287,7 +289,12 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
             methods.push(Method::Raster(RasterOptions { shadow, ..Default::default() }));
         }
         if matches!(w.method, BenchMethod::Raytrace | BenchMethod::Both) {
-            methods.push(Method::Raytrace(TraceOptions { aa: args.aa, spp: args.spp, ..Default::default() }));
+            methods.push(Method::Raytrace(TraceOptions {
+                aa: args.aa,
+                spp: args.spp,
+                backend: args.rt_backend,
+                ..Default::default()
+            }));
         }
         for method in &methods {
             let request = Request::new(&w.scene, w.size.0, w.size.1, method.clone()).timed(true).frames(total_frames);

@@ -157,6 +157,11 @@ pub struct TraceArgs {
     /// (solid-angle: less noise where it is unoccluded) or over its area (area, the notes').
     #[arg(long, value_enum, default_value_t)]
     pub area_sampling: crate::raytrace::gpu::AreaSampling,
+    /// Ray tracing: what finds the rays' hits: the compute kernel's own BVH (compute), Vulkan's
+    /// acceleration structures through ray queries (ray-query: VK_KHR_ray_query), or whichever
+    /// measured faster on the device (auto).
+    #[arg(long, value_enum, default_value_t)]
+    pub rt_backend: crate::raytrace::gpu::RtBackend,
 }
 
 /// A number as people write it, for messages: `12`, `1.5`, `1e300`, `2.5e-7` (the shortest
@@ -314,6 +319,7 @@ impl TraceArgs {
             light_samples: self.light_samples,
             light_selection: self.light_selection,
             area_sampling: self.area_sampling,
+            backend: self.rt_backend,
             ..Default::default()
         })
     }
@@ -350,6 +356,9 @@ pub struct BenchArgs {
     /// Ray tracing: the sampling strategy.
     #[arg(long, default_value = "jittered")]
     pub aa: crate::sampling::AaMode,
+    /// Ray tracing: what finds the rays' hits (compute, ray-query, auto), as for `render`.
+    #[arg(long, value_enum, default_value_t)]
+    pub rt_backend: crate::raytrace::gpu::RtBackend,
     /// Also write the results as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,

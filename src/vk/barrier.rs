@@ -38,6 +38,10 @@ pub enum Use {
     Present,
     /// Read by the host after the submission's fence.
     HostRead,
+    /// Read and written by an acceleration-structure build (the structures and their scratch).
+    AccelerationBuild,
+    /// An acceleration structure traced by a compute shader's ray queries.
+    ComputeAccelerationRead,
 }
 
 /// What one use means to Vulkan.
@@ -56,7 +60,8 @@ const WRITES: vk::AccessFlags = vk::AccessFlags::from_raw(
         | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw()
         | vk::AccessFlags::TRANSFER_WRITE.as_raw()
         | vk::AccessFlags::HOST_WRITE.as_raw()
-        | vk::AccessFlags::MEMORY_WRITE.as_raw(),
+        | vk::AccessFlags::MEMORY_WRITE.as_raw()
+        | vk::AccessFlags::ACCELERATION_STRUCTURE_WRITE_KHR.as_raw(),
 );
 
 impl Use {
@@ -85,6 +90,12 @@ impl Use {
             Use::TransferDst => (S::TRANSFER, A::TRANSFER_WRITE, L::TRANSFER_DST_OPTIMAL),
             Use::Present => (S::BOTTOM_OF_PIPE, A::empty(), L::PRESENT_SRC_KHR),
             Use::HostRead => (S::HOST, A::HOST_READ, L::GENERAL),
+            Use::AccelerationBuild => (
+                S::ACCELERATION_STRUCTURE_BUILD_KHR,
+                A::from_raw(A::ACCELERATION_STRUCTURE_READ_KHR.as_raw() | A::ACCELERATION_STRUCTURE_WRITE_KHR.as_raw()),
+                L::GENERAL,
+            ),
+            Use::ComputeAccelerationRead => (S::COMPUTE_SHADER, A::ACCELERATION_STRUCTURE_READ_KHR, L::GENERAL),
         };
         Scope { stage, access, layout }
     }

@@ -69,21 +69,28 @@ pub struct Capabilities {
     pub tessellation_shader: bool,
     pub subgroup_arithmetic: bool,
     pub workarounds: Workarounds,
-    /// Vulkan's ray-tracing extensions, reported so that `ashlar info` tells which devices have
-    /// them. ashlar does not enable them yet: its ray tracer traces its own BVH from a compute
-    /// kernel on every device (the ray-query backend is issue 22's).
+    /// Vulkan's ray-tracing extensions, reported by `ashlar info`. Where the ray-query backend
+    /// can run ([`RayTracingExtensions::missing`] is `None`), `Device::new` enables its
+    /// extensions and features; the ray tracer's own BVH runs on every device.
     pub ray_tracing: RayTracingExtensions,
     /// The VK_KHR_format_feature_flags2 extension (its FormatProperties3 says whether a depth
     /// format compares: `Device::depth_compare`). Queried, nothing to enable.
     pub format_feature_flags2: bool,
 }
 
-/// Which of Vulkan's ray-tracing extensions a device offers (none of them enabled).
+/// Which of Vulkan's ray-tracing extensions a device offers, and the features the ray-query
+/// backend needs of them.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RayTracingExtensions {
     pub acceleration_structure: bool,
     pub ray_query: bool,
     pub ray_tracing_pipeline: bool,
+    /// VK_KHR_deferred_host_operations, which VK_KHR_acceleration_structure requires.
+    pub deferred_host_operations: bool,
+    /// The features `accelerationStructure`, `rayQuery` and `bufferDeviceAddress`, each offered.
+    pub acceleration_structure_feature: bool,
+    pub ray_query_feature: bool,
+    pub buffer_device_address: bool,
 }
 
 impl RayTracingExtensions {
@@ -94,6 +101,20 @@ impl RayTracingExtensions {
             ("VK_KHR_ray_query", self.ray_query),
             ("VK_KHR_ray_tracing_pipeline", self.ray_tracing_pipeline),
         ]
+    }
+
+    /// What the ray-query backend (`--rt-backend ray-query`) lacks on this device, named as
+    /// Vulkan names it; `None` where it can run.
+    pub fn missing(&self) -> Option<&'static str> {
+        let needs = [
+            (self.acceleration_structure, "VK_KHR_acceleration_structure"),
+            (self.ray_query, "VK_KHR_ray_query"),
+            (self.deferred_host_operations, "VK_KHR_deferred_host_operations"),
+            (self.acceleration_structure_feature, "the accelerationStructure feature"),
+            (self.ray_query_feature, "the rayQuery feature"),
+            (self.buffer_device_address, "the bufferDeviceAddress feature"),
+        ];
+        needs.iter().find(|(offered, _)| !offered).map(|&(_, name)| name)
     }
 }
 
@@ -150,6 +171,19 @@ impl Capabilities {
         }
         // SAFETY: a query on the live physical device into structures that outlive the call.
         unsafe { raw.get_physical_device_properties2(physical, &mut props2) };
+        let mut acceleration = vk::PhysicalDeviceAccelerationStructureFeaturesKHR::default();
+        let mut ray_query = vk::PhysicalDeviceRayQueryFeaturesKHR::default();
+        let mut vulkan12 = vk::PhysicalDeviceVulkan12Features::default();
+        let rt_offered = has(ash::khr::acceleration_structure::NAME) && has(ash::khr::ray_query::NAME);
+        if rt_offered && api >= vk::API_VERSION_1_2 {
+            let mut features2 = vk::PhysicalDeviceFeatures2::default()
+                .push_next(&mut acceleration)
+                .push_next(&mut ray_query)
+                .push_next(&mut vulkan12);
+            // SAFETY: a query on the live physical device, which offers both extensions, into
+            // structures that outlive the call.
+            unsafe { raw.get_physical_device_features2(physical, &mut features2) };
+        }
         let driver_info = driver.driver_info_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
         Ok(Self {
             swapchain: has(ash::khr::swapchain::NAME),
@@ -163,6 +197,10 @@ impl Capabilities {
                 acceleration_structure: has(ash::khr::acceleration_structure::NAME),
                 ray_query: has(ash::khr::ray_query::NAME),
                 ray_tracing_pipeline: has(ash::khr::ray_tracing_pipeline::NAME),
+                deferred_host_operations: has(ash::khr::deferred_host_operations::NAME),
+                acceleration_structure_feature: acceleration.acceleration_structure == vk::TRUE,
+                ray_query_feature: ray_query.ray_query == vk::TRUE,
+                buffer_device_address: vulkan12.buffer_device_address == vk::TRUE,
             },
         })
     }

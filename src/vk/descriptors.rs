@@ -105,6 +105,7 @@ pub struct Writes {
 enum Infos {
     Buffers(Vec<vk::DescriptorBufferInfo>),
     Images(Vec<vk::DescriptorImageInfo>),
+    AccelerationStructures(Vec<vk::AccelerationStructureKHR>),
 }
 
 impl Writes {
@@ -175,17 +176,41 @@ impl Writes {
         self.image(binding, ty, view, layout, vk::Sampler::null())
     }
 
+    /// An acceleration structure (VK_KHR_acceleration_structure) at `binding`.
+    pub fn acceleration_structure(
+        mut self,
+        binding: u32,
+        structure: &super::acceleration::AccelerationStructure,
+    ) -> Self {
+        let ty = vk::DescriptorType::ACCELERATION_STRUCTURE_KHR;
+        self.entries.push((binding, ty, Infos::AccelerationStructures(vec![structure.raw])));
+        self
+    }
+
     /// Makes the writes. Nothing may be using the set (it is not bound in a pending submission).
     pub fn submit(self, device: &Device) {
+        // An acceleration structure's write carries its handles in a structure of its own.
+        let mut structures: Vec<vk::WriteDescriptorSetAccelerationStructureKHR> = self
+            .entries
+            .iter()
+            .map(|(_, _, infos)| match infos {
+                Infos::AccelerationStructures(a) => {
+                    vk::WriteDescriptorSetAccelerationStructureKHR::default().acceleration_structures(a)
+                }
+                _ => vk::WriteDescriptorSetAccelerationStructureKHR::default(),
+            })
+            .collect();
         let writes: Vec<vk::WriteDescriptorSet> = self
             .entries
             .iter()
-            .map(|(binding, ty, infos)| {
+            .zip(structures.iter_mut())
+            .map(|((binding, ty, infos), structure)| {
                 let write =
                     vk::WriteDescriptorSet::default().dst_set(self.set).dst_binding(*binding).descriptor_type(*ty);
                 match infos {
                     Infos::Buffers(b) => write.buffer_info(b),
                     Infos::Images(i) => write.image_info(i),
+                    Infos::AccelerationStructures(a) => write.descriptor_count(a.len() as u32).push_next(structure),
                 }
             })
             .collect();

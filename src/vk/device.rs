@@ -53,6 +53,9 @@ pub struct Device {
     pub compute_family: u32,
     pub(super) debug_utils: Option<ash::ext::debug_utils::Device>,
     pub(super) swapchain_loader: Option<ash::khr::swapchain::Device>,
+    /// VK_KHR_acceleration_structure's loader, where the ray-query backend can run
+    /// ([`Device::ray_query`]).
+    pub(super) acceleration: Option<ash::khr::acceleration_structure::Device>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     /// Every sampler, shared by key ([`Device::sampler`]).
     pub(super) samplers: SamplerCache,
@@ -210,10 +213,23 @@ impl Device {
             extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
 
-        let info = vk::DeviceCreateInfo::default()
-            .queue_create_infos(&queue_infos)
-            .enabled_extension_names(&extensions)
-            .enabled_features(&features);
+        // The ray-query backend's extensions and features, only where it can run at all.
+        let ray_query = capabilities.ray_tracing.missing().is_none();
+        let mut acceleration_features =
+            vk::PhysicalDeviceAccelerationStructureFeaturesKHR::default().acceleration_structure(true);
+        let mut ray_query_features = vk::PhysicalDeviceRayQueryFeaturesKHR::default().ray_query(true);
+        let mut vulkan12 = vk::PhysicalDeviceVulkan12Features::default().buffer_device_address(true);
+        let mut info = vk::DeviceCreateInfo::default().queue_create_infos(&queue_infos).enabled_features(&features);
+        if ray_query {
+            extensions.extend([
+                ash::khr::acceleration_structure::NAME.as_ptr(),
+                ash::khr::ray_query::NAME.as_ptr(),
+                ash::khr::deferred_host_operations::NAME.as_ptr(),
+            ]);
+            info =
+                info.push_next(&mut acceleration_features).push_next(&mut ray_query_features).push_next(&mut vulkan12);
+        }
+        let info = info.enabled_extension_names(&extensions);
         // SAFETY: `physical` was enumerated from this instance; `info` and its queue, extension and feature arrays outlive the call.
         let raw = unsafe { instance.raw.create_device(physical, &info, None) }.check("vkCreateDevice")?;
         // SAFETY: `raw` was created with a queue of this family.
@@ -226,7 +242,7 @@ impl Device {
             device: raw.clone(),
             physical_device: physical,
             debug_settings: gpu_allocator::AllocatorDebugSettings { log_leaks_on_shutdown: true, ..Default::default() },
-            buffer_device_address: false,
+            buffer_device_address: ray_query,
             allocation_sizes: Default::default(),
         })
         .context("creating the GPU memory allocator")?;
@@ -245,6 +261,7 @@ impl Device {
         let debug_utils =
             instance.debug_utils.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
         let swapchain_loader = request.surface.map(|_| ash::khr::swapchain::Device::new(&instance.raw, &raw));
+        let acceleration = ray_query.then(|| ash::khr::acceleration_structure::Device::new(&instance.raw, &raw));
 
         let device = Self {
             raw,
@@ -258,6 +275,7 @@ impl Device {
             compute_family,
             debug_utils,
             swapchain_loader,
+            acceleration,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             samplers: SamplerCache::default(),
             upload_pool,
@@ -266,6 +284,15 @@ impl Device {
         device.name(device.graphics_queue, "graphics queue");
         device.name(upload_pool, "upload command pool");
         Ok(device)
+    }
+
+    /// Whether the ray-query backend's extensions and features are enabled (the device offers
+    /// them all); else what it lacks, named as Vulkan names it.
+    pub fn ray_query(&self) -> Result<(), &'static str> {
+        match self.acceleration {
+            Some(_) => Ok(()),
+            None => Err(self.capabilities.ray_tracing.missing().unwrap_or("VK_KHR_acceleration_structure")),
+        }
     }
 
     pub fn name_string(&self) -> String {

@@ -12,6 +12,7 @@
 //! Calls stay visible in the code that needs them: this layer removes repetition and the raw
 //! handles, not the structure of the Vulkan program.
 
+pub mod acceleration;
 pub mod barrier;
 pub mod buffer;
 pub mod capabilities;

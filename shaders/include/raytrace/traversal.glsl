@@ -183,6 +183,9 @@ float object_hit(uint i, vec3 o, vec3 d, float t_min, float t_max, float time, b
     return NO_HIT;
 }
 
+#ifdef RAY_QUERY
+#include "raytrace/ray_query.glsl"
+#else
 // The objects along o + t·d, t in (t_min, t_max), at shutter time `time`: each compiled-in object
 // in turn, or those whose world boxes the ray enters, through the top-level BVH
 // (src/raytrace/gpu/tlas.rs: nodes[0 ..], a leaf per object, threaded); meshes
@@ -241,6 +244,7 @@ Hit trace_objects(vec3 o, vec3 d, float t_min, float t_max, float time, bool any
     }
     return h;
 }
+#endif
 
 // The closest hit over all objects at shutter time `time`.
 Hit closest_hit(vec3 o, vec3 d, float t_min, float t_max, float time) {

@@ -122,7 +122,9 @@ pub(in crate::raytrace) fn trace_compute(
     Compute::new(
         device,
         "raytrace/trace.comp",
-        custom.as_deref().unwrap_or(if variant.per_invocation_counters || !device.capabilities.subgroup_arithmetic {
+        custom.as_deref().unwrap_or(if variant.ray_query {
+            crate::shaders::RAYTRACE_TRACE_COMP_RAY_QUERY
+        } else if variant.per_invocation_counters || !device.capabilities.subgroup_arithmetic {
             crate::verbose!("trace: ray counters added per invocation (no subgroup arithmetic)");
             crate::shaders::RAYTRACE_TRACE_COMP_NO_SUBGROUP_ARITHMETIC
         } else {

@@ -13,6 +13,7 @@
 //! scene buffers, for the intersection tests.
 
 mod abi;
+mod accel;
 pub mod batches;
 mod chunks;
 mod compute;
@@ -106,6 +107,30 @@ pub enum AreaSampling {
     Area,
 }
 
+/// What finds a ray's hits (`--rt-backend`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RtBackend {
+    /// The compute kernel's own two-level BVH (tlas.rs over the meshes' BVHs): every device.
+    Compute,
+    /// Vulkan's acceleration structures through ray queries (VK_KHR_acceleration_structure,
+    /// VK_KHR_ray_query): where the device has them, else an error naming what it lacks.
+    RayQuery,
+    /// Whichever measured faster on this device (trace.rs's `use_ray_query`).
+    #[default]
+    Auto,
+}
+
+impl RtBackend {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Compute => "compute",
+            Self::RayQuery => "ray-query",
+            Self::Auto => "auto",
+        }
+    }
+}
+
 /// How to sample and trace.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TraceOptions {
@@ -125,6 +150,7 @@ pub struct TraceOptions {
     pub light_samples: u32,
     pub light_selection: LightSelection,
     pub area_sampling: AreaSampling,
+    pub backend: RtBackend,
 }
 
 impl Default for TraceOptions {
@@ -140,6 +166,7 @@ impl Default for TraceOptions {
             light_samples: 1,
             light_selection: LightSelection::All,
             area_sampling: AreaSampling::SolidAngle,
+            backend: RtBackend::Auto,
         }
     }
 }

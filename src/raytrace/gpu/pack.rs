@@ -34,6 +34,8 @@ pub(in crate::raytrace) struct SceneData {
     pub(in crate::raytrace) top_nodes: usize,
     pub(in crate::raytrace) triangles: Vec<RtTriangle>,
     pub(in crate::raytrace) images: Vec<image::RgbaImage>,
+    /// Each object's world box (tlas.rs's `world_box`), which the ray-query backend's boxes are.
+    pub(in crate::raytrace) boxes: Vec<[DVec3; 2]>,
 }
 
 pub(in crate::raytrace) fn cols(m: Mat4) -> [[f32; 4]; 4] {
@@ -247,6 +249,7 @@ impl SceneData {
         }
         // The top-level BVH goes first in the node buffer: the meshes' nodes move up behind it.
         let top = super::tlas::build(&boxes);
+
         for o in objects.iter_mut().filter(|o| o.info[0] == ObjectKind::Mesh as u32) {
             o.info[2] += top.len() as u32;
         }
@@ -268,6 +271,7 @@ impl SceneData {
             top_nodes,
             triangles,
             images,
+            boxes,
         })
     }
 }

@@ -57,13 +57,13 @@ impl Progressive {
         };
         let chunks = Chunks::new(device, scene, &data)?;
         let aspect = scene.width as f64 / scene.height as f64;
-        let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, aspect)?);
+        let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, aspect, false)?);
         let poisson = Guard::new(device, storage_buffer(device, "progressive poisson patterns", &poisson)?);
         let stats = Guard::new(device, stats_buffer(device, "progressive ray counters")?);
         // Last: compiling the kernel is the slow part.
         let compute = Guard::new(
             device,
-            trace_compute(device, gpu_scene.layout, &Variant::choose(&data, chunks, &push, Carry::Progressive))?,
+            trace_compute(device, gpu_scene.layout, &Variant::choose(&data, chunks, &push, Carry::Progressive, false))?,
         );
         descriptors::Writes::new(compute.set1)
             .buffers(1, vk::DescriptorType::STORAGE_BUFFER, &[&poisson, &stats])

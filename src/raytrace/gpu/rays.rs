@@ -30,7 +30,7 @@ pub fn trace_rays(device: &Device, scene: &Scene, rays: &[GpuRay], flags: TraceF
     let push = push_constants(scene, &data, &opts, [rays.len() as u32, 1])?;
     // trace_batch waits for its work: the guards free the scene and pipeline after the GPU.
     let chunks = Chunks::new(device, scene, &data)?;
-    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, 1.0)?);
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, 1.0, false)?);
     let compute = Guard::new(
         device,
         Compute::new(

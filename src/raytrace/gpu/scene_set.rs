@@ -7,6 +7,7 @@ use gpu_allocator::MemoryLocation;
 use crate::gpu::frame::FrameUniforms;
 use crate::gpu::texture::Texture;
 use crate::scene::Scene;
+use crate::vk::acceleration::SceneStructures;
 use crate::vk::guard::{destroy_in_order, Guard};
 use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
@@ -31,10 +32,16 @@ pub(in crate::raytrace) struct GpuTraceScene {
     pub(in crate::raytrace) set: vk::DescriptorSet,
     pub(in crate::raytrace) buffers: Vec<Buffer>,
     pub(in crate::raytrace) textures: Vec<Texture>,
+    /// The acceleration structures of the ray-query backend (binding 23), or none.
+    pub(in crate::raytrace) structures: Option<SceneStructures>,
 }
 
 // The set goes with its pool.
-destroy_in_order!(GpuTraceScene { pool, textures, buffers, layout } without { set });
+destroy_in_order!(GpuTraceScene { pool, structures, textures, buffers, layout } without { set });
+
+/// The ray-query backend's acceleration structure (raytrace/ray_query.glsl's `scene_structure`),
+/// in the layout only on a device that makes them.
+const STRUCTURE: u32 = TOP_NODES + 1;
 
 pub(in crate::raytrace) fn storage(i: u32) -> vk::DescriptorSetLayoutBinding<'static> {
     descriptors::binding(i, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)
@@ -101,18 +108,23 @@ pub(in crate::raytrace) fn scene_layout(device: &Device) -> Result<vk::Descripto
     ];
     let more = (MORE_NODES..TOP_NODES).map(storage);
     let top = descriptors::binding(TOP_NODES, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::COMPUTE);
-    let bindings: Vec<_> = bindings.into_iter().chain(more).chain([top]).collect();
+    let structure = device.ray_query().is_ok().then(|| {
+        descriptors::binding(STRUCTURE, vk::DescriptorType::ACCELERATION_STRUCTURE_KHR, vk::ShaderStageFlags::COMPUTE)
+    });
+    let bindings: Vec<_> = bindings.into_iter().chain(more).chain([top]).chain(structure).collect();
     descriptors::layout(device, "ray-trace scene set layout (set 0)", &bindings)
 }
 
 impl GpuTraceScene {
-    /// `chunks`: how `data`'s nodes and triangles are split over buffers (the variant's).
+    /// `chunks`: how `data`'s nodes and triangles are split over buffers (the variant's);
+    /// `ray_query`: with the scene's acceleration structures too.
     pub(in crate::raytrace) fn new(
         device: &Device,
         scene: &Scene,
         data: &SceneData,
         chunks: Chunks,
         aspect: f64,
+        ray_query: bool,
     ) -> Result<Self> {
         let layout = Guard::new(device, scene_layout(device)?);
         let mut buffers = Guard::new(device, Vec::new());
@@ -180,6 +192,8 @@ impl GpuTraceScene {
         )?);
         // One trilinear repeating sampler for the texture array (per-material samplers are the rasterizer's).
         let sampler = crate::filtering::SamplerDesc::default().sampler(device)?;
+        let structures =
+            Guard::new(device, if ray_query { Some(super::accel::scene_structures(device, data)?) } else { None });
 
         let pool = Guard::new(
             device,
@@ -191,7 +205,10 @@ impl GpuTraceScene {
                     (vk::DescriptorType::UNIFORM_BUFFER, 3),
                     (vk::DescriptorType::STORAGE_BUFFER, 3 + 2 * STORAGE_CHUNKS),
                     (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, MAX_TEXTURES as u32),
-                ],
+                ]
+                .into_iter()
+                .chain(device.ray_query().is_ok().then_some((vk::DescriptorType::ACCELERATION_STRUCTURE_KHR, 1)))
+                .collect::<Vec<_>>(),
             )?,
         );
         let set = descriptors::allocate(device, *pool, &[*layout])?[0];
@@ -206,21 +223,26 @@ impl GpuTraceScene {
         let views: Vec<vk::ImageView> =
             (0..MAX_TEXTURES).map(|i| textures[i.min(textures.len() - 1)].image.view).collect();
         let (storage, sampled) = (vk::DescriptorType::STORAGE_BUFFER, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
-        descriptors::Writes::new(set)
+        let writes = descriptors::Writes::new(set)
             .buffer(0, vk::DescriptorType::UNIFORM_BUFFER, &b[0])
             .buffers(1, storage, &[&b[1], &b[2], &b[3], chunk(nodes, 0), chunk(triangles, 0)])
             .images(6, sampled, &views, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL, sampler)
             .buffer(7, vk::DescriptorType::UNIFORM_BUFFER, &b[4])
             .buffers(MORE_NODES, storage, &(1..STORAGE_CHUNKS).map(|k| chunk(nodes, k)).collect::<Vec<_>>())
             .buffers(MORE_TRIANGLES, storage, &(1..STORAGE_CHUNKS).map(|k| chunk(triangles, k)).collect::<Vec<_>>())
-            .buffer(TOP_NODES, vk::DescriptorType::UNIFORM_BUFFER, &b[5 + nc + tc])
-            .submit(device);
+            .buffer(TOP_NODES, vk::DescriptorType::UNIFORM_BUFFER, &b[5 + nc + tc]);
+        let writes = match structures.as_ref() {
+            Some(s) => writes.acceleration_structure(STRUCTURE, &s.top),
+            None => writes,
+        };
+        writes.submit(device);
         Ok(Self {
             layout: layout.disarm(),
             pool: pool.disarm(),
             set,
             buffers: buffers.disarm(),
             textures: textures.disarm(),
+            structures: structures.disarm(),
         })
     }
 }

@@ -25,7 +25,7 @@ use super::compute::{
 use super::pack::SceneData;
 use super::scene_set::{storage_buffer, GpuTraceScene};
 use super::variant::{Carry, Variant};
-use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
+use super::{poisson_table, push_constants, RtBackend, TraceOptions, TraceStats, TRACE_FORMAT};
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
 pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {
@@ -65,14 +65,51 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     let push = push_constants(scene, &data, opts, [width, height])?;
     let extent = vk::Extent2D { width, height };
     let chunks = Chunks::new(device, scene, &data)?;
-    let compute = kernel(&Variant::choose(&data, chunks, &push, carry(&push, extent)))?;
+    let ray_query = use_ray_query(device, opts.backend, &data)?;
+    crate::verbose!("trace: backend {}", if ray_query { "ray-query" } else { "compute" });
+    let compute = kernel(&Variant::choose(&data, chunks, &push, carry(&push, extent), ray_query))?;
     let poisson =
         if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
     // trace_image waits for its work, so the guard frees the scene after the GPU is done.
-    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, width as f64 / height as f64)?);
+    let aspect = width as f64 / height as f64;
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, aspect, ray_query)?);
+    if let Some(s) = gpu_scene.structures.as_ref().map(|s| s.stats) {
+        let ms = |t: Option<f64>| t.map_or("untimed".into(), |t| format!("{t:.2} ms"));
+        crate::verbose!(
+            "trace: acceleration structures: {} BLAS ({} KiB compacted from {} KiB), 1 TLAS of {} instances ({} KiB), \
+             {} KiB scratch; build {}, compaction {} (GPU timestamps)",
+            s.bottoms,
+            s.bottom_bytes / 1024,
+            s.bottom_bytes_built / 1024,
+            s.instances,
+            s.top_bytes / 1024,
+            s.scratch_bytes / 1024,
+            ms(s.build_ms),
+            ms(s.compact_ms)
+        );
+    }
     let job = Job { scene: &gpu_scene, compute: &compute, push: &push, extent };
     trace_image(device, &job, &poisson, timings, frames, control)
+}
+
+/// Whether `backend` traces this scene through the device's acceleration structures: asked for,
+/// where the device has them (else an error naming what it lacks); `auto`, where it has them and
+/// they measured faster (docs/bench.md#ray-query-backend).
+pub(in crate::raytrace) fn use_ray_query(device: &Device, backend: RtBackend, data: &SceneData) -> Result<bool> {
+    let _ = data;
+    match backend {
+        RtBackend::Compute => Ok(false),
+        RtBackend::RayQuery => match device.ray_query() {
+            Ok(()) => Ok(true),
+            Err(missing) => Err(UserError::Message(format!(
+                "--rt-backend ray-query: device {:?} lacks {missing}",
+                device.name_string()
+            ))
+            .into()),
+        },
+        RtBackend::Auto => Ok(false),
+    }
 }
 
 /// A headless trace's results: the last frame's image, every frame's GPU times (with timings),

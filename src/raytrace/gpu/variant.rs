@@ -67,6 +67,10 @@ pub(in crate::raytrace) struct Variant {
     /// Not a constant but which build of trace.comp: the one that adds its ray counters per
     /// invocation (NO_SUBGROUP_ARITHMETIC), as a device without subgroup arithmetic gets.
     pub(in crate::raytrace) per_invocation_counters: bool,
+    /// Not a constant but which build of trace.comp: the one built with RAY_QUERY, which
+    /// traces through the scene's acceleration structures (raytrace/ray_query.glsl). Its objects
+    /// are found per lane, so it has no compiled-in objects (`objects` is dynamic).
+    pub(in crate::raytrace) ray_query: bool,
     /// How the nodes and triangles are split over storage buffers: not a choice but the
     /// scene's buffers on the device, which every kernel, the generic one too, reads.
     pub(in crate::raytrace) chunks: Chunks,
@@ -97,6 +101,7 @@ impl Variant {
         spp: VARIANT_DYNAMIC,
         materials: VARIANT_DYNAMIC,
         per_invocation_counters: false,
+        ray_query: false,
         chunks: Chunks::WHOLE,
     };
 
@@ -104,13 +109,19 @@ impl Variant {
     /// the generic kernel under `ASHLAR_RT_KERNEL=generic`, or generic in the named parts only
     /// (`ASHLAR_RT_KERNEL=kinds,features,lights,aa,objects`, any of them), to measure what each
     /// part of the specialisation buys; `counters` picks the per-invocation counters' build.
-    pub(in crate::raytrace) fn choose(data: &SceneData, chunks: Chunks, push: &Push, carry: Carry) -> Self {
-        let mut v = Self::for_scene(data, chunks, push, carry);
+    pub(in crate::raytrace) fn choose(
+        data: &SceneData,
+        chunks: Chunks,
+        push: &Push,
+        carry: Carry,
+        ray_query: bool,
+    ) -> Self {
+        let mut v = Self::for_scene(data, chunks, push, carry, ray_query);
         let Ok(generic) = std::env::var("ASHLAR_RT_KERNEL") else { return v };
         for part in generic.split(',').map(str::trim) {
             let g = Self::GENERIC;
             match part {
-                "generic" => v = Self { chunks, ..g },
+                "generic" => v = Self { chunks, ray_query, ..g },
                 "kinds" => v.kinds = g.kinds,
                 "features" => v.features = g.features,
                 "lights" => {
@@ -127,7 +138,13 @@ impl Variant {
     }
 
     /// [`Variant::choose`] without the override.
-    pub(in crate::raytrace) fn for_scene(data: &SceneData, chunks: Chunks, push: &Push, carry: Carry) -> Self {
+    pub(in crate::raytrace) fn for_scene(
+        data: &SceneData,
+        chunks: Chunks,
+        push: &Push,
+        carry: Carry,
+        ray_query: bool,
+    ) -> Self {
         // One record per light of the frame uniforms.
         let lights = data.area_lights.len();
         let kinds = data.objects.iter().fold(0, |k, o| k | 1u32 << o.info[0]);
@@ -166,7 +183,7 @@ impl Variant {
         let area_shapes =
             data.area_lights.iter().take(16).enumerate().fold(0, |m, (i, a)| m | (a.kind_radius[0] as u32) << (2 * i));
         // OBJ_* fit 4 bits (_KIND_BITS_FIT).
-        let specialised = data.objects.len() <= SPECIALISED_OBJECTS;
+        let specialised = data.objects.len() <= SPECIALISED_OBJECTS && !ray_query;
         let object_kinds = if specialised {
             data.objects.iter().enumerate().fold(0u64, |t, (i, o)| t | u64::from(o.info[0]) << (4 * i))
         } else {
@@ -190,6 +207,7 @@ impl Variant {
                 VARIANT_DYNAMIC
             },
             per_invocation_counters: false,
+            ray_query,
             // Chunks::new gives the tree a uniform buffer only where the kernel walks it.
             chunks,
         }
