@@ -173,6 +173,16 @@ fn the_ray_tracer_leaves_nothing_on_any_error_path() {
             let request = TraceRequest { scene: &s, width: 32, height: 24, opts: &opts, timings: true, frames: 2 };
             tracer.trace(d, &request, &mut Control::default()).map(drop)
         });
+        // The ray-query backend's acceleration structures (their buffers, the build's inputs,
+        // scratch, queries and timers, the compacted copies), where the device has them.
+        if d.ray_query().is_ok() {
+            let opts = TraceOptions { backend: rt::RtBackend::RayQuery, ..opts.clone() };
+            tracer.render(d, &s, 32, 24, &opts).unwrap();
+            fail_at_every_creation("Tracer::trace (ray-query)", || {
+                let request = TraceRequest { scene: &s, width: 32, height: 24, opts: &opts, timings: true, frames: 1 };
+                tracer.trace(d, &request, &mut Control::default()).map(drop)
+            });
+        }
         drop(tracer);
         fail_at_every_creation("Tracer::new", || free(d, Tracer::new(d)));
         // The window's ray tracer (its kernel is the last object it makes, so only the clean

@@ -69,8 +69,9 @@ pub struct BuildStats {
     pub bottom_bytes_built: u64,
     pub top_bytes: u64,
     pub scratch_bytes: u64,
-    /// The build (all bottom levels, then the top level) and the compacting copies, from GPU
-    /// timestamps; `None` on a device without them.
+    /// The build (all bottom levels, then the top level) and the compacting copies (with the
+    /// top level's second build), from GPU timestamps; `None` on a device without them, and
+    /// `compact_ms` where compaction would save nothing.
     pub build_ms: Option<f64>,
     pub compact_ms: Option<f64>,
 }
@@ -181,7 +182,7 @@ fn timer(device: &Device, name: &str) -> Result<Option<PassTimer>> {
 }
 
 /// Builds `bottoms` and a top level of `instances` over them on the device, then compacts the
-/// bottom levels (they hold nearly all the bytes). Every object is guarded: each submission
+/// bottom levels (they hold nearly all the bytes) where that makes them smaller. Every object is guarded: each submission
 /// waits for its fence, so an error midway frees what was made after the GPU is done with it.
 pub fn build(device: &Device, bottoms: &[BottomGeometry], instances: &[InstanceDesc]) -> Result<SceneStructures> {
     let loader = loader(device)?;
@@ -395,68 +396,77 @@ pub fn build(device: &Device, bottoms: &[BottomGeometry], instances: &[InstanceD
         .check("vkGetQueryPoolResults")?;
     }
 
-    // Compaction: a copy of each bottom level into a structure of its compacted size, and the
-    // instances pointed at the copies (a top level refers to its bottom levels by address, so
-    // it is built again: it is small).
-    let mut compact = Guard::new(device, Vec::new());
-    for (i, &size) in compacted_sizes.iter().enumerate() {
-        let size = if size == 0 { built[i].size } else { size };
-        compact.push(AccelerationStructure::new(
-            device,
-            &format!("BLAS {i} compacted"),
-            vk::AccelerationStructureTypeKHR::BOTTOM_LEVEL,
-            size,
-        )?);
-    }
-    let compacted_records: Vec<vk::AccelerationStructureInstanceKHR> = records
-        .iter()
-        .zip(instances)
-        .map(|(r, inst)| vk::AccelerationStructureInstanceKHR {
-            acceleration_structure_reference: vk::AccelerationStructureReferenceKHR {
-                device_handle: compact[inst.bottom].address,
-            },
-            ..*r
-        })
-        .collect();
-    // SAFETY: as above.
-    let bytes = unsafe {
-        std::slice::from_raw_parts(
-            compacted_records.as_ptr().cast::<u8>(),
-            std::mem::size_of_val(&compacted_records[..]),
-        )
-    };
-    // The first build has completed (one_shot waited): its instances may be rewritten.
-    instance_buffer.mapped()[..bytes.len()].copy_from_slice(bytes);
-    let mut compact_timer = timer(device, "acceleration-structure compaction timer")?.map(|t| Guard::new(device, t));
-    commands::one_shot(device, |rec| {
-        let mut timer = compact_timer.as_deref_mut();
-        if let Some(t) = timer.as_deref_mut() {
-            t.reset(rec);
+    // Compaction, where it saves memory (on lavapipe 25 it does not: each compacted size is the
+    // built one, docs/bench.md#ray-query-backend): a copy of each bottom level into a structure
+    // of its compacted size, and the instances pointed at the copies (a top level refers to its
+    // bottom levels by address, so it is built again: it is small).
+    let bottom_bytes_built: u64 = built.iter().map(|b| b.size).sum();
+    let saves = compacted_sizes.iter().all(|&s| s > 0) && compacted_sizes.iter().sum::<u64>() < bottom_bytes_built;
+    let (kept, compact_ms) = if saves {
+        let mut compact = Guard::new(device, Vec::new());
+        for (i, &size) in compacted_sizes.iter().enumerate() {
+            let size = if size == 0 { built[i].size } else { size };
+            compact.push(AccelerationStructure::new(
+                device,
+                &format!("BLAS {i} compacted"),
+                vk::AccelerationStructureTypeKHR::BOTTOM_LEVEL,
+                size,
+            )?);
         }
-        let timed = rec.timed(timer, "acceleration-structure compaction");
-        for (from, to) in built.iter().zip(compact.iter()) {
-            rec.compact(from.raw, to.raw);
-        }
-        rec.memory_barrier(&[Use::AccelerationBuild], &[Use::AccelerationBuild]);
-        rec.build_acceleration_structures(&[top_info], &[&top_range]);
-        drop(timed);
-        rec.memory_barrier(&[Use::AccelerationBuild], &[Use::ComputeAccelerationRead]);
-    })?;
-    let compact_ms = match compact_timer.as_deref() {
-        Some(t) => Some(t.read(device)?.iter().map(|p| p.ms).sum()),
-        None => None,
+        let compacted_records: Vec<vk::AccelerationStructureInstanceKHR> = records
+            .iter()
+            .zip(instances)
+            .map(|(r, inst)| vk::AccelerationStructureInstanceKHR {
+                acceleration_structure_reference: vk::AccelerationStructureReferenceKHR {
+                    device_handle: compact[inst.bottom].address,
+                },
+                ..*r
+            })
+            .collect();
+        // SAFETY: as above.
+        let bytes = unsafe {
+            std::slice::from_raw_parts(
+                compacted_records.as_ptr().cast::<u8>(),
+                std::mem::size_of_val(&compacted_records[..]),
+            )
+        };
+        // The first build has completed (one_shot waited): its instances may be rewritten.
+        instance_buffer.mapped()[..bytes.len()].copy_from_slice(bytes);
+        let mut compact_timer =
+            timer(device, "acceleration-structure compaction timer")?.map(|t| Guard::new(device, t));
+        commands::one_shot(device, |rec| {
+            let mut timer = compact_timer.as_deref_mut();
+            if let Some(t) = timer.as_deref_mut() {
+                t.reset(rec);
+            }
+            let timed = rec.timed(timer, "acceleration-structure compaction");
+            for (from, to) in built.iter().zip(compact.iter()) {
+                rec.compact(from.raw, to.raw);
+            }
+            rec.memory_barrier(&[Use::AccelerationBuild], &[Use::AccelerationBuild]);
+            rec.build_acceleration_structures(&[top_info], &[&top_range]);
+            drop(timed);
+            rec.memory_barrier(&[Use::AccelerationBuild], &[Use::ComputeAccelerationRead]);
+        })?;
+        let compact_ms = match compact_timer.as_deref() {
+            Some(t) => Some(t.read(device)?.iter().map(|p| p.ms).sum()),
+            None => None,
+        };
+        (compact, compact_ms)
+    } else {
+        (built, None)
     };
     let stats = BuildStats {
         bottoms: bottoms.len(),
         instances: instances.len(),
-        bottom_bytes: compact.iter().map(|b| b.size).sum(),
-        bottom_bytes_built: built.iter().map(|b| b.size).sum(),
+        bottom_bytes: kept.iter().map(|b| b.size).sum(),
+        bottom_bytes_built,
         top_bytes: top.size,
         scratch_bytes,
         build_ms,
         compact_ms,
     };
-    // `built` (the uncompacted bottom levels), the scratch, the queries and the inputs are freed
+    // The scratch, the queries, the inputs and (compacted) the bottom levels as built are freed
     // by their guards: the GPU is done with them.
-    Ok(SceneStructures { top: top.disarm(), bottoms: compact.disarm(), stats })
+    Ok(SceneStructures { top: top.disarm(), bottoms: kept.disarm(), stats })
 }

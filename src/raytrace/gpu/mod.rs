@@ -116,7 +116,8 @@ pub enum RtBackend {
     /// Vulkan's acceleration structures through ray queries (VK_KHR_acceleration_structure,
     /// VK_KHR_ray_query): where the device has them, else an error naming what it lacks.
     RayQuery,
-    /// Whichever measured faster on this device (trace.rs's `use_ray_query`).
+    /// Whichever measured faster on the device (trace.rs's `use_ray_query`: the compute path on
+    /// lavapipe, the one device measured).
     #[default]
     Auto,
 }

@@ -65,7 +65,7 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     let push = push_constants(scene, &data, opts, [width, height])?;
     let extent = vk::Extent2D { width, height };
     let chunks = Chunks::new(device, scene, &data)?;
-    let ray_query = use_ray_query(device, opts.backend, &data)?;
+    let ray_query = use_ray_query(device, opts.backend)?;
     crate::verbose!("trace: backend {}", if ray_query { "ray-query" } else { "compute" });
     let compute = kernel(&Variant::choose(&data, chunks, &push, carry(&push, extent), ray_query))?;
     let poisson =
@@ -75,39 +75,47 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     let aspect = width as f64 / height as f64;
     let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, aspect, ray_query)?);
     if let Some(s) = gpu_scene.structures.as_ref().map(|s| s.stats) {
-        let ms = |t: Option<f64>| t.map_or("untimed".into(), |t| format!("{t:.2} ms"));
+        let ms = |t: Option<f64>, what: &str| t.map_or(format!("{what} none"), |t| format!("{what} {t:.2} ms"));
         crate::verbose!(
-            "trace: acceleration structures: {} BLAS ({} KiB compacted from {} KiB), 1 TLAS of {} instances ({} KiB), \
-             {} KiB scratch; build {}, compaction {} (GPU timestamps)",
+            "trace: acceleration structures: {} BLAS ({} bytes, {} as built), 1 TLAS of {} instances ({} bytes), \
+             {} bytes of scratch; {}, {} (GPU timestamps)",
             s.bottoms,
-            s.bottom_bytes / 1024,
-            s.bottom_bytes_built / 1024,
+            s.bottom_bytes,
+            s.bottom_bytes_built,
             s.instances,
-            s.top_bytes / 1024,
-            s.scratch_bytes / 1024,
-            ms(s.build_ms),
-            ms(s.compact_ms)
+            s.top_bytes,
+            s.scratch_bytes,
+            ms(s.build_ms, "build"),
+            ms(s.compact_ms, "compaction")
         );
     }
     let job = Job { scene: &gpu_scene, compute: &compute, push: &push, extent };
     trace_image(device, &job, &poisson, timings, frames, control)
 }
 
-/// Whether `backend` traces this scene through the device's acceleration structures: asked for,
-/// where the device has them (else an error naming what it lacks); `auto`, where it has them and
-/// they measured faster (docs/bench.md#ray-query-backend).
-pub(in crate::raytrace) fn use_ray_query(device: &Device, backend: RtBackend, data: &SceneData) -> Result<bool> {
-    let _ = data;
+/// Whether `backend` traces through the device's acceleration structures: asked for, where the
+/// device has them (else an error naming what it lacks). `auto` is the compute path: on the
+/// one device measured, Mesa 25's lavapipe, whose ray queries are software too, the ray-query
+/// backend took over twice the compute path's time per sample at every scene size and on a mesh
+/// (docs/bench.md#ray-query-backend); on a device where it measures faster, `auto` is to choose
+/// it there.
+pub(in crate::raytrace) fn use_ray_query(device: &Device, backend: RtBackend) -> Result<bool> {
     match backend {
         RtBackend::Compute => Ok(false),
-        RtBackend::RayQuery => match device.ray_query() {
-            Ok(()) => Ok(true),
-            Err(missing) => Err(UserError::Message(format!(
-                "--rt-backend ray-query: device {:?} lacks {missing}",
-                device.name_string()
-            ))
-            .into()),
-        },
+        RtBackend::RayQuery => {
+            // Its kernel is built with the ray counters summed per subgroup only.
+            let missing = device.ray_query().err().or_else(|| {
+                (!device.capabilities.subgroup_arithmetic).then_some(crate::vk::capabilities::SUBGROUP_ARITHMETIC.name)
+            });
+            match missing {
+                None => Ok(true),
+                Some(missing) => Err(UserError::Message(format!(
+                    "--rt-backend ray-query: device {:?} lacks {missing}",
+                    device.name_string()
+                ))
+                .into()),
+            }
+        }
         RtBackend::Auto => Ok(false),
     }
 }
