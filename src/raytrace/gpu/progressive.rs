@@ -48,6 +48,14 @@ destroy_in_order!(
 
 impl Progressive {
     pub fn new(device: &Device, scene: &Scene, opts: &TraceOptions) -> Result<Self> {
+        // The window's tracer is the compute path's (auto is that on every device measured).
+        if opts.backend == super::RtBackend::RayQuery {
+            return Err(crate::error::UserError::Message(
+                "--rt-backend ray-query: the window traces with the compute path only (render and bench take ray-query)"
+                    .into(),
+            )
+            .into());
+        }
         let data = SceneData::new(scene, &mut Budget::for_device(device))?;
         let push = push_constants(scene, &data, opts, [1, 1])?;
         let poisson = if opts.aa == AaMode::Fixed(Pattern::Poisson) {
