@@ -36,8 +36,11 @@ struct DeviceInfo {
     optional: Vec<OptionalInfo>,
     /// The driver defects ashlar works around on this device (docs/bench.md#mesa-25).
     workarounds: Vec<String>,
-    /// Vulkan's ray-tracing extensions: offered or not (ashlar does not use them yet).
+    /// Vulkan's ray-tracing extensions: offered or not.
     ray_tracing: Vec<ExtensionInfo>,
+    /// What the ray-query backend (`--rt-backend ray-query`) lacks here, named as Vulkan names
+    /// it; `None` where it runs.
+    ray_query_lacks: Option<&'static str>,
     surface: Option<SurfaceInfo>,
 }
 
@@ -185,6 +188,7 @@ fn describe(
         optional,
         workarounds: workarounds(&caps.workarounds),
         ray_tracing: caps.ray_tracing.listed().map(|(name, offered)| ExtensionInfo { name, offered }).into(),
+        ray_query_lacks: caps.ray_tracing.missing(),
         surface,
     }
 }
@@ -305,10 +309,11 @@ pub fn run(args: &InfoArgs, session: &mut Session) -> Result<()> {
         }
         let rt: Vec<String> =
             d.ray_tracing.iter().map(|e| format!("{} {}", e.name, if e.offered { "yes" } else { "no" })).collect();
-        println!(
-            "    ray-tracing extensions (not used yet: the ray tracer runs its own BVH everywhere): {}",
-            rt.join(", ")
-        );
+        let backend = match d.ray_query_lacks {
+            None => "--rt-backend ray-query runs here".to_string(),
+            Some(missing) => format!("--rt-backend ray-query lacks {missing}"),
+        };
+        println!("    ray-tracing extensions ({backend}): {}", rt.join(", "));
         match d.workarounds.is_empty() {
             true => println!("    driver workarounds: none"),
             false => println!("    driver workarounds: {}", d.workarounds.join("; ")),
