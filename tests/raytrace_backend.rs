@@ -146,6 +146,31 @@ fn mesh_scene(first: &str, second: &str) -> String {
     )
 }
 
+/// A mesh that lets light through and one that moves during the shutter are boxes in the
+/// acceleration structures, tested by the compute path's walk of their own BVHs (a shadow ray
+/// takes a mesh's transparency once, and its triangles cannot move): the compute path's
+/// picture, bit for bit, with a moving sphere beside them.
+#[test]
+fn a_transparent_mesh_and_moving_objects_draw_the_same_picture_through_either_backend() {
+    let text = mesh_scene("../meshes/knot.obj", "../meshes/knot.obj")
+        .replace("[camera]\n", "[camera]\nshutter = [0.0, 1.0]\n")
+        .replace(
+            "[[material]]\nname = \"a\"",
+            "[[material]]\nname = \"glass\"\ndiffuse = [0.3, 0.3, 0.3]\ntransparency = 0.6\n[[material]]\nname = \"a\"",
+        )
+        .replacen("material = \"a\"\ntranslate = [-0.9", "material = \"glass\"\ntranslate = [-0.9", 1)
+        .replace("rotate = [20.0, 50.0, 0.0]\n", "rotate = [20.0, 50.0, 0.0]\nvelocity = [0.0, 0.3, 0.0]\n")
+        .replace("scale = 0.3\n", "scale = 0.3\nvelocity = [0.4, 0.0, 0.0]\n");
+    assert_eq!(text.matches("velocity").count(), 2, "{text}");
+    assert!(text.contains("material = \"glass\"\ntranslate = [-0.9"), "{text}");
+    let s = common::scene(&text);
+    let opts = TraceOptions { aa: AaMode::Fixed(Pattern::Jittered), spp: 4, ..Default::default() };
+    let Some((compute, query)) = both(&s, 96, 72, &opts) else { return };
+    let exact = compute.pixels().zip(query.pixels()).filter(|(a, b)| a != b).count();
+    eprintln!("transparent and moving: {exact} pixels not bit for bit, RMSE {}", common::rmse(&compute, &query));
+    assert_eq!(exact, 0, "the ray-query picture differs (RMSE {})", common::rmse(&compute, &query));
+}
+
 /// The `-v` line saying what was built: (bottom levels, instances).
 fn built(stderr: &str) -> (u32, u32) {
     let line =
