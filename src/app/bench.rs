@@ -159,6 +159,8 @@ fn options_of(method: &Method) -> BTreeMap<String, String> {
             o.insert("threshold".into(), t.threshold.to_string());
             o.insert("light_selection".into(), format!("{:?}", t.light_selection).to_lowercase());
             o.insert("light_samples".into(), t.light_samples.to_string());
+            // Runs of different backends trace the same picture but are different work.
+            o.insert("rt_backend".into(), t.backend.name().into());
         }
     }
     o
@@ -294,6 +296,7 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
                 spp: args.spp,
                 light_selection: args.light_selection,
                 light_samples: args.light_samples,
+                backend: args.rt_backend,
                 ..Default::default()
             }));
         }

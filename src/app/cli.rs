@@ -158,6 +158,11 @@ pub struct TraceArgs {
     /// (solid-angle: less noise where it is unoccluded) or over its area (area, the notes').
     #[arg(long, value_enum, default_value_t)]
     pub area_sampling: crate::raytrace::gpu::AreaSampling,
+    /// Ray tracing: what finds the rays' hits: the compute kernel's own BVH (compute), Vulkan's
+    /// acceleration structures through ray queries (ray-query: VK_KHR_ray_query), or whichever
+    /// measured faster on the device (auto).
+    #[arg(long, value_enum, default_value_t)]
+    pub rt_backend: crate::raytrace::gpu::RtBackend,
 }
 
 /// A number as people write it, for messages: `12`, `1.5`, `1e300`, `2.5e-7` (the shortest
@@ -315,6 +320,7 @@ impl TraceArgs {
             light_samples: self.light_samples,
             light_selection: self.light_selection,
             area_sampling: self.area_sampling,
+            backend: self.rt_backend,
             ..Default::default()
         })
     }
@@ -358,6 +364,9 @@ pub struct BenchArgs {
     /// Ray tracing: shadow rays to each area light per surface point (as for `render`).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=crate::raytrace::gpu::MAX_LIGHT_SAMPLES as i64))]
     pub light_samples: u32,
+    /// Ray tracing: what finds the rays' hits (compute, ray-query, auto), as for `render`.
+    #[arg(long, value_enum, default_value_t)]
+    pub rt_backend: crate::raytrace::gpu::RtBackend,
     /// Also write the results as JSON to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,

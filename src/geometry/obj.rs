@@ -30,8 +30,13 @@ pub struct ObjFile {
 impl ObjFile {
     /// All parts as one mesh.
     pub fn merged(&self) -> MeshData {
+        self.merged_where(|_| true)
+    }
+
+    /// The parts whose MTL material `keep` keeps, as one mesh.
+    pub fn merged_where(&self, keep: impl Fn(Option<usize>) -> bool) -> MeshData {
         let mut mesh = MeshData::default();
-        for (_, part) in &self.parts {
+        for (_, part) in self.parts.iter().filter(|(id, _)| keep(*id)) {
             let base = mesh.vertices.len() as u32;
             mesh.vertices.extend_from_slice(&part.vertices);
             mesh.indices.extend(part.indices.iter().map(|i| i + base));

@@ -41,6 +41,8 @@ pub(in crate::raytrace) struct SceneData {
     pub(in crate::raytrace) top_nodes: usize,
     pub(in crate::raytrace) triangles: Vec<RtTriangle>,
     pub(in crate::raytrace) images: Vec<TextureImage>,
+    /// Each object's world box (tlas.rs's `world_box`), which the ray-query backend's boxes are.
+    pub(in crate::raytrace) boxes: Vec<[DVec3; 2]>,
 }
 
 pub(in crate::raytrace) fn cols(m: Mat4) -> [[f32; 4]; 4] {
@@ -183,16 +185,17 @@ impl SceneData {
         let mut mtl = MtlMaterials::new(scene);
         // OBJ files by path and whether their MTL is used: each read once.
         let mut files: HashMap<(&str, bool), ObjFile> = HashMap::new();
-        // Meshes by file and part: each stored and its BVH built once, however many objects use it.
-        let mut meshes: HashMap<(&str, bool, usize), (u32, u32)> = HashMap::new();
+        // Meshes by file, and MTL material where an object draws one piece per material (else
+        // the whole file): each stored and its BVH built once, however many objects use it.
+        let mut meshes: HashMap<(&str, Option<Option<usize>>), (u32, u32)> = HashMap::new();
         // Each object's world box, for the top-level BVH.
         let mut boxes = Vec::with_capacity(scene.objects.len());
         let times = [0.0, scene.lens.shutter[0], scene.lens.shutter[1]];
         for o in &scene.objects {
             let model = model_matrix(o.translate, o.rotate, o.scale);
             let n = normal_matrix(&model);
-            // An OBJ drawn with its MTL is one traced object per material's part of it (the
-            // rasterizer's draws): each part keeps the one material its records hold.
+            // An OBJ drawn with its MTL is one traced object per MTL material its faces use (the
+            // rasterizer draws one per part): each keeps the one material its records hold.
             let pieces: Vec<(Option<(u32, u32)>, usize)> = match &o.shape {
                 Shape::Mesh { path } => {
                     let key = (path.as_str(), o.use_mtl);
@@ -206,24 +209,46 @@ impl SceneData {
                             file
                         }
                     };
-                    let materials =
-                        if o.use_mtl { mtl.of_parts(scene, path, file, o.material) } else { vec![o.material] };
-                    let mut pieces = Vec::with_capacity(materials.len());
-                    for (part, material) in materials.into_iter().enumerate() {
-                        let bases = match meshes.get(&(key.0, key.1, part)) {
+                    // The MTL materials the faces use, each once, in the order they first appear.
+                    let mut ids: Vec<Option<usize>> = Vec::new();
+                    for (id, _) in &file.parts {
+                        if !ids.contains(id) {
+                            ids.push(*id);
+                        }
+                    }
+                    let materials = if o.use_mtl { mtl.of_parts(scene, path, file, o.material) } else { Vec::new() };
+                    let material_of = |id: Option<usize>| {
+                        let part = file.parts.iter().position(|(i, _)| *i == id).expect("a used id has a part");
+                        if o.use_mtl {
+                            materials[part]
+                        } else {
+                            o.material
+                        }
+                    };
+                    // One piece per material; a mesh of one (or drawn without its MTL) is its whole file,
+                    // stored once whichever way its objects draw it.
+                    let whole = !o.use_mtl || ids.len() == 1;
+                    let keys: Vec<Option<Option<usize>>> =
+                        if whole { vec![None] } else { ids.iter().map(|&id| Some(id)).collect() };
+                    let mut pieces = Vec::with_capacity(keys.len());
+                    for key in keys {
+                        let bases = match meshes.get(&(path.as_str(), key)) {
                             Some(&bases) => bases,
                             None => {
-                                let mesh = if o.use_mtl { file.parts[part].1.clone() } else { file.merged() };
+                                let mesh = match key {
+                                    None => file.merged(),
+                                    Some(id) => file.merged_where(|i| i == id),
+                                };
                                 let name = scene.source.describe(path);
                                 let (n, t) = mesh_data(&name, &mesh, &mut budget.triangles)?;
                                 let bases = (nodes.len() as u32, triangles.len() as u32);
                                 nodes.extend(n);
                                 triangles.extend(t);
-                                meshes.insert((key.0, key.1, part), bases);
+                                meshes.insert((path.as_str(), key), bases);
                                 bases
                             }
                         };
-                        pieces.push((Some(bases), material));
+                        pieces.push((Some(bases), material_of(key.unwrap_or(ids[0]))));
                     }
                     pieces
                 }
@@ -330,6 +355,7 @@ impl SceneData {
         let (materials, images) = pack_materials(scene, &used, budget)?;
         // The top-level BVH goes first in the node buffer: the meshes' nodes move up behind it.
         let top = super::tlas::build(&boxes);
+
         for o in objects.iter_mut().filter(|o| o.info[0] == ObjectKind::Mesh as u32) {
             o.info[2] += top.len() as u32;
         }
@@ -354,7 +380,7 @@ impl SceneData {
                 crate::abi::AreaLightRecord { kind_radius, u, v }
             })
             .collect();
-        Ok(Self { area_lights, objects, materials, polygon_vertices, nodes, top_nodes, triangles, images })
+        Ok(Self { area_lights, objects, materials, polygon_vertices, nodes, top_nodes, triangles, images, boxes })
     }
 }
 

@@ -25,7 +25,7 @@ use super::compute::{
 use super::pack::SceneData;
 use super::scene_set::{storage_buffer, GpuTraceScene};
 use super::variant::{Carry, Variant};
-use super::{poisson_table, push_constants, TraceOptions, TraceStats, TRACE_FORMAT};
+use super::{poisson_table, push_constants, RtBackend, TraceOptions, TraceStats, TRACE_FORMAT};
 
 /// Whether the device can write the trace's storage image (checked before any pipeline).
 pub(in crate::raytrace) fn check_trace_format(device: &Device) -> Result<()> {
@@ -65,14 +65,59 @@ pub(in crate::raytrace) fn trace_scene<K: std::ops::Deref<Target = Compute>>(
     let push = push_constants(scene, &data, opts, [width, height])?;
     let extent = vk::Extent2D { width, height };
     let chunks = Chunks::new(device, scene, &data)?;
-    let compute = kernel(&Variant::choose(&data, chunks, &push, carry(&push, extent)))?;
+    let ray_query = use_ray_query(device, opts.backend)?;
+    crate::verbose!("trace: backend {}", if ray_query { "ray-query" } else { "compute" });
+    let compute = kernel(&Variant::choose(&data, chunks, &push, carry(&push, extent), ray_query))?;
     let poisson =
         if opts.aa == AaMode::Fixed(Pattern::Poisson) { poisson_table(opts.spp.max(1), opts.seed) } else { Vec::new() };
 
     // trace_image waits for its work, so the guard frees the scene after the GPU is done.
-    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, width as f64 / height as f64)?);
+    let aspect = width as f64 / height as f64;
+    let gpu_scene = Guard::new(device, GpuTraceScene::new(device, scene, &data, chunks, aspect, ray_query)?);
+    if let Some(s) = gpu_scene.structures.as_ref().map(|s| s.stats) {
+        let ms = |t: Option<f64>, what: &str| t.map_or(format!("{what} none"), |t| format!("{what} {t:.2} ms"));
+        crate::verbose!(
+            "trace: acceleration structures: {} BLAS ({} bytes, {} as built), 1 TLAS of {} instances ({} bytes), \
+             {} bytes of scratch; {}, {} (GPU timestamps)",
+            s.bottoms,
+            s.bottom_bytes,
+            s.bottom_bytes_built,
+            s.instances,
+            s.top_bytes,
+            s.scratch_bytes,
+            ms(s.build_ms, "build"),
+            ms(s.compact_ms, "compaction")
+        );
+    }
     let job = Job { scene: &gpu_scene, compute: &compute, push: &push, extent };
     trace_image(device, &job, &poisson, timings, frames, control)
+}
+
+/// Whether `backend` traces through the device's acceleration structures: asked for, where the
+/// device has them (else an error naming what it lacks). `auto` is the compute path: on the
+/// one device measured, Mesa 25's lavapipe, whose ray queries are software too, the ray-query
+/// backend took over twice the compute path's time per sample at every scene size and on a mesh
+/// (docs/bench.md#ray-query-backend); on a device where it measures faster, `auto` is to choose
+/// it there.
+pub(in crate::raytrace) fn use_ray_query(device: &Device, backend: RtBackend) -> Result<bool> {
+    match backend {
+        RtBackend::Compute => Ok(false),
+        RtBackend::RayQuery => {
+            // Its kernel is built with the ray counters summed per subgroup only.
+            let missing = device.ray_query().err().or_else(|| {
+                (!device.capabilities.subgroup_arithmetic).then_some(crate::vk::capabilities::SUBGROUP_ARITHMETIC.name)
+            });
+            match missing {
+                None => Ok(true),
+                Some(missing) => Err(UserError::Message(format!(
+                    "--rt-backend ray-query: device {:?} lacks {missing}",
+                    device.name_string()
+                ))
+                .into()),
+            }
+        }
+        RtBackend::Auto => Ok(false),
+    }
 }
 
 /// A headless trace's results: the last frame's image, every frame's GPU times (with timings),
