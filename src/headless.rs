@@ -75,6 +75,9 @@ pub struct Rendered {
     pub frames: Vec<FrameTiming>,
     pub rays: Option<TraceStats>,
     pub reached: Option<Reached>,
+    /// The rasterizer's shadow maps: their resolution and cascades, chosen or forced (None:
+    /// ray tracing, or no light casts a shadow).
+    pub shadow: Option<crate::raster::shadow::resolution::Choice>,
 }
 
 impl Rendered {
@@ -103,11 +106,12 @@ pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Res
                 offscreen::render_frames(device, req.scene, req.width, req.height, req.timings, options, shots)?;
             let mut all = Vec::new();
             let mut last = None;
+            let shadow = drawn.first().and_then(|d| d.shadow.clone());
             for d in drawn {
                 all.push(FrameTiming { passes: d.passes, wall_ms: d.wall_ms });
                 last = Some(d.image);
             }
-            Ok(Rendered { image: last.expect("at least one frame"), frames: all, rays: None, reached: None })
+            Ok(Rendered { image: last.expect("at least one frame"), frames: all, rays: None, reached: None, shadow })
         }
         Method::Raytrace(opts) => {
             let request = crate::raytrace::gpu::TraceRequest {
@@ -119,7 +123,7 @@ pub fn render_with(device: &Device, req: &Request, control: &mut Control) -> Res
                 frames,
             };
             let (image, all, stats, reached) = crate::raytrace::gpu::render_frames(device, &request, control)?;
-            Ok(Rendered { image, frames: all, rays: Some(stats), reached: Some(reached) })
+            Ok(Rendered { image, frames: all, rays: Some(stats), reached: Some(reached), shadow: None })
         }
     }
 }

@@ -72,7 +72,11 @@ fn reports_follow_the_schema_and_compare_like_cases_only() {
     // The shadow settings are options; the first frame draws the shadow maps and is reported on
     // its own, the steady frames reuse them (no "shadow" pass).
     assert_eq!(case["options"]["shadows"], "on", "{case}");
-    assert_eq!(case["options"]["shadow_resolution"], "2048", "{case}");
+    // The resolution chosen from the screen, and said: a 32×24 image needs far fewer than the
+    // 2048² texels a side of the old fixed default.
+    let chosen = case["options"]["shadow_resolution"].as_str().unwrap();
+    let n: u32 = chosen.strip_suffix(" (auto)").and_then(|n| n.parse().ok()).unwrap_or_else(|| panic!("{case}"));
+    assert!(n.is_power_of_two() && n < 2048, "{case}");
     assert!(case["first"]["passes"]["shadow"].as_f64().unwrap() > 0.0, "{case}");
     assert!(case["first"]["wall_ms"].as_f64().unwrap() > 0.0, "{case}");
     let passes: Vec<&str> = case["passes"].as_array().unwrap().iter().map(|p| p["pass"].as_str().unwrap()).collect();

@@ -35,7 +35,14 @@ fn sphere_mesh_error(m: &ashlar::geometry::mesh::MeshData) -> f64 {
 }
 
 fn view_from(distance: f32, height: u32, max_error_px: f32) -> ViewBound {
-    ViewBound { eye: Vec3::new(0.0, 0.0, distance), fov_y_degrees: 40.0, near: 0.1, image_height: height, max_error_px }
+    ViewBound {
+        eye: Vec3::new(0.0, 0.0, distance),
+        fov_y_degrees: 40.0,
+        near: 0.1,
+        image_height: height,
+        max_error_px,
+        image_width: None,
+    }
 }
 
 #[test]

@@ -36,7 +36,7 @@ fn scene() -> Scene {
 }
 
 fn options(enabled: bool) -> RasterOptions {
-    let shadow = ShadowOptions { enabled, cascades: CASCADES, ..Default::default() };
+    let shadow = ShadowOptions { enabled, cascades: Some(CASCADES), ..Default::default() };
     RasterOptions { shadow, ..Default::default() }
 }
 

@@ -108,7 +108,7 @@ fn no_acne_on_a_lit_plane_at_grazing_light() {
         let lit = off.pixels().filter(|p| p[0] > 30).count();
         assert!(lit > (W * H / 3) as usize, "the plane fills much of the picture ({lit} pixels)");
         for resolution in [256, 1024, 4096] {
-            let img = raster(d, &s, ShadowOptions { resolution, ..Default::default() });
+            let img = raster(d, &s, ShadowOptions { resolution: Some(resolution), ..Default::default() });
             let acne = shadow_mask(&img, &off).count();
             eprintln!("resolution {resolution}: {acne} acne pixels");
             assert_eq!(acne, 0, "resolution {resolution}: the lit plane shadows itself");
@@ -139,7 +139,8 @@ fn an_object_resting_on_the_ground_has_no_visible_gap() {
             let leaked = leaks(&mask);
             eprintln!("{name}: {leaked} leaking pixels at the default bias");
             assert_eq!(leaked, 0, "{name}: light leaks between the sphere and its shadow");
-            let lifted = ShadowOptions { resolution: 256, normal_offset: 8.0, slope_bias: 50.0, ..Default::default() };
+            let lifted =
+                ShadowOptions { resolution: Some(256), normal_offset: 8.0, slope_bias: 50.0, ..Default::default() };
             let leaked = leaks(&shadow_mask(&raster(d, &s, lifted), &off));
             eprintln!("{name}: {leaked} leaking pixels with an exaggerated bias");
             assert!(leaked > 5, "{name}: an exaggerated bias should show a gap ({leaked} pixels)");
@@ -196,7 +197,7 @@ fn show_shadow_map_draws_the_map() {
         for (name, light, cascades) in
             [("directional", DIRECTIONAL, 1), ("directional", DIRECTIONAL, 4), ("point", POINT, 1)]
         {
-            let shadow = ShadowOptions { cascades, ..Default::default() };
+            let shadow = ShadowOptions { cascades: Some(cascades), ..Default::default() };
             let options = RasterOptions { show: Show::ShadowMap, shadow, ..Default::default() };
             let map = common::raster(d, &sphere_over_plane(light, 1.0), W, H, &options).unwrap();
             let greys: std::collections::BTreeSet<u8> = map.pixels().map(|p| p[0]).collect();
@@ -242,7 +243,7 @@ fn show_shadow_map_without_a_shadowed_light_is_a_user_error() {
 #[test]
 fn shadow_maps_larger_than_the_device_allows_are_refused_with_size_and_limit() {
     let scene = sphere_over_plane(POINT, 0.5);
-    let shadow = ShadowOptions { resolution: 16384, ..Default::default() };
+    let shadow = ShadowOptions { resolution: Some(16384), ..Default::default() };
     with_device(|d| {
         let e = common::raster(d, &scene, 32, 24, &RasterOptions { shadow, ..Default::default() });
         if d.max_allocation() < 6 << 30 {

@@ -18,6 +18,9 @@ layout(constant_id = 12) const int SHADOW_KERNEL = 3;
 // SAMPLED_IMAGE_FILTER_LINEAR: src/vk/device.rs `depth_compare`): PCF one comparison per pair
 // of texels (shadow_pcf_pairs).
 layout(constant_id = 14) const bool SHADOW_PAIRS = false;
+// PCSS's blocker search reads a sparse subset first, and stops where it agrees (shadow_pcss;
+// `--shadow-pcss-early`).
+layout(constant_id = 15) const bool SHADOW_EARLY = true;
 
 // The depth comparison done by the sampler (LESS_OR_EQUAL: 1 where lit), bilinearly weighted
 // for PCF and PCSS (a NEAREST sampler for hard shadows).
@@ -84,11 +87,28 @@ float shadow_linear_depth(float d, float near, float far) {
     return near * far / (far - d * (far - near));
 }
 
+// One tap of PCSS's blocker search: where the stored depth d is nearer the light than the
+// receiver's, a blocker, and its distance added to zb.
+void shadow_blocker(vec3 at, float ref, float near, float far, inout float blockers, inout float zb) {
+    float d = textureGrad(shadow_depths, at, vec2(0.0), vec2(0.0)).r;
+    if (d < ref) {
+        blockers += 1.0;
+        zb += shadow_linear_depth(d, near, far);
+    }
+}
+
 // Percentage-closer soft shadows (Fernando 2005): search the map around uv for blockers
 // (depths nearer than the receiver's), average their distance z_b, and filter over the
 // penumbra the light's width w_L casts at the receiver's distance z_r: w_p = w_L (z_r − z_b) / z_b
 // (similar triangles), in texels of this face at z_r. `texel_at_1`: a texel's world size at unit
 // distance; `zr`: the receiver's distance along the face's axis.
+//
+// With SHADOW_EARLY the search reads the 5×5 grid's four corners and centre first. None a
+// blocker: the region is taken as lit (1, without the other 20 reads and the filter). All five:
+// as wholly behind blockers, their mean distance standing for the whole search's, and where the
+// filter would reach no farther than the search did, shadowed (0, without the filter). A blocker
+// thinner than the corners' spacing can be missed: the error this makes against the full search
+// is measured in docs/bench.md#pcss-early-exit.
 float shadow_pcss(vec2 uv, float layer, float ref, ShadowLightUniform s, float zr) {
     const int SEARCH = 5;
     const float MAX_TEXELS = 24.0;
@@ -97,14 +117,32 @@ float shadow_pcss(vec2 uv, float layer, float ref, ShadowLightUniform s, float z
     // Blockers lie in the cone from P to the light: at the near plane it spans
     // w_L (z_r − near) / z_r of world, i.e. that over (texel_at_1 · near) texels.
     float search = clamp(width * (zr - near) / (zr * s.params.z * near), 1.0, MAX_TEXELS);
+    vec2 step = (search / float(SEARCH - 1)) * 2.0 * texel;
+    float half_grid = 0.5 * float(SEARCH - 1);
     float blockers = 0.0, zb = 0.0;
-    for (int y = 0; y < SEARCH; ++y) {
-        for (int x = 0; x < SEARCH; ++x) {
-            vec2 o = (vec2(x, y) - 0.5 * float(SEARCH - 1)) * (search / float(SEARCH - 1)) * 2.0 * texel;
-            float d = textureGrad(shadow_depths, vec3(uv + o, layer), vec2(0.0), vec2(0.0)).r;
-            if (d < ref) {
-                blockers += 1.0;
-                zb += shadow_linear_depth(d, near, far);
+    bool every = false;
+    if (SHADOW_EARLY) {
+        const int E = SEARCH - 1, M = (SEARCH - 1) / 2;
+        const ivec2 sparse[5] = ivec2[](ivec2(0, 0), ivec2(E, 0), ivec2(0, E), ivec2(E, E), ivec2(M, M));
+        for (int k = 0; k < 5; ++k) {
+            vec2 o = (vec2(sparse[k]) - half_grid) * step;
+            shadow_blocker(vec3(uv + o, layer), ref, near, far, blockers, zb);
+        }
+        if (blockers == 0.0) {
+            return 1.0;
+        }
+        every = blockers == 5.0;
+    }
+    if (!every) {
+        for (int y = 0; y < SEARCH; ++y) {
+            for (int x = 0; x < SEARCH; ++x) {
+                bool corner = (x == 0 || x == SEARCH - 1) && (y == 0 || y == SEARCH - 1);
+                bool centre = 2 * x == SEARCH - 1 && 2 * y == SEARCH - 1;
+                if (SHADOW_EARLY && (corner || centre)) {
+                    continue;
+                }
+                vec2 o = (vec2(x, y) - half_grid) * step;
+                shadow_blocker(vec3(uv + o, layer), ref, near, far, blockers, zb);
             }
         }
     }
@@ -114,6 +152,9 @@ float shadow_pcss(vec2 uv, float layer, float ref, ShadowLightUniform s, float z
     zb /= blockers;
     float penumbra = width * (zr - zb) / zb / (s.params.z * zr);
     float radius = clamp(0.5 * penumbra, 1.0, MAX_TEXELS);
+    if (every && radius <= search) {
+        return 0.0;
+    }
     int n = max(SHADOW_KERNEL, 3);
     return shadow_pcf(uv, layer, ref, n, 2.0 * radius / float(n - 1));
 }

@@ -19,6 +19,7 @@ use crate::error::UserError;
 use crate::headless::{self, Method, Request};
 use crate::limits::FileKind;
 use crate::raster::pass::RasterOptions;
+use crate::raster::shadow::resolution::Choice;
 use crate::raytrace::gpu::TraceOptions;
 use crate::scene::Scene;
 use crate::vk::query::FrameTiming;
@@ -127,8 +128,9 @@ pub fn scene_hash(text: &[u8], scene: &Scene) -> Result<String, UserError> {
     Ok(format!("{h:016x}"))
 }
 
-/// What `method` does that changes the work, as text by name.
-fn options_of(method: &Method) -> BTreeMap<String, String> {
+/// What `method` does that changes the work, as text by name; `shadow`: the shadow maps'
+/// resolution and cascades as the render chose them.
+fn options_of(method: &Method, shadow: Option<&Choice>) -> BTreeMap<String, String> {
     let mut o = BTreeMap::new();
     match method {
         Method::Raster(r) => {
@@ -143,9 +145,19 @@ fn options_of(method: &Method) -> BTreeMap<String, String> {
             o.insert("shadows".into(), if s.enabled { "on" } else { "off" }.into());
             if s.enabled {
                 o.insert("shadow_filter".into(), format!("{:?}", s.filter).to_lowercase());
-                o.insert("shadow_resolution".into(), s.resolution.to_string());
+                // What the render chose ("1024 (auto)"), or what was given.
+                let chosen = |given: Option<u32>, chosen: Option<u32>| match (given, chosen) {
+                    (Some(n), _) => n.to_string(),
+                    (None, Some(n)) => format!("{n} (auto)"),
+                    (None, None) => "auto".into(),
+                };
+                let (res, cascades) = (shadow.map(|c| c.resolution), shadow.map(|c| c.cascades));
+                o.insert("shadow_resolution".into(), chosen(s.resolution, res));
                 o.insert("shadow_kernel".into(), s.kernel.to_string());
-                o.insert("shadow_cascades".into(), s.cascades.to_string());
+                if s.filter == crate::raster::shadow::ShadowFilter::Pcss {
+                    o.insert("shadow_pcss_early".into(), if s.pcss_early { "on" } else { "off" }.into());
+                }
+                o.insert("shadow_cascades".into(), chosen(s.cascades, cascades));
                 o.insert(
                     "shadow_bias".into(),
                     format!("{} slope={} normal={}", s.constant_bias, s.slope_bias, s.normal_offset),
@@ -300,7 +312,7 @@ pub fn run(args: &BenchArgs, session: &mut Session) -> Result<()> {
                 width: w.size.0,
                 height: w.size.1,
                 spp: matches!(method, Method::Raytrace(_)).then_some(args.spp),
-                options: options_of(method),
+                options: options_of(method, rendered.shadow.as_ref()),
                 frames: args.frames,
                 passes,
                 total_median_ms: total,

@@ -365,6 +365,17 @@ pub enum BenchMethod {
     Both,
 }
 
+/// `auto` (None) or a number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AutoOr(pub Option<u32>);
+
+fn auto_or(s: &str) -> Result<AutoOr, String> {
+    if s == "auto" {
+        return Ok(AutoOr(None));
+    }
+    s.parse().map(|n| AutoOr(Some(n))).map_err(|_| format!("expected auto or a whole number, got {s:?}"))
+}
+
 /// The shadow switches of `render`, `view` and `bench` (the rasterizer's shadow maps).
 #[derive(clap::Args, Debug, Clone)]
 pub struct ShadowFlags {
@@ -376,15 +387,17 @@ pub struct ShadowFlags {
     /// (penumbrae as wide as an area light casts them).
     #[arg(long, value_enum, default_value = "pcf")]
     pub shadow_filter: ShadowFilter,
-    /// Texels along each side of a shadow map.
-    #[arg(long, default_value_t = ShadowOptions::default().resolution)]
-    pub shadow_resolution: u32,
+    /// Texels along each side of a shadow map, or auto: about one texel per pixel of the
+    /// receivers, from the camera and the image size (and then the cascades too, unless given).
+    #[arg(long, default_value = "auto", value_name = "auto|N", value_parser = auto_or)]
+    pub shadow_resolution: AutoOr,
     /// PCF's kernel width n (n×n comparisons), odd, 1..=9.
     #[arg(long, default_value_t = ShadowOptions::default().kernel)]
     pub shadow_kernel: u32,
-    /// Cascades of a directional light's shadow map, 1..=4.
-    #[arg(long, default_value_t = ShadowOptions::default().cascades)]
-    pub shadow_cascades: u32,
+    /// Cascades of a directional light's shadow map, 1..=4, or auto (chosen with an auto
+    /// resolution, one with a given one).
+    #[arg(long, default_value = "auto", value_name = "auto|N", value_parser = auto_or)]
+    pub shadow_cascades: AutoOr,
     /// The constant depth bias of the shadow pass (vkCmdSetDepthBias's constant factor).
     #[arg(long, default_value_t = ShadowOptions::default().constant_bias, allow_negative_numbers = true, value_parser = f32_arg)]
     pub shadow_bias: f32,
@@ -394,6 +407,10 @@ pub struct ShadowFlags {
     /// The normal offset, in shadow-map texels.
     #[arg(long, default_value_t = ShadowOptions::default().normal_offset, allow_negative_numbers = true, value_parser = f32_arg)]
     pub shadow_normal_offset: f32,
+    /// PCSS: the blocker search reads a sparse subset first and stops where it agrees (the
+    /// region fully lit or fully shadowed); off: every tap, always.
+    #[arg(long, default_value = "on", value_name = "on|off", hide_possible_values = true, action = clap::ArgAction::Set, value_parser = clap::builder::BoolishValueParser::new())]
+    pub shadow_pcss_early: bool,
 }
 
 impl ShadowFlags {
@@ -404,12 +421,13 @@ impl ShadowFlags {
         [
             ("--shadows", !self.shadows),
             ("--shadow-filter", self.shadow_filter != d.filter),
-            ("--shadow-resolution", self.shadow_resolution != d.resolution),
+            ("--shadow-resolution", self.shadow_resolution.0 != d.resolution),
             ("--shadow-kernel", self.shadow_kernel != d.kernel),
-            ("--shadow-cascades", self.shadow_cascades != d.cascades),
+            ("--shadow-cascades", self.shadow_cascades.0 != d.cascades),
             ("--shadow-bias", self.shadow_bias != d.constant_bias),
             ("--shadow-slope-bias", self.shadow_slope_bias != d.slope_bias),
             ("--shadow-normal-offset", self.shadow_normal_offset != d.normal_offset),
+            ("--shadow-pcss-early", self.shadow_pcss_early != d.pcss_early),
         ]
         .iter()
         .find(|(_, on)| *on)
@@ -421,8 +439,8 @@ impl ShadowFlags {
         if !(1..=9).contains(&self.shadow_kernel) || self.shadow_kernel.is_multiple_of(2) {
             return Err(UserError::Message(format!("--shadow-kernel must be odd, 1..=9 (got {})", self.shadow_kernel)));
         }
-        if !(1..=4).contains(&self.shadow_cascades) {
-            return Err(UserError::Message(format!("--shadow-cascades must be 1..=4 (got {})", self.shadow_cascades)));
+        if let Some(c) = self.shadow_cascades.0.filter(|c| !(1..=4).contains(c)) {
+            return Err(UserError::Message(format!("--shadow-cascades must be 1..=4 (got {c})")));
         }
         let biases = [self.shadow_bias, self.shadow_slope_bias, self.shadow_normal_offset];
         if biases.iter().any(|b| !(b.is_finite() && *b >= 0.0)) {
@@ -433,12 +451,13 @@ impl ShadowFlags {
         Ok(ShadowOptions {
             enabled: self.shadows,
             filter: self.shadow_filter,
-            resolution: self.shadow_resolution,
+            resolution: self.shadow_resolution.0,
             kernel: self.shadow_kernel,
-            cascades: self.shadow_cascades,
+            cascades: self.shadow_cascades.0,
             constant_bias: self.shadow_bias,
             slope_bias: self.shadow_slope_bias,
             normal_offset: self.shadow_normal_offset,
+            pcss_early: self.shadow_pcss_early,
         })
     }
 }

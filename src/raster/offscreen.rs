@@ -34,6 +34,8 @@ pub struct Drawn {
     pub triangles: u64,
     pub draws: u64,
     pub shadow_layers: u32,
+    /// The shadow maps' resolution and cascades (None: no light casts a shadow).
+    pub shadow: Option<crate::raster::shadow::resolution::Choice>,
 }
 
 /// The one headless raster frame loop: a renderer loaded for the scene's camera, its frame and
@@ -65,7 +67,7 @@ pub fn render_frames<'c>(
     }
     let extent = vk::Extent2D { width: width * k, height: height * k };
     // The error bound is in final pixels: tessellate for the final image, not the k× one.
-    let view = ViewBound::new(&scene.camera, height, options.max_error_px);
+    let view = ViewBound::new(&scene.camera, height, options.max_error_px).with_width(width);
     // Every frame is waited for, so the guards free the renderer and the frames after the GPU is
     // done. One frame in flight: each headless frame is waited for before the next.
     let renderer =
@@ -102,6 +104,7 @@ pub fn render_frames<'c>(
             triangles: renderer.gpu_scene.triangle_count(),
             draws: renderer.draws_last(),
             shadow_layers: renderer.shadow.drawn_last(),
+            shadow: renderer.shadow.choice().cloned(),
         });
     }
     // `-v`: the first frame draws the shadow maps, the later ones reuse them.

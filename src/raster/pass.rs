@@ -323,6 +323,7 @@ fn mesh_pipelines(
         shadow_filter: options.shadow.filter.abi() as u32,
         shadow_kernel: options.shadow.kernel,
         shadow_pairs: crate::raster::shadow::pass::pcf_in_pairs(device, &options.shadow),
+        shadow_early: options.shadow.pcss_early,
     };
     let spec_values: Vec<Vec<u32>> = keys.iter().map(|k| specialize::data(k, &target.lights, &render)).collect();
     let spec_entries = specialize::entries(spec_values.first().map_or(0, Vec::len));

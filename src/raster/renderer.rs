@@ -15,6 +15,7 @@ use crate::raster::pass::{Raster, RasterOptions};
 use crate::raster::post::{PostPass, HDR_FORMAT};
 use crate::raster::resources::{GpuScene, SceneData};
 use crate::raster::shadow::pass::shadowed_lights;
+use crate::raster::shadow::resolution::Screen;
 use crate::raster::shadow::show::ShadowMapView;
 use crate::raster::shadow::ShadowPass;
 use crate::raster::sky::{self, Environment, Sky};
@@ -64,6 +65,7 @@ impl Renderer {
         // Pipelines only for the variants the scene's objects use.
         let keys = data.pipeline_keys();
         let bounds = data.world_bounds();
+        let receivers = data.draw_bounds();
         options.depth.check_near(scene, &bounds)?;
         // Each part goes into a guard as it is made: a part that fails (an unsupported option,
         // a device limit) frees the parts made before it, so that no Vulkan object is left.
@@ -100,7 +102,12 @@ impl Renderer {
             device,
             options.post.map(|p| PostPass::new(device, cache.raw, color_format, output, &p)).transpose()?,
         );
-        let shadow = Guard::new(device, ShadowPass::new(device, cache.raw, scene, bounds, &options.shadow)?);
+        let width = view.image_width.unwrap_or(view.image_height * scene.width / scene.height.max(1));
+        let screen = Screen { camera: &scene.camera, width, height: view.image_height };
+        let shadow = Guard::new(
+            device,
+            ShadowPass::new(device, cache.raw, scene, bounds, &receivers, &screen, &options.shadow)?,
+        );
         let shadow_view = match options.show {
             crate::shading::Show::ShadowMap => {
                 let view = ShadowMapView::new(

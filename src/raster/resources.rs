@@ -488,15 +488,27 @@ impl SceneData {
     /// must see).
     pub fn world_bounds(&self) -> crate::raster::shadow::fit::Bounds {
         let mut b = crate::raster::shadow::fit::Bounds::EMPTY;
-        for d in &self.draws {
+        for d in self.draw_bounds().iter().filter(|d| !d.is_empty()) {
+            b.add(d.min);
+            b.add(d.max);
+        }
+        b
+    }
+
+    /// Each draw's world-space box at its first level (the receivers an `auto` shadow
+    /// resolution is chosen for).
+    pub fn draw_bounds(&self) -> Vec<crate::raster::shadow::fit::Bounds> {
+        let draw = |d: &Draw| {
+            let mut b = crate::raster::shadow::fit::Bounds::EMPTY;
             let model = Mat4::from_cols_array_2d(&d.push.model);
             let mesh = &self.meshes[d.mesh];
             let level = &mesh.levels[d.level.get()];
             let start = level.vertex_offset as usize;
             let vertices = &mesh.data.vertices[start..start + level.vertex_count as usize];
             b.add_transformed(&model, vertices.iter().map(|v| Vec3::from(v.position)));
-        }
-        b
+            b
+        };
+        self.draws.iter().map(draw).collect()
     }
 
     /// Some draw reflects or refracts the environment cube map.

@@ -56,6 +56,8 @@ pub struct RenderConstants {
     pub shadow_kernel: u32,
     /// PCF one bilinear comparison per pair of texels (`SHADOW_PAIRS`).
     pub shadow_pairs: bool,
+    /// PCSS's blocker search stops early where a sparse subset agrees (`SHADOW_EARLY`).
+    pub shadow_early: bool,
 }
 
 /// The most distinct material colour sets a scene's pipelines compile in: each is a fragment
@@ -113,9 +115,9 @@ pub fn data(key: &PipelineKey, lights: &LightLayout, render: &RenderConstants) -
         render.shadow_kernel,
         key.mirrored as u32,
         render.shadow_pairs as u32,
+        render.shadow_early as u32,
     ];
-    // constant_id 15 is unused: an entry that no stage declares is ignored.
-    v.resize(LIGHT_VALUES, 0);
+    debug_assert_eq!(v.len(), LIGHT_VALUES);
     v.extend(lights.values.as_flattened().iter().map(|x| x.to_bits()));
     v.extend(lights.ambient.map(f32::to_bits));
     debug_assert_eq!(v.len(), MATERIAL_VALUES);

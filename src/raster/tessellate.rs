@@ -31,11 +31,26 @@ pub struct ViewBound {
     pub near: f64,
     pub image_height: u32,
     pub max_error_px: f32,
+    /// The image's width, where the front end knows it (the shadow maps' `auto` resolution
+    /// reads it; None: the scene's aspect ratio at `image_height`).
+    pub image_width: Option<u32>,
 }
 
 impl ViewBound {
     pub fn new(camera: &Camera, image_height: u32, max_error_px: f32) -> Self {
-        Self { eye: camera.eye.as_vec3(), fov_y_degrees: camera.fov_y, near: camera.near, image_height, max_error_px }
+        Self {
+            eye: camera.eye.as_vec3(),
+            fov_y_degrees: camera.fov_y,
+            near: camera.near,
+            image_height,
+            max_error_px,
+            image_width: None,
+        }
+    }
+
+    /// The same bound, for an image `width` pixels wide.
+    pub fn with_width(self, width: u32) -> Self {
+        Self { image_width: Some(width), ..self }
     }
 
     /// Pixels per world unit at distance `d` along the view (the perspective scale H / (2 d tan(fov/2))).

@@ -12,6 +12,9 @@ use crate::error::UserError;
 
 const FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 const SIZE: (u32, u32) = (1000, 640);
+/// How a method's name ends when its point is the setting a run chose, not a fixed one: the
+/// chart crosses it.
+pub const CHOSEN: &str = "(chosen)";
 
 pub(crate) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
@@ -184,8 +187,15 @@ pub fn draw(title: &str, r: &Results) -> Result<image::RgbaImage, UserError> {
                     chart.draw_series(front.iter().map(|&p| Circle::new(p, 8, BLACK.stroke_width(2)))).map_err(fail)?;
                 }
                 // Earlier lines wider, so that a line another one covers still shows at its sides.
-                for (i, (_, points, _)) in lines.iter().enumerate() {
+                for (i, (name, points, _)) in lines.iter().enumerate() {
                     let colour = Palette99::pick(i).mix(1.0);
+                    // A setting chosen for the run (the `shadow-map` study's `auto`): a cross
+                    // over its point, to find it among the fixed settings.
+                    if name.ends_with(CHOSEN) {
+                        chart
+                            .draw_series(points.iter().map(|&p| Cross::new(p, 12, colour.stroke_width(3))))
+                            .map_err(fail)?;
+                    }
                     let mut sorted = points.clone();
                     if !time_chart {
                         sorted.sort_by(|a, b| a.0.total_cmp(&b.0));

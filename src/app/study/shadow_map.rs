@@ -1,7 +1,8 @@
 //! `shadow-map`: the rasterizer's shadow maps, map resolution 256…4096 × filter (hard, PCF 3×3,
-//! PCSS) and a directional light's cascades 1…4, each as mean FLIP against the ray tracer's
-//! image of the same scene (exact shadow rays, the same lights) and the GPU time of the shadow
-//! pass plus the scene pass. The error has a floor that is not the shadows': what else the two
+//! PCSS) and a directional light's cascades 1…4, and the resolution and cascades `auto` chooses
+//! from the screen, each as mean FLIP against the ray tracer's image of the same scene (exact
+//! shadow rays, the same lights) and the GPU time of the shadow pass (the first frame's: the
+//! maps are kept after it) plus the steady frame's scene pass. The error has a floor that is not the shadows': what else the two
 //! renderers do differently (texture filtering, edges), which the row with `--shadows off`
 //! shows beside it. Its stability chart is the `shadow-bias` study.
 
@@ -20,7 +21,7 @@ use crate::scene::Scene;
 pub const STUDY: Study = Study {
     name: "shadow-map",
     about:
-        "rasterizer shadow maps: resolution 256…4096 × hard/PCF/PCSS, cascades 1…4, mean FLIP against the ray tracer",
+        "rasterizer shadow maps: resolution 256…4096 and auto × hard/PCF/PCSS, cascades 1…4, mean FLIP against the ray tracer",
     full_seconds: 90,
     run,
 };
@@ -55,18 +56,23 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
     );
     r.scene = scene_name;
     r.size = Some([size.0, size.1]);
-    r.extra = vec![Axis::new("shadow pass", "ms"), Axis::new("scene pass", "ms")];
+    r.extra = vec![Axis::new("shadow pass (first frame)", "ms"), Axis::new("scene pass", "ms")];
     let filters = [("hard", ShadowFilter::Hard), ("PCF 3x3", ShadowFilter::Pcf), ("PCSS", ShadowFilter::Pcss)];
     // (line, options) per resolution: each filter at one cascade, PCF at 2 and 4 cascades.
     let mut cases: Vec<(String, ShadowOptions)> = Vec::new();
-    for &resolution in &resolutions {
+    for &r in &resolutions {
+        let (resolution, one) = (Some(r), Some(1));
         for (name, filter) in filters {
-            cases.push((name.to_string(), ShadowOptions { filter, resolution, ..Default::default() }));
+            cases.push((name.to_string(), ShadowOptions { filter, resolution, cascades: one, ..Default::default() }));
         }
         for cascades in [2, 4] {
-            let o = ShadowOptions { cascades, resolution, ..Default::default() };
+            let o = ShadowOptions { cascades: Some(cascades), resolution, ..Default::default() };
             cases.push((format!("PCF 3x3, {cascades} cascades"), o));
         }
+    }
+    // The default: resolution and cascades from the screen (one point each, at what it chose).
+    for (name, filter) in [("hard", ShadowFilter::Hard), ("PCF 3x3", ShadowFilter::Pcf)] {
+        cases.push((format!("{name}, auto {}", super::chart::CHOSEN), ShadowOptions { filter, ..Default::default() }));
     }
     cases.push(("shadows off".to_string(), ShadowOptions::off()));
     ctx.plan(cases.len() + 1);
@@ -74,14 +80,21 @@ fn run(ctx: &mut Ctx) -> Result<Results> {
     let reference =
         headless::render(ctx.device, &Request::raytrace(&scene, size.0, size.1, &TraceOptions::default()))?.image;
     for (line, shadow) in &cases {
-        ctx.progress(format!("{line}, {} texels", shadow.resolution));
+        let texels = shadow.resolution.map_or("auto".to_string(), |r| r.to_string());
+        ctx.progress(format!("{line}, {texels} texels"));
         let options = RasterOptions { shadow: *shadow, ..Default::default() };
         let req = Request::new(&scene, size.0, size.1, Method::Raster(options)).timed(true).frames(1 + warm);
         let rendered = headless::render(ctx.device, &req)?;
-        // The first frame compiles pipelines on lavapipe: only the warm ones count.
-        let (shadow_ms, scene_ms) = pass_medians(&rendered.frames[1..]);
+        // The first frame compiles pipelines on lavapipe: only the warm ones count for the scene
+        // pass. The shadow pass is drawn only in the first frame (a still camera keeps the maps).
+        let (_, scene_ms) = pass_medians(&rendered.frames[1..]);
+        let (shadow_ms, _) = pass_medians(&rendered.frames[..1]);
         let error = mean_flip(&reference, &rendered.image);
-        let param = if shadow.enabled { shadow.resolution } else { resolutions[0] } as f64;
+        let chosen = rendered.shadow.as_ref().map(|c| c.resolution);
+        if let (Some(c), None) = (&rendered.shadow, shadow.resolution) {
+            crate::verbose!("{line}: {c}");
+        }
+        let param = chosen.unwrap_or(resolutions[0]) as f64;
         r.push(line, param, Some(shadow_ms + scene_ms), error, vec![shadow_ms, scene_ms]);
     }
     Ok(r)

@@ -64,17 +64,17 @@ pub struct Slice {
 
 /// The camera's basis: eye, unit forward, right and up (screen axes), and the tangents of half
 /// the field of view vertically and horizontally.
-struct Frustum {
-    eye: Vec3,
-    forward: Vec3,
-    right: Vec3,
-    up: Vec3,
-    tan_y: f32,
-    tan_x: f32,
+pub(super) struct Frustum {
+    pub eye: Vec3,
+    pub forward: Vec3,
+    pub right: Vec3,
+    pub up: Vec3,
+    pub tan_y: f32,
+    pub tan_x: f32,
 }
 
 impl Frustum {
-    fn new(camera: &Camera, aspect: f64) -> Self {
+    pub fn new(camera: &Camera, aspect: f64) -> Self {
         let eye = camera.eye.as_vec3();
         let forward = (camera.look - camera.eye).normalize().as_vec3();
         let right = forward.cross(camera.up.as_vec3()).normalize();
@@ -84,7 +84,7 @@ impl Frustum {
     }
 
     /// The eight corners of the slice of the view between two distances along `forward`.
-    fn corners(&self, s: Slice) -> [Vec3; 8] {
+    pub fn corners(&self, s: Slice) -> [Vec3; 8] {
         std::array::from_fn(|i| {
             let d = if i & 4 == 0 { s.near } else { s.far };
             let x = if i & 1 == 0 { -1.0 } else { 1.0 } * d * self.tan_x;
@@ -126,6 +126,34 @@ pub fn directional(
     slice: Slice,
     resolution: u32,
 ) -> LayerView {
+    let w = window(direction, bounds, camera, aspect, slice);
+    let (tx, x0) = snap(w.x0, w.x1 - w.x0, resolution);
+    let (ty, y0) = snap(w.y0, w.y1 - w.y0, resolution);
+    let (width, height) = (tx * resolution as f32, ty * resolution as f32);
+    // look_to_rh looks down −z: the nearest point has the largest z.
+    let ortho = Mat4::orthographic_rh(x0, x0 + width, y0, y0 + height, w.near, w.far);
+    LayerView { clip: ortho * w.view, texel: tx.max(ty) }
+}
+
+/// The wider side of [`directional`]'s window before it is snapped, in world units: a texel of
+/// a map of n texels is about this over n.
+pub fn directional_extent(direction: Vec3, bounds: &Bounds, camera: &Camera, aspect: f64, slice: Slice) -> f32 {
+    let w = window(direction, bounds, camera, aspect, slice);
+    (w.x1 - w.x0).max(w.y1 - w.y0)
+}
+
+/// A directional map's window in light space, padded, before it is snapped to texels.
+struct Window {
+    view: Mat4,
+    x0: f32,
+    x1: f32,
+    y0: f32,
+    y1: f32,
+    near: f32,
+    far: f32,
+}
+
+fn window(direction: Vec3, bounds: &Bounds, camera: &Camera, aspect: f64, slice: Slice) -> Window {
     let d = direction.normalize();
     let centre = 0.5 * (bounds.min + bounds.max);
     // Any up that is not along the light.
@@ -153,12 +181,7 @@ pub fn directional(
     // The depth range is the whole box's: it does not move with the camera.
     let depth_pad = (hi.z - lo.z).max(extent) * 0.01;
     let (near, far) = (-(hi.z + depth_pad), -(lo.z - depth_pad));
-    let (tx, x0) = snap(x0 - pad, x1 - x0 + 2.0 * pad, resolution);
-    let (ty, y0) = snap(y0 - pad, y1 - y0 + 2.0 * pad, resolution);
-    let (w, h) = (tx * resolution as f32, ty * resolution as f32);
-    // look_to_rh looks down −z: the nearest point has the largest z.
-    let ortho = Mat4::orthographic_rh(x0, x0 + w, y0, y0 + h, near, far);
-    LayerView { clip: ortho * view, texel: tx.max(ty) }
+    Window { view, x0: x0 - pad, x1: x1 + pad, y0: y0 - pad, y1: y1 + pad, near, far }
 }
 
 /// Steps per octave of a snapped texel size: a texel is at most 2^(1/16) (4.4 %) larger than

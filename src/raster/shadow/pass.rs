@@ -10,6 +10,7 @@ use anyhow::Result;
 use glam::Mat4;
 
 use super::fit::{self, Bounds, LayerView};
+use super::resolution::{self, Choice, Limits, Screen};
 use super::uniform::{ShadowLightUniform, ShadowUniforms};
 
 use super::{ShadowFilter, ShadowOptions};
@@ -44,6 +45,8 @@ struct LightMaps {
 
 pub struct ShadowPass {
     options: ShadowOptions,
+    /// The resolution and cascades the maps have (chosen from the screen, or forced).
+    choice: Choice,
     /// Per scene light, its layers (None: it casts no shadow).
     plan: Vec<Option<LightMaps>>,
     /// The layers in use (0 when no light casts a shadow: the image is then a 1×1 stand-in that
@@ -74,7 +77,7 @@ pub struct ShadowPass {
 
 destroy_in_order!(
     ShadowPass { framebuffers, layer_views, array_view, pipeline, layout, render_pass, image }
-    without { options, plan, layers, bounds, compare_sampler, depth_sampler, drawn, drawn_last }
+    without { options, choice, plan, layers, bounds, compare_sampler, depth_sampler, drawn, drawn_last }
 );
 
 /// The shader stages that read the maps: lighting happens in the fragment stage, or per vertex
@@ -246,14 +249,20 @@ fn layer_view(
     create_view(device, image, ty, FORMAT, range)
 }
 
-/// Per scene light, its layers (None: it casts no shadow), and the layers in all.
-fn plan(scene: &Scene, bounds: &Bounds, options: &ShadowOptions) -> (Vec<Option<LightMaps>>, u32) {
+/// Scene light `i` casts a shadow.
+fn casts(scene: &Scene, bounds: &Bounds, options: &ShadowOptions, i: usize) -> bool {
+    options.enabled && scene.lights[i].shadows && !bounds.is_empty()
+}
+
+/// Per scene light, its layers (None: it casts no shadow), and the layers in all, with
+/// `cascades` per directional light.
+fn plan(scene: &Scene, bounds: &Bounds, options: &ShadowOptions, cascades: u32) -> (Vec<Option<LightMaps>>, u32) {
     let mut plan = Vec::new();
     let mut layers = 0u32;
-    for light in &scene.lights {
+    for (i, light) in scene.lights.iter().enumerate() {
         let count = match light.ty {
-            _ if !(options.enabled && light.shadows) || bounds.is_empty() => 0,
-            LightType::Directional { .. } => options.cascades,
+            _ if !casts(scene, bounds, options, i) => 0,
+            LightType::Directional { .. } => cascades,
             LightType::Point { .. } | LightType::Area { .. } => 6,
         };
         plan.push((count > 0).then_some(LightMaps { first: layers, count }));
@@ -262,18 +271,24 @@ fn plan(scene: &Scene, bounds: &Bounds, options: &ShadowOptions) -> (Vec<Option<
     (plan, layers)
 }
 
-/// Refuses maps of `layers` layers of `size`² depth texels that the device cannot hold: more
-/// bytes than one allocation may have (`maxMemoryAllocationSize`) or than half its largest
-/// device-local heap (the budget textures get too), or more layers than an image may have.
-/// Checked before anything is allocated, with the size, the limit and what would fit.
-fn check_size(device: &Device, size: u32, layers: u32) -> Result<(), UserError> {
-    let bytes = size as u64 * size as u64 * 4 * layers as u64;
+/// The most bytes the maps may take: one allocation's (`maxMemoryAllocationSize`) or half the
+/// device's largest device-local heap (the budget textures get too), whichever is less; and
+/// which of the two it is.
+fn byte_limit(device: &Device) -> (u64, &'static str) {
     let (allocation, heap) = (device.max_allocation(), device.largest_device_local_heap() / 2);
-    let (limit, which) = if allocation <= heap {
+    if allocation <= heap {
         (allocation, "the device's largest allocation (maxMemoryAllocationSize)")
     } else {
         (heap, "half the device's memory")
-    };
+    }
+}
+
+/// Refuses maps of `layers` layers of `size`² depth texels that the device cannot hold: more
+/// bytes than [`byte_limit`], or more layers than an image may have. Checked before anything is
+/// allocated, with the size, the limit and what would fit.
+fn check_size(device: &Device, size: u32, layers: u32) -> Result<(), UserError> {
+    let bytes = size as u64 * size as u64 * 4 * layers as u64;
+    let (limit, which) = byte_limit(device);
     let max_layers = device.properties.limits.max_image_array_layers;
     if layers > max_layers {
         return Err(UserError::Message(format!(
@@ -303,20 +318,43 @@ pub fn pcf_in_pairs(device: &Device, options: &ShadowOptions) -> bool {
 /// the same plan [`ShadowPass::new`] makes, so the two cannot disagree. Known before the pass is
 /// made, so that the pipelines can be specialised first.
 pub fn shadowed_lights(scene: &Scene, bounds: &Bounds, options: &ShadowOptions) -> u32 {
-    let (plan, _) = plan(scene, bounds, options);
+    let (plan, _) = plan(scene, bounds, options, 1);
     plan.iter().enumerate().filter(|(_, m)| m.is_some()).fold(0, |mask, (i, _)| mask | 1 << i)
 }
 
 impl ShadowPass {
-    /// `bounds`: what the scene's draws cover in world space.
+    /// `bounds`: what the scene's draws cover in world space; `receivers`: each draw's box;
+    /// `screen`: the camera and image size an `auto` resolution is chosen for.
     pub fn new(
         device: &Device,
         cache: vk::PipelineCache,
         scene: &Scene,
         bounds: Bounds,
+        receivers: &[Bounds],
+        screen: &Screen,
         options: &ShadowOptions,
     ) -> Result<Self> {
-        let (plan, layers) = plan(scene, &bounds, options);
+        let max = device.properties.limits.max_image_dimension2_d;
+        if let Some(c) = options.cascades.filter(|c| !(1..=resolution::MAX_CASCADES).contains(c)) {
+            return Err(UserError::Message(format!(
+                "--shadow-cascades must be 1..={} (got {c})",
+                resolution::MAX_CASCADES
+            ))
+            .into());
+        }
+        let lights = resolution::shadowed(scene, |i| casts(scene, &bounds, options, i));
+        let limits = Limits { max_dimension: max, max_bytes: byte_limit(device).0 };
+        let choice = resolution::choose(
+            &lights,
+            &bounds,
+            receivers,
+            screen,
+            options.resolution,
+            options.cascades,
+            &limits,
+            MAX_VIEWS as u32,
+        );
+        let (plan, layers) = plan(scene, &bounds, options, choice.cascades);
         if layers as usize > MAX_VIEWS {
             return Err(UserError::Message(format!(
                 "{}: the lights with `shadows` on need {layers} shadow maps (a point or area light 6, a directional light one per cascade); at most {MAX_VIEWS} fit: set `shadows = false` on some",
@@ -324,16 +362,18 @@ impl ShadowPass {
             ))
             .into());
         }
-        let max = device.properties.limits.max_image_dimension2_d;
-        if !(16..=max).contains(&options.resolution) {
+        if !(16..=max).contains(&choice.resolution) {
             return Err(UserError::Message(format!(
                 "--shadow-resolution must be 16..={max} on device {:?} (got {})",
                 device.name_string(),
-                options.resolution
+                choice.resolution
             ))
             .into());
         }
-        let size = if layers == 0 { 1 } else { options.resolution };
+        if layers > 0 {
+            crate::verbose!("shadow maps: {layers} layers of {choice}");
+        }
+        let size = if layers == 0 { 1 } else { choice.resolution };
         check_size(device, size, layers.max(1))?;
         let extent = vk::Extent2D { width: size, height: size };
         let image = Guard::new(
@@ -400,6 +440,7 @@ impl ShadowPass {
         let depth_sampler = device.sampler(&sampler_key(vk::Filter::NEAREST, false))?;
         Ok(Self {
             options: *options,
+            choice,
             plan,
             layers,
             bounds,
@@ -415,6 +456,12 @@ impl ShadowPass {
             render_pass: render_pass.disarm(),
             image: image.disarm(),
         })
+    }
+
+    /// The resolution and cascade count the maps have, and whether they were chosen from the
+    /// screen (None when no light casts a shadow).
+    pub fn choice(&self) -> Option<&Choice> {
+        self.active().then_some(&self.choice)
     }
 
     /// Some light casts a shadow.
@@ -454,7 +501,8 @@ impl ShadowPass {
                     let mut texel = [0.0; 4];
                     for c in 0..maps.count {
                         let slice = fit::cascade_slice(camera, &self.bounds, c, maps.count);
-                        let view = fit::directional(direction, &self.bounds, camera, aspect, slice, o.resolution);
+                        let view =
+                            fit::directional(direction, &self.bounds, camera, aspect, slice, self.choice.resolution);
                         views[first + c as usize] = view;
                         end[c as usize] = slice.far;
                         texel[c as usize] = view.texel;
@@ -468,7 +516,7 @@ impl ShadowPass {
                 }
                 LightType::Point { position } | LightType::Area { position, .. } => {
                     let (faces, near, far, texel_at_1) =
-                        fit::point_faces(position, &self.bounds, o.resolution, self.margin_texels());
+                        fit::point_faces(position, &self.bounds, self.choice.resolution, self.margin_texels());
                     views[first..first + 6].copy_from_slice(&faces);
                     *out = ShadowLightUniform {
                         info,
