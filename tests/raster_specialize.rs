@@ -64,6 +64,7 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
         shadow_filter: 1,
         shadow_kernel: 5,
         shadow_pairs: true,
+        shadow_early: false,
     };
     let values = data(&key, &lights, &render);
 
@@ -82,6 +83,7 @@ fn every_constant_the_mesh_shaders_declare_gets_its_value() {
         ("SHADOW_FILTER", 1),
         ("SHADOW_KERNEL", 5),
         ("SHADOW_PAIRS", 1),
+        ("SHADOW_EARLY", 0),
         ("MIRRORED", 1),
         ("MATERIAL_SHININESS", 16f32.to_bits()),
         ("MATERIAL_TWO_SIDED", 1),

@@ -71,5 +71,6 @@ fn the_pcss_early_exit_draws_what_the_full_search_does() {
     });
 }
 
-/// Twice the largest mean FLIP measured between the two searches (docs/bench.md#pcss-early-exit).
-const PCSS_EARLY_FLIP: f32 = 0.002;
+/// Five times the largest mean FLIP measured between the two searches, for other llvmpipe
+/// configurations' few pixels more (docs/bench.md#pcss-early-exit); PCF is sixty times as far.
+const PCSS_EARLY_FLIP: f32 = 0.0005;

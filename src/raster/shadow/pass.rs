@@ -343,17 +343,9 @@ impl ShadowPass {
             .into());
         }
         let lights = resolution::shadowed(scene, |i| casts(scene, &bounds, options, i));
-        let limits = Limits { max_dimension: max, max_bytes: byte_limit(device).0 };
-        let choice = resolution::choose(
-            &lights,
-            &bounds,
-            receivers,
-            screen,
-            options.resolution,
-            options.cascades,
-            &limits,
-            MAX_VIEWS as u32,
-        );
+        let limits = Limits { max_dimension: max, max_bytes: byte_limit(device).0, max_layers: MAX_VIEWS as u32 };
+        let choice =
+            resolution::choose(&lights, &bounds, receivers, screen, options.resolution, options.cascades, &limits);
         let (plan, layers) = plan(scene, &bounds, options, choice.cascades);
         if layers as usize > MAX_VIEWS {
             return Err(UserError::Message(format!(

@@ -58,11 +58,13 @@ impl Screen<'_> {
     }
 }
 
-/// The device's bounds on a map: `maxImageDimension2D`, and the bytes the whole array may take.
+/// The device's bounds on the maps: `maxImageDimension2D`, the bytes the whole array may take,
+/// and how many layers fit in all.
 #[derive(Clone, Copy, Debug)]
 pub struct Limits {
     pub max_dimension: u32,
     pub max_bytes: u64,
+    pub max_layers: u32,
 }
 
 impl Limits {
@@ -128,7 +130,7 @@ pub fn shadowed(scene: &Scene, casts: impl Fn(usize) -> bool) -> Vec<Option<Shad
 /// The resolution and cascade count for `lights` (from [`shadowed`]) over `bounds` (the whole
 /// scene, what the maps fit) and `receivers` (each draw's box), seen from `screen`.
 /// `resolution`, `cascades`: the forced values (None: auto); a forced resolution with the
-/// cascades left to choose keeps one cascade. `max_layers`: how many layers fit in all.
+/// cascades left to choose keeps one cascade.
 pub fn choose(
     lights: &[Option<Shadowed>],
     bounds: &Bounds,
@@ -137,7 +139,6 @@ pub fn choose(
     resolution: Option<u32>,
     cascades: Option<u32>,
     limits: &Limits,
-    max_layers: u32,
 ) -> Choice {
     if let Some(resolution) = resolution {
         let wanted = vec![None; lights.len()];
@@ -162,7 +163,7 @@ pub fn choose(
     let counts: Vec<u32> = match cascades {
         Some(c) => vec![c],
         None if directionals == 0 => vec![1],
-        None => (1..=MAX_CASCADES).filter(|&c| layers(c) <= max_layers).collect(),
+        None => (1..=MAX_CASCADES).filter(|&c| layers(c) <= limits.max_layers).collect(),
     };
     let cost = |c: u32| layers(c) as f32 * largest(&need_of(c)).powi(2);
     let best = counts.iter().copied().fold(None, |best: Option<u32>, c| match best {
@@ -324,7 +325,7 @@ mod tests {
         }
     }
 
-    const LIMITS: Limits = Limits { max_dimension: 16384, max_bytes: u64::MAX };
+    const LIMITS: Limits = Limits { max_dimension: 16384, max_bytes: u64::MAX, max_layers: 32 };
 
     fn ground() -> Bounds {
         Bounds { min: Vec3::new(-4.0, 0.0, -4.0), max: Vec3::new(4.0, 0.0, 4.0) }
@@ -344,7 +345,7 @@ mod tests {
         let cam = camera();
         let receivers = [ground(), sphere()];
         let screen = Screen { camera: &cam, width: w, height: h };
-        choose(lights, &all(&receivers), &receivers, &screen, None, cascades, &LIMITS, 32)
+        choose(lights, &all(&receivers), &receivers, &screen, None, cascades, &LIMITS)
     }
 
     const SUN: Shadowed = Shadowed::Directional(Vec3::new(-0.4, -1.0, -0.6));
@@ -386,18 +387,18 @@ mod tests {
         }
         // Past the device's largest image, the largest.
         let cam = camera();
-        let limits = Limits { max_dimension: 1024, max_bytes: u64::MAX };
+        let limits = Limits { max_dimension: 1024, max_bytes: u64::MAX, max_layers: 32 };
         let screen = Screen { camera: &cam, width: 8192, height: 6144 };
         let b = [ground(), sphere()];
-        let c = choose(&[Some(SUN)], &all(&b), &b, &screen, None, Some(1), &limits, 32);
+        let c = choose(&[Some(SUN)], &all(&b), &b, &screen, None, Some(1), &limits);
         assert_eq!(c.resolution, 1024);
         // And the bytes: 7 layers of 1024² (28 MiB) do not fit in 16 MiB, 512² do.
-        let limits = Limits { max_dimension: 16384, max_bytes: 16 << 20 };
-        let c = choose(&[Some(SUN), Some(BULB)], &all(&b), &b, &screen, None, Some(1), &limits, 32);
+        let limits = Limits { max_dimension: 16384, max_bytes: 16 << 20, max_layers: 32 };
+        let c = choose(&[Some(SUN), Some(BULB)], &all(&b), &b, &screen, None, Some(1), &limits);
         assert_eq!(c.resolution, 512);
         // A tiny image gets the least.
         let screen = Screen { camera: &cam, width: 8, height: 6 };
-        let c = choose(&[Some(SUN)], &all(&b), &b, &screen, None, Some(1), &LIMITS, 32);
+        let c = choose(&[Some(SUN)], &all(&b), &b, &screen, None, Some(1), &LIMITS);
         assert_eq!(c.resolution, MIN_RESOLUTION);
     }
 
@@ -444,7 +445,7 @@ mod tests {
         let cam = Camera { eye: DVec3::new(0.0, 1.0, 40.0), look: DVec3::new(0.0, 0.0, 0.0), ..camera() };
         let long = [Bounds { min: Vec3::new(-40.0, 0.0, -40.0), max: Vec3::new(40.0, 0.0, 40.0) }];
         let screen = Screen { camera: &cam, width: 640, height: 480 };
-        let pick = |c| choose(&[Some(SUN)], &long[0], &long, &screen, None, c, &LIMITS, 32);
+        let pick = |c| choose(&[Some(SUN)], &long[0], &long, &screen, None, c, &LIMITS);
         let cost = |c: &Choice| c.cascades as f32 * c.wanted[0].unwrap().powi(2);
         let auto = pick(None);
         assert!(auto.cascades > 1, "{auto}");
@@ -456,7 +457,7 @@ mod tests {
         let short = super::tests::pick(&[Some(SUN), Some(BULB)], 640, 480, None);
         assert_eq!(short.cascades, 1, "{short}");
         // Out of layers: fewer cascades.
-        let tight = choose(&[Some(SUN)], &long[0], &long, &screen, None, None, &LIMITS, 1);
+        let tight = choose(&[Some(SUN)], &long[0], &long, &screen, None, None, &Limits { max_layers: 1, ..LIMITS });
         assert_eq!(tight.cascades, 1);
     }
 
@@ -465,9 +466,9 @@ mod tests {
         let cam = camera();
         let screen = Screen { camera: &cam, width: 160, height: 120 };
         let b = [ground()];
-        let c = choose(&[Some(SUN)], &b[0], &b, &screen, Some(2048), None, &LIMITS, 32);
+        let c = choose(&[Some(SUN)], &b[0], &b, &screen, Some(2048), None, &LIMITS);
         assert_eq!((c.resolution, c.cascades, c.auto), (2048, 1, false));
-        let auto = choose(&[Some(SUN)], &b[0], &b, &screen, None, None, &LIMITS, 32);
+        let auto = choose(&[Some(SUN)], &b[0], &b, &screen, None, None, &LIMITS);
         assert!(auto.resolution < 2048, "{auto}");
     }
 }
