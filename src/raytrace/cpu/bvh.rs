@@ -355,17 +355,35 @@ impl Bvh {
 
     /// [`Bvh::over_boxes`] on `threads` threads.
     pub fn over_boxes_on(boxes: &[[DVec3; 2]], method: SplitMethod, max_leaf: usize, threads: usize) -> Self {
-        if boxes.is_empty() {
+        let outwards = |&[min, max]: &[DVec3; 2]| {
+            let down = Vec3A::from_array(min.to_array().map(|x| round_f32(x, true)));
+            let up = Vec3A::from_array(max.to_array().map(|x| round_f32(x, false)));
+            [down, up]
+        };
+        Self::over_f32_boxes(boxes.iter().map(outwards), method, max_leaf, threads)
+    }
+
+    /// The SAH BVH (leaves of at most [`MAX_LEAF`]) over triangles given by their vertices in
+    /// f32, as a mesh stores them: their boxes are exact in f32, so no f64 copy of the mesh is
+    /// made (a 1M-triangle mesh's was 128 MB of fresh pages).
+    pub fn over_f32_triangles(tris: impl ExactSizeIterator<Item = [glam::Vec3; 3]>) -> Self {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let boxes = tris.map(|[a, b, c]| [a.min(b).min(c).into(), a.max(b).max(c).into()]);
+        Self::over_f32_boxes(boxes, SplitMethod::Sah, MAX_LEAF, threads)
+    }
+
+    fn over_f32_boxes(
+        boxes: impl ExactSizeIterator<Item = [Vec3A; 2]>,
+        method: SplitMethod,
+        max_leaf: usize,
+        threads: usize,
+    ) -> Self {
+        if boxes.len() == 0 {
             return Self::default();
         }
         let mut prims: Vec<Prim> = boxes
-            .iter()
             .enumerate()
-            .map(|(i, &[min, max])| {
-                let down = Vec3A::from_array(min.to_array().map(|x| round_f32(x, true)));
-                let up = Vec3A::from_array(max.to_array().map(|x| round_f32(x, false)));
-                Prim { bounds: Box3 { min: down, max: up }, centroid: 0.5 * (down + up), index: i as u32 }
-            })
+            .map(|(i, [min, max])| Prim { bounds: Box3 { min, max }, centroid: 0.5 * (min + max), index: i as u32 })
             .collect();
         let b = bounds(&prims);
         let nodes = subtree(&Input { method, max_leaf }, &mut prims, 0, b, threads);

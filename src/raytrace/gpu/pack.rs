@@ -13,7 +13,6 @@ use crate::geometry::transform::{model_matrix, normal_matrix};
 use crate::gpu::texture;
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raytrace::cpu::bvh::Bvh;
-use crate::raytrace::cpu::triangle::Triangle;
 use crate::scene::mtl::MtlMaterials;
 use crate::scene::{polygon_normal, Material, Scene, Shape};
 use crate::vk::types as vk;
@@ -67,17 +66,9 @@ pub(in crate::raytrace) fn mesh_data(
     }
     *triangles_left -= count;
     let v = |i: u32| mesh.vertices[i as usize];
-    let tris: Vec<Triangle> = mesh
-        .indices
-        .chunks_exact(3)
-        .enumerate()
-        .map(|(k, t)| {
-            let p = |i: u32| DVec3::from(Vec3::from(v(i).position));
-            Triangle::new(p(t[0]), p(t[1]), p(t[2]), k as u32)
-        })
-        .collect();
     let start = std::time::Instant::now();
-    let bvh = Bvh::build(&tris);
+    let p = |i: u32| Vec3::from(v(i).position);
+    let bvh = Bvh::over_f32_triangles(mesh.indices.chunks_exact(3).map(|t| [p(t[0]), p(t[1]), p(t[2])]));
     let s = start.elapsed().as_secs_f64();
     crate::verbose!("trace: {name}: BVH of {} nodes over {count} triangles built in {s:.2} s", bvh.nodes.len());
     // A depth-first walk that pushes both children holds at most depth + 1 entries.
