@@ -26,6 +26,14 @@ use super::{BVH_STACK, MAX_TEXTURES};
 /// (docs/bench.md#ray-tracing-at-scale-issue-22).
 pub(in crate::raytrace) const SPECIALISED_OBJECTS: usize = crate::abi::KNOWN_KINDS as usize;
 
+/// Which faces of an OBJ file a stored mesh holds: all of them, or those of one MTL material
+/// (`None`: the faces without one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Faces {
+    All,
+    Of(Option<usize>),
+}
+
 /// A texture and the format it is sampled in (colour: sRGB; heights: data).
 pub(in crate::raytrace) type TextureImage = (image::RgbaImage, vk::Format);
 
@@ -178,7 +186,7 @@ impl SceneData {
         let mut files: HashMap<(&str, bool), ObjFile> = HashMap::new();
         // Meshes by file, and MTL material where an object draws one piece per material (else
         // the whole file): each stored and its BVH built once, however many objects use it.
-        let mut meshes: HashMap<(&str, Option<Option<usize>>), (u32, u32)> = HashMap::new();
+        let mut meshes: HashMap<(&str, Faces), (u32, u32)> = HashMap::new();
         // Each object's world box, for the top-level BVH.
         let mut boxes = Vec::with_capacity(scene.objects.len());
         let times = [0.0, scene.lens.shutter[0], scene.lens.shutter[1]];
@@ -219,16 +227,16 @@ impl SceneData {
                     // One piece per material; a mesh of one (or drawn without its MTL) is its whole file,
                     // stored once whichever way its objects draw it.
                     let whole = !o.use_mtl || ids.len() == 1;
-                    let keys: Vec<Option<Option<usize>>> =
-                        if whole { vec![None] } else { ids.iter().map(|&id| Some(id)).collect() };
+                    let keys: Vec<Faces> =
+                        if whole { vec![Faces::All] } else { ids.iter().map(|&id| Faces::Of(id)).collect() };
                     let mut pieces = Vec::with_capacity(keys.len());
                     for key in keys {
                         let bases = match meshes.get(&(path.as_str(), key)) {
                             Some(&bases) => bases,
                             None => {
                                 let mesh = match key {
-                                    None => file.merged(),
-                                    Some(id) => file.merged_where(|i| i == id),
+                                    Faces::All => file.merged(),
+                                    Faces::Of(id) => file.merged_where(|i| i == id),
                                 };
                                 let name = scene.source.describe(path);
                                 let (n, t) = mesh_data(&name, &mesh, &mut budget.triangles)?;
@@ -239,7 +247,11 @@ impl SceneData {
                                 bases
                             }
                         };
-                        pieces.push((Some(bases), material_of(key.unwrap_or(ids[0]))));
+                        let id = match key {
+                            Faces::All => ids[0],
+                            Faces::Of(id) => id,
+                        };
+                        pieces.push((Some(bases), material_of(id)));
                     }
                     pieces
                 }
