@@ -39,8 +39,9 @@ layout(constant_id = 10) const uint POWER = 0u;
 // pipeline per value a scene's draws use (constant_id 11, 12 and 14 are shadow.glsl's).
 layout(constant_id = 13) const bool MIRRORED = false;
 
-// ObjectPush and MaterialUniform: src/abi/records.rs.
-layout(push_constant) uniform ObjectBlock { ObjectPush object; };
+// DrawPush and MaterialUniform: src/abi/records.rs. The object's own record (ObjectPush) comes
+// to mesh.vert as per-instance attributes (src/raster/instances.rs).
+layout(push_constant) uniform DrawBlock { DrawPush draw; };
 
 // The height map of displacement (mesh.tese) or bump mapping (mesh.frag).
 layout(set = 1, binding = 2) uniform sampler2D height_map;

@@ -22,7 +22,7 @@ vec2 to_pixels(vec3 world) {
     if (clip.w <= 1e-6) {
         return vec2(1e9);
     }
-    return (clip.xy / clip.w * 0.5 + 0.5) * vec2(object.viewport_width, object.viewport_height);
+    return (clip.xy / clip.w * 0.5 + 0.5) * vec2(draw.viewport_width, draw.viewport_height);
 }
 
 float level(vec2 a, vec2 b) {

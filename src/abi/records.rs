@@ -50,17 +50,24 @@ abi_records! {
         shadow_matrices: [mat4; MAX_SHADOW_VIEWS],
     }
 
-    /// The rasterizer's per-object push constants: 128 bytes, the guaranteed minimum.
+    /// The rasterizer's per-object record: an element of the instance buffer, which mesh.vert
+    /// reads as per-instance attributes (src/raster/instances.rs); the shadow pass pushes its
+    /// model matrix.
     std430 struct ObjectPush {
         model: mat4,
         /// The normal matrix (inverse transpose of the model's 3×3), as three columns.
         normal_cols: [vec4; 3],
-        /// 1 when the model matrix mirrors (negative determinant), which flips the winding.
+        /// 1 when the model matrix mirrors (negative determinant), which flips the winding (the
+        /// pipeline's MIRRORED constant says the same to the shaders).
         mirrored: uint,
-        /// The viewport's size in pixels (for the tessellation level).
+        pad: [uint; 3],
+    }
+
+    /// The rasterizer's push constants, per pass: the viewport's size in pixels (for the
+    /// tessellation level).
+    std430 struct DrawPush {
         viewport_width: uint,
         viewport_height: uint,
-        pad: uint,
     }
 
     /// The rasterizer's material, set 1 binding 0. Its sidedness, and in a scene of few

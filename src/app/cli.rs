@@ -272,6 +272,8 @@ impl RasterFlags {
             shadow: self.shadow.options()?,
             // One camera; the window turns them on.
             levels_of_detail: false,
+            instancing: true,
+            view_culling: true,
         })
     }
 

@@ -3,11 +3,14 @@
 //! the scene's resources, loaded and on the GPU ([`resources`], its meshes packed in [`mesh_buffers`]), what its pipelines compile in ([`specialize`]), the sky
 //! cube map ([`sky`]), the HDR post chain ([`post`]), procedural shapes tessellated to a
 //! screen-space error bound ([`tessellate`]) with levels of detail chosen per frame ([`lod`]),
-//! shadow maps ([`shadow`]), the culling of closed meshes' hidden insides ([`cull`]), the whole
+//! shadow maps ([`shadow`]), the culling of closed meshes' hidden insides ([`cull`]) and of
+//! objects outside the view ([`frustum`]), instanced draws ([`instances`]), the whole
 //! rasterizer as one object ([`renderer`]) and headless rendering ([`offscreen`]).
 
 pub mod cull;
 pub mod depth;
+pub mod frustum;
+pub mod instances;
 pub mod lod;
 pub mod mesh_buffers;
 pub mod offscreen;

@@ -25,14 +25,15 @@ pub const OFFSCREEN_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
 /// One headless frame: its image (empty when it was not read back), its GPU times (empty
 /// without timings), its wall time in ms, the triangles its levels of detail drew, the draw
-/// calls it made (scene pass and shadow maps) and the shadow-map layers it drew (0 where it
-/// reused the last frame's).
+/// calls it made (scene pass and shadow maps), the objects it left out as outside the view, and
+/// the shadow-map layers it drew (0 where it reused the last frame's).
 pub struct Drawn {
     pub image: image::RgbaImage,
     pub passes: Vec<PassTime>,
     pub wall_ms: f64,
     pub triangles: u64,
     pub draws: u64,
+    pub culled: u64,
     pub shadow_layers: u32,
 }
 
@@ -101,6 +102,7 @@ pub fn render_frames<'c>(
             wall_ms,
             triangles: renderer.gpu_scene.triangle_count(),
             draws: renderer.draws_last(),
+            culled: renderer.culled_last(),
             shadow_layers: renderer.shadow.drawn_last(),
         });
     }
@@ -108,9 +110,10 @@ pub fn render_frames<'c>(
     for (which, d) in [("first", all.first()), ("last", all.last().filter(|_| all.len() > 1))] {
         if let Some(d) = d {
             crate::verbose!(
-                "{which} frame: {} draws ({} shadow-map layers drawn), {} triangles",
+                "{which} frame: {} draws ({} shadow-map layers drawn), {} objects outside the view culled, {} triangles",
                 d.draws,
                 d.shadow_layers,
+                d.culled,
                 d.triangles
             );
         }

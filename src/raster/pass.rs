@@ -10,7 +10,9 @@ use crate::gpu::frame::LightLayout;
 use crate::raster::cull::{Cull, CullView};
 use crate::raster::depth::DepthMode;
 use crate::raster::output::Output;
-use crate::raster::resources::{GpuScene, ObjectPush};
+use crate::raster::frustum::Frustum;
+use crate::raster::instances::{self, Batching, Counts};
+use crate::raster::resources::{DrawPush, GpuScene};
 use crate::raster::specialize::{self, PipelineKey, RenderConstants};
 use crate::vk::barrier::{self, Use};
 use crate::vk::guard::{destroy_in_order, Guard};
@@ -41,6 +43,11 @@ pub struct RasterOptions {
     /// that moves (the window). Off, a shape holds only the cuts its objects need for the first
     /// camera: a headless render draws one camera and needs no other level.
     pub levels_of_detail: bool,
+    /// Objects that draw the same thing as one instanced draw (src/raster/instances.rs); off,
+    /// one draw per object (the same records, one instance each).
+    pub instancing: bool,
+    /// Leave out the objects outside the view frustum (src/raster/frustum.rs).
+    pub view_culling: bool,
 }
 
 impl Default for RasterOptions {
@@ -55,6 +62,8 @@ impl Default for RasterOptions {
             post: None,
             shadow: Default::default(),
             levels_of_detail: false,
+            instancing: true,
+            view_culling: true,
         }
     }
 }
@@ -256,12 +265,16 @@ fn mesh_pipelines(
     let tesc = displacing.then(|| module("raster/mesh.tesc", crate::shaders::RASTER_MESH_TESC)).transpose()?;
     let tese = displacing.then(|| module("raster/mesh.tese", crate::shaders::RASTER_MESH_TESE)).transpose()?;
 
-    let bindings = [vk::VertexInputBindingDescription {
-        binding: 0,
-        stride: std::mem::size_of::<Vertex>() as u32,
-        input_rate: vk::VertexInputRate::VERTEX,
-    }];
-    let attributes = [
+    let (instance_binding, instance_attributes) = instances::vertex_input();
+    let bindings = [
+        vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: std::mem::size_of::<Vertex>() as u32,
+            input_rate: vk::VertexInputRate::VERTEX,
+        },
+        instance_binding,
+    ];
+    let mesh_attributes = [
         vk::VertexInputAttributeDescription {
             location: 0,
             binding: 0,
@@ -282,6 +295,7 @@ fn mesh_pipelines(
             offset: 32,
         },
     ];
+    let attributes: Vec<_> = mesh_attributes.into_iter().chain(instance_attributes).collect();
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(&bindings)
         .vertex_attribute_descriptions(&attributes);
@@ -434,7 +448,7 @@ impl Raster {
         let push = [vk::PushConstantRange {
             stage_flags: push_stages,
             offset: 0,
-            size: std::mem::size_of::<ObjectPush>() as u32,
+            size: std::mem::size_of::<DrawPush>() as u32,
         }];
         let mut set_layouts = vec![*frame_layout, *material_layout];
         set_layouts.extend(environment_layout);
@@ -463,8 +477,9 @@ impl Raster {
         self.pipelines[i]
     }
 
-    /// Records the scene pass into `framebuffer`: clear, then every object's draw, culled as
-    /// `view` (this frame's camera) allows.
+    /// Records the scene pass into `framebuffer`: clear, then the objects' instanced draws,
+    /// back faces culled as `view` (this frame's camera) allows and, with `frustum`, the objects
+    /// outside it left out; returns how many draws that made and how many objects it left out.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -473,10 +488,12 @@ impl Raster {
         extent: vk::Extent2D,
         frame_set: vk::DescriptorSet,
         view: &CullView,
+        frustum: Option<&Frustum>,
         scene: &GpuScene,
         environment: Option<&crate::raster::sky::Environment>,
         sky: Option<&crate::raster::sky::Sky>,
-    ) {
+        instancing: bool,
+    ) -> Counts {
         let graphics = vk::PipelineBindPoint::GRAPHICS;
         let pass = self.begin(rec, framebuffer, extent, scene.background);
         pass.bind_descriptor_sets(graphics, self.pipeline_layout, 0, &[frame_set]);
@@ -485,33 +502,36 @@ impl Raster {
         if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.pipeline.environment)) {
             pass.bind_descriptor_sets(graphics, self.pipeline_layout, 2, &[env.set]);
         }
+        // The viewport size (for the tessellation level) and the object records, once: the
+        // meshes' blocks rebind binding 0 only.
+        let push = DrawPush { viewport_width: extent.width, viewport_height: extent.height };
+        pass.push_constants(self.pipeline_layout, self.push_stages, 0, &push);
+        pass.bind_vertex_buffers(instances::INSTANCE_BINDING, [(&scene.instances, 0)]);
         let (mut bound, mut bound_material, mut bound_block) = (None, None, None);
-        for draw in &scene.draws {
-            let key = draw.key(view);
-            if bound != Some(key) {
-                pass.bind_pipeline(graphics, self.pipeline(key));
-                bound = Some(key);
+        let batching = Batching { cull: view, frustum, instancing };
+        let counts = instances::batches(&scene.draws, &batching, |batch| {
+            let draw = &scene.draws[batch.first];
+            if bound != Some(batch.key) {
+                pass.bind_pipeline(graphics, self.pipeline(batch.key));
+                bound = Some(batch.key);
             }
-            // The viewport size rides in the push constants for the tessellation level.
-            let mut push = draw.push;
-            push.viewport_width = extent.width;
-            push.viewport_height = extent.height;
             // Set 1 only when the material changes: Mesa 22.3's lavapipe compiled the fragment
             // shader again at every bind of it (docs/bench.md#many-objects-many-materials-issue-24).
             if bound_material != Some(draw.material) {
                 pass.bind_descriptor_sets(graphics, self.pipeline_layout, 1, &[scene.material_sets[draw.material]]);
                 bound_material = Some(draw.material);
             }
-            pass.push_constants(self.pipeline_layout, self.push_stages, 0, &push);
             scene.bind_mesh(&pass, draw, &mut bound_block);
-            // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs).
+            // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs);
+            // the batch's objects are the records from its first draw's on.
             let level = scene.level(draw);
-            pass.draw_indexed(level.index_count, 1, level.first_index, level.vertex_offset, 0);
-        }
+            pass.draw_indexed(level.index_count, batch.count, level.first_index, level.vertex_offset, batch.first as u32);
+        });
         // Last, so that the depth test leaves it only where no surface is.
         if let (Some(sky), Some(env)) = (sky, environment) {
             sky.record(&pass, frame_set, env);
         }
+        counts
     }
 
     /// Begins the scene pass on `framebuffer` (colour cleared to `background`, depth to the far

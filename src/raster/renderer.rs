@@ -3,6 +3,8 @@
 //! `raster/offscreen.rs`, or the window, `app/view/`) owns them and hands each frame in, so that
 //! the window's raster and ray-tracing modes share one frame loop.
 
+use std::cell::Cell;
+
 use anyhow::Result;
 
 use crate::error::UserError;
@@ -10,6 +12,8 @@ use crate::geometry::camera::Camera;
 use crate::gpu::frame::{Frame, FrameUniforms, Frames, LightLayout};
 use crate::limits::Budget;
 use crate::raster::cull::CullView;
+use crate::raster::frustum::Frustum;
+use crate::raster::instances::Counts;
 use crate::raster::output::Output;
 use crate::raster::pass::{Raster, RasterOptions};
 use crate::raster::post::{PostPass, HDR_FORMAT};
@@ -42,6 +46,11 @@ pub struct Renderer {
     pub shadow_view: Option<ShadowMapView>,
     /// The supersampling factor the frame's extent carries: the error bound is in final pixels.
     ssaa: u32,
+    /// `RasterOptions::instancing` and `view_culling`.
+    instancing: bool,
+    view_culling: bool,
+    /// The last recorded scene pass's draws and the objects it left out.
+    last: Cell<Counts>,
 }
 
 impl Renderer {
@@ -131,6 +140,9 @@ impl Renderer {
             environment: environment.disarm(),
             cache: cache.disarm(),
             ssaa: options.ssaa.max(1),
+            instancing: options.instancing,
+            view_culling: options.view_culling,
+            last: Cell::new(Counts::default()),
         })
     }
 
@@ -196,26 +208,38 @@ impl Renderer {
             let pass = self.raster.begin(rec, framebuffer, extent, self.gpu_scene.background);
             shown.record(&pass, frame.set, extent);
         } else {
-            let view = CullView::new(camera, aspect, self.raster.depth.reverse_z);
-            self.raster.record(
+            let reverse_z = self.raster.depth.reverse_z;
+            let view = CullView::new(camera, aspect, reverse_z);
+            let frustum = self.view_culling.then(|| Frustum::new(camera, aspect, reverse_z));
+            let counts = self.raster.record(
                 rec,
                 framebuffer,
                 extent,
                 frame.set,
                 &view,
+                frustum.as_ref(),
                 &self.gpu_scene,
                 self.environment.as_ref(),
                 self.sky.as_ref(),
+                self.instancing,
             );
+            self.last.set(counts);
         }
     }
 
-    /// The draw calls the last recorded frame made: the scene pass's (one per object, and the
-    /// sky's) and the shadow maps' (one per object in each layer drawn).
+    /// The draw calls the last recorded frame made: the scene pass's (one per batch of its
+    /// objects in view, src/raster/instances.rs, and the sky's) and the shadow maps' (one per
+    /// object in each layer drawn).
     pub fn draws_last(&self) -> u64 {
         let objects = self.gpu_scene.draws.len() as u64;
         let shadow = if self.shadow.active() { self.shadow.drawn_last() as u64 * objects } else { 0 };
-        objects + self.sky.is_some() as u64 + shadow
+        let scene = if self.shadow_view.is_some() { 0 } else { self.last.get().draws as u64 };
+        scene + self.sky.is_some() as u64 + shadow
+    }
+
+    /// The objects the last recorded scene pass left out, outside the view.
+    pub fn culled_last(&self) -> u64 {
+        self.last.get().culled as u64
     }
 
     /// Records the post chain into `framebuffer` (the output framebuffer), after the scene pass
@@ -228,5 +252,5 @@ impl Renderer {
 }
 
 destroy_in_order!(
-    Renderer { post, sky, shadow_view, shadow, gpu_scene, raster, environment, cache } without { ssaa }
+    Renderer { post, sky, shadow_view, shadow, gpu_scene, raster, environment, cache } without { ssaa, instancing, view_culling, last }
 );

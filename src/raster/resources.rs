@@ -18,6 +18,7 @@ use crate::geometry::{mtl::MtlMaterial, wavefront};
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
+use crate::raster::instances;
 use crate::raster::lod::{self, Chain, Level};
 pub use crate::raster::mesh_buffers::GpuMesh;
 use crate::raster::mesh_buffers::{self, MeshBlock};
@@ -31,7 +32,7 @@ use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
 
 use crate::abi::MaterialUniform;
-pub use crate::abi::ObjectPush;
+pub use crate::abi::{DrawPush, ObjectPush};
 
 impl ObjectPush {
     pub fn new(model: Mat4) -> Self {
@@ -42,9 +43,7 @@ impl ObjectPush {
             model: model.to_cols_array_2d(),
             normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
             mirrored: mirrored as u32,
-            viewport_width: 0,
-            viewport_height: 0,
-            pad: 0,
+            pad: [0; 3],
         }
     }
 }
@@ -57,6 +56,12 @@ pub struct Draw {
     /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
     /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
     pub closed_bounds: Option<Bounds>,
+    /// The world box of every level of its mesh, for view-frustum culling
+    /// (src/raster/frustum.rs); None for a displaced draw (the tessellator moves its surface
+    /// beyond the mesh) or an empty mesh: never culled.
+    pub bounds: Option<Bounds>,
+    /// Its record in the instance buffer (src/raster/instances.rs); the shadow pass pushes its
+    /// model matrix.
     pub push: ObjectPush,
     /// The procedural shape whose level of detail is chosen per frame; None for a mesh of one level.
     pub lod: Option<Shape>,
@@ -89,13 +94,15 @@ pub struct GpuScene {
     pub max_error_px: f32,
     pub material_sets: Vec<vk::DescriptorSet>,
     pub background: Vec3,
+    /// Every draw's object record, read per instance (src/raster/instances.rs).
+    pub instances: Buffer,
     material_buffer: Buffer,
     pool: vk::DescriptorPool,
     textures: Vec<Texture>,
 }
 
 destroy_in_order!(
-    GpuScene { pool, material_buffer, textures, blocks }
+    GpuScene { pool, material_buffer, textures, instances, blocks }
     // The sets go with their pool.
     without { meshes, draws, max_error_px, material_sets, background }
 );
@@ -392,6 +399,7 @@ impl SceneData {
                     material,
                     pipeline,
                     closed_bounds: None,
+                    bounds: None,
                     push,
                     lod: lod::chain_label(&object.shape).map(|_| object.shape.clone()),
                     level: Cell::new(0),
@@ -421,13 +429,14 @@ impl SceneData {
         // Displacement moves the surface in the tessellator, where a closed mesh with split
         // normals can open: those are never culled. A chain is closed when each of its levels is, and
         // its box holds them all.
-        let mut closed: HashMap<usize, Option<(Vec3, Vec3)>> = HashMap::new();
+        // The same boxes, closed or not, bound what view culling may leave out.
+        let mut closed: HashMap<usize, (Option<(Vec3, Vec3)>, bool)> = HashMap::new();
         for d in draws.iter_mut().filter(|d| !d.pipeline.displaced) {
             let CpuMesh { data: mesh, levels, .. } = &cpu_meshes[d.mesh];
-            let object = *closed
-                .entry(d.mesh)
-                .or_insert_with(|| levels_closed(mesh, levels).then(|| object_box(mesh)).flatten());
-            d.closed_bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &Mat4::from_cols_array_2d(&d.push.model)));
+            let (object, is_closed) = *closed.entry(d.mesh).or_insert_with(|| (object_box(mesh), levels_closed(mesh, levels)));
+            let model = Mat4::from_cols_array_2d(&d.push.model);
+            d.bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &model));
+            d.closed_bounds = d.bounds.filter(|_| is_closed);
         }
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.
         for d in &draws {
@@ -465,6 +474,8 @@ impl SceneData {
             }
         }
         let needs_white = materials.iter().any(|m| m.texture.is_none() || m.height_map().is_none());
+        // Last: the draws in the order their instance records are laid out.
+        instances::order(&mut draws);
         Ok(Self {
             meshes: cpu_meshes,
             draws,
@@ -530,6 +541,7 @@ impl GpuScene {
         let (blocks, meshes) =
             mesh_buffers::upload(device, cpu_meshes.into_iter().map(|m| (m.label, m.data, m.levels)))?;
         let blocks = Guard::new(device, blocks);
+        let instances = Guard::new(device, instances::upload(device, &draws)?);
         let mut textures = Guard::new(device, Vec::new());
         for ((path, format), img) in texture_keys.iter().zip(&images) {
             textures.push(Texture::from_rgba_as(device, path, img, *format)?);
@@ -612,6 +624,7 @@ impl GpuScene {
 
         Ok(Self {
             blocks: blocks.disarm(),
+            instances: instances.disarm(),
             meshes,
             draws,
             max_error_px,

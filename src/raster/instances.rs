@@ -1,0 +1,125 @@
+//! Instanced draws: objects that draw the same thing (one pipeline variant, material, mesh and
+//! level of detail) go into one `draw_indexed` with an instance each, and objects outside the
+//! view (src/raster/frustum.rs) into none.
+//!
+//! Each object's record (its model and normal matrices, [`ObjectPush`]) is an element of one
+//! per-instance vertex buffer, written once at load: the scene's draws are kept sorted by what
+//! they draw ([`order`]), so the objects a batch draws are consecutive records and a batch is a
+//! range of instances (`first_instance`, `instance_count`), with nothing written per frame. A
+//! frame walks the draws in that order and closes a batch where the next draw differs (another
+//! variant, material, mesh or level, or a culled object in between): the N spheres of one
+//! radius and material draw as one batch per level of detail, however many there are.
+//! Instancing off (`RasterOptions::instancing`) draws the same records one instance at a time.
+
+use anyhow::Result;
+
+use crate::raster::cull::CullView;
+use crate::raster::frustum::Frustum;
+use crate::raster::resources::{Draw, ObjectPush};
+use crate::raster::specialize::PipelineKey;
+use crate::vk::types as vk;
+use crate::vk::{Buffer, Device};
+
+/// The vertex binding the object records are read from, at the instance rate (binding 0 is the
+/// mesh's vertices).
+pub const INSTANCE_BINDING: u32 = 1;
+/// The first attribute location of an object record: its model matrix's four columns, then the
+/// normal matrix's three (mesh.vert).
+pub const FIRST_LOCATION: u32 = 4;
+
+/// Sorts `draws` (stably) by what they draw: pipeline variant, material, mesh and first level,
+/// so that the objects a batch may join are neighbours. The order of draws with equal keys,
+/// and so of overlapping objects of one batch, stays the scene's.
+pub fn order(draws: &mut [Draw]) {
+    draws.sort_by_key(|d| (d.pipeline, d.material, d.mesh, d.level.get()));
+}
+
+/// The instance buffer: every draw's record, in the draws' order (record i for draw i).
+pub fn upload(device: &Device, draws: &[Draw]) -> Result<Buffer> {
+    let records: Vec<ObjectPush> = draws.iter().map(|d| d.push).collect();
+    Buffer::device_local_with(device, "object records (instances)", vk::BufferUsageFlags::VERTEX_BUFFER, &records)
+}
+
+/// The instance binding and the attributes of an object record (the mesh pipelines' second
+/// binding).
+pub fn vertex_input() -> (vk::VertexInputBindingDescription, [vk::VertexInputAttributeDescription; 7]) {
+    let binding = vk::VertexInputBindingDescription {
+        binding: INSTANCE_BINDING,
+        stride: std::mem::size_of::<ObjectPush>() as u32,
+        input_rate: vk::VertexInputRate::INSTANCE,
+    };
+    let model = std::mem::offset_of!(ObjectPush, model) as u32;
+    let normal = std::mem::offset_of!(ObjectPush, normal_cols) as u32;
+    let attribute = |i: u32| {
+        let (format, offset) = if i < 4 {
+            (vk::Format::R32G32B32A32_SFLOAT, model + 16 * i)
+        } else {
+            (vk::Format::R32G32B32_SFLOAT, normal + 16 * (i - 4))
+        };
+        vk::VertexInputAttributeDescription { location: FIRST_LOCATION + i, binding: INSTANCE_BINDING, format, offset }
+    };
+    (binding, std::array::from_fn(|i| attribute(i as u32)))
+}
+
+/// One instanced draw: `count` objects from draw `first` on (records `first..first + count`),
+/// all drawing what `first` draws, with pipeline variant `key`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Batch {
+    pub first: usize,
+    pub count: u32,
+    pub key: PipelineKey,
+}
+
+/// What a frame's batching did: the instanced draws it made and the objects it left out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    pub draws: u32,
+    pub culled: u32,
+}
+
+/// How a frame batches its draws.
+#[derive(Clone, Copy, Debug)]
+pub struct Batching<'a> {
+    /// Decides each closed mesh's back-face culling (a part of its pipeline variant).
+    pub cull: &'a CullView,
+    /// Objects whose world box this excludes are not drawn; None draws every object.
+    pub frustum: Option<&'a Frustum>,
+    /// Join neighbours that draw the same thing; off, each object is a batch of one.
+    pub instancing: bool,
+}
+
+/// Calls `emit` with each batch of `draws` (in order) for this frame, and counts them.
+/// Allocates nothing: called per frame.
+pub fn batches(draws: &[Draw], how: &Batching, mut emit: impl FnMut(Batch)) -> Counts {
+    let mut counts = Counts::default();
+    let mut open: Option<Batch> = None;
+    let same = |a: &Draw, b: &Draw| a.material == b.material && a.mesh == b.mesh && a.level.get() == b.level.get();
+    for (i, d) in draws.iter().enumerate() {
+        if let (Some(f), Some(b)) = (how.frustum, d.bounds.as_ref()) {
+            if f.excludes(b) {
+                counts.culled += 1;
+                // A gap: the records on either side are not one range.
+                if let Some(b) = open.take() {
+                    emit(b);
+                    counts.draws += 1;
+                }
+                continue;
+            }
+        }
+        let key = d.key(how.cull);
+        match &mut open {
+            Some(b) if how.instancing && b.key == key && same(&draws[b.first], d) => b.count += 1,
+            _ => {
+                if let Some(b) = open.replace(Batch { first: i, count: 1, key }) {
+                    emit(b);
+                    counts.draws += 1;
+                }
+            }
+        }
+    }
+    if let Some(b) = open {
+        emit(b);
+        counts.draws += 1;
+    }
+    counts
+}
