@@ -27,11 +27,28 @@ pub const INSTANCE_BINDING: u32 = 1;
 /// normal matrix's three (mesh.vert).
 pub const FIRST_LOCATION: u32 = 4;
 
-/// Sorts `draws` (stably) by what they draw: pipeline variant, material, mesh and first level,
-/// so that the objects a batch may join are neighbours. The order of draws with equal keys,
-/// and so of overlapping objects of one batch, stays the scene's.
-pub fn order(draws: &mut [Draw]) {
-    draws.sort_by_key(|d| (d.pipeline, d.material, d.mesh, d.level.get()));
+/// Sorts `draws` so that the objects a batch may join are neighbours: grouped by what they draw
+/// (pipeline variant, material, mesh), the groups in the order of their first object in the
+/// scene, and within a group by first level, then scene order. Draws that tie in depth keep
+/// their scene order where they are in one group, or where each group's first object comes
+/// in that order (a quad drawn before a coplanar one stays first: tests/raster_depth.rs); only
+/// an object of an earlier group that comes later in the scene moves ahead of the others.
+pub fn order(draws: &mut Vec<Draw>) {
+    let group = |d: &Draw| (d.pipeline, d.material, d.mesh);
+    // The rank of each group: its first draw's index (a sort, not a map: the keys are Ord).
+    let mut by_group: Vec<usize> = (0..draws.len()).collect();
+    by_group.sort_by_key(|&i| (group(&draws[i]), i));
+    let mut first = vec![0; draws.len()];
+    for (n, &i) in by_group.iter().enumerate() {
+        first[i] = match n.checked_sub(1).map(|p| by_group[p]) {
+            Some(p) if group(&draws[p]) == group(&draws[i]) => first[p],
+            _ => i,
+        };
+    }
+    let mut keyed: Vec<(usize, usize, usize, Draw)> =
+        std::mem::take(draws).into_iter().enumerate().map(|(i, d)| (first[i], d.level.get(), i, d)).collect();
+    keyed.sort_by_key(|(group, level, i, _)| (*group, *level, *i));
+    draws.extend(keyed.into_iter().map(|(.., d)| d));
 }
 
 /// The instance buffer: every draw's record, in the draws' order (record i for draw i).
