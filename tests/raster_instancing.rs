@@ -110,7 +110,9 @@ fn instanced_and_culled_frame_equals_a_draw_per_object() {
     let distinct: HashSet<_> = s.objects[1..n - 3]
         .iter()
         .chain(&s.objects[n - 1..])
-        .map(|o| (o.material, format!("{:?}", plan(&Shape::Sphere, &model_matrix(o.translate, o.rotate, o.scale), &view))))
+        .map(|o| {
+            (o.material, format!("{:?}", plan(&Shape::Sphere, &model_matrix(o.translate, o.rotate, o.scale), &view)))
+        })
         .collect();
     assert_eq!(batched.culled, 2);
     assert_eq!(batched.draws, distinct.len() as u64 + 1, "one per material and level, and the ground");

@@ -40,7 +40,7 @@ layout(constant_id = 10) const uint POWER = 0u;
 layout(constant_id = 13) const bool MIRRORED = false;
 
 // DrawPush and MaterialUniform: src/abi/records.rs. The object's own record (ObjectPush) comes
-// to mesh.vert as per-instance attributes (src/raster/instances.rs).
+// from a storage buffer that mesh.vert reads (src/raster/instances.rs).
 layout(push_constant) uniform DrawBlock { DrawPush draw; };
 
 // The height map of displacement (mesh.tese) or bump mapping (mesh.frag).

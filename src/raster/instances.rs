@@ -3,12 +3,15 @@
 //! view (src/raster/frustum.rs) into none.
 //!
 //! Each object's record (its model and normal matrices, [`ObjectPush`]) is an element of one
-//! per-instance vertex buffer, written once at load: the scene's draws are kept sorted by what
-//! they draw ([`order`]), so the objects a batch draws are consecutive records and a batch is a
-//! range of instances (`first_instance`, `instance_count`), with nothing written per frame. A
-//! frame walks the draws in that order and closes a batch where the next draw differs (another
-//! variant, material, mesh or level, or a culled object in between): the N spheres of one
-//! radius and material draw as one batch per level of detail, however many there are.
+//! storage buffer, written once at load, which mesh.vert reads at `gl_InstanceIndex` (set 1,
+//! binding 3, the same buffer in every material's set): the scene's draws are kept sorted by
+//! what they draw ([`order`]), so the objects a batch draws are consecutive records and a batch
+//! is a range of instances (`first_instance`, `instance_count`), with nothing written per frame.
+//! A frame walks the draws in that order and closes a batch where the next draw differs
+//! (another variant, material, mesh or level, or a culled object in between): the N spheres of
+//! one radius and material draw as one batch per level of detail, however many there are. The
+//! records are not per-instance vertex attributes: on lavapipe seven more attributes per
+//! vertex cost more than the draws they saved (docs/bench.md#many-objects-instanced-draws-and-view-culling-issue-23-third-round).
 //! Instancing off (`RasterOptions::instancing`) draws the same records one instance at a time.
 
 use anyhow::Result;
@@ -19,13 +22,6 @@ use crate::raster::resources::{Draw, ObjectPush};
 use crate::raster::specialize::PipelineKey;
 use crate::vk::types as vk;
 use crate::vk::{Buffer, Device};
-
-/// The vertex binding the object records are read from, at the instance rate (binding 0 is the
-/// mesh's vertices).
-pub const INSTANCE_BINDING: u32 = 1;
-/// The first attribute location of an object record: its model matrix's four columns, then the
-/// normal matrix's three (mesh.vert).
-pub const FIRST_LOCATION: u32 = 4;
 
 /// Sorts `draws` so that the objects a batch may join are neighbours: grouped by what they draw
 /// (pipeline variant, material, mesh), the groups in the order of their first object in the
@@ -51,31 +47,10 @@ pub fn order(draws: &mut Vec<Draw>) {
     draws.extend(keyed.into_iter().map(|(.., d)| d));
 }
 
-/// The instance buffer: every draw's record, in the draws' order (record i for draw i).
+/// The object records: every draw's, in the draws' order (record i for draw i).
 pub fn upload(device: &Device, draws: &[Draw]) -> Result<Buffer> {
     let records: Vec<ObjectPush> = draws.iter().map(|d| d.push).collect();
-    Buffer::device_local_with(device, "object records (instances)", vk::BufferUsageFlags::VERTEX_BUFFER, &records)
-}
-
-/// The instance binding and the attributes of an object record (the mesh pipelines' second
-/// binding).
-pub fn vertex_input() -> (vk::VertexInputBindingDescription, [vk::VertexInputAttributeDescription; 7]) {
-    let binding = vk::VertexInputBindingDescription {
-        binding: INSTANCE_BINDING,
-        stride: std::mem::size_of::<ObjectPush>() as u32,
-        input_rate: vk::VertexInputRate::INSTANCE,
-    };
-    let model = std::mem::offset_of!(ObjectPush, model) as u32;
-    let normal = std::mem::offset_of!(ObjectPush, normal_cols) as u32;
-    let attribute = |i: u32| {
-        let (format, offset) = if i < 4 {
-            (vk::Format::R32G32B32A32_SFLOAT, model + 16 * i)
-        } else {
-            (vk::Format::R32G32B32_SFLOAT, normal + 16 * (i - 4))
-        };
-        vk::VertexInputAttributeDescription { location: FIRST_LOCATION + i, binding: INSTANCE_BINDING, format, offset }
-    };
-    (binding, std::array::from_fn(|i| attribute(i as u32)))
+    Buffer::device_local_with(device, "object records", vk::BufferUsageFlags::STORAGE_BUFFER, &records)
 }
 
 /// One instanced draw: `count` objects from draw `first` on (records `first..first + count`),

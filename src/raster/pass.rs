@@ -9,9 +9,9 @@ use crate::geometry::mesh::Vertex;
 use crate::gpu::frame::LightLayout;
 use crate::raster::cull::{Cull, CullView};
 use crate::raster::depth::DepthMode;
-use crate::raster::output::Output;
 use crate::raster::frustum::Frustum;
 use crate::raster::instances::{self, Batching, Counts};
+use crate::raster::output::Output;
 use crate::raster::resources::{DrawPush, GpuScene};
 use crate::raster::specialize::{self, PipelineKey, RenderConstants};
 use crate::vk::barrier::{self, Use};
@@ -207,7 +207,8 @@ fn frame_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Resul
     )
 }
 
-/// Set 1, per material: its constants, albedo texture and height map.
+/// Set 1, per material: its constants, albedo texture and height map, and the object records
+/// (the same buffer in every material's set: src/raster/instances.rs).
 fn material_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Result<vk::DescriptorSetLayout> {
     descriptors::layout(
         device,
@@ -227,6 +228,7 @@ fn material_set_layout(device: &Device, tess_stages: vk::ShaderStageFlags) -> Re
                 vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
                 vk::ShaderStageFlags::FRAGMENT | (tess_stages & vk::ShaderStageFlags::TESSELLATION_EVALUATION),
             ),
+            descriptors::binding(3, vk::DescriptorType::STORAGE_BUFFER, vk::ShaderStageFlags::VERTEX),
         ],
     )
 }
@@ -265,16 +267,12 @@ fn mesh_pipelines(
     let tesc = displacing.then(|| module("raster/mesh.tesc", crate::shaders::RASTER_MESH_TESC)).transpose()?;
     let tese = displacing.then(|| module("raster/mesh.tese", crate::shaders::RASTER_MESH_TESE)).transpose()?;
 
-    let (instance_binding, instance_attributes) = instances::vertex_input();
-    let bindings = [
-        vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: std::mem::size_of::<Vertex>() as u32,
-            input_rate: vk::VertexInputRate::VERTEX,
-        },
-        instance_binding,
-    ];
-    let mesh_attributes = [
+    let bindings = [vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: std::mem::size_of::<Vertex>() as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    }];
+    let attributes = [
         vk::VertexInputAttributeDescription {
             location: 0,
             binding: 0,
@@ -295,7 +293,6 @@ fn mesh_pipelines(
             offset: 32,
         },
     ];
-    let attributes: Vec<_> = mesh_attributes.into_iter().chain(instance_attributes).collect();
     let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
         .vertex_binding_descriptions(&bindings)
         .vertex_attribute_descriptions(&attributes);
@@ -502,11 +499,9 @@ impl Raster {
         if let Some(env) = environment.filter(|_| scene.draws.iter().any(|d| d.pipeline.environment)) {
             pass.bind_descriptor_sets(graphics, self.pipeline_layout, 2, &[env.set]);
         }
-        // The viewport size (for the tessellation level) and the object records, once: the
-        // meshes' blocks rebind binding 0 only.
+        // The viewport size (for the tessellation level), once.
         let push = DrawPush { viewport_width: extent.width, viewport_height: extent.height };
         pass.push_constants(self.pipeline_layout, self.push_stages, 0, &push);
-        pass.bind_vertex_buffers(instances::INSTANCE_BINDING, [(&scene.instances, 0)]);
         let (mut bound, mut bound_material, mut bound_block) = (None, None, None);
         let batching = Batching { cull: view, frustum, instancing };
         let counts = instances::batches(&scene.draws, &batching, |batch| {
@@ -525,7 +520,13 @@ impl Raster {
             // This frame's level of detail: a range of the mesh's buffers (src/raster/lod.rs);
             // the batch's objects are the records from its first draw's on.
             let level = scene.level(draw);
-            pass.draw_indexed(level.index_count, batch.count, level.first_index, level.vertex_offset, batch.first as u32);
+            pass.draw_indexed(
+                level.index_count,
+                batch.count,
+                level.first_index,
+                level.vertex_offset,
+                batch.first as u32,
+            );
         });
         // Last, so that the depth test leaves it only where no surface is.
         if let (Some(sky), Some(env)) = (sky, environment) {

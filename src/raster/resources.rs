@@ -94,7 +94,7 @@ pub struct GpuScene {
     pub max_error_px: f32,
     pub material_sets: Vec<vk::DescriptorSet>,
     pub background: Vec3,
-    /// Every draw's object record, read per instance (src/raster/instances.rs).
+    /// Every draw's object record, read at the instance's index (src/raster/instances.rs).
     pub instances: Buffer,
     material_buffer: Buffer,
     pool: vk::DescriptorPool,
@@ -433,7 +433,8 @@ impl SceneData {
         let mut closed: HashMap<usize, (Option<(Vec3, Vec3)>, bool)> = HashMap::new();
         for d in draws.iter_mut().filter(|d| !d.pipeline.displaced) {
             let CpuMesh { data: mesh, levels, .. } = &cpu_meshes[d.mesh];
-            let (object, is_closed) = *closed.entry(d.mesh).or_insert_with(|| (object_box(mesh), levels_closed(mesh, levels)));
+            let (object, is_closed) =
+                *closed.entry(d.mesh).or_insert_with(|| (object_box(mesh), levels_closed(mesh, levels)));
             let model = Mat4::from_cols_array_2d(&d.push.model);
             d.bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &model));
             d.closed_bounds = d.bounds.filter(|_| is_closed);
@@ -576,8 +577,12 @@ impl GpuScene {
                 device,
                 "material descriptor pool",
                 count as u32,
-                // Constants, albedo and height map (set 1, src/raster/pass.rs).
-                &[(vk::DescriptorType::UNIFORM_BUFFER, 1), (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2)],
+                // Constants, albedo and height map, object records (set 1, src/raster/pass.rs).
+                &[
+                    (vk::DescriptorType::UNIFORM_BUFFER, 1),
+                    (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2),
+                    (vk::DescriptorType::STORAGE_BUFFER, 1),
+                ],
             )?,
         );
         // An empty scene has no materials, and zero sets may not be allocated.
@@ -618,6 +623,7 @@ impl GpuScene {
                 .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, &material_buffer, (i * stride) as u64, size)
                 .sampled(1, textures[texture].image.view, sampler)
                 .sampled(2, textures[height].image.view, sampler)
+                .buffer(3, vk::DescriptorType::STORAGE_BUFFER, &instances)
                 .submit(device);
             device.name(set, &format!("material {:?}", m.name));
         }
