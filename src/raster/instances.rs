@@ -2,56 +2,23 @@
 //! level of detail) go into one `draw_indexed` with an instance each, and objects outside the
 //! view (src/raster/frustum.rs) into none.
 //!
-//! Each object's record (its model and normal matrices, [`ObjectPush`]) is an element of one
-//! storage buffer, written once at load, which mesh.vert reads at `gl_InstanceIndex` (set 1,
-//! binding 3, the same buffer in every material's set): the scene's draws are kept sorted by
-//! what they draw ([`order`]), so the objects a batch draws are consecutive records and a batch
-//! is a range of instances (`first_instance`, `instance_count`), with nothing written per frame.
-//! A frame walks the draws in that order and closes a batch where the next draw differs
-//! (another variant, material, mesh or level, or a culled object in between): the N spheres of
-//! one radius and material draw as one batch per level of detail, however many there are. The
-//! records are not per-instance vertex attributes: on lavapipe seven more attributes per
-//! vertex cost more than the draws they saved (docs/bench.md#many-objects-instanced-draws-and-view-culling-issue-23-third-round).
+//! Each object's record (its model and normal matrices, `ObjectPush` in src/abi/records.rs) is
+//! an element of one storage buffer, written once at load, which mesh.vert reads at
+//! `gl_InstanceIndex` (set 1, binding 3, the same buffer in every material's set). The scene's
+//! draws are kept sorted by what they draw (`order` in src/raster/resources.rs), so the objects
+//! a batch draws are consecutive records and a batch is a range of instances (`first_instance`,
+//! `instance_count`), with nothing written per frame. A frame walks the draws in that order and
+//! closes a batch where the next draw differs (another variant, material, mesh or level, or a
+//! culled object in between): the N spheres of one radius and material draw as one batch per
+//! level of detail, however many there are. The records are not per-instance vertex
+//! attributes: on lavapipe seven more attributes a vertex cost more than the draws they saved
+//! (docs/bench.md#many-objects-instanced-draws-and-view-culling-issue-23-third-round).
 //! Instancing off (`RasterOptions::instancing`) draws the same records one instance at a time.
-
-use anyhow::Result;
 
 use crate::raster::cull::CullView;
 use crate::raster::frustum::Frustum;
-use crate::raster::resources::{Draw, ObjectPush};
+use crate::raster::resources::Draw;
 use crate::raster::specialize::PipelineKey;
-use crate::vk::types as vk;
-use crate::vk::{Buffer, Device};
-
-/// Sorts `draws` so that the objects a batch may join are neighbours: grouped by what they draw
-/// (pipeline variant, material, mesh), the groups in the order of their first object in the
-/// scene, and within a group by first level, then scene order. Draws that tie in depth keep
-/// their scene order where they are in one group, or where each group's first object comes
-/// in that order (a quad drawn before a coplanar one stays first: tests/raster_depth.rs); only
-/// an object of an earlier group that comes later in the scene moves ahead of the others.
-pub fn order(draws: &mut Vec<Draw>) {
-    let group = |d: &Draw| (d.pipeline, d.material, d.mesh);
-    // The rank of each group: its first draw's index (a sort, not a map: the keys are Ord).
-    let mut by_group: Vec<usize> = (0..draws.len()).collect();
-    by_group.sort_by_key(|&i| (group(&draws[i]), i));
-    let mut first = vec![0; draws.len()];
-    for (n, &i) in by_group.iter().enumerate() {
-        first[i] = match n.checked_sub(1).map(|p| by_group[p]) {
-            Some(p) if group(&draws[p]) == group(&draws[i]) => first[p],
-            _ => i,
-        };
-    }
-    let mut keyed: Vec<(usize, usize, usize, Draw)> =
-        std::mem::take(draws).into_iter().enumerate().map(|(i, d)| (first[i], d.level.get(), i, d)).collect();
-    keyed.sort_by_key(|(group, level, i, _)| (*group, *level, *i));
-    draws.extend(keyed.into_iter().map(|(.., d)| d));
-}
-
-/// The object records: every draw's, in the draws' order (record i for draw i).
-pub fn upload(device: &Device, draws: &[Draw]) -> Result<Buffer> {
-    let records: Vec<ObjectPush> = draws.iter().map(|d| d.push).collect();
-    Buffer::device_local_with(device, "object records", vk::BufferUsageFlags::STORAGE_BUFFER, &records)
-}
 
 /// One instanced draw: `count` objects from draw `first` on (records `first..first + count`),
 /// all drawing what `first` draws, with pipeline variant `key`.

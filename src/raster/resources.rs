@@ -18,7 +18,6 @@ use crate::geometry::{mtl::MtlMaterial, wavefront};
 use crate::gpu::texture::{self, Texture};
 use crate::limits::{Budget, FileKind, ImageUse};
 use crate::raster::cull::{closed_outward, object_box, Bounds, Cull, CullView};
-use crate::raster::instances;
 use crate::raster::lod::{self, Chain, Level};
 pub use crate::raster::mesh_buffers::GpuMesh;
 use crate::raster::mesh_buffers::{self, MeshBlock};
@@ -268,6 +267,34 @@ fn levels_closed(mesh: &MeshData, levels: &[Level]) -> bool {
     levels.iter().all(|l| closed_outward(&level_part(mesh, l)))
 }
 
+/// Sorts `draws` so that the objects an instanced draw (src/raster/instances.rs) may join are
+/// neighbours: by what they draw (variant, material, mesh), the groups in the order of their
+/// first object (two coplanar quads keep their order: tests/raster_depth.rs), then by level and
+/// scene order.
+fn order(draws: &mut Vec<Draw>) {
+    let group = |d: &Draw| (d.pipeline, d.material, d.mesh);
+    // The rank of each group: its first draw's index (a sort, not a map: the keys are Ord).
+    let mut by_group: Vec<usize> = (0..draws.len()).collect();
+    by_group.sort_by_key(|&i| (group(&draws[i]), i));
+    let mut first = vec![0; draws.len()];
+    for (n, &i) in by_group.iter().enumerate() {
+        first[i] = match n.checked_sub(1).map(|p| by_group[p]) {
+            Some(p) if group(&draws[p]) == group(&draws[i]) => first[p],
+            _ => i,
+        };
+    }
+    let mut keyed: Vec<(usize, usize, usize, Draw)> =
+        std::mem::take(draws).into_iter().enumerate().map(|(i, d)| (first[i], d.level.get(), i, d)).collect();
+    keyed.sort_by_key(|(group, level, i, _)| (*group, *level, *i));
+    draws.extend(keyed.into_iter().map(|(.., d)| d));
+}
+
+/// The object records mesh.vert reads: every draw's, in the draws' order (record i for draw i).
+fn object_records(device: &Device, draws: &[Draw]) -> Result<Buffer> {
+    let records: Vec<ObjectPush> = draws.iter().map(|d| d.push).collect();
+    Buffer::device_local_with(device, "object records", vk::BufferUsageFlags::STORAGE_BUFFER, &records)
+}
+
 /// Everything a scene needs from its files, read and checked on the CPU before any GPU object
 /// exists, so that bad input leaves nothing to clean up.
 pub struct SceneData {
@@ -476,7 +503,7 @@ impl SceneData {
         }
         let needs_white = materials.iter().any(|m| m.texture.is_none() || m.height_map().is_none());
         // Last: the draws in the order their instance records are laid out.
-        instances::order(&mut draws);
+        order(&mut draws);
         Ok(Self {
             meshes: cpu_meshes,
             draws,
@@ -542,7 +569,7 @@ impl GpuScene {
         let (blocks, meshes) =
             mesh_buffers::upload(device, cpu_meshes.into_iter().map(|m| (m.label, m.data, m.levels)))?;
         let blocks = Guard::new(device, blocks);
-        let instances = Guard::new(device, instances::upload(device, &draws)?);
+        let instances = Guard::new(device, object_records(device, &draws)?);
         let mut textures = Guard::new(device, Vec::new());
         for ((path, format), img) in texture_keys.iter().zip(&images) {
             textures.push(Texture::from_rgba_as(device, path, img, *format)?);
