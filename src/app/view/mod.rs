@@ -487,13 +487,14 @@ impl ViewState {
             let mut gpu = self.gpu_samples.clone();
             gpu.sort_by(f64::total_cmp);
             crate::verbose!(
-                "{} frames presented ({}), {:.2} ms per frame, median GPU time {:.3} ms; the last frame made {} draws ({} shadow-map layers drawn)",
+                "{} frames presented ({}), {:.2} ms per frame, median GPU time {:.3} ms; the last frame made {} draws ({} shadow-map layers drawn, {} objects outside the view culled)",
                 self.presented,
                 present_mode_name(self.present_mode),
                 t0.elapsed().as_secs_f64() * 1e3 / (self.presented - 1) as f64,
                 gpu.get(gpu.len() / 2).copied().unwrap_or(0.0),
                 self.objects.renderer.draws_last(),
-                self.objects.renderer.shadow.drawn_last()
+                self.objects.renderer.shadow.drawn_last(),
+                self.objects.renderer.culled_last()
             );
         }
         if self.presented > 0 {
