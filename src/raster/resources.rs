@@ -32,7 +32,7 @@ use crate::vk::types as vk;
 use crate::vk::{descriptors, Buffer, Device};
 
 use crate::abi::MaterialUniform;
-pub use crate::abi::ObjectPush;
+pub use crate::abi::{DrawPush, ObjectPush};
 
 impl ObjectPush {
     pub fn new(model: Mat4) -> Self {
@@ -43,9 +43,7 @@ impl ObjectPush {
             model: model.to_cols_array_2d(),
             normal_cols: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
             mirrored: mirrored as u32,
-            viewport_width: 0,
-            viewport_height: 0,
-            pad: 0,
+            pad: [0; 3],
         }
     }
 }
@@ -58,6 +56,12 @@ pub struct Draw {
     /// The world box of a closed, outward-wound mesh that is not displaced: where the eye is
     /// outside it, its inside faces are culled (src/raster/cull.rs). None for every other draw.
     pub closed_bounds: Option<Bounds>,
+    /// The world box of every level of its mesh, for view-frustum culling
+    /// (src/raster/frustum.rs); None for a displaced draw (the tessellator moves its surface
+    /// beyond the mesh) or an empty mesh: never culled.
+    pub bounds: Option<Bounds>,
+    /// Its record in the instance buffer (src/raster/instances.rs); the shadow pass pushes its
+    /// model matrix.
     pub push: ObjectPush,
     /// The procedural shape whose level of detail is chosen per frame; None for a mesh of one level.
     pub lod: Option<Shape>,
@@ -90,13 +94,15 @@ pub struct GpuScene {
     pub max_error_px: f32,
     pub material_sets: Vec<vk::DescriptorSet>,
     pub background: Vec3,
+    /// Every draw's object record, read at the instance's index (src/raster/instances.rs).
+    pub instances: Buffer,
     material_buffer: Buffer,
     pool: vk::DescriptorPool,
     textures: Vec<Texture>,
 }
 
 destroy_in_order!(
-    GpuScene { pool, material_buffer, textures, blocks }
+    GpuScene { pool, material_buffer, textures, instances, blocks }
     // The sets go with their pool.
     without { meshes, draws, max_error_px, material_sets, background }
 );
@@ -217,6 +223,34 @@ fn levels_closed(mesh: &MeshData, levels: &[Level]) -> bool {
         return closed_outward(mesh);
     }
     levels.iter().all(|l| closed_outward(&level_part(mesh, l)))
+}
+
+/// Sorts `draws` so that the objects an instanced draw (src/raster/instances.rs) may join are
+/// neighbours: by what they draw (variant, material, mesh), the groups in the order of their
+/// first object (two coplanar quads keep their order: tests/raster_depth.rs), then by level and
+/// scene order.
+fn order(draws: &mut Vec<Draw>) {
+    let group = |d: &Draw| (d.pipeline, d.material, d.mesh);
+    // The rank of each group: its first draw's index (a sort, not a map: the keys are Ord).
+    let mut by_group: Vec<usize> = (0..draws.len()).collect();
+    by_group.sort_by_key(|&i| (group(&draws[i]), i));
+    let mut first = vec![0; draws.len()];
+    for (n, &i) in by_group.iter().enumerate() {
+        first[i] = match n.checked_sub(1).map(|p| by_group[p]) {
+            Some(p) if group(&draws[p]) == group(&draws[i]) => first[p],
+            _ => i,
+        };
+    }
+    let mut keyed: Vec<(usize, usize, usize, Draw)> =
+        std::mem::take(draws).into_iter().enumerate().map(|(i, d)| (first[i], d.level.get(), i, d)).collect();
+    keyed.sort_by_key(|(group, level, i, _)| (*group, *level, *i));
+    draws.extend(keyed.into_iter().map(|(.., d)| d));
+}
+
+/// The object records mesh.vert reads: every draw's, in the draws' order (record i for draw i).
+fn object_records(device: &Device, draws: &[Draw]) -> Result<Buffer> {
+    let records: Vec<ObjectPush> = draws.iter().map(|d| d.push).collect();
+    Buffer::device_local_with(device, "object records", vk::BufferUsageFlags::STORAGE_BUFFER, &records)
 }
 
 /// Everything a scene needs from its files, read and checked on the CPU before any GPU object
@@ -347,6 +381,7 @@ impl SceneData {
                     material,
                     pipeline,
                     closed_bounds: None,
+                    bounds: None,
                     push,
                     lod: lod::chain_label(&object.shape).map(|_| object.shape.clone()),
                     level: Cell::new(0),
@@ -376,13 +411,15 @@ impl SceneData {
         // Displacement moves the surface in the tessellator, where a closed mesh with split
         // normals can open: those are never culled. A chain is closed when each of its levels is, and
         // its box holds them all.
-        let mut closed: HashMap<usize, Option<(Vec3, Vec3)>> = HashMap::new();
+        // The same boxes, closed or not, bound what view culling may leave out.
+        let mut closed: HashMap<usize, (Option<(Vec3, Vec3)>, bool)> = HashMap::new();
         for d in draws.iter_mut().filter(|d| !d.pipeline.displaced) {
             let CpuMesh { data: mesh, levels, .. } = &cpu_meshes[d.mesh];
-            let object = *closed
-                .entry(d.mesh)
-                .or_insert_with(|| levels_closed(mesh, levels).then(|| object_box(mesh)).flatten());
-            d.closed_bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &Mat4::from_cols_array_2d(&d.push.model)));
+            let (object, is_closed) =
+                *closed.entry(d.mesh).or_insert_with(|| (object_box(mesh), levels_closed(mesh, levels)));
+            let model = Mat4::from_cols_array_2d(&d.push.model);
+            d.bounds = object.map(|(lo, hi)| Bounds::of_box(lo, hi, &model));
+            d.closed_bounds = d.bounds.filter(|_| is_closed);
         }
         // MikkTSpace tangents only for the meshes a normal-mapped material draws.
         for d in &draws {
@@ -420,6 +457,8 @@ impl SceneData {
             }
         }
         let needs_white = materials.iter().any(|m| m.texture.is_none() || m.height_map().is_none());
+        // Last: the draws in the order their instance records are laid out.
+        order(&mut draws);
         Ok(Self {
             meshes: cpu_meshes,
             draws,
@@ -497,6 +536,7 @@ impl GpuScene {
         let (blocks, meshes) =
             mesh_buffers::upload(device, cpu_meshes.into_iter().map(|m| (m.label, m.data, m.levels)))?;
         let blocks = Guard::new(device, blocks);
+        let instances = Guard::new(device, object_records(device, &draws)?);
         let mut textures = Guard::new(device, Vec::new());
         for ((path, format), img) in texture_keys.iter().zip(&images) {
             textures.push(Texture::from_rgba_as(device, path, img, *format)?);
@@ -531,8 +571,12 @@ impl GpuScene {
                 device,
                 "material descriptor pool",
                 count as u32,
-                // Constants, albedo and height map (set 1, src/raster/pass.rs).
-                &[(vk::DescriptorType::UNIFORM_BUFFER, 1), (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2)],
+                // Constants, albedo and height map, object records (set 1, src/raster/pass.rs).
+                &[
+                    (vk::DescriptorType::UNIFORM_BUFFER, 1),
+                    (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2),
+                    (vk::DescriptorType::STORAGE_BUFFER, 1),
+                ],
             )?,
         );
         // An empty scene has no materials, and zero sets may not be allocated.
@@ -573,12 +617,14 @@ impl GpuScene {
                 .buffer_range(0, vk::DescriptorType::UNIFORM_BUFFER, &material_buffer, (i * stride) as u64, size)
                 .sampled(1, textures[texture].image.view, sampler)
                 .sampled(2, textures[height].image.view, sampler)
+                .buffer(3, vk::DescriptorType::STORAGE_BUFFER, &instances)
                 .submit(device);
             device.name(set, &format!("material {:?}", m.name));
         }
 
         Ok(Self {
             blocks: blocks.disarm(),
+            instances: instances.disarm(),
             meshes,
             draws,
             max_error_px,
