@@ -83,7 +83,9 @@ fn info_reports_ray_tracing_extensions_and_the_workarounds_for_this_driver() {
         if d["driver_name"] == "llvmpipe" && info.starts_with("Mesa 22.") {
             assert!(!workarounds.is_empty(), "{info}: lavapipe 22 without its workarounds");
         } else if info.starts_with("Mesa 25.") {
-            assert!(workarounds.is_empty(), "{info}: {workarounds:?}");
+            // Only the allocator's thresholds, which every lavapipe gets.
+            assert_eq!(workarounds.len(), 1, "{info}: {workarounds:?}");
+            assert!(workarounds[0].as_str().unwrap().contains("mmap"), "{info}: {workarounds:?}");
         }
     }
 }

@@ -202,6 +202,9 @@ fn workarounds(w: &Workarounds) -> Vec<String> {
     if w.deferred_timestamps {
         out.push("a barrier after each pass's opening timestamp (timestamps deferred)".to_string());
     }
+    if w.frame_allocations {
+        out.push("glibc's mmap and trim thresholds raised (the driver's per-frame allocations)".to_string());
+    }
     out
 }
 

@@ -131,6 +131,12 @@ pub struct Workarounds {
     /// next flush, after the pass had run, so the timer puts a barrier after it
     /// (docs/bench.md#timestamp-barrier). Mesa 25's lavapipe times a pass without it.
     pub deferred_timestamps: bool,
+    /// WORKAROUND(lavapipe 25.0): a big draw's per-frame allocations in the driver (its binning)
+    /// lie above glibc's mmap threshold, so every frame maps, faults in and clears fresh pages
+    /// and unmaps them again; raising glibc's mmap and trim thresholds keeps them in the heap
+    /// (docs/bench.md#frame-allocations). Mesa 22.3's lavapipe likewise. Process-wide:
+    /// [`Workarounds::apply_to_process`].
+    pub frame_allocations: bool,
 }
 
 impl Workarounds {
@@ -141,9 +147,41 @@ impl Workarounds {
     pub fn for_driver(driver_id: vk::DriverId, driver_info: &str) -> Self {
         let lavapipe_before_25 =
             driver_id == vk::DriverId::MESA_LLVMPIPE && mesa_major(driver_info).is_none_or(|major| major < 25);
-        Self { long_sample_loops: lavapipe_before_25, deferred_timestamps: lavapipe_before_25 }
+        Self {
+            long_sample_loops: lavapipe_before_25,
+            deferred_timestamps: lavapipe_before_25,
+            frame_allocations: driver_id == vk::DriverId::MESA_LLVMPIPE,
+        }
+    }
+
+    /// The workarounds that are the process's, not the device's: made when a device is.
+    pub fn apply_to_process(&self) {
+        if self.frame_allocations {
+            keep_frame_allocations_in_the_heap();
+        }
     }
 }
+
+/// glibc's `mallopt`: allocations up to 64 MiB from the heap instead of their own mappings, and
+/// up to 256 MiB of free heap kept rather than returned (see `Workarounds::frame_allocations`).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn keep_frame_allocations_in_the_heap() {
+    extern "C" {
+        fn mallopt(param: std::ffi::c_int, value: std::ffi::c_int) -> std::ffi::c_int;
+    }
+    // glibc's malloc.h: M_TRIM_THRESHOLD and M_MMAP_THRESHOLD.
+    const M_TRIM_THRESHOLD: std::ffi::c_int = -1;
+    const M_MMAP_THRESHOLD: std::ffi::c_int = -3;
+    // SAFETY: mallopt only sets the allocator's thresholds; it is safe to call at any time from
+    // any thread (glibc takes its arena locks).
+    unsafe {
+        mallopt(M_MMAP_THRESHOLD, 64 << 20);
+        mallopt(M_TRIM_THRESHOLD, 256 << 20);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn keep_frame_allocations_in_the_heap() {}
 
 /// The major version of a Mesa driver's info text: the number after "Mesa ".
 fn mesa_major(driver_info: &str) -> Option<u32> {
@@ -234,10 +272,11 @@ mod tests {
     fn lavapipe_workarounds_follow_the_mesa_version_in_its_info_text() {
         let lvp = vk::DriverId::MESA_LLVMPIPE;
         let none = Workarounds::default();
-        let old = Workarounds { long_sample_loops: true, deferred_timestamps: true };
+        let new = Workarounds { frame_allocations: true, ..none };
+        let old = Workarounds { long_sample_loops: true, deferred_timestamps: true, frame_allocations: true };
         // lavapipe's driverVersion is 0.0.1 on both; the info text is what tells them apart.
-        assert_eq!(Workarounds::for_driver(lvp, "Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"), none);
-        assert_eq!(Workarounds::for_driver(lvp, "Mesa 26.1.0-devel (git-abc) (LLVM 19.1.7)"), none);
+        assert_eq!(Workarounds::for_driver(lvp, "Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"), new);
+        assert_eq!(Workarounds::for_driver(lvp, "Mesa 26.1.0-devel (git-abc) (LLVM 19.1.7)"), new);
         assert_eq!(Workarounds::for_driver(lvp, "Mesa 22.3.6 (LLVM 15.0.6)"), old);
         assert_eq!(Workarounds::for_driver(lvp, "Mesa 24.2.8-1 (LLVM 17.0.6)"), old);
         assert_eq!(Workarounds::for_driver(lvp, "an unknown build"), old);

@@ -200,6 +200,7 @@ impl Device {
         // Enable only what the capability table lists and the device offers; users of a
         // capability check `capabilities` and fall back or name the missing one.
         let capabilities = Capabilities::probe(&instance, physical)?;
+        capabilities.workarounds.apply_to_process();
         let features = capabilities.enabled_features();
         let mut extensions: Vec<*const i8> = Vec::new();
         if request.surface.is_some() {
