@@ -80,59 +80,24 @@ fn three_hundred_spheres_hit_as_the_f64_reference() {
     assert!(frac < 0.002, "hit/miss disagreement {frac}");
 }
 
-/// Sixteen objects of every analytic kind (rotated, scaled non-uniformly, one a mirror, one
-/// transparent) and `hidden` small spheres inside the opaque ones, which no ray reaches.
+/// Sixteen objects of every analytic kind (common::shapes::ANALYTIC and five more, with the floor) and `hidden`
+/// small spheres inside the opaque ones, which no ray reaches.
 fn shapes_scene(hidden: usize) -> String {
-    let mut t = String::from(
-        "[camera]\neye = [0.0, 2.5, 7.0]\nlook = [0.0, 0.3, 0.0]\nfov_y = 45.0\n\
-         [render]\nbackground = [0.2, 0.2, 0.25]\nambient = [0.1, 0.1, 0.1]\n\
-         [[light]]\nkind = \"point\"\nposition = [2.0, 4.0, 3.0]\nintensity = 20.0\n\
-         [[light]]\nkind = \"directional\"\ndirection = [-0.4, -1.0, -0.3]\nintensity = 0.5\n\
-         [[material]]\nname = \"a\"\ndiffuse = [0.8, 0.3, 0.2]\nspecular = [0.4, 0.4, 0.4]\n\
-         [[material]]\nname = \"b\"\ndiffuse = [0.2, 0.4, 0.8]\n\
-         [[material]]\nname = \"mirror\"\ndiffuse = [0.1, 0.1, 0.1]\nreflectivity = 0.8\n\
-         [[material]]\nname = \"glass\"\ndiffuse = [0.2, 0.2, 0.2]\ntransparency = 0.7\n\
-         [[object]]\nshape = \"plane\"\nmaterial = \"b\"\nscale = 5.0\n",
-    );
-    let object = |shape: &str, material: &str, at: [f32; 3], extra: &str| {
-        format!(
-            "[[object]]\nshape = \"{shape}\"\nmaterial = \"{material}\"\ntranslate = [{}, {}, {}]\n{extra}",
-            at[0], at[1], at[2]
-        )
-    };
-    let shapes = [
-        ("sphere", "a", [-2.5, 0.5, 0.0], "scale = 0.5\n"),
-        ("sphere", "mirror", [-1.2, 0.6, -1.0], "scale = 0.6\n"),
-        ("sphere", "glass", [0.3, 0.5, 1.2], "scale = 0.5\n"),
-        ("sphere", "b", [1.5, 0.4, 1.0], "scale = [0.6, 0.4, 0.3]\nrotate = [0.0, 30.0, 20.0]\n"),
-        ("cube", "a", [2.6, 0.5, -0.5], "scale = 0.5\nrotate = [0.0, 40.0, 0.0]\n"),
+    let more: [common::shapes::Object; 5] = [
         ("cube", "b", [0.0, 0.3, -2.0], "scale = [1.0, 0.3, 0.4]\n"),
-        ("cylinder", "a", [-0.5, 0.5, 0.0], "scale = [0.3, 0.5, 0.3]\ncaps = true\n"),
-        ("cone", "b", [0.8, 0.5, -0.6], "scale = [0.4, 0.5, 0.4]\ncaps = true\n"),
-        (
-            "torus",
-            "a",
-            [-1.8, 0.4, 1.5],
-            "major_radius = 1.0\nminor_radius = 0.3\nscale = 0.5\nrotate = [60.0, 0.0, 10.0]\n",
-        ),
-        ("disc", "a", [2.0, 1.5, -2.0], "scale = 0.6\nrotate = [70.0, 0.0, 0.0]\n"),
-        ("plane", "a", [-2.5, 1.2, -2.5], "scale = 0.6\nrotate = [80.0, 20.0, 0.0]\n"),
         ("sphere", "b", [-0.2, 1.6, -0.4], "scale = 0.3\n"),
         ("sphere", "a", [1.2, 1.4, 0.2], "scale = 0.25\n"),
         ("cylinder", "b", [2.8, 0.9, 1.6], "scale = [0.2, 0.9, 0.2]\nrotate = [0.0, 0.0, 30.0]\n"),
         ("sphere", "mirror", [0.0, 0.25, 2.4], "scale = 0.25\n"),
     ];
-    for (shape, material, at, extra) in shapes {
-        t += &object(shape, material, at, extra);
-    }
     // Inside the opaque spheres at −2.5 and −1.2 and the cube at 2.6 (radii far inside theirs).
     let insides = [[-2.5, 0.5, 0.0], [-1.2, 0.6, -1.0], [2.6, 0.5, -0.5]];
-    for k in 0..hidden {
-        let c = insides[k % insides.len()];
+    let hidden = (0..hidden).map(|k| {
+        let c: [f32; 3] = insides[k % insides.len()];
         let off = 0.05 * (k / insides.len()) as f32;
-        t += &object("sphere", "b", [c[0] + off, c[1], c[2] - off], "scale = 0.15\n");
-    }
-    t
+        ("sphere", "b", [c[0] + off, c[1], c[2] - off], "scale = 0.15\n")
+    });
+    common::shapes::scene(common::shapes::ANALYTIC.into_iter().chain(more).chain(hidden))
 }
 
 /// The same sixteen visible objects with eight hidden ones (24 objects: the top-level BVH) and

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod cpu;
+pub mod shapes;
 pub mod spirv;
 
 use std::path::{Path, PathBuf};

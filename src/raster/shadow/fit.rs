@@ -233,11 +233,12 @@ pub fn point_faces(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use glam::{DVec3, Vec3Swizzles};
 
-    fn camera() -> Camera {
+    /// The camera both the fit's and the resolution's tests look with.
+    pub(in crate::raster::shadow) fn camera() -> Camera {
         Camera {
             eye: DVec3::new(0.0, 2.4, 6.5),
             look: DVec3::new(0.0, 0.7, 0.0),

@@ -311,19 +311,9 @@ fn prev_pow2(x: u32) -> u32 {
 
 #[cfg(test)]
 mod tests {
+    use super::super::fit::tests::camera;
     use super::*;
     use glam::DVec3;
-
-    fn camera() -> Camera {
-        Camera {
-            eye: DVec3::new(0.0, 2.4, 6.5),
-            look: DVec3::new(0.0, 0.7, 0.0),
-            up: DVec3::Y,
-            fov_y: 40.0,
-            near: 0.1,
-            far: 100.0,
-        }
-    }
 
     const LIMITS: Limits = Limits { max_dimension: 16384, max_bytes: u64::MAX, max_layers: 32 };
 
