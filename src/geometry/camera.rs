@@ -22,10 +22,7 @@ const HANDEDNESS_FLIP: DMat4 = DMat4::from_cols(
 /// Built directly from an orthonormal basis; equal to the notes' product of rotations (see
 /// [`notes_viewing_transform`] and the test that compares them).
 pub fn view_matrix(eye: DVec3, look: DVec3, up: DVec3) -> DMat4 {
-    let forward = (look - eye).normalize();
-    // Screen-right in a right-handed world: forward × up.
-    let right = forward.cross(up).normalize();
-    let true_up = right.cross(forward);
+    let [forward, right, true_up] = viewing_basis(eye, look, up);
     // Rows are the viewing axes expressed in world coordinates.
     DMat4::from_cols(
         DVec4::new(right.x, true_up.x, forward.x, 0.0),
@@ -33,6 +30,14 @@ pub fn view_matrix(eye: DVec3, look: DVec3, up: DVec3) -> DMat4 {
         DVec4::new(right.z, true_up.z, forward.z, 0.0),
         DVec4::new(-right.dot(eye), -true_up.dot(eye), -forward.dot(eye), 1.0),
     )
+}
+
+/// The viewing axes in world coordinates, unit and orthogonal: forward (towards the look point),
+/// screen-right (forward × up, in a right-handed world) and the true up (right × forward).
+pub fn viewing_basis(eye: DVec3, look: DVec3, up: DVec3) -> [DVec3; 3] {
+    let forward = (look - eye).normalize();
+    let right = forward.cross(up).normalize();
+    [forward, right, right.cross(forward)]
 }
 
 /// The notes' construction, step by step: `M = R3 · R2 · R1 · S · T`, with `d` the distance to the
@@ -135,9 +140,7 @@ impl Camera {
     /// `size`): raytrace/camera.glsl's `camera_dir`, in f64, for tests that need to know what each pixel sees.
     /// Its forward component is 1 (the image plane is at unit distance).
     pub fn primary_dir(&self, pixel: glam::DVec2, size: glam::DVec2) -> DVec3 {
-        let forward = (self.look - self.eye).normalize();
-        let right = forward.cross(self.up).normalize();
-        let up = right.cross(forward);
+        let [forward, right, up] = viewing_basis(self.eye, self.look, self.up);
         let f = 1.0 / (self.fov_y.to_radians() * 0.5).tan();
         let ndc = glam::DVec2::new(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
         forward + ndc.x * (size.x / size.y) / f * right + ndc.y / f * up

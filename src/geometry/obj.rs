@@ -30,13 +30,13 @@ pub struct ObjFile {
 impl ObjFile {
     /// All parts as one mesh.
     pub fn merged(&self) -> MeshData {
-        self.merged_where(|_| true)
+        self.merged_parts(0..self.parts.len())
     }
 
-    /// The parts whose MTL material `keep` keeps, as one mesh.
-    pub fn merged_where(&self, keep: impl Fn(Option<usize>) -> bool) -> MeshData {
+    /// The parts at `indices` as one mesh, in that order.
+    pub fn merged_parts(&self, indices: impl IntoIterator<Item = usize>) -> MeshData {
         let mut mesh = MeshData::default();
-        for (_, part) in self.parts.iter().filter(|(id, _)| keep(*id)) {
+        for part in indices.into_iter().map(|i| &self.parts[i].1) {
             let base = mesh.vertices.len() as u32;
             mesh.vertices.extend_from_slice(&part.vertices);
             mesh.indices.extend(part.indices.iter().map(|i| i + base));

@@ -48,9 +48,7 @@ impl Frustum {
     /// The frustum `camera` projects with at `aspect` (width / height); `reverse_z`: the infinite
     /// projection, which has no far plane.
     pub fn new(camera: &Camera, aspect: f64, reverse_z: bool) -> Self {
-        let forward = (camera.look - camera.eye).normalize();
-        let right = forward.cross(camera.up).normalize();
-        let up = right.cross(forward);
+        let [forward, right, up] = crate::geometry::camera::viewing_basis(camera.eye, camera.look, camera.up);
         let t = (camera.fov_y.to_radians() * 0.5).tan();
         let eye = camera.eye;
         let side = |n: DVec3| Plane::through(eye, n);

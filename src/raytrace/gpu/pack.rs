@@ -26,12 +26,12 @@ use super::{BVH_STACK, MAX_TEXTURES};
 /// (docs/bench.md#ray-tracing-at-scale-issue-22).
 pub(in crate::raytrace) const SPECIALISED_OBJECTS: usize = crate::abi::KNOWN_KINDS as usize;
 
-/// Which faces of an OBJ file a stored mesh holds: all of them, or those of one MTL material
-/// (`None`: the faces without one).
+/// Which faces of an OBJ file a stored mesh holds: all of them, or those of the file's `g`-th
+/// MTL material in the order the faces first use them (the faces without one count as one).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Faces {
     All,
-    Of(Option<usize>),
+    Of(usize),
 }
 
 /// A texture and the format it is sampled in (colour: sRGB; heights: data).
@@ -208,27 +208,29 @@ impl SceneData {
                             file
                         }
                     };
-                    // The MTL materials the faces use, each once, in the order they first appear.
-                    let mut ids: Vec<Option<usize>> = Vec::new();
-                    for (id, _) in &file.parts {
-                        if !ids.contains(id) {
-                            ids.push(*id);
-                        }
+                    // The MTL materials the faces use, each once in the order they first appear,
+                    // with their parts (an OBJ may have a part for every face).
+                    let mut groups: Vec<(Option<usize>, Vec<usize>)> = Vec::new();
+                    let mut group_of: HashMap<Option<usize>, usize> = HashMap::new();
+                    for (k, (id, _)) in file.parts.iter().enumerate() {
+                        let g = *group_of.entry(*id).or_insert_with(|| {
+                            groups.push((*id, Vec::new()));
+                            groups.len() - 1
+                        });
+                        groups[g].1.push(k);
                     }
-                    let materials = if o.use_mtl { mtl.of_parts(scene, path, file, o.material) } else { Vec::new() };
-                    let material_of = |id: Option<usize>| {
-                        let part = file.parts.iter().position(|(i, _)| *i == id).expect("a used id has a part");
-                        if o.use_mtl {
-                            materials[part]
-                        } else {
-                            o.material
-                        }
+                    // An MTL material's index in the scene's list; faces without one, or an object
+                    // drawn without its MTL, take the object's.
+                    let base = o.use_mtl.then(|| mtl.base(scene, path, file, o.material));
+                    let material_of = |id: Option<usize>| match (base, id) {
+                        (Some(b), Some(i)) => b + i,
+                        _ => o.material,
                     };
                     // One piece per material; a mesh of one (or drawn without its MTL) is its whole file,
                     // stored once whichever way its objects draw it.
-                    let whole = !o.use_mtl || ids.len() == 1;
+                    let whole = !o.use_mtl || groups.len() == 1;
                     let keys: Vec<Faces> =
-                        if whole { vec![Faces::All] } else { ids.iter().map(|&id| Faces::Of(id)).collect() };
+                        if whole { vec![Faces::All] } else { (0..groups.len()).map(Faces::Of).collect() };
                     let mut pieces = Vec::with_capacity(keys.len());
                     for key in keys {
                         let bases = match meshes.get(&(path.as_str(), key)) {
@@ -236,7 +238,7 @@ impl SceneData {
                             None => {
                                 let mesh = match key {
                                     Faces::All => file.merged(),
-                                    Faces::Of(id) => file.merged_where(|i| i == id),
+                                    Faces::Of(g) => file.merged_parts(groups[g].1.iter().copied()),
                                 };
                                 let name = scene.source.describe(path);
                                 let (n, t) = mesh_data(&name, &mesh, &mut budget.triangles)?;
@@ -247,11 +249,11 @@ impl SceneData {
                                 bases
                             }
                         };
-                        let id = match key {
-                            Faces::All => ids[0],
-                            Faces::Of(id) => id,
+                        let g = match key {
+                            Faces::All => 0,
+                            Faces::Of(g) => g,
                         };
-                        pieces.push((Some(bases), material_of(id)));
+                        pieces.push((Some(bases), material_of(groups[g].0)));
                     }
                     pieces
                 }
